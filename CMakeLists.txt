@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.20)
+project(microlift VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(ML_WERROR "Treat warnings as errors" OFF)
+option(ML_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Floating point must not change with the compiler's mood: replays are compared bit by bit.
+add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wshadow
+                    -Wmissing-prototypes -Wstrict-prototypes -Wconversion -Wno-sign-conversion
+                    -Wno-format-truncation)
+add_compile_definitions(_DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
+if(ML_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(ML_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+
+include(cmake/embed.cmake)
+
+enable_testing()
+add_subdirectory(src/sim)
+add_subdirectory(src/app)
+add_subdirectory(tests)
+add_subdirectory(bench)

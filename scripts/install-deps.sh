@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages microlift builds, tests and runs with (as root, or with
+# sudo). Does nothing when they are all present.
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config
+      libgsl-dev libnlopt-dev libinih-dev libncurses-dev
+      libosmesa6-dev libpng-dev zlib1g-dev libplplot-dev plplot-driver-cairo
+      tmux)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+echo "installing: ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,2 @@
+add_executable(microlift main.c util.c cmd_sim.c)
+target_link_libraries(microlift PRIVATE mlsim)

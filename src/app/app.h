@@ -1,0 +1,49 @@
+/* app.h: the command line. Each command is a function in its own file, listed in main.c. */
+#ifndef MICROLIFT_APP_H
+#define MICROLIFT_APP_H
+
+#include <stdio.h>
+
+#include "microlift.h"
+
+/* A command: argv[0] is the command's name. Returns the exit status (0, 1 runtime, 2 usage
+ * or input). */
+typedef int (*app_cmd_fn)(int argc, char **argv);
+
+typedef struct app_command {
+  const char *name;
+  app_cmd_fn run;
+  const char *summary; /* one line for microlift --help */
+} app_command;
+
+/* Option parsing helpers: print "microlift CMD: ..." to stderr and return 2 on failure. */
+int app_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Parse a number for option opt within [lo, hi]; returns 0 or 2 (after the message). */
+int app_parse_num(const char *cmd, const char *opt, const char *text, double lo, double hi,
+                  double *out);
+/* The value after an option (argv[*i + 1]); advances *i. NULL (and a message) if missing. */
+const char *app_opt_value(const char *cmd, int argc, char **argv, int *i);
+
+/* A file written under a temporary name and renamed on success, so that a failed or
+ * interrupted run never leaves a half-written file at the final path. "-" is stdout. */
+typedef struct app_outfile {
+  FILE *f;
+  char path[1024];
+  char tmp[1100];
+  int is_stdout;
+} app_outfile;
+int app_outfile_open(app_outfile *o, const char *path, ml_error *err);
+/* Flush, close and rename; returns 0 or fills err. */
+int app_outfile_commit(app_outfile *o, ml_error *err);
+/* Close and remove the temporary file. */
+void app_outfile_abort(app_outfile *o);
+
+/* Load a scenario (name or path) with --set overrides; prints the error and returns 2. */
+int app_load_model(const char *cmd, ml_model *m, const char *scenario, const char *const *sets,
+                   int n_sets);
+
+int cmd_sim(int argc, char **argv);
+int cmd_scenarios(int argc, char **argv);
+int cmd_show(int argc, char **argv);
+
+#endif

@@ -1,0 +1,47 @@
+/* main.c: microlift's command line: dispatch to the commands. */
+#include <stdio.h>
+#include <string.h>
+
+#include "app.h"
+
+static const app_command k_commands[] = {
+    {"sim", cmd_sim, "run a scenario headless with given control laws"},
+    {"scenarios", cmd_scenarios, "list the built-in scenarios"},
+    {"show", cmd_show, "print a scenario file"},
+};
+static const int k_n_commands = (int)(sizeof k_commands / sizeof k_commands[0]);
+
+/* What bare `microlift` runs: the main job on the default scenario. */
+#define APP_DEFAULT_COMMAND "sim"
+
+static void usage(FILE *f) {
+  fprintf(f, "microlift %s: fly an ultralight sailplane through gusts, with microlift.\n\n"
+             "usage: microlift [COMMAND] [ARGS]   (no command: %s %s)\n\ncommands:\n",
+          ML_VERSION, APP_DEFAULT_COMMAND, ML_DEFAULT_SCENARIO);
+  for (int i = 0; i < k_n_commands; i++)
+    fprintf(f, "  %-10s %s\n", k_commands[i].name, k_commands[i].summary);
+  fprintf(f, "\n`microlift COMMAND --help` shows a command's options, with units and defaults.\n"
+             "Exit status: 0 success, 1 runtime failure, 2 bad usage or input.\n");
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    char *args[] = {(char *)APP_DEFAULT_COMMAND, NULL};
+    for (int i = 0; i < k_n_commands; i++)
+      if (strcmp(k_commands[i].name, APP_DEFAULT_COMMAND) == 0) return k_commands[i].run(1, args);
+  }
+  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+      strcmp(argv[1], "help") == 0) {
+    usage(stdout);
+    return 0;
+  }
+  if (strcmp(argv[1], "--version") == 0) {
+    printf("microlift %s\n", ML_VERSION);
+    return 0;
+  }
+  for (int i = 0; i < k_n_commands; i++)
+    if (strcmp(k_commands[i].name, argv[1]) == 0) return k_commands[i].run(argc - 1, argv + 1);
+  fprintf(stderr, "microlift: %s: unknown command\n\n", argv[1]);
+  usage(stderr);
+  return 2;
+}

@@ -1,0 +1,14 @@
+# The flight-dynamics library: no terminal, no GL. Depends on GSL and inih only.
+set(ML_EMBEDDED
+  scenarios/gust-practice.ini scenarios/calm-glide.ini scenarios/paper-case1.ini
+  scenarios/paper-case2.ini scenarios/paper-case3.ini scenarios/lateral-gradient.ini
+  scenarios/sharp-gust.ini scenarios/thermal.ini
+  assets/aircraft/ash26e.ini assets/aero/ash26e_table1.csv)
+ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
+
+add_library(mlsim STATIC
+  mathu.c atmosphere.c aero.c wind.c dynamics.c step.c glide_trim.c
+  inifile.c aircraft.c scenario.c controls.c csv.c
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)
+target_include_directories(mlsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mlsim PUBLIC PkgConfig::GSL PkgConfig::INIH m)

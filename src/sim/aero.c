@@ -1,0 +1,227 @@
+/* aero.c: the Table 1 coefficients as a tensor-product natural cubic spline.
+ *
+ * GSL's gsl_spline2d with gsl_interp2d_bicubic on the mirrored 11 x 7 grid is the
+ * interpolant (MODEL.md 4). It is built once here; its node values and derivatives are then
+ * stored as bicubic Hermite patches, so that one evaluation of all six coefficients costs a
+ * cell lookup and six 16-term dot products instead of six GSL calls with binary searches.
+ * tests/sim/test_aero.c checks the patches against gsl_spline2d_eval and against an
+ * independent spline of splines. */
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_interp2d.h>
+#include <gsl/gsl_spline2d.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "microlift.h"
+
+static const double k_alpha0 = -25.0, k_dalpha = 5.0, k_beta0 = -15.0, k_dbeta = 5.0;
+
+/* Parity in beta of each coefficient: Cx, Cz, Cm even (+1); Cy, Cl, Cn odd (-1). */
+static const double k_parity[ML_NCOEF] = {1, -1, 1, -1, 1, -1};
+
+static ml_status parse_table(ml_aero_table *t, const char *text, const char *source,
+                             ml_error *err) {
+  int seen[ML_AERO_NA][4] = {{0}};
+  const char *p = text;
+  int line = 0, header_seen = 0;
+  while (*p) {
+    line++;
+    const char *end = strchr(p, '\n');
+    size_t len = end ? (size_t)(end - p) : strlen(p);
+    char buf[512];
+    if (len >= sizeof buf)
+      return ml_fail(err, ML_EINPUT, "%s:%d: line too long", source, line);
+    memcpy(buf, p, len);
+    buf[len] = '\0';
+    p = end ? end + 1 : p + len;
+    char *s = buf;
+    while (*s == ' ' || *s == '\t' || *s == '\r') s++;
+    if (*s == '\0' || *s == '#') continue;
+    if (!header_seen) {
+      if (strncmp(s, "alpha_deg,beta_deg,Cx,Cy,Cz,Cl,Cm,Cn", 37) != 0)
+        return ml_fail(err, ML_EINPUT,
+                       "%s:%d: header: expected alpha_deg,beta_deg,Cx,Cy,Cz,Cl,Cm,Cn", source,
+                       line);
+      header_seen = 1;
+      continue;
+    }
+    double v[8];
+    char *q = s;
+    for (int k = 0; k < 8; k++) {
+      char *e;
+      v[k] = strtod(q, &e);
+      if (e == q || !isfinite(v[k]))
+        return ml_fail(err, ML_EINPUT, "%s:%d: column %d: expected a number", source, line,
+                       k + 1);
+      q = e;
+      while (*q == ' ' || *q == '\r') q++;
+      if (k < 7) {
+        if (*q != ',')
+          return ml_fail(err, ML_EINPUT, "%s:%d: expected 8 comma-separated columns", source,
+                         line);
+        q++;
+      }
+    }
+    double ia = (v[0] - k_alpha0) / k_dalpha, ib = v[1] / k_dbeta;
+    if (ia < 0 || ia > ML_AERO_NA - 1 || ia != floor(ia))
+      return ml_fail(err, ML_EINPUT, "%s:%d: alpha_deg: expected -25..25 in steps of 5",
+                     source, line);
+    if (ib < 0 || ib > 3 || ib != floor(ib))
+      return ml_fail(err, ML_EINPUT, "%s:%d: beta_deg: expected 0, 5, 10 or 15", source, line);
+    int i = (int)ia, j = (int)ib;
+    if (seen[i][j])
+      return ml_fail(err, ML_EINPUT, "%s:%d: duplicate row for alpha %g, beta %g", source,
+                     line, v[0], v[1]);
+    seen[i][j] = 1;
+    for (int k = 0; k < ML_NCOEF; k++) {
+      t->node[k][i][3 + j] = v[2 + k];
+      t->node[k][i][3 - j] = k_parity[k] * v[2 + k];
+    }
+  }
+  for (int i = 0; i < ML_AERO_NA; i++)
+    for (int j = 0; j < 4; j++)
+      if (!seen[i][j])
+        return ml_fail(err, ML_EINPUT, "%s: missing row for alpha %g, beta %g", source,
+                       k_alpha0 + k_dalpha * i, k_dbeta * j);
+  for (int k = 0; k < ML_NCOEF; k++)
+    if (k_parity[k] < 0)
+      for (int i = 0; i < ML_AERO_NA; i++)
+        if (t->node[k][i][3] != 0.0)
+          return ml_fail(err, ML_EINPUT, "%s: odd coefficient %d is not 0 at beta 0", source,
+                         k);
+  return ML_OK;
+}
+
+ml_status ml_aero_table_build(ml_aero_table *t, const char *csv_text, const char *source,
+                              ml_error *err) {
+  memset(t, 0, sizeof *t);
+  for (int i = 0; i < ML_AERO_NA; i++) t->alpha_deg[i] = k_alpha0 + k_dalpha * i;
+  for (int j = 0; j < ML_AERO_NB; j++) t->beta_deg[j] = k_beta0 + k_dbeta * j;
+  ml_status st = parse_table(t, csv_text, source, err);
+  if (st != ML_OK) return st;
+
+  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  double za[ML_AERO_NA * ML_AERO_NB];
+  st = ML_OK;
+  for (int k = 0; k < ML_NCOEF && st == ML_OK; k++) {
+    gsl_spline2d *sp = gsl_spline2d_alloc(gsl_interp2d_bicubic, ML_AERO_NA, ML_AERO_NB);
+    gsl_interp_accel *xa = gsl_interp_accel_alloc(), *ya = gsl_interp_accel_alloc();
+    if (!sp || !xa || !ya) {
+      st = ml_fail(err, ML_ERUNTIME, "%s: out of memory building the spline", source);
+    } else {
+      for (int i = 0; i < ML_AERO_NA; i++)
+        for (int j = 0; j < ML_AERO_NB; j++)
+          gsl_spline2d_set(sp, za, (size_t)i, (size_t)j, t->node[k][i][j]);
+      if (gsl_spline2d_init(sp, t->alpha_deg, t->beta_deg, za, ML_AERO_NA, ML_AERO_NB) !=
+          GSL_SUCCESS)
+        st = ml_fail(err, ML_ERUNTIME, "%s: spline initialisation failed", source);
+    }
+    for (int i = 0; i + 1 < ML_AERO_NA && st == ML_OK; i++)
+      for (int j = 0; j + 1 < ML_AERO_NB; j++)
+        for (int c = 0; c < 4; c++) {
+          int m = c & 1, n = c >> 1;
+          double a = t->alpha_deg[i + m], b = t->beta_deg[j + n];
+          double *pt = t->patch[k][i][j];
+          pt[c] = gsl_spline2d_eval(sp, a, b, xa, ya);
+          pt[4 + c] = k_dalpha * gsl_spline2d_eval_deriv_x(sp, a, b, xa, ya);
+          pt[8 + c] = k_dbeta * gsl_spline2d_eval_deriv_y(sp, a, b, xa, ya);
+          pt[12 + c] = k_dalpha * k_dbeta * gsl_spline2d_eval_deriv_xy(sp, a, b, xa, ya);
+        }
+    gsl_spline2d_free(sp);
+    gsl_interp_accel_free(xa);
+    gsl_interp_accel_free(ya);
+  }
+  gsl_set_error_handler(old);
+  if (st != ML_OK) return st;
+
+  double c[ML_NCOEF], da[ML_NCOEF], db[ML_NCOEF];
+  ml_aero_eval_deriv(t, 0.0, 0.0, c, da, db);
+  /* C_L = -Cz cos(a) + Cx sin(a); at a = 0: dC_L/da = -dCz/da + Cx (per rad). */
+  t->CL_alpha_per_rad = -da[ML_CZ] * (180.0 / M_PI) + c[ML_CX];
+  return ML_OK;
+}
+
+/* Cell index and local coordinate in [0, 1] of x on a uniform grid, clamped. */
+static int locate(double x, double x0, double h, int n, double *t, int *outside) {
+  double lo = x0, hi = x0 + h * (n - 1);
+  if (!(x >= lo)) { /* also catches NaN */
+    x = lo;
+    *outside = 1;
+  } else if (x > hi) {
+    x = hi;
+    *outside = 1;
+  }
+  int i = (int)floor((x - x0) / h);
+  if (i > n - 2) i = n - 2;
+  if (i < 0) i = 0;
+  *t = (x - x0) / h - i;
+  return i;
+}
+
+static void hermite(double t, double h0[2], double h1[2], double dh0[2], double dh1[2]) {
+  double t2 = t * t, t3 = t2 * t;
+  h0[0] = 2 * t3 - 3 * t2 + 1;
+  h0[1] = -2 * t3 + 3 * t2;
+  h1[0] = t3 - 2 * t2 + t;
+  h1[1] = t3 - t2;
+  if (dh0) {
+    dh0[0] = 6 * t2 - 6 * t;
+    dh0[1] = -6 * t2 + 6 * t;
+    dh1[0] = 3 * t2 - 4 * t + 1;
+    dh1[1] = 3 * t2 - 2 * t;
+  }
+}
+
+static void weights(const double a0[2], const double a1[2], const double b0[2],
+                    const double b1[2], double w[16]) {
+  for (int c = 0; c < 4; c++) {
+    int m = c & 1, n = c >> 1;
+    w[c] = a0[m] * b0[n];
+    w[4 + c] = a1[m] * b0[n];
+    w[8 + c] = a0[m] * b1[n];
+    w[12 + c] = a1[m] * b1[n];
+  }
+}
+
+static double dot16(const double *p, const double *w) {
+  double s = 0.0;
+  for (int i = 0; i < 16; i++) s += p[i] * w[i];
+  return s;
+}
+
+void ml_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg,
+                  double coef[ML_NCOEF], int *outside) {
+  int out = 0;
+  double ta, tb;
+  int i = locate(alpha_deg, k_alpha0, k_dalpha, ML_AERO_NA, &ta, &out);
+  int j = locate(beta_deg, k_beta0, k_dbeta, ML_AERO_NB, &tb, &out);
+  double a0[2], a1[2], b0[2], b1[2], w[16];
+  hermite(ta, a0, a1, NULL, NULL);
+  hermite(tb, b0, b1, NULL, NULL);
+  weights(a0, a1, b0, b1, w);
+  for (int k = 0; k < ML_NCOEF; k++) coef[k] = dot16(t->patch[k][i][j], w);
+  if (outside) *outside = out;
+}
+
+void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_deg,
+                        double coef[ML_NCOEF], double d_alpha[ML_NCOEF],
+                        double d_beta[ML_NCOEF]) {
+  int out = 0;
+  double ta, tb;
+  int i = locate(alpha_deg, k_alpha0, k_dalpha, ML_AERO_NA, &ta, &out);
+  int j = locate(beta_deg, k_beta0, k_dbeta, ML_AERO_NB, &tb, &out);
+  double a0[2], a1[2], b0[2], b1[2], da0[2], da1[2], db0[2], db1[2], w[16], wa[16], wb[16];
+  hermite(ta, a0, a1, da0, da1);
+  hermite(tb, b0, b1, db0, db1);
+  weights(a0, a1, b0, b1, w);
+  weights(da0, da1, b0, b1, wa);
+  weights(a0, a1, db0, db1, wb);
+  for (int k = 0; k < ML_NCOEF; k++) {
+    const double *p = t->patch[k][i][j];
+    coef[k] = dot16(p, w);
+    /* outside the table the held edge value has zero slope */
+    d_alpha[k] = (alpha_deg < k_alpha0 || alpha_deg > -k_alpha0) ? 0.0 : dot16(p, wa) / k_dalpha;
+    d_beta[k] = (beta_deg < k_beta0 || beta_deg > -k_beta0) ? 0.0 : dot16(p, wb) / k_dbeta;
+  }
+}

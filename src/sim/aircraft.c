@@ -1,0 +1,145 @@
+/* aircraft.c: aircraft definition files (assets/aircraft/ash26e.ini is the built-in one). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "inifile.h"
+
+#define ML_BUILTIN_AIRCRAFT "assets/aircraft/ash26e.ini"
+
+double ml_apparent_mass_estimate(const ml_aircraft *ac, double rho) {
+  /* paper Eq. 2 (after Jones): M_A = rho (pi/4) S c */
+  return rho * (M_PI / 4.0) * ac->area_m2 * (ac->area_m2 / ac->span_m);
+}
+
+/* Read an aero table given in an aircraft file: relative to that file, or embedded. */
+static ml_status load_table(ml_aircraft *ac, const char *ac_source, int builtin,
+                            const char *rel, ml_error *err) {
+  char dir[256], path[512];
+  mli_dirname(ac_source, dir, sizeof dir);
+  mli_join(dir, rel, path, sizeof path);
+  if (builtin) {
+    /* normalise "assets/aircraft/../aero/x.csv" to "assets/aero/x.csv" */
+    char norm[512];
+    const char *dd = strstr(path, "/../");
+    if (dd) {
+      const char *head_end = dd;
+      while (head_end > path && head_end[-1] != '/') head_end--;
+      snprintf(norm, sizeof norm, "%.*s%s", (int)(head_end - path), path, dd + 4);
+    } else {
+      snprintf(norm, sizeof norm, "%s", path);
+    }
+    const char *text = mli_embedded(norm);
+    if (!text) return ml_fail(err, ML_EINPUT, "%s: aero_table %s: not built in", ac_source, rel);
+    snprintf(ac->aero_source, sizeof ac->aero_source, "%s", norm);
+    return ml_aero_table_build(&ac->aero, text, norm, err);
+  }
+  char *text = mli_read_file(path, err);
+  if (!text) return ML_EINPUT;
+  snprintf(ac->aero_source, sizeof ac->aero_source, "%s", path);
+  ml_status st = ml_aero_table_build(&ac->aero, text, path, err);
+  free(text);
+  return st;
+}
+
+static ml_status parse_aircraft(ml_aircraft *ac, const char *text, const char *source,
+                                int builtin, ml_error *err) {
+  memset(ac, 0, sizeof *ac);
+  mli_ini ini = {0};
+  ml_status st = mli_ini_parse(&ini, text, source, err);
+  if (st != ML_OK) goto done;
+  st = ML_EINPUT;
+  if (!mli_ini_has_section(&ini, "aircraft")) {
+    ml_fail(err, ML_EINPUT, "%s: missing section [aircraft]", source);
+    goto done;
+  }
+  static const char *const req[] = {"span_m", "area_m2", "length_m", "Ixx_kgm2", "Iyy_kgm2",
+                                    "Izz_kgm2", "aero_table"};
+  for (size_t i = 0; i < sizeof req / sizeof req[0]; i++)
+    if (!mli_ini_find(&ini, "aircraft", req[i])) {
+      ml_fail(err, ML_EINPUT, "%s: [aircraft] %s: missing (required)", source, req[i]);
+      goto done;
+    }
+  /* mark nothing used yet: mli_ini_find above marked them, the getters below read them */
+  if (mli_ini_str(&ini, "aircraft", "name", ac->name, sizeof ac->name) < 0) goto done;
+  if (mli_ini_num(&ini, "aircraft", "span_m", 0.1, 1000, "m", &ac->span_m) < 0) goto done;
+  if (mli_ini_num(&ini, "aircraft", "area_m2", 0.01, 10000, "m^2", &ac->area_m2) < 0) goto done;
+  if (mli_ini_num(&ini, "aircraft", "length_m", 0.1, 1000, "m", &ac->length_m) < 0) goto done;
+  double W = 0, mass = 0;
+  int hw = mli_ini_num(&ini, "aircraft", "weight_N", 1e-3, 1e8, "N", &W);
+  int hm = mli_ini_num(&ini, "aircraft", "mass_kg", 1e-4, 1e7, "kg", &mass);
+  if (hw < 0 || hm < 0) goto done;
+  if (hw == hm) {
+    ml_fail(err, ML_EINPUT, "%s: [aircraft]: give exactly one of weight_N and mass_kg", source);
+    goto done;
+  }
+  ac->mass_kg = hw ? W / ML_G0 : mass;
+  static const char *const inertia_keys[3][3] = {{"Ixx_kgm2", "Ixy_kgm2", "Ixz_kgm2"},
+                                                 {"Ixy_kgm2", "Iyy_kgm2", "Iyz_kgm2"},
+                                                 {"Ixz_kgm2", "Iyz_kgm2", "Izz_kgm2"}};
+  for (int i = 0; i < 3; i++)
+    for (int j = i; j < 3; j++) {
+      double v = 0;
+      double lo = i == j ? 1e-6 : -1e9;
+      if (mli_ini_num(&ini, "aircraft", inertia_keys[i][j], lo, 1e9, "kg m^2", &v) < 0)
+        goto done;
+      ac->inertia[i][j] = ac->inertia[j][i] = v;
+    }
+  static const char *const am_keys[3][3] = {{"M11_kg", "M12_kg", "M13_kg"},
+                                            {"M12_kg", "M22_kg", "M23_kg"},
+                                            {"M13_kg", "M23_kg", "M33_kg"}};
+  for (int i = 0; i < 3; i++)
+    for (int j = i; j < 3; j++) {
+      double v = 0;
+      if (mli_ini_num(&ini, "aircraft", am_keys[i][j], -1e7, 1e7, "kg", &v) < 0) goto done;
+      ac->apparent_mass[i][j] = ac->apparent_mass[j][i] = v;
+    }
+  double ratio;
+  int hr = mli_ini_num(&ini, "aircraft", "M33_over_m", -0.99, 100, "(ratio)", &ratio);
+  if (hr < 0) goto done;
+  if (hr) ac->apparent_mass[2][2] = ratio * ac->mass_kg;
+
+  ac->damping = 1;
+  ac->Clp = -0.80;
+  ac->Clr = 0.40;
+  ac->Cmq = -25.0;
+  ac->Cnp = -0.20;
+  ac->Cnr = -0.06;
+  if (mli_ini_bool(&ini, "damping", "enabled", &ac->damping) < 0) goto done;
+  const char *dk[] = {"Clp", "Clr", "Cmq", "Cnp", "Cnr"};
+  double *dv[] = {&ac->Clp, &ac->Clr, &ac->Cmq, &ac->Cnp, &ac->Cnr};
+  for (int i = 0; i < 5; i++)
+    if (mli_ini_num(&ini, "damping", dk[i], -1000, 1000, "(per unit rate)", dv[i]) < 0)
+      goto done;
+  ac->de_max_deg = 25;
+  ac->da_max_deg = 20;
+  ac->dr_max_deg = 25;
+  if (mli_ini_num(&ini, "limits", "de_max_deg", 0, 90, "deg", &ac->de_max_deg) < 0 ||
+      mli_ini_num(&ini, "limits", "da_max_deg", 0, 90, "deg", &ac->da_max_deg) < 0 ||
+      mli_ini_num(&ini, "limits", "dr_max_deg", 0, 90, "deg", &ac->dr_max_deg) < 0)
+    goto done;
+  char table[256];
+  if (mli_ini_str(&ini, "aircraft", "aero_table", table, sizeof table) < 0) goto done;
+  if (mli_ini_check_unused(&ini) != ML_OK) goto done;
+  ac->chord_m = ac->area_m2 / ac->span_m;
+  st = load_table(ac, source, builtin, table, err);
+done:
+  mli_ini_free(&ini);
+  return st;
+}
+
+ml_status ml_aircraft_default(ml_aircraft *ac, ml_error *err) {
+  const char *text = mli_embedded(ML_BUILTIN_AIRCRAFT);
+  if (!text) return ml_fail(err, ML_ERUNTIME, "built-in aircraft missing from the build");
+  return parse_aircraft(ac, text, ML_BUILTIN_AIRCRAFT, 1, err);
+}
+
+ml_status ml_aircraft_load(ml_aircraft *ac, const char *name_or_path, ml_error *err) {
+  if (strcmp(name_or_path, "ash26e") == 0 || strcmp(name_or_path, ML_BUILTIN_AIRCRAFT) == 0)
+    return ml_aircraft_default(ac, err);
+  char *text = mli_read_file(name_or_path, err);
+  if (!text) return ML_EINPUT;
+  ml_status st = parse_aircraft(ac, text, name_or_path, 0, err);
+  free(text);
+  return st;
+}

@@ -1,0 +1,166 @@
+/* controls.c: control-law tables t_s,de_deg,da_deg,dr_deg (absolute deflections). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "inifile.h"
+
+void ml_control_table_free(ml_control_table *tab) {
+  free(tab->t);
+  free(tab->de);
+  free(tab->da);
+  free(tab->dr);
+  memset(tab, 0, sizeof *tab);
+}
+
+static int push(ml_control_table *tab, int *cap, const double row[4]) {
+  if (tab->n == *cap) {
+    int nc = *cap ? 2 * *cap : 64;
+    double *t = realloc(tab->t, (size_t)nc * sizeof *t);
+    if (t) tab->t = t;
+    double *a = realloc(tab->de, (size_t)nc * sizeof *a);
+    if (a) tab->de = a;
+    double *b = realloc(tab->da, (size_t)nc * sizeof *b);
+    if (b) tab->da = b;
+    double *c = realloc(tab->dr, (size_t)nc * sizeof *c);
+    if (c) tab->dr = c;
+    if (!t || !a || !b || !c) return 0;
+    *cap = nc;
+  }
+  tab->t[tab->n] = row[0];
+  tab->de[tab->n] = row[1];
+  tab->da[tab->n] = row[2];
+  tab->dr[tab->n] = row[3];
+  tab->n++;
+  return 1;
+}
+
+ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const char *source,
+                                 ml_error *err) {
+  memset(tab, 0, sizeof *tab);
+  int cap = 0, line = 0, header = 0;
+  int col[4] = {-1, -1, -1, -1};
+  int ncols = 0;
+  const char *p = text;
+  static const char *const names[4] = {"t_s", "de_deg", "da_deg", "dr_deg"};
+  while (*p) {
+    line++;
+    const char *end = strchr(p, '\n');
+    size_t len = end ? (size_t)(end - p) : strlen(p);
+    char buf[4096];
+    if (len >= sizeof buf) {
+      ml_control_table_free(tab);
+      return ml_fail(err, ML_EINPUT, "%s:%d: line too long", source, line);
+    }
+    memcpy(buf, p, len);
+    buf[len] = '\0';
+    p = end ? end + 1 : p + len;
+    if (len && buf[len - 1] == '\r') buf[len - 1] = '\0';
+    char *s = buf;
+    while (*s == ' ' || *s == '\t') s++;
+    if (*s == '\0' || *s == '#') continue;
+    if (!header) {
+      /* the header names the columns; extra columns (the optimizer's) are ignored */
+      header = 1;
+      char *tok = s;
+      for (int c = 0;; c++) {
+        char *comma = strchr(tok, ',');
+        if (comma) *comma = '\0';
+        while (*tok == ' ') tok++;
+        for (int k = 0; k < 4; k++)
+          if (strcmp(tok, names[k]) == 0) col[k] = c;
+        ncols = c + 1;
+        if (!comma) break;
+        tok = comma + 1;
+      }
+      for (int k = 0; k < 4; k++)
+        if (col[k] < 0) {
+          ml_control_table_free(tab);
+          return ml_fail(err, ML_EINPUT, "%s:%d: header: missing column %s (expected "
+                         "t_s,de_deg,da_deg,dr_deg)", source, line, names[k]);
+        }
+      continue;
+    }
+    double row[4] = {0};
+    char *q = s;
+    for (int c = 0; c < ncols; c++) {
+      char *e;
+      double v = strtod(q, &e);
+      int is_num = e != q && isfinite(v);
+      for (int k = 0; k < 4; k++)
+        if (col[k] == c) {
+          if (!is_num) {
+            ml_control_table_free(tab);
+            return ml_fail(err, ML_EINPUT, "%s:%d: %s: expected a number", source, line,
+                           names[k]);
+          }
+          row[k] = v;
+        }
+      q = is_num ? e : q;
+      while (*q && *q != ',') q++;
+      if (*q == ',') q++;
+      else if (c + 1 < ncols) {
+        ml_control_table_free(tab);
+        return ml_fail(err, ML_EINPUT, "%s:%d: expected %d columns", source, line, ncols);
+      }
+    }
+    if (tab->n > 0 && row[0] < tab->t[tab->n - 1]) {
+      ml_control_table_free(tab);
+      return ml_fail(err, ML_EINPUT, "%s:%d: t_s = %g: times must not decrease", source, line,
+                     row[0]);
+    }
+    if (!push(tab, &cap, row)) {
+      ml_control_table_free(tab);
+      return ml_fail(err, ML_ERUNTIME, "%s: out of memory", source);
+    }
+  }
+  if (tab->n == 0) {
+    ml_control_table_free(tab);
+    return ml_fail(err, ML_EINPUT, "%s: no rows (expected a header t_s,de_deg,da_deg,dr_deg "
+                   "and at least one row)", source);
+  }
+  return ML_OK;
+}
+
+ml_status ml_control_table_load(ml_control_table *tab, const char *path, ml_error *err) {
+  char *text = mli_read_file(path, err);
+  if (!text) {
+    memset(tab, 0, sizeof *tab);
+    return ML_EINPUT;
+  }
+  ml_status st = ml_control_table_parse(tab, text, path, err);
+  free(text);
+  return st;
+}
+
+ml_controls ml_control_table_at(const void *law, double t) {
+  const ml_control_table *tab = law;
+  ml_controls c = {0, 0, 0};
+  int n = tab->n;
+  if (n == 0) return c;
+  int i;
+  if (t < tab->t[0]) {
+    i = 0;
+  } else if (t >= tab->t[n - 1]) {
+    i = n - 1;
+  } else {
+    /* last row with t_i <= t: right-continuous where two rows share a time */
+    int lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+      int mid = (lo + hi) / 2;
+      if (tab->t[mid] <= t) lo = mid;
+      else hi = mid;
+    }
+    i = lo;
+    double span = tab->t[i + 1] - tab->t[i];
+    double f = span > 0 ? (t - tab->t[i]) / span : 0.0;
+    c.de = tab->de[i] + f * (tab->de[i + 1] - tab->de[i]);
+    c.da = tab->da[i] + f * (tab->da[i + 1] - tab->da[i]);
+    c.dr = tab->dr[i] + f * (tab->dr[i + 1] - tab->dr[i]);
+    return c;
+  }
+  c.de = tab->de[i];
+  c.da = tab->da[i];
+  c.dr = tab->dr[i];
+  return c;
+}

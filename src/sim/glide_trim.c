@@ -1,0 +1,196 @@
+/* glide_trim.c: the wings-level steady glide in calm air, and the model's derived members.
+ *
+ * Unknowns alpha, theta, de; equations: body x and z force balance and pitching moment with
+ * v' = omega = 0 (beta = phi = da = dr = 0 makes the lateral equations hold by symmetry).
+ * Solved with GSL's hybrid (Powell) multiroot solver on the model's own force evaluation,
+ * so a trimmed state is an equilibrium of exactly the equations that ml_step integrates. */
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multiroots.h>
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+_Static_assert(sizeof(ml_xvec) == ML_NX * sizeof(double), "ml_xvec must be 26 doubles");
+
+typedef struct trim_ctx {
+  const ml_model *m;
+  double V, h;
+} trim_ctx;
+
+/* Forces and moment of the glide (alpha, theta, de) in calm air: F_A + weight, Q_y. */
+static void glide_residual(const trim_ctx *c, double alpha, double theta, double de,
+                           double res[3]) {
+  const ml_model *m = c->m;
+  ml_xvec x;
+  memset(&x, 0, sizeof x);
+  x.v[0] = c->V * cos(alpha);
+  x.v[2] = c->V * sin(alpha);
+  x.r[2] = -c->h;
+  mlu_euler_to_quat(0.0, theta, 0.0, x.quat);
+  ml_controls ctl = {de, 0.0, 0.0};
+  ml_derived d;
+  mli_deriv(m, &x, ctl, 0, 0.0, NULL, &d);
+  double W = m->ac.mass_kg * ML_G0;
+  res[0] = d.F_aero[0] + W * d.L[0][2];
+  res[1] = d.F_aero[2] + W * d.L[2][2];
+  res[2] = d.Q_aero[1];
+}
+
+static int gsl_residual(const gsl_vector *u, void *p, gsl_vector *f) {
+  const trim_ctx *c = p;
+  double res[3];
+  glide_residual(c, gsl_vector_get(u, 0), gsl_vector_get(u, 1), gsl_vector_get(u, 2), res);
+  /* scale to comparable sizes: forces by the weight, moment by weight x chord */
+  double W = c->m->ac.mass_kg * ML_G0;
+  gsl_vector_set(f, 0, res[0] / W);
+  gsl_vector_set(f, 1, res[1] / W);
+  gsl_vector_set(f, 2, res[2] / (W * c->m->ac.chord_m));
+  return GSL_SUCCESS;
+}
+
+ml_status mli_trim_glide(const ml_model *m, double V, double h, ml_glide_trim *out,
+                         ml_error *err) {
+  memset(out, 0, sizeof *out);
+  if (!(V > 0.0) || !isfinite(V))
+    return ml_fail(err, ML_EINPUT, "glide trim: airspeed %g m/s: expected a positive speed", V);
+  trim_ctx c = {m, V, h};
+  const ml_aircraft *ac = &m->ac;
+  double rho = ml_isa_density(h);
+  double CL_req = 2.0 * ac->mass_kg * ML_G0 / (rho * V * V * ac->area_m2);
+  double coef[ML_NCOEF];
+  ml_aero_eval(&ac->aero, 0.0, 0.0, coef, NULL);
+  double a0 = (CL_req + coef[ML_CZ]) / ac->aero.CL_alpha_per_rad;
+  a0 = fmax(-20.0 * M_PI / 180, fmin(20.0 * M_PI / 180, a0));
+
+  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  gsl_multiroot_fsolver *s = gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, 3);
+  if (!s) {
+    gsl_set_error_handler(old);
+    return ml_fail(err, ML_ERUNTIME, "glide trim: out of memory");
+  }
+  gsl_multiroot_function fn = {gsl_residual, 3, &c};
+  gsl_vector *u = gsl_vector_alloc(3);
+  gsl_vector_set(u, 0, a0);
+  gsl_vector_set(u, 1, a0 - 0.06);
+  gsl_vector_set(u, 2, 0.0);
+  gsl_multiroot_fsolver_set(s, &fn, u);
+  int status = GSL_CONTINUE, iter = 0;
+  while (status == GSL_CONTINUE && iter < 200) {
+    iter++;
+    if (gsl_multiroot_fsolver_iterate(s)) break;
+    status = gsl_multiroot_test_residual(s->f, 1e-14);
+  }
+  double alpha = gsl_vector_get(s->x, 0), theta = gsl_vector_get(s->x, 1),
+         de = gsl_vector_get(s->x, 2);
+  double fmaxabs = 0.0;
+  for (int i = 0; i < 3; i++) fmaxabs = fmax(fmaxabs, fabs(gsl_vector_get(s->f, i)));
+  gsl_vector_free(u);
+  gsl_multiroot_fsolver_free(s);
+  gsl_set_error_handler(old);
+
+  out->V = V;
+  out->h = h;
+  out->alpha = alpha;
+  out->theta = theta;
+  out->gamma = theta - alpha;
+  out->de = de;
+  out->sink = -V * sin(out->gamma);
+  out->LD = -1.0 / tan(out->gamma);
+  out->iterations = iter;
+  glide_residual(&c, alpha, theta, de, out->residual);
+
+  if (!(fmaxabs < 1e-10) || !isfinite(alpha))
+    return ml_fail(err, ML_EINPUT,
+                   "glide trim at V = %g m/s, h = %g m: no equilibrium found (residual %.3g)",
+                   V, h, fmaxabs);
+  double a_deg = alpha * 180.0 / M_PI;
+  if (fabs(a_deg) > 25.0)
+    return ml_fail(err, ML_EINPUT,
+                   "glide trim at V = %g m/s: needs alpha = %.2f deg, outside the aerodynamic "
+                   "data (|alpha| <= 25 deg)",
+                   V, a_deg);
+  if (fabs(de) > ac->de_max_deg)
+    return ml_fail(err, ML_EINPUT,
+                   "glide trim at V = %g m/s: needs elevator %.2f deg, beyond the limit of "
+                   "+-%g deg",
+                   V, de, ac->de_max_deg);
+  if (!(out->gamma < 0.0))
+    return ml_fail(err, ML_EINPUT, "glide trim at V = %g m/s: no descending glide", V);
+  return ML_OK;
+}
+
+ml_status ml_trim_glide(const ml_model *m, double V_mps, double h_m, ml_glide_trim *out,
+                        ml_error *err) {
+  return mli_trim_glide(m, V_mps, h_m, out, err);
+}
+
+void ml_model_defaults(ml_model *m) {
+  /* keeps m->ac: callers load the aircraft first */
+  snprintf(m->name, sizeof m->name, "unnamed");
+  m->description[0] = '\0';
+  m->source[0] = '\0';
+  m->duration_s = 60.0;
+  m->step_s = 0.005;
+  m->chi = (2.0 / M_PI) * m->ac.aero.CL_alpha_per_rad;
+  m->munk_moment = 0;
+  m->aero_forces = 1;
+  m->n_wind = 0;
+  memset(&m->init, 0, sizeof m->init);
+  m->init.h_m = 1000.0;
+  m->init.V_mps = 10.0;
+  m->init.trim_glide = 1;
+  memset(&m->goal, 0, sizeof m->goal);
+  m->polar_n = 0;
+}
+
+ml_status ml_model_finish(ml_model *m, ml_error *err) {
+  ml_aircraft *ac = &m->ac;
+  if (!(ac->span_m > 0) || !(ac->area_m2 > 0) || !(ac->mass_kg > 0))
+    return ml_fail(err, ML_EINPUT, "%s: aircraft: span, area and mass must be positive",
+                   m->source);
+  ac->chord_m = ac->area_m2 / ac->span_m;
+  double MT[3][3];
+  int any = 0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      if (ac->apparent_mass[i][j] != ac->apparent_mass[j][i])
+        return ml_fail(err, ML_EINPUT, "%s: aircraft: apparent-mass tensor is not symmetric",
+                       m->source);
+      if (ac->apparent_mass[i][j] != 0.0) any = 1;
+      MT[i][j] = ac->apparent_mass[i][j] + (i == j ? ac->mass_kg : 0.0);
+    }
+  m->has_apparent_mass = any;
+  if (mlu_chol3(MT, m->mass_total_chol))
+    return ml_fail(err, ML_EINPUT,
+                   "%s: aircraft: m I + M is not positive definite (apparent mass too negative)",
+                   m->source);
+  if (mlu_chol3(ac->inertia, m->inertia_chol))
+    return ml_fail(err, ML_EINPUT, "%s: aircraft: inertia tensor is not positive definite",
+                   m->source);
+  if (!(m->step_s > 0.0) || m->step_s > 0.05)
+    return ml_fail(err, ML_EINPUT, "%s: scenario.step_s = %g: expected 0 < step <= 0.05 s",
+                   m->source, m->step_s);
+  if (!(m->duration_s > 0.0))
+    return ml_fail(err, ML_EINPUT, "%s: scenario.duration_s = %g: expected a positive time",
+                   m->source, m->duration_s);
+  if (!(m->chi >= 0.0))
+    return ml_fail(err, ML_EINPUT, "%s: aircraft.chi = %g: expected chi >= 0", m->source,
+                   m->chi);
+
+  /* still-air polar against equivalent airspeed (sea level), for the netto variometer */
+  m->polar_n = 0;
+  m->polar_V0 = 5.0;
+  m->polar_dV = 0.5;
+  int n = (int)(sizeof m->polar_sink_ratio / sizeof m->polar_sink_ratio[0]);
+  for (int i = 0; i < n; i++) {
+    ml_glide_trim g;
+    double V = m->polar_V0 + i * m->polar_dV;
+    if (mli_trim_glide(m, V, 0.0, &g, NULL) == ML_OK)
+      m->polar_sink_ratio[i] = -sin(g.gamma);
+    else
+      m->polar_sink_ratio[i] = NAN;
+  }
+  m->polar_n = n;
+  return ML_OK;
+}

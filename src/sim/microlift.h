@@ -1,0 +1,392 @@
+/* microlift.h: the flight-dynamics library of microlift.
+ *
+ * The physics is ../shared/spec/MODEL.md (the microlift model of de Divitiis): a 6-DOF
+ * sailplane with an apparent-mass tensor M, the microlift force F_m and the reduced wind
+ * gradient G that lags the true gradient with rate chi V / c.
+ *
+ * Shape of the library (after MuJoCo's model/data split):
+ *   ml_model   everything fixed during a flight: aircraft, aero spline, wind fields, options,
+ *              initial conditions, goal. Built once by ml_model_load(), then const and
+ *              shareable between threads.
+ *   ml_state   the integrated state plus time and the controls being held. Plain data, no
+ *              pointers: copy it by value to save, restore or compare a flight bit by bit.
+ *   ml_derived what a state implies (airspeed, alpha, forces, C_Lm, energy budget), computed
+ *              on demand by ml_derive(); readers (CSV, TUI, renderer) use it.
+ *   ml_step()  the only function that advances a flight: fixed-step classic RK4.
+ *
+ * Units are SI, angles in radians inside the state and derived quantities, except control
+ * deflections, which are in degrees as in the paper's control-increment formulas. Earth axes
+ * are NED (z down), body axes x forward, y right wing, z down.
+ *
+ * Functions that can fail return ML_OK (0) or an ml_status, and fill an ml_error with a
+ * message a person can act on ("file:line: key: what was expected").
+ */
+#ifndef MICROLIFT_H
+#define MICROLIFT_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define ML_VERSION "0.1.0"
+#define ML_G0 9.80665 /* standard gravity, m/s^2 */
+
+/* ------------------------------------------------------------------ status and errors */
+
+typedef enum ml_status {
+  ML_OK = 0,
+  ML_ERUNTIME = 1, /* a runtime failure: non-finite state, solver failure, I/O mid-run */
+  ML_EINPUT = 2,   /* bad input or usage: the message names file, line and field */
+} ml_status;
+
+typedef struct ml_error {
+  char msg[1024];
+} ml_error;
+
+/* Fill err (if not NULL) with a printf-style message; returns code for chaining. */
+ml_status ml_fail(ml_error *err, ml_status code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* ------------------------------------------------------------------ small math (mlu_) */
+
+void mlu_cross(const double a[3], const double b[3], double out[3]);
+double mlu_dot(const double a[3], const double b[3]);
+double mlu_norm(const double a[3]);
+void mlu_mat_vec(const double m[3][3], const double v[3], double out[3]);
+void mlu_mat_t_vec(const double m[3][3], const double v[3], double out[3]);
+/* Cholesky factor of a symmetric positive definite 3x3 matrix (lower triangle in l).
+ * Returns 0, or -1 if the matrix is not positive definite. */
+int mlu_chol3(const double a[3][3], double l[3][3]);
+/* Solve (l l^T) x = b for x, with l from mlu_chol3. */
+void mlu_chol3_solve(const double l[3][3], const double b[3], double x[3]);
+/* Earth-to-body rotation L of MODEL.md 2 from 3-2-1 Euler angles (rad). */
+void mlu_euler_to_dcm(double phi, double theta, double psi, double L[3][3]);
+/* Unit quaternion (scalar first) of the same attitude, and back. */
+void mlu_euler_to_quat(double phi, double theta, double psi, double q[4]);
+void mlu_quat_to_dcm(const double q[4], double L[3][3]);
+void mlu_dcm_to_euler(const double L[3][3], double *phi, double *theta, double *psi);
+/* The angle equal to a modulo 2 pi that is nearest to ref. */
+double mlu_unwrap(double a, double ref);
+
+/* ------------------------------------------------------------------ atmosphere */
+
+/* ISA troposphere density (kg/m^3) at geopotential altitude h (m); rho(1000) = 1.11164. */
+double ml_isa_density(double h_m);
+
+/* ------------------------------------------------------------------ aerodynamic table */
+
+enum { ML_AERO_NA = 11, ML_AERO_NB = 7 }; /* nodes after mirroring in beta */
+enum { ML_CX, ML_CY, ML_CZ, ML_CL, ML_CM, ML_CN, ML_NCOEF };
+
+/* Tensor-product natural cubic spline of the six body-axis coefficients over
+ * alpha = -25..25 deg (step 5) and beta = -15..15 deg (step 5, mirrored from beta >= 0).
+ * Built once with GSL's gsl_spline2d (bicubic); evaluation uses the same interpolant stored
+ * as Hermite patches per cell, so the hot path is a few dozen multiplies (tested equal to
+ * gsl_spline2d_eval). */
+typedef struct ml_aero_table {
+  double alpha_deg[ML_AERO_NA];
+  double beta_deg[ML_AERO_NB];
+  double node[ML_NCOEF][ML_AERO_NA][ML_AERO_NB]; /* mirrored table values */
+  /* patch[k][i][j][16]: corner values f, fa*da, fb*db, fab*da*db of cell (i, j) */
+  double patch[ML_NCOEF][ML_AERO_NA - 1][ML_AERO_NB - 1][16];
+  double CL_alpha_per_rad; /* slope of C_L = -Cz cos a + Cx sin a at alpha = beta = 0 */
+} ml_aero_table;
+
+/* Parse the Table 1 CSV text (source names it in messages) and build the spline. */
+ml_status ml_aero_table_build(ml_aero_table *t, const char *csv_text, const char *source,
+                              ml_error *err);
+/* Coefficients at (alpha, beta) in degrees; outside the table the edge value is held and
+ * *outside (if not NULL) is set to 1, else 0. */
+void ml_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg,
+                  double coef[ML_NCOEF], int *outside);
+/* Same, with the partial derivatives d/dalpha and d/dbeta (per degree). */
+void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_deg,
+                        double coef[ML_NCOEF], double d_alpha[ML_NCOEF],
+                        double d_beta[ML_NCOEF]);
+
+/* ------------------------------------------------------------------ aircraft */
+
+typedef struct ml_controls {
+  double de; /* elevator, deg, + trailing edge down (nose down) */
+  double da; /* aileron, deg, + rolls left */
+  double dr; /* rudder, deg, + yaws left */
+} ml_controls;
+
+typedef struct ml_aircraft {
+  char name[64];
+  double span_m, area_m2, length_m, chord_m; /* chord = area / span */
+  double mass_kg;
+  double inertia[3][3];       /* J about the c.g., body axes, kg m^2 */
+  double apparent_mass[3][3]; /* M, symmetric, body axes, kg */
+  int damping;                /* rotary damping derivatives on (1) or off (0) */
+  double Clp, Clr, Cmq, Cnp, Cnr;
+  double de_max_deg, da_max_deg, dr_max_deg; /* |deflection| limits */
+  char aero_source[256];      /* where the table came from (for messages) */
+  ml_aero_table aero;
+} ml_aircraft;
+
+/* The built-in ASH-26E-like aircraft (assets/aircraft/ash26e.ini, compiled in). */
+ml_status ml_aircraft_default(ml_aircraft *ac, ml_error *err);
+/* An aircraft file (INI) or a built-in name ("ash26e"). */
+ml_status ml_aircraft_load(ml_aircraft *ac, const char *name_or_path, ml_error *err);
+/* Geometric estimate of M33 (paper Eq. 2): rho (pi/4) S c, at density rho. */
+double ml_apparent_mass_estimate(const ml_aircraft *ac, double rho);
+/* Clip controls to the aircraft's limits. */
+ml_controls ml_controls_clip(const ml_aircraft *ac, ml_controls c);
+
+/* ------------------------------------------------------------------ wind fields */
+
+typedef enum ml_wind_kind {
+  ML_WIND_CALM,
+  ML_WIND_UNIFORM,  /* constant wind vector */
+  ML_WIND_GRADIENT, /* w = grad (r - point), any 3x3 gradient */
+  ML_WIND_SIN2,     /* updraft A sin^2(pi (s - start)/width) for start <= s <= start + width */
+  ML_WIND_SHARP,    /* updraft A for s >= start: a step, entering G as an event */
+  ML_WIND_THERMAL,  /* Gaussian column: U = core exp(-d^2 / radius^2) */
+  ML_WIND_RANDOM,   /* sum of smooth cosine modes of updraft, reproducible from a seed */
+} ml_wind_kind;
+
+enum { ML_MAX_WINDS = 16, ML_MAX_MODES = 32 };
+
+typedef struct ml_wind_field {
+  ml_wind_kind kind;
+  char name[48];
+  double wind_ned[3];   /* UNIFORM: wind vector, m/s, NED */
+  double grad[3][3];    /* GRADIENT: d w_i / d x_j, 1/s, NED */
+  double point[3];      /* GRADIENT: where the wind is zero (NED, m) */
+  int axis;             /* SIN2, SHARP: 0 = across x (s = x), 1 = across y (s = y) */
+  double amplitude_mps; /* SIN2, SHARP: updraft A (positive up) */
+  double start_m;       /* SIN2, SHARP: s0 */
+  double width_m;       /* SIN2: H */
+  double center_m[2];   /* THERMAL: (x, y) */
+  double radius_m;      /* THERMAL: 1/e radius; RANDOM: smallest wavelength */
+  double core_mps;      /* THERMAL: updraft at the centre; RANDOM: rms updraft */
+  uint64_t seed;        /* RANDOM */
+  int n_modes;          /* RANDOM */
+  double mode_k[ML_MAX_MODES][2]; /* wavenumbers, rad/m */
+  double mode_amp[ML_MAX_MODES];  /* m/s */
+  double mode_phase[ML_MAX_MODES];
+} ml_wind_field;
+
+/* Fill the modes of a RANDOM field from its seed, n_modes, radius_m and core_mps. */
+void ml_wind_random_build(ml_wind_field *f);
+/* Add this field's wind (NED, m/s) and gradient (d w_i/d x_j) at r (NED, m). A sharp-edged
+ * gust adds its wind but no gradient: its Dirac gradient enters G through ml_step's event. */
+void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3],
+                       double grad[3][3]);
+
+/* ------------------------------------------------------------------ the model */
+
+typedef struct ml_initial {
+  double x_m, y_m, h_m;
+  double V_mps;   /* airspeed */
+  double psi_deg; /* heading */
+  int trim_glide; /* 1: start in the trimmed wings-level calm glide at V (alpha, theta, de) */
+  double alpha_deg, theta_deg, phi_deg, beta_deg; /* used when trim_glide = 0 */
+  double p_dps, q_dps, r_dps;
+  ml_controls ctl; /* used when trim_glide = 0 */
+} ml_initial;
+
+/* Final conditions of a goal; each has a flag saying whether it is imposed. */
+enum { ML_GOAL_V, ML_GOAL_BETA, ML_GOAL_PHI, ML_GOAL_PSI, ML_GOAL_THETA, ML_GOAL_P,
+       ML_GOAL_Q, ML_GOAL_R, ML_GOAL_N };
+typedef struct ml_goal {
+  int present;                 /* a [goal] section was given */
+  char objective[32];          /* "max_altitude" */
+  int has[ML_GOAL_N];
+  double value[ML_GOAL_N];     /* V in m/s, angles in deg, rates in deg/s */
+  int vertical_plane;          /* optimize de only (da = dr = 0) */
+} ml_goal;
+
+typedef struct ml_model {
+  char name[64];
+  char description[512];
+  char source[256];      /* file path or "builtin:NAME" */
+  double duration_s;
+  double step_s;         /* fixed RK4 step */
+  ml_aircraft ac;
+  double chi;            /* reduced-gradient lag factor: G' = (chi V/c)(grad w - G) */
+  int munk_moment;       /* add -v_r x (M v_r) to the moments */
+  int aero_forces;       /* 0 turns aerodynamic forces and moments off (for tests) */
+  int n_wind;
+  ml_wind_field wind[ML_MAX_WINDS];
+  ml_initial init;
+  ml_goal goal;
+  /* derived by ml_model_finish(): */
+  double mass_total_chol[3][3]; /* Cholesky factor of M_T = m I + M */
+  double inertia_chol[3][3];
+  int has_apparent_mass;        /* M != 0 */
+  int polar_n;                  /* still-air polar: -sin(gamma) at EAS polar_V0 + i polar_dV */
+  double polar_V0, polar_dV;
+  double polar_sink_ratio[128];
+} ml_model;
+
+/* Default options (step 5 ms, chi from the spline, Munk off, calm air) for an aircraft. */
+void ml_model_defaults(ml_model *m);
+/* Compute the derived members after the aircraft or options change; checks M_T and J. */
+ml_status ml_model_finish(ml_model *m, ml_error *err);
+
+/* A scenario: a built-in name (see ml_builtin_scenario_names) or a path to an INI file.
+ * sets[] are "section.key=value" overrides applied after the file and checked like it. */
+ml_status ml_model_load(ml_model *m, const char *name_or_path, const char *const *sets,
+                        int n_sets, ml_error *err);
+/* Parse scenario text; source names it in messages. */
+ml_status ml_model_parse(ml_model *m, const char *text, const char *source,
+                         const char *const *sets, int n_sets, ml_error *err);
+/* NULL-terminated list of built-in scenario names; the default is the first. */
+const char *const *ml_builtin_scenario_names(void);
+/* The text of a built-in scenario (or aircraft "aircraft/ash26e"), or NULL. */
+const char *ml_builtin_text(const char *name);
+#define ML_DEFAULT_SCENARIO "gust-practice"
+
+/* ------------------------------------------------------------------ state */
+
+/* The integrated vector (26 numbers): MODEL.md's 21 states with a unit quaternion for the
+ * attitude (no Euler singularity; Euler angles are reported), plus the time integrals of the
+ * energy budget's powers (MODEL.md 10), integrated by the same RK4 so the budget closes. */
+typedef struct ml_xvec {
+  double v[3];      /* inertial velocity, body axes, m/s */
+  double omega[3];  /* p, q, r, rad/s */
+  double r[3];      /* position, Earth axes (NED), m */
+  double quat[4];   /* Earth-to-body attitude, scalar first */
+  double G[3][3];   /* reduced wind gradient, Earth axes, 1/s */
+  double work[4];   /* integrals of P_aero, P_microlift, P_apparent, P_moment, J */
+} ml_xvec;
+enum { ML_NX = 26 };
+
+typedef struct ml_state {
+  double t;            /* simulated time, s */
+  ml_xvec x;
+  ml_controls ctl;     /* the controls being held (deg) */
+  double psi_cont;     /* continuous (unwrapped) heading, rad */
+  int out_of_table;    /* the last step left the aerodynamic data */
+  int64_t steps;       /* steps taken */
+} ml_state;
+
+/* The initial state of the model (trimmed if the scenario says so). */
+ml_status ml_state_init(const ml_model *m, ml_state *s, ml_error *err);
+/* Set position, airspeed (calm-air sense: v = v_r + L w), attitude and rates directly. */
+void ml_state_set(const ml_model *m, ml_state *s, const double r_ned[3], double V_mps,
+                  double alpha, double beta, double phi, double theta, double psi,
+                  const double omega[3]);
+
+/* ------------------------------------------------------------------ derived quantities */
+
+typedef struct ml_derived {
+  double V;              /* airspeed |v_r|, m/s */
+  double alpha, beta;    /* rad */
+  double phi, theta, psi;/* rad; psi continuous (unwrapped) */
+  double h;              /* altitude, m */
+  double L[3][3];        /* Earth-to-body rotation */
+  double v_r[3];         /* air-relative velocity, body axes */
+  double v_earth[3];     /* inertial velocity, Earth axes */
+  double wind[3];        /* w_g at the c.g., NED */
+  double wind_grad[3][3];
+  double updraft;        /* U = -w_z, m/s, positive up */
+  double dUdx, dUdy;     /* updraft gradient, 1/s */
+  double rho, qbar;
+  double coef[ML_NCOEF]; /* total body-axis coefficients (table + controls + damping) */
+  int out_of_table;
+  double F_aero[3];      /* F_A, body, N */
+  double Q_aero[3];      /* aerodynamic moment, body, N m */
+  double Q_munk[3];      /* Munk moment (0 when off) */
+  double F_m_hat[3];     /* M L G L^T v */
+  double F_m[3];         /* microlift, body, N */
+  double Fm_N;           /* |F_m| */
+  double CL, CD, CLm;    /* circulation lift, drag, signed microlift coefficients */
+  double LD;             /* CL / CD */
+  double nz;             /* load factor along -z_B (accelerometer), g */
+  double ht;             /* energy height h + |v|^2/2g + omega.J omega / 2mg, m */
+  double sink;           /* -dh/dt, m/s */
+  double vario;          /* dh/dt, m/s */
+  double te_vario;       /* d h_t / dt, m/s */
+  double netto;          /* air mass vertical speed estimate: te_vario + still-air sink */
+  double beta_star;      /* Eq. 22 sideslip for maximum microlift, rad */
+  double vdot[3], omegadot[3];
+  double P_aero, P_microlift, P_apparent, P_moment; /* W */
+  double E_flow;         /* 1/2 v_r . M v_r, J */
+  double E_total;        /* m g h + 1/2 m |v|^2 + 1/2 omega.J omega, J */
+  double E_conserved;    /* m g h + 1/2 v.M_T v + 1/2 omega.J omega, J */
+  double ht_gain[4];     /* work[] / (m g): metres of h_t from aero, microlift, apparent, moment */
+  ml_controls ctl;
+} ml_derived;
+
+/* Derivatives of the integrated vector at state s with controls ctl; fills d (if not NULL). */
+void ml_derivatives(const ml_model *m, const ml_state *s, ml_controls ctl, ml_xvec *dx,
+                    ml_derived *d);
+/* Derived quantities of s with its held controls. */
+void ml_derive(const ml_model *m, const ml_state *s, ml_derived *d);
+/* Still-air sink rate (m/s) of the trimmed calm glide at true airspeed V and altitude h, from
+ * the polar that ml_model_finish() builds (for the netto variometer). The trim depends on
+ * qbar only, so the polar is kept against equivalent airspeed and holds at any altitude.
+ * NAN outside the trimmable range. */
+double ml_still_air_sink(const ml_model *m, double V_mps, double h_m);
+
+/* ------------------------------------------------------------------ control laws */
+
+/* A control law is a function of time evaluated at each RK4 stage time. */
+typedef ml_controls (*ml_law_fn)(const void *law, double t_s);
+typedef struct ml_control_source {
+  ml_law_fn at;    /* NULL: hold s->ctl over the step (keyboard input) */
+  const void *law;
+} ml_control_source;
+
+/* A table of absolute deflections, linear in time, right-continuous where two rows share a
+ * time, held beyond its ends. Loaded from CSV t_s,de_deg,da_deg,dr_deg. */
+typedef struct ml_control_table {
+  int n;
+  double *t, *de, *da, *dr;
+} ml_control_table;
+ml_status ml_control_table_load(ml_control_table *tab, const char *path, ml_error *err);
+ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const char *source,
+                                 ml_error *err);
+void ml_control_table_free(ml_control_table *tab);
+ml_controls ml_control_table_at(const void *tab, double t_s);
+
+/* ------------------------------------------------------------------ stepping */
+
+typedef enum ml_step_result {
+  ML_STEP_OK = 0,
+  ML_STEP_GROUND = 1,    /* h <= 0 after the step */
+  ML_STEP_NONFINITE = 2, /* the state is no longer finite */
+} ml_step_result;
+
+/* Advance s by one fixed step m->step_s with classic RK4. Controls: from src at each stage
+ * time if src and src->at are set (and s->ctl is set to the law at the step's end), else
+ * s->ctl held over the step. Sharp-edged gusts crossed during the step split it at the
+ * crossing and apply their jump to G there. Never allocates. */
+ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src);
+
+/* ------------------------------------------------------------------ glide trim */
+
+typedef struct ml_glide_trim {
+  double V, h;
+  double alpha, theta, gamma; /* rad; gamma = theta - alpha (negative in a glide) */
+  double de;                  /* deg */
+  double sink, LD;
+  double residual[3];         /* x force, z force (N) and pitching moment (N m) */
+  int iterations;
+} ml_glide_trim;
+
+/* Wings-level steady glide in calm air at airspeed V and altitude h, with the model's
+ * aircraft (apparent mass does not enter: no rotation, no gradient). */
+ml_status ml_trim_glide(const ml_model *m, double V_mps, double h_m, ml_glide_trim *out,
+                        ml_error *err);
+
+/* ------------------------------------------------------------------ trajectory CSV */
+
+/* Header row and one row of the trajectory CSV of PRODUCT.md. */
+void ml_csv_header(FILE *f);
+void ml_csv_row(FILE *f, const ml_model *m, const ml_state *s, const ml_derived *d);
+
+/* FNV-1a hash of a state's bits (for determinism tests). */
+uint64_t ml_state_hash(const ml_state *s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

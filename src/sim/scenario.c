@@ -1,0 +1,343 @@
+/* scenario.c: scenario files (INI) into a model. Sections:
+ *   [scenario]  name, description, duration_s, step_s
+ *   [aircraft]  model (built-in name or file), M33_kg | M33_over_m | apparent_mass,
+ *               chi, munk_moment, damping, aero_forces
+ *   [initial]   x_m, y_m, h_m, V_mps, psi_deg, trim = glide | none, and for trim = none:
+ *               alpha_deg, beta_deg, theta_deg, phi_deg, p_dps, q_dps, r_dps, de/da/dr_deg
+ *   [wind NAME] type = calm | uniform | gradient | sin2 | sharp | thermal | random, with
+ *               the keys of each type (see parse_wind)
+ *   [goal]      objective, V_mps, beta_deg, phi_deg, psi_deg, theta_deg, p/q/r_dps,
+ *               vertical_plane
+ * Scenario files speak of updraft U >= 0 (positive up); the model works in NED. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "inifile.h"
+#include "internal.h"
+
+static const char *const k_builtin[] = {"gust-practice", "calm-glide",       "paper-case1",
+                                        "paper-case2",   "paper-case3",      "lateral-gradient",
+                                        "sharp-gust",    "thermal",          NULL};
+
+const char *const *ml_builtin_scenario_names(void) { return k_builtin; }
+
+const char *ml_builtin_text(const char *name) {
+  char path[300];
+  snprintf(path, sizeof path, "scenarios/%s.ini", name);
+  const char *t = mli_embedded(path);
+  if (t) return t;
+  if (strcmp(name, "aircraft/ash26e") == 0) return mli_embedded("assets/aircraft/ash26e.ini");
+  return mli_embedded(name);
+}
+
+#define TRY(x)                                                                                 \
+  do {                                                                                         \
+    if ((x) < 0) return ML_EINPUT;                                                             \
+  } while (0)
+
+static ml_status parse_wind(mli_ini *ini, const char *sec, ml_wind_field *f) {
+  memset(f, 0, sizeof *f);
+  snprintf(f->name, sizeof f->name, "%s", sec + 5);
+  static const char *const types[] = {"calm",  "uniform", "gradient", "sin2",
+                                      "sharp", "thermal", "random",   NULL};
+  int type = -1;
+  int has = mli_ini_choice(ini, sec, "type", types, &type);
+  TRY(has);
+  if (!has) {
+    return ml_fail(ini->err, ML_EINPUT, "%s: [%s] type: missing (expected one of calm, "
+                   "uniform, gradient, sin2, sharp, thermal, random)", ini->source, sec);
+  }
+  f->kind = (ml_wind_kind)type;
+  static const char *const axes[] = {"x", "y", NULL};
+  switch (f->kind) {
+  case ML_WIND_CALM:
+    break;
+  case ML_WIND_UNIFORM: {
+    double n = 0, e = 0, up = 0;
+    TRY(mli_ini_num(ini, sec, "north_mps", -200, 200, "m/s", &n));
+    TRY(mli_ini_num(ini, sec, "east_mps", -200, 200, "m/s", &e));
+    TRY(mli_ini_num(ini, sec, "updraft_mps", -50, 50, "m/s", &up));
+    f->wind_ned[0] = n;
+    f->wind_ned[1] = e;
+    f->wind_ned[2] = -up;
+    break;
+  }
+  case ML_WIND_GRADIENT: {
+    double dUdx = 0, dUdy = 0, x = 0, y = 0, h = 0;
+    TRY(mli_ini_num(ini, sec, "dUdx_1ps", -10, 10, "1/s", &dUdx));
+    TRY(mli_ini_num(ini, sec, "dUdy_1ps", -10, 10, "1/s", &dUdy));
+    f->grad[2][0] = -dUdx;
+    f->grad[2][1] = -dUdy;
+    mli_ini_entry *e = mli_ini_find(ini, sec, "grad_ned_1ps");
+    if (e) {
+      double g[9];
+      char *p = e->value, *end;
+      for (int i = 0; i < 9; i++) {
+        g[i] = strtod(p, &end);
+        if (end == p || !isfinite(g[i]))
+          return mli_ini_error(ini, e, "expected 9 numbers (row-major d w_i / d x_j, NED, 1/s)");
+        p = end;
+        while (*p == ' ' || *p == ',') p++;
+      }
+      if (*p != '\0') return mli_ini_error(ini, e, "expected exactly 9 numbers");
+      for (int i = 0; i < 9; i++) f->grad[i / 3][i % 3] += g[i];
+    }
+    TRY(mli_ini_num(ini, sec, "x_m", -1e6, 1e6, "m", &x));
+    TRY(mli_ini_num(ini, sec, "y_m", -1e6, 1e6, "m", &y));
+    TRY(mli_ini_num(ini, sec, "h_m", -1e5, 1e5, "m", &h));
+    f->point[0] = x;
+    f->point[1] = y;
+    f->point[2] = -h;
+    break;
+  }
+  case ML_WIND_SIN2:
+  case ML_WIND_SHARP: {
+    int axis = 0;
+    int ha = mli_ini_choice(ini, sec, "axis", axes, &axis);
+    TRY(ha);
+    if (!ha)
+      return ml_fail(ini->err, ML_EINPUT, "%s: [%s] axis: missing (expected x or y)",
+                     ini->source, sec);
+    f->axis = axis;
+    f->amplitude_mps = 5.0;
+    TRY(mli_ini_num(ini, sec, "amplitude_mps", -50, 50, "m/s", &f->amplitude_mps));
+    TRY(mli_ini_num(ini, sec, "start_m", -1e6, 1e6, "m", &f->start_m));
+    if (f->kind == ML_WIND_SIN2) {
+      f->width_m = 60.0;
+      TRY(mli_ini_num(ini, sec, "width_m", 0.1, 1e6, "m", &f->width_m));
+    }
+    break;
+  }
+  case ML_WIND_THERMAL:
+    f->radius_m = 50.0;
+    f->core_mps = 3.0;
+    TRY(mli_ini_num(ini, sec, "x_m", -1e6, 1e6, "m", &f->center_m[0]));
+    TRY(mli_ini_num(ini, sec, "y_m", -1e6, 1e6, "m", &f->center_m[1]));
+    TRY(mli_ini_num(ini, sec, "radius_m", 1, 1e5, "m", &f->radius_m));
+    TRY(mli_ini_num(ini, sec, "core_mps", -50, 50, "m/s", &f->core_mps));
+    break;
+  case ML_WIND_RANDOM: {
+    double seed = 1, modes = 12;
+    f->radius_m = 60.0;
+    f->core_mps = 1.0;
+    TRY(mli_ini_num(ini, sec, "seed", 0, 4294967295.0, "(integer)", &seed));
+    TRY(mli_ini_num(ini, sec, "modes", 1, ML_MAX_MODES, "(integer)", &modes));
+    TRY(mli_ini_num(ini, sec, "wavelength_m", 1, 1e5, "m (shortest)", &f->radius_m));
+    TRY(mli_ini_num(ini, sec, "rms_mps", 0, 20, "m/s", &f->core_mps));
+    if (seed != floor(seed) || modes != floor(modes))
+      return ml_fail(ini->err, ML_EINPUT, "%s: [%s] seed and modes must be whole numbers",
+                     ini->source, sec);
+    f->seed = (uint64_t)seed;
+    f->n_modes = (int)modes;
+    ml_wind_random_build(f);
+    break;
+  }
+  }
+  return ML_OK;
+}
+
+static ml_status build(ml_model *m, mli_ini *ini, const char *source, ml_error *err) {
+  static const char *const known[] = {"scenario", "aircraft", "initial", "goal", NULL};
+  for (int i = 0; i < ini->n; i++) {
+    const char *s = ini->e[i].section;
+    int ok = strncmp(s, "wind ", 5) == 0 && s[5] != '\0';
+    for (int k = 0; known[k] && !ok; k++) ok = strcmp(s, known[k]) == 0;
+    if (!ok)
+      return mli_ini_error(ini, &ini->e[i],
+                           "unknown section [%s] (expected [scenario], [aircraft], [initial], "
+                           "[wind NAME] or [goal])",
+                           s);
+  }
+  if (!mli_ini_has_section(ini, "scenario"))
+    return ml_fail(err, ML_EINPUT, "%s: missing section [scenario]", source);
+  if (!mli_ini_has_section(ini, "initial"))
+    return ml_fail(err, ML_EINPUT, "%s: missing section [initial]", source);
+
+  /* the aircraft first: the model's defaults (chi) depend on its spline */
+  char model_name[256] = "ash26e";
+  mli_ini_entry *me = mli_ini_find(ini, "aircraft", "model");
+  ml_status st;
+  if (me) {
+    snprintf(model_name, sizeof model_name, "%s", me->value);
+    char path[512] = "";
+    if (strcmp(model_name, "ash26e") != 0) {
+      char dir[256];
+      mli_dirname(source, dir, sizeof dir);
+      if (strncmp(source, "builtin:", 8) == 0) snprintf(dir, sizeof dir, ".");
+      mli_join(dir, model_name, path, sizeof path);
+    } else {
+      snprintf(path, sizeof path, "ash26e");
+    }
+    ml_error aerr;
+    st = ml_aircraft_load(&m->ac, path, &aerr);
+    if (st != ML_OK) return mli_ini_error(ini, me, "%s", aerr.msg);
+  } else {
+    st = ml_aircraft_default(&m->ac, err);
+    if (st != ML_OK) return st;
+  }
+  ml_model_defaults(m);
+  snprintf(m->source, sizeof m->source, "%s", source);
+
+  TRY(mli_ini_str(ini, "scenario", "name", m->name, sizeof m->name));
+  TRY(mli_ini_str(ini, "scenario", "description", m->description, sizeof m->description));
+  TRY(mli_ini_num(ini, "scenario", "duration_s", 0.01, 86400, "s", &m->duration_s));
+  TRY(mli_ini_num(ini, "scenario", "step_s", 1e-5, 0.05, "s", &m->step_s));
+
+  ml_aircraft *ac = &m->ac;
+  double M33 = 0, ratio = 0;
+  int h1 = mli_ini_num(ini, "aircraft", "M33_kg", -0.99 * ac->mass_kg, 1e6, "kg", &M33);
+  int h2 = mli_ini_num(ini, "aircraft", "M33_over_m", -0.99, 100, "(ratio)", &ratio);
+  static const char *const am_choices[] = {"estimate", "none", "aircraft", NULL};
+  int am = -1;
+  int h3 = mli_ini_choice(ini, "aircraft", "apparent_mass", am_choices, &am);
+  TRY(h1);
+  TRY(h2);
+  TRY(h3);
+  if (h1 + h2 + h3 > 1)
+    return ml_fail(err, ML_EINPUT,
+                   "%s: [aircraft]: give at most one of M33_kg, M33_over_m, apparent_mass",
+                   source);
+  /* the initial altitude is needed for the estimate: read [initial] h_m early */
+  double h0 = 1000.0;
+  TRY(mli_ini_num(ini, "initial", "h_m", 0.0, 11000, "m", &h0));
+  if (h1) ac->apparent_mass[2][2] = M33;
+  if (h2) ac->apparent_mass[2][2] = ratio * ac->mass_kg;
+  if (h3 && am == 0) ac->apparent_mass[2][2] = ml_apparent_mass_estimate(ac, ml_isa_density(h0));
+  if (h3 && am == 1) memset(ac->apparent_mass, 0, sizeof ac->apparent_mass);
+  TRY(mli_ini_num(ini, "aircraft", "chi", 0, 100, "(lag factor)", &m->chi));
+  TRY(mli_ini_bool(ini, "aircraft", "munk_moment", &m->munk_moment));
+  TRY(mli_ini_bool(ini, "aircraft", "damping", &ac->damping));
+  TRY(mli_ini_bool(ini, "aircraft", "aero_forces", &m->aero_forces));
+
+  ml_initial *in = &m->init;
+  in->h_m = h0;
+  TRY(mli_ini_num(ini, "initial", "x_m", -1e6, 1e6, "m", &in->x_m));
+  TRY(mli_ini_num(ini, "initial", "y_m", -1e6, 1e6, "m", &in->y_m));
+  TRY(mli_ini_num(ini, "initial", "V_mps", 0.5, 150, "m/s", &in->V_mps));
+  TRY(mli_ini_num(ini, "initial", "psi_deg", -3600, 3600, "deg", &in->psi_deg));
+  static const char *const trims[] = {"none", "glide", NULL};
+  int tr = 1;
+  TRY(mli_ini_choice(ini, "initial", "trim", trims, &tr));
+  in->trim_glide = tr;
+  struct {
+    const char *key;
+    double lo, hi;
+    const char *unit;
+    double *dst;
+  } free_keys[] = {
+      {"alpha_deg", -90, 90, "deg", &in->alpha_deg}, {"beta_deg", -90, 90, "deg", &in->beta_deg},
+      {"theta_deg", -90, 90, "deg", &in->theta_deg}, {"phi_deg", -180, 180, "deg", &in->phi_deg},
+      {"p_dps", -720, 720, "deg/s", &in->p_dps},     {"q_dps", -720, 720, "deg/s", &in->q_dps},
+      {"r_dps", -720, 720, "deg/s", &in->r_dps},     {"de_deg", -90, 90, "deg", &in->ctl.de},
+      {"da_deg", -90, 90, "deg", &in->ctl.da},       {"dr_deg", -90, 90, "deg", &in->ctl.dr},
+  };
+  for (size_t i = 0; i < sizeof free_keys / sizeof free_keys[0]; i++) {
+    int got = mli_ini_num(ini, "initial", free_keys[i].key, free_keys[i].lo, free_keys[i].hi,
+                          free_keys[i].unit, free_keys[i].dst);
+    TRY(got);
+    if (got && in->trim_glide)
+      return mli_ini_error(ini, mli_ini_find(ini, "initial", free_keys[i].key),
+                           "only with trim = none (the glide trim sets it)");
+  }
+
+  for (int i = 0; i < ini->n; i++) {
+    const char *s = ini->e[i].section;
+    if (strncmp(s, "wind ", 5) != 0) continue;
+    int seen = 0;
+    for (int k = 0; k < m->n_wind; k++) seen |= strcmp(m->wind[k].name, s + 5) == 0;
+    if (seen) continue;
+    if (m->n_wind == ML_MAX_WINDS)
+      return mli_ini_error(ini, &ini->e[i], "more than %d wind fields", ML_MAX_WINDS);
+    st = parse_wind(ini, s, &m->wind[m->n_wind]);
+    if (st != ML_OK) return st;
+    m->n_wind++;
+  }
+
+  if (mli_ini_has_section(ini, "goal")) {
+    ml_goal *g = &m->goal;
+    g->present = 1;
+    snprintf(g->objective, sizeof g->objective, "max_altitude");
+    static const char *const objectives[] = {"max_altitude", NULL};
+    int ob = 0;
+    TRY(mli_ini_choice(ini, "goal", "objective", objectives, &ob));
+    static const char *const gk[ML_GOAL_N] = {"V_mps", "beta_deg", "phi_deg", "psi_deg",
+                                              "theta_deg", "p_dps", "q_dps", "r_dps"};
+    for (int k = 0; k < ML_GOAL_N; k++) {
+      int got = mli_ini_num(ini, "goal", gk[k], -3600, 3600, k == 0 ? "m/s" : "deg or deg/s",
+                            &g->value[k]);
+      TRY(got);
+      g->has[k] = got;
+    }
+    TRY(mli_ini_bool(ini, "goal", "vertical_plane", &g->vertical_plane));
+  }
+  st = mli_ini_check_unused(ini);
+  if (st != ML_OK) return st;
+  return ml_model_finish(m, err);
+}
+
+ml_status ml_model_parse(ml_model *m, const char *text, const char *source,
+                         const char *const *sets, int n_sets, ml_error *err) {
+  memset(m, 0, sizeof *m);
+  mli_ini ini = {0};
+  ml_status st = mli_ini_parse(&ini, text, source, err);
+  if (st == ML_OK) st = mli_ini_add_sets(&ini, sets, n_sets, err);
+  if (st == ML_OK) {
+    ini.err = err;
+    st = build(m, &ini, source, err);
+  }
+  mli_ini_free(&ini);
+  return st;
+}
+
+ml_status ml_model_load(ml_model *m, const char *name_or_path, const char *const *sets,
+                        int n_sets, ml_error *err) {
+  if (!strchr(name_or_path, '/') && !strstr(name_or_path, ".ini")) {
+    char path[300];
+    snprintf(path, sizeof path, "scenarios/%s.ini", name_or_path);
+    const char *text = mli_embedded(path);
+    if (!text) {
+      char list[600] = "";
+      for (int i = 0; k_builtin[i]; i++) {
+        if (i) strncat(list, ", ", sizeof list - strlen(list) - 1);
+        strncat(list, k_builtin[i], sizeof list - strlen(list) - 1);
+      }
+      return ml_fail(err, ML_EINPUT,
+                     "%s: unknown scenario (built-in: %s; or give a path to an .ini file)",
+                     name_or_path, list);
+    }
+    char source[300];
+    snprintf(source, sizeof source, "builtin:%s", name_or_path);
+    return ml_model_parse(m, text, source, sets, n_sets, err);
+  }
+  char *text = mli_read_file(name_or_path, err);
+  if (!text) return ML_EINPUT;
+  ml_status st = ml_model_parse(m, text, name_or_path, sets, n_sets, err);
+  free(text);
+  return st;
+}
+
+ml_status ml_state_init(const ml_model *m, ml_state *s, ml_error *err) {
+  memset(s, 0, sizeof *s);
+  const ml_initial *in = &m->init;
+  double r[3] = {in->x_m, in->y_m, -in->h_m};
+  double psi = in->psi_deg * M_PI / 180.0;
+  const double d2r = M_PI / 180.0;
+  if (in->trim_glide) {
+    ml_glide_trim g;
+    ml_status st = mli_trim_glide(m, in->V_mps, in->h_m, &g, err);
+    if (st != ML_OK) {
+      char msg[sizeof err->msg];
+      snprintf(msg, sizeof msg, "%s", err ? err->msg : "");
+      return ml_fail(err, st, "%s: [initial] trim = glide: %s", m->source, msg);
+    }
+    ml_state_set(m, s, r, in->V_mps, g.alpha, 0.0, 0.0, g.theta, psi, NULL);
+    s->ctl.de = g.de;
+  } else {
+    double om[3] = {in->p_dps * d2r, in->q_dps * d2r, in->r_dps * d2r};
+    ml_state_set(m, s, r, in->V_mps, in->alpha_deg * d2r, in->beta_deg * d2r,
+                 in->phi_deg * d2r, in->theta_deg * d2r, psi, om);
+    s->ctl = ml_controls_clip(&m->ac, in->ctl);
+  }
+  return ML_OK;
+}

@@ -1,0 +1,82 @@
+/* wind.c: steady wind fields with analytic gradients (MODEL.md 7). Fields add up. */
+#include <gsl/gsl_rng.h>
+#include <math.h>
+
+#include "microlift.h"
+
+void ml_wind_random_build(ml_wind_field *f) {
+  /* GSL's MT19937 is specified bit for bit, so a seed gives the same field everywhere. */
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!rng) {
+    f->n_modes = 0;
+    return;
+  }
+  gsl_rng_set(rng, (unsigned long)f->seed);
+  int n = f->n_modes;
+  if (n > ML_MAX_MODES) n = ML_MAX_MODES;
+  if (n < 1) n = 1;
+  f->n_modes = n;
+  double lambda_min = f->radius_m > 0 ? f->radius_m : 60.0;
+  for (int k = 0; k < n; k++) {
+    /* wavelengths log-uniform in [lambda_min, 8 lambda_min], directions uniform */
+    double lambda = lambda_min * pow(8.0, gsl_rng_uniform(rng));
+    double dir = 2.0 * M_PI * gsl_rng_uniform(rng);
+    double kk = 2.0 * M_PI / lambda;
+    f->mode_k[k][0] = kk * cos(dir);
+    f->mode_k[k][1] = kk * sin(dir);
+    f->mode_phase[k] = 2.0 * M_PI * gsl_rng_uniform(rng);
+    /* a sum of n cosines of amplitude a has rms a sqrt(n/2) */
+    f->mode_amp[k] = f->core_mps * sqrt(2.0 / n);
+  }
+  gsl_rng_free(rng);
+}
+
+void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3],
+                       double grad[3][3]) {
+  switch (f->kind) {
+  case ML_WIND_CALM:
+    break;
+  case ML_WIND_UNIFORM:
+    for (int i = 0; i < 3; i++) w[i] += f->wind_ned[i];
+    break;
+  case ML_WIND_GRADIENT:
+    for (int i = 0; i < 3; i++) {
+      for (int j = 0; j < 3; j++) {
+        w[i] += f->grad[i][j] * (r[j] - f->point[j]);
+        grad[i][j] += f->grad[i][j];
+      }
+    }
+    break;
+  case ML_WIND_SIN2: {
+    double s = r[f->axis] - f->start_m, H = f->width_m;
+    if (s >= 0.0 && s <= H) {
+      double a = M_PI * s / H, sa = sin(a);
+      w[2] -= f->amplitude_mps * sa * sa;
+      grad[2][f->axis] -= f->amplitude_mps * (M_PI / H) * sin(2.0 * a);
+    }
+    break;
+  }
+  case ML_WIND_SHARP:
+    if (r[f->axis] >= f->start_m) w[2] -= f->amplitude_mps;
+    break;
+  case ML_WIND_THERMAL: {
+    double dx = r[0] - f->center_m[0], dy = r[1] - f->center_m[1];
+    double R2 = f->radius_m * f->radius_m;
+    double U = f->core_mps * exp(-(dx * dx + dy * dy) / R2);
+    w[2] -= U;
+    grad[2][0] += U * 2.0 * dx / R2; /* d(-U)/dx */
+    grad[2][1] += U * 2.0 * dy / R2;
+    break;
+  }
+  case ML_WIND_RANDOM:
+    for (int k = 0; k < f->n_modes; k++) {
+      double arg = f->mode_k[k][0] * r[0] + f->mode_k[k][1] * r[1] + f->mode_phase[k];
+      double a = f->mode_amp[k];
+      w[2] -= a * cos(arg);
+      double s = a * sin(arg); /* d(-a cos)/dx = a sin kx */
+      grad[2][0] += s * f->mode_k[k][0];
+      grad[2][1] += s * f->mode_k[k][1];
+    }
+    break;
+  }
+}

@@ -1,0 +1,23 @@
+# ml_add_test_binary(target SOURCES a.c b.c LIBS lib...): one binary per area; every
+# TEST(name) found in its sources is registered with ctest on its own as target.name,
+# so a failure names the test that failed.
+function(ml_add_test_binary target)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${target} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/test_main.c)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${target} PRIVATE ${T_LIBS})
+  foreach(src IN LISTS T_SOURCES)
+    get_filename_component(abs "${src}" ABSOLUTE)
+    file(STRINGS "${abs}" lines REGEX "^TEST\\([A-Za-z0-9_]+\\)")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${abs}")
+    foreach(line IN LISTS lines)
+      string(REGEX REPLACE "^TEST\\(([A-Za-z0-9_]+)\\).*" "\\1" name "${line}")
+      add_test(NAME ${target}.${name} COMMAND ${target} ${name})
+      set_tests_properties(${target}.${name} PROPERTIES
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} LABELS "${T_LABELS}" TIMEOUT 600)
+    endforeach()
+  endforeach()
+endfunction()
+
+add_subdirectory(sim)
+add_subdirectory(cli)
