@@ -33,6 +33,12 @@ include(cmake/embed.cmake)
 
 enable_testing()
 add_subdirectory(src/sim)
+# optional front ends: each folder brings its own CMakeLists.txt and library target
+foreach(dir src/render src/tui)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 add_subdirectory(src/app)
 add_subdirectory(tests)
 add_subdirectory(bench)

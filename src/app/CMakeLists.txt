@@ -1,2 +1,10 @@
-add_executable(microlift main.c util.c cmd_sim.c)
+# The command line: main.c dispatches to one cmd_*.c per command (the table is in main.c).
+file(GLOB ML_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+add_executable(microlift ${ML_APP_SOURCES})
 target_link_libraries(microlift PRIVATE mlsim)
+# libraries of the front ends, when present (src/tui: mltui, src/render: mlrender)
+foreach(lib mltui mlrender mlplot)
+  if(TARGET ${lib})
+    target_link_libraries(microlift PRIVATE ${lib})
+  endif()
+endforeach()

@@ -1,0 +1,2 @@
+/* bench_step.c: placeholder replaced below */
+int main(void) { return 0; }

@@ -1,0 +1,2 @@
+file(GLOB ML_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+ml_add_test_binary(test_sim SOURCES ${ML_SIM_TESTS} LIBS mlsim)
