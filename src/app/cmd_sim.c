@@ -148,7 +148,7 @@ int cmd_sim(int argc, char **argv) {
   fprintf(o, "  x [m]      %10.1f %10.1f\n", m->init.x_m, s.x.r[0]);
   fprintf(o, "  y [m]      %10.1f %10.1f\n", m->init.y_m, s.x.r[1]);
   fprintf(o, "  max |C_Lm| %10.4f   n_z range %.3f .. %.3f g\n", max_clm, min_nz, max_nz);
-  fprintf(o, "  h_t from microlift %+.3f m, apparent-mass terms %+.3f m, drag %+.3f m\n",
+  fprintf(o, "  h_t from microlift %+.3f m, apparent-mass terms %+.3f m, aerodynamic force %+.3f m\n",
           d.ht_gain[1], d.ht_gain[2], d.ht_gain[0]);
 done:
   if (have_out) app_outfile_abort(&out);

@@ -65,7 +65,7 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   for (int i = 0; i < 3; i++) v_r[i] = v[i] - Lw[i];
   double V = mlu_norm(v_r);
   double h = -x->r[2];
-  double rho = ml_isa_density(h);
+  double rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(h);
   double qbar = 0.5 * rho * V * V;
   double alpha = atan2(v_r[2], v_r[0]);
   double beta = V > 0.0 ? asin(fmax(-1.0, fmin(1.0, v_r[1] / V))) : 0.0;
@@ -273,7 +273,10 @@ void ml_derive(const ml_model *m, const ml_state *s, ml_derived *d) {
 
 double ml_still_air_sink(const ml_model *m, double V_mps, double h_m) {
   if (m->polar_n < 2) return NAN;
-  double Ve = V_mps * sqrt(ml_isa_density(h_m) / ml_isa_density(0.0));
+  /* the polar was trimmed at h = 0: equivalent airspeed against that density */
+  double rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(h_m);
+  double rho_ref = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(0.0);
+  double Ve = V_mps * sqrt(rho / rho_ref);
   double u = (Ve - m->polar_V0) / m->polar_dV;
   if (!(u >= 0.0) || u > m->polar_n - 1) return NAN;
   int i = (int)floor(u);

@@ -56,7 +56,7 @@ ml_status mli_trim_glide(const ml_model *m, double V, double h, ml_glide_trim *o
     return ml_fail(err, ML_EINPUT, "glide trim: airspeed %g m/s: expected a positive speed", V);
   trim_ctx c = {m, V, h};
   const ml_aircraft *ac = &m->ac;
-  double rho = ml_isa_density(h);
+  double rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(h);
   double CL_req = 2.0 * ac->mass_kg * ML_G0 / (rho * V * V * ac->area_m2);
   double coef[ML_NCOEF];
   ml_aero_eval(&ac->aero, 0.0, 0.0, coef, NULL);
@@ -135,6 +135,7 @@ void ml_model_defaults(ml_model *m) {
   m->chi = (2.0 / M_PI) * m->ac.aero.CL_alpha_per_rad;
   m->munk_moment = 0;
   m->aero_forces = 1;
+  m->rho_fixed = 0.0;
   m->n_wind = 0;
   memset(&m->init, 0, sizeof m->init);
   m->init.h_m = 1000.0;

@@ -212,6 +212,7 @@ typedef struct ml_model {
   double chi;            /* reduced-gradient lag factor: G' = (chi V/c)(grad w - G) */
   int munk_moment;       /* add -v_r x (M v_r) to the moments */
   int aero_forces;       /* 0 turns aerodynamic forces and moments off (for tests) */
+  double rho_fixed;      /* > 0: constant air density, kg/m^3, instead of the ISA */
   int n_wind;
   ml_wind_field wind[ML_MAX_WINDS];
   ml_initial init;

@@ -183,6 +183,9 @@ static ml_status build(ml_model *m, mli_ini *ini, const char *source, ml_error *
   TRY(mli_ini_str(ini, "scenario", "description", m->description, sizeof m->description));
   TRY(mli_ini_num(ini, "scenario", "duration_s", 0.01, 86400, "s", &m->duration_s));
   TRY(mli_ini_num(ini, "scenario", "step_s", 1e-5, 0.05, "s", &m->step_s));
+  static const char *const atmospheres[] = {"isa", "constant", NULL};
+  int atmo = 0;
+  TRY(mli_ini_choice(ini, "scenario", "atmosphere", atmospheres, &atmo));
 
   ml_aircraft *ac = &m->ac;
   double M33 = 0, ratio = 0;
@@ -201,6 +204,7 @@ static ml_status build(ml_model *m, mli_ini *ini, const char *source, ml_error *
   /* the initial altitude is needed for the estimate: read [initial] h_m early */
   double h0 = 1000.0;
   TRY(mli_ini_num(ini, "initial", "h_m", 0.0, 11000, "m", &h0));
+  if (atmo == 1) m->rho_fixed = ml_isa_density(h0); /* the density of the start, held */
   if (h1) ac->apparent_mass[2][2] = M33;
   if (h2) ac->apparent_mass[2][2] = ratio * ac->mass_kg;
   if (h3 && am == 0) ac->apparent_mass[2][2] = ml_apparent_mass_estimate(ac, ml_isa_density(h0));
