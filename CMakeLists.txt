@@ -34,7 +34,7 @@ include(cmake/embed.cmake)
 enable_testing()
 add_subdirectory(src/sim)
 # optional front ends: each folder brings its own CMakeLists.txt and library target
-foreach(dir src/render src/tui)
+foreach(dir src/plot src/render src/tui)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
