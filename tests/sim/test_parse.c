@@ -1,0 +1,178 @@
+/* test_parse.c: scenario, aircraft and control-table parsers: every error path names the
+ * file, the line and the key, and returns ML_EINPUT (exit status 2 at the command line). */
+#include "microlift.h"
+#include "test.h"
+
+static ml_model g_m;
+
+static ml_status parse(const char *text, ml_error *err) {
+  return ml_model_parse(&g_m, text, "case.ini", NULL, 0, err);
+}
+
+static const char k_ok[] = "[scenario]\nname = ok\nduration_s = 10\n"
+                           "[initial]\nh_m = 1000\nV_mps = 10\n";
+
+/* A valid file parses (the baseline the error cases below differ from by one line). */
+TEST(parse_valid) {
+  ml_error err;
+  ENSURE(parse(k_ok, &err) == ML_OK);
+  ENSURE(strcmp(g_m.name, "ok") == 0);
+  ENSURE_NEAR(g_m.duration_s, 10, 0);
+  ENSURE_NEAR(g_m.ac.apparent_mass[2][2], 0.5 * g_m.ac.mass_kg, 1e-12);
+}
+
+/* An unknown key is reported with its line: a silently ignored typo (V_mp = 30) would fly
+ * a different scenario than the user wrote. */
+TEST(parse_unknown_key) {
+  ml_error err;
+  const char *t = "[scenario]\nname = x\n[initial]\nh_m = 1000\nV_mp = 30\n";
+  ENSURE(parse(t, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini:5:") != NULL);
+  ENSURE(strstr(err.msg, "V_mp") != NULL);
+  ENSURE(strstr(err.msg, "unknown key") != NULL);
+}
+
+/* A bad number names file, line, key and what was expected. */
+TEST(parse_bad_number) {
+  ml_error err;
+  const char *t = "[scenario]\nname = x\n[initial]\nh_m = 1000\nV_mps = fast\n";
+  ENSURE(parse(t, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini:5:") != NULL);
+  ENSURE(strstr(err.msg, "V_mps") != NULL);
+  ENSURE(strstr(err.msg, "expected a number") != NULL);
+  const char *r = "[scenario]\nname = x\nstep_s = 0.2\n[initial]\nh_m = 1000\n";
+  ENSURE(parse(r, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini:3:") != NULL);
+  ENSURE(strstr(err.msg, "step_s") != NULL);
+}
+
+/* Missing sections and missing wind types are errors that name what is missing. */
+TEST(parse_missing_section) {
+  ml_error err;
+  ENSURE(parse("[scenario]\nname = x\n", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini") && strstr(err.msg, "[initial]"));
+  ENSURE(parse("[initial]\nh_m = 100\n", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "[scenario]") != NULL);
+  char t[512];
+  snprintf(t, sizeof t, "%s[wind g]\naxis = x\n", k_ok);
+  ENSURE(parse(t, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "type") != NULL);
+}
+
+/* Unknown section, bad choice, bad boolean, syntax error: each with its line. */
+TEST(parse_bad_values) {
+  ml_error err;
+  char t[512];
+  snprintf(t, sizeof t, "%s[wnd g]\ntype = sin2\n", k_ok);
+  ENSURE(parse(t, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini:8:") && strstr(err.msg, "unknown section"));
+  snprintf(t, sizeof t, "%s[wind g]\ntype = tornado\n", k_ok);
+  ENSURE(parse(t, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini:8:") && strstr(err.msg, "expected one of"));
+  snprintf(t, sizeof t, "%s[aircraft]\nmunk_moment = perhaps\n", k_ok);
+  ENSURE(parse(t, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini:8:") && strstr(err.msg, "true or false"));
+  snprintf(t, sizeof t, "%sthis line has no equals sign\n", k_ok);
+  ENSURE(parse(t, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini:7:") && strstr(err.msg, "syntax"));
+  snprintf(t, sizeof t, "%s[aircraft]\nM33_kg = 10\nM33_over_m = 1\n", k_ok);
+  ENSURE(parse(t, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "at most one") != NULL);
+}
+
+/* A speed that cannot be trimmed is an error at start, naming the [initial] section. */
+TEST(parse_untrimmable_start) {
+  ml_error err;
+  ENSURE(parse("[scenario]\nname = x\n[initial]\nh_m = 1000\nV_mps = 3\n", &err) == ML_OK);
+  ml_state s;
+  ENSURE(ml_state_init(&g_m, &s, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "[initial]") && strstr(err.msg, "V = 3"));
+}
+
+/* Unknown built-in names and unreadable files are input errors that say so. */
+TEST(load_unknown_and_unreadable) {
+  ml_error err;
+  ENSURE(ml_model_load(&g_m, "no-such-scenario", NULL, 0, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "no-such-scenario") && strstr(err.msg, "unknown scenario"));
+  ENSURE(ml_model_load(&g_m, "/nonexistent/dir/x.ini", NULL, 0, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "/nonexistent/dir/x.ini") && strstr(err.msg, "cannot open"));
+  /* an aircraft file that does not exist, named from the scenario line that asks for it */
+  ENSURE(parse("[scenario]\nname = x\n[aircraft]\nmodel = nowhere.ini\n[initial]\nh_m = 10\n",
+               &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "case.ini:4:") && strstr(err.msg, "nowhere.ini"));
+}
+
+/* --set overrides are checked like file lines, and do override. */
+TEST(set_overrides) {
+  ml_error err;
+  const char *sets[] = {"aircraft.M33_kg=0", "initial.V_mps=12"};
+  ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", sets, 2, &err) == ML_OK);
+  ENSURE(g_m.ac.apparent_mass[2][2] == 0.0);
+  ENSURE(g_m.init.V_mps == 12.0);
+  const char *bad[] = {"initial.V_mps=abc"};
+  ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", bad, 1, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "--set initial.V_mps=abc") && strstr(err.msg, "expected a number"));
+  const char *unknown[] = {"initial.speed=3"};
+  ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", unknown, 1, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "--set initial.speed=3") && strstr(err.msg, "unknown key"));
+  const char *malformed[] = {"V_mps=3"};
+  ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", malformed, 1, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "SECTION.KEY=VALUE") != NULL);
+}
+
+/* The M33 options: kg, ratio, the geometric estimate (~6.6 kg at 1000 m), none. */
+TEST(apparent_mass_options) {
+  ml_error err;
+  char t[512];
+  snprintf(t, sizeof t, "%s[aircraft]\napparent_mass = estimate\n", k_ok);
+  ENSURE(parse(t, &err) == ML_OK);
+  ENSURE_NEAR(g_m.ac.apparent_mass[2][2], ml_isa_density(1000) * M_PI / 4 * 11.7 * 0.65, 1e-9);
+  ENSURE(g_m.ac.apparent_mass[2][2] > 6.0 && g_m.ac.apparent_mass[2][2] < 7.0);
+  snprintf(t, sizeof t, "%s[aircraft]\nM33_over_m = 1\n", k_ok);
+  ENSURE(parse(t, &err) == ML_OK);
+  ENSURE_NEAR(g_m.ac.apparent_mass[2][2], g_m.ac.mass_kg, 1e-12);
+  ENSURE_NEAR(g_m.ac.mass_kg, 1170 / ML_G0, 1e-12);
+  snprintf(t, sizeof t, "%s[aircraft]\napparent_mass = none\n", k_ok);
+  ENSURE(parse(t, &err) == ML_OK);
+  ENSURE(g_m.has_apparent_mass == 0);
+}
+
+/* Control tables: header by name, linear in time, right-continuous at repeated times, held
+ * beyond the ends; errors with file:line. */
+TEST(control_table) {
+  ml_control_table tab;
+  ml_error err;
+  const char *t = "# law\nt_s,de_deg,da_deg,dr_deg\n0,0,0,0\n1,2,-4,6\n1,10,0,0\n3,10,0,0\n";
+  ENSURE(ml_control_table_parse(&tab, t, "law.csv", &err) == ML_OK);
+  ml_controls c = ml_control_table_at(&tab, 0.5);
+  ENSURE_NEAR(c.de, 1, 1e-15);
+  ENSURE_NEAR(c.da, -2, 1e-15);
+  ENSURE_NEAR(c.dr, 3, 1e-15);
+  c = ml_control_table_at(&tab, 1.0);
+  ENSURE_NEAR(c.de, 10, 0);
+  c = ml_control_table_at(&tab, 99.0);
+  ENSURE_NEAR(c.de, 10, 0);
+  c = ml_control_table_at(&tab, -1.0);
+  ENSURE_NEAR(c.de, 0, 0);
+  ml_control_table_free(&tab);
+  ENSURE(ml_control_table_parse(&tab, "t_s,de_deg,da_deg,dr_deg\n0,0,0,0\n2,1,x,0\n", "law.csv",
+                                &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "law.csv:3:") && strstr(err.msg, "da_deg"));
+  ENSURE(ml_control_table_parse(&tab, "t_s,de_deg,da_deg,dr_deg\n2,0,0,0\n1,1,0,0\n", "law.csv",
+                                &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "law.csv:3:") && strstr(err.msg, "must not decrease"));
+  ENSURE(ml_control_table_parse(&tab, "t_s,de_deg\n0,0\n", "law.csv", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "law.csv:1:") && strstr(err.msg, "da_deg"));
+}
+
+/* The aero table parser rejects a damaged table with its line. */
+TEST(aero_table_errors) {
+  static ml_aero_table t;
+  ml_error err;
+  ENSURE(ml_aero_table_build(&t, "alpha_deg,beta_deg,Cx,Cy,Cz,Cl,Cm,Cn\n-25,0,1,0,1,0,1\n",
+                             "tab.csv", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "tab.csv:2:") != NULL);
+  ENSURE(ml_aero_table_build(&t, "alpha_deg,beta_deg,Cx,Cy,Cz,Cl,Cm,Cn\n-25,0,1,0,1,0,1,0\n",
+                             "tab.csv", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "missing row") != NULL);
+}
