@@ -24,6 +24,13 @@ if(ML_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# link-time optimisation: the small vector helpers of src/sim/mathu.c inline into the step
+include(CheckIPOSupported)
+check_ipo_supported(RESULT ML_HAVE_IPO OUTPUT ipo_msg LANGUAGES C)
+if(ML_HAVE_IPO AND NOT ML_SANITIZE)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)

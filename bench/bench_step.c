@@ -1,2 +1,77 @@
-/* bench_step.c: placeholder replaced below */
-int main(void) { return 0; }
+/* bench_step.c: simulation speed on one core.
+ *   steps per second of the full model (ml_step: RK4, aero spline, all wind fields,
+ *   apparent mass, microlift, energy budget), and the real-time factor at 200 Hz with and
+ *   without trajectory CSV output (a row every 0.05 s, with ml_derive, to a file).
+ * usage: bench_step [SCENARIO] [SECONDS_OF_SIMULATED_TIME]   (defaults gust-practice, 2000) */
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "microlift.h"
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Run for sim_s simulated seconds, restarting the flight on ground contact; returns wall s. */
+static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out) {
+  ml_state s0, s;
+  ml_error err;
+  if (ml_state_init(m, &s0, &err) != ML_OK) {
+    fprintf(stderr, "%s\n", err.msg);
+    exit(1);
+  }
+  s = s0;
+  long n = (long)(sim_s / m->step_s), every = (long)(0.05 / m->step_s + 0.5);
+  ml_derived d;
+  double t0 = now_s();
+  for (long k = 1; k <= n; k++) {
+    if (ml_step(m, &s, NULL) != ML_STEP_OK) s = s0;
+    if (csv && k % every == 0) {
+      ml_derive(m, &s, &d);
+      ml_csv_row(csv, m, &s, &d);
+    }
+  }
+  double wall = now_s() - t0;
+  *steps_out = n;
+  return wall;
+}
+
+int main(int argc, char **argv) {
+  const char *name = argc > 1 ? argv[1] : "gust-practice";
+  double sim_s = argc > 2 ? atof(argv[2]) : 2000.0;
+  static ml_model m;
+  ml_error err;
+  if (ml_model_load(&m, name, NULL, 0, &err) != ML_OK) {
+    fprintf(stderr, "%s\n", err.msg);
+    return 2;
+  }
+  long n;
+  run(&m, 50.0, NULL, &n); /* warm up */
+  double best = 1e30;
+  for (int r = 0; r < 3; r++) {
+    double w = run(&m, sim_s, NULL, &n);
+    if (w < best) best = w;
+  }
+  printf("scenario %s, %d wind fields, step %.4f s (%.0f Hz), %ld steps per run\n", name,
+         m.n_wind, m.step_s, 1.0 / m.step_s, n);
+  printf("steps per second (one core, best of 3): %.3f M\n", (double)n / best / 1e6);
+  printf("real-time factor at %.0f Hz, no output: %.0f x\n", 1.0 / m.step_s, sim_s / best);
+  char path[] = "/tmp/microlift-bench-XXXXXX";
+  int fd = mkstemp(path);
+  FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+  if (!f) {
+    fprintf(stderr, "cannot open a temporary file\n");
+    return 1;
+  }
+  ml_csv_header(f);
+  double wc = run(&m, sim_s, f, &n);
+  long bytes = ftell(f);
+  fclose(f);
+  remove(path);
+  printf("real-time factor at %.0f Hz, CSV every 0.05 s: %.0f x (%.1f MB written)\n",
+         1.0 / m.step_s, sim_s / wc, (double)bytes / 1e6);
+  return 0;
+}

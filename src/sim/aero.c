@@ -122,11 +122,11 @@ ml_status ml_aero_table_build(ml_aero_table *t, const char *csv_text, const char
         for (int c = 0; c < 4; c++) {
           int m = c & 1, n = c >> 1;
           double a = t->alpha_deg[i + m], b = t->beta_deg[j + n];
-          double *pt = t->patch[k][i][j];
-          pt[c] = gsl_spline2d_eval(sp, a, b, xa, ya);
-          pt[4 + c] = k_dalpha * gsl_spline2d_eval_deriv_x(sp, a, b, xa, ya);
-          pt[8 + c] = k_dbeta * gsl_spline2d_eval_deriv_y(sp, a, b, xa, ya);
-          pt[12 + c] = k_dalpha * k_dbeta * gsl_spline2d_eval_deriv_xy(sp, a, b, xa, ya);
+          double(*pt)[ML_NCOEF] = t->patch[i][j];
+          pt[c][k] = gsl_spline2d_eval(sp, a, b, xa, ya);
+          pt[4 + c][k] = k_dalpha * gsl_spline2d_eval_deriv_x(sp, a, b, xa, ya);
+          pt[8 + c][k] = k_dbeta * gsl_spline2d_eval_deriv_y(sp, a, b, xa, ya);
+          pt[12 + c][k] = k_dalpha * k_dbeta * gsl_spline2d_eval_deriv_xy(sp, a, b, xa, ya);
         }
     gsl_spline2d_free(sp);
     gsl_interp_accel_free(xa);
@@ -184,10 +184,24 @@ static void weights(const double a0[2], const double a1[2], const double b0[2],
   }
 }
 
-static double dot16(const double *p, const double *w) {
-  double s = 0.0;
-  for (int i = 0; i < 16; i++) s += p[i] * w[i];
-  return s;
+/* out[k] = sum_w p[w][k] * wt[w] for the six coefficients at once */
+static void combine(const double (*p)[ML_NCOEF], const double wt[16], double out[ML_NCOEF]) {
+  double o0 = 0, o1 = 0, o2 = 0, o3 = 0, o4 = 0, o5 = 0;
+  for (int w = 0; w < 16; w++) {
+    const double *q = p[w], c = wt[w];
+    o0 += q[0] * c;
+    o1 += q[1] * c;
+    o2 += q[2] * c;
+    o3 += q[3] * c;
+    o4 += q[4] * c;
+    o5 += q[5] * c;
+  }
+  out[0] = o0;
+  out[1] = o1;
+  out[2] = o2;
+  out[3] = o3;
+  out[4] = o4;
+  out[5] = o5;
 }
 
 void ml_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg,
@@ -200,7 +214,7 @@ void ml_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg,
   hermite(ta, a0, a1, NULL, NULL);
   hermite(tb, b0, b1, NULL, NULL);
   weights(a0, a1, b0, b1, w);
-  for (int k = 0; k < ML_NCOEF; k++) coef[k] = dot16(t->patch[k][i][j], w);
+  combine(t->patch[i][j], w, coef);
   if (outside) *outside = out;
 }
 
@@ -217,11 +231,14 @@ void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_de
   weights(a0, a1, b0, b1, w);
   weights(da0, da1, b0, b1, wa);
   weights(a0, a1, db0, db1, wb);
+  combine(t->patch[i][j], w, coef);
+  combine(t->patch[i][j], wa, d_alpha);
+  combine(t->patch[i][j], wb, d_beta);
+  /* outside the table the held edge value has zero slope */
+  int a_out = alpha_deg < k_alpha0 || alpha_deg > -k_alpha0;
+  int b_out = beta_deg < k_beta0 || beta_deg > -k_beta0;
   for (int k = 0; k < ML_NCOEF; k++) {
-    const double *p = t->patch[k][i][j];
-    coef[k] = dot16(p, w);
-    /* outside the table the held edge value has zero slope */
-    d_alpha[k] = (alpha_deg < k_alpha0 || alpha_deg > -k_alpha0) ? 0.0 : dot16(p, wa) / k_dalpha;
-    d_beta[k] = (beta_deg < k_beta0 || beta_deg > -k_beta0) ? 0.0 : dot16(p, wb) / k_dbeta;
+    d_alpha[k] = a_out ? 0.0 : d_alpha[k] / k_dalpha;
+    d_beta[k] = b_out ? 0.0 : d_beta[k] / k_dbeta;
   }
 }

@@ -22,10 +22,12 @@ void mli_wind(const ml_model *m, const double r[3], double w[3], double grad[3][
   for (int k = 0; k < m->n_wind; k++) ml_wind_field_add(&m->wind[k], r, w, grad);
 }
 
+static inline double clip(double x, double lim) { return x > lim ? lim : x < -lim ? -lim : x; }
+
 ml_controls ml_controls_clip(const ml_aircraft *ac, ml_controls c) {
-  c.de = fmax(-ac->de_max_deg, fmin(ac->de_max_deg, c.de));
-  c.da = fmax(-ac->da_max_deg, fmin(ac->da_max_deg, c.da));
-  c.dr = fmax(-ac->dr_max_deg, fmin(ac->dr_max_deg, c.dr));
+  c.de = clip(c.de, ac->de_max_deg);
+  c.da = clip(c.da, ac->da_max_deg);
+  c.dr = clip(c.dr, ac->dr_max_deg);
   return c;
 }
 
@@ -40,12 +42,26 @@ static void control_increments(ml_controls c, double dC[ML_NCOEF]) {
   dC[ML_CN] = -0.1611e-3 * da - 0.7259e-3 * dr;
 }
 
+/* a x for a symmetric 3x3 a known to be diagonal or not (skipping the zero off-diagonal
+ * products gives the same values) */
+static inline void sym_vec(const double a[3][3], int diagonal, const double x[3],
+                           double out[3]) {
+  if (diagonal) {
+    out[0] = a[0][0] * x[0];
+    out[1] = a[1][1] * x[1];
+    out[2] = a[2][2] * x[2];
+  } else {
+    mlu_mat_vec(a, x, out);
+  }
+}
+
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d) {
   const ml_aircraft *ac = &m->ac;
   const double mass = ac->mass_kg;
   const double (*M)[3] = ac->apparent_mass;
   const int has_M = m->has_apparent_mass;
+  const int mdiag = m->apparent_mass_diagonal, jdiag = m->inertia_diagonal;
   ctl = ml_controls_clip(ac, ctl);
 
   /* attitude: L from the quaternion, divided by |q|^2 so a stage's unnormalised q is fine */
@@ -53,8 +69,9 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   mlu_quat_to_dcm(x->quat, L);
   double qn = x->quat[0] * x->quat[0] + x->quat[1] * x->quat[1] + x->quat[2] * x->quat[2] +
               x->quat[3] * x->quat[3];
+  const double inv_qn = 1.0 / qn;
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) L[i][j] /= qn;
+    for (int j = 0; j < 3; j++) L[i][j] *= inv_qn;
 
   double w[3] = {0, 0, 0}, grad[3][3] = {{0}};
   if (winds) mli_wind(m, x->r, w, grad);
@@ -102,10 +119,10 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   double munk[3] = {0, 0, 0};
   if (has_M) {
     double MLw[3], om_MLw[3], om_Lw[3], M_om_Lw[3];
-    mlu_mat_vec(M, Lw, MLw);
+    sym_vec(M, mdiag, Lw, MLw);
     mlu_cross(om, MLw, om_MLw);
     mlu_cross(om, Lw, om_Lw);
-    mlu_mat_vec(M, om_Lw, M_om_Lw);
+    sym_vec(M, mdiag, om_Lw, M_om_Lw);
     for (int i = 0; i < 3; i++) {
       app_force[i] = om_MLw[i] - M_om_Lw[i];
       F0[i] += app_force[i];
@@ -113,7 +130,7 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
     double Gve[3], LGve[3];
     mlu_mat_vec(x->G, v_earth, Gve);
     mlu_mat_vec(L, Gve, LGve);
-    mlu_mat_vec(M, LGve, F_hat);
+    sym_vec(M, mdiag, LGve, F_hat);
     double n_hat = mlu_norm(F_hat);
     if (V > 0.0 && n_hat > 0.0) {
       double vh[3] = {v_r[0] / V, v_r[1] / V, v_r[2] / V};
@@ -124,10 +141,10 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
       if (np > 1e-14 * n_hat)
         for (int i = 0; i < 3; i++) F_m[i] = n_hat * perp[i] / np;
     }
-    mlu_mat_vec(M, v, Mv);
+    sym_vec(M, mdiag, v, Mv);
     if (m->munk_moment) {
       double Mvr[3];
-      mlu_mat_vec(M, v_r, Mvr);
+      sym_vec(M, mdiag, v_r, Mvr);
       mlu_cross(v_r, Mvr, munk);
       for (int i = 0; i < 3; i++) munk[i] = -munk[i];
     }
@@ -138,14 +155,14 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   for (int i = 0; i < 3; i++) MTv[i] = mass * v[i] + Mv[i];
   mlu_cross(om, MTv, om_MTv);
   for (int i = 0; i < 3; i++) rhs[i] = F0[i] + F_m[i] + mass * ML_G0 * L[i][2] - om_MTv[i];
-  mlu_chol3_solve(m->mass_total_chol, rhs, vdot);
+  sym_vec(m->mass_total_inv, mdiag, rhs, vdot);
 
   /* rotation: J omega' = Q + Munk - omega x (J omega) */
   double Jom[3], om_Jom[3], mrhs[3], omdot[3];
-  mlu_mat_vec(ac->inertia, om, Jom);
+  sym_vec(ac->inertia, jdiag, om, Jom);
   mlu_cross(om, Jom, om_Jom);
   for (int i = 0; i < 3; i++) mrhs[i] = Q[i] + munk[i] - om_Jom[i];
-  mlu_chol3_solve(m->inertia_chol, mrhs, omdot);
+  sym_vec(m->inertia_inv, jdiag, mrhs, omdot);
 
   /* energy budget powers (MODEL.md 10) */
   double P_aero = mlu_dot(F_A, v);
@@ -153,7 +170,7 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   double P_apparent = 0.0;
   if (has_M) {
     double Mvdot[3], om_Mv[3], f[3];
-    mlu_mat_vec(M, vdot, Mvdot);
+    sym_vec(M, mdiag, vdot, Mvdot);
     mlu_cross(om, Mv, om_Mv);
     for (int i = 0; i < 3; i++) f[i] = app_force[i] - Mvdot[i] - om_Mv[i];
     P_apparent = mlu_dot(v, f);
@@ -232,7 +249,7 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
     d->sink = v_earth[2];
     d->vario = -v_earth[2];
     double Jomdot[3];
-    mlu_mat_vec(ac->inertia, omdot, Jomdot);
+    sym_vec(ac->inertia, jdiag, omdot, Jomdot);
     d->te_vario = d->vario + (mlu_dot(v, vdot) + mlu_dot(om, Jomdot) / mass) / ML_G0;
     double still = ml_still_air_sink(m, V, h);
     d->netto = isfinite(still) ? d->te_vario + still : NAN;
@@ -251,7 +268,7 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
     d->P_apparent = P_apparent;
     d->P_moment = P_moment;
     double Mvr[3] = {0, 0, 0};
-    if (has_M) mlu_mat_vec(M, v_r, Mvr);
+    if (has_M) sym_vec(M, mdiag, v_r, Mvr);
     d->E_flow = 0.5 * mlu_dot(v_r, Mvr);
     double pe = -mass * ML_G0 * x->r[2];
     d->E_total = pe + 0.5 * mass * mlu_dot(v, v) + 0.5 * omJom;

@@ -162,6 +162,10 @@ ml_status ml_model_finish(ml_model *m, ml_error *err) {
       MT[i][j] = ac->apparent_mass[i][j] + (i == j ? ac->mass_kg : 0.0);
     }
   m->has_apparent_mass = any;
+  m->apparent_mass_diagonal = ac->apparent_mass[0][1] == 0.0 && ac->apparent_mass[0][2] == 0.0 &&
+                              ac->apparent_mass[1][2] == 0.0;
+  m->inertia_diagonal = ac->inertia[0][1] == 0.0 && ac->inertia[0][2] == 0.0 &&
+                        ac->inertia[1][2] == 0.0;
   if (mlu_chol3(MT, m->mass_total_chol))
     return ml_fail(err, ML_EINPUT,
                    "%s: aircraft: m I + M is not positive definite (apparent mass too negative)",
@@ -169,6 +173,15 @@ ml_status ml_model_finish(ml_model *m, ml_error *err) {
   if (mlu_chol3(ac->inertia, m->inertia_chol))
     return ml_fail(err, ML_EINPUT, "%s: aircraft: inertia tensor is not positive definite",
                    m->source);
+  /* the inverses are solved once here (M_T X = I): a step then multiplies, never divides */
+  for (int j = 0; j < 3; j++) {
+    double e[3] = {0, 0, 0}, col[3];
+    e[j] = 1.0;
+    mlu_chol3_solve(m->mass_total_chol, e, col);
+    for (int i = 0; i < 3; i++) m->mass_total_inv[i][j] = col[i];
+    mlu_chol3_solve(m->inertia_chol, e, col);
+    for (int i = 0; i < 3; i++) m->inertia_inv[i][j] = col[i];
+  }
   if (!(m->step_s > 0.0) || m->step_s > 0.05)
     return ml_fail(err, ML_EINPUT, "%s: scenario.step_s = %g: expected 0 < step <= 0.05 s",
                    m->source, m->step_s);

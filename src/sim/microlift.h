@@ -91,8 +91,10 @@ typedef struct ml_aero_table {
   double alpha_deg[ML_AERO_NA];
   double beta_deg[ML_AERO_NB];
   double node[ML_NCOEF][ML_AERO_NA][ML_AERO_NB]; /* mirrored table values */
-  /* patch[k][i][j][16]: corner values f, fa*da, fb*db, fab*da*db of cell (i, j) */
-  double patch[ML_NCOEF][ML_AERO_NA - 1][ML_AERO_NB - 1][16];
+  /* patch[i][j][w][k]: Hermite data of cell (i, j) for coefficient k: w = 0..3 corner values
+   * f, 4..7 f_a * da, 8..11 f_b * db, 12..15 f_ab * da * db (corner c = (i + c%2, j + c/2));
+   * the six coefficients innermost so one set of weights serves all six */
+  double patch[ML_AERO_NA - 1][ML_AERO_NB - 1][16][ML_NCOEF];
   double CL_alpha_per_rad; /* slope of C_L = -Cz cos a + Cx sin a at alpha = beta = 0 */
 } ml_aero_table;
 
@@ -220,7 +222,11 @@ typedef struct ml_model {
   /* derived by ml_model_finish(): */
   double mass_total_chol[3][3]; /* Cholesky factor of M_T = m I + M */
   double inertia_chol[3][3];
+  double mass_total_inv[3][3];  /* M_T^-1 and J^-1, solved once from the Cholesky factors */
+  double inertia_inv[3][3];
   int has_apparent_mass;        /* M != 0 */
+  int apparent_mass_diagonal;   /* M, J (and so M_T^-1, J^-1) diagonal: cheaper products */
+  int inertia_diagonal;
   int polar_n;                  /* still-air polar: -sin(gamma) at EAS polar_V0 + i polar_dV */
   double polar_V0, polar_dV;
   double polar_sink_ratio[128];
@@ -341,6 +347,8 @@ typedef struct ml_control_source {
 typedef struct ml_control_table {
   int n;
   double *t, *de, *da, *dr;
+  struct ml_spline_law *spline; /* node form (see ml_spline_law): evaluated as that spline;
+                                   t..dr then hold it sampled every 0.01 s, for readers */
 } ml_control_table;
 ml_status ml_control_table_load(ml_control_table *tab, const char *path, ml_error *err);
 ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const char *source,
@@ -378,6 +386,84 @@ typedef struct ml_glide_trim {
 ml_status ml_trim_glide(const ml_model *m, double V_mps, double h_m, ml_glide_trim *out,
                         ml_error *err);
 
+/* ------------------------------------------------------------------ steady analyses */
+/* MODEL.md 8 (the paper's Figs. 4 and 5): trim in a constant updraft gradient, and drag
+ * polars and hodographs with a constant microlift coefficient. */
+
+/* A steady rectilinear glide at airspeed V, altitude h and sideslip beta in a constant
+ * updraft gradient given in body axes (dU/dx_B, dU/dy_B; y_B along the span), wind zero at
+ * the c.g., omega = 0: the reduced gradient is G_B with (G_B)_31 = -dU/dx_B,
+ * (G_B)_32 = -dU/dy_B (NED sign), so F^_m = M G_B v, then the projection of MODEL.md 3.
+ * Unknowns alpha, theta, phi, de, da, dr (psi = 0); equations: the six force and moment
+ * balances of the model's own equations of motion with v' = omega' = 0. */
+typedef struct ml_trim {
+  double V, h, beta;        /* conditions: m/s, m, rad */
+  double dUdx_B, dUdy_B;    /* body-axes updraft gradient, 1/s */
+  double alpha, theta, phi; /* solution, rad (psi = 0) */
+  double gamma;             /* flight-path angle, rad (negative when descending) */
+  ml_controls ctl;          /* deg */
+  double sink;              /* -dh/dt, m/s */
+  double efficiency;        /* |(F_A + F_m) perpendicular to v_r| / D, D = -F_A . v^ */
+  double CL, CD, CLm;       /* circulation lift, drag and signed microlift coefficients */
+  double residual[6];       /* body-axes force x, y, z (N) and moment l, m, n (N m) */
+  double max_residual;      /* largest of |force| / W, |moment| / (W b) or / (W c) */
+  int converged;            /* the solver reached max_residual <= 1e-10 */
+  int within_limits;        /* alpha, beta inside the aerodynamic data, controls inside limits */
+  int iterations;           /* solver iterations of the last attempt */
+  char note[192];           /* why the point is not converged or not within limits */
+} ml_trim;
+
+/* Trim at (V, h, beta, dU/dx_B, dU/dy_B). guess (may be NULL) is a neighbouring solution to
+ * start from (continuation along a sweep); without one, or if it fails, the solver walks from
+ * the calm wings-level glide in small steps of beta and gradient. Returns ML_OK for a
+ * converged point within the limits; ML_ERUNTIME (message in err, out filled as far as it
+ * got) when it did not converge or needs alpha, beta or a control beyond the limits or the
+ * data; ML_EINPUT for impossible conditions (V <= 0, ...). */
+ml_status ml_trim_steady(const ml_model *m, double V_mps, double h_m, double beta_rad,
+                         double dUdx_B, double dUdy_B, const ml_trim *guess, ml_trim *out,
+                         ml_error *err);
+/* The Earth-axes reduced gradient G = L^T G_B L of a trimmed point (its attitude, psi = 0). */
+void ml_trim_gradient_earth(const ml_trim *t, double G[3][3]);
+/* A state at the trimmed point: position (0, 0, -h), heading 0, the trim's velocity, attitude,
+ * controls and reduced gradient G (in calm air G then decays at rate chi V / c; with chi = 0
+ * it holds, and the state is an equilibrium of ml_step). */
+void ml_trim_state(const ml_model *m, const ml_trim *t, ml_state *s);
+
+/* Polar of MODEL.md 8 (Fig. 4): a vehicle of weight W and wing area S with the aircraft's
+ * table, its induced drag corrected to aspect ratio AR_N,
+ *   C_D(AR_N) = C_D(AR) + (1/AR_N - 1/AR) C_L^2 / (pi e),  e = dC_L^2/dC_D / (pi AR) at
+ * alpha = beta = 0, and a constant microlift coefficient C_Lm added to the lift (not to the
+ * drag, nor to the correction). Table coefficients at beta = 0 without control increments. */
+typedef struct ml_polar_spec {
+  double W_N, S_m2; /* weight and wing area */
+  double AR_N;      /* aspect ratio of the vehicle */
+  double CLm;       /* microlift coefficient */
+  double h_m;       /* altitude (density) */
+} ml_polar_spec;
+
+typedef struct ml_polar_point {
+  double alpha;      /* rad */
+  double CL, CD;     /* table C_L (without C_Lm) and corrected C_D */
+  double efficiency; /* (C_L + C_Lm) / C_D */
+  double V, sink;    /* steady glide: airspeed and sink rate, m/s */
+  double V_horiz;    /* horizontal speed, m/s */
+} ml_polar_point;
+
+typedef struct ml_polar_best {
+  ml_polar_point max_eff;  /* the point of maximum efficiency */
+  ml_polar_point min_sink; /* the point of minimum sink rate */
+} ml_polar_best;
+
+/* Oswald factor e of the aircraft's table (dC_L^2/dC_D / (pi AR) at alpha = beta = 0). */
+double ml_polar_oswald(const ml_aircraft *ac);
+/* The polar point at alpha; returns 0, or -1 when there is no steady glide there
+ * (C_L + C_Lm <= 0 or C_D <= 0; out then holds the coefficients and NAN speeds). */
+int ml_polar_eval(const ml_aircraft *ac, const ml_polar_spec *p, double alpha_rad,
+                  ml_polar_point *out);
+/* Maximum efficiency and minimum sink over the table's alpha range (-25..25 deg). */
+ml_status ml_polar_best_points(const ml_aircraft *ac, const ml_polar_spec *p,
+                               ml_polar_best *out, ml_error *err);
+
 /* ------------------------------------------------------------------ trajectory CSV */
 
 /* Header row and one row of the trajectory CSV of PRODUCT.md. */
@@ -386,6 +472,106 @@ void ml_csv_row(FILE *f, const ml_model *m, const ml_state *s, const ml_derived 
 
 /* FNV-1a hash of a state's bits (for determinism tests). */
 uint64_t ml_state_hash(const ml_state *s);
+
+/* ------------------------------------------------------------------ optimal manoeuvres */
+/* MODEL.md 9: maximize the final altitude over control laws given as node values joined by a
+ * natural cubic spline, subject to final conditions (the scenario's [goal]) and path
+ * constraints. */
+
+enum { ML_LAW_MAX_NODES = 64 };
+
+/* Spline-node control law: for each control (de, da, dr) the values at n nodes t_0 < ... <
+ * t_{n-1} (the optimizer uses n equally spaced nodes over [0, T], both ends included), joined
+ * by a natural cubic spline (GSL cspline), clipped to +-limit, held beyond the end nodes.
+ * Evaluated at RK4 stage times through ml_control_source (at = ml_spline_law_at). Evaluation
+ * changes nothing, so one law may be shared between threads. */
+typedef struct ml_spline_law {
+  int n;                            /* nodes per control, 3..ML_LAW_MAX_NODES */
+  double t[ML_LAW_MAX_NODES];       /* node times, s, increasing */
+  double node[3][ML_LAW_MAX_NODES]; /* de, da, dr at the nodes, deg */
+  double limit[3];                  /* |de|, |da|, |dr| clip, deg */
+  void *spline[3];                  /* GSL gsl_spline per control, owned */
+} ml_spline_law;
+
+/* Allocate a law of n nodes over [0, T] (t_k = k T / (n - 1)) with all node values 0. */
+ml_status ml_spline_law_init(ml_spline_law *law, int n, double T_s, const double limit_deg[3],
+                             ml_error *err);
+/* Rebuild the splines after law->node (or law->t) changed. */
+void ml_spline_law_update(ml_spline_law *law);
+void ml_spline_law_free(ml_spline_law *law);
+ml_controls ml_spline_law_at(const void *law, double t_s);
+
+/* The control-law file in node form (what `optimize` writes; ml_control_table_load reads it):
+ *   # law = spline-nodes
+ *   # limits_deg = DE,DA,DR          (optional: the clip; default none)
+ *   t_s,de_deg,da_deg,dr_deg
+ *   one row per node (numbers written with 17 digits, so the law is read back bit for bit)
+ *   # law = sampled                  (optional: the law sampled for people and plots; ignored
+ *   t_s,de_deg,da_deg,dr_deg          when reading)
+ *   rows ...
+ * comment lines (#) anywhere. */
+int ml_spline_law_is_node_file(const char *text);
+ml_status ml_spline_law_parse(ml_spline_law *law, const char *text, const char *source,
+                              ml_error *err);
+/* Write the node form; comment (may be NULL, may hold several lines) goes first as # lines;
+ * sample_s > 0 adds the sampled section at that interval. Returns 0, or -1 on a write error. */
+int ml_spline_law_write(FILE *f, const ml_spline_law *law, const char *comment,
+                        double sample_s);
+
+typedef struct ml_opt_options {
+  int nodes;         /* nodes per control (default 10) */
+  int threads;       /* finite-difference workers (default 2) */
+  int restarts;      /* extra local searches from perturbed seeds (default 0) */
+  uint64_t seed;     /* of the restarts' perturbations (deterministic) */
+  int max_evals;     /* objective evaluations per local search (default 400) */
+  int central;       /* central differences (default forward) */
+  int search;        /* 1: seed with turns and S-turns and keep the best (default); 0: start
+                        from the warm start or the trimmed controls only */
+  double fd_step;    /* finite-difference step on node values scaled by their limit (1e-6) */
+  double tol;        /* feasibility asked of the solver, scaled units (1e-7) */
+  double accept;     /* converged only if every final residual <= accept (1e-4) */
+  double sample_s;   /* path-constraint sampling interval, s (0.05) */
+  double window_s;   /* path constraints: max over windows of this length, s (0.5) */
+  double alpha_max_deg, beta_max_deg, theta_max_deg, phi_max_deg; /* 25, 15, 60, 60 */
+  int verbose;       /* progress lines on stderr */
+} ml_opt_options;
+void ml_opt_defaults(ml_opt_options *o);
+
+/* A local or global optimum found, with what its flight achieves. */
+typedef struct ml_opt_result {
+  int n;                            /* nodes per control */
+  double node[3][ML_LAW_MAX_NODES]; /* de, da, dr node values, deg */
+  double h0_m, hT_m, gain_m;        /* h(0), h(T), h(T) - h(0) */
+  double ht_gain_m;                 /* h_t(T) - h_t(0) */
+  double residual[ML_GOAL_N];       /* final value - goal, m/s, deg, deg/s (0 if not imposed) */
+  double max_residual;              /* max |residual| */
+  double path_excess;               /* worst excess over a path limit, deg (<= 0: inside) */
+  int converged;                    /* solver stopped at a tolerance, feasible within accept */
+  int nlopt_code;                   /* the last local search's nlopt_result */
+  long evaluations;                 /* simulated flights */
+  double wall_s;
+  char message[256];
+} ml_opt_result;
+
+/* Optimize the model's [goal] (objective max_altitude) over spline-node laws. warm (NULL for
+ * none) is a starting law, e.g. the optimum of a related problem (continuation); with search
+ * on, seeds are tried too and the best feasible optimum is kept. Returns ML_OK with
+ * res->converged telling whether it succeeded (the best attempt is in res either way), or an
+ * error for bad input (no goal, bad options). */
+ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_result *warm,
+                      ml_opt_result *res, ml_error *err);
+
+/* The law of a result (over [0, duration] of m, clipped to m's limits). */
+ml_status ml_opt_law(const ml_model *m, const ml_opt_result *r, ml_spline_law *law,
+                     ml_error *err);
+
+/* Fly the model's initial state with a control source exactly as `microlift sim --controls`
+ * does (ml_state_init, controls from the law at t = 0, then lround(duration / step) steps),
+ * calling each(s, ud) after the start and after every step (each may be NULL). Returns the
+ * last ml_step result. */
+typedef void (*ml_fly_fn)(const ml_model *m, const ml_state *s, void *ud);
+ml_step_result ml_fly(const ml_model *m, const ml_control_source *src, ml_state *s,
+                      ml_fly_fn each, void *ud, ml_error *err);
 
 #ifdef __cplusplus
 }

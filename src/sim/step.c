@@ -146,9 +146,10 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
   s->t = s->t + dt;
   if (src && src->at) s->ctl = src->at(src->law, s->t);
   s->out_of_table = outside;
-  double L[3][3], phi, theta, psi;
-  mlu_quat_to_dcm(s->x.quat, L);
-  mlu_dcm_to_euler(L, &phi, &theta, &psi);
+  /* continuous heading: psi = atan2(L_12, L_11) of the new attitude, unwrapped */
+  const double *q = s->x.quat;
+  double psi = atan2(2 * (q[1] * q[2] + q[0] * q[3]),
+                     q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3]);
   s->psi_cont = mlu_unwrap(psi, s->psi_cont);
 
   const double *y = (const double *)&s->x;
