@@ -45,5 +45,6 @@ int app_load_model(const char *cmd, ml_model *m, const char *scenario, const cha
 int cmd_sim(int argc, char **argv);
 int cmd_scenarios(int argc, char **argv);
 int cmd_show(int argc, char **argv);
+int cmd_optimize(int argc, char **argv);
 
 #endif

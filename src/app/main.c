@@ -8,6 +8,7 @@ static const app_command k_commands[] = {
     {"sim", cmd_sim, "run a scenario headless with given control laws"},
     {"scenarios", cmd_scenarios, "list the built-in scenarios"},
     {"show", cmd_show, "print a scenario file"},
+    {"optimize", cmd_optimize, "optimal manoeuvre of a scenario's goal, M = 0 vs M != 0"},
 };
 static const int k_n_commands = (int)(sizeof k_commands / sizeof k_commands[0]);
 

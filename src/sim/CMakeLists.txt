@@ -8,7 +8,9 @@ ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 
 add_library(mlsim STATIC
   mathu.c atmosphere.c aero.c wind.c dynamics.c step.c glide_trim.c
-  inifile.c aircraft.c scenario.c controls.c csv.c
+  inifile.c aircraft.c scenario.c controls.c control_spline.c optimize.c csv.c
   ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)
 target_include_directories(mlsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mlsim PUBLIC PkgConfig::GSL PkgConfig::INIH m)
+# optimize.c: NLopt (SLSQP) and threads for the finite-difference gradients
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET GLOBAL nlopt)
+target_link_libraries(mlsim PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT Threads::Threads m)

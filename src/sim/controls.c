@@ -6,6 +6,10 @@
 #include "inifile.h"
 
 void ml_control_table_free(ml_control_table *tab) {
+  if (tab->spline) {
+    ml_spline_law_free(tab->spline);
+    free(tab->spline);
+  }
   free(tab->t);
   free(tab->de);
   free(tab->da);
@@ -35,10 +39,39 @@ static int push(ml_control_table *tab, int *cap, const double row[4]) {
   return 1;
 }
 
+/* The node form of a spline law (control_spline.c): evaluated as that spline; the rows hold
+ * it sampled every 0.01 s for readers of the table. */
+static ml_status parse_spline_nodes(ml_control_table *tab, const char *text, const char *source,
+                                    ml_error *err) {
+  tab->spline = calloc(1, sizeof *tab->spline);
+  if (!tab->spline) return ml_fail(err, ML_ERUNTIME, "%s: out of memory", source);
+  ml_status st = ml_spline_law_parse(tab->spline, text, source, err);
+  if (st != ML_OK) {
+    free(tab->spline);
+    tab->spline = NULL;
+    return st;
+  }
+  const ml_spline_law *law = tab->spline;
+  double t0 = law->t[0], t1 = law->t[law->n - 1];
+  long n = lround((t1 - t0) / 0.01);
+  int cap = 0;
+  for (long i = 0; i <= n; i++) {
+    double t = i == n ? t1 : t0 + 0.01 * (double)i;
+    ml_controls c = ml_spline_law_at(law, t);
+    double row[4] = {t, c.de, c.da, c.dr};
+    if (!push(tab, &cap, row)) {
+      ml_control_table_free(tab);
+      return ml_fail(err, ML_ERUNTIME, "%s: out of memory", source);
+    }
+  }
+  return ML_OK;
+}
+
 ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const char *source,
                                  ml_error *err) {
   memset(tab, 0, sizeof *tab);
   int cap = 0, line = 0, header = 0;
+  if (ml_spline_law_is_node_file(text)) return parse_spline_nodes(tab, text, source, err);
   int col[4] = {-1, -1, -1, -1};
   int ncols = 0;
   const char *p = text;
@@ -135,6 +168,7 @@ ml_status ml_control_table_load(ml_control_table *tab, const char *path, ml_erro
 
 ml_controls ml_control_table_at(const void *law, double t) {
   const ml_control_table *tab = law;
+  if (tab->spline) return ml_spline_law_at(tab->spline, t);
   ml_controls c = {0, 0, 0};
   int n = tab->n;
   if (n == 0) return c;

@@ -1,0 +1,588 @@
+/* optimize.c: optimal manoeuvres (MODEL.md 9). Maximize h(T) over spline-node control laws,
+ * subject to the final conditions of the scenario's [goal] and to path constraints.
+ *
+ * Unknowns: the node values of de (and da, dr unless the goal keeps the vertical plane),
+ * scaled by the control limits to [-1, 1], which are the bounds. NLopt's SLSQP solves
+ *   max  h(T) - h(0)
+ *   s.t. final V - V_goal = 0 (m/s), beta, phi, psi, theta - goal = 0 (deg), p, q, r = 0 (deg/s)
+ *        max over each window of the samples of |alpha| - 25, |beta| - 15, |theta| - 60,
+ *        |phi| - 60 <= 0 (deg), samples every sample_s (0.05 s), windows of window_s (0.5 s).
+ * One flight gives the objective and all constraints; NLopt asks for them one after the
+ * other at the same point, so the values (and the Jacobian) are cached per point.
+ *
+ * Gradients: forward (or central) finite differences of the whole flight, one flight per
+ * unknown, shared among threads. The model is const and shared; each thread has its own law
+ * and state. The result does not depend on the number of threads.
+ *
+ * Poor local optima: with search on, the solver starts from several seeds (the trimmed
+ * glide, the warm start, and turns or S-turns flown by a simple heading-hold pilot), screens
+ * them with a short budget, and polishes the best feasible one; --restarts adds searches from
+ * deterministic perturbations of the best. */
+#include <math.h>
+#include <nlopt.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "microlift.h"
+
+enum { MAX_THREADS = 16, MAX_SEEDS = 48 };
+
+static const double k_r2d = 180.0 / M_PI;
+
+void ml_opt_defaults(ml_opt_options *o) {
+  memset(o, 0, sizeof *o);
+  o->nodes = 10;
+  o->threads = 2;
+  o->restarts = 0;
+  o->seed = 1;
+  o->max_evals = 400;
+  o->central = 0;
+  o->search = 1;
+  o->fd_step = 1e-6;
+  o->tol = 1e-7;
+  o->accept = 1e-4;
+  o->sample_s = 0.05;
+  o->window_s = 0.5;
+  o->alpha_max_deg = 25;
+  o->beta_max_deg = 15;
+  o->theta_max_deg = 60;
+  o->phi_max_deg = 60;
+  o->verbose = 0;
+}
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+ml_step_result ml_fly(const ml_model *m, const ml_control_source *src, ml_state *s,
+                      ml_fly_fn each, void *ud, ml_error *err) {
+  if (ml_state_init(m, s, err) != ML_OK) return ML_STEP_NONFINITE;
+  if (src && src->at) s->ctl = src->at(src->law, s->t);
+  if (each) each(m, s, ud);
+  long n_steps = lround(m->duration_s / m->step_s);
+  ml_step_result res = ML_STEP_OK;
+  for (long k = 1; k <= n_steps; k++) {
+    res = ml_step(m, s, src);
+    if (each) each(m, s, ud);
+    if (res != ML_STEP_OK) break;
+  }
+  return res;
+}
+
+/* ------------------------------------------------------------------ the problem */
+
+enum { PATH_ALPHA, PATH_BETA, PATH_THETA, PATH_PHI, PATH_N };
+
+typedef struct problem {
+  const ml_model *m;
+  const ml_opt_options *o;
+  ml_state s0;        /* the initial state */
+  double h0;
+  int n, nctl, nv;    /* nodes, controls optimized (1: de only, 3), unknowns */
+  double lim[3];      /* control limits, deg */
+  long n_steps;
+  int sample_every;   /* steps between path samples */
+  int n_win;          /* path windows */
+  int n_eq, eq_kind[ML_GOAL_N];
+  int n_path;         /* path quantities constrained (2 in the vertical plane) */
+  int path_kind[PATH_N];
+  double path_lim[PATH_N];
+  int n_ineq, n_out;  /* out = [gain, eq..., ineq...] */
+  int threads;
+  ml_spline_law law[MAX_THREADS];
+  /* the point last evaluated, its values and (if have_jac) Jacobian (n_out x nv) */
+  double *xc, *val, *jac, *scratch;
+  int have, have_jac;
+  long flights;
+  int failed;          /* a flight left the finite range */
+} problem;
+
+static void set_law(const problem *P, ml_spline_law *law, const double *x) {
+  for (int c = 0; c < 3; c++)
+    for (int k = 0; k < P->n; k++)
+      law->node[c][k] = c < P->nctl ? x[c * P->n + k] * P->lim[c] : 0.0;
+  ml_spline_law_update(law);
+}
+
+/* Fly with unknowns x on law; out[n_out]. Returns 0, or -1 if the flight failed. */
+static int fly_values(const problem *P, ml_spline_law *law, const double *x, double *out) {
+  const ml_model *m = P->m;
+  set_law(P, law, x);
+  ml_control_source src = {ml_spline_law_at, law};
+  ml_state s = P->s0;
+  s.ctl = ml_spline_law_at(law, s.t);
+  double *ineq = out + 1 + P->n_eq;
+  for (int i = 0; i < P->n_ineq; i++) ineq[i] = -INFINITY;
+  ml_derived d;
+  int bad = 0;
+  for (long k = 0; k <= P->n_steps; k++) {
+    if (k > 0 && ml_step(m, &s, &src) == ML_STEP_NONFINITE) {
+      bad = 1;
+      break;
+    }
+    if (k % P->sample_every != 0 && k != P->n_steps) continue;
+    ml_derive(m, &s, &d);
+    int w = (int)floor(s.t / P->o->window_s);
+    if (w >= P->n_win) w = P->n_win - 1;
+    if (w < 0) w = 0;
+    double q[PATH_N] = {d.alpha * k_r2d, d.beta * k_r2d, d.theta * k_r2d, d.phi * k_r2d};
+    for (int j = 0; j < P->n_path; j++) {
+      double e = fabs(q[P->path_kind[j]]) - P->path_lim[j];
+      double *slot = &ineq[w * P->n_path + j];
+      if (e > *slot) *slot = e;
+    }
+  }
+  if (bad) {
+    out[0] = -1e6;
+    for (int i = 1; i < P->n_out; i++) out[i] = 1e6;
+    return -1;
+  }
+  out[0] = d.h - P->h0;
+  const ml_goal *g = &m->goal;
+  double fin[ML_GOAL_N] = {d.V,           d.beta * k_r2d,        d.phi * k_r2d,
+                           d.psi * k_r2d, d.theta * k_r2d,       s.x.omega[0] * k_r2d,
+                           s.x.omega[1] * k_r2d, s.x.omega[2] * k_r2d};
+  for (int i = 0; i < P->n_eq; i++) out[1 + i] = fin[P->eq_kind[i]] - g->value[P->eq_kind[i]];
+  return 0;
+}
+
+typedef struct fd_job {
+  problem *P;
+  int tid;
+  const double *x;
+  double *xp, *vp, *vm;
+  int failed;
+} fd_job;
+
+static void *fd_worker(void *arg) {
+  fd_job *J = arg;
+  problem *P = J->P;
+  const ml_opt_options *o = P->o;
+  for (int j = J->tid; j < P->nv; j += P->threads) {
+    memcpy(J->xp, J->x, (size_t)P->nv * sizeof *J->xp);
+    double h = o->fd_step;
+    int central = o->central && J->x[j] + h <= 1.0 && J->x[j] - h >= -1.0;
+    double hp = J->x[j] + h <= 1.0 ? h : -h; /* stay inside the bounds */
+    J->xp[j] = J->x[j] + hp;
+    if (fly_values(P, &P->law[J->tid], J->xp, J->vp)) J->failed = 1;
+    if (central) {
+      J->xp[j] = J->x[j] - h;
+      if (fly_values(P, &P->law[J->tid], J->xp, J->vm)) J->failed = 1;
+      for (int i = 0; i < P->n_out; i++) P->jac[i * P->nv + j] = (J->vp[i] - J->vm[i]) / (2 * h);
+    } else {
+      for (int i = 0; i < P->n_out; i++)
+        P->jac[i * P->nv + j] = (J->vp[i] - P->val[i]) / hp;
+    }
+  }
+  return NULL;
+}
+
+/* Values (and the Jacobian if want_jac) at x, cached. */
+static void evaluate(problem *P, const double *x, int want_jac) {
+  size_t nb = (size_t)P->nv * sizeof *x;
+  int same = P->have && memcmp(x, P->xc, nb) == 0;
+  if (!same) {
+    memcpy(P->xc, x, nb);
+    P->have = 1;
+    P->have_jac = 0;
+    if (fly_values(P, &P->law[0], x, P->val)) P->failed = 1;
+    P->flights++;
+  }
+  if (!want_jac || P->have_jac) return;
+  fd_job jobs[MAX_THREADS];
+  pthread_t th[MAX_THREADS];
+  int started[MAX_THREADS] = {0};
+  size_t per = (size_t)P->nv + 2 * (size_t)P->n_out;
+  for (int t = 0; t < P->threads; t++) {
+    jobs[t] = (fd_job){P, t, P->xc, P->scratch + (size_t)t * per,
+                       P->scratch + (size_t)t * per + P->nv,
+                       P->scratch + (size_t)t * per + P->nv + P->n_out, 0};
+  }
+  for (int t = 1; t < P->threads; t++)
+    started[t] = pthread_create(&th[t], NULL, fd_worker, &jobs[t]) == 0;
+  fd_worker(&jobs[0]);
+  for (int t = 1; t < P->threads; t++) {
+    if (started[t]) pthread_join(th[t], NULL);
+    else fd_worker(&jobs[t]); /* no thread: do its share here */
+  }
+  for (int t = 0; t < P->threads; t++)
+    if (jobs[t].failed) P->failed = 1;
+  P->flights += (long)P->nv * (P->o->central ? 2 : 1);
+  P->have_jac = 1;
+}
+
+static double cb_objective(unsigned n, const double *x, double *grad, void *data) {
+  problem *P = data;
+  evaluate(P, x, grad != NULL);
+  if (grad) memcpy(grad, P->jac, n * sizeof *grad);
+  return P->val[0];
+}
+
+static void copy_rows(problem *P, int first, unsigned m, double *result, double *grad) {
+  memcpy(result, P->val + first, m * sizeof *result);
+  if (grad) memcpy(grad, P->jac + (size_t)first * P->nv, (size_t)m * P->nv * sizeof *grad);
+}
+
+static void cb_equality(unsigned m, double *result, unsigned n, const double *x, double *grad,
+                        void *data) {
+  (void)n;
+  problem *P = data;
+  evaluate(P, x, grad != NULL);
+  copy_rows(P, 1, m, result, grad);
+}
+
+static void cb_inequality(unsigned m, double *result, unsigned n, const double *x,
+                          double *grad, void *data) {
+  (void)n;
+  problem *P = data;
+  evaluate(P, x, grad != NULL);
+  copy_rows(P, 1 + P->n_eq, m, result, grad);
+}
+
+static void problem_free(problem *P) {
+  for (int t = 0; t < MAX_THREADS; t++) ml_spline_law_free(&P->law[t]);
+  free(P->xc);
+  free(P->val);
+  free(P->jac);
+  free(P->scratch);
+}
+
+static ml_status problem_init(problem *P, const ml_model *m, const ml_opt_options *o,
+                              ml_error *err) {
+  memset(P, 0, sizeof *P);
+  P->m = m;
+  P->o = o;
+  const ml_goal *g = &m->goal;
+  if (!g->present)
+    return ml_fail(err, ML_EINPUT, "%s: no [goal] section: optimize needs the final "
+                   "conditions and the objective (objective = max_altitude)", m->source);
+  if (o->nodes < 3 || o->nodes > ML_LAW_MAX_NODES)
+    return ml_fail(err, ML_EINPUT, "--nodes %d: expected 3 to %d", o->nodes, ML_LAW_MAX_NODES);
+  if (o->threads < 1 || o->threads > MAX_THREADS)
+    return ml_fail(err, ML_EINPUT, "--threads %d: expected 1 to %d", o->threads, MAX_THREADS);
+  if (!(o->sample_s > 0) || !(o->window_s >= o->sample_s))
+    return ml_fail(err, ML_EINPUT, "path sampling %g s, window %g s: expected 0 < sample <= "
+                   "window", o->sample_s, o->window_s);
+  ml_status st = ml_state_init(m, &P->s0, err);
+  if (st != ML_OK) return st;
+  P->h0 = -P->s0.x.r[2];
+  P->n = o->nodes;
+  P->nctl = g->vertical_plane ? 1 : 3;
+  P->nv = P->n * P->nctl;
+  P->lim[0] = m->ac.de_max_deg;
+  P->lim[1] = m->ac.da_max_deg;
+  P->lim[2] = m->ac.dr_max_deg;
+  P->n_steps = lround(m->duration_s / m->step_s);
+  P->sample_every = (int)fmax(1.0, floor(o->sample_s / m->step_s + 1e-9));
+  P->n_win = (int)ceil(m->duration_s / o->window_s - 1e-9);
+  if (P->n_win < 1) P->n_win = 1;
+  for (int k = 0; k < ML_GOAL_N; k++)
+    if (g->has[k]) P->eq_kind[P->n_eq++] = k;
+  const double lims[PATH_N] = {o->alpha_max_deg, o->beta_max_deg, o->theta_max_deg,
+                               o->phi_max_deg};
+  for (int j = 0; j < PATH_N; j++) {
+    if (g->vertical_plane && (j == PATH_BETA || j == PATH_PHI)) continue;
+    P->path_kind[P->n_path] = j;
+    P->path_lim[P->n_path] = lims[j];
+    P->n_path++;
+  }
+  P->n_ineq = P->n_win * P->n_path;
+  P->n_out = 1 + P->n_eq + P->n_ineq;
+  P->threads = o->threads;
+  for (int t = 0; t < P->threads; t++) {
+    st = ml_spline_law_init(&P->law[t], P->n, m->duration_s, P->lim, err);
+    if (st != ML_OK) {
+      problem_free(P);
+      return st;
+    }
+  }
+  P->xc = calloc((size_t)P->nv, sizeof *P->xc);
+  P->val = calloc((size_t)P->n_out, sizeof *P->val);
+  P->jac = calloc((size_t)P->n_out * (size_t)P->nv, sizeof *P->jac);
+  P->scratch = calloc((size_t)P->threads * ((size_t)P->nv + 2 * (size_t)P->n_out),
+                      sizeof *P->scratch);
+  if (!P->xc || !P->val || !P->jac || !P->scratch) {
+    problem_free(P);
+    return ml_fail(err, ML_ERUNTIME, "optimize: out of memory");
+  }
+  return ML_OK;
+}
+
+/* ------------------------------------------------------------------ a candidate */
+
+typedef struct candidate {
+  double x[3 * ML_LAW_MAX_NODES];
+  double gain, max_res, path_excess;
+  int code, valid;
+} candidate;
+
+/* Fill c's figures from a flight at c->x. */
+static void assess(problem *P, candidate *c) {
+  evaluate(P, c->x, 0);
+  c->gain = P->val[0];
+  c->max_res = 0;
+  for (int i = 0; i < P->n_eq; i++) c->max_res = fmax(c->max_res, fabs(P->val[1 + i]));
+  c->path_excess = -INFINITY;
+  for (int i = 0; i < P->n_ineq; i++) c->path_excess = fmax(c->path_excess, P->val[1 + P->n_eq + i]);
+  c->valid = 1;
+}
+
+static int feasible(const problem *P, const candidate *c) {
+  return c->valid && c->max_res <= P->o->accept && c->path_excess <= 1e3 * P->o->tol;
+}
+
+/* Infeasibility measure for ranking attempts that are not feasible. */
+static double infeasibility(const candidate *c) {
+  return c->max_res + fmax(0.0, c->path_excess);
+}
+
+/* Is a better than b? Feasible beats infeasible; then gain, or then infeasibility. */
+static int better(const problem *P, const candidate *a, const candidate *b) {
+  if (!b->valid) return a->valid;
+  if (!a->valid) return 0;
+  int fa = feasible(P, a), fb = feasible(P, b);
+  if (fa != fb) return fa;
+  if (fa) return a->gain > b->gain;
+  return infeasibility(a) < infeasibility(b);
+}
+
+/* One SLSQP search from c->x with a budget of objective evaluations; c is updated. */
+static void local_search(problem *P, candidate *c, int max_evals) {
+  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, (unsigned)P->nv);
+  if (!opt) {
+    c->code = NLOPT_OUT_OF_MEMORY;
+    assess(P, c);
+    return;
+  }
+  double lb[3 * ML_LAW_MAX_NODES], ub[3 * ML_LAW_MAX_NODES], tol[1 + ML_GOAL_N + 4096];
+  for (int i = 0; i < P->nv; i++) {
+    lb[i] = -1.0;
+    ub[i] = 1.0;
+    c->x[i] = fmin(1.0, fmax(-1.0, c->x[i]));
+  }
+  int ntol = P->n_eq > P->n_ineq ? P->n_eq : P->n_ineq;
+  for (int i = 0; i < ntol && i < (int)(sizeof tol / sizeof tol[0]); i++) tol[i] = P->o->tol;
+  nlopt_set_lower_bounds(opt, lb);
+  nlopt_set_upper_bounds(opt, ub);
+  nlopt_set_max_objective(opt, cb_objective, P);
+  if (P->n_eq) nlopt_add_equality_mconstraint(opt, (unsigned)P->n_eq, cb_equality, P, tol);
+  if (P->n_ineq)
+    nlopt_add_inequality_mconstraint(opt, (unsigned)P->n_ineq, cb_inequality, P, tol);
+  nlopt_set_ftol_abs(opt, 1e-9);
+  nlopt_set_xtol_rel(opt, 1e-9);
+  nlopt_set_maxeval(opt, max_evals);
+  double f = 0;
+  c->code = nlopt_optimize(opt, c->x, &f);
+  nlopt_destroy(opt);
+  assess(P, c);
+}
+
+/* ------------------------------------------------------------------ seeds */
+
+/* A heading-hold pilot flies the model with schedule psi_cmd(t) (deg) and holds the trimmed
+ * elevator plus pitch damping; its controls sampled at the nodes are a seed that turns. */
+typedef struct pilot_plan {
+  int n;          /* legs */
+  double t[4];    /* start of each leg, s */
+  double psi[4];  /* heading ordered on each leg, deg */
+} pilot_plan;
+
+static void pilot_seed(problem *P, const pilot_plan *plan, double *x) {
+  const ml_model *m = P->m;
+  ml_state s = P->s0;
+  double de0 = s.ctl.de;
+  int k_node = 0;
+  ml_derived d;
+  for (long k = 0; k <= P->n_steps && k_node < P->n; k++) {
+    ml_derive(m, &s, &d);
+    double psi_cmd = 0;
+    for (int i = 0; i < plan->n; i++)
+      if (s.t >= plan->t[i]) psi_cmd = plan->psi[i];
+    double phi_cmd = fmax(-45.0, fmin(45.0, 1.5 * (psi_cmd - d.psi * k_r2d)));
+    double p_dps = s.x.omega[0] * k_r2d, q_dps = s.x.omega[1] * k_r2d,
+           r_dps = s.x.omega[2] * k_r2d;
+    ml_controls c;
+    /* +da rolls left: roll right toward phi_cmd needs -da */
+    c.da = -(1.0 * (phi_cmd - d.phi * k_r2d) - 0.8 * p_dps);
+    /* +dr yaws left: cancel sideslip (beta > 0 is wind from the right: yaw right, -dr) */
+    c.dr = -2.0 * d.beta * k_r2d + 0.5 * r_dps * 0.0;
+    c.de = de0 + 0.3 * q_dps - 0.6 * (fabs(d.phi) * k_r2d) / 45.0 * 1.0;
+    c = ml_controls_clip(&m->ac, c);
+    while (k_node < P->n && P->law[0].t[k_node] <= s.t + 0.5 * m->step_s) {
+      double u[3] = {c.de, c.da, c.dr};
+      for (int j = 0; j < P->nctl; j++) x[j * P->n + k_node] = u[j] / P->lim[j];
+      k_node++;
+    }
+    s.ctl = c;
+    if (ml_step(m, &s, NULL) != ML_STEP_OK) break;
+  }
+  for (; k_node < P->n; k_node++)
+    for (int j = 0; j < P->nctl; j++) x[j * P->n + k_node] = x[j * P->n + k_node - 1];
+}
+
+static uint64_t rng_next(uint64_t *s) {
+  /* splitmix64: deterministic from the seed on every platform */
+  uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+static double rng_uniform(uint64_t *s) {
+  return (double)(rng_next(s) >> 11) * (1.0 / 9007199254740992.0) * 2.0 - 1.0;
+}
+
+/* The seeds: warm start, trimmed controls, and turns toward the goal heading. */
+static int make_seeds(problem *P, const ml_opt_result *warm, candidate *seeds) {
+  int ns = 0;
+  const ml_model *m = P->m;
+  if (warm && warm->n == P->n) {
+    memset(&seeds[ns], 0, sizeof seeds[ns]);
+    for (int c = 0; c < P->nctl; c++)
+      for (int k = 0; k < P->n; k++) seeds[ns].x[c * P->n + k] = warm->node[c][k] / P->lim[c];
+    ns++;
+  }
+  memset(&seeds[ns], 0, sizeof seeds[ns]);
+  for (int k = 0; k < P->n; k++) seeds[ns].x[k] = P->s0.ctl.de / P->lim[0];
+  ns++;
+  if (!P->o->search || P->nctl == 1) return ns;
+  const ml_goal *g = &m->goal;
+  double psi_goal = g->has[ML_GOAL_PSI] ? g->value[ML_GOAL_PSI] : 0.0;
+  double T = m->duration_s;
+  if (fabs(psi_goal) > 1.0) {
+    /* a turn to the goal heading, started at several times */
+    for (int i = 0; i < 4 && ns < MAX_SEEDS; i++) {
+      pilot_plan plan = {1, {T * (0.05 + 0.15 * i)}, {psi_goal}};
+      memset(&seeds[ns], 0, sizeof seeds[ns]);
+      pilot_seed(P, &plan, seeds[ns].x);
+      ns++;
+    }
+  }
+  /* S-turns: away to either side, then back to the goal heading */
+  static const double k_away[] = {45.0, -45.0};
+  for (int side = 0; side < 2; side++)
+    for (int i = 0; i < 2 && ns < MAX_SEEDS; i++) {
+      pilot_plan plan = {2, {0.0, T * (0.25 + 0.15 * i)}, {psi_goal + k_away[side], psi_goal}};
+      memset(&seeds[ns], 0, sizeof seeds[ns]);
+      pilot_seed(P, &plan, seeds[ns].x);
+      ns++;
+    }
+  (void)m;
+  return ns;
+}
+
+/* ------------------------------------------------------------------ the driver */
+
+ml_status ml_opt_law(const ml_model *m, const ml_opt_result *r, ml_spline_law *law,
+                     ml_error *err) {
+  double lim[3] = {m->ac.de_max_deg, m->ac.da_max_deg, m->ac.dr_max_deg};
+  ml_status st = ml_spline_law_init(law, r->n, m->duration_s, lim, err);
+  if (st != ML_OK) return st;
+  for (int c = 0; c < 3; c++)
+    for (int k = 0; k < r->n; k++) law->node[c][k] = r->node[c][k];
+  ml_spline_law_update(law);
+  return ML_OK;
+}
+
+static void say(const problem *P, const char *what, const candidate *c, double t0) {
+  if (!P->o->verbose) return;
+  fprintf(stderr, "  %-14s gain %+9.4f m  residual %.2e  path %+.2e deg  code %d  %ld flights"
+          "  %.2f s\n", what, c->gain, c->max_res, c->path_excess, c->code, P->flights,
+          now_s() - t0);
+}
+
+ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_result *warm,
+                      ml_opt_result *res, ml_error *err) {
+  double t0 = now_s();
+  memset(res, 0, sizeof *res);
+  problem P;
+  ml_status st = problem_init(&P, m, o, err);
+  if (st != ML_OK) return st;
+  candidate *seeds = calloc(MAX_SEEDS, sizeof *seeds);
+  candidate *best = calloc(1, sizeof *best), *trial = calloc(1, sizeof *trial);
+  if (!seeds || !best || !trial) {
+    free(seeds);
+    free(best);
+    free(trial);
+    problem_free(&P);
+    return ml_fail(err, ML_ERUNTIME, "optimize: out of memory");
+  }
+  int ns = make_seeds(&P, warm, seeds);
+  /* screening: a short search from every seed; then the best one polished */
+  int screen = ns > 1 ? (o->max_evals / 8 > 25 ? o->max_evals / 8 : 25) : o->max_evals;
+  for (int i = 0; i < ns; i++) {
+    local_search(&P, &seeds[i], screen);
+    say(&P, "seed", &seeds[i], t0);
+    if (better(&P, &seeds[i], best)) *best = seeds[i];
+  }
+  if (ns > 1) {
+    local_search(&P, best, o->max_evals);
+    say(&P, "polished", best, t0);
+  }
+  uint64_t rs = o->seed;
+  for (int r = 0; r < o->restarts; r++) {
+    *trial = *best;
+    for (int i = 0; i < P.nv; i++) trial->x[i] += 0.25 * rng_uniform(&rs);
+    local_search(&P, trial, o->max_evals);
+    say(&P, "restart", trial, t0);
+    if (better(&P, trial, best)) *best = *trial;
+  }
+
+  /* the result: the flight of the best point, as ml_fly (and `sim --controls`) flies it */
+  res->n = P.n;
+  for (int c = 0; c < 3; c++)
+    for (int k = 0; k < P.n; k++) res->node[c][k] = c < P.nctl ? best->x[c * P.n + k] * P.lim[c] : 0.0;
+  ml_spline_law law;
+  st = ml_opt_law(m, res, &law, err);
+  if (st == ML_OK) {
+    ml_control_source src = {ml_spline_law_at, &law};
+    ml_state s;
+    ml_derived d0, d;
+    ml_state_init(m, &s, err);
+    s.ctl = ml_spline_law_at(&law, 0.0);
+    ml_derive(m, &s, &d0);
+    ml_step_result sr = ml_fly(m, &src, &s, NULL, NULL, err);
+    ml_derive(m, &s, &d);
+    res->h0_m = d0.h;
+    res->hT_m = d.h;
+    res->gain_m = d.h - d0.h;
+    res->ht_gain_m = d.ht - d0.ht;
+    double fin[ML_GOAL_N] = {d.V,           d.beta * k_r2d,        d.phi * k_r2d,
+                             d.psi * k_r2d, d.theta * k_r2d,       s.x.omega[0] * k_r2d,
+                             s.x.omega[1] * k_r2d, s.x.omega[2] * k_r2d};
+    res->max_residual = 0;
+    for (int k = 0; k < ML_GOAL_N; k++) {
+      res->residual[k] = m->goal.has[k] ? fin[k] - m->goal.value[k] : 0.0;
+      res->max_residual = fmax(res->max_residual, fabs(res->residual[k]));
+    }
+    res->path_excess = best->path_excess;
+    res->nlopt_code = best->code;
+    int stopped_at_tol = best->code == NLOPT_SUCCESS || best->code == NLOPT_FTOL_REACHED ||
+                         best->code == NLOPT_XTOL_REACHED || best->code == NLOPT_ROUNDOFF_LIMITED;
+    res->converged = stopped_at_tol && feasible(&P, best) && sr == ML_STEP_OK &&
+                     res->max_residual <= o->accept;
+    res->evaluations = P.flights;
+    if (res->converged)
+      snprintf(res->message, sizeof res->message, "converged: final conditions met to %.1e, "
+               "path constraints held", res->max_residual);
+    else if (!feasible(&P, best))
+      snprintf(res->message, sizeof res->message, "not converged: no attempt met the final "
+               "conditions (best: residual %.3g, path excess %.3g deg); the goal may be "
+               "unreachable in %.3g s", res->max_residual, fmax(0.0, best->path_excess),
+               m->duration_s);
+    else
+      snprintf(res->message, sizeof res->message, "not converged: the solver stopped (NLopt "
+               "code %d) before its tolerances", best->code);
+    ml_spline_law_free(&law);
+  }
+  res->wall_s = now_s() - t0;
+  free(seeds);
+  free(best);
+  free(trial);
+  problem_free(&P);
+  return st;
+}
