@@ -188,6 +188,20 @@ static ml_status build(ml_model *m, mli_ini *ini, const char *source, ml_error *
   TRY(mli_ini_choice(ini, "scenario", "atmosphere", atmospheres, &atmo));
 
   ml_aircraft *ac = &m->ac;
+  /* one apparent-mass option at a time; an override (--set) replaces the file's choice */
+  static const char *const am_keys[] = {"M33_kg", "M33_over_m", "apparent_mass"};
+  int last_set = -1;
+  for (int i = 0; i < ini->n; i++)
+    for (int k = 0; k < 3; k++)
+      if (ini->e[i].line == 0 && strcmp(ini->e[i].section, "aircraft") == 0 &&
+          strcmp(ini->e[i].key, am_keys[k]) == 0)
+        last_set = i;
+  if (last_set >= 0)
+    for (int i = 0; i < ini->n; i++)
+      for (int k = 0; k < 3; k++)
+        if (i != last_set && strcmp(ini->e[i].section, "aircraft") == 0 &&
+            strcmp(ini->e[i].key, am_keys[k]) == 0)
+          snprintf(ini->e[i].section, sizeof ini->e[i].section, "aircraft-overridden");
   double M33 = 0, ratio = 0;
   int h1 = mli_ini_num(ini, "aircraft", "M33_kg", -0.99 * ac->mass_kg, 1e6, "kg", &M33);
   int h2 = mli_ini_num(ini, "aircraft", "M33_over_m", -0.99, 100, "(ratio)", &ratio);
@@ -275,6 +289,8 @@ static ml_status build(ml_model *m, mli_ini *ini, const char *source, ml_error *
     }
     TRY(mli_ini_bool(ini, "goal", "vertical_plane", &g->vertical_plane));
   }
+  for (int i = 0; i < ini->n; i++)
+    if (strcmp(ini->e[i].section, "aircraft-overridden") == 0) ini->e[i].used = 1;
   st = mli_ini_check_unused(ini);
   if (st != ML_OK) return st;
   return ml_model_finish(m, err);

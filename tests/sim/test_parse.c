@@ -115,6 +115,12 @@ TEST(set_overrides) {
   const char *unknown[] = {"initial.speed=3"};
   ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", unknown, 1, &err) == ML_EINPUT);
   ENSURE(strstr(err.msg, "--set initial.speed=3") && strstr(err.msg, "unknown key"));
+  /* an override replaces the file's apparent-mass option instead of conflicting with it */
+  char t[512];
+  snprintf(t, sizeof t, "%s[aircraft]\nM33_over_m = 1\n", k_ok);
+  const char *m0[] = {"aircraft.M33_kg=0"};
+  ENSURE(ml_model_parse(&g_m, t, "case.ini", m0, 1, &err) == ML_OK);
+  ENSURE(g_m.has_apparent_mass == 0);
   const char *malformed[] = {"V_mps=3"};
   ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", malformed, 1, &err) == ML_EINPUT);
   ENSURE(strstr(err.msg, "SECTION.KEY=VALUE") != NULL);
