@@ -5,6 +5,8 @@
 #include "app.h"
 
 static const app_command k_commands[] = {
+    {"fly", cmd_fly, "fly a scenario by keyboard in the terminal"},
+    {"replay", cmd_replay, "fly a scenario from a key script, headless"},
     {"sim", cmd_sim, "run a scenario headless with given control laws"},
     {"scenarios", cmd_scenarios, "list the built-in scenarios"},
     {"show", cmd_show, "print a scenario file"},
@@ -13,7 +15,7 @@ static const app_command k_commands[] = {
 static const int k_n_commands = (int)(sizeof k_commands / sizeof k_commands[0]);
 
 /* What bare `microlift` runs: the main job on the default scenario. */
-#define APP_DEFAULT_COMMAND "sim"
+#define APP_DEFAULT_COMMAND "fly"
 
 static void usage(FILE *f) {
   fprintf(f, "microlift %s: fly an ultralight sailplane through gusts, with microlift.\n\n"

@@ -1,0 +1,8 @@
+# The terminal front end: keymap, stick, key scripts, flight session, screen model,
+# instruments and layout (no curses), and the curses backend (curses.c, the only file that
+# includes curses) with the real-time loop.
+pkg_check_modules(NCURSES REQUIRED IMPORTED_TARGET ncursesw)
+add_library(mltui STATIC
+  keymap.c stick.c keyscript.c flight.c record.c screen.c draw.c curses.c loop.c)
+target_include_directories(mltui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mltui PUBLIC mlsim PRIVATE PkgConfig::NCURSES)

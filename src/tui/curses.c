@@ -1,0 +1,189 @@
+/* curses.c: the only file that talks to curses. It takes the terminal, turns keys into
+ * keymap names, renders the screen model, and gives the terminal back on every path: a
+ * normal close, an exit() anywhere (atexit), the terminating signals (SIGINT, SIGTERM,
+ * SIGHUP: the loop sees them and returns) and the fatal ones (SIGSEGV, SIGABRT, SIGFPE,
+ * SIGBUS: the handler restores the terminal, then the signal takes its default course). */
+#include <curses.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "tui.h"
+
+struct tui_term {
+  int open;
+  int colour;
+  int resized;
+  tui_screen *last; /* what the terminal shows now, to send only what changed */
+};
+
+/* A signal handler can reach nothing else: the one piece of process-wide state. */
+static volatile sig_atomic_t g_signal;
+static volatile sig_atomic_t g_curses_on;
+
+static void restore_terminal(void) {
+  if (g_curses_on) {
+    g_curses_on = 0;
+    endwin();
+  }
+}
+
+static void on_terminate(int sig) { g_signal = sig; }
+
+static void on_fatal(int sig) {
+  restore_terminal(); /* not async-signal-safe, but the process is going down anyway */
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+static void install_handlers(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sigemptyset(&sa.sa_mask);
+  sa.sa_handler = on_terminate; /* no SA_RESTART: the wait for a key returns at once */
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGHUP, &sa, NULL);
+  sa.sa_handler = on_fatal;
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGSEGV, &sa, NULL);
+  sigaction(SIGABRT, &sa, NULL);
+  sigaction(SIGFPE, &sa, NULL);
+  sigaction(SIGBUS, &sa, NULL);
+}
+
+static const short k_pairs[TUI_R_COUNT][2] = {
+    /* foreground, background (-1: the terminal's default) */
+    [TUI_R_NORMAL] = {-1, -1},          [TUI_R_LABEL] = {COLOR_CYAN, -1},
+    [TUI_R_VALUE] = {-1, -1},           [TUI_R_UNIT] = {-1, -1},
+    [TUI_R_TITLE] = {COLOR_YELLOW, -1}, [TUI_R_FRAME] = {COLOR_BLUE, -1},
+    [TUI_R_GOOD] = {COLOR_GREEN, -1},   [TUI_R_BAD] = {COLOR_RED, -1},
+    [TUI_R_WARN] = {COLOR_YELLOW, -1},  [TUI_R_ALERT] = {COLOR_WHITE, COLOR_RED},
+    [TUI_R_SKY] = {COLOR_WHITE, COLOR_BLUE}, [TUI_R_GROUND] = {COLOR_BLACK, COLOR_YELLOW},
+    [TUI_R_AIRCRAFT] = {COLOR_YELLOW, COLOR_BLACK}, [TUI_R_TRACK] = {COLOR_WHITE, -1},
+    [TUI_R_GHOST] = {COLOR_MAGENTA, -1}, [TUI_R_LIFT1] = {COLOR_GREEN, -1},
+    [TUI_R_LIFT2] = {COLOR_BLACK, COLOR_GREEN}, [TUI_R_LIFT3] = {COLOR_BLACK, COLOR_YELLOW},
+    [TUI_R_SINK1] = {COLOR_BLUE, -1},   [TUI_R_HILITE] = {-1, -1},
+};
+
+static chtype attr_of(const tui_term *t, uint8_t a) {
+  int role = a & TUI_ROLE_MASK;
+  chtype c = (a & TUI_BOLD) ? A_BOLD : A_NORMAL;
+  if (role == TUI_R_HILITE) c |= A_REVERSE;
+  if (role == TUI_R_UNIT) c |= A_DIM;
+  if (t->colour && role > 0 && role < TUI_R_COUNT && role != TUI_R_HILITE)
+    c |= COLOR_PAIR(role);
+  else if (!t->colour && role == TUI_R_ALERT)
+    c |= A_REVERSE;
+  return c;
+}
+
+tui_term *tui_term_open(ml_error *err) {
+  if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+    ml_fail(err, ML_EINPUT, "standard input and output must be a terminal (for a flight without "
+                            "one, use microlift replay SCENARIO --keys FILE)");
+    return NULL;
+  }
+  tui_term *t = calloc(1, sizeof *t);
+  if (t) t->last = malloc(sizeof *t->last);
+  if (!t || !t->last) {
+    if (t) free(t);
+    ml_fail(err, ML_ERUNTIME, "out of memory");
+    return NULL;
+  }
+  if (!initscr()) {
+    free(t->last);
+    free(t);
+    ml_fail(err, ML_ERUNTIME, "cannot start curses (is TERM set?)");
+    return NULL;
+  }
+  g_curses_on = 1;
+  atexit(restore_terminal);
+  install_handlers();
+  cbreak();
+  noecho();
+  nonl();
+  keypad(stdscr, TRUE);
+  set_escdelay(25);
+  curs_set(0);
+  if (has_colors() && start_color() == OK) {
+    use_default_colors();
+    t->colour = 1;
+    for (short i = 1; i < TUI_R_COUNT; i++) init_pair(i, k_pairs[i][0], k_pairs[i][1]);
+  }
+  t->open = 1;
+  t->last->w = t->last->h = 0;
+  return t;
+}
+
+void tui_term_close(tui_term *t) {
+  if (!t) return;
+  restore_terminal();
+  t->open = 0;
+  free(t->last);
+  free(t);
+}
+
+void tui_term_size(tui_term *t, int *w, int *h) {
+  (void)t;
+  *w = COLS;
+  *h = LINES;
+}
+
+int tui_term_signal(const tui_term *t) {
+  (void)t;
+  return (int)g_signal;
+}
+
+int tui_term_key(tui_term *t, int timeout_ms, char name[16]) {
+  if (g_signal) return -1;
+  wtimeout(stdscr, timeout_ms < 0 ? 0 : timeout_ms);
+  int c = wgetch(stdscr);
+  if (g_signal) return -1;
+  if (c == ERR) return 0;
+  name[0] = '\0';
+  switch (c) {
+  case KEY_UP: strcpy(name, "Up"); break;
+  case KEY_DOWN: strcpy(name, "Down"); break;
+  case KEY_LEFT: strcpy(name, "Left"); break;
+  case KEY_RIGHT: strcpy(name, "Right"); break;
+  case ' ': strcpy(name, "Space"); break;
+  case '\n': case '\r': case KEY_ENTER: strcpy(name, "Enter"); break;
+  case 27: strcpy(name, "Esc"); break;
+  case KEY_RESIZE: t->resized = 1; break;
+  default:
+    if (c > 32 && c < 127) {
+      name[0] = (char)c;
+      name[1] = '\0';
+    }
+  }
+  return 1;
+}
+
+void tui_term_present(tui_term *t, const tui_screen *sc) {
+  tui_screen *last = t->last;
+  if (t->resized || last->w != sc->w || last->h != sc->h) {
+    t->resized = 0;
+    clearok(curscr, TRUE);
+    werase(stdscr);
+    last->w = sc->w;
+    last->h = sc->h;
+    for (int y = 0; y < sc->h; y++)
+      for (int x = 0; x < sc->w; x++) last->cell[y][x] = (tui_cell){0, 0xff};
+  }
+  for (int y = 0; y < sc->h && y < LINES; y++)
+    for (int x = 0; x < sc->w && x < COLS; x++) {
+      tui_cell c = sc->cell[y][x];
+      if (c.ch == last->cell[y][x].ch && c.attr == last->cell[y][x].attr) continue;
+      last->cell[y][x] = c;
+      /* the bottom-right cell: addch would scroll; insert it instead */
+      if (y == LINES - 1 && x == COLS - 1) {
+        mvwinsch(stdscr, y, x, (chtype)(unsigned char)c.ch | attr_of(t, c.attr));
+      } else {
+        mvwaddch(stdscr, y, x, (chtype)(unsigned char)c.ch | attr_of(t, c.attr));
+      }
+    }
+  wnoutrefresh(stdscr);
+  doupdate();
+}

@@ -1,0 +1,680 @@
+/* draw.c: instruments and layout. Each instrument is an update/draw pair (after htop's
+ * meters): update reads the flight and computes what the instrument shows into the view;
+ * draw puts the view into a rectangle of the screen model. Nothing here writes the flight. */
+#include <math.h>
+#include <string.h>
+
+#include "tui.h"
+
+#define R2D (180.0 / M_PI)
+
+typedef struct tui_rect {
+  int x, y, w, h;
+} tui_rect;
+
+/* What the instruments show, computed by the update functions. */
+typedef struct tui_view {
+  const tui_flight *f;
+  const ml_derived *d;
+  double V, h, vario, te, netto, ht, alpha_deg, beta_deg, LD, nz, turn_dps;
+  double phi_deg, theta_deg, psi_deg;
+  double U, dUdx, dUdy, G_x, G_y, Fm, Fm_pct, CLm, beta_star_deg, ht_ml, ht_app, ht_drag;
+  double ht_moment;
+  ml_controls ctl;
+  double lim[3]; /* |deflection| limits */
+  int warn_table, warn_limit[3], warn_ground;
+  double ground_s; /* seconds to the ground at the present sink rate, or -1 */
+} tui_view;
+
+typedef struct tui_instrument {
+  const char *name;
+  void (*update)(tui_view *v, const tui_flight *f);
+  void (*draw)(const tui_view *v, tui_screen *sc, tui_rect r);
+} tui_instrument;
+
+/* ------------------------------------------------------------------ helpers */
+
+static double clampd(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
+
+static int iround(double v) { return (int)lround(v); }
+
+/* A horizontal bar of width w (odd) centred on zero: value in [-full, full]. */
+static void bar(tui_screen *sc, int x, int y, int w, double value, double full, uint8_t pos,
+                uint8_t neg) {
+  int c = w / 2;
+  int n = isfinite(value) ? iround(clampd(value / full, -1, 1) * c) : 0;
+  tui_screen_put(sc, x - 1, y, '[', TUI_R_FRAME);
+  for (int i = 0; i < w; i++) {
+    int k = i - c;
+    char ch = k == 0 ? '|' : '.';
+    uint8_t a = TUI_R_UNIT;
+    if ((n > 0 && k > 0 && k <= n) || (n < 0 && k < 0 && k >= n)) {
+      ch = '=';
+      a = n > 0 ? pos : neg;
+    }
+    tui_screen_put(sc, x + i, y, ch, a);
+  }
+  tui_screen_put(sc, x + w, y, ']', TUI_R_FRAME);
+}
+
+static uint8_t sign_role(double v, double dead) {
+  return v > dead ? TUI_R_GOOD : v < -dead ? TUI_R_BAD : TUI_R_VALUE;
+}
+
+/* label value unit on one line */
+static void readout_w(tui_screen *sc, int x, int y, int w, int lw, const char *label,
+                      const char *value, uint8_t vattr, const char *unit) {
+  tui_screen_text(sc, x, y, lw, TUI_R_LABEL, label);
+  int n = tui_screen_text(sc, x + lw, y, w - lw, vattr | TUI_BOLD, value);
+  tui_screen_text(sc, x + lw + n + 1, y, w - lw - n - 1, TUI_R_UNIT, unit);
+}
+
+static void readout(tui_screen *sc, int x, int y, int w, const char *label, const char *value,
+                    uint8_t vattr, const char *unit) {
+  readout_w(sc, x, y, w, 7, label, value, vattr, unit);
+}
+
+/* the microlift panel's labels are a character longer */
+static void readout8(tui_screen *sc, int x, int y, int w, const char *label, const char *value,
+                     uint8_t vattr, const char *unit) {
+  readout_w(sc, x, y, w, 8, label, value, vattr, unit);
+}
+
+static void fmt(char *buf, size_t n, const char *f, double v) {
+  if (isfinite(v))
+    snprintf(buf, n, f, v);
+  else
+    snprintf(buf, n, "--");
+}
+
+/* ------------------------------------------------------------------ update: the numbers */
+
+static void upd_flight(tui_view *v, const tui_flight *f) {
+  const ml_derived *d = &f->d;
+  v->V = d->V;
+  v->h = d->h;
+  v->vario = d->vario;
+  v->te = d->te_vario;
+  v->netto = d->netto;
+  v->ht = d->ht;
+  v->alpha_deg = d->alpha * R2D;
+  v->beta_deg = d->beta * R2D;
+  v->LD = d->LD;
+  v->nz = d->nz;
+  /* turn rate: heading rate from the Euler-angle rates (MODEL.md 2) */
+  double sF = sin(d->phi), cF = cos(d->phi), cT = cos(d->theta);
+  v->turn_dps = fabs(cT) > 1e-6
+                    ? (f->s.x.omega[1] * sF + f->s.x.omega[2] * cF) / cT * R2D
+                    : 0.0;
+  v->phi_deg = d->phi * R2D;
+  v->theta_deg = d->theta * R2D;
+  v->psi_deg = fmod(fmod(d->psi * R2D, 360.0) + 360.0, 360.0);
+}
+
+static void upd_microlift(tui_view *v, const tui_flight *f) {
+  const ml_derived *d = &f->d;
+  v->U = d->updraft;
+  v->dUdx = d->dUdx;
+  v->dUdy = d->dUdy;
+  /* the reduced gradient G as an updraft gradient (G is d w / d x in NED: updraft = -w_z) */
+  v->G_x = -f->s.x.G[2][0];
+  v->G_y = -f->s.x.G[2][1];
+  v->Fm = d->Fm_N;
+  v->Fm_pct = 100.0 * d->Fm_N / (f->model->ac.mass_kg * ML_G0);
+  v->CLm = d->CLm;
+  v->beta_star_deg = d->beta_star * R2D;
+  v->ht_ml = d->ht_gain[1];
+  v->ht_app = d->ht_gain[2];
+  v->ht_drag = d->ht_gain[0];
+  v->ht_moment = d->ht_gain[3];
+}
+
+static void upd_controls(tui_view *v, const tui_flight *f) {
+  const ml_aircraft *ac = &f->model->ac;
+  v->ctl = f->s.ctl;
+  v->lim[0] = ac->de_max_deg;
+  v->lim[1] = ac->da_max_deg;
+  v->lim[2] = ac->dr_max_deg;
+  double c[3] = {v->ctl.de, v->ctl.da, v->ctl.dr};
+  for (int i = 0; i < 3; i++) v->warn_limit[i] = fabs(c[i]) >= v->lim[i] - 1e-9;
+}
+
+static void upd_warnings(tui_view *v, const tui_flight *f) {
+  const ml_derived *d = &f->d;
+  v->warn_table = d->out_of_table || f->s.out_of_table;
+  v->ground_s = d->sink > 0.05 ? d->h / d->sink : -1;
+  v->warn_ground = d->h < 60.0 || (v->ground_s >= 0 && v->ground_s < 10.0);
+}
+
+/* ------------------------------------------------------------------ draw: flight panel */
+
+/* Attitude indicator: the horizon seen from the cockpit, 5 deg of pitch a row, 2.5 deg a
+ * column (a character is about twice as tall as wide). */
+static void draw_attitude(const tui_view *v, tui_screen *sc, tui_rect r) {
+  tui_screen_box(sc, r.x, r.y, r.w, r.h, "ATTITUDE");
+  int iw = r.w - 2, ih = r.h - 3; /* last inner row: the numbers */
+  double sF = sin(v->phi_deg / R2D), cF = cos(v->phi_deg / R2D);
+  const double deg_row = 5.0, deg_col = 2.5;
+  double cx = (iw - 1) / 2.0, cy = (ih - 1) / 2.0;
+  for (int j = 0; j < ih; j++)
+    for (int i = 0; i < iw; i++) {
+      double X = (i - cx) * deg_col, Y = (cy - j) * deg_row;
+      /* elevation of this line of sight above the horizon, deg */
+      double e = Y * cF - X * sF + v->theta_deg;
+      char ch = e > 0 ? ' ' : '.';
+      uint8_t a = e > 0 ? TUI_R_SKY : TUI_R_GROUND;
+      tui_screen_put(sc, r.x + 1 + i, r.y + 1 + j, ch, a);
+    }
+  /* the horizon line: in each column, the row where the elevation is zero */
+  if (fabs(cF) > 0.5) {
+    double slope = -deg_col * sF / (deg_row * cF); /* rows down per column to the right */
+    char ch = fabs(slope) < 0.25 ? '-' : slope < 0 ? '/' : '\\';
+    for (int i = 0; i < iw; i++) {
+      double X = (i - cx) * deg_col;
+      int j = iround(cy + (v->theta_deg - X * sF) / (deg_row * cF));
+      if (j >= 0 && j < ih) tui_screen_put(sc, r.x + 1 + i, r.y + 1 + j, ch, TUI_R_GROUND | TUI_BOLD);
+    }
+  }
+  /* the aircraft symbol, fixed in the middle */
+  int mx = r.x + 1 + iround(cx), my = r.y + 1 + iround(cy);
+  tui_screen_text(sc, mx - 5, my, 4, TUI_R_AIRCRAFT | TUI_BOLD, "====");
+  tui_screen_text(sc, mx - 1, my, 3, TUI_R_AIRCRAFT | TUI_BOLD, "-o-");
+  tui_screen_text(sc, mx + 2, my, 4, TUI_R_AIRCRAFT | TUI_BOLD, "====");
+  /* bank marks every 10 deg, and pitch */
+  double bank = v->phi_deg;
+  char buf[40];
+  snprintf(buf, sizeof buf, "pitch %+5.1f  bank %3.0f%c", v->theta_deg, fabs(bank),
+           fabs(bank) < 0.5 ? ' ' : bank > 0 ? 'R' : 'L');
+  tui_screen_fill(sc, r.x + 1, r.y + r.h - 2, iw, 1, ' ', TUI_R_NORMAL);
+  tui_screen_text(sc, r.x + 1, r.y + r.h - 2, iw, TUI_R_VALUE, buf);
+}
+
+static const char *compass_label(int deg) {
+  switch (deg) {
+  case 0: return "N";
+  case 90: return "E";
+  case 180: return "S";
+  case 270: return "W";
+  case 30: return "3";
+  case 60: return "6";
+  case 120: return "12";
+  case 150: return "15";
+  case 210: return "21";
+  case 240: return "24";
+  case 300: return "30";
+  case 330: return "33";
+  default: return NULL;
+  }
+}
+
+/* Heading tape: 5 deg a column, labels every 30 deg, and the heading in figures. */
+static void draw_heading(const tui_view *v, tui_screen *sc, tui_rect r) {
+  int c = r.w / 2;
+  double psi = v->psi_deg;
+  for (int i = 0; i < r.w; i++) {
+    double hd = psi + (i - c) * 5.0;
+    int h5 = (int)lround(hd / 5.0) * 5;
+    int hn = ((h5 % 360) + 360) % 360;
+    char ch = hn % 10 == 0 ? '.' : ' ';
+    tui_screen_put(sc, r.x + i, r.y, ch, TUI_R_UNIT);
+  }
+  for (int i = 0; i < r.w; i++) {
+    double hd = psi + (i - c) * 5.0;
+    int h5 = (int)lround(hd / 5.0) * 5;
+    int hn = ((h5 % 360) + 360) % 360;
+    const char *lab = compass_label(hn);
+    if (lab && fabs(hd - h5) < 2.5) tui_screen_text(sc, r.x + i, r.y, r.w - i, TUI_R_VALUE, lab);
+  }
+  char buf[32];
+  snprintf(buf, sizeof buf, "HDG %03d", (int)lround(psi) % 360);
+  tui_screen_fill(sc, r.x, r.y + 1, r.w, 1, ' ', TUI_R_NORMAL);
+  tui_screen_put(sc, r.x + c, r.y + 1, '^', TUI_R_AIRCRAFT | TUI_BOLD);
+  tui_screen_text(sc, r.x, r.y + 1, c - 1, TUI_R_LABEL, "heading");
+  tui_screen_text(sc, r.x + c + 2, r.y + 1, r.w - c - 2, TUI_R_VALUE | TUI_BOLD, buf);
+}
+
+/* Slip (beta) and turn rate on scales of +-10 deg and +-10 deg/s. */
+static void draw_slip_turn(const tui_view *v, tui_screen *sc, tui_rect r) {
+  char buf[32];
+  int bw = 11;
+  tui_screen_text(sc, r.x, r.y, 6, TUI_R_LABEL, "slip");
+  int c = bw / 2;
+  int b = iround(clampd(v->beta_deg / 2.0, -c, c));
+  tui_screen_put(sc, r.x + 5, r.y, '(', TUI_R_FRAME);
+  for (int i = 0; i < bw; i++)
+    tui_screen_put(sc, r.x + 6 + i, r.y, i - c == b ? 'o' : (i - c == -1 || i - c == 1) ? '|' : ' ',
+                   i - c == b ? TUI_R_VALUE | TUI_BOLD : TUI_R_FRAME);
+  tui_screen_put(sc, r.x + 6 + bw, r.y, ')', TUI_R_FRAME);
+  fmt(buf, sizeof buf, "%+5.1f", v->beta_deg);
+  tui_screen_text(sc, r.x + 8 + bw, r.y, r.w - 8 - bw, TUI_R_VALUE, buf);
+  tui_screen_text(sc, r.x, r.y + 1, 6, TUI_R_LABEL, "turn");
+  bar(sc, r.x + 6, r.y + 1, bw, v->turn_dps, 10.0, TUI_R_VALUE, TUI_R_VALUE);
+  fmt(buf, sizeof buf, "%+5.1f", v->turn_dps);
+  tui_screen_text(sc, r.x + 8 + bw, r.y + 1, r.w - 8 - bw, TUI_R_VALUE, buf);
+  tui_screen_text(sc, r.x + 14 + bw, r.y + 1, r.w - 14 - bw, TUI_R_UNIT, "d/s");
+}
+
+static void draw_numbers(const tui_view *v, tui_screen *sc, tui_rect r) {
+  char b1[32], b2[32];
+  int y = r.y;
+  fmt(b1, sizeof b1, "%5.1f", v->V);
+  fmt(b2, sizeof b2, "m/s %3.0f km/h", v->V * 3.6);
+  readout(sc, r.x, y++, r.w, "speed", b1, TUI_R_VALUE, b2);
+  fmt(b1, sizeof b1, "%5.0f", v->h);
+  readout(sc, r.x, y++, r.w, "alt", b1, TUI_R_VALUE, "m");
+  fmt(b1, sizeof b1, "%+5.2f", v->vario);
+  readout(sc, r.x, y, r.w, "vario", b1, sign_role(v->vario, 0.1), "");
+  bar(sc, r.x + 14, y++, 9, v->vario, 4.0, TUI_R_GOOD, TUI_R_BAD);
+  fmt(b1, sizeof b1, "%+5.2f", v->te);
+  readout(sc, r.x, y, r.w, "TE", b1, sign_role(v->te, 0.1), "");
+  bar(sc, r.x + 14, y++, 9, v->te, 4.0, TUI_R_GOOD, TUI_R_BAD);
+  fmt(b1, sizeof b1, "%+5.2f", v->netto);
+  readout(sc, r.x, y, r.w, "netto", b1, sign_role(v->netto, 0.1), "");
+  bar(sc, r.x + 14, y++, 9, v->netto, 4.0, TUI_R_GOOD, TUI_R_BAD);
+  fmt(b1, sizeof b1, "%5.1f", v->ht);
+  readout(sc, r.x, y++, r.w, "h_t", b1, TUI_R_VALUE, "m energy ht");
+  fmt(b1, sizeof b1, "%5.1f", v->alpha_deg);
+  fmt(b2, sizeof b2, "deg  L/D %.0f", v->LD);
+  readout(sc, r.x, y++, r.w, "alpha", b1, TUI_R_VALUE, b2);
+  fmt(b1, sizeof b1, "%5.2f", v->nz);
+  readout(sc, r.x, y++, r.w, "load", b1, (v->nz > 3 || v->nz < 0) ? TUI_R_WARN : TUI_R_VALUE,
+          "g");
+}
+
+/* ------------------------------------------------------------------ microlift panel */
+
+static void draw_microlift(const tui_view *v, tui_screen *sc, tui_rect r) {
+  tui_screen_box(sc, r.x, r.y, r.w, r.h, "MICROLIFT");
+  int x = r.x + 1, w = r.w - 2, y = r.y + 1;
+  char b1[40], b2[40];
+  fmt(b1, sizeof b1, "%+5.2f", v->U);
+  readout8(sc, x, y++, w, "updraft", b1, sign_role(v->U, 0.05), "m/s at c.g.");
+  snprintf(b1, sizeof b1, "%+6.3f %+6.3f", v->dUdx, v->dUdy);
+  readout8(sc, x, y++, w, "dU/dxy", b1, TUI_R_VALUE, "1/s");
+  snprintf(b1, sizeof b1, "%+6.3f %+6.3f", v->G_x, v->G_y);
+  readout8(sc, x, y++, w, "G", b1, TUI_R_VALUE, "1/s");
+  fmt(b1, sizeof b1, "%5.1f", v->Fm);
+  fmt(b2, sizeof b2, "N %4.1f%%W", v->Fm_pct);
+  readout8(sc, x, y++, w, "F_m", b1, TUI_R_VALUE, b2);
+  fmt(b1, sizeof b1, "%+6.3f", v->CLm);
+  readout8(sc, x, y, w, "C_Lm", b1, sign_role(v->CLm, 0.002), "");
+  bar(sc, x + 15, y++, 9, v->CLm, 0.2, TUI_R_GOOD, TUI_R_BAD);
+  snprintf(b1, sizeof b1, "%+5.1f", v->beta_star_deg);
+  snprintf(b2, sizeof b2, "beta %+5.1f", v->beta_deg);
+  readout8(sc, x, y++, w, "beta*", b1, TUI_R_VALUE, b2);
+  fmt(b1, sizeof b1, "%+6.2f", v->ht_ml);
+  readout8(sc, x, y++, w, "ML gain", b1, sign_role(v->ht_ml, 0.005), "m h_t");
+  snprintf(b1, sizeof b1, "%+6.2f", v->ht_app);
+  readout8(sc, x, y++, w, "appar.", b1, TUI_R_VALUE, "m app.mass");
+  snprintf(b1, sizeof b1, "%+6.1f", v->ht_drag);
+  readout8(sc, x, y++, w, "drag", b1, TUI_R_VALUE, "m h_t");
+}
+
+static void draw_controls(const tui_view *v, tui_screen *sc, tui_rect r) {
+  tui_screen_box(sc, r.x, r.y, r.w, r.h, "CONTROLS");
+  int x = r.x + 1, w = r.w - 2, y = r.y + 1;
+  const char *names[3] = {"elev", "ail", "rudder"};
+  /* bars in the pilot's sense: pull, stick right, right pedal to the right */
+  const tui_stick *stk = &v->f->stick;
+  double pilot[3] = {stk->pull, stk->right, stk->pedal};
+  double surf[3] = {v->ctl.de, v->ctl.da, v->ctl.dr};
+  for (int i = 0; i < 3; i++) {
+    char b[24];
+    snprintf(b, sizeof b, "%+5.1f", surf[i]);
+    tui_screen_text(sc, x, y, 7, TUI_R_LABEL, names[i]);
+    tui_screen_text(sc, x + 7, y, 6, (v->warn_limit[i] ? TUI_R_ALERT : TUI_R_VALUE) | TUI_BOLD, b);
+    bar(sc, x + 14, y++, 9, pilot[i], v->lim[i], TUI_R_VALUE, TUI_R_VALUE);
+  }
+  const tui_stick *st = &v->f->stick;
+  char b[48];
+  snprintf(b, sizeof b, "%+5.1f", st->de_trim);
+  readout(sc, x, y++, w, "trim", b, TUI_R_VALUE, "deg trimmed");
+  tui_screen_text(sc, x, y++, w, TUI_R_UNIT, "bars: pull, right >");
+  (void)w;
+}
+
+/* ------------------------------------------------------------------ map and side view */
+
+static double updraft_at(const ml_model *m, double x, double y, double h) {
+  double r[3] = {x, y, -h}, w[3] = {0, 0, 0}, g[3][3] = {{0}};
+  for (int i = 0; i < m->n_wind; i++) ml_wind_field_add(&m->wind[i], r, w, g);
+  return -w[2];
+}
+
+static char heading_char(double psi_deg) {
+  static const char k[8] = {'^', '/', '>', '\\', 'v', '/', '<', '\\'};
+  int i = ((int)lround(psi_deg / 45.0) % 8 + 8) % 8;
+  return k[i];
+}
+
+typedef struct map_frame {
+  double x0, y0;    /* NED at the centre cell */
+  double mpr, mpc;  /* metres per row (north) and per column (east) */
+  int cx, cy;       /* centre cell, inner coordinates */
+} map_frame;
+
+static int map_cell(const map_frame *mf, double x, double y, int *i, int *j) {
+  *j = mf->cy - iround((x - mf->x0) / mf->mpr);
+  *i = mf->cx + iround((y - mf->y0) / mf->mpc);
+  return 1;
+}
+
+static void draw_map_track(const tui_track *tr, const map_frame *mf, tui_screen *sc, tui_rect in,
+                           char ch, uint8_t attr) {
+  for (int k = 0; k < tr->n; k++) {
+    int i, j;
+    map_cell(mf, tr->x[k], tr->y[k], &i, &j);
+    if (i >= 0 && j >= 0 && i < in.w && j < in.h) tui_screen_put(sc, in.x + i, in.y + j, ch, attr);
+  }
+}
+
+static void draw_map(const tui_view *v, tui_screen *sc, tui_rect r) {
+  const tui_flight *f = v->f;
+  char title[48];
+  double mpr = 10.0 * ldexp(1.0, f->map_zoom);
+  snprintf(title, sizeof title, "MAP  N up  %g m/row", mpr);
+  tui_screen_box(sc, r.x, r.y, r.w, r.h, title);
+  tui_rect in = {r.x + 1, r.y + 1, r.w - 2, r.h - 2};
+  map_frame mf = {.mpr = mpr, .mpc = mpr / 2, .cx = in.w / 2, .cy = in.h / 2};
+  /* the centre snapped to the grid, so the field does not shimmer as the aircraft moves */
+  /* looking ahead: the aircraft sits back from the centre, against its heading */
+  double ps = v->psi_deg / R2D;
+  double ax = f->s.x.r[0] + 0.35 * cos(ps) * mf.cy * mf.mpr;
+  double ay = f->s.x.r[1] + 0.35 * sin(ps) * mf.cx * mf.mpc;
+  mf.x0 = round(ax / mf.mpr) * mf.mpr;
+  mf.y0 = round(ay / mf.mpc) * mf.mpc;
+  for (int j = 0; j < in.h; j++)
+    for (int i = 0; i < in.w; i++) {
+      double xn = mf.x0 + (mf.cy - j) * mf.mpr, ye = mf.y0 + (i - mf.cx) * mf.mpc;
+      /* strongest updraft over three samples along north, where the bands vary */
+      double u = 0;
+      for (int k = -1; k <= 1; k++) {
+        double uk = updraft_at(f->model, xn + k * mf.mpr / 3, ye, v->h);
+        if (fabs(uk) > fabs(u)) u = uk;
+      }
+      char ch = ' ';
+      uint8_t a = TUI_R_NORMAL;
+      if (u >= 3.0) ch = '#', a = TUI_R_LIFT3;
+      else if (u >= 1.5) ch = '+', a = TUI_R_LIFT2;
+      else if (u >= 0.5) ch = ':', a = TUI_R_LIFT1;
+      else if (u >= 0.1) ch = '.', a = TUI_R_LIFT1;
+      else if (u <= -0.5) ch = '-', a = TUI_R_SINK1;
+      tui_screen_put(sc, in.x + i, in.y + j, ch, a);
+    }
+  if (f->ghost.loaded && f->ghost.visible && strcmp(f->ghost.scenario, f->model->name) == 0) {
+    draw_map_track(&f->ghost.track, &mf, sc, in, 'o', TUI_R_GHOST);
+    int i, j;
+    map_cell(&mf, f->ghost.s.x.r[0], f->ghost.s.x.r[1], &i, &j);
+    if (i >= 0 && j >= 0 && i < in.w && j < in.h)
+      tui_screen_put(sc, in.x + i, in.y + j, 'G', TUI_R_GHOST | TUI_BOLD);
+  }
+  draw_map_track(&f->track, &mf, sc, in, '*', TUI_R_TRACK);
+  int i, j;
+  map_cell(&mf, f->s.x.r[0], f->s.x.r[1], &i, &j);
+  if (i >= 0 && j >= 0 && i < in.w && j < in.h)
+    tui_screen_put(sc, in.x + i, in.y + j, heading_char(v->psi_deg), TUI_R_AIRCRAFT | TUI_BOLD);
+  char pos[48];
+  snprintf(pos, sizeof pos, " x %.0f y %.0f m ", f->s.x.r[0], f->s.x.r[1]);
+  tui_screen_text(sc, r.x + 2, r.y + r.h - 1, r.w - 4, TUI_R_UNIT, pos);
+  if (r.w >= 44) tui_screen_text(sc, r.x + r.w - 16, r.y + r.h - 1, 14, TUI_R_UNIT, " #+:. updraft ");
+}
+
+static void draw_side(const tui_view *v, tui_screen *sc, tui_rect r) {
+  const tui_flight *f = v->f;
+  tui_screen_box(sc, r.x, r.y, r.w, r.h, "SIDE VIEW  altitude");
+  tui_rect in = {r.x + 1, r.y + 1, r.w - 2, r.h - 2};
+  const tui_track *tr = &f->track;
+  const tui_track *gt = (f->ghost.loaded && f->ghost.visible &&
+                         strcmp(f->ghost.scenario, f->model->name) == 0) ? &f->ghost.track : NULL;
+  double hmin = v->h, hmax = v->h, smax = fmax(tr->dist, 200.0);
+  for (int k = 0; k < tr->n; k++) hmin = fmin(hmin, tr->h[k]), hmax = fmax(hmax, tr->h[k]);
+  if (gt) {
+    for (int k = 0; k < gt->n; k++) hmin = fmin(hmin, gt->h[k]), hmax = fmax(hmax, gt->h[k]);
+    smax = fmax(smax, gt->dist);
+  }
+  if (hmax - hmin < 10) {
+    double mid = 0.5 * (hmax + hmin);
+    hmin = mid - 5;
+    hmax = mid + 5;
+  }
+  int lw = 5; /* altitude labels on the left */
+  int pw = in.w - lw;
+  for (int pass = 0; pass < 2; pass++) {
+    const tui_track *t = pass == 0 ? gt : tr;
+    if (!t) continue;
+    for (int k = 0; k < t->n; k++) {
+      int i = iround(t->s[k] / smax * (pw - 1));
+      int j = iround((hmax - t->h[k]) / (hmax - hmin) * (in.h - 1));
+      if (i >= 0 && i < pw && j >= 0 && j < in.h)
+        tui_screen_put(sc, in.x + lw + i, in.y + j, pass == 0 ? 'o' : '*',
+                       pass == 0 ? TUI_R_GHOST : TUI_R_TRACK);
+    }
+  }
+  int i = iround(tr->dist / smax * (pw - 1));
+  int j = iround((hmax - v->h) / (hmax - hmin) * (in.h - 1));
+  tui_screen_put(sc, in.x + lw + i, in.y + j, '>', TUI_R_AIRCRAFT | TUI_BOLD);
+  tui_screen_printf(sc, in.x, in.y, lw, TUI_R_UNIT, "%4.0f", hmax);
+  tui_screen_printf(sc, in.x, in.y + in.h - 1, lw, TUI_R_UNIT, "%4.0f", hmin);
+  tui_screen_printf(sc, r.x + r.w - 14, r.y + r.h - 1, 13, TUI_R_UNIT, " %.0f m flown ",
+                    tr->dist);
+}
+
+/* ------------------------------------------------------------------ status and warnings */
+
+static void draw_status(const tui_view *v, tui_screen *sc, tui_rect r) {
+  const tui_flight *f = v->f;
+  tui_screen_fill(sc, r.x, r.y, r.w, 1, ' ', TUI_R_HILITE);
+  char scale[16];
+  double ts = tui_flight_time_scale(f);
+  if (ts >= 1)
+    snprintf(scale, sizeof scale, "x%g", ts);
+  else
+    snprintf(scale, sizeof scale, "x1/%g", 1 / ts);
+  char buf[256];
+  int n = snprintf(buf, sizeof buf, " microlift  %s  t %6.*f / %.0f s  %s", f->model->name,
+                   f->paused ? 3 : 1, f->s.t, f->model->duration_s, scale);
+  if (f->paused) n += snprintf(buf + n, sizeof buf - (size_t)n, "  PAUSED");
+  (void)n;
+  tui_screen_text(sc, r.x, r.y, r.w, TUI_R_HILITE | TUI_BOLD, buf);
+  int x = (int)strlen(buf);
+  if (f->recording) tui_screen_text(sc, x + 2, r.y, r.w - x - 2, TUI_R_ALERT | TUI_BOLD, " REC ");
+  const char *right = "h help  q quit ";
+  tui_screen_text(sc, r.x + r.w - (int)strlen(right), r.y, -1, TUI_R_HILITE, right);
+}
+
+static void draw_warnings(const tui_view *v, tui_screen *sc, tui_rect r) {
+  int x = r.x;
+  char buf[64];
+  static const char *const names[3] = {"ELEVATOR", "AILERON", "RUDDER"};
+  if (v->warn_table) x += 1 + tui_screen_text(sc, x, r.y, r.w - x, TUI_R_ALERT | TUI_BOLD,
+                                              "!OUTSIDE AERO DATA");
+  for (int i = 0; i < 3; i++)
+    if (v->warn_limit[i]) {
+      snprintf(buf, sizeof buf, "!%s AT LIMIT", names[i]);
+      x += 1 + tui_screen_text(sc, x, r.y, r.x + r.w - x, TUI_R_WARN | TUI_BOLD, buf);
+    }
+  if (v->warn_ground) {
+    if (v->ground_s >= 0)
+      snprintf(buf, sizeof buf, "!GROUND %.0f m, %.0f s", v->h, v->ground_s);
+    else
+      snprintf(buf, sizeof buf, "!GROUND %.0f m", v->h);
+    x += 1 + tui_screen_text(sc, x, r.y, r.x + r.w - x, TUI_R_ALERT | TUI_BOLD, buf);
+  }
+  const tui_flight *f = v->f;
+  if (f->message[0] && f->s.t - f->message_t <= 4.0 && f->s.t >= f->message_t)
+    tui_screen_text(sc, x + 1, r.y, r.x + r.w - x - 1, TUI_R_TITLE, f->message);
+}
+
+static void draw_hints(const tui_view *v, tui_screen *sc, tui_rect r) {
+  (void)v;
+  tui_screen_text(sc, r.x, r.y, r.w, TUI_R_UNIT,
+                  " arrows stick  z/x pedals  c centre  t trim  Space pause  +/- time  r restart");
+}
+
+/* ------------------------------------------------------------------ the instruments */
+
+enum { I_STATUS, I_ATTITUDE, I_HEADING, I_SLIP, I_NUMBERS, I_MICROLIFT, I_CONTROLS, I_MAP, I_SIDE,
+       I_WARN, I_HINTS, I_COUNT };
+
+static const tui_instrument k_instruments[I_COUNT] = {
+    [I_STATUS] = {"status", NULL, draw_status},
+    [I_ATTITUDE] = {"attitude", upd_flight, draw_attitude},
+    [I_HEADING] = {"heading", NULL, draw_heading},
+    [I_SLIP] = {"slip and turn", NULL, draw_slip_turn},
+    [I_NUMBERS] = {"flight numbers", NULL, draw_numbers},
+    [I_MICROLIFT] = {"microlift", upd_microlift, draw_microlift},
+    [I_CONTROLS] = {"controls", upd_controls, draw_controls},
+    [I_MAP] = {"map", NULL, draw_map},
+    [I_SIDE] = {"side view", NULL, draw_side},
+    [I_WARN] = {"warnings", upd_warnings, draw_warnings},
+    [I_HINTS] = {"hints", NULL, draw_hints},
+};
+
+/* Where each instrument goes: fixed-width side columns, the map takes what is left. */
+static void layout(int w, int h, tui_rect rect[I_COUNT]) {
+  int aw = 27, cw = 27, bw = w - aw - cw;
+  /* status line on top; at 24 lines the warnings take the last line, taller screens have
+   * a line of key hints below the warnings */
+  int bottom = h == TUI_MIN_H ? h - 2 : h - 3; /* last row of the panels */
+  int side_h = h >= 34 ? 10 : 7;
+  rect[I_STATUS] = (tui_rect){0, 0, w, 1};
+  rect[I_ATTITUDE] = (tui_rect){0, 1, aw, 10};
+  rect[I_HEADING] = (tui_rect){1, 11, aw - 2, 2};
+  rect[I_SLIP] = (tui_rect){1, 13, aw - 2, 2};
+  rect[I_NUMBERS] = (tui_rect){1, 15, aw - 2, 8};
+  rect[I_MICROLIFT] = (tui_rect){w - cw, 1, cw, 11};
+  rect[I_CONTROLS] = (tui_rect){w - cw, 12, cw, 7};
+  rect[I_MAP] = (tui_rect){aw, 1, bw, bottom - side_h};
+  rect[I_SIDE] = (tui_rect){aw, bottom - side_h + 1, bw, side_h};
+  rect[I_WARN] = (tui_rect){1, h == TUI_MIN_H ? h - 1 : h - 2, w - 1, 1};
+  rect[I_HINTS] = (tui_rect){0, h - 1, w, 1};
+}
+
+/* ------------------------------------------------------------------ overlays */
+
+static void draw_help(tui_screen *sc) {
+  int w = 78, h = 19;
+  int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
+  tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
+  tui_screen_box(sc, x, y, w, h, "HELP  (h, ? or Esc closes; time is held)");
+  const tui_keybinding *km = tui_keymap();
+  /* one line per action, keys that share it together */
+  int row = 0;
+  for (int i = 0; km[i].key; i++) {
+    int first = 1;
+    for (int k = 0; k < i; k++)
+      if (km[k].action == km[i].action) first = 0;
+    if (!first) continue;
+    char keys[32] = "";
+    for (int k = i; km[k].key; k++)
+      if (km[k].action == km[i].action) {
+        if (keys[0]) strncat(keys, " ", sizeof keys - strlen(keys) - 1);
+        strncat(keys, km[k].key, sizeof keys - strlen(keys) - 1);
+      }
+    int col = row % 2, line = row / 2;
+    int cx = x + 2 + col * 38, cy = y + 1 + line;
+    tui_screen_text(sc, cx, cy, 7, TUI_R_VALUE | TUI_BOLD, keys);
+    tui_screen_text(sc, cx + 8, cy, 29, TUI_R_LABEL, km[i].help);
+    row++;
+  }
+  int ly = y + 2 + (row + 1) / 2;
+  static const char *const notes[] = {
+      "The stick: a press moves it a step, holding the key repeats; let go and it",
+      "returns slowly to centre (elevator to trim). Trim holds the present elevator.",
+      "Technique: fly slowly, cross the gust bands square on; where the gradient runs",
+      "along the span, sideslip towards beta* (MICROLIFT panel). Netto = air mass.",
+  };
+  for (int i = 0; i < 4 && ly + i < y + h - 1; i++)
+    tui_screen_text(sc, x + 2, ly + i, w - 4, TUI_R_UNIT, notes[i]);
+}
+
+static void draw_chooser(const tui_flight *f, tui_screen *sc) {
+  const char *const *names = ml_builtin_scenario_names();
+  int n = 0;
+  while (names[n]) n++;
+  int w = 60, h = n + 5;
+  int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
+  tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
+  tui_screen_box(sc, x, y, w, h, "SCENARIOS  (Up/Down, Enter flies, Esc)");
+  for (int i = 0; i < n; i++) {
+    uint8_t a = i == f->chooser_sel ? TUI_R_HILITE | TUI_BOLD : TUI_R_VALUE;
+    tui_screen_fill(sc, x + 2, y + 1 + i, w - 4, 1, ' ', i == f->chooser_sel ? TUI_R_HILITE : 0);
+    tui_screen_printf(sc, x + 2, y + 1 + i, w - 4, a, "%s %s", i == f->chooser_sel ? ">" : " ",
+                      names[i]);
+  }
+  tui_screen_text(sc, x + 2, y + h - 3, w - 4, TUI_R_UNIT,
+                  "the flight restarts on the scenario you choose");
+}
+
+static void draw_result(const tui_flight *f, tui_screen *sc) {
+  const ml_derived *d = &f->d, *d0 = &f->d0;
+  int w = 70, h = 14;
+  int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
+  tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
+  const char *why = f->ended == TUI_END_GROUND     ? "GROUND CONTACT"
+                    : f->ended == TUI_END_NONFINITE ? "SIMULATION DIVERGED"
+                                                    : "END OF SCENARIO";
+  char title[64];
+  snprintf(title, sizeof title, "FLIGHT OVER: %s at t = %.1f s", why, f->s.t);
+  tui_screen_box(sc, x, y, w, h, title);
+  int cx = x + 2, cy = y + 1;
+  double dh = d->h - d0->h, dht = d->ht - d0->ht;
+  tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_VALUE, "altitude     %7.1f -> %7.1f m   gained %+7.1f m",
+                    d0->h, d->h, dh);
+  tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_VALUE, "energy h_t   %7.1f -> %7.1f m   gained %+7.1f m",
+                    d0->ht, d->ht, dht);
+  /* what a hands-off glide in still air would have lost over the same time */
+  double sink0 = ml_still_air_sink(f->model, d0->V, d0->h);
+  double score = isfinite(sink0) ? dht + sink0 * f->s.t : NAN;
+  tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_LABEL, "h_t from microlift %+.2f m, other apparent-mass terms %+.2f m",
+                    d->ht_gain[1], d->ht_gain[2]);
+  tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_LABEL, "max C_Lm %+.3f   max F_m %.0f N   distance %.0f m",
+                    f->max_clm, f->max_fm, f->track.dist);
+  cy++;
+  if (isfinite(score))
+    tui_screen_printf(sc, cx, cy++, w - 4, sign_role(score, 0.05) | TUI_BOLD,
+                      "SCORE %+.1f m: h_t gained against a still-air glide (sink %.2f m/s)", score,
+                      sink0);
+  const tui_ghost *g = &f->ghost;
+  if (g->loaded && strcmp(g->scenario, f->model->name) == 0) {
+    double ght = g->d.ht - g->ht0;
+    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_GHOST, "ghost (control law): gained %+.1f m h_t, %+.1f m alt",
+                      ght, g->d.h - g->h0);
+    tui_screen_printf(sc, cx, cy++, w - 4, sign_role(dht - ght, 0.05) | TUI_BOLD,
+                      "you against the ghost: %+.1f m of h_t", dht - ght);
+  } else {
+    tui_screen_text(sc, cx, cy++, w - 4, TUI_R_UNIT,
+                    "(fly --ghost FILE to compare with an optimal manoeuvre)");
+  }
+  tui_screen_text(sc, cx, y + h - 2, w - 4, TUI_R_TITLE, "r fly again   o other scenario   q quit");
+}
+
+static void draw_too_small(tui_screen *sc, int w, int h) {
+  char buf[96];
+  snprintf(buf, sizeof buf, "Terminal too small: %dx%d.", w, h);
+  int y = sc->h / 2 - 1;
+  tui_screen_text(sc, 1, y, sc->w - 2, TUI_R_ALERT | TUI_BOLD, buf);
+  snprintf(buf, sizeof buf, "microlift needs %dx%d; enlarge it.", TUI_MIN_W, TUI_MIN_H);
+  tui_screen_text(sc, 1, y + 1, sc->w - 2, TUI_R_VALUE, buf);
+  tui_screen_text(sc, 1, y + 2, sc->w - 2, TUI_R_UNIT, "q quits");
+}
+
+void tui_draw(const tui_flight *f, tui_screen *sc, int w, int h) {
+  tui_screen_clear(sc, w, h);
+  if (w < TUI_MIN_W || h < TUI_MIN_H) {
+    draw_too_small(sc, w, h);
+    return;
+  }
+  tui_view v = {.f = f, .d = &f->d};
+  for (int i = 0; i < I_COUNT; i++)
+    if (k_instruments[i].update) k_instruments[i].update(&v, f);
+  tui_rect rect[I_COUNT];
+  layout(sc->w, sc->h, rect);
+  for (int i = 0; i < I_COUNT; i++) {
+    if (i == I_HINTS && sc->h == TUI_MIN_H) continue; /* 24 lines: warnings take the last */
+    k_instruments[i].draw(&v, sc, rect[i]);
+  }
+  if (f->ended) draw_result(f, sc);
+  if (f->chooser) draw_chooser(f, sc);
+  if (f->help) draw_help(sc);
+}

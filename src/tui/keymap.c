@@ -1,0 +1,61 @@
+/* keymap.c: the key-to-action table, shared by the keyboard and key scripts. */
+#include <string.h>
+
+#include "tui.h"
+
+/* One row per key; several keys may share an action. The help overlay and the README list
+ * this table as it is, so a key that is here is a key that works. */
+static const tui_keybinding k_keymap[] = {
+    {"Down", TUI_ACT_PULL, "pull: nose up (1 deg a press)"},
+    {"Up", TUI_ACT_PUSH, "push: nose down"},
+    {"Left", TUI_ACT_ROLL_LEFT, "stick left: roll left (2 deg)"},
+    {"Right", TUI_ACT_ROLL_RIGHT, "stick right: roll right"},
+    {"z", TUI_ACT_YAW_LEFT, "left pedal: yaw left (2.5 deg)"},
+    {"x", TUI_ACT_YAW_RIGHT, "right pedal: yaw right"},
+    {"c", TUI_ACT_CENTRE, "centre stick and pedals"},
+    {"t", TUI_ACT_TRIM, "trim: hold present elevator"},
+    {"Space", TUI_ACT_PAUSE, "pause / resume"},
+    {"n", TUI_ACT_STEP, "one 5 ms step while paused"},
+    {"+", TUI_ACT_FASTER, "time scale x2 (up to 8x)"},
+    {"=", TUI_ACT_FASTER, "time scale x2 (up to 8x)"},
+    {"-", TUI_ACT_SLOWER, "time scale /2 (down to 1/4x)"},
+    {"r", TUI_ACT_RESTART, "restart the scenario"},
+    {"o", TUI_ACT_CHOOSER, "choose a scenario"},
+    {"R", TUI_ACT_RECORD, "recording on/off (CSV, PNG)"},
+    {"]", TUI_ACT_ZOOM_IN, "map: zoom in"},
+    {"[", TUI_ACT_ZOOM_OUT, "map: zoom out"},
+    {"g", TUI_ACT_GHOST, "ghost track: show/hide"},
+    {"h", TUI_ACT_HELP, "help on/off"},
+    {"?", TUI_ACT_HELP, "help on/off"},
+    {"Enter", TUI_ACT_SELECT, "chooser: fly the selection"},
+    {"Esc", TUI_ACT_BACK, "close help or chooser"},
+    {"q", TUI_ACT_QUIT, "quit"},
+    {NULL, TUI_ACT_NONE, NULL},
+};
+
+static const char *const k_action_names[TUI_ACT_COUNT] = {
+    [TUI_ACT_NONE] = "none",          [TUI_ACT_PULL] = "pull",
+    [TUI_ACT_PUSH] = "push",          [TUI_ACT_ROLL_LEFT] = "stick left",
+    [TUI_ACT_ROLL_RIGHT] = "stick right", [TUI_ACT_YAW_LEFT] = "left pedal",
+    [TUI_ACT_YAW_RIGHT] = "right pedal",  [TUI_ACT_CENTRE] = "centre",
+    [TUI_ACT_TRIM] = "trim",          [TUI_ACT_PAUSE] = "pause",
+    [TUI_ACT_STEP] = "step",          [TUI_ACT_FASTER] = "faster",
+    [TUI_ACT_SLOWER] = "slower",      [TUI_ACT_RESTART] = "restart",
+    [TUI_ACT_CHOOSER] = "scenarios",  [TUI_ACT_RECORD] = "record",
+    [TUI_ACT_ZOOM_IN] = "zoom in",    [TUI_ACT_ZOOM_OUT] = "zoom out",
+    [TUI_ACT_GHOST] = "ghost",        [TUI_ACT_HELP] = "help",
+    [TUI_ACT_SELECT] = "select",      [TUI_ACT_BACK] = "back",
+    [TUI_ACT_QUIT] = "quit",
+};
+
+const tui_keybinding *tui_keymap(void) { return k_keymap; }
+
+tui_action tui_key_action(const char *key) {
+  for (const tui_keybinding *b = k_keymap; b->key; b++)
+    if (strcmp(b->key, key) == 0) return b->action;
+  return TUI_ACT_NONE;
+}
+
+const char *tui_action_name(tui_action a) {
+  return (a >= 0 && a < TUI_ACT_COUNT && k_action_names[a]) ? k_action_names[a] : "?";
+}

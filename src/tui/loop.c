@@ -1,0 +1,64 @@
+/* loop.c: the real-time loop. The simulation runs on its fixed step whatever the wall clock
+ * does: wall time, scaled by the time scale, fills an accumulator that is emptied in whole
+ * steps; a frame is drawn about frame_hz times a second; keys are taken between steps. */
+#include <math.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "tui.h"
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int tui_run(tui_flight *f, tui_term *term, double frame_hz) {
+  tui_screen *sc = malloc(sizeof *sc);
+  if (!sc) return 1;
+  int rc = tui_flight_begin(f);
+  const double frame = 1.0 / frame_hz;
+  double last = now_s(), next_frame = last, acc = 0;
+  int quit = 0, w = 0, h = 0;
+  while (!rc && !quit) {
+    /* draw, then wait for keys until the next frame is due */
+    tui_term_size(term, &w, &h);
+    tui_draw(f, sc, w, h);
+    tui_term_present(term, sc);
+    next_frame += frame;
+    for (;;) {
+      double wait = next_frame - now_s();
+      if (wait <= 0) break;
+      char key[16];
+      int k = tui_term_key(term, (int)ceil(wait * 1000.0), key);
+      if (k < 0) {
+        rc = 128 + tui_term_signal(term);
+        break;
+      }
+      if (k == 0) break;
+      if (tui_flight_key(f, key) & TUI_QUIT) {
+        quit = 1;
+        break;
+      }
+      if ((rc = f->obs_status)) break;
+    }
+    double t = now_s();
+    if (next_frame < t - frame) next_frame = t; /* late: do not try to catch up frames */
+    double elapsed = fmin(t - last, 0.25);      /* a stall (suspend, debugger) drops time */
+    last = t;
+    if (rc || quit) break;
+    int visible = w >= TUI_MIN_W && h >= TUI_MIN_H;
+    if (!tui_flight_running(f) || !visible) {
+      acc = 0;
+      continue;
+    }
+    acc += elapsed * tui_flight_time_scale(f);
+    while (acc >= f->model->step_s && tui_flight_running(f) && !rc) {
+      rc = tui_flight_step(f);
+      acc -= f->model->step_s;
+    }
+  }
+  tui_flight_finish(f);
+  free(sc);
+  return rc;
+}

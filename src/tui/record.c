@@ -1,0 +1,100 @@
+/* record.c: the CSV recorder, an observer of the flight. Rows go to a temporary file that is
+ * renamed into place when the flight ends, so an interrupted run never leaves a half file. */
+#include <errno.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "tui.h"
+
+void tui_recorder_init(tui_recorder *r, const char *path, const char *dir, long every_steps) {
+  memset(r, 0, sizeof *r);
+  r->path = path;
+  r->dir = dir ? dir : ".";
+  r->every_steps = every_steps > 0 ? every_steps : 1;
+}
+
+/* The file name of flight n: path, then path with -n before the extension; or the first
+ * free microlift-SCENARIO-N.csv in dir. */
+static void target_name(const tui_recorder *r, const tui_flight *f, char *out, size_t size) {
+  if (r->path) {
+    if (f->flight_no == 1) {
+      snprintf(out, size, "%s", r->path);
+      return;
+    }
+    const char *dot = strrchr(r->path, '.'), *slash = strrchr(r->path, '/');
+    if (!dot || (slash && dot < slash)) dot = r->path + strlen(r->path);
+    snprintf(out, size, "%.*s-%d%s", (int)(dot - r->path), r->path, f->flight_no, dot);
+    return;
+  }
+  for (int n = 1; n < 100000; n++) {
+    snprintf(out, size, "%s/microlift-%s-%d.csv", r->dir, f->model->name, n);
+    if (access(out, F_OK) != 0) return;
+  }
+}
+
+static int open_file(tui_recorder *r, const tui_flight *f) {
+  target_name(r, f, r->final, sizeof r->final);
+  snprintf(r->tmp, sizeof r->tmp, "%s.tmp.%ld", r->final, (long)getpid());
+  r->f = fopen(r->tmp, "w");
+  if (!r->f) {
+    ml_fail(&r->err, ML_EINPUT, "%s: cannot write: %s", r->final, strerror(errno));
+    r->failed = 1;
+    return 2;
+  }
+  ml_csv_header(r->f);
+  r->rows = 0;
+  return 0;
+}
+
+static int write_row(tui_recorder *r, const tui_flight *f) {
+  if (!r->f) {
+    int rc = open_file(r, f);
+    if (rc) return rc;
+  }
+  ml_csv_row(r->f, f->model, &f->s, &f->d);
+  r->rows++;
+  if (ferror(r->f)) {
+    ml_fail(&r->err, ML_ERUNTIME, "%s: write failed (disk full?)", r->final);
+    r->failed = 1;
+    return 1;
+  }
+  return 0;
+}
+
+int tui_recorder_close(tui_recorder *r) {
+  if (!r->f) return r->failed;
+  int bad = ferror(r->f) != 0;
+  if (fclose(r->f) != 0) bad = 1;
+  r->f = NULL;
+  if (bad || rename(r->tmp, r->final) != 0) {
+    if (!r->failed) ml_fail(&r->err, ML_ERUNTIME, "%s: cannot write: %s", r->final, strerror(errno));
+    remove(r->tmp);
+    r->failed = 1;
+    return 1;
+  }
+  snprintf(r->last_written, sizeof r->last_written, "%s", r->final);
+  return 0;
+}
+
+static int rec_start(void *ctx, const tui_flight *f) {
+  tui_recorder *r = ctx;
+  tui_recorder_close(r);
+  return f->recording ? write_row(r, f) : 0;
+}
+
+static int rec_step(void *ctx, const tui_flight *f) {
+  tui_recorder *r = ctx;
+  if (!f->recording) return 0;
+  if (f->s.steps % r->every_steps == 0 || f->ended) return write_row(r, f);
+  return 0;
+}
+
+static void rec_end(void *ctx, const tui_flight *f) {
+  (void)f;
+  tui_recorder_close(ctx);
+}
+
+tui_observer tui_recorder_observer(tui_recorder *r) {
+  tui_observer o = {.ctx = r, .on_start = rec_start, .on_step = rec_step, .on_end = rec_end};
+  return o;
+}

@@ -1,0 +1,88 @@
+/* stick.c: stick and pedals for a terminal, which sends key presses and repeats but no
+ * key-up events. A press moves the control by a step and holds it for hold_s of simulated
+ * time; the terminal's key repeat (every 30-50 ms) keeps renewing that while a key is down.
+ * Once the hold has lapsed the control returns towards centre at a slow rate, as a stick
+ * let go returns to its trimmed position. All timing is simulated time (replays). */
+#include <math.h>
+
+#include "tui.h"
+
+tui_stick_params tui_stick_default_params(void) {
+  tui_stick_params p = {
+      .de_step_deg = 1.0,
+      .da_step_deg = 2.0,
+      .dr_step_deg = 2.5,
+      .hold_s = 0.6,
+      .de_return_dps = 4.0,
+      .da_return_dps = 10.0,
+      .dr_return_dps = 12.0,
+  };
+  return p;
+}
+
+void tui_stick_reset(tui_stick *st, const ml_aircraft *ac, double de_trim) {
+  tui_stick_params p = tui_stick_default_params();
+  *st = (tui_stick){.par = p};
+  st->de_trim = fmax(-ac->de_max_deg, fmin(ac->de_max_deg, de_trim));
+  for (int i = 0; i < 3; i++) st->held_until[i] = -INFINITY;
+}
+
+static double clampd(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
+
+void tui_stick_press(tui_stick *st, const ml_aircraft *ac, tui_action a, double t) {
+  const tui_stick_params *p = &st->par;
+  /* pull range: de = de_trim - pull within [-de_max, de_max] */
+  double pull_max = st->de_trim + ac->de_max_deg, pull_min = st->de_trim - ac->de_max_deg;
+  switch (a) {
+  case TUI_ACT_PULL:
+  case TUI_ACT_PUSH:
+    st->pull = clampd(st->pull + (a == TUI_ACT_PULL ? p->de_step_deg : -p->de_step_deg),
+                      pull_min, pull_max);
+    st->held_until[0] = t + p->hold_s;
+    break;
+  case TUI_ACT_ROLL_LEFT:
+  case TUI_ACT_ROLL_RIGHT:
+    st->right = clampd(st->right + (a == TUI_ACT_ROLL_RIGHT ? p->da_step_deg : -p->da_step_deg),
+                       -ac->da_max_deg, ac->da_max_deg);
+    st->held_until[1] = t + p->hold_s;
+    break;
+  case TUI_ACT_YAW_LEFT:
+  case TUI_ACT_YAW_RIGHT:
+    st->pedal = clampd(st->pedal + (a == TUI_ACT_YAW_RIGHT ? p->dr_step_deg : -p->dr_step_deg),
+                       -ac->dr_max_deg, ac->dr_max_deg);
+    st->held_until[2] = t + p->hold_s;
+    break;
+  default:
+    break;
+  }
+}
+
+void tui_stick_centre(tui_stick *st) {
+  st->pull = st->right = st->pedal = 0;
+  for (int i = 0; i < 3; i++) st->held_until[i] = -INFINITY;
+}
+
+void tui_stick_trim(tui_stick *st, const ml_aircraft *ac) {
+  st->de_trim = clampd(st->de_trim - st->pull, -ac->de_max_deg, ac->de_max_deg);
+  st->pull = 0;
+  st->held_until[0] = -INFINITY;
+}
+
+/* move v towards 0 by at most step */
+static double towards_zero(double v, double step) {
+  if (v > step) return v - step;
+  if (v < -step) return v + step;
+  return 0;
+}
+
+void tui_stick_update(tui_stick *st, double t, double dt) {
+  const tui_stick_params *p = &st->par;
+  if (t > st->held_until[0]) st->pull = towards_zero(st->pull, p->de_return_dps * dt);
+  if (t > st->held_until[1]) st->right = towards_zero(st->right, p->da_return_dps * dt);
+  if (t > st->held_until[2]) st->pedal = towards_zero(st->pedal, p->dr_return_dps * dt);
+}
+
+ml_controls tui_stick_controls(const tui_stick *st, const ml_aircraft *ac) {
+  ml_controls c = {.de = st->de_trim - st->pull, .da = -st->right, .dr = -st->pedal};
+  return ml_controls_clip(ac, c);
+}

@@ -1,0 +1,360 @@
+/* tui.h: the terminal front end of microlift (library mltui).
+ *
+ * Pieces, in the order data flows through them:
+ *   keymap     key names -> actions (tui_key_action); one table, used by the keyboard and by
+ *              key scripts, so a replay presses exactly the keys a pilot presses.
+ *   stick      the pilot's stick and pedals for a terminal without key-up events: each press
+ *              moves a control by a step, key repeat holds it, it recentres slowly once no
+ *              press has come for a while, a key centres all, a trim key holds the elevator.
+ *   flight     one session (tui_flight): the model, the state, the stick, the view flags
+ *              (pause, time scale, help, chooser, recording), the track, the ghost, the
+ *              result. tui_flight_key() is the ONE input path; tui_flight_step() advances
+ *              the simulation by one fixed step with ml_step(), nothing else does.
+ *   keyscript  `TIME KEY [xCOUNT]` files for replays, parsed with file:line errors.
+ *   screen     a character grid with attributes (tui_screen); tui_draw() lays out the
+ *              instruments into it; both the curses backend and the text dump render it.
+ *   term       the curses backend (curses.c is the only file that includes curses).
+ *   loop       the real-time loop: fixed-step accumulator against the wall clock.
+ *
+ * The TUI reads the flight state and writes only the controls (through the stick, on the
+ * step boundary). Every timer of the input path runs on simulated time, so the same
+ * scenario and the same key script give the same flight, to the bit.
+ */
+#ifndef MICROLIFT_TUI_H
+#define MICROLIFT_TUI_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "microlift.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------ actions and keymap */
+
+typedef enum tui_action {
+  TUI_ACT_NONE = 0,
+  TUI_ACT_PULL,        /* stick back: nose up (de more negative) */
+  TUI_ACT_PUSH,        /* stick forward: nose down */
+  TUI_ACT_ROLL_LEFT,   /* stick left: roll left (da more positive) */
+  TUI_ACT_ROLL_RIGHT,  /* stick right: roll right (da more negative) */
+  TUI_ACT_YAW_LEFT,    /* left pedal: yaw left (dr more positive) */
+  TUI_ACT_YAW_RIGHT,   /* right pedal: yaw right (dr more negative) */
+  TUI_ACT_CENTRE,      /* stick and pedals to centre (elevator to the trim position) */
+  TUI_ACT_TRIM,        /* trim: the present elevator becomes the hands-off position */
+  TUI_ACT_PAUSE,       /* pause / resume */
+  TUI_ACT_STEP,        /* while paused: advance one fixed simulation step */
+  TUI_ACT_FASTER,      /* time scale x2 (up to 8x) */
+  TUI_ACT_SLOWER,      /* time scale /2 (down to 1/4x) */
+  TUI_ACT_RESTART,     /* restart the scenario */
+  TUI_ACT_CHOOSER,     /* open / close the scenario chooser */
+  TUI_ACT_RECORD,      /* recording on / off (observers read tui_flight.recording) */
+  TUI_ACT_ZOOM_IN,     /* map scale: fewer metres per character */
+  TUI_ACT_ZOOM_OUT,
+  TUI_ACT_GHOST,       /* show / hide the ghost */
+  TUI_ACT_HELP,        /* help overlay on / off */
+  TUI_ACT_SELECT,      /* Enter: in the chooser, fly the selected scenario */
+  TUI_ACT_BACK,        /* Esc: close the overlay or chooser */
+  TUI_ACT_QUIT,
+  TUI_ACT_COUNT
+} tui_action;
+
+/* Flags an action returns (after htop's HANDLED | REDRAW | QUIT). */
+enum {
+  TUI_HANDLED = 1,
+  TUI_REDRAW = 2,
+  TUI_QUIT = 4,
+  TUI_NEW_FLIGHT = 8, /* the flight restarted (or a new scenario): observers see on_start */
+};
+
+typedef struct tui_keybinding {
+  const char *key;   /* key name as key scripts spell it: "Up", "Space", "q", "+" */
+  tui_action action;
+  const char *help;  /* one line for the help overlay and the README */
+} tui_keybinding;
+
+/* The keymap: a const table ending with {NULL, 0, NULL}. */
+const tui_keybinding *tui_keymap(void);
+/* The action of a key name (case-sensitive, as in the table), or TUI_ACT_NONE. */
+tui_action tui_key_action(const char *key);
+/* A short name of an action ("pull", "trim", ...), for messages. */
+const char *tui_action_name(tui_action a);
+
+/* ------------------------------------------------------------------ stick */
+
+typedef struct tui_stick_params {
+  double de_step_deg, da_step_deg, dr_step_deg;       /* one press */
+  double hold_s;                                      /* a press holds the control this long */
+  double de_return_dps, da_return_dps, dr_return_dps; /* recentring rate after that */
+} tui_stick_params;
+
+/* Pilot's positions (deg of surface deflection, pilot's sense): pull > 0 is nose up,
+ * right > 0 rolls right, pedal > 0 yaws right. Surface deflections follow MODEL.md 4:
+ * de = de_trim - pull, da = -right, dr = -pedal, clipped to the aircraft's limits. */
+typedef struct tui_stick {
+  tui_stick_params par;
+  double de_trim;                     /* hands-off elevator, deg */
+  double pull, right, pedal;          /* deg */
+  double held_until[3];               /* simulated time until which each axis is held */
+} tui_stick;
+
+tui_stick_params tui_stick_default_params(void);
+void tui_stick_reset(tui_stick *st, const ml_aircraft *ac, double de_trim);
+/* A press of one of the six stick actions at simulated time t. */
+void tui_stick_press(tui_stick *st, const ml_aircraft *ac, tui_action a, double t);
+void tui_stick_centre(tui_stick *st);
+/* Trim: the present elevator becomes de_trim and the pull goes to zero. */
+void tui_stick_trim(tui_stick *st, const ml_aircraft *ac);
+/* Recentre the axes no longer held, over dt ending at simulated time t. */
+void tui_stick_update(tui_stick *st, double t, double dt);
+ml_controls tui_stick_controls(const tui_stick *st, const ml_aircraft *ac);
+
+/* ------------------------------------------------------------------ key scripts */
+
+typedef struct tui_key_event {
+  double t;       /* simulated time, s */
+  char key[16];   /* key name as in the keymap */
+  int count;      /* presses at that time (xCOUNT, default 1) */
+  int line;       /* line in the script, for messages */
+} tui_key_event;
+
+typedef struct tui_keyscript {
+  int n;
+  tui_key_event *ev;
+} tui_keyscript;
+
+/* Parse `TIME KEY [xCOUNT]` lines (# comments, blank lines): times non-decreasing and >= 0,
+ * key names in the keymap, 1 <= COUNT <= 1000. Errors: "source:line: field: expected". */
+ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *source,
+                              ml_error *err);
+ml_status tui_keyscript_load(tui_keyscript *ks, const char *path, ml_error *err);
+void tui_keyscript_free(tui_keyscript *ks);
+
+/* ------------------------------------------------------------------ flight session */
+
+enum { TUI_TRACK_MAX = 1200 }; /* track points kept; thinned by two when full */
+
+typedef struct tui_track {
+  int n;
+  double every_s;                           /* sampling interval (doubles when thinned) */
+  double next_t;                            /* next sample time */
+  float x[TUI_TRACK_MAX], y[TUI_TRACK_MAX]; /* NED, m */
+  float h[TUI_TRACK_MAX], s[TUI_TRACK_MAX]; /* altitude, distance flown over ground (m) */
+  double dist, px, py;                      /* distance so far, last position */
+} tui_track;
+
+typedef enum tui_end {
+  TUI_END_NONE = 0,
+  TUI_END_DURATION,
+  TUI_END_GROUND,
+  TUI_END_NONFINITE,
+} tui_end;
+
+typedef struct tui_ghost {
+  int loaded;
+  int visible;
+  int done;              /* the ghost reached the ground or went non-finite */
+  ml_control_table law;  /* the control law it flies */
+  ml_control_source src;
+  ml_state s;            /* the shadow flight, stepped alongside the pilot's */
+  ml_derived d;
+  double h0, ht0;
+  tui_track track;
+  char scenario[64];     /* the scenario the ghost belongs to */
+  char path[256];
+} tui_ghost;
+
+typedef struct tui_flight tui_flight;
+
+/* Observers follow a flight without changing it: a CSV recorder, a frame recorder (the
+ * renderer), a test probe. Every member may be NULL. on_start is called when a flight
+ * begins (at the start, after a restart, after a new scenario), on_step after every fixed
+ * step (f->s and f->d are that step's state), on_end when it ends (the scenario's end,
+ * ground contact, quit, restart). A non-zero return from on_start or on_step stops the
+ * run with that exit status (1 runtime, 2 input), after restoring the terminal.
+ * f->recording tells whether the pilot has recording on (key R); an observer that records
+ * (CSV now, PNG frames once the renderer plugs in) writes only while it is set. */
+typedef struct tui_observer {
+  void *ctx;
+  int (*on_start)(void *ctx, const tui_flight *f);
+  int (*on_step)(void *ctx, const tui_flight *f);
+  void (*on_end)(void *ctx, const tui_flight *f);
+} tui_observer;
+
+enum { TUI_MAX_OBSERVERS = 4 };
+
+struct tui_flight {
+  ml_model *model;         /* owned; reloaded by the scenario chooser */
+  char scenario[256];      /* name or path it was loaded from */
+  const char *const *sets; /* --set overrides, applied to the first scenario only */
+  int n_sets;
+  ml_state s;
+  ml_derived d;
+  ml_derived d0;           /* at the start of the flight */
+  tui_stick stick;
+  /* view and session */
+  int paused;
+  int scale_exp;           /* time scale 2^scale_exp, -2..3 */
+  int help;
+  int chooser, chooser_sel;
+  int recording;
+  int map_zoom;            /* metres per map row = 10 * 2^map_zoom */
+  int flight_no;           /* 1, 2, ... (restarts and new scenarios) */
+  tui_end ended;
+  /* statistics of this flight */
+  double max_clm;          /* largest |C_Lm| (signed) */
+  double max_fm;           /* largest |F_m|, N */
+  double ht_max;
+  tui_track track;
+  tui_ghost ghost;
+  char message[96];        /* last message (status line) */
+  double message_t;        /* simulated time it was set */
+  tui_observer obs[TUI_MAX_OBSERVERS];
+  int n_obs;
+  int obs_status;          /* first non-zero status an observer returned */
+};
+
+/* Make a flight of a scenario (built-in name or path) with --set overrides. */
+ml_status tui_flight_open(tui_flight *f, const char *scenario, const char *const *sets,
+                          int n_sets, ml_error *err);
+/* Fly the control law in path as a ghost (a shadow state stepped alongside). */
+ml_status tui_flight_load_ghost(tui_flight *f, const char *path, ml_error *err);
+/* Add an observer (before the first tui_flight_begin). Returns 0, or -1 if full. */
+int tui_flight_observe(tui_flight *f, tui_observer obs);
+/* Start the flight: calls the observers' on_start. Returns 0 or an observer's status. */
+int tui_flight_begin(tui_flight *f);
+/* End it: calls on_end (once per flight). */
+void tui_flight_finish(tui_flight *f);
+void tui_flight_close(tui_flight *f);
+
+/* THE input path: a key name (keyboard or script) at the present simulated time.
+ * Returns TUI_* flags; unknown keys return 0. */
+int tui_flight_key(tui_flight *f, const char *key);
+/* The same, by action. */
+int tui_flight_act(tui_flight *f, tui_action a);
+/* Simulated time runs (not paused, no overlay holding it, not ended). */
+int tui_flight_running(const tui_flight *f);
+/* One fixed step: stick -> controls, ml_step, derive, statistics, track, ghost, observers.
+ * Returns 0, or an observer's non-zero status. */
+int tui_flight_step(tui_flight *f);
+double tui_flight_time_scale(const tui_flight *f);
+/* Set the status-line message. */
+void tui_flight_say(tui_flight *f, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* ------------------------------------------------------------------ CSV recorder */
+
+/* An observer that writes the trajectory CSV (ml_csv_row) every every_steps steps while
+ * f->recording is set. The first flight goes to path (written under a temporary name and
+ * renamed when the flight ends); later flights (restart, new scenario) to path with -2, -3
+ * before the extension. With path NULL, files are named microlift-SCENARIO-N.csv in dir
+ * (the first N not in use) and opened when recording is first switched on. */
+typedef struct tui_recorder {
+  const char *path;
+  const char *dir;
+  long every_steps;
+  FILE *f;
+  char tmp[1100], final[1024];
+  long rows;
+  int failed;              /* a write failed: message in err */
+  ml_error err;
+  char last_written[1024]; /* the last file committed */
+} tui_recorder;
+
+void tui_recorder_init(tui_recorder *r, const char *path, const char *dir, long every_steps);
+tui_observer tui_recorder_observer(tui_recorder *r);
+/* Commit any open file; returns 0 or 1 (message in r->err). */
+int tui_recorder_close(tui_recorder *r);
+
+/* ------------------------------------------------------------------ screen model */
+
+enum { TUI_MAX_W = 320, TUI_MAX_H = 120, TUI_MIN_W = 80, TUI_MIN_H = 24 };
+
+/* Attributes: a colour role in the low bits, TUI_BOLD on top. */
+typedef enum tui_role {
+  TUI_R_NORMAL = 0,
+  TUI_R_LABEL,   /* names of values */
+  TUI_R_VALUE,   /* the numbers */
+  TUI_R_UNIT,
+  TUI_R_TITLE,   /* panel titles */
+  TUI_R_FRAME,
+  TUI_R_GOOD,    /* climbing, gain */
+  TUI_R_BAD,     /* sinking, loss */
+  TUI_R_WARN,
+  TUI_R_ALERT,
+  TUI_R_SKY,
+  TUI_R_GROUND,
+  TUI_R_AIRCRAFT,
+  TUI_R_TRACK,
+  TUI_R_GHOST,
+  TUI_R_LIFT1,   /* updraft shading, weak to strong */
+  TUI_R_LIFT2,
+  TUI_R_LIFT3,
+  TUI_R_SINK1,
+  TUI_R_HILITE,  /* inverse: selection, status bar */
+  TUI_R_COUNT
+} tui_role;
+enum { TUI_BOLD = 0x80, TUI_ROLE_MASK = 0x3f };
+
+typedef struct tui_cell {
+  char ch;       /* printable ASCII */
+  uint8_t attr;  /* tui_role | TUI_BOLD */
+} tui_cell;
+
+typedef struct tui_screen {
+  int w, h;
+  tui_cell cell[TUI_MAX_H][TUI_MAX_W];
+} tui_screen;
+
+/* Clear to w x h (clamped to TUI_MAX_*) blanks. */
+void tui_screen_clear(tui_screen *sc, int w, int h);
+void tui_screen_put(tui_screen *sc, int x, int y, char ch, uint8_t attr);
+/* Text at (x, y), clipped to the screen and to max_w characters (max_w < 0: no limit).
+ * Returns the number of characters written. */
+int tui_screen_text(tui_screen *sc, int x, int y, int max_w, uint8_t attr, const char *s);
+int tui_screen_printf(tui_screen *sc, int x, int y, int max_w, uint8_t attr, const char *fmt,
+                      ...) __attribute__((format(printf, 6, 7)));
+void tui_screen_fill(tui_screen *sc, int x, int y, int w, int h, char ch, uint8_t attr);
+/* A box with a title in its top edge. */
+void tui_screen_box(tui_screen *sc, int x, int y, int w, int h, const char *title);
+/* The text of the screen: rows with trailing blanks removed, each ended by '\n'. */
+void tui_screen_dump(const tui_screen *sc, FILE *out);
+/* Find text on the screen (for tests): 1 if present. */
+int tui_screen_contains(const tui_screen *sc, const char *text);
+
+/* Lay out and draw the whole screen for flight f into sc (size w x h; below 80x24 the
+ * too-small message). */
+void tui_draw(const tui_flight *f, tui_screen *sc, int w, int h);
+
+/* ------------------------------------------------------------------ terminal and loop */
+
+typedef struct tui_term tui_term;
+/* Take the terminal (curses), install the restoring signal handlers and atexit hook.
+ * Returns NULL (err filled) when standard input/output is not a terminal. */
+tui_term *tui_term_open(ml_error *err);
+/* Restore the terminal (idempotent: safe to call on every path). */
+void tui_term_close(tui_term *t);
+void tui_term_size(tui_term *t, int *w, int *h);
+/* Wait up to timeout_ms for a key; fills name (a keymap name, or "" for keys the keymap
+ * does not know) and returns 1, or 0 on timeout. Returns -1 when a terminating signal
+ * (SIGINT, SIGTERM, SIGHUP) arrived. */
+int tui_term_key(tui_term *t, int timeout_ms, char name[16]);
+void tui_term_present(tui_term *t, const tui_screen *sc);
+/* The terminating signal that arrived (0 if none). */
+int tui_term_signal(const tui_term *t);
+
+/* Fly f interactively: the real-time loop at frame_hz. Returns the exit status. */
+int tui_run(tui_flight *f, tui_term *term, double frame_hz);
+
+/* Replay f from a key script on simulated time, no terminal. Events at time T are applied
+ * before the first step that starts at T or later; while simulated time is stopped (pause,
+ * help, chooser, the result screen) the next event is taken at once. Ends when the flight
+ * has ended and the script is used up, or the script is used up while time is stopped, or
+ * a quit key. Returns 0 or an observer's status. */
+int tui_replay(tui_flight *f, const tui_keyscript *ks);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
