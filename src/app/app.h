@@ -45,6 +45,8 @@ int app_load_model(const char *cmd, ml_model *m, const char *scenario, const cha
 int cmd_sim(int argc, char **argv);
 int cmd_scenarios(int argc, char **argv);
 int cmd_show(int argc, char **argv);
+int cmd_trim(int argc, char **argv);  /* cmd_trim.c: steady trim, MODEL.md 8 */
+int cmd_polar(int argc, char **argv); /* cmd_polar.c: polars and hodographs */
 int cmd_fly(int argc, char **argv);    /* cmd_fly.c: the terminal flight */
 int cmd_replay(int argc, char **argv); /* cmd_replay.c: a key script, headless */
 int cmd_optimize(int argc, char **argv);

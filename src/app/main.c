@@ -10,6 +10,8 @@ static const app_command k_commands[] = {
     {"sim", cmd_sim, "run a scenario headless with given control laws"},
     {"scenarios", cmd_scenarios, "list the built-in scenarios"},
     {"show", cmd_show, "print a scenario file"},
+    {"trim", cmd_trim, "steady glide trim in an updraft gradient, one point or sweeps"},
+    {"polar", cmd_polar, "drag polars and hodographs with a microlift coefficient"},
     {"optimize", cmd_optimize, "optimal manoeuvre of a scenario's goal, M = 0 vs M != 0"},
 };
 static const int k_n_commands = (int)(sizeof k_commands / sizeof k_commands[0]);

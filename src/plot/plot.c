@@ -231,6 +231,8 @@ static void draw_legend(const mlp_panel *p) {
   case MLP_LEGEND_TOP_LEFT: pos |= PL_POSITION_TOP | PL_POSITION_LEFT; break;
   case MLP_LEGEND_BOTTOM_RIGHT: pos |= PL_POSITION_BOTTOM | PL_POSITION_RIGHT; break;
   case MLP_LEGEND_BOTTOM_LEFT: pos |= PL_POSITION_BOTTOM | PL_POSITION_LEFT; break;
+  case MLP_LEGEND_TOP_CENTER: pos |= PL_POSITION_TOP; break;
+  case MLP_LEGEND_BOTTOM_CENTER: pos |= PL_POSITION_BOTTOM; break;
   default: pos |= PL_POSITION_TOP | PL_POSITION_RIGHT; break;
   }
   int ncol = p->legend_columns > 0 ? p->legend_columns : 1;

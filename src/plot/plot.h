@@ -60,6 +60,8 @@ typedef enum mlp_legend {
   MLP_LEGEND_BOTTOM_RIGHT,
   MLP_LEGEND_BOTTOM_LEFT,
   MLP_LEGEND_NONE,
+  MLP_LEGEND_TOP_CENTER,
+  MLP_LEGEND_BOTTOM_CENTER,
 } mlp_legend;
 
 typedef struct mlp_panel {

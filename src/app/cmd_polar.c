@@ -1,0 +1,271 @@
+/* cmd_polar.c: microlift polar: drag polars and steady-glide hodographs with a constant
+ * microlift coefficient, for several aspect ratios (MODEL.md 8, the paper's Fig. 4). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "plot.h"
+
+static const char k_polar_help[] =
+    "usage: microlift polar [options]\n"
+    "Drag polar and hodograph of a vehicle of weight W and wing area S flying on the\n"
+    "aircraft's aero table (beta = 0), its induced drag corrected to aspect ratio AR_N with the\n"
+    "Oswald factor of the table at alpha = beta = 0, and a constant microlift coefficient C_Lm\n"
+    "added to the lift, not to the drag (MODEL.md 8).\n"
+    "  --W N              weight, N (default 1000)\n"
+    "  --S M2             wing area, m^2 (default 10)\n"
+    "  --AR LIST          aspect ratios AR_N (default 5,10,15)\n"
+    "  --CLm LIST         microlift coefficients (default 0:0.5:0.1)\n"
+    "  --h M              altitude, m (default 1000)\n"
+    "  --alpha-step DEG   alpha step of the curves in the CSV and plot (default 0.25)\n"
+    "  --aircraft FILE    aircraft whose table is used (default ash26e)\n"
+    "  --csv OUT          AR,CLm,alpha_deg,CL,CD,efficiency,V_mps,sink_mps: the points of each\n"
+    "                     curve with a steady glide (CL is the table's, without C_Lm)\n"
+    "  --plot OUT.png     polar (C_L + C_Lm against C_D) and hodograph (sink rate against\n"
+    "                     horizontal speed), one curve per C_Lm, one colour family per AR\n"
+    "A LIST is a number, a,b,c or start:stop:step (stop included).\n"
+    "Prints per AR and C_Lm: maximum efficiency, its C_L and speed, minimum sink and its\n"
+    "speed, and the efficiency gain against C_Lm = 0.\n";
+
+typedef struct polar_run {
+  app_values ar, clm;
+  ml_polar_best *best; /* n_ar x n_clm */
+  ml_polar_best *base; /* n_ar: C_Lm = 0 */
+} polar_run;
+
+static int write_csv(const char *cmd, const ml_aircraft *ac, const polar_run *r, double W,
+                     double S, double h, double step_deg, const char *path) {
+  app_outfile out = {0};
+  ml_error err;
+  if (app_outfile_open(&out, path, &err)) return app_usage_error(cmd, "%s", err.msg);
+  fprintf(out.f, "AR,CLm,alpha_deg,CL,CD,efficiency,V_mps,sink_mps\n");
+  int n = (int)floor(50.0 / step_deg + 1e-9);
+  for (int a = 0; a < r->ar.n; a++)
+    for (int c = 0; c < r->clm.n; c++) {
+      ml_polar_spec sp = {W, S, r->ar.v[a], r->clm.v[c], h};
+      for (int i = 0; i <= n; i++) {
+        double al = -25.0 + i * step_deg;
+        ml_polar_point q;
+        if (ml_polar_eval(ac, &sp, al * M_PI / 180.0, &q) != 0) continue;
+        fprintf(out.f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", sp.AR_N, sp.CLm, al,
+                q.CL, q.CD, q.efficiency, q.V, q.sink);
+      }
+    }
+  if (app_outfile_commit(&out, &err)) {
+    fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
+    return 1;
+  }
+  return 0;
+}
+
+static int write_plot(const char *cmd, const ml_aircraft *ac, const polar_run *r, double W,
+                      double S, double h, double step_deg, const char *path) {
+  int n_curves = r->ar.n * r->clm.n;
+  if (n_curves + r->ar.n > 64) {
+    fprintf(stderr, "microlift %s: --plot: %d curves is too many for one plot (at most 60)\n",
+            cmd, n_curves);
+    return 1;
+  }
+  int n = (int)floor(50.0 / step_deg + 1e-9) + 1;
+  size_t np = (size_t)n_curves * (size_t)n;
+  double *buf = malloc(4 * np * sizeof *buf);
+  double *mark = malloc(4 * (size_t)n_curves * sizeof *mark);
+  mlp_curve *cv = calloc(2 * ((size_t)n_curves + (size_t)r->ar.n), sizeof *cv);
+  char(*labels)[48] = calloc((size_t)n_curves, sizeof *labels);
+  int rc = 1;
+  if (!buf || !mark || !cv || !labels) {
+    fprintf(stderr, "microlift %s: out of memory\n", cmd);
+    goto done;
+  }
+  double *cd = buf, *clt = buf + np, *vh = buf + 2 * np, *vz = buf + 3 * np;
+  double v_max = 0.0, sink_max = 0.0, cd_max = 0.0, cl_max = 0.0;
+  for (int a = 0; a < r->ar.n; a++)
+    for (int c = 0; c < r->clm.n; c++) {
+      int k = a * r->clm.n + c;
+      ml_polar_spec sp = {W, S, r->ar.v[a], r->clm.v[c], h};
+      for (int i = 0; i < n; i++) {
+        size_t j = (size_t)k * n + i;
+        ml_polar_point q;
+        int ok = ml_polar_eval(ac, &sp, (-25.0 + i * step_deg) * M_PI / 180.0, &q) == 0;
+        /* the polar where there is lift (the hodograph: where there is a glide) */
+        cd[j] = q.CL + sp.CLm >= 0.0 ? q.CD : NAN;
+        clt[j] = q.CL + sp.CLm;
+        vh[j] = ok ? q.V_horiz : NAN;
+        vz[j] = ok ? -q.sink : NAN;
+      }
+      const ml_polar_best *b = &r->best[k];
+      mark[4 * k + 0] = b->max_eff.CD;
+      mark[4 * k + 1] = b->max_eff.CL + sp.CLm;
+      mark[4 * k + 2] = b->max_eff.V_horiz;
+      mark[4 * k + 3] = -b->max_eff.sink;
+      v_max = fmax(v_max, b->max_eff.V_horiz);
+      sink_max = fmax(sink_max, b->min_sink.sink);
+      cd_max = fmax(cd_max, b->max_eff.CD);
+      cl_max = fmax(cl_max, b->max_eff.CL + sp.CLm);
+      /* the legend names the ends of each family; the curves between are in between */
+      if (c == 0 || c == r->clm.n - 1)
+        snprintf(labels[k], sizeof labels[k], "AR %g, C#dLm#u = %g", sp.AR_N, sp.CLm);
+      unsigned rgb = mlp_color_family(a, c, r->clm.n);
+      mlp_curve *p0 = &cv[k], *p1 = &cv[n_curves + r->ar.n + k];
+      *p0 = (mlp_curve){labels[k], cd + (size_t)k * n, clt + (size_t)k * n, n, rgb, MLP_SOLID, 0};
+      *p1 = (mlp_curve){labels[k], vh + (size_t)k * n, vz + (size_t)k * n, n, rgb, MLP_SOLID, 0};
+    }
+  /* the points of maximum efficiency, one marker set per AR */
+  double *mx = malloc(4 * (size_t)n_curves * sizeof *mx);
+  if (!mx) goto done;
+  for (int a = 0; a < r->ar.n; a++) {
+    double *px = mx + 4 * (size_t)a * r->clm.n, *py = px + r->clm.n, *hx = py + r->clm.n,
+           *hy = hx + r->clm.n;
+    for (int c = 0; c < r->clm.n; c++) {
+      int k = a * r->clm.n + c;
+      px[c] = mark[4 * k + 0];
+      py[c] = mark[4 * k + 1];
+      hx[c] = mark[4 * k + 2];
+      hy[c] = mark[4 * k + 3];
+    }
+    unsigned rgb = mlp_color_family(a, 0, 2);
+    cv[n_curves + a] = (mlp_curve){NULL, px, py, r->clm.n, rgb, MLP_POINTS, 0};
+    cv[2 * n_curves + r->ar.n + a] = (mlp_curve){NULL, hx, hy, r->clm.n, rgb, MLP_POINTS, 0};
+  }
+  mlp_panel panels[2];
+  memset(panels, 0, sizeof panels);
+  panels[0].title = "Polar (dots: maximum efficiency)";
+  panels[0].xlabel = "drag coefficient C#dD#u";
+  panels[0].ylabel = "lift coefficient C#dL#u + C#dLm#u";
+  panels[0].curves = cv;
+  panels[0].n_curves = n_curves + r->ar.n;
+  /* the useful part of the polar: drag up to a few times that of the best glide */
+  double cd_hi = 6.0 * cd_max, cl_hi = cl_max;
+  for (size_t j = 0; j < np; j++)
+    if (isfinite(cd[j]) && cd[j] <= cd_hi && clt[j] > cl_hi) cl_hi = clt[j];
+  panels[0].x_fixed = panels[0].y_fixed = 1;
+  panels[0].xmin = 0.0;
+  panels[0].xmax = cd_hi;
+  panels[0].ymin = 0.0;
+  panels[0].ymax = 1.05 * cl_hi;
+  panels[0].legend = MLP_LEGEND_BOTTOM_RIGHT;
+  panels[1].title = "Hodograph of the steady glide (dots: maximum efficiency)";
+  panels[1].xlabel = "horizontal speed [m/s]";
+  panels[1].ylabel = "vertical speed dh/dt = -sink rate [m/s]";
+  panels[1].curves = cv + n_curves + r->ar.n;
+  panels[1].n_curves = n_curves + r->ar.n;
+  panels[1].x_fixed = panels[1].y_fixed = 1;
+  panels[1].xmin = 0.0;
+  panels[1].xmax = 2.5 * v_max;
+  panels[1].ymin = -4.0 * sink_max;
+  panels[1].ymax = 0.0;
+  panels[1].legend = MLP_LEGEND_NONE;
+  char title[200];
+  snprintf(title, sizeof title,
+           "Polars with microlift: W = %g N, S = %g m#u2#d, h = %g m, Oswald e = %.3f "
+           "(lighter: larger C#dLm#u)", W, S, h,
+           ml_polar_oswald(ac));
+  mlp_figure fig = {title, 1, 2, panels, 2, 1600, 720};
+  rc = app_write_plot(cmd, &fig, path);
+  free(mx);
+done:
+  free(buf);
+  free(mark);
+  free(cv);
+  free(labels);
+  return rc;
+}
+
+int cmd_polar(int argc, char **argv) {
+  const char *cmd = "polar";
+  const char *ar_text = "5,10,15", *clm_text = "0:0.5:0.1", *csv = NULL, *plot = NULL;
+  const char *aircraft = "ash26e";
+  double W = 1000.0, S = 10.0, h = 1000.0, step = 0.25;
+  int rc = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i], *v = NULL;
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      fputs(k_polar_help, stdout);
+      return 0;
+    } else if (strcmp(a, "--W") == 0) {
+      rc = (v = app_opt_value(cmd, argc, argv, &i)) ? app_parse_num(cmd, a, v, 1e-3, 1e7, &W) : 2;
+    } else if (strcmp(a, "--S") == 0) {
+      rc = (v = app_opt_value(cmd, argc, argv, &i)) ? app_parse_num(cmd, a, v, 1e-3, 1e4, &S) : 2;
+    } else if (strcmp(a, "--h") == 0) {
+      rc = (v = app_opt_value(cmd, argc, argv, &i)) ? app_parse_num(cmd, a, v, -1000, 11000, &h) : 2;
+    } else if (strcmp(a, "--alpha-step") == 0) {
+      rc = (v = app_opt_value(cmd, argc, argv, &i)) ? app_parse_num(cmd, a, v, 0.01, 5, &step) : 2;
+    } else if (strcmp(a, "--AR") == 0) {
+      if (!(ar_text = app_opt_value(cmd, argc, argv, &i))) return 2;
+    } else if (strcmp(a, "--CLm") == 0) {
+      if (!(clm_text = app_opt_value(cmd, argc, argv, &i))) return 2;
+    } else if (strcmp(a, "--aircraft") == 0) {
+      if (!(aircraft = app_opt_value(cmd, argc, argv, &i))) return 2;
+    } else if (strcmp(a, "--csv") == 0) {
+      if (!(csv = app_opt_value(cmd, argc, argv, &i))) return 2;
+    } else if (strcmp(a, "--plot") == 0) {
+      if (!(plot = app_opt_value(cmd, argc, argv, &i))) return 2;
+    } else {
+      return app_usage_error(cmd, "%s: unknown option (see microlift polar --help)", a);
+    }
+    if (rc) return rc;
+  }
+  polar_run r;
+  memset(&r, 0, sizeof r);
+  ml_aircraft *ac = NULL;
+  if ((rc = app_parse_values(cmd, "--AR", ar_text, 0.5, 200, &r.ar)) ||
+      (rc = app_parse_values(cmd, "--CLm", clm_text, -5, 5, &r.clm)))
+    goto done;
+  if (r.ar.n * r.clm.n > 10000) {
+    rc = app_usage_error(cmd, "more than 10000 curves");
+    goto done;
+  }
+  ac = malloc(sizeof *ac);
+  r.best = calloc((size_t)r.ar.n * r.clm.n, sizeof *r.best);
+  r.base = calloc((size_t)r.ar.n, sizeof *r.base);
+  if (!ac || !r.best || !r.base) {
+    rc = 1;
+    goto done;
+  }
+  ml_error err;
+  if (ml_aircraft_load(ac, aircraft, &err) != ML_OK) {
+    rc = app_usage_error(cmd, "%s", err.msg);
+    goto done;
+  }
+  double e = ml_polar_oswald(ac);
+  FILE *o = (csv && strcmp(csv, "-") == 0) ? stderr : stdout;
+  fprintf(o, "polar of W = %g N, S = %g m^2 (W/S = %.1f N/m^2), h = %g m, on the table of %s\n",
+          W, S, W / S, h, ac->name);
+  fprintf(o, "Oswald factor of the table at alpha = beta = 0: e = %.4f (table AR = %.2f)\n\n", e,
+          ac->span_m * ac->span_m / ac->area_m2);
+  fprintf(o, "    AR    C_Lm |  E_max  alpha_deg  C_L(+C_Lm)    V_mps | sink_min    V_mps "
+             "alpha_deg | E gain vs C_Lm = 0\n");
+  for (int a = 0; a < r.ar.n; a++) {
+    ml_polar_spec s0 = {W, S, r.ar.v[a], 0.0, h};
+    if (ml_polar_best_points(ac, &s0, &r.base[a], &err) != ML_OK) {
+      fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
+      rc = 1;
+      goto done;
+    }
+    for (int c = 0; c < r.clm.n; c++) {
+      ml_polar_spec sp = {W, S, r.ar.v[a], r.clm.v[c], h};
+      ml_polar_best *b = &r.best[(size_t)a * r.clm.n + c];
+      if (ml_polar_best_points(ac, &sp, b, &err) != ML_OK) {
+        fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
+        rc = 1;
+        goto done;
+      }
+      double E0 = r.base[a].max_eff.efficiency;
+      fprintf(o, "%6g %7.3f | %6.2f %9.3f %6.4f(%.4f) %8.3f | %8.4f %8.3f %9.3f | %+6.2f (%+.1f%%)\n",
+              sp.AR_N, sp.CLm, b->max_eff.efficiency, b->max_eff.alpha * 180.0 / M_PI,
+              b->max_eff.CL, b->max_eff.CL + sp.CLm, b->max_eff.V, b->min_sink.sink,
+              b->min_sink.V, b->min_sink.alpha * 180.0 / M_PI, b->max_eff.efficiency - E0,
+              100.0 * (b->max_eff.efficiency / E0 - 1.0));
+    }
+  }
+  if (csv && (rc = write_csv(cmd, ac, &r, W, S, h, step, csv))) goto done;
+  if (plot && (rc = write_plot(cmd, ac, &r, W, S, h, step, plot))) goto done;
+done:
+  app_values_free(&r.ar);
+  app_values_free(&r.clm);
+  free(r.best);
+  free(r.base);
+  free(ac);
+  return rc;
+}
