@@ -144,7 +144,7 @@ static void curve_label(const sweep *s, int c, char *buf, size_t n) {
     len += (size_t)snprintf(buf + len, len < n ? n - len : 0, "%s%s = %g %s", len ? ", " : "",
                             k_var_name[var], v[var], k_var_unit[var]);
   }
-  if (!buf[0]) snprintf(buf, n, "%s", "trim");
+  if (!buf[0]) snprintf(buf, n, "%s", "(the sweep)");
 }
 
 static int write_csv(const char *cmd, const sweep *s, const char *path) {
