@@ -529,6 +529,9 @@ typedef struct ml_opt_options {
                         from the warm start or the trimmed controls only */
   double fd_step;    /* finite-difference step on node values scaled by their limit (1e-6) */
   double tol;        /* feasibility asked of the solver, scaled units (1e-7) */
+  int coarse;        /* search on a step this many times the scenario's, then refine the
+                        optimum on the scenario's step (1: off; default 0: automatic, 4 in
+                        calm air, else as large as keeps G's RK4 accurate up to 20 m/s) */
   double accept;     /* converged only if every final residual <= accept (1e-4) */
   double sample_s;   /* path-constraint sampling interval, s (0.05) */
   double window_s;   /* path constraints: max over windows of this length, s (0.5) */

@@ -18,6 +18,7 @@
  * glide, the warm start, and turns or S-turns flown by a simple heading-hold pilot), screens
  * them with a short budget, and polishes the best feasible one; --restarts adds searches from
  * deterministic perturbations of the best. */
+#include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <nlopt.h>
 #include <pthread.h>
@@ -42,6 +43,7 @@ void ml_opt_defaults(ml_opt_options *o) {
   o->search = 1;
   o->fd_step = 1e-6;
   o->tol = 1e-7;
+  o->coarse = 0;
   o->accept = 1e-4;
   o->sample_s = 0.05;
   o->window_s = 0.5;
@@ -340,6 +342,9 @@ static double infeasibility(const candidate *c) {
   return c->max_res + fmax(0.0, c->path_excess);
 }
 
+/* Ranking of attempts still on their way: altitude, less 10 m per unit of infeasibility. */
+static double merit(const candidate *c) { return c->gain - 10.0 * infeasibility(c); }
+
 /* Is a better than b? Feasible beats infeasible; then gain, or then infeasibility. */
 static int better(const problem *P, const candidate *a, const candidate *b) {
   if (!b->valid) return a->valid;
@@ -449,30 +454,93 @@ static int make_seeds(problem *P, const ml_opt_result *warm, candidate *seeds) {
   memset(&seeds[ns], 0, sizeof seeds[ns]);
   for (int k = 0; k < P->n; k++) seeds[ns].x[k] = P->s0.ctl.de / P->lim[0];
   ns++;
-  if (!P->o->search || P->nctl == 1) return ns;
+  /* with a warm start (continuation) the turns were tried already on the related problem */
+  if (!P->o->search || P->nctl == 1 || warm) return ns;
   const ml_goal *g = &m->goal;
   double psi_goal = g->has[ML_GOAL_PSI] ? g->value[ML_GOAL_PSI] : 0.0;
   double T = m->duration_s;
   if (fabs(psi_goal) > 1.0) {
-    /* a turn to the goal heading, started at several times */
-    for (int i = 0; i < 4 && ns < MAX_SEEDS; i++) {
-      pilot_plan plan = {1, {T * (0.05 + 0.15 * i)}, {psi_goal}};
+    /* a turn to the goal heading, started early or late */
+    for (int i = 0; i < 2 && ns < MAX_SEEDS; i++) {
+      pilot_plan plan = {1, {T * (0.05 + 0.25 * i)}, {psi_goal}};
       memset(&seeds[ns], 0, sizeof seeds[ns]);
       pilot_seed(P, &plan, seeds[ns].x);
       ns++;
     }
   }
-  /* S-turns: away to either side, then back to the goal heading */
+  /* S-turns: away from the initial heading to either side, then to the goal heading */
   static const double k_away[] = {45.0, -45.0};
-  for (int side = 0; side < 2; side++)
-    for (int i = 0; i < 2 && ns < MAX_SEEDS; i++) {
-      pilot_plan plan = {2, {0.0, T * (0.25 + 0.15 * i)}, {psi_goal + k_away[side], psi_goal}};
-      memset(&seeds[ns], 0, sizeof seeds[ns]);
-      pilot_seed(P, &plan, seeds[ns].x);
-      ns++;
-    }
+  double psi0 = P->s0.psi_cont * k_r2d;
+  for (int side = 0; side < 2 && ns < MAX_SEEDS; side++) {
+    pilot_plan plan = {2, {0.0, T * 0.3}, {psi0 + k_away[side], psi_goal}};
+    memset(&seeds[ns], 0, sizeof seeds[ns]);
+    pilot_seed(P, &plan, seeds[ns].x);
+    ns++;
+  }
   (void)m;
   return ns;
+}
+
+/* ------------------------------------------------------------------ refinement */
+
+/* Gauss-Newton projection onto the final conditions (and the active path constraints): the
+ * smallest change of the free unknowns (those not on a bound) that zeroes their linearization,
+ * repeated while it helps. Used to carry an optimum found on the coarse step over to the
+ * scenario's step, where the conditions move by the step's truncation error only. */
+static void project(problem *P, candidate *c) {
+  int nv = P->nv, nr = P->n_eq + P->n_ineq;
+  double *A = malloc(sizeof(double) * (size_t)nr * (size_t)nv);
+  double *AAt = malloc(sizeof(double) * (size_t)nr * (size_t)nr);
+  double *rhs = malloc(sizeof(double) * (size_t)nr);
+  int *row = malloc(sizeof(int) * (size_t)nr), *fre = malloc(sizeof(int) * (size_t)nv);
+  if (!A || !AAt || !rhs || !row || !fre) goto out;
+  for (int it = 0; it < 6; it++) {
+    assess(P, c);
+    if (c->max_res <= 10 * P->o->tol && c->path_excess <= 1e3 * P->o->tol) break;
+    candidate prev = *c;
+    evaluate(P, c->x, 1);
+    int na = 0, nf = 0;
+    for (int i = 0; i < nr; i++)
+      if (i < P->n_eq || P->val[1 + i] > -1e-3) row[na++] = 1 + i;
+    for (int j = 0; j < nv; j++)
+      if (fabs(c->x[j]) < 1.0 - 1e-12) fre[nf++] = j;
+    if (na == 0 || nf == 0) break;
+    for (int a = 0; a < na; a++) {
+      for (int f = 0; f < nf; f++) A[a * nf + f] = P->jac[row[a] * nv + fre[f]];
+      rhs[a] = -P->val[row[a]]; /* path rows: an active constraint stays active */
+    }
+    double tr = 0;
+    for (int a = 0; a < na; a++)
+      for (int b = 0; b < na; b++) {
+        double sum = 0;
+        for (int f = 0; f < nf; f++) sum += A[a * nf + f] * A[b * nf + f];
+        AAt[a * na + b] = sum;
+        if (a == b) tr += sum;
+      }
+    for (int a = 0; a < na; a++) AAt[a * na + a] += 1e-12 * tr / na + 1e-300;
+    gsl_matrix_view mv = gsl_matrix_view_array(AAt, (size_t)na, (size_t)na);
+    gsl_vector_view bv = gsl_vector_view_array(rhs, (size_t)na);
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int bad = gsl_linalg_cholesky_decomp1(&mv.matrix) || gsl_linalg_cholesky_svx(&mv.matrix, &bv.vector);
+    gsl_set_error_handler(old);
+    if (bad) break;
+    for (int f = 0; f < nf; f++) {
+      double dx = 0;
+      for (int a = 0; a < na; a++) dx += A[a * nf + f] * rhs[a];
+      c->x[fre[f]] = fmin(1.0, fmax(-1.0, c->x[fre[f]] + dx));
+    }
+    assess(P, c);
+    if (infeasibility(c) >= infeasibility(&prev)) {
+      *c = prev; /* no progress: keep the better point */
+      break;
+    }
+  }
+out:
+  free(A);
+  free(AAt);
+  free(rhs);
+  free(row);
+  free(fre);
 }
 
 /* ------------------------------------------------------------------ the driver */
@@ -499,9 +567,39 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
                       ml_opt_result *res, ml_error *err) {
   double t0 = now_s();
   memset(res, 0, sizeof *res);
-  problem P;
+  /* the search runs on a coarser step when the duration allows it */
+  ml_model *mc = NULL;
+  long n_fine = lround(m->duration_s / m->step_s);
+  int coarse = o->coarse;
+  if (coarse <= 0) {
+    /* automatic: RK4 on G' = (chi V / c)(grad w - G) needs rate * step well inside its
+     * stability limit 2.8: at most 1.5 at 20 m/s; in calm air G stays 0, with M = 0 it acts
+     * on nothing, and 4 times the step is accurate enough for the search */
+    int gradients = 0;
+    for (int k = 0; k < m->n_wind; k++)
+      if (m->wind[k].kind != ML_WIND_CALM && m->wind[k].kind != ML_WIND_UNIFORM) gradients = 1;
+    double dt_max = gradients && m->has_apparent_mass ? 1.5 * m->ac.chord_m / (m->chi * 20.0) : 4.0 * m->step_s;
+    coarse = (int)floor(dt_max / m->step_s + 1e-9);
+    if (coarse > 4) coarse = 4;
+    while (coarse > 1 && n_fine % coarse != 0) coarse--;
+  }
+  if (coarse > 1 && n_fine % coarse == 0) {
+    mc = malloc(sizeof *mc);
+    if (!mc) return ml_fail(err, ML_ERUNTIME, "optimize: out of memory");
+    *mc = *m;
+    mc->step_s = m->step_s * coarse;
+  }
+  problem P, Pc;
   ml_status st = problem_init(&P, m, o, err);
-  if (st != ML_OK) return st;
+  if (st == ML_OK && mc) {
+    st = problem_init(&Pc, mc, o, err);
+    if (st != ML_OK) problem_free(&P);
+  }
+  if (st != ML_OK) {
+    free(mc);
+    return st;
+  }
+  problem *S = mc ? &Pc : &P; /* the search problem */
   candidate *seeds = calloc(MAX_SEEDS, sizeof *seeds);
   candidate *best = calloc(1, sizeof *best), *trial = calloc(1, sizeof *trial);
   if (!seeds || !best || !trial) {
@@ -509,27 +607,55 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
     free(best);
     free(trial);
     problem_free(&P);
+    if (mc) problem_free(&Pc);
+    free(mc);
     return ml_fail(err, ML_ERUNTIME, "optimize: out of memory");
   }
-  int ns = make_seeds(&P, warm, seeds);
-  /* screening: a short search from every seed; then the best one polished */
-  int screen = ns > 1 ? (o->max_evals / 8 > 25 ? o->max_evals / 8 : 25) : o->max_evals;
+  int ns = make_seeds(S, warm, seeds);
+  /* screening: a short search from every seed; then the most promising ones polished (by
+   * merit: a feasible point is not yet known after a short search, and the seed that
+   * leads to the best optimum is often still infeasible there) */
+  int screen = ns > 1 ? (o->max_evals / 20 > 20 ? o->max_evals / 20 : 20) : o->max_evals;
   for (int i = 0; i < ns; i++) {
-    local_search(&P, &seeds[i], screen);
-    say(&P, "seed", &seeds[i], t0);
-    if (better(&P, &seeds[i], best)) *best = seeds[i];
+    local_search(S, &seeds[i], screen);
+    say(S, "seed", &seeds[i], t0);
   }
-  if (ns > 1) {
-    local_search(&P, best, o->max_evals);
-    say(&P, "polished", best, t0);
+  if (ns == 1) *best = seeds[0];
+  /* polish in order of merit while a seed may still beat the best feasible optimum */
+  for (int k = 0; k < 3 && ns > 1; k++) {
+    int pick = -1;
+    for (int i = 0; i < ns; i++)
+      if (seeds[i].valid && (pick < 0 || merit(&seeds[i]) > merit(&seeds[pick]))) pick = i;
+    if (pick < 0) break;
+    if (feasible(S, best) && merit(&seeds[pick]) < best->gain) break;
+    *trial = seeds[pick];
+    seeds[pick].valid = 0;
+    local_search(S, trial, o->max_evals);
+    say(S, "polished", trial, t0);
+    if (better(S, trial, best)) *best = *trial;
   }
   uint64_t rs = o->seed;
   for (int r = 0; r < o->restarts; r++) {
     *trial = *best;
-    for (int i = 0; i < P.nv; i++) trial->x[i] += 0.25 * rng_uniform(&rs);
-    local_search(&P, trial, o->max_evals);
-    say(&P, "restart", trial, t0);
-    if (better(&P, trial, best)) *best = *trial;
+    for (int i = 0; i < S->nv; i++) trial->x[i] += 0.25 * rng_uniform(&rs);
+    local_search(S, trial, o->max_evals);
+    say(S, "restart", trial, t0);
+    if (better(S, trial, best)) *best = *trial;
+  }
+  if (mc) {
+    /* carry the optimum over to the scenario's step */
+    int code = best->code;
+    double coarse_gain = best->gain;
+    project(&P, best);
+    best->code = code;
+    say(&P, "refined", best, t0);
+    /* the coarse step is only a means: if its flight differs from the scenario's by more
+     * than a centimetre of altitude, or the projection could not restore the conditions,
+     * search again on the scenario's step */
+    if (!feasible(&P, best) || fabs(best->gain - coarse_gain) > 0.01) {
+      local_search(&P, best, o->max_evals);
+      say(&P, "fine search", best, t0);
+    }
   }
 
   /* the result: the flight of the best point, as ml_fly (and `sim --controls`) flies it */
@@ -565,7 +691,7 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
                          best->code == NLOPT_XTOL_REACHED || best->code == NLOPT_ROUNDOFF_LIMITED;
     res->converged = stopped_at_tol && feasible(&P, best) && sr == ML_STEP_OK &&
                      res->max_residual <= o->accept;
-    res->evaluations = P.flights;
+    res->evaluations = P.flights + (mc ? Pc.flights : 0);
     if (res->converged)
       snprintf(res->message, sizeof res->message, "converged: final conditions met to %.1e, "
                "path constraints held", res->max_residual);
@@ -584,5 +710,7 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
   free(best);
   free(trial);
   problem_free(&P);
+  if (mc) problem_free(&Pc);
+  free(mc);
   return st;
 }
