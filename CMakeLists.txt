@@ -13,8 +13,15 @@ option(ML_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 
 # Floating point must not change with the compiler's mood: replays are compared bit by bit.
 add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wshadow
-                    -Wmissing-prototypes -Wstrict-prototypes -Wconversion -Wno-sign-conversion
-                    -Wno-format-truncation)
+                    -Wmissing-prototypes -Wstrict-prototypes -Wconversion -Wno-sign-conversion)
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  # messages are cut to their buffers on purpose
+  add_compile_options(-Wno-format-truncation)
+endif()
+option(ML_FUZZ "Link the fuzz targets (tests/fuzz) with libFuzzer (clang)" OFF)
+if(ML_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 add_compile_definitions(_DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
 if(ML_WERROR)
   add_compile_options(-Werror)

@@ -1,0 +1,31 @@
+# Fuzz targets for the parsers. By default each is linked with fuzz_driver.c and run by
+# ctest on its seeds and a few thousand deterministic mutations; with -DML_FUZZ=ON (clang)
+# they link libFuzzer for coverage-guided runs: ./fuzz_scenario -max_total_time=60 CORPUS
+set(ML_FUZZ_ITER 3000)
+function(ml_fuzz_target name)
+  cmake_parse_arguments(F "" "" "SOURCES;LIBS;SEEDS" ${ARGN})
+  if(ML_FUZZ)
+    add_executable(${name} ${F_SOURCES})
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  else()
+    add_executable(${name} ${F_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/fuzz_driver.c)
+    # a crash or sanitizer report on malformed input fails this test
+    add_test(NAME fuzz.${name} COMMAND ${name} ${ML_FUZZ_ITER} ${F_SEEDS})
+    set_tests_properties(fuzz.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600)
+  endif()
+  target_link_libraries(${name} PRIVATE ${F_LIBS})
+endfunction()
+
+file(GLOB ML_SCENARIO_SEEDS ${PROJECT_SOURCE_DIR}/scenarios/*.ini)
+ml_fuzz_target(fuzz_scenario SOURCES fuzz_scenario.c LIBS mlsim
+  SEEDS ${ML_SCENARIO_SEEDS} ${PROJECT_SOURCE_DIR}/assets/aircraft/ash26e.ini)
+ml_fuzz_target(fuzz_tables SOURCES fuzz_tables.c LIBS mlsim
+  SEEDS ${PROJECT_SOURCE_DIR}/assets/aero/ash26e_table1.csv
+        ${CMAKE_CURRENT_SOURCE_DIR}/seeds/law.csv)
+if(TARGET mltui)
+  file(GLOB ML_KEY_SEEDS ${PROJECT_SOURCE_DIR}/tests/tui/*.keys ${CMAKE_CURRENT_SOURCE_DIR}/seeds/*.keys)
+  if(ML_KEY_SEEDS)
+    ml_fuzz_target(fuzz_keyscript SOURCES fuzz_keyscript.c LIBS mltui mlsim SEEDS ${ML_KEY_SEEDS})
+  endif()
+endif()
