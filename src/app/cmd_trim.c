@@ -226,6 +226,18 @@ static int write_plot(const char *cmd, const ml_model *m, const sweep *s, double
     panels[p].n_curves = s->n_curves;
     panels[p].legend = s->n_curves > 1 ? MLP_LEGEND_TOP_RIGHT : MLP_LEGEND_NONE;
     panels[p].legend_columns = s->n_curves > 8 ? 2 : 1;
+    /* the swept range, also where points failed (they are gaps, not a shorter axis) */
+    const app_values *xv = &s->val[s->xvar];
+    double xlo = xv->v[0], xhi = xv->v[0];
+    for (int i = 1; i < xv->n; i++) {
+      xlo = fmin(xlo, xv->v[i]);
+      xhi = fmax(xhi, xv->v[i]);
+    }
+    if (xhi > xlo) {
+      panels[p].x_fixed = 1;
+      panels[p].xmin = xlo - 0.02 * (xhi - xlo);
+      panels[p].xmax = xhi + 0.02 * (xhi - xlo);
+    }
   }
   /* one legend, where the curves leave room: alpha and sink rise towards the ends */
   for (int p = 1; p < N_PANELS; p++) panels[p].legend = MLP_LEGEND_NONE;
