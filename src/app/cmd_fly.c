@@ -1,5 +1,6 @@
 /* cmd_fly.c: microlift fly [SCENARIO]: the interactive terminal flight; and the options
  * fly and replay share (app_flight_args). */
+#include <inttypes.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,8 +116,12 @@ int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *o
           "h_t from microlift %+.3f m, max |C_Lm| %.4f\n",
           f->model->name, f->s.t,
           f->ended == TUI_END_GROUND ? " (ground contact)"
-          : f->ended == TUI_END_DURATION ? " (end of scenario)" : "",
+          : f->ended == TUI_END_DURATION ? " (end of scenario)"
+          : f->ended == TUI_END_OVERSPEED ? " (airframe overspeed)"
+          : f->ended == TUI_END_NONFINITE ? " (the integration diverged)" : "",
           d0->h, d->h, d->h - d0->h, d->ht - d0->ht, d->ht_gain[1], fabs(f->max_clm));
+  fprintf(out, "state hash %016" PRIx64 " after %" PRId64 " steps\n", ml_state_hash(&f->s),
+          f->s.steps);
   if (rec->last_written[0]) fprintf(out, "recorded %s\n", rec->last_written);
   return rc;
 }

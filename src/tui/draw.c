@@ -22,7 +22,7 @@ typedef struct tui_view {
   double ht_moment;
   ml_controls ctl;
   double lim[3]; /* |deflection| limits */
-  int warn_table, warn_limit[3], warn_ground;
+  int warn_table, warn_limit[3], warn_ground, warn_speed, warn_bank;
   double ground_s; /* seconds to the ground at the present sink rate, or -1 */
 } tui_view;
 
@@ -144,6 +144,8 @@ static void upd_warnings(tui_view *v, const tui_flight *f) {
   v->warn_table = d->out_of_table || f->s.out_of_table;
   v->ground_s = d->sink > 0.05 ? d->h / d->sink : -1;
   v->warn_ground = d->h < 60.0 || (v->ground_s >= 0 && v->ground_s < 10.0);
+  v->warn_speed = d->V > 40.0; /* an ultralight's never-exceed speed is about here */
+  v->warn_bank = fabs(d->phi) > 60.0 / R2D;
 }
 
 /* ------------------------------------------------------------------ draw: flight panel */
@@ -493,6 +495,14 @@ static void draw_warnings(const tui_view *v, tui_screen *sc, tui_rect r) {
       snprintf(buf, sizeof buf, "!%s AT LIMIT", names[i]);
       x += 1 + tui_screen_text(sc, x, r.y, r.x + r.w - x, TUI_R_WARN | TUI_BOLD, buf);
     }
+  if (v->warn_speed) {
+    snprintf(buf, sizeof buf, "!OVERSPEED %.0f km/h", v->V * 3.6);
+    x += 1 + tui_screen_text(sc, x, r.y, r.x + r.w - x, TUI_R_ALERT | TUI_BOLD, buf);
+  }
+  if (v->warn_bank) {
+    snprintf(buf, sizeof buf, "!BANK %.0f", fabs(v->phi_deg));
+    x += 1 + tui_screen_text(sc, x, r.y, r.x + r.w - x, TUI_R_WARN | TUI_BOLD, buf);
+  }
   if (v->warn_ground) {
     if (v->ground_s >= 0)
       snprintf(buf, sizeof buf, "!GROUND %.0f m, %.0f s", v->h, v->ground_s);
@@ -613,6 +623,7 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
   tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
   const char *why = f->ended == TUI_END_GROUND     ? "GROUND CONTACT"
                     : f->ended == TUI_END_NONFINITE ? "SIMULATION DIVERGED"
+                    : f->ended == TUI_END_OVERSPEED ? "AIRFRAME OVERSPEED"
                                                     : "END OF SCENARIO";
   char title[64];
   snprintf(title, sizeof title, "FLIGHT OVER: %s at t = %.1f s", why, f->s.t);

@@ -193,7 +193,9 @@ int tui_flight_step(tui_flight *f) {
   /* the stick's position is set between steps and held over the step (MODEL.md 3) */
   tui_stick_update(&f->stick, f->s.t, m->step_s);
   f->s.ctl = tui_stick_controls(&f->stick, &m->ac);
+  ml_state before = f->s;
   ml_step_result r = ml_step(m, &f->s, NULL);
+  if (r == ML_STEP_NONFINITE) f->s = before; /* show the last finite state, not NaN */
   ml_derive(m, &f->s, &f->d);
   if (r != ML_STEP_NONFINITE) {
     if (fabs(f->d.CLm) > fabs(f->max_clm)) f->max_clm = f->d.CLm;
@@ -204,7 +206,9 @@ int tui_flight_step(tui_flight *f) {
   ghost_step(f);
   if (r == ML_STEP_NONFINITE) {
     flight_ended(f, TUI_END_NONFINITE);
-    tui_flight_say(f, "the simulation diverged (non-finite state)");
+    tui_flight_say(f, "the integration diverged at %.0f m/s (non-finite state)", f->d.V);
+  } else if (f->d.V > TUI_V_BREAK_MPS) {
+    flight_ended(f, TUI_END_OVERSPEED);
   } else if (r == ML_STEP_GROUND) {
     flight_ended(f, TUI_END_GROUND);
   } else if (f->s.steps >= flight_steps(m)) {

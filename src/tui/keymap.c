@@ -6,7 +6,7 @@
 /* One row per key; several keys may share an action. The help overlay and the README list
  * this table as it is, so a key that is here is a key that works. */
 static const tui_keybinding k_keymap[] = {
-    {"Down", TUI_ACT_PULL, "pull: nose up (1 deg a press)"},
+    {"Down", TUI_ACT_PULL, "pull: nose up (0.5 deg a press)"},
     {"Up", TUI_ACT_PUSH, "push: nose down"},
     {"Left", TUI_ACT_ROLL_LEFT, "stick left: roll left (2 deg)"},
     {"Right", TUI_ACT_ROLL_RIGHT, "stick right: roll right"},

@@ -9,11 +9,11 @@
 
 tui_stick_params tui_stick_default_params(void) {
   tui_stick_params p = {
-      .de_step_deg = 1.0,
+      .de_step_deg = 0.5,
       .da_step_deg = 2.0,
       .dr_step_deg = 2.5,
       .hold_s = 0.6,
-      .de_return_dps = 4.0,
+      .de_return_dps = 3.0,
       .da_return_dps = 10.0,
       .dr_return_dps = 12.0,
   };
@@ -83,6 +83,7 @@ void tui_stick_update(tui_stick *st, double t, double dt) {
 }
 
 ml_controls tui_stick_controls(const tui_stick *st, const ml_aircraft *ac) {
-  ml_controls c = {.de = st->de_trim - st->pull, .da = -st->right, .dr = -st->pedal};
+  /* 0 - x, not -x: a centred stick gives +0, not -0 (same bits as a law holding 0) */
+  ml_controls c = {.de = st->de_trim - st->pull, .da = 0.0 - st->right, .dr = 0.0 - st->pedal};
   return ml_controls_clip(ac, c);
 }

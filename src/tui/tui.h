@@ -150,7 +150,12 @@ typedef enum tui_end {
   TUI_END_DURATION,
   TUI_END_GROUND,
   TUI_END_NONFINITE,
+  TUI_END_OVERSPEED, /* airspeed above TUI_V_BREAK_MPS: the airframe would not survive */
 } tui_end;
+
+/* Airspeed at which the flight ends as an airframe failure (a spiral dive left alone). The
+ * reduced-gradient lag rate chi V / c also outruns the fixed RK4 step near 90 m/s. */
+#define TUI_V_BREAK_MPS 80.0
 
 typedef struct tui_ghost {
   int loaded;

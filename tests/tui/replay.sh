@@ -1,0 +1,84 @@
+#!/bin/bash
+# replay.sh BIN CASE: microlift replay, headless, through the real binary.
+#   golden        the same scenario and key script give byte-identical CSV and screen text
+#                 and the same state bits, pinned by tests/tui/golden/gust-practice.sha256.
+#                 A deliberate change of the physics or of the screen changes them; refresh
+#                 with: ML_UPDATE_GOLDEN=1 bash tests/tui/replay.sh BUILD/src/app/microlift golden
+#   bad_scripts   unknown keys, times out of order, bad counts: exit 2 naming file:line
+#   usage         missing --keys, a missing file, a bad --screen-size: exit 2
+#   no_terminal   fly without a terminal says how to fly headless and exits 2
+set -u
+bin=$1
+case_name=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL $case_name: $*" >&2; exit 1; }
+run() { out=$("$@" 2>"$work/err"); rc=$?; err=$(cat "$work/err"); }
+expect_rc() { [ "$rc" -eq "$1" ] || fail "exit $rc, expected $1: $err"; }
+expect_err() { echo "$err" | grep -qF -- "$1" || fail "stderr lacks '$1': $err"; }
+
+golden=tests/tui/golden
+case $case_name in
+golden)
+  # a failure means the flight (or its screen) changed: a physics, stick or layout change,
+  # or lost determinism (the two runs differ)
+  for i in 1 2; do
+    run "$bin" replay gust-practice --keys "$golden/gust-practice.keys" \
+        --ghost "$golden/ghost-law.csv" --csv "$work/run$i.csv" --screen "$work/run$i.txt"
+    expect_rc 0
+    echo "$err" | grep "^state hash" > "$work/run$i.hash" || fail "no state hash: $err"
+  done
+  cmp -s "$work/run1.csv" "$work/run2.csv" || fail "two replays gave different CSV"
+  cmp -s "$work/run1.txt" "$work/run2.txt" || fail "two replays gave different screens"
+  cmp -s "$work/run1.hash" "$work/run2.hash" || fail "two replays gave different states"
+  { sha256sum < "$work/run1.csv" | cut -d' ' -f1 | sed 's/^/csv /'
+    sha256sum < "$work/run1.txt" | cut -d' ' -f1 | sed 's/^/screen /'
+    cat "$work/run1.hash"; } > "$work/now.sha256"
+  if [ "${ML_UPDATE_GOLDEN:-0}" = 1 ]; then
+    cp "$work/now.sha256" "$golden/gust-practice.sha256"
+    cp "$work/run1.txt" "$golden/gust-practice.screen.txt"
+    echo "golden refreshed: $golden/gust-practice.sha256"
+  fi
+  if ! cmp -s "$work/now.sha256" "$golden/gust-practice.sha256"; then
+    diff "$golden/gust-practice.sha256" "$work/now.sha256" >&2
+    diff "$golden/gust-practice.screen.txt" "$work/run1.txt" >&2
+    fail "replay differs from the golden (refresh: ML_UPDATE_GOLDEN=1 bash tests/tui/replay.sh BIN golden)"
+  fi
+  ;;
+bad_scripts)
+  # a script the parser let through would replay a flight nobody asked for
+  printf '1.0 Up\n2.0 Sideways\n' > "$work/k1"
+  run "$bin" replay gust-practice --keys "$work/k1"; expect_rc 2; expect_err "$work/k1:2:"
+  expect_err "Sideways"
+  printf '# c\n2.0 Up\n1.0 Down\n' > "$work/k2"
+  run "$bin" replay gust-practice --keys "$work/k2"; expect_rc 2; expect_err "$work/k2:3: time"
+  printf '1.0 Up x0\n' > "$work/k3"
+  run "$bin" replay gust-practice --keys "$work/k3"; expect_rc 2; expect_err "$work/k3:1: count"
+  printf '1.0 Up xlots\n' > "$work/k4"
+  run "$bin" replay gust-practice --keys "$work/k4"; expect_rc 2; expect_err "$work/k4:1: count"
+  printf 'soon Up\n' > "$work/k5"
+  run "$bin" replay gust-practice --keys "$work/k5"; expect_rc 2; expect_err "$work/k5:1: time"
+  [ -e "$work/out.csv" ] && fail "a CSV was written for a bad script"
+  true
+  ;;
+usage)
+  run "$bin" replay gust-practice; expect_rc 2; expect_err "--keys"
+  run "$bin" replay gust-practice --keys "$work/none"; expect_rc 2; expect_err "$work/none"
+  printf '1 q\n' > "$work/k"
+  run "$bin" replay gust-practice --keys "$work/k" --screen-size 80; expect_rc 2
+  expect_err "--screen-size"
+  run "$bin" replay no-such-scenario --keys "$work/k"; expect_rc 2
+  run "$bin" replay gust-practice --keys "$work/k" --every 0.0033; expect_rc 2; expect_err "--every"
+  run "$bin" replay gust-practice --keys "$work/k" --screen "$work/s.txt" --screen-size 60x20
+  expect_rc 0; grep -q "too small" "$work/s.txt" || fail "60x20 screen lacks the too-small message"
+  run "$bin" replay --help; expect_rc 0; echo "$out" | grep -q -- "--keys FILE" || fail "no help"
+  run "$bin" fly --help; expect_rc 0; echo "$out" | grep -q -- "--ghost FILE" || fail "no help"
+  ;;
+no_terminal)
+  run "$bin" fly gust-practice < /dev/null; expect_rc 2; expect_err "replay"
+  ;;
+*)
+  fail "unknown case $case_name"
+  ;;
+esac
+echo "ok $case_name"

@@ -1,0 +1,457 @@
+/* test_tui.c: the terminal flight without a terminal: key scripts, the stick's sign
+ * conventions in flight, every key of the keymap, the screen model and replay determinism. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "test.h"
+#include "tui.h"
+
+#define R2D (180.0 / M_PI)
+
+/* Open scenario with the duration cut to duration_s (if > 0). */
+static tui_flight *open_flight(const char *scenario, double duration_s) {
+  tui_flight *f = calloc(1, sizeof *f);
+  ml_error err;
+  if (!f || tui_flight_open(f, scenario, NULL, 0, &err) != ML_OK) {
+    fprintf(stderr, "open %s: %s\n", scenario, f ? err.msg : "out of memory");
+    free(f);
+    return NULL;
+  }
+  if (duration_s > 0) f->model->duration_s = duration_s;
+  return f;
+}
+
+static void close_flight(tui_flight *f) {
+  if (!f) return;
+  tui_flight_close(f);
+  free(f);
+}
+
+/* Replay script text on f; returns the replay status, or -1 if the script does not parse. */
+static int replay_text(tui_flight *f, const char *script) {
+  tui_keyscript ks;
+  ml_error err;
+  if (tui_keyscript_parse(&ks, script, "test", &err) != ML_OK) {
+    fprintf(stderr, "%s\n", err.msg);
+    return -1;
+  }
+  int rc = tui_replay(f, &ks);
+  tui_keyscript_free(&ks);
+  return rc;
+}
+
+/* A key held down from t0 to t1: the terminal's key repeat, one press every 40 ms. */
+static void held_key(char *buf, size_t size, const char *key, double t0, double t1) {
+  size_t n = strlen(buf);
+  for (double t = t0; t < t1 - 1e-9 && n + 40 < size; t += 0.04)
+    n += (size_t)snprintf(buf + n, size - n, "%.3f %s\n", t, key);
+}
+
+/* ------------------------------------------------------------------ key scripts */
+
+/* A script with an unknown key, times out of order or a bad count must be refused with the
+ * file and line; otherwise a typo would replay a different flight without a word. */
+TEST(keyscript_errors_name_the_line) {
+  tui_keyscript ks;
+  ml_error err;
+  ENSURE(tui_keyscript_parse(&ks, "# c\n1.0 Up\n2.0 Sideways\n", "k.txt", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "k.txt:3:") && strstr(err.msg, "Sideways"));
+  ENSURE(tui_keyscript_parse(&ks, "1.0 Up\n0.5 Down\n", "k.txt", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "k.txt:2:") && strstr(err.msg, "time"));
+  ENSURE(tui_keyscript_parse(&ks, "1.0 Up x0\n", "k.txt", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "k.txt:1:") && strstr(err.msg, "count"));
+  ENSURE(tui_keyscript_parse(&ks, "1.0 Up 3\n", "k.txt", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "k.txt:1:"));
+  ENSURE(tui_keyscript_parse(&ks, "\n\nabc Up\n", "k.txt", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "k.txt:3:"));
+  ENSURE(tui_keyscript_parse(&ks, "-1 Up\n", "k.txt", &err) == ML_EINPUT);
+  ENSURE(tui_keyscript_parse(&ks, "1.0\n", "k.txt", &err) == ML_EINPUT);
+  ENSURE(tui_keyscript_parse(&ks, "1.0 Up x2 extra\n", "k.txt", &err) == ML_EINPUT);
+  /* a good one: comments, blank lines, counts, equal times */
+  ENSURE(tui_keyscript_parse(&ks, "# start\n\n0.5 Down x3  # pull\n0.5 Space\n2 q\n", "k.txt",
+                             &err) == ML_OK);
+  ENSURE(ks.n == 3 && ks.ev[0].count == 3 && ks.ev[0].line == 3 && ks.ev[2].t == 2.0);
+  ENSURE(strcmp(ks.ev[1].key, "Space") == 0);
+  tui_keyscript_free(&ks);
+}
+
+/* Every key name of the keymap must be accepted by the script parser (the README and the
+ * help overlay promise that a script names keys as the keymap does). */
+TEST(keyscript_accepts_every_keymap_name) {
+  for (const tui_keybinding *b = tui_keymap(); b->key; b++) {
+    char line[64];
+    snprintf(line, sizeof line, "1.5 %s x2\n", b->key);
+    tui_keyscript ks;
+    ml_error err;
+    ENSURE(tui_keyscript_parse(&ks, line, "k", &err) == ML_OK);
+    ENSURE(ks.n == 1 && strcmp(ks.ev[0].key, b->key) == 0);
+    tui_keyscript_free(&ks);
+  }
+}
+
+/* ------------------------------------------------------------------ stick and signs */
+
+/* Pulling back for 2 s must raise the nose and slow the glider (pull = nose up, MODEL.md 4:
+ * de negative). A sign error in the stick mapping would pitch the nose down and speed up. */
+TEST(pull_back_raises_nose_and_slows) {
+  tui_flight *base = open_flight("gust-practice", 2.6), *pull = open_flight("gust-practice", 2.6);
+  ENSURE(base && pull);
+  char script[8192] = "";
+  held_key(script, sizeof script, "Down", 0.5, 2.5);
+  ENSURE(replay_text(base, "") == 0);
+  ENSURE(replay_text(pull, script) == 0);
+  double dtheta = (pull->d.theta - base->d.theta) * R2D, dV = pull->d.V - base->d.V;
+  fprintf(stderr, "pull 2 s: theta %+.2f deg, V %+.2f m/s, de %.2f deg\n", dtheta, dV,
+          pull->s.ctl.de);
+  ENSURE(pull->s.ctl.de < base->s.ctl.de - 5.0); /* the elevator went trailing edge up */
+  ENSURE(dtheta > 3.0);
+  ENSURE(dV < -0.5);
+  close_flight(base);
+  close_flight(pull);
+}
+
+/* Stick right must bank right (phi > 0) and then turn the heading right (psi grows, north
+ * to east); right pedal must yaw right (r > 0). Mirror-image mistakes in da or dr fail here.
+ * The heading is read after 8 s: the first seconds carry adverse yaw (the aileron's own
+ * yawing moment, dCn = -0.1611e-3 da, and the sideslip it builds) before the bank turns the
+ * glider. */
+TEST(roll_right_banks_and_turns_right) {
+  tui_flight *base = open_flight("calm-glide", 8.0), *roll = open_flight("calm-glide", 8.0);
+  ENSURE(base && roll);
+  char script[8192] = "";
+  held_key(script, sizeof script, "Right", 0.5, 1.5);
+  ENSURE(replay_text(base, "") == 0);
+  ENSURE(replay_text(roll, script) == 0);
+  fprintf(stderr, "roll right: phi %+.1f deg, psi %+.1f deg\n", roll->d.phi * R2D,
+          (roll->d.psi - base->d.psi) * R2D);
+  ENSURE(roll->d.phi * R2D > 5.0);
+  ENSURE((roll->d.psi - base->d.psi) * R2D > 5.0);
+  double base_psi = base->d.psi;
+  close_flight(base);
+  close_flight(roll);
+
+  tui_flight *left = open_flight("calm-glide", 8.0);
+  ENSURE(left);
+  script[0] = '\0';
+  held_key(script, sizeof script, "Left", 0.5, 1.5);
+  ENSURE(replay_text(left, script) == 0);
+  ENSURE(left->d.phi * R2D < -5.0);
+  ENSURE((left->d.psi - base_psi) * R2D < -5.0);
+  close_flight(left);
+
+  tui_flight *yaw = open_flight("calm-glide", 1.5);
+  ENSURE(yaw);
+  script[0] = '\0';
+  held_key(script, sizeof script, "x", 0.5, 1.5);
+  ENSURE(replay_text(yaw, script) == 0);
+  fprintf(stderr, "right pedal: r %+.2f deg/s, dr %.1f\n", yaw->s.x.omega[2] * R2D, yaw->s.ctl.dr);
+  ENSURE(yaw->s.ctl.dr < 0 && yaw->s.x.omega[2] > 0);
+  close_flight(yaw);
+}
+
+/* The stick recentres once the key is let go (no key-up event in a terminal): the control
+ * must come back to the trim position, and stay there while the key repeats. */
+TEST(stick_holds_while_repeating_and_recentres) {
+  tui_flight *f = open_flight("calm-glide", 1.0);
+  ENSURE(f);
+  double de0 = f->s.ctl.de;
+  char script[8192] = "";
+  held_key(script, sizeof script, "Down", 0.1, 1.0);
+  ENSURE(replay_text(f, script) == 0);
+  ENSURE(f->s.ctl.de < de0 - 5.0); /* held: still pulled at the end */
+  close_flight(f);
+  f = open_flight("calm-glide", 5.0);
+  ENSURE(f);
+  ENSURE(replay_text(f, "0.1 Down x6\n") == 0);
+  ENSURE_NEAR(f->s.ctl.de, de0, 1e-12); /* let go at 0.1 s: back to trim long before 5 s */
+  close_flight(f);
+}
+
+/* ------------------------------------------------------------------ every key */
+
+typedef struct key_case {
+  tui_action action;
+  const char *scenario;
+  const char *script;     /* %s: the key under test */
+  const char *ref_script; /* the reference flight's; NULL: the script without the key */
+  int (*check)(const tui_flight *f, const tui_flight *ref);
+} key_case;
+
+static int ck_pull(const tui_flight *f, const tui_flight *r) { return f->s.ctl.de < r->s.ctl.de - 0.4; }
+static int ck_push(const tui_flight *f, const tui_flight *r) { return f->s.ctl.de > r->s.ctl.de + 0.4; }
+static int ck_roll_left(const tui_flight *f, const tui_flight *r) { return f->s.ctl.da > r->s.ctl.da + 1; }
+static int ck_roll_right(const tui_flight *f, const tui_flight *r) { return f->s.ctl.da < r->s.ctl.da - 1; }
+static int ck_yaw_left(const tui_flight *f, const tui_flight *r) { return f->s.ctl.dr > r->s.ctl.dr + 1; }
+static int ck_yaw_right(const tui_flight *f, const tui_flight *r) { return f->s.ctl.dr < r->s.ctl.dr - 1; }
+static int ck_centre(const tui_flight *f, const tui_flight *r) {
+  /* at 0.6 s the reference still holds its pull, roll and pedal; the centred one does not */
+  return r->stick.pull > 0 && r->stick.right > 0 && r->stick.pedal > 0 && f->stick.pull == 0 &&
+         f->stick.right == 0 && f->stick.pedal == 0 && f->s.ctl.de == f->stick.de_trim &&
+         f->s.ctl.da == 0 && f->s.ctl.dr == 0;
+}
+static int ck_trim(const tui_flight *f, const tui_flight *r) {
+  /* 4 pulls of 0.5 deg, then trim: the pulled elevator is now the hands-off one */
+  return fabs(f->stick.de_trim - (r->stick.de_trim - 2.0)) < 1e-9 && f->stick.pull == 0 &&
+         fabs(f->s.ctl.de - f->stick.de_trim) < 1e-9;
+}
+static int ck_pause(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->paused && fabs(f->s.t - 1.0) < 0.003 && !f->ended;
+}
+static int ck_step(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->paused && f->s.steps == 200 + 3;
+}
+static int ck_faster(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->scale_exp == 3 && tui_flight_time_scale(f) == 8.0;
+}
+static int ck_slower(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->scale_exp == -2 && tui_flight_time_scale(f) == 0.25;
+}
+static int ck_restart(const tui_flight *f, const tui_flight *r) {
+  return f->flight_no == 2 && f->s.t == r->s.t && f->s.steps == r->s.steps &&
+         ml_state_hash(&f->s) == ml_state_hash(&r->s);
+}
+static int ck_chooser(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->chooser == 1 && f->paused == 0 && !tui_flight_running(f);
+}
+static int ck_record(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->recording == 1;
+}
+static int ck_zoom_in(const tui_flight *f, const tui_flight *r) { return f->map_zoom == r->map_zoom - 1; }
+static int ck_zoom_out(const tui_flight *f, const tui_flight *r) { return f->map_zoom == r->map_zoom + 2; }
+static int ck_ghost(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->ghost.loaded ? f->ghost.visible == 0 : strstr(f->message, "no ghost") != NULL;
+}
+static int ck_help(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->help == 1 && !tui_flight_running(f);
+}
+static int ck_select(const tui_flight *f, const tui_flight *r) {
+  const char *const *names = ml_builtin_scenario_names();
+  return strcmp(r->model->name, names[0]) == 0 && strcmp(f->model->name, names[1]) == 0 &&
+         f->chooser == 0 && f->flight_no == 2;
+}
+static int ck_back(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return f->help == 0 && f->chooser == 0 && f->s.t > 1.9;
+}
+static int ck_quit(const tui_flight *f, const tui_flight *r) {
+  (void)r;
+  return fabs(f->s.t - 1.0) < 0.003 && f->stick.pull == 0; /* the pull after q never came */
+}
+
+/* What each key should do, through the key script and the one input path. "%s" is the key
+ * under test; the reference flight flies the same script without it (key replaced by
+ * nothing), and the check compares the two. */
+static const key_case k_cases[] = {
+    {TUI_ACT_PULL, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_pull},
+    {TUI_ACT_PUSH, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_push},
+    {TUI_ACT_ROLL_LEFT, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_roll_left},
+    {TUI_ACT_ROLL_RIGHT, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_roll_right},
+    {TUI_ACT_YAW_LEFT, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_yaw_left},
+    {TUI_ACT_YAW_RIGHT, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_yaw_right},
+    {TUI_ACT_CENTRE, "gust-practice", "0.5 Down x4\n0.5 Right x4\n0.5 x x4\n0.52 %s\n0.6 Space\n",
+     NULL, ck_centre},
+    {TUI_ACT_TRIM, "gust-practice", "0.5 Down x4\n0.52 %s\n0.6 Space\n", NULL, ck_trim},
+    {TUI_ACT_PAUSE, "gust-practice", "1.0 %s\n", NULL, ck_pause},
+    {TUI_ACT_STEP, "gust-practice", "1.0 Space\n1.0 %s x3\n", NULL, ck_step},
+    {TUI_ACT_FASTER, "gust-practice", "0.5 %s x9\n", NULL, ck_faster},
+    {TUI_ACT_SLOWER, "gust-practice", "0.5 %s x9\n", NULL, ck_slower},
+    /* after the restart the pull is gone: the new flight is a fresh one, bit for bit */
+    {TUI_ACT_RESTART, "gust-practice", "0.4 Down x9\n1.0 %s\n", "", ck_restart},
+    {TUI_ACT_CHOOSER, "gust-practice", "1.0 %s\n", NULL, ck_chooser},
+    {TUI_ACT_RECORD, "gust-practice", "1.0 %s\n", NULL, ck_record},
+    {TUI_ACT_ZOOM_IN, "gust-practice", "1.0 %s\n", NULL, ck_zoom_in},
+    {TUI_ACT_ZOOM_OUT, "gust-practice", "1.0 %s x2\n", NULL, ck_zoom_out},
+    {TUI_ACT_GHOST, "gust-practice", "1.0 %s\n", NULL, ck_ghost},
+    {TUI_ACT_HELP, "gust-practice", "1.0 %s\n", NULL, ck_help},
+    {TUI_ACT_SELECT, "gust-practice", "1.0 o\n1.0 Down\n1.0 %s\n", NULL, ck_select},
+    {TUI_ACT_BACK, "gust-practice", "0.5 h\n0.5 %s\n1.0 o\n1.0 %s\n", NULL, ck_back},
+    {TUI_ACT_QUIT, "gust-practice", "1.0 %s\n1.5 Down\n", NULL, ck_quit},
+};
+
+static void without_key(char *out, size_t n, const char *script) {
+  /* the same script with the key under test left out (its lines become comments) */
+  char tmp[512];
+  snprintf(tmp, sizeof tmp, "%s", script);
+  out[0] = '\0';
+  for (char *line = strtok(tmp, "\n"); line; line = strtok(NULL, "\n")) {
+    if (strstr(line, "%s")) continue;
+    strncat(out, line, n - strlen(out) - 2);
+    strncat(out, "\n", n - strlen(out) - 1);
+  }
+}
+
+/* Every key the help overlay lists must do what its line says. A key added to the keymap
+ * without a case here fails this test, so the table cannot drift from the keys. */
+TEST(every_key_does_what_the_help_says) {
+  char dir[] = "/tmp/mltui-rec-XXXXXX";
+  ENSURE(mkdtemp(dir));
+  for (const tui_keybinding *b = tui_keymap(); b->key; b++) {
+    const key_case *kc = NULL;
+    for (size_t i = 0; i < sizeof k_cases / sizeof k_cases[0]; i++)
+      if (k_cases[i].action == b->action) kc = &k_cases[i];
+    if (!kc) fprintf(stderr, "key %s (%s): no test case\n", b->key, tui_action_name(b->action));
+    ENSURE(kc);
+    char script[512], ref_script[512];
+    snprintf(script, sizeof script, kc->script, b->key, b->key);
+    without_key(ref_script, sizeof ref_script, kc->script);
+    double dur = 2.0;
+    tui_flight *f = open_flight(kc->scenario, dur), *r = open_flight(kc->scenario, dur);
+    ENSURE(f && r);
+    tui_recorder rec;
+    tui_recorder_init(&rec, NULL, dir, 10);
+    tui_flight_observe(f, tui_recorder_observer(&rec));
+    if (kc->ref_script)
+      snprintf(ref_script, sizeof ref_script, "%s", kc->ref_script);
+    ENSURE(replay_text(r, ref_script) == 0);
+    ENSURE(replay_text(f, script) == 0);
+    int ok = kc->check(f, r);
+    if (!ok)
+      fprintf(stderr, "key %s (%s) did not do what the help says: t %.3f steps %lld\n", b->key,
+              b->help, f->s.t, (long long)f->s.steps);
+    ENSURE(ok);
+    if (b->action == TUI_ACT_RECORD) {
+      /* recording on at 1.0 s: a CSV with a header and the rows from 1.0 s to the end */
+      ENSURE(rec.last_written[0]);
+      FILE *csv = fopen(rec.last_written, "r");
+      ENSURE(csv);
+      int lines = 0, c;
+      while ((c = fgetc(csv)) != EOF) lines += c == '\n';
+      fclose(csv);
+      ENSURE(lines == 1 + 20); /* the header and a row every 0.05 s in (1, 2] */
+      remove(rec.last_written);
+    }
+    if (b->action == TUI_ACT_HELP) {
+      tui_screen *sc = malloc(sizeof *sc);
+      ENSURE(sc);
+      tui_draw(f, sc, 80, 24);
+      int has = tui_screen_contains(sc, "HELP") && tui_screen_contains(sc, "trim: hold");
+      free(sc);
+      ENSURE(has);
+    }
+    close_flight(f);
+    close_flight(r);
+  }
+  rmdir(dir);
+}
+
+/* The ghost key hides and shows the track of a loaded control law, and the ghost flies the
+ * law in its own state: a law holding the trimmed controls must glide exactly like a pilot
+ * who touches nothing. */
+TEST(ghost_flies_its_law_alongside) {
+  tui_flight *f = open_flight("calm-glide", 3.0);
+  ENSURE(f);
+  char path[] = "/tmp/mltui-ghost-XXXXXX";
+  int fd = mkstemp(path);
+  ENSURE(fd >= 0);
+  FILE *g = fdopen(fd, "w");
+  ENSURE(g);
+  fprintf(g, "t_s,de_deg,da_deg,dr_deg\n0,%.17g,0,0\n100,%.17g,0,0\n", f->s.ctl.de, f->s.ctl.de);
+  fclose(g);
+  ml_error err;
+  ENSURE(tui_flight_load_ghost(f, path, &err) == ML_OK);
+  remove(path);
+  ENSURE(replay_text(f, "1.0 g\n") == 0);
+  ENSURE(f->ghost.visible == 0 && f->ghost.track.n > 5);
+  ENSURE(f->ghost.s.steps == f->s.steps);
+  ENSURE(ml_state_hash(&f->ghost.s) == ml_state_hash(&f->s));
+  close_flight(f);
+}
+
+/* ------------------------------------------------------------------ screen model */
+
+/* The layout at 80x24 shows every panel with numbers; below 80x24 it says it is too small;
+ * a larger terminal gets a larger map. */
+TEST(screen_layout_and_sizes) {
+  tui_flight *f = open_flight("gust-practice", 3.0);
+  tui_screen *sc = malloc(sizeof *sc);
+  ENSURE(f && sc);
+  ENSURE(replay_text(f, "2.0 Space\n") == 0);
+  tui_draw(f, sc, 80, 24);
+  ENSURE(sc->w == 80 && sc->h == 24);
+  static const char *const must[] = {"ATTITUDE", "MAP", "MICROLIFT", "CONTROLS", "SIDE VIEW",
+                                     "speed", "vario", "netto", "h_t", "C_Lm", "beta*", "F_m",
+                                     "HDG 000", "PAUSED", "gust-practice", "alpha", "L/D",
+                                     "load", "slip", "turn", "updraft"};
+  for (size_t i = 0; i < sizeof must / sizeof must[0]; i++) {
+    if (!tui_screen_contains(sc, must[i])) {
+      fprintf(stderr, "80x24 screen lacks '%s':\n", must[i]);
+      tui_screen_dump(sc, stderr);
+    }
+    ENSURE(tui_screen_contains(sc, must[i]));
+  }
+  ENSURE(!tui_screen_contains(sc, "too small"));
+  tui_draw(f, sc, 60, 20);
+  ENSURE(tui_screen_contains(sc, "too small") && tui_screen_contains(sc, "80x24"));
+  tui_draw(f, sc, 79, 40);
+  ENSURE(tui_screen_contains(sc, "too small"));
+  /* the map panel widens with the terminal: its top edge runs from column 27 */
+  tui_draw(f, sc, 140, 45);
+  ENSURE(sc->w == 140 && sc->h == 45);
+  int edge = 0;
+  for (int x = 27; x < sc->w && (sc->cell[1][x].ch == '-' || sc->cell[1][x].ch != '+' || x == 27); x++) edge++;
+  ENSURE(edge > 80);
+  ENSURE(tui_screen_contains(sc, "arrows stick"));
+  free(sc);
+  close_flight(f);
+}
+
+/* The attitude indicator: nose up puts the horizon below the middle, a right bank raises its
+ * right end (the view from the cockpit). Reversed, a pilot would fly the wrong way. */
+TEST(attitude_indicator_horizon) {
+  tui_flight *f = open_flight("calm-glide", 1.0);
+  tui_screen *sc = malloc(sizeof *sc);
+  ENSURE(f && sc);
+  /* set an attitude directly: bank 20 deg right, pitch 0 */
+  double r0[3] = {0, 0, -1000}, om[3] = {0, 0, 0};
+  ml_state_set(f->model, &f->s, r0, 12, 0.05, 0, 20 / R2D, 0, 0, om);
+  ml_derive(f->model, &f->s, &f->d);
+  tui_draw(f, sc, 80, 24);
+  /* in the attitude box (columns 1..25, rows 2..8): first ground row at the left and right */
+  int left = -1, right = -1;
+  for (int y = 2; y <= 8; y++) {
+    if (left < 0 && sc->cell[y][2].ch == '.') left = y;
+    if (right < 0 && sc->cell[y][24].ch == '.') right = y;
+  }
+  ENSURE(left > 0 && right > 0 && right < left);
+  free(sc);
+  close_flight(f);
+}
+
+/* ------------------------------------------------------------------ determinism */
+
+static void replay_outputs(const char *script, uint64_t *hash, char *screen, size_t n) {
+  tui_flight *f = open_flight("gust-practice", 40.0);
+  tui_screen *sc = malloc(sizeof *sc);
+  if (!f || !sc) return;
+  replay_text(f, script);
+  *hash = ml_state_hash(&f->s);
+  tui_draw(f, sc, 80, 24);
+  FILE *m = fmemopen(screen, n, "w");
+  if (m) {
+    tui_screen_dump(sc, m);
+    fclose(m);
+  }
+  free(sc);
+  close_flight(f);
+}
+
+/* The same scenario and key script give the same flight to the bit and the same screen. */
+TEST(replay_is_deterministic) {
+  const char *script = "0.5 Down x4\n3 Right x3\n6 c\n9 z x2\n12 t\n15 Up x2\n20 + x2\n25 Left x5\n";
+  static char s1[8192], s2[8192];
+  uint64_t h1 = 0, h2 = 1;
+  replay_outputs(script, &h1, s1, sizeof s1);
+  replay_outputs(script, &h2, s2, sizeof s2);
+  ENSURE(h1 == h2);
+  ENSURE(strcmp(s1, s2) == 0 && strlen(s1) > 500);
+}
