@@ -1,2 +1,6 @@
 add_executable(bench_step bench_step.c)
 target_link_libraries(bench_step PRIVATE mlsim)
+if(TARGET mlrender)
+  add_executable(bench_render bench_render.c)
+  target_link_libraries(bench_render PRIVATE mlrender mlsim)
+endif()

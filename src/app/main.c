@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "app.h"
+#include "app_render.h"
 
 static const app_command k_commands[] = {
     {"fly", cmd_fly, "fly a scenario by keyboard in the terminal"},
@@ -10,6 +11,7 @@ static const app_command k_commands[] = {
     {"sim", cmd_sim, "run a scenario headless with given control laws"},
     {"scenarios", cmd_scenarios, "list the built-in scenarios"},
     {"show", cmd_show, "print a scenario file"},
+    {"render", cmd_render, "PNG frames of a recorded flight (trajectory CSV), off-screen"},
     {"trim", cmd_trim, "steady glide trim in an updraft gradient, one point or sweeps"},
     {"polar", cmd_polar, "drag polars and hodographs with a microlift coefficient"},
     {"optimize", cmd_optimize, "optimal manoeuvre of a scenario's goal, M = 0 vs M != 0"},

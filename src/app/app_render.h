@@ -1,0 +1,27 @@
+/* app_render.h: the frame-recording options the commands share (--frames, --fps, --size,
+ * --camera), parsed into a recorder's options. */
+#ifndef MICROLIFT_APP_RENDER_H
+#define MICROLIFT_APP_RENDER_H
+
+#include "mlrender.h"
+
+/* Help text lines for the four options. */
+#define APP_FRAMES_HELP                                                                       \
+  "  --frames DIR      record PNG frames DIR/frame_000000.png ... and DIR/overview.png\n"     \
+  "                    (DIR is made if missing; frames of an earlier sequence are removed)\n" \
+  "  --fps N           frames per simulated second (default 30)\n"                            \
+  "  --size WxH        frame size in pixels (default 1280x720)\n"                             \
+  "  --camera C        chase (behind and above, default), overview (fixed), top (map)\n"
+
+/* If argv[*i] is one of the options above, parse it (and its value) into o and return 1;
+ * return 0 if it is not one of them, 2 after a usage message if its value is bad. */
+int app_frames_option(const char *cmd, int argc, char **argv, int *i, mlr_recorder_opts *o);
+
+/* Open a recorder for o (o->dir set); prints "microlift CMD: ..." and returns NULL on failure
+ * with *rc set to the exit status (2 bad folder, 1 no OSMesa). */
+mlr_recorder *app_recorder_open(const char *cmd, const ml_model *m, const mlr_recorder_opts *o,
+                                int *rc);
+
+int cmd_render(int argc, char **argv);
+
+#endif

@@ -1,0 +1,279 @@
+/* cmd_render.c: microlift render TRAJ.csv --scenario S --frames DIR: frames from a recorded
+ * flight (a trajectory CSV as `microlift sim --csv` writes it; columns found by name). */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "app_render.h"
+
+static const char k_render_help[] =
+    "usage: microlift render TRAJ.csv --frames DIR [options]\n"
+    "Draw a recorded flight (trajectory CSV, columns by header name: t_s x_m y_m h_m\n"
+    "phi_deg theta_deg psi_deg needed; V_mps ht_m CLm updraft_mps nz used when present)\n"
+    "off-screen as a PNG sequence, interpolating the rows at the frame times.\n"
+    "  --scenario S      the scenario flown (wind fields drawn on the ground), a built-in\n"
+    "                    name or an .ini path (default " ML_DEFAULT_SCENARIO ")\n"
+    "  --set SEC.KEY=V   override a scenario key (repeatable)\n" APP_FRAMES_HELP
+    "Exit status: 0, 2 bad usage or input (the file and line at fault), 1 runtime failure\n"
+    "(no OSMesa, a write failing mid-run: whole frames written so far stay).\n";
+
+int app_frames_option(const char *cmd, int argc, char **argv, int *i, mlr_recorder_opts *o) {
+  const char *a = argv[*i], *v;
+  if (strcmp(a, "--frames") == 0) {
+    if (!(v = app_opt_value(cmd, argc, argv, i))) return 2;
+    o->dir = v;
+  } else if (strcmp(a, "--fps") == 0) {
+    if (!(v = app_opt_value(cmd, argc, argv, i))) return 2;
+    if (app_parse_num(cmd, a, v, 0.1, 1000, &o->fps)) return 2;
+  } else if (strcmp(a, "--size") == 0) {
+    if (!(v = app_opt_value(cmd, argc, argv, i))) return 2;
+    int w, h;
+    char tail;
+    if (sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192)
+      return app_usage_error(cmd, "--size %s: expected WxH, 16..8192 pixels each, e.g. 1280x720", v);
+    o->view.width = w;
+    o->view.height = h;
+  } else if (strcmp(a, "--camera") == 0) {
+    if (!(v = app_opt_value(cmd, argc, argv, i))) return 2;
+    int k = mlv_camera_parse(v);
+    if (k < 0) return app_usage_error(cmd, "--camera %s: expected chase, overview or top", v);
+    o->view.camera = (mlv_camera_kind)k;
+  } else {
+    return 0;
+  }
+  return 1;
+}
+
+mlr_recorder *app_recorder_open(const char *cmd, const ml_model *m, const mlr_recorder_opts *o,
+                                int *rc) {
+  ml_error err;
+  err.msg[0] = '\0';
+  mlr_recorder *rec = mlr_recorder_open(m, o, &err);
+  if (!rec) {
+    fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
+    /* ML_EINPUT: the folder; anything else (OSMesa missing) is a runtime failure */
+    *rc = strstr(err.msg, "OSMesa") ? 1 : 2;
+  }
+  return rec;
+}
+
+/* ------------------------------------------------------------------ the CSV */
+
+enum { C_T, C_X, C_Y, C_H, C_PHI, C_THETA, C_PSI, C_V, C_HT, C_CLM, C_U, C_NZ, NCOL };
+static const char *const k_col[NCOL] = {"t_s",   "x_m",  "y_m",  "h_m",  "phi_deg", "theta_deg",
+                                        "psi_deg", "V_mps", "ht_m", "CLm", "updraft_mps", "nz"};
+enum { N_REQUIRED = C_PSI + 1 };
+
+typedef struct traj {
+  int n;
+  double (*row)[NCOL];
+} traj;
+
+static int read_csv(const char *cmd, const char *path, traj *tr) {
+  FILE *f = fopen(path, "r");
+  if (!f) return app_usage_error(cmd, "%s: cannot open: %s", path, strerror(errno));
+  char *line = NULL;
+  size_t cap = 0;
+  int idx[NCOL], n_fields = 0, lineno = 0, rc = 0, cap_rows = 0;
+  for (int c = 0; c < NCOL; c++) idx[c] = -1;
+  double *vals = NULL;
+  while (getline(&line, &cap, f) >= 0) {
+    lineno++;
+    line[strcspn(line, "\r\n")] = '\0';
+    if (lineno == 1) {
+      char *save, *tok = strtok_r(line, ",", &save);
+      for (; tok; tok = strtok_r(NULL, ",", &save), n_fields++)
+        for (int c = 0; c < NCOL; c++)
+          if (strcmp(tok, k_col[c]) == 0) idx[c] = n_fields;
+      for (int c = 0; c < N_REQUIRED; c++)
+        if (idx[c] < 0) {
+          rc = app_usage_error(cmd, "%s:1: %s: column missing (expected a trajectory CSV as "
+                                    "microlift sim --csv writes)", path, k_col[c]);
+          goto done;
+        }
+      vals = malloc(sizeof(double) * (size_t)n_fields);
+      if (!vals) {
+        rc = 1;
+        goto done;
+      }
+      continue;
+    }
+    if (line[0] == '\0') continue;
+    char *p = line;
+    for (int k = 0; k < n_fields; k++) {
+      char *end;
+      errno = 0;
+      vals[k] = strtod(p, &end);
+      if (end == p || errno == ERANGE || !isfinite(vals[k]) || (*end != ',' && *end != '\0') ||
+          (*end == '\0' && k + 1 < n_fields)) {
+        rc = app_usage_error(cmd, "%s:%d: field %d: expected a number (%d fields a row)", path,
+                             lineno, k + 1, n_fields);
+        goto done;
+      }
+      p = *end ? end + 1 : end;
+    }
+    if (tr->n == cap_rows) {
+      cap_rows = cap_rows ? 2 * cap_rows : 1024;
+      void *q = realloc(tr->row, sizeof *tr->row * (size_t)cap_rows);
+      if (!q) {
+        rc = 1;
+        goto done;
+      }
+      tr->row = q;
+    }
+    for (int c = 0; c < NCOL; c++) tr->row[tr->n][c] = idx[c] >= 0 ? vals[idx[c]] : 0.0;
+    if (idx[C_V] < 0) tr->row[tr->n][C_V] = NAN;
+    if (tr->n > 0 && !(tr->row[tr->n][C_T] > tr->row[tr->n - 1][C_T])) {
+      rc = app_usage_error(cmd, "%s:%d: t_s %g: expected times increasing", path, lineno,
+                           tr->row[tr->n][C_T]);
+      goto done;
+    }
+    tr->n++;
+  }
+  if (lineno == 0) rc = app_usage_error(cmd, "%s: empty (expected a header row)", path);
+  else if (tr->n == 0) rc = app_usage_error(cmd, "%s:2: expected data rows after the header", path);
+done:
+  free(vals);
+  free(line);
+  fclose(f);
+  return rc;
+}
+
+/* the state of row k, or between rows k and k+1 at time t (angles along the short way) */
+static void state_at(const ml_model *m, const traj *tr, int k, double t, ml_state *s,
+                     ml_derived *d) {
+  const double *a = tr->row[k], *b = tr->row[k + 1 < tr->n ? k + 1 : k];
+  double u = (b[C_T] > a[C_T]) ? (t - a[C_T]) / (b[C_T] - a[C_T]) : 0;
+  u = fmin(fmax(u, 0), 1);
+  double v[NCOL];
+  for (int c = 0; c < NCOL; c++) {
+    double bc = b[c];
+    if (c == C_PHI || c == C_THETA || c == C_PSI) bc = a[c] + remainder(b[c] - a[c], 360.0);
+    v[c] = a[c] + (bc - a[c]) * u;
+  }
+  const double d2r = M_PI / 180;
+  memset(s, 0, sizeof *s);
+  memset(d, 0, sizeof *d);
+  s->t = t;
+  s->x.r[0] = v[C_X], s->x.r[1] = v[C_Y], s->x.r[2] = -v[C_H];
+  d->phi = v[C_PHI] * d2r, d->theta = v[C_THETA] * d2r, d->psi = v[C_PSI] * d2r;
+  mlu_euler_to_dcm(d->phi, d->theta, d->psi, d->L);
+  d->h = v[C_H];
+  d->V = isfinite(v[C_V]) ? v[C_V] : m->init.V_mps;
+  d->ht = v[C_HT];
+  d->CLm = v[C_CLM];
+  d->updraft = v[C_U];
+  d->nz = v[C_NZ];
+}
+
+int cmd_render(int argc, char **argv) {
+  const char *cmd = "render";
+  const char *csv = NULL, *scenario = ML_DEFAULT_SCENARIO;
+  mlr_recorder_opts ro = mlr_recorder_default_opts();
+  const char **sets = calloc((size_t)argc, sizeof *sets);
+  int n_sets = 0, rc = 0;
+  if (!sets) return 1;
+  for (int i = 1; i < argc && !rc; i++) {
+    const char *a = argv[i], *v;
+    int r;
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      fputs(k_render_help, stdout);
+      free(sets);
+      return 0;
+    } else if ((r = app_frames_option(cmd, argc, argv, &i, &ro)) != 0) {
+      if (r == 2) rc = 2;
+    } else if (strcmp(a, "--scenario") == 0) {
+      if (!(scenario = app_opt_value(cmd, argc, argv, &i))) rc = 2;
+    } else if (strcmp(a, "--set") == 0) {
+      if ((v = app_opt_value(cmd, argc, argv, &i))) sets[n_sets++] = v;
+      else rc = 2;
+    } else if (a[0] == '-' && a[1] != '\0') {
+      rc = app_usage_error(cmd, "%s: unknown option (see microlift render --help)", a);
+    } else if (!csv) {
+      csv = a;
+    } else {
+      rc = app_usage_error(cmd, "%s: unexpected argument (one TRAJ.csv only)", a);
+    }
+  }
+  if (!rc && !csv) rc = app_usage_error(cmd, "expected TRAJ.csv (see microlift render --help)");
+  if (!rc && !ro.dir) rc = app_usage_error(cmd, "expected --frames DIR");
+  if (rc) {
+    free(sets);
+    return rc;
+  }
+  ml_model *m = malloc(sizeof *m);
+  traj tr = {0, NULL};
+  mlr_recorder *rec = NULL;
+  if (!m) {
+    free(sets);
+    return 1;
+  }
+  if ((rc = app_load_model(cmd, m, scenario, sets, n_sets))) goto done;
+  if ((rc = read_csv(cmd, csv, &tr))) goto done;
+
+  /* frame what was flown: the field around the track, the plane below its lowest point, the
+   * C_Lm scale from the largest value */
+  double b[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY}, h_min = INFINITY, clm = 0;
+  for (int k = 0; k < tr.n; k++) {
+    b[0] = fmin(b[0], tr.row[k][C_X]), b[1] = fmax(b[1], tr.row[k][C_X]);
+    b[2] = fmin(b[2], tr.row[k][C_Y]), b[3] = fmax(b[3], tr.row[k][C_Y]);
+    h_min = fmin(h_min, tr.row[k][C_H]);
+    clm = fmax(clm, fabs(tr.row[k][C_CLM]));
+  }
+  double half = 0.5 * fmax(b[1] - b[0], b[3] - b[2]) + fmax(80.0, 0.4 * fmax(b[1] - b[0], b[3] - b[2]));
+  double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
+  ro.view.region[0] = cx - half, ro.view.region[1] = cx + half;
+  ro.view.region[2] = cy - half, ro.view.region[3] = cy + half;
+  ro.view.plane_h_m = fmax(0.0, 5 * floor((h_min - 20) / 5));
+  static const double nice[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5};
+  int kn = 0;
+  while (kn < 8 && nice[kn] < clm) kn++;
+  ro.view.clm_range = nice[kn];
+  if (!(rec = app_recorder_open(cmd, m, &ro, &rc))) goto done;
+
+  /* feed the rows and the frame times in time order (rows first on a tie) */
+  ml_error err;
+  ml_state s;
+  ml_derived d;
+  double t0 = tr.row[0][C_T], t_end = tr.row[tr.n - 1][C_T];
+  long frame = 0;
+  int k = 0;
+  for (;;) {
+    double tf = t0 + (double)frame / ro.fps;
+    int row_next = k < tr.n && (tf > t_end + 1e-9 || tr.row[k][C_T] <= tf + 1e-9);
+    if (!row_next && tf > t_end + 1e-9) break;
+    if (row_next) {
+      state_at(m, &tr, k, tr.row[k][C_T], &s, &d);
+      k++;
+    } else {
+      int j = k > 0 ? k - 1 : 0;
+      state_at(m, &tr, j, tf, &s, &d);
+      frame++;
+    }
+    if (mlr_recorder_step(rec, &s, &d, &err) != ML_OK) {
+      fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
+      mlr_recorder_abort(rec);
+      rec = NULL;
+      rc = 1;
+      goto done;
+    }
+  }
+  long n = mlr_recorder_frames(rec);
+  if (mlr_recorder_close(rec, &err) != ML_OK) {
+    rec = NULL;
+    fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
+    rc = 1;
+    goto done;
+  }
+  rec = NULL;
+  printf("%s: %ld frames (%dx%d, %g fps, camera %s) and overview.png in %s\n", csv, n,
+         ro.view.width, ro.view.height, ro.fps, mlv_camera_name(ro.view.camera), ro.dir);
+done:
+  if (rec) mlr_recorder_abort(rec);
+  free(tr.row);
+  free(m);
+  free(sets);
+  return rc;
+}

@@ -1,0 +1,21 @@
+# The off-screen renderer: abstract scene (no GL), GL drawing through OSMesa, PNG writer.
+# OSMesa is not linked: it is opened at run time (dlopen), so the program runs without it.
+pkg_check_modules(OSMESA REQUIRED osmesa) # headers at build time only
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+
+# the glider mesh, compiled in so frames can be made with no files at hand
+set(ML_MESH ${PROJECT_SOURCE_DIR}/assets/mesh/ash26e.obj)
+set(ML_MESH_C ${CMAKE_CURRENT_BINARY_DIR}/mesh_builtin.c)
+file(READ ${ML_MESH} mesh_hex HEX)
+string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," mesh_bytes "${mesh_hex}")
+file(WRITE ${ML_MESH_C}.tmp "/* Generated from assets/mesh/ash26e.obj: do not edit. */\n"
+  "extern const char mlv_builtin_mesh_obj[];\n"
+  "const char mlv_builtin_mesh_obj[] = {${mesh_bytes}0x00};\n")
+file(COPY_FILE ${ML_MESH_C}.tmp ${ML_MESH_C} ONLY_IF_DIFFERENT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ML_MESH})
+
+add_library(mlrender STATIC
+  scene.c font.c mesh.c osmesa.c draw.c png_writer.c recorder.c ${ML_MESH_C})
+target_include_directories(mlrender PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(mlrender PRIVATE ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(mlrender PUBLIC mlsim PkgConfig::PNG Threads::Threads ${CMAKE_DL_LIBS} m)

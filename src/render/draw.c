@@ -1,0 +1,152 @@
+/* draw.c: GL drawing of an abstract scene (mlr_): legacy fixed-function GL, as OSMesa's
+ * llvmpipe gives it. The scene says what to draw; this file only says how. */
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "render_internal.h"
+
+static void first_use(mlr_context *c) {
+  const mlr_gl *gl = &c->gl;
+  const GLubyte *r = gl->glGetString(GL_RENDERER);
+  snprintf(c->renderer, sizeof c->renderer, "%s", r ? (const char *)r : "unknown");
+  gl->glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl->glShadeModel(GL_SMOOTH);
+  gl->glDepthFunc(GL_LEQUAL);
+  gl->glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  /* anti-aliased lines: Mesa gives GL_LINE_SMOOTH (coverage in alpha); an OSMesa context has
+   * no multisample buffers, so polygon edges stay aliased */
+  gl->glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
+  gl->glHint(GL_PERSPECTIVE_CORRECTION_HINT, GL_NICEST);
+  gl->glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  gl->glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
+  gl->glFogi(GL_FOG_MODE, GL_LINEAR);
+  gl->glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+}
+
+static GLuint upload(const mlr_gl *gl, GLuint tex, const mlv_image *img, GLint filter) {
+  if (!tex) gl->glGenTextures(1, &tex);
+  gl->glBindTexture(GL_TEXTURE_2D, tex);
+  gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  GLenum fmt = img->channels == 1 ? GL_ALPHA : GL_RGBA;
+  gl->glTexImage2D(GL_TEXTURE_2D, 0, (GLint)fmt, img->w, img->h, 0, fmt, GL_UNSIGNED_BYTE,
+                   img->pixels);
+  return tex;
+}
+
+ml_status mlr_render(mlr_context *c, const mlv_scene *sc, unsigned char *rgba, ml_error *err) {
+  const mlr_gl *gl = &c->gl;
+  if (sc->opt.width != c->w || sc->opt.height != c->h)
+    return ml_fail(err, ML_EINPUT, "scene is %dx%d, context %dx%d", sc->opt.width,
+                   sc->opt.height, c->w, c->h);
+  if (c->bound != rgba) {
+    if (!gl->OSMesaMakeCurrent(c->osmesa, rgba, GL_UNSIGNED_BYTE, c->w, c->h))
+      return ml_fail(err, ML_ERUNTIME, "OSMesaMakeCurrent failed (%dx%d)", c->w, c->h);
+    if (!c->bound) first_use(c);
+    c->bound = rgba;
+  }
+  if (!c->tex_font || c->font_generation != sc->font.generation) {
+    c->tex_font = upload(gl, c->tex_font, &sc->font, GL_NEAREST);
+    c->font_generation = sc->font.generation;
+  }
+  if (!c->tex_field || c->field_generation != sc->field.generation ||
+      c->field_pixels != sc->field.pixels) {
+    c->tex_field = upload(gl, c->tex_field, &sc->field, GL_LINEAR);
+    c->field_generation = sc->field.generation;
+    c->field_pixels = sc->field.pixels;
+  }
+
+  gl->glViewport(0, 0, c->w, c->h);
+  gl->glClearColor(sc->clear_rgb[0], sc->clear_rgb[1], sc->clear_rgb[2], 1);
+  gl->glDepthMask(GL_TRUE);
+  gl->glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  /* the sun: a directional light given in world axes, so set with the view loaded */
+  gl->glMatrixMode(GL_MODELVIEW);
+  gl->glLoadMatrixd(sc->view);
+  const GLfloat sun[4] = {sc->sun_dir[0], sc->sun_dir[1], sc->sun_dir[2], 0};
+  const GLfloat amb[4] = {sc->ambient, sc->ambient, sc->ambient, 1};
+  const GLfloat dif[4] = {sc->diffuse, sc->diffuse, sc->diffuse, 1};
+  const GLfloat zero[4] = {0, 0, 0, 1};
+  gl->glLightfv(GL_LIGHT0, GL_POSITION, sun);
+  gl->glLightfv(GL_LIGHT0, GL_AMBIENT, amb);
+  gl->glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+  gl->glLightModelfv(GL_LIGHT_MODEL_AMBIENT, zero);
+  gl->glEnable(GL_LIGHT0);
+  const GLfloat fog[4] = {sc->fog_rgb[0], sc->fog_rgb[1], sc->fog_rgb[2], 1};
+  gl->glFogfv(GL_FOG_COLOR, fog);
+  gl->glFogf(GL_FOG_START, sc->fog_start);
+  gl->glFogf(GL_FOG_END, sc->fog_end);
+
+  const GLsizei stride = (GLsizei)sizeof(mlv_vertex);
+  const mlv_vertex *v = sc->vert;
+  gl->glEnableClientState(GL_VERTEX_ARRAY);
+  gl->glEnableClientState(GL_COLOR_ARRAY);
+  gl->glVertexPointer(3, GL_FLOAT, stride, v ? v->p : NULL);
+  gl->glColorPointer(4, GL_FLOAT, stride, v ? v->c : NULL);
+  gl->glNormalPointer(GL_FLOAT, stride, v ? v->n : NULL);
+  gl->glTexCoordPointer(2, GL_FLOAT, stride, v ? v->uv : NULL);
+
+  int in_overlay = -1;
+  for (int i = 0; i < sc->n_batch; i++) {
+    const mlv_batch *b = &sc->batch[i];
+    if (b->count <= 0) continue;
+    if (b->overlay != in_overlay) {
+      gl->glMatrixMode(GL_PROJECTION);
+      if (b->overlay) {
+        gl->glLoadIdentity();
+        gl->glOrtho(0, c->w, c->h, 0, -1, 1);
+      } else {
+        gl->glLoadMatrixd(sc->proj);
+      }
+      gl->glMatrixMode(GL_MODELVIEW);
+      if (b->overlay) gl->glLoadIdentity();
+      else gl->glLoadMatrixd(sc->view);
+      in_overlay = b->overlay;
+    }
+    if (b->depth_test) gl->glEnable(GL_DEPTH_TEST);
+    else gl->glDisable(GL_DEPTH_TEST);
+    int blend = b->blend || b->prim == MLV_LINES;
+    if (blend) gl->glEnable(GL_BLEND);
+    else gl->glDisable(GL_BLEND);
+    gl->glDepthMask(b->blend ? GL_FALSE : GL_TRUE);
+    if (b->fog) gl->glEnable(GL_FOG);
+    else gl->glDisable(GL_FOG);
+    if (b->lit) {
+      gl->glEnable(GL_LIGHTING);
+      gl->glEnable(GL_COLOR_MATERIAL);
+      gl->glEnableClientState(GL_NORMAL_ARRAY);
+    } else {
+      gl->glDisable(GL_LIGHTING);
+      gl->glDisable(GL_COLOR_MATERIAL);
+      gl->glDisableClientState(GL_NORMAL_ARRAY);
+    }
+    if (b->texture != MLV_TEX_NONE) {
+      gl->glEnable(GL_TEXTURE_2D);
+      gl->glBindTexture(GL_TEXTURE_2D, b->texture == MLV_TEX_FONT ? c->tex_font : c->tex_field);
+      gl->glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    } else {
+      gl->glDisable(GL_TEXTURE_2D);
+      gl->glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
+    if (b->prim == MLV_LINES) {
+      gl->glEnable(GL_LINE_SMOOTH);
+      gl->glLineWidth(b->line_width);
+      gl->glDrawArrays(GL_LINES, b->first, b->count);
+    } else {
+      gl->glDisable(GL_LINE_SMOOTH);
+      gl->glDrawArrays(GL_TRIANGLES, b->first, b->count);
+    }
+  }
+  gl->glDisableClientState(GL_NORMAL_ARRAY);
+  gl->glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+  gl->glDisableClientState(GL_COLOR_ARRAY);
+  gl->glDisableClientState(GL_VERTEX_ARRAY);
+  gl->glFinish(); /* the buffer is the image from here */
+  GLenum e = gl->glGetError();
+  if (e != GL_NO_ERROR) return ml_fail(err, ML_ERUNTIME, "GL error 0x%04x while drawing", e);
+  return ML_OK;
+}

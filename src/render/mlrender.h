@@ -1,0 +1,233 @@
+/* mlrender.h: the off-screen renderer of microlift (PRODUCT.md, "The off-screen renderer").
+ *
+ * Three layers, after MuJoCo's mjv_/mjr_ split:
+ *   mlv_  the abstract scene: built from the model, a flight state and the track so far by
+ *         plain C that knows no GL (vertex batches, a camera, texture images). Testable
+ *         without a context: mlv_project() tells where a world point lands on the frame.
+ *   mlr_  the GL side: an OSMesa context that draws a scene into an RGBA buffer, a PNG writer
+ *         thread, and the recorder the front ends use (sample frames on simulated time,
+ *         write DIR/frame_000000.png ... and DIR/overview.png).
+ * The renderer reads the flight state and never changes it.
+ *
+ * OSMesa is loaded at run time (dlopen), so the program runs without it; asking for frames
+ * then fails with a message that says what to install.
+ */
+#ifndef MLRENDER_H
+#define MLRENDER_H
+
+#include "microlift.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------ glider mesh */
+
+/* A triangle mesh in body axes (x forward, y right wing, z down, metres, origin at the c.g.),
+ * one flat normal and one colour per triangle. */
+typedef struct mlv_mesh {
+  int n_tri;
+  float (*pos)[3][3]; /* (n_tri x 3 vertices x 3) */
+  float (*normal)[3]; /* (n_tri x 3), unit, outward */
+  float (*rgb)[3];    /* (n_tri x 3), from the material (usemtl) of the face */
+  unsigned char *is_body; /* (n_tri): material body (drawn in mlv_options.glider_rgb) */
+  float bbox_min[3], bbox_max[3];
+} mlv_mesh;
+
+/* Parse a Wavefront OBJ (v, f with any number of corners, usemtl body|trim|canopy|dark);
+ * source names the text in messages ("file:line: ..."). */
+ml_status mlv_mesh_parse(mlv_mesh *mesh, const char *text, const char *source, ml_error *err);
+/* The built-in sailplane (assets/mesh/ash26e.obj, compiled in). */
+ml_status mlv_mesh_default(mlv_mesh *mesh, ml_error *err);
+void mlv_mesh_free(mlv_mesh *mesh);
+
+/* ------------------------------------------------------------------ track so far */
+
+typedef struct mlv_track_point {
+  double t;       /* s */
+  double r[3];    /* c.g., NED, m */
+  double wing[3]; /* body y axis (right wing) in Earth axes */
+  double CLm;     /* signed microlift coefficient */
+} mlv_track_point;
+
+typedef struct mlv_track {
+  int n, cap;
+  mlv_track_point *p;
+  double min_dt; /* a point is kept when at least this much time passed (s) */
+} mlv_track;
+
+/* Append the state (if min_dt has passed since the last point); returns 0 or -1 (memory). */
+int mlv_track_add(mlv_track *tr, const ml_state *s, const ml_derived *d);
+void mlv_track_free(mlv_track *tr);
+
+/* ------------------------------------------------------------------ the abstract scene */
+
+typedef enum mlv_camera_kind { MLV_CAMERA_CHASE, MLV_CAMERA_OVERVIEW, MLV_CAMERA_TOP } mlv_camera_kind;
+/* "chase", "overview" or "top"; returns -1 for anything else. */
+int mlv_camera_parse(const char *name);
+const char *mlv_camera_name(mlv_camera_kind k);
+
+typedef struct mlv_options {
+  int width, height;       /* frame size, pixels */
+  mlv_camera_kind camera;
+  double clm_range;        /* C_Lm colour scale +-range; 0: grows with the flight */
+  double plane_h_m;        /* altitude of the reference plane (grid, gust colour, shadow);
+                              NAN: below the expected flight */
+  double region[4];        /* x_min, x_max, y_min, y_max of the coloured field, m (NED);
+                              all 0: around the expected flight */
+  float glider_rgb[3];     /* body colour of the glider */
+  int overlay;             /* draw the text overlay and the legend */
+  int fit_track;           /* overview and top cameras frame the track, not the field */
+  char title[64];          /* scenario name in the overlay ("" = the model's name) */
+} mlv_options;
+
+mlv_options mlv_default_options(void);
+
+typedef enum mlv_prim { MLV_TRIANGLES, MLV_LINES } mlv_prim;
+typedef enum mlv_texture { MLV_TEX_NONE, MLV_TEX_FONT, MLV_TEX_FIELD } mlv_texture;
+
+/* How a run of vertices is drawn. overlay: positions are pixels (x right, y down, origin at
+ * the top left); otherwise NED metres seen through the camera. */
+typedef struct mlv_batch {
+  mlv_prim prim;
+  int first, count;   /* vertices */
+  int lit;            /* shaded by the sun (uses the normals) */
+  int blend;          /* translucent: alpha blending, no depth writes */
+  int depth_test;
+  int fog;
+  int overlay;
+  mlv_texture texture;
+  float line_width;   /* pixels */
+} mlv_batch;
+
+typedef struct mlv_vertex {
+  float p[3];
+  float n[3];
+  float c[4]; /* RGBA 0..1 */
+  float uv[2];
+} mlv_vertex;
+
+typedef struct mlv_image {
+  int w, h;
+  int channels;          /* 1 (alpha) or 4 (RGBA) */
+  unsigned char *pixels; /* row 0 first */
+  unsigned generation;   /* changes when the pixels change (the GL side re-uploads) */
+} mlv_image;
+
+typedef struct mlv_scene {
+  mlv_options opt;
+  /* camera: column-major 4x4 (OpenGL convention) */
+  double view[16], proj[16];
+  double eye[3];            /* NED */
+  double znear, zfar;
+  /* lighting and fog */
+  float sun_dir[3];         /* towards the sun, NED */
+  float ambient, diffuse;
+  float fog_rgb[3];
+  float fog_start, fog_end; /* m from the eye */
+  float clear_rgb[3];
+  /* geometry */
+  int n_vert, cap_vert;
+  mlv_vertex *vert;
+  int n_batch, cap_batch;
+  mlv_batch *batch;
+  /* textures */
+  mlv_image font;           /* glyph atlas, alpha */
+  mlv_image field;          /* updraft colour over region[], RGBA; row 0 at x_min */
+  double field_umax;        /* |updraft| for full colour, m/s */
+  /* what the builder knows of the flight */
+  double plane_h;           /* reference plane altitude, m */
+  double clm_range;         /* colour scale in use */
+  double region[4];         /* field extent in use (x_min, x_max, y_min, y_max), m */
+  float *coarse;            /* (24 x 24 x 3): U, dU/dx, dU/dy at cell centres of region */
+  double coarse_gmax;       /* largest |grad U| there, 1/s */
+  mlv_mesh mesh;
+  const ml_model *model;
+  int build_failed;         /* the last build ran out of memory */
+  mlv_batch scratch_batch;
+} mlv_scene;
+
+/* A scene for a model: loads the mesh, evaluates the wind fields once into the field image.
+ * The model must outlive the scene. */
+mlv_scene *mlv_scene_new(const ml_model *m, const mlv_options *opt, ml_error *err);
+void mlv_scene_free(mlv_scene *sc);
+/* Rebuild the geometry for the state (s, d) and the track so far. Allocates only when the
+ * track outgrows what earlier frames needed; returns 0 or -1 (memory). */
+int mlv_scene_build(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr);
+/* Where a NED point lands on the frame (pixels, x right, y down from the top left); returns 1
+ * if it is in front of the camera, else 0. Uses the camera of the last build. */
+int mlv_project(const mlv_scene *sc, const double r_ned[3], double px[2]);
+/* Colour of the ribbon for a C_Lm value on a +-range scale, and of the ground for an
+ * updraft (m/s) on a +-umax scale (RGB 0..1). */
+void mlv_clm_color(double clm, double range, float rgb[3]);
+void mlv_updraft_color(double updraft, double umax, float rgb[3]);
+
+/* ------------------------------------------------------------------ GL (OSMesa) */
+
+typedef struct mlr_context mlr_context;
+
+/* Load OSMesa (libOSMesa.so.8, or the name in the environment variable ML_OSMESA_LIBRARY)
+ * and create an RGBA context with a depth buffer for frames of w x h. NULL and a message
+ * naming what is missing if OSMesa cannot be loaded. */
+mlr_context *mlr_context_new(int w, int h, ml_error *err);
+void mlr_context_free(mlr_context *ctx);
+/* Draw the scene into rgba (w x h x 4 bytes, bottom row first, as OpenGL leaves it). After
+ * the call the buffer is the image. Returns ML_OK or fills err. */
+ml_status mlr_render(mlr_context *ctx, const mlv_scene *sc, unsigned char *rgba, ml_error *err);
+/* The GL renderer's name (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"). */
+const char *mlr_context_renderer(const mlr_context *ctx);
+
+/* ------------------------------------------------------------------ PNG */
+
+/* Write an RGBA image (bottom row first if bottom_up) as an RGB PNG, zlib level 1, SUB
+ * filter, to path (through a temporary name in the same folder and a rename). */
+ml_status mlr_png_write(const char *path, const unsigned char *rgba, int w, int h, int bottom_up,
+                        ml_error *err);
+
+/* A writer thread with a small pool of frame buffers: the caller takes a buffer, renders into
+ * it, submits it with a file name; the thread encodes and writes it while the next frame is
+ * drawn. */
+typedef struct mlr_writer mlr_writer;
+mlr_writer *mlr_writer_new(const char *dir, int w, int h, int n_buffers, ml_error *err);
+/* A free buffer (waits for the thread); NULL once writing has failed (see finish). */
+unsigned char *mlr_writer_acquire(mlr_writer *wr);
+/* Queue buf (from acquire) to be written as DIR/name; name "" gives the buffer back unwritten. */
+void mlr_writer_submit(mlr_writer *wr, unsigned char *buf, const char *name);
+/* ML_OK, or ML_ERUNTIME and the first write error (the thread keeps running). */
+ml_status mlr_writer_error(mlr_writer *wr, ml_error *err);
+/* Write what is queued, stop the thread; ML_OK or the first write error. Frees wr. */
+ml_status mlr_writer_finish(mlr_writer *wr, ml_error *err);
+/* Stop without writing what is queued; no temporary file is left. Frees wr. */
+void mlr_writer_abort(mlr_writer *wr);
+
+/* ------------------------------------------------------------------ the recorder */
+
+typedef struct mlr_recorder_opts {
+  const char *dir;      /* output folder (created if missing; parent must exist) */
+  double fps;           /* frames per simulated second (default 30) */
+  mlv_options view;     /* size, camera, ... (mlv_default_options) */
+  int overview;         /* write DIR/overview.png at close (default 1) */
+} mlr_recorder_opts;
+
+mlr_recorder_opts mlr_recorder_default_opts(void);
+
+typedef struct mlr_recorder mlr_recorder;
+
+/* Open DIR for a new sequence: removes frame_*.png and overview.png left by an earlier
+ * sequence there. ML_EINPUT if DIR cannot be made or written, ML_ERUNTIME without OSMesa. */
+mlr_recorder *mlr_recorder_open(const ml_model *m, const mlr_recorder_opts *opt, ml_error *err);
+/* Call after every simulation step (and once with the initial state): keeps the track and
+ * renders a frame whenever simulated time reaches the next frame time. */
+ml_status mlr_recorder_step(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
+                            ml_error *err);
+/* Frames written so far (queued frames included). */
+long mlr_recorder_frames(const mlr_recorder *rec);
+/* Write the queued frames and DIR/overview.png (the whole flight over the field); frees. */
+ml_status mlr_recorder_close(mlr_recorder *rec, ml_error *err);
+/* Stop now: whole frames written so far stay, nothing partial is left; frees. */
+void mlr_recorder_abort(mlr_recorder *rec);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,90 @@
+/* osmesa.c: the OSMesa context, loaded with dlopen so that the program runs without it. */
+#include <dlfcn.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render_internal.h"
+
+#define MLR_OSMESA_DEFAULT "libOSMesa.so.8"
+
+static void *sym(void *lib, const char *name) { return dlsym(lib, name); }
+
+static ml_status load_gl(mlr_gl *gl, ml_error *err) {
+  /* ML_OSMESA_LIBRARY names another library (a test points it at a missing one) */
+  const char *name = getenv("ML_OSMESA_LIBRARY");
+  if (!name || !*name) name = MLR_OSMESA_DEFAULT;
+  memset(gl, 0, sizeof *gl);
+  gl->lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+  if (!gl->lib) {
+    const char *why = dlerror();
+    return ml_fail(err, ML_ERUNTIME,
+                   "off-screen rendering needs OSMesa, which could not be loaded (%s); on "
+                   "Debian install the package libosmesa6",
+                   why ? why : name);
+  }
+  *(void **)&gl->OSMesaCreateContextExt = sym(gl->lib, "OSMesaCreateContextExt");
+  *(void **)&gl->OSMesaMakeCurrent = sym(gl->lib, "OSMesaMakeCurrent");
+  *(void **)&gl->OSMesaDestroyContext = sym(gl->lib, "OSMesaDestroyContext");
+  *(void **)&gl->OSMesaPixelStore = sym(gl->lib, "OSMesaPixelStore");
+  *(void **)&gl->OSMesaGetProcAddress = sym(gl->lib, "OSMesaGetProcAddress");
+  if (!gl->OSMesaCreateContextExt || !gl->OSMesaMakeCurrent || !gl->OSMesaDestroyContext ||
+      !gl->OSMesaPixelStore || !gl->OSMesaGetProcAddress) {
+    dlclose(gl->lib);
+    gl->lib = NULL;
+    return ml_fail(err, ML_ERUNTIME, "%s: not a usable OSMesa library (OSMesa entry points missing)",
+                   name);
+  }
+  /* GL entry points through OSMesaGetProcAddress, as OSMesa documents; dlsym as fallback */
+#define MLR_GL_LOAD(ret, fn, args)                                                            \
+  *(void **)&gl->fn = (void *)gl->OSMesaGetProcAddress(#fn);                                  \
+  if (!gl->fn) *(void **)&gl->fn = sym(gl->lib, #fn);                                         \
+  if (!gl->fn) {                                                                              \
+    dlclose(gl->lib);                                                                         \
+    gl->lib = NULL;                                                                           \
+    return ml_fail(err, ML_ERUNTIME, "%s: GL function %s missing", name, #fn);                \
+  }
+  MLR_GL_FUNCTIONS(MLR_GL_LOAD)
+#undef MLR_GL_LOAD
+  return ML_OK;
+}
+
+mlr_context *mlr_context_new(int w, int h, ml_error *err) {
+  if (w < 16 || h < 16 || w > 8192 || h > 8192) {
+    ml_fail(err, ML_EINPUT, "frame size %dx%d: expected 16..8192 pixels each way", w, h);
+    return NULL;
+  }
+  mlr_context *c = calloc(1, sizeof *c);
+  if (!c) {
+    ml_fail(err, ML_ERUNTIME, "out of memory");
+    return NULL;
+  }
+  if (load_gl(&c->gl, err) != ML_OK) {
+    free(c);
+    return NULL;
+  }
+  /* RGBA: an RGB OSMesa context renders black with the Mesa of Debian 12 */
+  c->osmesa = c->gl.OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
+  if (!c->osmesa) {
+    ml_fail(err, ML_ERUNTIME, "OSMesaCreateContextExt failed (RGBA, 24-bit depth)");
+    dlclose(c->gl.lib);
+    free(c);
+    return NULL;
+  }
+  c->w = w;
+  c->h = h;
+  return c;
+}
+
+const char *mlr_context_renderer(const mlr_context *c) { return c->renderer; }
+
+void mlr_context_free(mlr_context *c) {
+  if (!c) return;
+  if (c->bound) {
+    if (c->tex_font) c->gl.glDeleteTextures(1, &c->tex_font);
+    if (c->tex_field) c->gl.glDeleteTextures(1, &c->tex_field);
+  }
+  c->gl.OSMesaMakeCurrent(NULL, NULL, GL_UNSIGNED_BYTE, 0, 0);
+  c->gl.OSMesaDestroyContext(c->osmesa);
+  /* libOSMesa is left loaded: unloading Mesa's drivers is not safe while its threads live */
+  free(c);
+}

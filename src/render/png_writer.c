@@ -1,0 +1,240 @@
+/* png_writer.c: PNG encoding (libpng, zlib level 1, SUB filter) and the writer thread that
+ * encodes one frame while the next is drawn. Every file is written under a temporary name in
+ * the same folder and renamed into place, so a crash never leaves a broken PNG. */
+#include <errno.h>
+#include <png.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render_internal.h"
+
+typedef struct png_failure {
+  char msg[256];
+} png_failure;
+
+static void on_png_error(png_structp png, png_const_charp msg) {
+  png_failure *f = png_get_error_ptr(png);
+  snprintf(f->msg, sizeof f->msg, "%s", msg);
+  png_longjmp(png, 1);
+}
+
+static void on_png_warning(png_structp png, png_const_charp msg) {
+  (void)png;
+  (void)msg;
+}
+
+/* Encode to an open file; returns 0 or -1 with why in f. */
+static int encode(FILE *fp, const unsigned char *rgba, int w, int h, int bottom_up,
+                  png_failure *f) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, f, on_png_error, on_png_warning);
+  if (!png) {
+    snprintf(f->msg, sizeof f->msg, "out of memory");
+    return -1;
+  }
+  png_infop info = png_create_info_struct(png);
+  png_bytep *rows = malloc(sizeof(png_bytep) * (size_t)h);
+  if (!info || !rows) {
+    png_destroy_write_struct(&png, info ? &info : NULL);
+    free(rows);
+    snprintf(f->msg, sizeof f->msg, "out of memory");
+    return -1;
+  }
+  for (int y = 0; y < h; y++)
+    rows[y] = (png_bytep)(rgba + (size_t)(bottom_up ? h - 1 - y : y) * (size_t)w * 4);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    free(rows);
+    return -1;
+  }
+  png_init_io(png, fp);
+  /* level 1 and one cheap filter: the library default (level 6, adaptive filters) costs
+   * three to four times as long for frames that are a little larger */
+  png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  png_write_info(png, info);
+  png_set_filler(png, 0, PNG_FILLER_AFTER); /* the buffer is RGBA; the file is RGB */
+  png_write_image(png, rows);
+  png_write_end(png, NULL);
+  png_destroy_write_struct(&png, &info);
+  free(rows);
+  return 0;
+}
+
+/* DIR/.NAME.tmp for DIR/NAME */
+static void tmp_name(const char *path, char *out, size_t n) {
+  const char *slash = strrchr(path, '/');
+  if (slash)
+    snprintf(out, n, "%.*s/.%s.tmp", (int)(slash - path), path, slash + 1);
+  else
+    snprintf(out, n, ".%s.tmp", path);
+}
+
+ml_status mlr_png_write(const char *path, const unsigned char *rgba, int w, int h, int bottom_up,
+                        ml_error *err) {
+  char tmp[1200];
+  tmp_name(path, tmp, sizeof tmp);
+  FILE *fp = fopen(tmp, "wb");
+  if (!fp) return ml_fail(err, ML_ERUNTIME, "%s: cannot write: %s", path, strerror(errno));
+  png_failure f = {""};
+  int bad = encode(fp, rgba, w, h, bottom_up, &f);
+  int e = errno;
+  if (ferror(fp)) bad = -1;
+  if (fclose(fp) != 0) bad = -1, e = errno;
+  if (bad) {
+    remove(tmp);
+    return ml_fail(err, ML_ERUNTIME, "%s: write failed: %s", path,
+                   f.msg[0] ? f.msg : strerror(e));
+  }
+  if (rename(tmp, path) != 0) {
+    e = errno;
+    remove(tmp);
+    return ml_fail(err, ML_ERUNTIME, "%s: cannot rename into place: %s", path, strerror(e));
+  }
+  return ML_OK;
+}
+
+/* ------------------------------------------------------------------ the writer thread */
+
+enum { MAX_BUFFERS = 8 };
+
+typedef struct job {
+  unsigned char *buf;
+  char name[64];
+} job;
+
+struct mlr_writer {
+  pthread_t thread;
+  pthread_mutex_t mu;
+  pthread_cond_t have_job, have_free;
+  char dir[1024];
+  int w, h, n_buffers;
+  unsigned char *buffers[MAX_BUFFERS];
+  unsigned char *free_list[MAX_BUFFERS];
+  int n_free;
+  job queue[MAX_BUFFERS];
+  int q_head, q_n;
+  int stop, aborting, failed;
+  ml_error err;
+};
+
+static void *writer_main(void *arg) {
+  mlr_writer *wr = arg;
+  pthread_mutex_lock(&wr->mu);
+  for (;;) {
+    while (wr->q_n == 0 && !wr->stop) pthread_cond_wait(&wr->have_job, &wr->mu);
+    if (wr->q_n == 0) break;
+    job j = wr->queue[wr->q_head];
+    wr->q_head = (wr->q_head + 1) % MAX_BUFFERS;
+    wr->q_n--;
+    int skip = wr->failed || wr->aborting || !j.name[0];
+    pthread_mutex_unlock(&wr->mu);
+    ml_error e;
+    ml_status st = ML_OK;
+    if (!skip) {
+      char path[1200];
+      snprintf(path, sizeof path, "%s/%s", wr->dir, j.name);
+      st = mlr_png_write(path, j.buf, wr->w, wr->h, 1, &e);
+    }
+    pthread_mutex_lock(&wr->mu);
+    if (st != ML_OK && !wr->failed) {
+      wr->failed = 1;
+      wr->err = e;
+    }
+    wr->free_list[wr->n_free++] = j.buf;
+    pthread_cond_signal(&wr->have_free);
+  }
+  pthread_mutex_unlock(&wr->mu);
+  return NULL;
+}
+
+static void writer_free(mlr_writer *wr) {
+  for (int i = 0; i < wr->n_buffers; i++) free(wr->buffers[i]);
+  pthread_cond_destroy(&wr->have_job);
+  pthread_cond_destroy(&wr->have_free);
+  pthread_mutex_destroy(&wr->mu);
+  free(wr);
+}
+
+mlr_writer *mlr_writer_new(const char *dir, int w, int h, int n_buffers, ml_error *err) {
+  if (n_buffers < 2) n_buffers = 2;
+  if (n_buffers > MAX_BUFFERS) n_buffers = MAX_BUFFERS;
+  mlr_writer *wr = calloc(1, sizeof *wr);
+  if (!wr) {
+    ml_fail(err, ML_ERUNTIME, "out of memory");
+    return NULL;
+  }
+  snprintf(wr->dir, sizeof wr->dir, "%s", dir);
+  wr->w = w;
+  wr->h = h;
+  pthread_mutex_init(&wr->mu, NULL);
+  pthread_cond_init(&wr->have_job, NULL);
+  pthread_cond_init(&wr->have_free, NULL);
+  for (int i = 0; i < n_buffers; i++) {
+    wr->buffers[i] = malloc((size_t)w * (size_t)h * 4);
+    if (!wr->buffers[i]) {
+      writer_free(wr);
+      ml_fail(err, ML_ERUNTIME, "out of memory for %d frame buffers of %dx%d", n_buffers, w, h);
+      return NULL;
+    }
+    wr->n_buffers = i + 1;
+    wr->free_list[wr->n_free++] = wr->buffers[i];
+  }
+  if (pthread_create(&wr->thread, NULL, writer_main, wr) != 0) {
+    writer_free(wr);
+    ml_fail(err, ML_ERUNTIME, "cannot start the PNG writer thread");
+    return NULL;
+  }
+  return wr;
+}
+
+unsigned char *mlr_writer_acquire(mlr_writer *wr) {
+  pthread_mutex_lock(&wr->mu);
+  while (wr->n_free == 0 && !wr->failed) pthread_cond_wait(&wr->have_free, &wr->mu);
+  unsigned char *b = wr->failed ? NULL : wr->free_list[--wr->n_free];
+  pthread_mutex_unlock(&wr->mu);
+  return b;
+}
+
+void mlr_writer_submit(mlr_writer *wr, unsigned char *buf, const char *name) {
+  pthread_mutex_lock(&wr->mu);
+  job *j = &wr->queue[(wr->q_head + wr->q_n) % MAX_BUFFERS];
+  j->buf = buf;
+  snprintf(j->name, sizeof j->name, "%s", name);
+  wr->q_n++;
+  pthread_cond_signal(&wr->have_job);
+  pthread_mutex_unlock(&wr->mu);
+}
+
+ml_status mlr_writer_error(mlr_writer *wr, ml_error *err) {
+  pthread_mutex_lock(&wr->mu);
+  ml_status st = wr->failed ? ML_ERUNTIME : ML_OK;
+  if (wr->failed && err) *err = wr->err;
+  pthread_mutex_unlock(&wr->mu);
+  return st;
+}
+
+static void stop(mlr_writer *wr, int aborting) {
+  pthread_mutex_lock(&wr->mu);
+  wr->stop = 1;
+  wr->aborting |= aborting;
+  pthread_cond_signal(&wr->have_job);
+  pthread_mutex_unlock(&wr->mu);
+  pthread_join(wr->thread, NULL);
+}
+
+ml_status mlr_writer_finish(mlr_writer *wr, ml_error *err) {
+  stop(wr, 0);
+  ml_status st = wr->failed ? ML_ERUNTIME : ML_OK;
+  if (wr->failed && err) *err = wr->err;
+  writer_free(wr);
+  return st;
+}
+
+void mlr_writer_abort(mlr_writer *wr) {
+  stop(wr, 1);
+  writer_free(wr);
+}

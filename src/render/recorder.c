@@ -1,0 +1,183 @@
+/* recorder.c: frames on simulated time for the front ends (replay, the TUI, render). */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "render_internal.h"
+
+struct mlr_recorder {
+  mlr_recorder_opts opt;
+  char dir[1024];
+  const ml_model *model;
+  mlr_context *ctx;
+  mlv_scene *scene;
+  mlr_writer *writer;
+  mlv_track track;
+  long n_frames;
+  double t0, t_next;
+  int started, have_last;
+  ml_state last_s;
+  ml_derived last_d;
+};
+
+mlr_recorder_opts mlr_recorder_default_opts(void) {
+  mlr_recorder_opts o;
+  memset(&o, 0, sizeof o);
+  o.fps = 30;
+  o.view = mlv_default_options();
+  o.overview = 1;
+  return o;
+}
+
+/* a name this recorder writes: frame_NNNNNN.png, overview.png, or their temporary names */
+static int ours(const char *n) {
+  const char *p = n;
+  if (p[0] == '.') p++;
+  size_t len = strlen(p);
+  int tmp = n[0] == '.' && len > 4 && strcmp(p + len - 4, ".tmp") == 0;
+  if (n[0] == '.' && !tmp) return 0;
+  if (tmp) len -= 4;
+  if (len == 12 && strncmp(p, "overview.png", 12) == 0) return 1;
+  if (len < 6 + 4 + 1 || strncmp(p, "frame_", 6) != 0 || strncmp(p + len - 4, ".png", 4) != 0)
+    return 0;
+  for (size_t i = 6; i < len - 4; i++)
+    if (p[i] < '0' || p[i] > '9') return 0;
+  return 1;
+}
+
+/* Make DIR (the parent must exist), check that files can be made in it, and remove what an
+ * earlier sequence left there. */
+static ml_status prepare_dir(const char *dir, ml_error *err) {
+  struct stat st;
+  if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+    return ml_fail(err, ML_EINPUT, "%s: cannot make the frames folder: %s", dir, strerror(errno));
+  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+    return ml_fail(err, ML_EINPUT, "%s: expected a folder for the frames", dir);
+  char probe[1200];
+  snprintf(probe, sizeof probe, "%s/.microlift-probe.tmp", dir);
+  int fd = open(probe, O_WRONLY | O_CREAT | O_EXCL, 0666);
+  if (fd < 0 && errno == EEXIST) {
+    remove(probe);
+    fd = open(probe, O_WRONLY | O_CREAT | O_EXCL, 0666);
+  }
+  if (fd < 0) return ml_fail(err, ML_EINPUT, "%s: cannot write frames there: %s", dir, strerror(errno));
+  close(fd);
+  remove(probe);
+  DIR *d = opendir(dir);
+  if (!d) return ml_fail(err, ML_EINPUT, "%s: cannot list: %s", dir, strerror(errno));
+  struct dirent *e;
+  while ((e = readdir(d))) {
+    if (!ours(e->d_name)) continue;
+    char path[1400];
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    remove(path);
+  }
+  closedir(d);
+  return ML_OK;
+}
+
+mlr_recorder *mlr_recorder_open(const ml_model *m, const mlr_recorder_opts *opt, ml_error *err) {
+  if (!opt->dir || !*opt->dir) {
+    ml_fail(err, ML_EINPUT, "no folder for the frames");
+    return NULL;
+  }
+  if (!(opt->fps > 0 && opt->fps <= 1000)) {
+    ml_fail(err, ML_EINPUT, "fps %g: expected 0 < fps <= 1000", opt->fps);
+    return NULL;
+  }
+  mlr_recorder *rec = calloc(1, sizeof *rec);
+  if (!rec) {
+    ml_fail(err, ML_ERUNTIME, "out of memory");
+    return NULL;
+  }
+  rec->opt = *opt;
+  snprintf(rec->dir, sizeof rec->dir, "%s", opt->dir);
+  rec->opt.dir = rec->dir;
+  rec->model = m;
+  rec->track.min_dt = 0.049;
+  /* OSMesa first: without it nothing is made on disk */
+  if (!(rec->ctx = mlr_context_new(opt->view.width, opt->view.height, err))) goto fail;
+  if (prepare_dir(rec->dir, err) != ML_OK) goto fail;
+  if (!(rec->scene = mlv_scene_new(m, &opt->view, err))) goto fail;
+  if (!(rec->writer = mlr_writer_new(rec->dir, opt->view.width, opt->view.height, 3, err)))
+    goto fail;
+  return rec;
+fail:
+  mlv_scene_free(rec->scene);
+  mlr_context_free(rec->ctx);
+  free(rec);
+  return NULL;
+}
+
+long mlr_recorder_frames(const mlr_recorder *rec) { return rec->n_frames; }
+
+static ml_status draw_to_writer(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
+                                const char *name, ml_error *err) {
+  unsigned char *buf = mlr_writer_acquire(rec->writer);
+  if (!buf) return mlr_writer_error(rec->writer, err);
+  if (mlv_scene_build(rec->scene, s, d, &rec->track) != 0) {
+    mlr_writer_submit(rec->writer, buf, ""); /* hand the buffer back */
+    return ml_fail(err, ML_ERUNTIME, "out of memory building the scene");
+  }
+  ml_status st = mlr_render(rec->ctx, rec->scene, buf, err);
+  mlr_writer_submit(rec->writer, buf, st == ML_OK ? name : "");
+  return st;
+}
+
+ml_status mlr_recorder_step(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
+                            ml_error *err) {
+  if (!rec->started) {
+    rec->started = 1;
+    rec->t0 = rec->t_next = s->t;
+  }
+  if (mlv_track_add(&rec->track, s, d) != 0) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  rec->last_s = *s;
+  rec->last_d = *d;
+  rec->have_last = 1;
+  /* one frame for each frame time reached (a coarse caller repeats the frame) */
+  while (s->t + 1e-9 >= rec->t_next) {
+    char name[32];
+    snprintf(name, sizeof name, "frame_%06ld.png", rec->n_frames);
+    ml_status st = draw_to_writer(rec, s, d, name, err);
+    if (st != ML_OK) return st;
+    rec->n_frames++;
+    rec->t_next = rec->t0 + (double)rec->n_frames / rec->opt.fps;
+  }
+  return mlr_writer_error(rec->writer, err);
+}
+
+static void release(mlr_recorder *rec) {
+  mlv_track_free(&rec->track);
+  mlv_scene_free(rec->scene);
+  mlr_context_free(rec->ctx);
+  free(rec);
+}
+
+ml_status mlr_recorder_close(mlr_recorder *rec, ml_error *err) {
+  ml_status st = ML_OK;
+  if (rec->opt.overview && rec->have_last) {
+    /* the whole flight over the field: fixed camera framing the track */
+    rec->scene->opt.camera = MLV_CAMERA_OVERVIEW;
+    rec->scene->opt.fit_track = 1;
+    st = draw_to_writer(rec, &rec->last_s, &rec->last_d, "overview.png", err);
+  }
+  ml_error werr;
+  ml_status wst = mlr_writer_finish(rec->writer, &werr);
+  if (st == ML_OK && wst != ML_OK) {
+    st = wst;
+    if (err) *err = werr;
+  }
+  release(rec);
+  return st;
+}
+
+void mlr_recorder_abort(mlr_recorder *rec) {
+  if (!rec) return;
+  mlr_writer_abort(rec->writer);
+  release(rec);
+}

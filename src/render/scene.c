@@ -1,0 +1,886 @@
+/* scene.c: the abstract scene (mlv_): vertex batches, a camera, texture images, built from
+ * the model, a flight state and the track so far by plain C that knows no GL. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h" /* mli_wind: the model's wind fields summed */
+#include "render_internal.h"
+
+/* ------------------------------------------------------------------ palette */
+
+static const float k_zenith[3] = {0.24f, 0.45f, 0.78f};
+static const float k_horizon[3] = {0.80f, 0.87f, 0.93f};
+static const float k_haze[3] = {0.66f, 0.72f, 0.70f};
+static const float k_ground[3] = {0.36f, 0.45f, 0.32f};
+static const float k_up[3] = {0.97f, 0.50f, 0.10f};   /* updraft on the ground */
+static const float k_down[3] = {0.22f, 0.42f, 0.85f}; /* downdraft */
+static const float k_clm_neg[3] = {0.10f, 0.55f, 1.00f};
+static const float k_clm_zero[3] = {0.96f, 0.96f, 0.92f};
+static const float k_clm_pos[3] = {0.86f, 0.08f, 0.52f};
+
+static float clampf(float x, float lo, float hi) { return x < lo ? lo : x > hi ? hi : x; }
+
+static void mix3(const float a[3], const float b[3], float u, float out[3]) {
+  for (int i = 0; i < 3; i++) out[i] = a[i] + (b[i] - a[i]) * u;
+}
+
+void mlv_clm_color(double clm, double range, float rgb[3]) {
+  float u = range > 0 ? clampf((float)(clm / range), -1.0f, 1.0f) : 0.0f;
+  if (u >= 0) mix3(k_clm_zero, k_clm_pos, u, rgb);
+  else mix3(k_clm_zero, k_clm_neg, -u, rgb);
+}
+
+void mlv_updraft_color(double updraft, double umax, float rgb[3]) {
+  float u = umax > 0 ? clampf((float)(updraft / umax), -1.0f, 1.0f) : 0.0f;
+  /* a slight power curve keeps weak lift visible */
+  if (u >= 0) mix3(k_ground, k_up, powf(u, 0.7f), rgb);
+  else mix3(k_ground, k_down, powf(-u, 0.7f), rgb);
+}
+
+/* ------------------------------------------------------------------ options, cameras */
+
+mlv_options mlv_default_options(void) {
+  mlv_options o;
+  memset(&o, 0, sizeof o);
+  o.width = 1280;
+  o.height = 720;
+  o.camera = MLV_CAMERA_CHASE;
+  o.clm_range = 0;
+  o.plane_h_m = NAN;
+  o.glider_rgb[0] = 0.96f, o.glider_rgb[1] = 0.96f, o.glider_rgb[2] = 0.94f;
+  o.overlay = 1;
+  return o;
+}
+
+static const char *const k_camera_names[] = {"chase", "overview", "top"};
+
+int mlv_camera_parse(const char *name) {
+  for (int i = 0; i < 3; i++)
+    if (strcmp(name, k_camera_names[i]) == 0) return i;
+  return -1;
+}
+
+const char *mlv_camera_name(mlv_camera_kind k) {
+  return (int)k >= 0 && (int)k < 3 ? k_camera_names[k] : "?";
+}
+
+/* ------------------------------------------------------------------ track */
+
+int mlv_track_add(mlv_track *tr, const ml_state *s, const ml_derived *d) {
+  if (tr->n > 0 && s->t - tr->p[tr->n - 1].t < tr->min_dt) return 0;
+  if (tr->n == tr->cap) {
+    int nc = tr->cap ? tr->cap * 2 : 512;
+    mlv_track_point *q = realloc(tr->p, (size_t)nc * sizeof *q);
+    if (!q) return -1;
+    tr->p = q;
+    tr->cap = nc;
+  }
+  mlv_track_point *p = &tr->p[tr->n++];
+  p->t = s->t;
+  for (int i = 0; i < 3; i++) {
+    p->r[i] = s->x.r[i];
+    p->wing[i] = d->L[1][i]; /* body y axis in Earth axes: row 1 of L */
+  }
+  p->CLm = d->CLm;
+  return 0;
+}
+
+void mlv_track_free(mlv_track *tr) {
+  free(tr->p);
+  tr->p = NULL;
+  tr->n = tr->cap = 0;
+}
+
+/* ------------------------------------------------------------------ matrices */
+
+static void look_at(const double eye[3], const double target[3], const double up[3],
+                    double m[16]) {
+  double f[3], s[3], u[3];
+  for (int i = 0; i < 3; i++) f[i] = target[i] - eye[i];
+  double lf = mlu_norm(f);
+  for (int i = 0; i < 3; i++) f[i] /= lf;
+  mlu_cross(f, up, s);
+  double ls = mlu_norm(s);
+  for (int i = 0; i < 3; i++) s[i] /= ls;
+  mlu_cross(s, f, u);
+  memset(m, 0, 16 * sizeof m[0]);
+  for (int i = 0; i < 3; i++) {
+    m[i * 4 + 0] = s[i];
+    m[i * 4 + 1] = u[i];
+    m[i * 4 + 2] = -f[i];
+  }
+  m[12] = -mlu_dot(s, eye);
+  m[13] = -mlu_dot(u, eye);
+  m[14] = mlu_dot(f, eye);
+  m[15] = 1;
+}
+
+static void perspective(double fovy_rad, double aspect, double n, double f, double m[16]) {
+  double c = 1.0 / tan(fovy_rad / 2);
+  memset(m, 0, 16 * sizeof m[0]);
+  m[0] = c / aspect;
+  m[5] = c;
+  m[10] = (f + n) / (n - f);
+  m[11] = -1;
+  m[14] = 2 * f * n / (n - f);
+}
+
+static void ortho(double l, double r, double b, double t, double n, double f, double m[16]) {
+  memset(m, 0, 16 * sizeof m[0]);
+  m[0] = 2 / (r - l);
+  m[5] = 2 / (t - b);
+  m[10] = -2 / (f - n);
+  m[12] = -(r + l) / (r - l);
+  m[13] = -(t + b) / (t - b);
+  m[14] = -(f + n) / (f - n);
+  m[15] = 1;
+}
+
+static void mat_vec4(const double m[16], const double v[4], double out[4]) {
+  for (int i = 0; i < 4; i++)
+    out[i] = m[i] * v[0] + m[4 + i] * v[1] + m[8 + i] * v[2] + m[12 + i] * v[3];
+}
+
+int mlv_project(const mlv_scene *sc, const double r[3], double px[2]) {
+  double v[4] = {r[0], r[1], r[2], 1}, e[4], c[4];
+  mat_vec4(sc->view, v, e);
+  mat_vec4(sc->proj, e, c);
+  if (c[3] <= 1e-9) return 0;
+  px[0] = (c[0] / c[3] + 1) * 0.5 * sc->opt.width;
+  px[1] = (1 - c[1] / c[3]) * 0.5 * sc->opt.height;
+  return e[2] < 0;
+}
+
+/* ------------------------------------------------------------------ building geometry */
+
+static mlv_vertex *push(mlv_scene *sc) {
+  if (sc->n_vert == sc->cap_vert) {
+    int nc = sc->cap_vert ? sc->cap_vert * 2 : 16384;
+    mlv_vertex *q = realloc(sc->vert, (size_t)nc * sizeof *q);
+    if (!q) {
+      sc->build_failed = 1;
+      return NULL;
+    }
+    sc->vert = q;
+    sc->cap_vert = nc;
+  }
+  mlv_vertex *v = &sc->vert[sc->n_vert++];
+  memset(v, 0, sizeof *v);
+  return v;
+}
+
+static void vert(mlv_scene *sc, double x, double y, double z, const float rgb[3], float a) {
+  mlv_vertex *v = push(sc);
+  if (!v) return;
+  v->p[0] = (float)x, v->p[1] = (float)y, v->p[2] = (float)z;
+  v->c[0] = rgb[0], v->c[1] = rgb[1], v->c[2] = rgb[2], v->c[3] = a;
+}
+
+static void vert_uv(mlv_scene *sc, double x, double y, double z, const float rgb[3], float a,
+                    float u, float w) {
+  vert(sc, x, y, z, rgb, a);
+  if (!sc->build_failed) {
+    sc->vert[sc->n_vert - 1].uv[0] = u;
+    sc->vert[sc->n_vert - 1].uv[1] = w;
+  }
+}
+
+static mlv_batch *begin(mlv_scene *sc, mlv_prim prim) {
+  if (sc->n_batch == sc->cap_batch) {
+    int nc = sc->cap_batch ? sc->cap_batch * 2 : 32;
+    mlv_batch *q = realloc(sc->batch, (size_t)nc * sizeof *q);
+    if (!q) {
+      sc->build_failed = 1;
+      return &sc->scratch_batch;
+    }
+    sc->batch = q;
+    sc->cap_batch = nc;
+  }
+  mlv_batch *b = &sc->batch[sc->n_batch++];
+  memset(b, 0, sizeof *b);
+  b->prim = prim;
+  b->first = sc->n_vert;
+  b->depth_test = 1;
+  b->fog = 1;
+  b->line_width = 1;
+  return b;
+}
+
+static void end(mlv_scene *sc, mlv_batch *b) { b->count = sc->n_vert - b->first; }
+
+/* a quad as two triangles: corners in order around it */
+static void quad(mlv_scene *sc, const double p[4][3], const float rgb[4][3], const float a[4]) {
+  static const int k[6] = {0, 1, 2, 0, 2, 3};
+  for (int i = 0; i < 6; i++) vert(sc, p[k[i]][0], p[k[i]][1], p[k[i]][2], rgb[k[i]], a[k[i]]);
+}
+
+static void line(mlv_scene *sc, const double a[3], const double b[3], const float rgb[3],
+                 float alpha) {
+  vert(sc, a[0], a[1], a[2], rgb, alpha);
+  vert(sc, b[0], b[1], b[2], rgb, alpha);
+}
+
+/* ------------------------------------------------------------------ text (overlay pixels) */
+
+static int text_width(const char *s, int scale) { return (int)strlen(s) * 6 * scale; }
+
+static void text(mlv_scene *sc, double x, double y, int scale, const float rgb[3], float a,
+                 const char *s) {
+  const float aw = (float)sc->font.w, ah = (float)sc->font.h;
+  x = floor(x), y = floor(y);
+  for (; *s; s++, x += 6 * scale) {
+    int g = (unsigned char)*s - 32;
+    if (g < 0 || g >= 95) g = '?' - 32;
+    if (g == 0) continue;
+    float u0 = (float)((g % MLV_FONT_COLS) * MLV_FONT_W) / aw;
+    float v0 = (float)((g / MLV_FONT_COLS) * MLV_FONT_H) / ah;
+    float u1 = u0 + 5.0f / aw, v1 = v0 + 8.0f / ah;
+    double x1 = x + 5 * scale, y1 = y + 8 * scale;
+    vert_uv(sc, x, y, 0, rgb, a, u0, v0);
+    vert_uv(sc, x1, y, 0, rgb, a, u1, v0);
+    vert_uv(sc, x1, y1, 0, rgb, a, u1, v1);
+    vert_uv(sc, x, y, 0, rgb, a, u0, v0);
+    vert_uv(sc, x1, y1, 0, rgb, a, u1, v1);
+    vert_uv(sc, x, y1, 0, rgb, a, u0, v1);
+  }
+}
+
+/* white text with a dark drop shadow, readable on sky and ground alike */
+static void text_shadowed(mlv_scene *sc, double x, double y, int scale, const char *s) {
+  static const float black[3] = {0, 0, 0}, white[3] = {1, 1, 1};
+  text(sc, x + scale, y + scale, scale, black, 0.75f, s);
+  text(sc, x, y, scale, white, 1.0f, s);
+}
+
+static void rect(mlv_scene *sc, double x0, double y0, double x1, double y1, const float rgb[3],
+                 float a) {
+  double p[4][3] = {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}};
+  const float c[4][3] = {{rgb[0], rgb[1], rgb[2]}, {rgb[0], rgb[1], rgb[2]},
+                         {rgb[0], rgb[1], rgb[2]}, {rgb[0], rgb[1], rgb[2]}};
+  const float al[4] = {a, a, a, a};
+  quad(sc, p, c, al);
+}
+
+/* ------------------------------------------------------------------ the field */
+
+static void wind_at(const ml_model *m, double x, double y, double h, double *U, double *dUdx,
+                    double *dUdy) {
+  double r[3] = {x, y, -h}, w[3] = {0, 0, 0}, g[3][3] = {{0}};
+  mli_wind(m, r, w, g);
+  *U = -w[2];
+  *dUdx = -g[2][0];
+  *dUdy = -g[2][1];
+}
+
+enum { FIELD_TEX = 256, COARSE_N = 24 };
+
+static int field_build(mlv_scene *sc) {
+  const ml_model *m = sc->model;
+  const double *R = sc->region;
+  double h = m->init.h_m;
+  double umax = 0;
+  double *u = malloc(sizeof(double) * FIELD_TEX * FIELD_TEX);
+  unsigned char *px = malloc((size_t)FIELD_TEX * FIELD_TEX * 4);
+  sc->coarse = malloc(sizeof(float) * 3 * COARSE_N * COARSE_N);
+  if (!u || !px || !sc->coarse) {
+    free(u);
+    free(px);
+    return -1;
+  }
+  /* texel (i, j): row i along x (north), column j along y (east), at texel centres */
+  for (int i = 0; i < FIELD_TEX; i++)
+    for (int j = 0; j < FIELD_TEX; j++) {
+      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / FIELD_TEX;
+      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / FIELD_TEX;
+      double dx, dy;
+      wind_at(m, x, y, h, &u[i * FIELD_TEX + j], &dx, &dy);
+      umax = fmax(umax, fabs(u[i * FIELD_TEX + j]));
+    }
+  sc->field_umax = umax > 0.05 ? umax : 1.0;
+  for (int k = 0; k < FIELD_TEX * FIELD_TEX; k++) {
+    float c[3];
+    mlv_updraft_color(u[k], sc->field_umax, c);
+    for (int j = 0; j < 3; j++) px[4 * k + j] = (unsigned char)lrintf(c[j] * 255.0f);
+    px[4 * k + 3] = 255;
+  }
+  free(u);
+  sc->field.w = FIELD_TEX;
+  sc->field.h = FIELD_TEX;
+  sc->field.channels = 4;
+  sc->field.pixels = px;
+  sc->field.generation = 1;
+  /* coarse grid for the curtain and the gradient arrows: U, dU/dx, dU/dy at cell centres */
+  double gmax = 0;
+  for (int i = 0; i < COARSE_N; i++)
+    for (int j = 0; j < COARSE_N; j++) {
+      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / COARSE_N;
+      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / COARSE_N;
+      double U, dx, dy;
+      wind_at(m, x, y, h, &U, &dx, &dy);
+      float *c = &sc->coarse[3 * (i * COARSE_N + j)];
+      c[0] = (float)U, c[1] = (float)dx, c[2] = (float)dy;
+      gmax = fmax(gmax, hypot(dx, dy));
+    }
+  sc->coarse_gmax = gmax;
+  return 0;
+}
+
+/* ------------------------------------------------------------------ scene lifetime */
+
+mlv_scene *mlv_scene_new(const ml_model *m, const mlv_options *opt, ml_error *err) {
+  mlv_scene *sc = calloc(1, sizeof *sc);
+  if (!sc) {
+    ml_fail(err, ML_ERUNTIME, "out of memory");
+    return NULL;
+  }
+  sc->opt = *opt;
+  sc->model = m;
+  if (!sc->opt.title[0]) snprintf(sc->opt.title, sizeof sc->opt.title, "%s", m->name);
+  if (mlv_mesh_default(&sc->mesh, err) != ML_OK) {
+    free(sc);
+    return NULL;
+  }
+  const ml_initial *in = &m->init;
+  double reach = in->V_mps * m->duration_s; /* how far the flight can go, m */
+  if (isfinite(opt->plane_h_m)) {
+    sc->plane_h = opt->plane_h_m;
+  } else {
+    double below = fmax(25.0, 0.8 * m->duration_s);
+    sc->plane_h = fmax(0.0, 5.0 * floor((in->h_m - below) / 5.0));
+  }
+  if (opt->region[1] > opt->region[0] && opt->region[3] > opt->region[2]) {
+    memcpy(sc->region, opt->region, sizeof sc->region);
+  } else {
+    double R = fmin(fmax(0.7 * reach, 100.0), 2000.0);
+    double psi = in->psi_deg * M_PI / 180;
+    double cx = in->x_m + 0.35 * reach * cos(psi), cy = in->y_m + 0.35 * reach * sin(psi);
+    sc->region[0] = cx - R, sc->region[1] = cx + R;
+    sc->region[2] = cy - R, sc->region[3] = cy + R;
+  }
+  sc->clm_range = opt->clm_range > 0 ? opt->clm_range : 0.05;
+  if (mlv_font_atlas(&sc->font) || field_build(sc)) {
+    mlv_scene_free(sc);
+    ml_fail(err, ML_ERUNTIME, "out of memory");
+    return NULL;
+  }
+  return sc;
+}
+
+void mlv_scene_free(mlv_scene *sc) {
+  if (!sc) return;
+  mlv_mesh_free(&sc->mesh);
+  free(sc->vert);
+  free(sc->batch);
+  free(sc->font.pixels);
+  free(sc->field.pixels);
+  free(sc->coarse);
+  free(sc);
+}
+
+/* ------------------------------------------------------------------ camera */
+
+/* the box the fixed cameras frame: the field region, or the track (with the state) */
+static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *tr, double b[4],
+                      double *h_top) {
+  *h_top = -s->x.r[2];
+  if (sc->opt.fit_track) {
+    b[0] = b[1] = s->x.r[0];
+    b[2] = b[3] = s->x.r[1];
+  } else {
+    memcpy(b, sc->region, 4 * sizeof b[0]);
+  }
+  for (int i = 0; tr && i < tr->n; i++) {
+    const double *r = tr->p[i].r;
+    b[0] = fmin(b[0], r[0]), b[1] = fmax(b[1], r[0]);
+    b[2] = fmin(b[2], r[1]), b[3] = fmax(b[3], r[1]);
+    *h_top = fmax(*h_top, -r[2]);
+  }
+  if (sc->opt.fit_track) {
+    double pad = fmax(25.0, 0.15 * fmax(b[1] - b[0], b[3] - b[2]));
+    b[0] -= pad, b[1] += pad, b[2] -= pad, b[3] += pad;
+  }
+}
+
+static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr) {
+  const double W = sc->opt.width, H = sc->opt.height, aspect = W / H;
+  const double *r = s->x.r;
+  double eye[3], target[3], up[3] = {0, 0, -1};
+  double fog0 = 80, fog1 = 2500;
+  if (sc->opt.camera == MLV_CAMERA_CHASE) {
+    /* behind and above along the heading, looking a little ahead of the glider */
+    double c = cos(d->psi), sn = sin(d->psi);
+    double az = d->psi + M_PI + 35 * M_PI / 180; /* behind and to the left, 35 deg off */
+    eye[0] = r[0] + 24 * cos(az), eye[1] = r[1] + 24 * sin(az), eye[2] = r[2] - 9;
+    target[0] = r[0] + 3 * c, target[1] = r[1] + 3 * sn, target[2] = r[2] + 1.5;
+    fog0 = 200, fog1 = 4000;
+    sc->znear = 0.5, sc->zfar = 6000;
+    look_at(eye, target, up, sc->view);
+    perspective(50 * M_PI / 180, aspect, sc->znear, sc->zfar, sc->proj);
+  } else {
+    double b[4], h_top;
+    frame_box(sc, s, tr, b, &h_top);
+    double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
+    double hx = 0.5 * (b[1] - b[0]), hy = 0.5 * (b[3] - b[2]);
+    if (sc->opt.camera == MLV_CAMERA_TOP) {
+      /* straight down, north up, east right; orthographic so that the map is to scale */
+      double half_h = fmax(hx, hy / aspect) * 1.04;
+      eye[0] = cx, eye[1] = cy, eye[2] = -(h_top + 300);
+      target[0] = cx, target[1] = cy, target[2] = -sc->plane_h;
+      double north[3] = {1, 0, 0};
+      sc->znear = 1, sc->zfar = h_top - sc->plane_h + 600;
+      look_at(eye, target, north, sc->view);
+      ortho(-half_h * aspect, half_h * aspect, -half_h, half_h, sc->znear, sc->zfar, sc->proj);
+      fog0 = 1e6f, fog1 = 2e6f;
+    } else {
+      /* from behind and left of the initial heading, 30 deg down, fitting the box */
+      double az = (sc->model->init.psi_deg + 30) * M_PI / 180, el = 30 * M_PI / 180;
+      double look[3] = {cos(az) * cos(el), sin(az) * cos(el), sin(el)};
+      double rad = hypot(hx, hy), fovy = 40 * M_PI / 180;
+      double dist = rad / sin(0.5 * fovy * fmin(1.0, aspect)) * 0.85;
+      target[0] = cx, target[1] = cy, target[2] = -0.5 * (sc->plane_h + h_top);
+      for (int i = 0; i < 3; i++) eye[i] = target[i] - dist * look[i];
+      sc->znear = fmax(0.5, 0.02 * dist), sc->zfar = dist * 4 + 4000;
+      look_at(eye, target, up, sc->view);
+      perspective(fovy, aspect, sc->znear, sc->zfar, sc->proj);
+      fog0 = (float)(1.2 * dist), fog1 = (float)(4 * dist + 2500);
+    }
+  }
+  memcpy(sc->eye, eye, sizeof sc->eye);
+  sc->fog_start = (float)fog0;
+  sc->fog_end = (float)fog1;
+  memcpy(sc->fog_rgb, k_horizon, sizeof sc->fog_rgb);
+  memcpy(sc->clear_rgb, k_horizon, sizeof sc->clear_rgb);
+  /* sun high in the south-west, so the chase view sees the lit upper wing */
+  double sun[3] = {-0.45, -0.35, -0.82}, ls = mlu_norm(sun);
+  for (int i = 0; i < 3; i++) sc->sun_dir[i] = (float)(sun[i] / ls);
+  sc->ambient = 0.42f;
+  sc->diffuse = 0.68f;
+}
+
+/* ------------------------------------------------------------------ the parts of a frame */
+
+static void sky(mlv_scene *sc) {
+  mlv_batch *b = begin(sc, MLV_TRIANGLES);
+  b->depth_test = 0;
+  b->fog = 0;
+  /* below -6 deg the plane always covers the dome: not drawn (fill rate) */
+  static const double el_deg[] = {-6, -2, 0, 4, 12, 25, 45, 70, 90};
+  enum { NEL = (int)(sizeof el_deg / sizeof el_deg[0]), NAZ = 24 };
+  float col[NEL][3];
+  for (int k = 0; k < NEL; k++) {
+    double e = el_deg[k];
+    if (e < 0) mix3(k_horizon, k_haze, (float)fmin(1.0, -e / 8.0), col[k]);
+    else mix3(k_horizon, k_zenith, powf((float)(e / 90.0), 0.55f), col[k]);
+  }
+  double R = 0.4 * sc->zfar;
+  for (int k = 0; k + 1 < NEL; k++) {
+    double e0 = el_deg[k] * M_PI / 180, e1 = el_deg[k + 1] * M_PI / 180;
+    for (int a = 0; a < NAZ; a++) {
+      double a0 = 2 * M_PI * a / NAZ, a1 = 2 * M_PI * (a + 1) / NAZ;
+      double p[4][3] = {
+          {cos(e0) * cos(a0), cos(e0) * sin(a0), -sin(e0)},
+          {cos(e0) * cos(a1), cos(e0) * sin(a1), -sin(e0)},
+          {cos(e1) * cos(a1), cos(e1) * sin(a1), -sin(e1)},
+          {cos(e1) * cos(a0), cos(e1) * sin(a0), -sin(e1)},
+      };
+      for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 3; j++) p[i][j] = sc->eye[j] + R * p[i][j];
+      const float c[4][3] = {{col[k][0], col[k][1], col[k][2]}, {col[k][0], col[k][1], col[k][2]},
+                             {col[k + 1][0], col[k + 1][1], col[k + 1][2]},
+                             {col[k + 1][0], col[k + 1][1], col[k + 1][2]}};
+      const float al[4] = {1, 1, 1, 1};
+      quad(sc, p, c, al);
+    }
+  }
+  end(sc, b);
+}
+
+static void ground(mlv_scene *sc) {
+  const double *R = sc->region;
+  const double z = -sc->plane_h;
+  /* the plane around the field, in tiles (so that per-vertex fog reads right) that leave out
+   * the field itself: filling it twice would cost fill rate */
+  mlv_batch *b = begin(sc, MLV_TRIANGLES);
+  double cx = 0.5 * (R[0] + R[1]), cy = 0.5 * (R[2] + R[3]);
+  double half = fmax(3000.0, 0.3 * sc->zfar);
+  enum { NT = 6, NE = 2 * NT + 2 };
+  double ex[NE], ey[NE]; /* tile edges: NT tiles out to each side, the field in the middle */
+  for (int k = 0; k <= NT; k++) {
+    double u = (double)k / NT;
+    ex[k] = cx - half + (R[0] - (cx - half)) * u;
+    ex[NE - 1 - k] = cx + half - (cx + half - R[1]) * u;
+    ey[k] = cy - half + (R[2] - (cy - half)) * u;
+    ey[NE - 1 - k] = cy + half - (cy + half - R[3]) * u;
+  }
+  const float al[4] = {1, 1, 1, 1};
+  const float gc[4][3] = {{k_ground[0], k_ground[1], k_ground[2]},
+                          {k_ground[0], k_ground[1], k_ground[2]},
+                          {k_ground[0], k_ground[1], k_ground[2]},
+                          {k_ground[0], k_ground[1], k_ground[2]}};
+  for (int i = 0; i + 1 < NE; i++)
+    for (int j = 0; j + 1 < NE; j++) {
+      if (i == NT && j == NT) continue; /* the field */
+      double p[4][3] = {{ex[i], ey[j], z}, {ex[i + 1], ey[j], z}, {ex[i + 1], ey[j + 1], z},
+                        {ex[i], ey[j + 1], z}};
+      quad(sc, p, gc, al);
+    }
+  end(sc, b);
+  /* the field: updraft colour (texture), a little above the plane */
+  b = begin(sc, MLV_TRIANGLES);
+  b->texture = MLV_TEX_FIELD;
+  enum { NF = 8 };
+  static const float white[3] = {1, 1, 1};
+  for (int i = 0; i < NF; i++)
+    for (int j = 0; j < NF; j++) {
+      float u0 = (float)i / NF, u1 = (float)(i + 1) / NF; /* texture rows run along x */
+      float v0 = (float)j / NF, v1 = (float)(j + 1) / NF;
+      double x0 = R[0] + (R[1] - R[0]) * u0, x1 = R[0] + (R[1] - R[0]) * u1;
+      double y0 = R[2] + (R[3] - R[2]) * v0, y1 = R[2] + (R[3] - R[2]) * v1;
+      double zz = z - 0.02;
+      /* GL texture coordinates: s along a row (our y), t across rows (our x) */
+      vert_uv(sc, x0, y0, zz, white, 1, v0, u0);
+      vert_uv(sc, x1, y0, zz, white, 1, v0, u1);
+      vert_uv(sc, x1, y1, zz, white, 1, v1, u1);
+      vert_uv(sc, x0, y0, zz, white, 1, v0, u0);
+      vert_uv(sc, x1, y1, zz, white, 1, v1, u1);
+      vert_uv(sc, x0, y1, zz, white, 1, v1, u0);
+    }
+  end(sc, b);
+}
+
+static void grid(mlv_scene *sc) {
+  const double *R = sc->region;
+  const double z = -sc->plane_h - 0.06;
+  static const float dark[3] = {0.08f, 0.10f, 0.08f};
+  for (int major = 0; major < 2; major++) {
+    mlv_batch *b = begin(sc, MLV_LINES);
+    b->blend = 1;
+    b->line_width = major ? 1.6f : 1.0f;
+    double step = major ? 50 : 10;
+    float a = major ? 0.45f : 0.20f;
+    for (double x = ceil(R[0] / step) * step; x <= R[1]; x += step) {
+      if (!major && fmod(fabs(x), 50.0) < 1e-9) continue;
+      double p0[3] = {x, R[2], z}, p1[3] = {x, R[3], z};
+      line(sc, p0, p1, dark, a);
+    }
+    for (double y = ceil(R[2] / step) * step; y <= R[3]; y += step) {
+      if (!major && fmod(fabs(y), 50.0) < 1e-9) continue;
+      double p0[3] = {R[0], y, z}, p1[3] = {R[1], y, z};
+      line(sc, p0, p1, dark, a);
+    }
+    end(sc, b);
+  }
+}
+
+/* arrows along the updraft gradient (towards stronger lift), length by its strength */
+static void gradient_arrows(mlv_scene *sc) {
+  if (sc->coarse_gmax < 1e-4) return;
+  const double *R = sc->region;
+  const double z = -sc->plane_h - 0.1;
+  const double cell = fmin(R[1] - R[0], R[3] - R[2]) / COARSE_N;
+  static const float col[3] = {1.0f, 0.97f, 0.85f};
+  mlv_batch *b = begin(sc, MLV_LINES);
+  b->blend = 1;
+  b->line_width = 1.4f;
+  for (int i = 0; i < COARSE_N; i++)
+    for (int j = 0; j < COARSE_N; j++) {
+      const float *c = &sc->coarse[3 * (i * COARSE_N + j)];
+      double g = hypot(c[1], c[2]);
+      if (g < 0.08 * sc->coarse_gmax) continue;
+      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / COARSE_N;
+      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / COARSE_N;
+      double len = 0.85 * cell * g / sc->coarse_gmax;
+      double ux = c[1] / g, uy = c[2] / g;
+      double t0[3] = {x - 0.5 * len * ux, y - 0.5 * len * uy, z};
+      double t1[3] = {x + 0.5 * len * ux, y + 0.5 * len * uy, z};
+      line(sc, t0, t1, col, 0.8f);
+      double hl = fmin(0.35 * len, 0.25 * cell);
+      for (int side = -1; side <= 1; side += 2) {
+        double hx = -ux * 0.8 - side * uy * 0.6, hy = -uy * 0.8 + side * ux * 0.6;
+        double h1[3] = {t1[0] + hl * hx, t1[1] + hl * hy, z};
+        line(sc, t1, h1, col, 0.8f);
+      }
+    }
+  end(sc, b);
+}
+
+/* translucent columns standing in the lift, one every other coarse cell, as strong (opaque) as the
+ * updraft and fading upwards; they face the camera. (Curtains across the whole field looked
+ * alike but cost several times the fill, which is what llvmpipe spends its time on.) */
+static void columns(mlv_scene *sc, double h_top) {
+  const double *R = sc->region;
+  const double umax = sc->field_umax;
+  const double z0 = -sc->plane_h, z1 = -h_top;
+  const double cell = fmin(R[1] - R[0], R[3] - R[2]) / COARSE_N;
+  const double half_w = 0.16 * cell;
+  mlv_batch *b = begin(sc, MLV_TRIANGLES);
+  b->blend = 1;
+  static const float base[3] = {1.0f, 0.62f, 0.22f}, top[3] = {1.0f, 0.90f, 0.70f};
+  for (int i = 0; i < COARSE_N; i += 2)
+    for (int j = 1; j < COARSE_N; j += 2) {
+      float u = sc->coarse[3 * (i * COARSE_N + j)];
+      if (u < 0.12 * umax) continue;
+      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / COARSE_N;
+      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / COARSE_N;
+      double vx = x - sc->eye[0], vy = y - sc->eye[1], dist = hypot(vx, vy);
+      /* near the eye a column would fill the frame: fade out from 40 m, drop within 12 m */
+      if (dist < 12) continue;
+      float fade = clampf((float)((dist - 12) / 28), 0, 1);
+      double ox = dist > 1e-6 ? -vy / dist * half_w : half_w, oy = dist > 1e-6 ? vx / dist * half_w : 0;
+      float a = 0.45f * fade * clampf((float)(u / umax), 0, 1);
+      double p[4][3] = {{x - ox, y - oy, z0}, {x + ox, y + oy, z0}, {x + ox, y + oy, z1},
+                        {x - ox, y - oy, z1}};
+      const float c[4][3] = {{base[0], base[1], base[2]}, {base[0], base[1], base[2]},
+                             {top[0], top[1], top[2]}, {top[0], top[1], top[2]}};
+      const float al[4] = {a, a, 0.05f * a, 0.05f * a};
+      quad(sc, p, c, al);
+    }
+  end(sc, b);
+}
+
+/* the glider, its shadow, the line down to it */
+static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
+  const mlv_mesh *me = &sc->mesh;
+  const double *r = s->x.r;
+  mlv_batch *b = begin(sc, MLV_TRIANGLES);
+  b->lit = 1;
+  for (int t = 0; t < me->n_tri; t++) {
+    double nb[3] = {me->normal[t][0], me->normal[t][1], me->normal[t][2]}, n[3];
+    mlu_mat_t_vec(d->L, nb, n); /* body to Earth: L^T */
+    const float *rgb = me->is_body[t] ? sc->opt.glider_rgb : me->rgb[t];
+    for (int c = 0; c < 3; c++) {
+      double pb[3] = {me->pos[t][c][0], me->pos[t][c][1], me->pos[t][c][2]}, pe[3];
+      mlu_mat_t_vec(d->L, pb, pe);
+      mlv_vertex *v = push(sc);
+      if (!v) return;
+      for (int j = 0; j < 3; j++) {
+        v->p[j] = (float)(r[j] + pe[j]);
+        v->n[j] = (float)n[j];
+        v->c[j] = rgb[j];
+      }
+      v->c[3] = 1;
+    }
+  }
+  end(sc, b);
+  /* shadow: the upward-facing triangles flattened onto the plane */
+  b = begin(sc, MLV_TRIANGLES);
+  b->blend = 1;
+  static const float black[3] = {0, 0, 0};
+  const double zs = -sc->plane_h - 0.15;
+  for (int t = 0; t < me->n_tri; t++) {
+    double nb[3] = {me->normal[t][0], me->normal[t][1], me->normal[t][2]}, n[3];
+    mlu_mat_t_vec(d->L, nb, n);
+    if (n[2] > -0.05) continue;
+    for (int c = 0; c < 3; c++) {
+      double pb[3] = {me->pos[t][c][0], me->pos[t][c][1], me->pos[t][c][2]}, pe[3];
+      mlu_mat_t_vec(d->L, pb, pe);
+      vert(sc, r[0] + pe[0], r[1] + pe[1], zs, black, 0.42f);
+    }
+  }
+  end(sc, b);
+  b = begin(sc, MLV_LINES);
+  b->blend = 1;
+  b->line_width = 1.2f;
+  double foot[3] = {r[0], r[1], zs};
+  line(sc, r, foot, black, 0.45f);
+  end(sc, b);
+}
+
+/* the track so far: ribbon along the wings coloured by C_Lm, shadow, drop lines each second */
+static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr) {
+  int n = tr ? tr->n : 0;
+  if (n < 1) return;
+  const double half = 0.9, zs = -sc->plane_h - 0.12;
+  mlv_batch *b = begin(sc, MLV_TRIANGLES);
+  for (int i = 0; i < n; i++) {
+    const mlv_track_point *p = &tr->p[i];
+    const double *r1 = (i + 1 < n) ? tr->p[i + 1].r : s->x.r;
+    const double *w1 = (i + 1 < n) ? tr->p[i + 1].wing : d->L[1];
+    double c1 = (i + 1 < n) ? tr->p[i + 1].CLm : d->CLm;
+    if (i + 1 == n && s->t - p->t <= 0) break;
+    float ca[3], cb[3];
+    mlv_clm_color(p->CLm, sc->clm_range, ca);
+    mlv_clm_color(c1, sc->clm_range, cb);
+    double q[4][3];
+    for (int j = 0; j < 3; j++) {
+      q[0][j] = p->r[j] - half * p->wing[j];
+      q[1][j] = p->r[j] + half * p->wing[j];
+      q[2][j] = r1[j] + half * w1[j];
+      q[3][j] = r1[j] - half * w1[j];
+    }
+    const float c[4][3] = {{ca[0], ca[1], ca[2]}, {ca[0], ca[1], ca[2]}, {cb[0], cb[1], cb[2]},
+                           {cb[0], cb[1], cb[2]}};
+    const float al[4] = {1, 1, 1, 1};
+    quad(sc, q, c, al);
+  }
+  end(sc, b);
+  /* shadow strip on the plane, across the horizontal track */
+  b = begin(sc, MLV_TRIANGLES);
+  b->blend = 1;
+  static const float black[3] = {0, 0, 0};
+  for (int i = 0; i + 1 <= n; i++) {
+    const double *r0 = tr->p[i].r;
+    const double *r1 = (i + 1 < n) ? tr->p[i + 1].r : s->x.r;
+    double dx = r1[0] - r0[0], dy = r1[1] - r0[1], l = hypot(dx, dy);
+    if (l < 1e-6) continue;
+    double nx = -dy / l * 0.7, ny = dx / l * 0.7;
+    double q[4][3] = {{r0[0] - nx, r0[1] - ny, zs},
+                      {r0[0] + nx, r0[1] + ny, zs},
+                      {r1[0] + nx, r1[1] + ny, zs},
+                      {r1[0] - nx, r1[1] - ny, zs}};
+    const float c[4][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    const float al[4] = {0.3f, 0.3f, 0.3f, 0.3f};
+    quad(sc, q, c, al);
+  }
+  end(sc, b);
+  b = begin(sc, MLV_LINES);
+  b->blend = 1;
+  double next = ceil(tr->p[0].t);
+  for (int i = 0; i < n; i++) {
+    if (tr->p[i].t + 1e-9 < next) continue;
+    next = floor(tr->p[i].t + 1e-9) + 1;
+    double foot[3] = {tr->p[i].r[0], tr->p[i].r[1], zs};
+    line(sc, tr->p[i].r, foot, black, 0.25f);
+  }
+  end(sc, b);
+}
+
+/* metre marks: labels of the 50 m lines near the glider (or the frame centre) */
+static void grid_labels(mlv_scene *sc, const ml_state *s, int scale) {
+  const double *R = sc->region, z = -sc->plane_h;
+  double gx = 50 * round(s->x.r[0] / 50), gy = 50 * round(s->x.r[1] / 50);
+  double reach = sc->opt.camera == MLV_CAMERA_CHASE ? 150 : 1e9;
+  char buf[32];
+  for (double x = ceil(R[0] / 50) * 50; x <= R[1]; x += 50) {
+    if (fabs(x - s->x.r[0]) > reach) continue;
+    double p[3] = {x, fmin(fmax(gy, R[2]), R[3]), z}, px[2];
+    if (!mlv_project(sc, p, px)) continue;
+    if (px[0] < 0 || px[1] < 0 || px[0] > sc->opt.width - 40 || px[1] > sc->opt.height - 12)
+      continue;
+    snprintf(buf, sizeof buf, "x %.0f m", x);
+    text_shadowed(sc, px[0] + 2, px[1] + 2, scale, buf);
+  }
+  for (double y = ceil(R[2] / 50) * 50; y <= R[3]; y += 50) {
+    if (fabs(y - s->x.r[1]) > reach || fabs(y - gy) < 1e-9) continue;
+    double p[3] = {fmin(fmax(gx, R[0]), R[1]), y, z}, px[2];
+    if (!mlv_project(sc, p, px)) continue;
+    if (px[0] < 0 || px[1] < 0 || px[0] > sc->opt.width - 40 || px[1] > sc->opt.height - 12)
+      continue;
+    snprintf(buf, sizeof buf, "y %.0f m", y);
+    text_shadowed(sc, px[0] + 2, px[1] + 2, scale, buf);
+  }
+}
+
+static void color_bar(mlv_scene *sc, double x, double y, double w, double h, int is_clm,
+                      double range) {
+  static const float black[3] = {0, 0, 0};
+  rect(sc, x - 1, y - 1, x + w + 1, y + h + 1, black, 0.8f);
+  enum { NSEG = 32 };
+  for (int k = 0; k < NSEG; k++) {
+    double v0 = -range + 2 * range * k / NSEG, v1 = -range + 2 * range * (k + 1) / NSEG;
+    float c0[3], c1[3];
+    if (is_clm) {
+      mlv_clm_color(v0, range, c0);
+      mlv_clm_color(v1, range, c1);
+    } else {
+      mlv_updraft_color(v0, range, c0);
+      mlv_updraft_color(v1, range, c1);
+    }
+    double xa = x + w * k / NSEG, xb = x + w * (k + 1) / NSEG;
+    double p[4][3] = {{xa, y, 0}, {xb, y, 0}, {xb, y + h, 0}, {xa, y + h, 0}};
+    const float c[4][3] = {{c0[0], c0[1], c0[2]}, {c1[0], c1[1], c1[2]}, {c1[0], c1[1], c1[2]},
+                           {c0[0], c0[1], c0[2]}};
+    const float al[4] = {1, 1, 1, 1};
+    quad(sc, p, c, al);
+  }
+}
+
+static void overlay(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
+  const int W = sc->opt.width, H = sc->opt.height;
+  const int S = H >= 600 ? 2 : 1; /* text scale */
+  const int lh = 11 * S;          /* line height */
+  static const float panel[3] = {0.02f, 0.04f, 0.08f};
+  mlv_batch *b = begin(sc, MLV_TRIANGLES);
+  b->overlay = 1;
+  b->blend = 1;
+  b->depth_test = 0;
+  b->fog = 0;
+  /* panel behind the readout, legend bars */
+  int pw = 29 * 6 * S + 12 * S, ph = 5 * lh + 8 * S;
+  rect(sc, 6 * S, 6 * S, 6 * S + pw, 6 * S + ph, panel, 0.55f);
+  double bw = 110 * S, bh = 7 * S;
+  double bx = W - bw - 14 * S, by1 = H - 2 * (bh + 24 * S) - 4 * S, by2 = H - (bh + 24 * S) - 4 * S;
+  rect(sc, bx - 8 * S, by1 - 14 * S, W - 4 * S, H - 4 * S, panel, 0.55f);
+  color_bar(sc, bx, by1, bw, bh, 1, sc->clm_range);
+  color_bar(sc, bx, by2, bw, bh, 0, sc->field_umax);
+  end(sc, b);
+
+  b = begin(sc, MLV_TRIANGLES);
+  b->overlay = 1;
+  b->blend = 1;
+  b->depth_test = 0;
+  b->fog = 0;
+  b->texture = MLV_TEX_FONT;
+  char line1[96];
+  double x = 12 * S, y = 11 * S;
+  snprintf(line1, sizeof line1, "%.40s", sc->opt.title);
+  text_shadowed(sc, x, y, S, line1);
+  snprintf(line1, sizeof line1, "t    %7.2f s   cam %s", s->t, mlv_camera_name(sc->opt.camera));
+  text_shadowed(sc, x, y + lh, S, line1);
+  snprintf(line1, sizeof line1, "V    %7.2f m/s h %8.2f m", d->V, d->h);
+  text_shadowed(sc, x, y + 2 * lh, S, line1);
+  snprintf(line1, sizeof line1, "h_t  %7.2f m   U %+6.2f m/s", d->ht, d->updraft);
+  text_shadowed(sc, x, y + 3 * lh, S, line1);
+  snprintf(line1, sizeof line1, "C_Lm %+7.4f   n %6.2f g", d->CLm, d->nz);
+  text_shadowed(sc, x, y + 4 * lh, S, line1);
+  /* legends */
+  char lo[16], hi[16];
+  text_shadowed(sc, bx, by1 - 11 * S, S, "ribbon: C_Lm");
+  snprintf(lo, sizeof lo, "%+.3g", -sc->clm_range);
+  snprintf(hi, sizeof hi, "%+.3g", sc->clm_range);
+  text_shadowed(sc, bx, by1 + bh + 3 * S, S, lo);
+  text_shadowed(sc, bx + bw / 2 - 3 * S, by1 + bh + 3 * S, S, "0");
+  text_shadowed(sc, bx + bw - text_width(hi, S), by1 + bh + 3 * S, S, hi);
+  snprintf(lo, sizeof lo, "%+.2g", -sc->field_umax);
+  snprintf(hi, sizeof hi, "%+.2g", sc->field_umax);
+  text_shadowed(sc, bx, by2 + bh + 3 * S, S, lo);
+  text_shadowed(sc, bx + bw / 2 - 16 * S, by2 + bh + 3 * S, S, "U m/s");
+  text_shadowed(sc, bx + bw - text_width(hi, S), by2 + bh + 3 * S, S, hi);
+  char note[64];
+  snprintf(note, sizeof note, "grid 10 m on plane h %.0f m", sc->plane_h);
+  text_shadowed(sc, 8 * S, H - 12 * S, S, note);
+  grid_labels(sc, s, S);
+  end(sc, b);
+}
+
+/* ------------------------------------------------------------------ build */
+
+int mlv_scene_build(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr) {
+  sc->n_vert = 0;
+  sc->n_batch = 0;
+  sc->build_failed = 0;
+  /* the C_Lm scale: given, or the next 'nice' value above what the flight reached */
+  if (sc->opt.clm_range <= 0) {
+    double m = fabs(d->CLm);
+    for (int i = 0; tr && i < tr->n; i++) m = fmax(m, fabs(tr->p[i].CLm));
+    static const double nice[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5};
+    int k = 0;
+    while (k < 8 && nice[k] < m) k++;
+    if (nice[k] > sc->clm_range) sc->clm_range = nice[k];
+  }
+  camera(sc, s, d, tr);
+  double h_top = -s->x.r[2];
+  for (int i = 0; tr && i < tr->n; i++) h_top = fmax(h_top, -tr->p[i].r[2]);
+  h_top = fmax(h_top + 12, sc->model->init.h_m + 12);
+  sky(sc);
+  ground(sc);
+  grid(sc);
+  gradient_arrows(sc);
+  track(sc, s, d, tr);
+  glider(sc, s, d);
+  columns(sc, h_top);
+  if (sc->opt.overlay) overlay(sc, s, d);
+  return sc->build_failed ? -1 : 0;
+}
