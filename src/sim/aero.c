@@ -144,18 +144,21 @@ ml_status ml_aero_table_build(ml_aero_table *t, const char *csv_text, const char
 
 /* Cell index and local coordinate in [0, 1] of x on a uniform grid, clamped. */
 static int locate(double x, double x0, double h, int n, double *t, int *outside) {
+  /* an angle within 1e-9 deg of the edge is on it: a trim or a state set at beta = 15 deg
+   * exactly comes back from asin(v / V) a few rounding units beyond */
+  const double tol = 1e-9;
   double lo = x0, hi = x0 + h * (n - 1);
   if (!(x >= lo)) { /* also catches NaN */
+    if (!(x >= lo - tol)) *outside = 1;
     x = lo;
-    *outside = 1;
   } else if (x > hi) {
+    if (x > hi + tol) *outside = 1;
     x = hi;
-    *outside = 1;
   }
-  int i = (int)floor((x - x0) / h);
+  double u = (x - x0) / h; /* >= 0 here, so the conversion truncates like floor */
+  int i = (int)u;
   if (i > n - 2) i = n - 2;
-  if (i < 0) i = 0;
-  *t = (x - x0) / h - i;
+  *t = u - i;
   return i;
 }
 
@@ -184,24 +187,25 @@ static void weights(const double a0[2], const double a1[2], const double b0[2],
   }
 }
 
-/* out[k] = sum_w p[w][k] * wt[w] for the six coefficients at once */
+/* out[k] = sum_w p[w][k] * wt[w] for the six coefficients at once. Written with two-lane
+ * vectors (GCC/clang vector extensions): the same multiplies and adds, in the same order per
+ * coefficient, so the bits are those of the scalar loop; the compiler did not vectorize that
+ * loop by itself, and this is a third of every evaluation of the equations of motion. */
+typedef double mli_v2d __attribute__((vector_size(16)));
 static void combine(const double (*p)[ML_NCOEF], const double wt[16], double out[ML_NCOEF]) {
-  double o0 = 0, o1 = 0, o2 = 0, o3 = 0, o4 = 0, o5 = 0;
+  mli_v2d o0 = {0, 0}, o1 = {0, 0}, o2 = {0, 0};
   for (int w = 0; w < 16; w++) {
-    const double *q = p[w], c = wt[w];
-    o0 += q[0] * c;
-    o1 += q[1] * c;
-    o2 += q[2] * c;
-    o3 += q[3] * c;
-    o4 += q[4] * c;
-    o5 += q[5] * c;
+    mli_v2d q0, q1, q2, c = {wt[w], wt[w]};
+    memcpy(&q0, &p[w][0], sizeof q0);
+    memcpy(&q1, &p[w][2], sizeof q1);
+    memcpy(&q2, &p[w][4], sizeof q2);
+    o0 += q0 * c;
+    o1 += q1 * c;
+    o2 += q2 * c;
   }
-  out[0] = o0;
-  out[1] = o1;
-  out[2] = o2;
-  out[3] = o3;
-  out[4] = o4;
-  out[5] = o5;
+  memcpy(&out[0], &o0, sizeof o0);
+  memcpy(&out[2], &o1, sizeof o1);
+  memcpy(&out[4], &o2, sizeof o2);
 }
 
 void ml_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg,
