@@ -7,3 +7,16 @@ foreach(case golden bad_scripts usage no_terminal)
   set_tests_properties(tui.replay.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        TIMEOUT 300)
 endforeach()
+# In tmux: the real terminal. Labelled nosanitize: ncurses keeps its allocations to the end
+# of the process, which the leak checker reports, and the timing of a sanitized binary in a
+# pseudo-terminal is not what these tests are about. The replay tests above cover the same
+# input path and screen, unlabelled.
+find_program(TMUX_EXECUTABLE tmux)
+if(TMUX_EXECUTABLE)
+  foreach(case start_keys help quit too_small sigterm)
+    add_test(NAME tui.tmux.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tmux.sh $<TARGET_FILE:microlift> ${case})
+    set_tests_properties(tui.tmux.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         LABELS nosanitize TIMEOUT 300)
+  endforeach()
+endif()

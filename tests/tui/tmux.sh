@@ -1,0 +1,133 @@
+#!/bin/bash
+# tmux.sh BIN CASE: the real binary in a real pseudo-terminal (tmux), driven by send-keys and
+# read back with capture-pane. Each case has its own tmux server (-L), killed at the end;
+# every wait polls the pane with a generous timeout (no fixed sleeps), for loaded machines.
+#   start_keys   it starts, and the instruments' numbers change as keys are sent
+#   help         the help overlay opens and closes
+#   quit         q quits, exit status 0, the terminal is restored (icanon, echo, icrnl)
+#   too_small    a 60x20 terminal gets the too-small message; resized to 100x30, the panels
+#   sigterm      SIGTERM ends it and restores the terminal
+set -u
+bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+case_name=$2
+sock="mltui-$case_name-$$"
+fail() {
+  echo "FAIL $case_name: $*" >&2
+  echo "--- pane:" >&2
+  tmux -L "$sock" capture-pane -p >&2 2>/dev/null
+  tmux -L "$sock" kill-server 2>/dev/null
+  exit 1
+}
+trap 'tmux -L "$sock" kill-server 2>/dev/null' EXIT
+pane() { tmux -L "$sock" capture-pane -p 2>/dev/null; }
+# wait_for PATTERN [SECONDS]: poll the pane until grep -E finds PATTERN
+wait_for() {
+  local deadline=$((SECONDS + ${2:-30}))
+  while [ $SECONDS -lt $deadline ]; do
+    pane | grep -qE -- "$1" && return 0
+    sleep 0.2
+  done
+  return 1
+}
+wait_gone() {
+  local deadline=$((SECONDS + ${2:-30}))
+  while [ $SECONDS -lt $deadline ]; do
+    pane | grep -qE -- "$1" || return 0
+    sleep 0.2
+  done
+  return 1
+}
+# a field of the screen: the first number after LABEL
+field() { pane | grep -oE -- "$1 +[-+]?[0-9.]+" | head -1 | grep -oE -- "[-+]?[0-9.]+$"; }
+start() { # start W H: a shell in a WxH terminal running the flight, then its exit status
+  tmux -L "$sock" -f /dev/null new-session -d -x "$1" -y "$2" "env PS1='$ ' TERM=xterm-256color bash --norc --noprofile" \
+    || fail "tmux did not start"
+  tmux -L "$sock" send-keys "'$bin' fly gust-practice; echo EXIT=\$?" Enter
+}
+tty_sane() { # the shell's terminal is back in cooked mode: icanon, echo, icrnl all on
+  tmux -L "$sock" send-keys "stty -a | tr ' ;' '\n\n' | grep -cx -e icanon -e echo -e icrnl | sed 's/^/TTY=/'" Enter
+  wait_for "^TTY=3" 20 || fail "terminal not restored"
+}
+
+case $case_name in
+start_keys)
+  start 100 30
+  wait_for "ATTITUDE" || fail "no instruments"
+  wait_for "t +[0-9.]+ / 300 s" || fail "no time on the status line"
+  t1=$(pane | grep -oE "t +[0-9.]+ / 300" | grep -oE "[0-9.]+" | head -1)
+  e1=$(field "elev")
+  # pull: the elevator goes trailing edge up at once, and simulated time runs on
+  tmux -L "$sock" send-keys Down Down Down Down Down Down
+  wait_for "elev +[-+]?[0-9.]+" || fail "no elevator readout"
+  deadline=$((SECONDS + 30)); changed=0
+  while [ $SECONDS -lt $deadline ]; do
+    e2=$(field "elev")
+    if [ -n "$e2" ] && awk -v a="$e1" -v b="$e2" 'BEGIN { exit !(b < a - 0.4) }'; then changed=1; break; fi
+    tmux -L "$sock" send-keys Down
+    sleep 0.2
+  done
+  [ $changed = 1 ] || fail "the elevator did not move on Down ($e1 -> ${e2:-})"
+  deadline=$((SECONDS + 30))
+  while [ $SECONDS -lt $deadline ]; do
+    t2=$(pane | grep -oE "t +[0-9.]+ / 300" | grep -oE "[0-9.]+" | head -1)
+    awk -v a="$t1" -v b="${t2:-0}" 'BEGIN { exit !(b > a + 0.5) }' && break
+    sleep 0.2
+  done
+  awk -v a="$t1" -v b="${t2:-0}" 'BEGIN { exit !(b > a + 0.5) }' || fail "time did not run ($t1 -> $t2)"
+  # pause stops the clock
+  tmux -L "$sock" send-keys Space
+  wait_for "PAUSED" || fail "no PAUSED"
+  tmux -L "$sock" send-keys q
+  wait_for "^EXIT=0" || fail "no clean exit"
+  ;;
+help)
+  start 100 30
+  wait_for "ATTITUDE" || fail "no instruments"
+  tmux -L "$sock" send-keys h
+  wait_for "HELP" || fail "help did not open"
+  wait_for "trim: hold present elevator" || fail "help lacks the trim key"
+  tmux -L "$sock" send-keys h
+  wait_gone "HELP" || fail "help did not close"
+  tmux -L "$sock" send-keys '?'
+  wait_for "HELP" || fail "? did not open help"
+  tmux -L "$sock" send-keys Escape
+  wait_gone "HELP" || fail "Esc did not close help"
+  tmux -L "$sock" send-keys q
+  wait_for "^EXIT=0" || fail "no clean exit"
+  ;;
+quit)
+  start 100 30
+  wait_for "ATTITUDE" || fail "no instruments"
+  tmux -L "$sock" send-keys q
+  wait_for "^EXIT=0" || fail "q did not quit with status 0"
+  wait_gone "ATTITUDE" || fail "the flight screen is still shown after quitting"
+  pane | grep -q "gust-practice: t = " || fail "no summary after quitting"
+  tty_sane
+  ;;
+too_small)
+  start 60 20
+  wait_for "too small" || fail "no too-small message at 60x20"
+  tmux -L "$sock" resize-window -x 100 -y 30
+  wait_for "ATTITUDE" || fail "no instruments after growing to 100x30"
+  tmux -L "$sock" resize-window -x 70 -y 30
+  wait_for "too small" || fail "no too-small message after shrinking to 70 columns"
+  tmux -L "$sock" send-keys q
+  wait_for "^EXIT=0" || fail "q did not quit from the too-small screen"
+  tty_sane
+  ;;
+sigterm)
+  start 100 30
+  wait_for "ATTITUDE" || fail "no instruments"
+  shell=$(tmux -L "$sock" display-message -p '#{pane_pid}')
+  pid=$(pgrep -P "$shell" | head -1)
+  [ -n "$pid" ] || fail "no flight process under the shell $shell"
+  kill -TERM "$pid"
+  wait_for "^EXIT=143" || fail "SIGTERM did not end the flight with status 143"
+  tty_sane
+  ;;
+*)
+  fail "unknown case $case_name"
+  ;;
+esac
+tmux -L "$sock" kill-server 2>/dev/null
+echo "ok $case_name"
