@@ -26,7 +26,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "microlift.h"
+#include "internal.h"
 
 enum { MAX_THREADS = 16, MAX_SEEDS = 48 };
 
@@ -95,6 +95,8 @@ typedef struct problem {
   double path_lim[PATH_N];
   int n_ineq, n_out;  /* out = [gain, eq..., ineq...] */
   int threads;
+  mli_opt_fn fn;      /* the evaluation: a flight (fly_eval) or a test's function */
+  void *ctx;
   ml_spline_law law[MAX_THREADS];
   /* the point last evaluated, its values and (if have_jac) Jacobian (n_out x nv) */
   double *xc, *val, *jac, *scratch;
@@ -152,6 +154,11 @@ static int fly_values(const problem *P, ml_spline_law *law, const double *x, dou
   return 0;
 }
 
+static int fly_eval(void *ctx, int tid, const double *x, double *out) {
+  problem *P = ctx;
+  return fly_values(P, &P->law[tid], x, out);
+}
+
 typedef struct fd_job {
   problem *P;
   int tid;
@@ -170,10 +177,10 @@ static void *fd_worker(void *arg) {
     int central = o->central && J->x[j] + h <= 1.0 && J->x[j] - h >= -1.0;
     double hp = J->x[j] + h <= 1.0 ? h : -h; /* stay inside the bounds */
     J->xp[j] = J->x[j] + hp;
-    if (fly_values(P, &P->law[J->tid], J->xp, J->vp)) J->failed = 1;
+    if (P->fn(P->ctx, J->tid, J->xp, J->vp)) J->failed = 1;
     if (central) {
       J->xp[j] = J->x[j] - h;
-      if (fly_values(P, &P->law[J->tid], J->xp, J->vm)) J->failed = 1;
+      if (P->fn(P->ctx, J->tid, J->xp, J->vm)) J->failed = 1;
       for (int i = 0; i < P->n_out; i++) P->jac[i * P->nv + j] = (J->vp[i] - J->vm[i]) / (2 * h);
     } else {
       for (int i = 0; i < P->n_out; i++)
@@ -191,7 +198,7 @@ static void evaluate(problem *P, const double *x, int want_jac) {
     memcpy(P->xc, x, nb);
     P->have = 1;
     P->have_jac = 0;
-    if (fly_values(P, &P->law[0], x, P->val)) P->failed = 1;
+    if (P->fn(P->ctx, 0, x, P->val)) P->failed = 1;
     P->flights++;
   }
   if (!want_jac || P->have_jac) return;
@@ -253,6 +260,16 @@ static void problem_free(problem *P) {
   free(P->scratch);
 }
 
+/* The solver's buffers for nv unknowns and n_out values; returns 0 or -1. */
+static int solver_alloc(problem *P) {
+  P->xc = calloc((size_t)P->nv, sizeof *P->xc);
+  P->val = calloc((size_t)P->n_out, sizeof *P->val);
+  P->jac = calloc((size_t)P->n_out * (size_t)P->nv, sizeof *P->jac);
+  P->scratch = calloc((size_t)P->threads * ((size_t)P->nv + 2 * (size_t)P->n_out),
+                      sizeof *P->scratch);
+  return P->xc && P->val && P->jac && P->scratch ? 0 : -1;
+}
+
 static ml_status problem_init(problem *P, const ml_model *m, const ml_opt_options *o,
                               ml_error *err) {
   memset(P, 0, sizeof *P);
@@ -302,12 +319,9 @@ static ml_status problem_init(problem *P, const ml_model *m, const ml_opt_option
       return st;
     }
   }
-  P->xc = calloc((size_t)P->nv, sizeof *P->xc);
-  P->val = calloc((size_t)P->n_out, sizeof *P->val);
-  P->jac = calloc((size_t)P->n_out * (size_t)P->nv, sizeof *P->jac);
-  P->scratch = calloc((size_t)P->threads * ((size_t)P->nv + 2 * (size_t)P->n_out),
-                      sizeof *P->scratch);
-  if (!P->xc || !P->val || !P->jac || !P->scratch) {
+  P->fn = fly_eval;
+  P->ctx = P;
+  if (solver_alloc(P)) {
     problem_free(P);
     return ml_fail(err, ML_ERUNTIME, "optimize: out of memory");
   }
@@ -363,14 +377,21 @@ static void local_search(problem *P, candidate *c, int max_evals) {
     assess(P, c);
     return;
   }
-  double lb[3 * ML_LAW_MAX_NODES], ub[3 * ML_LAW_MAX_NODES], tol[1 + ML_GOAL_N + 4096];
+  double lb[3 * ML_LAW_MAX_NODES], ub[3 * ML_LAW_MAX_NODES];
+  int ntol = P->n_eq > P->n_ineq ? P->n_eq : P->n_ineq;
+  double *tol = malloc(sizeof(double) * (size_t)(ntol > 0 ? ntol : 1));
+  if (!tol) {
+    nlopt_destroy(opt);
+    c->code = NLOPT_OUT_OF_MEMORY;
+    assess(P, c);
+    return;
+  }
   for (int i = 0; i < P->nv; i++) {
     lb[i] = -1.0;
     ub[i] = 1.0;
     c->x[i] = fmin(1.0, fmax(-1.0, c->x[i]));
   }
-  int ntol = P->n_eq > P->n_ineq ? P->n_eq : P->n_ineq;
-  for (int i = 0; i < ntol && i < (int)(sizeof tol / sizeof tol[0]); i++) tol[i] = P->o->tol;
+  for (int i = 0; i < ntol; i++) tol[i] = P->o->tol;
   nlopt_set_lower_bounds(opt, lb);
   nlopt_set_upper_bounds(opt, ub);
   nlopt_set_max_objective(opt, cb_objective, P);
@@ -383,7 +404,40 @@ static void local_search(problem *P, candidate *c, int max_evals) {
   double f = 0;
   c->code = nlopt_optimize(opt, c->x, &f);
   nlopt_destroy(opt);
+  free(tol);
   assess(P, c);
+}
+
+int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
+                     const ml_opt_options *o, double *x, double *out, long *evaluations) {
+  if (nv < 1 || nv > 3 * ML_LAW_MAX_NODES || o->threads < 1 || o->threads > MAX_THREADS)
+    return NLOPT_INVALID_ARGS;
+  problem *P = calloc(1, sizeof *P);
+  candidate *c = calloc(1, sizeof *c);
+  int code = NLOPT_OUT_OF_MEMORY;
+  if (P && c) {
+    P->o = o;
+    P->nv = nv;
+    P->n_eq = n_eq;
+    P->n_ineq = n_ineq;
+    P->n_out = 1 + n_eq + n_ineq;
+    P->threads = o->threads;
+    P->fn = fn;
+    P->ctx = ctx;
+    if (solver_alloc(P) == 0) {
+      memcpy(c->x, x, (size_t)nv * sizeof *x);
+      local_search(P, c, o->max_evals);
+      code = c->code;
+      memcpy(x, c->x, (size_t)nv * sizeof *x);
+      evaluate(P, x, 0);
+      if (out) memcpy(out, P->val, (size_t)P->n_out * sizeof *out);
+      if (evaluations) *evaluations = P->flights;
+    }
+  }
+  if (P) problem_free(P);
+  free(P);
+  free(c);
+  return code;
 }
 
 /* ------------------------------------------------------------------ seeds */
@@ -621,11 +675,17 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
     say(S, "seed", &seeds[i], t0);
   }
   if (ns == 1) *best = seeds[0];
-  /* polish in order of merit while a seed may still beat the best feasible optimum */
+  /* polish the seed with the highest altitude first (a seed that enters the gust climbs
+   * long before it meets the final conditions), then in order of merit while a seed may
+   * still beat the best feasible optimum */
   for (int k = 0; k < 3 && ns > 1; k++) {
     int pick = -1;
-    for (int i = 0; i < ns; i++)
-      if (seeds[i].valid && (pick < 0 || merit(&seeds[i]) > merit(&seeds[pick]))) pick = i;
+    for (int i = 0; i < ns; i++) {
+      if (!seeds[i].valid) continue;
+      double a = k == 0 ? seeds[i].gain : merit(&seeds[i]);
+      double b = pick < 0 ? -INFINITY : k == 0 ? seeds[pick].gain : merit(&seeds[pick]);
+      if (pick < 0 || a > b) pick = i;
+    }
     if (pick < 0) break;
     if (feasible(S, best) && merit(&seeds[pick]) < best->gain) break;
     *trial = seeds[pick];

@@ -1,0 +1,11 @@
+# optimal manoeuvres: the control law, its file, the solver; the full paper cases are slow
+# (nosanitize), small variants run everywhere
+ml_add_test_binary(test_optimize SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize.c LIBS mlsim)
+ml_add_test_binary(test_optimize_slow SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize_slow.c
+                   LIBS mlsim LABELS nosanitize)
+foreach(case round_trip infeasible_goal usage)
+  add_test(NAME optimize_cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_optimize.sh
+           $<TARGET_FILE:microlift> ${case})
+  set_tests_properties(optimize_cli.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       TIMEOUT 600)
+endforeach()

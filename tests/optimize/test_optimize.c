@@ -1,0 +1,217 @@
+/* test_optimize.c: the spline-node control law, its file form, and the optimizer on problems
+ * small enough to run under the sanitizers (the full paper cases: test_optimize_slow.c). */
+#include <stdint.h>
+#include <unistd.h>
+
+#include "internal.h"
+#include "opt_common.h"
+#include "test.h"
+
+/* ------------------------------------------------------------------ analytic problem */
+
+/* maximize -sum (x_i - a_i)^2 subject to sum x_i = s and x_0 <= x0_max. Without the
+ * inequality the optimum is x = a + (s - sum a)/n, which has x_0 = 0.4 > x0_max = 0.25, so the
+ * inequality is active: x_0 = 0.25 and the others share the rest equally:
+ * x = (0.25, -0.25, 0.05, 0.25). */
+static const double k_a[4] = {0.5, -0.2, 0.1, 0.3};
+
+static int quadratic(void *ctx, int thread, const double *x, double *out) {
+  (void)thread;
+  int *calls = ctx;
+  __atomic_fetch_add(calls, 1, __ATOMIC_RELAXED);
+  double f = 0, sum = 0;
+  for (int i = 0; i < 4; i++) {
+    f -= (x[i] - k_a[i]) * (x[i] - k_a[i]);
+    sum += x[i];
+  }
+  out[0] = f;
+  out[1] = sum - 0.3;
+  out[2] = x[0] - 0.25;
+  return 0;
+}
+
+/* A failure means the solver (SLSQP with the parallel finite differences of optimize.c) does
+ * not find a known constrained optimum: every manoeuvre it reports would be suspect. */
+TEST(analytic_optimum) {
+  static const double expect[4] = {0.25, -0.25, 0.05, 0.25};
+  for (int variant = 0; variant < 3; variant++) {
+    ml_opt_options o;
+    ml_opt_defaults(&o);
+    o.threads = variant == 0 ? 1 : 2;
+    o.central = variant == 2;
+    o.max_evals = 200;
+    double x[4] = {0, 0, 0, 0}, out[3];
+    int calls = 0;
+    long evals = 0;
+    int code = mli_opt_maximize(quadratic, &calls, 4, 1, 1, &o, x, out, &evals);
+    ENSURE(code > 0);
+    for (int i = 0; i < 4; i++) ENSURE_NEAR(x[i], expect[i], 1e-5);
+    ENSURE_NEAR(out[1], 0.0, 1e-7);
+    ENSURE(out[2] <= 1e-7);
+    ENSURE(evals == calls); /* every evaluation is counted, from every thread */
+  }
+}
+
+/* ------------------------------------------------------------------ the control law */
+
+/* A failure means the control law is not the natural cubic spline through its nodes within
+ * the limits, i.e. the manoeuvre flown is not the one the optimizer describes. */
+TEST(spline_law_shape) {
+  ml_spline_law law;
+  double lim[3] = {25, 20, 25};
+  ml_error err;
+  ENSURE(ml_spline_law_init(&law, 6, 10.0, lim, &err) == ML_OK);
+  static const double de[6] = {2, -5, 24, 25, -3, 7};
+  for (int k = 0; k < 6; k++) {
+    law.node[0][k] = de[k];
+    law.node[1][k] = 0.5 * k;
+    law.node[2][k] = -1.0;
+  }
+  ml_spline_law_update(&law);
+  ENSURE_NEAR(law.t[5], 10.0, 0);
+  for (int k = 0; k < 6; k++) {
+    ml_controls c = ml_spline_law_at(&law, law.t[k]);
+    ENSURE_NEAR(c.de, de[k], 1e-12);
+    ENSURE_NEAR(c.da, 0.5 * k, 1e-12);
+    ENSURE_NEAR(c.dr, -1.0, 1e-12);
+  }
+  /* between 24 and 25 deg the spline overshoots the limit: the law is clipped there */
+  double top = -1e9;
+  for (double t = law.t[2]; t <= law.t[4]; t += 0.001) top = fmax(top, ml_spline_law_at(&law, t).de);
+  ENSURE_NEAR(top, 25.0, 1e-12);
+  /* natural end conditions: zero second derivative at both ends */
+  double h = 1e-3;
+  for (int end = 0; end < 2; end++) {
+    double t0 = end ? 10.0 - 2 * h : 0.0;
+    double f0 = ml_spline_law_at(&law, t0).de, f1 = ml_spline_law_at(&law, t0 + h).de,
+           f2 = ml_spline_law_at(&law, t0 + 2 * h).de;
+    double slope = fabs(f1 - f0) / h;
+    ENSURE(fabs((f2 - 2 * f1 + f0) / (h * h)) < 0.02 * fmax(1.0, slope));
+  }
+  /* held beyond the ends */
+  ENSURE_NEAR(ml_spline_law_at(&law, -1.0).de, de[0], 1e-12);
+  ENSURE_NEAR(ml_spline_law_at(&law, 10.0 + 1e-9).de, de[5], 1e-12);
+  ml_spline_law_free(&law);
+}
+
+/* A failure means a controls file does not give back the law bit for bit, so `sim
+ * --controls` would not fly the optimizer's manoeuvre. */
+TEST(controls_file_round_trip_bits) {
+  ml_model *m = opt_load("paper-case2", 0.0);
+  ENSURE(m);
+  ml_spline_law law;
+  ml_error err;
+  double lim[3] = {m->ac.de_max_deg, m->ac.da_max_deg, m->ac.dr_max_deg};
+  ENSURE(ml_spline_law_init(&law, 10, m->duration_s, lim, &err) == ML_OK);
+  uint64_t seed = 7;
+  for (int c = 0; c < 3; c++)
+    for (int k = 0; k < 10; k++) {
+      seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+      law.node[c][k] = (double)(seed >> 11) / 9007199254740992.0 * 10.0 - 5.0 + (c == 0) * 2;
+    }
+  ml_spline_law_update(&law);
+  char path[] = "/tmp/ml_controls_XXXXXX";
+  int fd = mkstemp(path);
+  ENSURE(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  ENSURE(f);
+  ENSURE(ml_spline_law_write(f, &law, "a test law\nsecond comment line", 0.05) == 0);
+  fclose(f);
+  ml_control_table tab;
+  ml_status st = ml_control_table_load(&tab, path, &err);
+  remove(path);
+  ENSURE(st == ML_OK);
+  ENSURE(tab.spline != NULL);
+  ENSURE(tab.n > 100); /* the sampled rows for readers of the table */
+  for (double t = -0.5; t < 10.6; t += 0.0025) {
+    ml_controls a = ml_spline_law_at(&law, t), b = ml_control_table_at(&tab, t);
+    ENSURE(a.de == b.de && a.da == b.da && a.dr == b.dr);
+  }
+  ml_control_source sa = {ml_spline_law_at, &law}, sb = {ml_control_table_at, &tab};
+  ml_state s1, s2;
+  ENSURE(ml_fly(m, &sa, &s1, NULL, NULL, &err) == ML_STEP_OK);
+  ENSURE(ml_fly(m, &sb, &s2, NULL, NULL, &err) == ML_STEP_OK);
+  ENSURE(ml_state_hash(&s1) == ml_state_hash(&s2));
+  ml_control_table_free(&tab);
+  ml_spline_law_free(&law);
+  free(m);
+}
+
+/* A failure means a malformed node file is accepted or rejected without naming the line. */
+TEST(controls_file_errors) {
+  ml_control_table tab;
+  ml_error err;
+  const char *few = "# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n1,2,0,0\n";
+  ENSURE(ml_control_table_parse(&tab, few, "few.csv", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "few.csv") && strstr(err.msg, "at least 3"));
+  const char *order = "# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n2,2,0,0\n"
+                      "1,0,0,0\n";
+  ENSURE(ml_control_table_parse(&tab, order, "order.csv", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "order.csv:5") && strstr(err.msg, "increase"));
+  const char *bad = "# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n1,x,0,0\n"
+                    "2,0,0,0\n";
+  ENSURE(ml_control_table_parse(&tab, bad, "bad.csv", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "bad.csv:4") && strstr(err.msg, "de_deg"));
+  /* the plain table form still works alongside */
+  const char *table = "t_s,de_deg,da_deg,dr_deg\n0,1,0,0\n1,3,0,0\n";
+  ENSURE(ml_control_table_parse(&tab, table, "table.csv", &err) == ML_OK);
+  ENSURE(tab.spline == NULL);
+  ENSURE_NEAR(ml_control_table_at(&tab, 0.5).de, 2.0, 1e-15);
+  ml_control_table_free(&tab);
+}
+
+/* ------------------------------------------------------------------ small optimal manoeuvres */
+
+/* Case 1 (calm air, vertical plane) with 5 nodes. With M = 0, h_t = h + v^2/2g + ... can only
+ * be spent (drag), at every instant; with M33 = m the optimum gains energy height at some
+ * instant (the apparent-mass terms, MODEL.md 6). A failure means the optimizer or the energy
+ * accounting contradicts the paper's Case 1. */
+TEST(case1_energy_height_small) {
+  opt_case c[2];
+  for (int i = 0; i < 2; i++) {
+    ENSURE(opt_run_case(&c[i], "paper-case1", i == 0 ? 0.0 : 1.0, 5, 0, NULL) == 0);
+    ENSURE(c[i].res.converged);
+    ENSURE(c[i].res.max_residual < 1e-4);
+    ENSURE(c[i].res.path_excess <= 1e-4);
+  }
+  ENSURE(c[0].max_ht_rise <= 1e-9);
+  ENSURE(c[1].max_ht_rise > 1e-3);
+  /* M = 0: the loss of h_t is the aerodynamic work (plus the rotational energy's change) */
+  ENSURE_NEAR(c[0].ht_gain_budget, c[0].res.ht_gain_m, 1e-6);
+  ENSURE_NEAR(c[1].ht_gain_budget, c[1].res.ht_gain_m, 1e-6);
+  ENSURE(c[1].res.gain_m > c[0].res.gain_m);
+}
+
+/* An unreachable goal must end with converged = 0 and a message, and still give its best
+ * attempt: a failure means a user is told of success, or gets nothing, when the goal cannot
+ * be met. Final V = 120 m/s is unreachable: with |theta| <= 60 deg the airspeed grows at most
+ * by g sin 60 deg = 8.5 m/s^2 (drag only slows), so V(10 s) < 95 m/s. (V = 50 m/s is not:
+ * a 60-degree dive reaches it.) */
+TEST(infeasible_goal) {
+  const char *sets[] = {"goal.V_mps=120"};
+  opt_case c;
+  ENSURE(opt_run_case(&c, "paper-case1", 1.0, 4, 40, sets) == 0);
+  ENSURE(!c.res.converged);
+  ENSURE(c.res.max_residual > 10.0);
+  ENSURE(strstr(c.res.message, "not converged") != NULL);
+  ENSURE(c.res.n == 4 && isfinite(c.res.gain_m)); /* the best attempt is there */
+}
+
+/* A failure means optimize accepts a scenario without a goal or nonsense options silently. */
+TEST(bad_input) {
+  ml_model *m = opt_load("calm-glide", -1.0);
+  ENSURE(m);
+  ml_opt_options o;
+  ml_opt_defaults(&o);
+  ml_opt_result r;
+  ml_error err;
+  ENSURE(ml_optimize(m, &o, NULL, &r, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "goal"));
+  free(m);
+  m = opt_load("paper-case1", 1.0);
+  ENSURE(m);
+  o.nodes = 2;
+  ENSURE(ml_optimize(m, &o, NULL, &r, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "nodes"));
+  free(m);
+}

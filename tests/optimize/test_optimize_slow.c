@@ -1,0 +1,53 @@
+/* test_optimize_slow.c: the paper's Cases 1-3 (MODEL.md 9) in full: 10 nodes per control,
+ * both M = 0 and M33 = m. Too slow under the sanitizers (label nosanitize); the small
+ * variants in test_optimize.c run there. */
+#include "opt_common.h"
+#include "test.h"
+
+/* Each run must converge and meet its final conditions and path limits: a failure means
+ * `microlift optimize paper-caseN` reports a manoeuvre that does not do what the goal asks. */
+static void check_case(const char *name, opt_case c[2]) {
+  for (int i = 0; i < 2; i++) {
+    ENSURE(opt_run_case(&c[i], name, (double)i, 10, 0, NULL) == 0);
+    ENSURE(c[i].res.converged);
+    ENSURE(c[i].res.max_residual < 1e-4);
+    ENSURE(c[i].res.path_excess <= 1e-4);
+    /* the energy budget closes on the optimum */
+    ENSURE_NEAR(c[i].ht_gain_budget, c[i].res.ht_gain_m, 1e-6);
+  }
+}
+
+/* Case 1: the pull-up gains energy height with M != 0 only (MODEL.md 6) and ends higher. */
+TEST(paper_case1) {
+  opt_case c[2];
+  check_case("paper-case1", c);
+  if (ml_test_failures) return;
+  ENSURE(c[0].max_ht_rise <= 1e-9);
+  ENSURE(c[1].max_ht_rise > 1e-3);
+  ENSURE(c[1].res.gain_m > c[0].res.gain_m);
+}
+
+/* Case 2: the optimum turns onto the gust crest: it meets more than 4 of the 5 m/s and gains
+ * altitude, which a glide that misses the gust (about -4 m) never does. */
+TEST(paper_case2) {
+  opt_case c[2];
+  check_case("paper-case2", c);
+  if (ml_test_failures) return;
+  for (int i = 0; i < 2; i++) {
+    ENSURE(c[i].max_updraft > 4.0);
+    ENSURE(c[i].res.gain_m > 5.0);
+  }
+}
+
+/* Case 3: the local search from the trimmed glide stays outside the band (y < 0); the
+ * seeded search must sidestep into it and gain altitude there. */
+TEST(paper_case3) {
+  opt_case c[2];
+  check_case("paper-case3", c);
+  if (ml_test_failures) return;
+  for (int i = 0; i < 2; i++) {
+    ENSURE(c[i].max_y > 10.0);
+    ENSURE(c[i].max_updraft > 2.0);
+    ENSURE(c[i].res.gain_m > 5.0);
+  }
+}
