@@ -14,3 +14,6 @@ target_include_directories(mlsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # optimize.c: NLopt (SLSQP) and threads for the finite-difference gradients
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET GLOBAL nlopt)
 target_link_libraries(mlsim PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT Threads::Threads m)
+# the step is the hot path of every command: -O3 (bits do not change with the level:
+# -ffp-contract=off and no -ffast-math keep every floating-point operation in order)
+target_compile_options(mlsim PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
