@@ -504,12 +504,13 @@ static int make_seeds(problem *P, const ml_opt_result *warm, candidate *seeds) {
     for (int c = 0; c < P->nctl; c++)
       for (int k = 0; k < P->n; k++) seeds[ns].x[c * P->n + k] = warm->node[c][k] / P->lim[c];
     ns++;
+    /* continuation: the trimmed glide and the turns were tried on the related problem */
+    return ns;
   }
   memset(&seeds[ns], 0, sizeof seeds[ns]);
   for (int k = 0; k < P->n; k++) seeds[ns].x[k] = P->s0.ctl.de / P->lim[0];
   ns++;
-  /* with a warm start (continuation) the turns were tried already on the related problem */
-  if (!P->o->search || P->nctl == 1 || warm) return ns;
+  if (!P->o->search || P->nctl == 1) return ns;
   const ml_goal *g = &m->goal;
   double psi_goal = g->has[ML_GOAL_PSI] ? g->value[ML_GOAL_PSI] : 0.0;
   double T = m->duration_s;
