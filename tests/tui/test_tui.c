@@ -455,3 +455,36 @@ TEST(replay_is_deterministic) {
   ENSURE(h1 == h2);
   ENSURE(strcmp(s1, s2) == 0 && strlen(s1) > 500);
 }
+
+/* The README's keymap table lists every key of the keymap (as `KEY` in a table row of the
+ * "Flying in the terminal" section): a key added or renamed without the README fails here. */
+TEST(readme_lists_every_key) {
+  FILE *f = fopen("README.md", "r");
+  ENSURE(f);
+  static char text[1 << 17];
+  size_t n = fread(text, 1, sizeof text - 1, f);
+  fclose(f);
+  text[n] = '\0';
+  char *sec = strstr(text, "## Flying in the terminal");
+  ENSURE(sec);
+  char *end = strstr(sec + 3, "\n## ");
+  if (end) *end = '\0';
+  for (const tui_keybinding *b = tui_keymap(); b->key; b++) {
+    char want[32];
+    snprintf(want, sizeof want, "`%s`", b->key);
+    int found = 0;
+    for (char *line = sec; line && *line; line = strchr(line, '\n'), line = line ? line + 1 : NULL) {
+      char *eol = strchr(line, '\n');
+      size_t len = eol ? (size_t)(eol - line) : strlen(line);
+      if (len > 0 && line[0] == '|') {
+        char row[256];
+        snprintf(row, sizeof row, "%.*s", (int)(len < 255 ? len : 255), line);
+        char *second = strchr(row + 1, '|'); /* the key column only */
+        if (second) *second = '\0';
+        if (strstr(row, want)) found = 1;
+      }
+    }
+    if (!found) fprintf(stderr, "README keymap table lacks %s\n", want);
+    ENSURE(found);
+  }
+}
