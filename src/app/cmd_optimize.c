@@ -163,7 +163,7 @@ static int write_outputs(const char *cmd, const char *dir, const char *scenario,
 }
 
 #ifdef HAVE_MLPLOT
-static int write_plots(const char *dir, const char *title, run *runs, const ml_model *m,
+static int write_plots(const char *dir, run *runs, const ml_model *m,
                        char *msg, size_t msg_len) {
   enum { NP = 12 };
   static const char *const titles[NP] = {
@@ -177,7 +177,7 @@ static int write_plots(const char *dir, const char *title, run *runs, const ml_m
   mlp_panel panels[NP];
   memset(panels, 0, sizeof panels);
   static const unsigned colour[RUN_N] = {0x1f77b4, 0xd62728};
-  static const char *const label[RUN_N] = {"M = 0", "M #ne 0"};
+  static const char *const label[RUN_N] = {"M = 0", "M#d33#u = m"};
   int nc = 0;
   for (int p = 0; p < NP; p++) {
     nc = 0;
@@ -236,7 +236,8 @@ static int write_plots(const char *dir, const char *title, run *runs, const ml_m
   panels[NP - 1].ymin = ymin;
   panels[NP - 1].ymax = ymax;
   panels[NP - 1].equal_aspect = 1;
-  mlp_figure fig = {title, 3, 4, panels, NP, 0, 0};
+  /* no figure title: the runs are named in the legend, the case in the folder */
+  mlp_figure fig = {NULL, 3, 4, panels, NP, 2800, 1900};
   char path[1100];
   snprintf(path, sizeof path, "%s/plots.png", dir);
   int rc = mlp_write_png(&fig, path, msg, msg_len);
@@ -446,10 +447,8 @@ int cmd_optimize(int argc, char **argv) {
               runs[i].name, runs[i].res.message, dir);
 #ifdef HAVE_MLPLOT
   {
-    char title[256], msg[512];
-    snprintf(title, sizeof title, "%s: optimal manoeuvres, M = 0 and M#d33#u/m = %.3g",
-             base->name, base->ac.apparent_mass[2][2] / base->ac.mass_kg);
-    if (write_plots(dir, title, runs, base, msg, sizeof msg) != 0) {
+    char msg[512];
+    if (write_plots(dir, runs, base, msg, sizeof msg) != 0) {
       fprintf(stderr, "microlift optimize: plots: %s\n", msg);
       rc = 1;
       goto done;
