@@ -589,10 +589,10 @@ static void draw_help(tui_screen *sc) {
   }
   int ly = y + 2 + (row + 1) / 2;
   static const char *const notes[] = {
-      "The stick: a press moves it a step, holding the key repeats; let go and it",
-      "returns slowly to centre (elevator to trim). Trim holds the present elevator.",
-      "Technique: fly slowly, cross the gust bands square on; where the gradient runs",
-      "along the span, sideslip towards beta* (MICROLIFT panel). Netto = air mass.",
+      "Stick: a press moves it a step (elevator 0.5, aileron 2, rudder 2.5 deg);",
+      "holding the key repeats; let go and it returns slowly to centre (to trim).",
+      "Fly slowly, cross the gust bands square on; where the gradient runs along",
+      "the span, sideslip towards beta* (MICROLIFT panel). Netto: the air's climb.",
   };
   for (int i = 0; i < 4 && ly + i < y + h - 1; i++)
     tui_screen_text(sc, x + 2, ly + i, w - 4, TUI_R_UNIT, notes[i]);

@@ -6,11 +6,11 @@
 /* One row per key; several keys may share an action. The help overlay and the README list
  * this table as it is, so a key that is here is a key that works. */
 static const tui_keybinding k_keymap[] = {
-    {"Down", TUI_ACT_PULL, "pull: nose up (0.5 deg a press)"},
+    {"Down", TUI_ACT_PULL, "pull: nose up (0.5 deg)"},
     {"Up", TUI_ACT_PUSH, "push: nose down"},
     {"Left", TUI_ACT_ROLL_LEFT, "stick left: roll left (2 deg)"},
     {"Right", TUI_ACT_ROLL_RIGHT, "stick right: roll right"},
-    {"z", TUI_ACT_YAW_LEFT, "left pedal: yaw left (2.5 deg)"},
+    {"z", TUI_ACT_YAW_LEFT, "left pedal: yaw left"},
     {"x", TUI_ACT_YAW_RIGHT, "right pedal: yaw right"},
     {"c", TUI_ACT_CENTRE, "centre stick and pedals"},
     {"t", TUI_ACT_TRIM, "trim: hold present elevator"},
