@@ -7,6 +7,7 @@
 #   quit         q quits, exit status 0, the terminal is restored (icanon, echo, icrnl)
 #   too_small    a 60x20 terminal gets the too-small message; resized to 100x30, the panels
 #   sigterm      SIGTERM ends it and restores the terminal
+#   sigint       Ctrl-C (SIGINT) ends it and restores the terminal
 set -u
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 case_name=$2
@@ -123,6 +124,13 @@ sigterm)
   [ -n "$pid" ] || fail "no flight process under the shell $shell"
   kill -TERM "$pid"
   wait_for "^EXIT=143" || fail "SIGTERM did not end the flight with status 143"
+  tty_sane
+  ;;
+sigint)
+  start 100 30
+  wait_for "ATTITUDE" || fail "no instruments"
+  tmux -L "$sock" send-keys C-c
+  wait_for "^EXIT=130" || fail "Ctrl-C did not end the flight with status 130"
   tty_sane
   ;;
 *)
