@@ -13,6 +13,12 @@
 
 #include "mlrender.h"
 
+static double cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -34,7 +40,8 @@ static void clear_dir(const char *dir) {
 
 /* Record n_frames at 30 fps of the scenario flown with its trimmed controls held (the flight
  * restarts on ground contact). Returns the wall time, s. */
-static double record(const ml_model *m, int w, int h, long n_frames, const char *dir) {
+static double record(const ml_model *m, int w, int h, long n_frames, const char *dir,
+                     double *cpu) {
   mlr_recorder_opts o = mlr_recorder_default_opts();
   o.dir = dir;
   o.view.width = w;
@@ -47,7 +54,7 @@ static double record(const ml_model *m, int w, int h, long n_frames, const char 
     fprintf(stderr, "bench_render: %s\n", err.msg);
     exit(1);
   }
-  double t0 = now_s();
+  double t0 = now_s(), c0 = cpu_s();
   mlr_recorder *rec = mlr_recorder_open(m, &o, &err);
   if (!rec) {
     fprintf(stderr, "bench_render: %s\n", err.msg);
@@ -71,6 +78,7 @@ static double record(const ml_model *m, int w, int h, long n_frames, const char 
     fprintf(stderr, "bench_render: %s\n", err.msg);
     exit(1);
   }
+  *cpu = cpu_s() - c0;
   return now_s() - t0;
 }
 
@@ -141,18 +149,25 @@ int main(int argc, char **argv) {
     fprintf(stderr, "bench_render: %s\n", m ? err.msg : "out of memory");
     return 1;
   }
-  printf("bench_render: scenario %s, %ld frames at 30 fps of simulated time, %ld cores\n",
-         scenario, n, sysconf(_SC_NPROCESSORS_ONLN));
+  double load = -1;
+  FILE *la = fopen("/proc/loadavg", "r");
+  if (la) {
+    if (fscanf(la, "%lf", &load) != 1) load = -1;
+    fclose(la);
+  }
+  printf("bench_render: scenario %s, %ld frames at 30 fps of simulated time, %ld cores, "
+         "load average %.2f before the run\n",
+         scenario, n, sysconf(_SC_NPROCESSORS_ONLN), load);
   static const int sizes[2][2] = {{640, 360}, {1280, 720}};
   static const double target[2] = {100, 45};
   for (int i = 0; i < 2; i++) {
     int w = sizes[i][0], h = sizes[i][1];
     double ms[3];
     stages(m, w, h, 20, dir, ms);
-    double wall = record(m, w, h, n, dir);
-    printf("  %4dx%-4d  %6.1f frames/s end to end (target >= %.0f)   per frame alone: scene "
-           "%.2f ms, draw %.2f ms, PNG %.2f ms\n",
-           w, h, (double)n / wall, target[i], ms[0], ms[1], ms[2]);
+    double cpu, wall = record(m, w, h, n, dir, &cpu);
+    printf("  %4dx%-4d  %6.1f frames/s end to end (target >= %.0f); CPU %.1f ms a frame, all "
+           "threads; alone: scene %.2f ms, draw %.2f ms, PNG %.2f ms\n",
+           w, h, (double)n / wall, target[i], 1e3 * cpu / (double)n, ms[0], ms[1], ms[2]);
     clear_dir(dir);
   }
   if (own_dir) rmdir(dir);

@@ -1,7 +1,7 @@
 # The off-screen renderer: abstract scene (no GL), GL drawing through OSMesa, PNG writer.
 # OSMesa is not linked: it is opened at run time (dlopen), so the program runs without it.
 pkg_check_modules(OSMESA REQUIRED osmesa) # headers at build time only
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET GLOBAL libpng)
 
 # the glider mesh, compiled in so frames can be made with no files at hand
 set(ML_MESH ${PROJECT_SOURCE_DIR}/assets/mesh/ash26e.obj)

@@ -138,6 +138,7 @@ typedef struct mlv_scene {
   /* what the builder knows of the flight */
   double plane_h;           /* reference plane altitude, m */
   double clm_range;         /* colour scale in use */
+  double glider_scale;      /* the glider and ribbon drawn this many times true size */
   double region[4];         /* field extent in use (x_min, x_max, y_min, y_max), m */
   float *coarse;            /* (24 x 24 x 3): U, dU/dx, dU/dy at cell centres of region */
   double coarse_gmax;       /* largest |grad U| there, 1/s */
@@ -184,9 +185,9 @@ const char *mlr_context_renderer(const mlr_context *ctx);
 ml_status mlr_png_write(const char *path, const unsigned char *rgba, int w, int h, int bottom_up,
                         ml_error *err);
 
-/* A writer thread with a small pool of frame buffers: the caller takes a buffer, renders into
- * it, submits it with a file name; the thread encodes and writes it while the next frame is
- * drawn. */
+/* Writer threads (two encoders) with a small pool of frame buffers: the caller takes a buffer,
+ * renders into it, submits it with a file name; a thread encodes and writes it while the next
+ * frame is drawn. Frames may complete out of order; each is whole when it appears. */
 typedef struct mlr_writer mlr_writer;
 mlr_writer *mlr_writer_new(const char *dir, int w, int h, int n_buffers, ml_error *err);
 /* A free buffer (waits for the thread); NULL once writing has failed (see finish). */

@@ -106,8 +106,11 @@ typedef struct job {
   char name[64];
 } job;
 
+enum { N_THREADS = 2 }; /* encoders: PNG encoding costs about as much as drawing a frame */
+
 struct mlr_writer {
-  pthread_t thread;
+  pthread_t thread[N_THREADS];
+  int n_threads;
   pthread_mutex_t mu;
   pthread_cond_t have_job, have_free;
   char dir[1024];
@@ -183,10 +186,16 @@ mlr_writer *mlr_writer_new(const char *dir, int w, int h, int n_buffers, ml_erro
     wr->n_buffers = i + 1;
     wr->free_list[wr->n_free++] = wr->buffers[i];
   }
-  if (pthread_create(&wr->thread, NULL, writer_main, wr) != 0) {
-    writer_free(wr);
-    ml_fail(err, ML_ERUNTIME, "cannot start the PNG writer thread");
-    return NULL;
+  for (int i = 0; i < N_THREADS; i++) {
+    if (pthread_create(&wr->thread[i], NULL, writer_main, wr) != 0) {
+      if (i == 0) {
+        writer_free(wr);
+        ml_fail(err, ML_ERUNTIME, "cannot start the PNG writer thread");
+        return NULL;
+      }
+      break; /* fewer encoders is still correct */
+    }
+    wr->n_threads = i + 1;
   }
   return wr;
 }
@@ -221,9 +230,9 @@ static void stop(mlr_writer *wr, int aborting) {
   pthread_mutex_lock(&wr->mu);
   wr->stop = 1;
   wr->aborting |= aborting;
-  pthread_cond_signal(&wr->have_job);
+  pthread_cond_broadcast(&wr->have_job);
   pthread_mutex_unlock(&wr->mu);
-  pthread_join(wr->thread, NULL);
+  for (int i = 0; i < wr->n_threads; i++) pthread_join(wr->thread[i], NULL);
 }
 
 ml_status mlr_writer_finish(mlr_writer *wr, ml_error *err) {

@@ -104,7 +104,7 @@ mlr_recorder *mlr_recorder_open(const ml_model *m, const mlr_recorder_opts *opt,
   if (!(rec->ctx = mlr_context_new(opt->view.width, opt->view.height, err))) goto fail;
   if (prepare_dir(rec->dir, err) != ML_OK) goto fail;
   if (!(rec->scene = mlv_scene_new(m, &opt->view, err))) goto fail;
-  if (!(rec->writer = mlr_writer_new(rec->dir, opt->view.width, opt->view.height, 3, err)))
+  if (!(rec->writer = mlr_writer_new(rec->dir, opt->view.width, opt->view.height, 4, err)))
     goto fail;
   return rec;
 fail:

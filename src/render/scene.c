@@ -407,7 +407,7 @@ static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
   const double W = sc->opt.width, H = sc->opt.height, aspect = W / H;
   const double *r = s->x.r;
   double eye[3], target[3], up[3] = {0, 0, -1};
-  double fog0 = 80, fog1 = 2500;
+  double fog0 = 80, fog1 = 2500, view_w = 0; /* view_w: metres across the frame at the target */
   if (sc->opt.camera == MLV_CAMERA_CHASE) {
     /* behind and above along the heading, looking a little ahead of the glider */
     double c = cos(d->psi), sn = sin(d->psi);
@@ -433,6 +433,7 @@ static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
       look_at(eye, target, north, sc->view);
       ortho(-half_h * aspect, half_h * aspect, -half_h, half_h, sc->znear, sc->zfar, sc->proj);
       fog0 = 1e6f, fog1 = 2e6f;
+      view_w = 2 * half_h * aspect;
     } else {
       /* from behind and left of the initial heading, 30 deg down, fitting the box */
       double az = (sc->model->init.psi_deg + 30) * M_PI / 180, el = 30 * M_PI / 180;
@@ -445,9 +446,14 @@ static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
       look_at(eye, target, up, sc->view);
       perspective(fovy, aspect, sc->znear, sc->zfar, sc->proj);
       fog0 = (float)(1.2 * dist), fog1 = (float)(4 * dist + 2500);
+      view_w = 2 * dist * tan(0.5 * fovy) * aspect;
     }
   }
   memcpy(sc->eye, eye, sizeof sc->eye);
+  /* on the fixed cameras a true-size glider can be a few pixels: draw it (and the ribbon) at
+   * least 1/10 of the frame across, and say so in the overlay */
+  double span = sc->mesh.bbox_max[1] - sc->mesh.bbox_min[1];
+  sc->glider_scale = view_w > 0 ? fmax(1.0, ceil(view_w / 10 / span)) : 1.0;
   sc->fog_start = (float)fog0;
   sc->fog_end = (float)fog1;
   memcpy(sc->fog_rgb, k_horizon, sizeof sc->fog_rgb);
@@ -643,7 +649,7 @@ static void columns(mlv_scene *sc, double h_top) {
 /* the glider, its shadow, the line down to it */
 static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
   const mlv_mesh *me = &sc->mesh;
-  const double *r = s->x.r;
+  const double *r = s->x.r, k = sc->glider_scale;
   mlv_batch *b = begin(sc, MLV_TRIANGLES);
   b->lit = 1;
   for (int t = 0; t < me->n_tri; t++) {
@@ -651,7 +657,7 @@ static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
     mlu_mat_t_vec(d->L, nb, n); /* body to Earth: L^T */
     const float *rgb = me->is_body[t] ? sc->opt.glider_rgb : me->rgb[t];
     for (int c = 0; c < 3; c++) {
-      double pb[3] = {me->pos[t][c][0], me->pos[t][c][1], me->pos[t][c][2]}, pe[3];
+      double pb[3] = {k * me->pos[t][c][0], k * me->pos[t][c][1], k * me->pos[t][c][2]}, pe[3];
       mlu_mat_t_vec(d->L, pb, pe);
       mlv_vertex *v = push(sc);
       if (!v) return;
@@ -674,7 +680,7 @@ static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
     mlu_mat_t_vec(d->L, nb, n);
     if (n[2] > -0.05) continue;
     for (int c = 0; c < 3; c++) {
-      double pb[3] = {me->pos[t][c][0], me->pos[t][c][1], me->pos[t][c][2]}, pe[3];
+      double pb[3] = {k * me->pos[t][c][0], k * me->pos[t][c][1], k * me->pos[t][c][2]}, pe[3];
       mlu_mat_t_vec(d->L, pb, pe);
       vert(sc, r[0] + pe[0], r[1] + pe[1], zs, black, 0.42f);
     }
@@ -692,7 +698,7 @@ static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
 static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr) {
   int n = tr ? tr->n : 0;
   if (n < 1) return;
-  const double half = 0.9, zs = -sc->plane_h - 0.12;
+  const double half = 0.9 * sc->glider_scale, zs = -sc->plane_h - 0.12;
   mlv_batch *b = begin(sc, MLV_TRIANGLES);
   for (int i = 0; i < n; i++) {
     const mlv_track_point *p = &tr->p[i];
@@ -725,7 +731,7 @@ static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const m
     const double *r1 = (i + 1 < n) ? tr->p[i + 1].r : s->x.r;
     double dx = r1[0] - r0[0], dy = r1[1] - r0[1], l = hypot(dx, dy);
     if (l < 1e-6) continue;
-    double nx = -dy / l * 0.7, ny = dx / l * 0.7;
+    double nx = -dy / l * 0.7 * sc->glider_scale, ny = dx / l * 0.7 * sc->glider_scale;
     double q[4][3] = {{r0[0] - nx, r0[1] - ny, zs},
                       {r0[0] + nx, r0[1] + ny, zs},
                       {r1[0] + nx, r1[1] + ny, zs},
@@ -848,8 +854,12 @@ static void overlay(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
   text_shadowed(sc, bx, by2 + bh + 3 * S, S, lo);
   text_shadowed(sc, bx + bw / 2 - 16 * S, by2 + bh + 3 * S, S, "U m/s");
   text_shadowed(sc, bx + bw - text_width(hi, S), by2 + bh + 3 * S, S, hi);
-  char note[64];
-  snprintf(note, sizeof note, "grid 10 m on plane h %.0f m", sc->plane_h);
+  char note[96];
+  if (sc->glider_scale > 1)
+    snprintf(note, sizeof note, "grid 10 m on plane h %.0f m, glider drawn x%.0f", sc->plane_h,
+             sc->glider_scale);
+  else
+    snprintf(note, sizeof note, "grid 10 m on plane h %.0f m", sc->plane_h);
   text_shadowed(sc, 8 * S, H - 12 * S, S, note);
   grid_labels(sc, s, S);
   end(sc, b);

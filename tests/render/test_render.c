@@ -1,0 +1,310 @@
+/* test_render.c: the off-screen renderer, checked by pixel. Small frames (160x90 .. 320x180)
+ * keep it fast. Pixels are read from the RGBA buffer OSMesa leaves (bottom row first). */
+#include <dirent.h>
+#include <png.h>
+#include <stdint.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "mlrender.h"
+#include "test.h"
+
+static ml_model *load(const char *name) {
+  ml_model *m = malloc(sizeof *m);
+  ml_error err;
+  if (!m || ml_model_load(m, name, NULL, 0, &err) != ML_OK) {
+    fprintf(stderr, "%s\n", m ? err.msg : "out of memory");
+    free(m);
+    return NULL;
+  }
+  return m;
+}
+
+typedef struct frame {
+  int w, h;
+  unsigned char *rgba; /* bottom row first */
+  mlv_scene *sc;
+  mlr_context *ctx;
+} frame;
+
+/* Draw one frame of model m in state (s, d) with the track tr (may be NULL). */
+static int draw(frame *f, const ml_model *m, const mlv_options *o, const ml_state *s,
+                const ml_derived *d, const mlv_track *tr) {
+  ml_error err;
+  f->w = o->width, f->h = o->height;
+  f->sc = mlv_scene_new(m, o, &err);
+  f->ctx = f->sc ? mlr_context_new(f->w, f->h, &err) : NULL;
+  f->rgba = malloc((size_t)f->w * (size_t)f->h * 4);
+  if (!f->sc || !f->ctx || !f->rgba) {
+    fprintf(stderr, "draw: %s\n", err.msg);
+    return -1;
+  }
+  if (mlv_scene_build(f->sc, s, d, tr) != 0) return -1;
+  if (mlr_render(f->ctx, f->sc, f->rgba, &err) != ML_OK) {
+    fprintf(stderr, "draw: %s\n", err.msg);
+    return -1;
+  }
+  return 0;
+}
+
+static void frame_free(frame *f) {
+  mlr_context_free(f->ctx);
+  mlv_scene_free(f->sc);
+  free(f->rgba);
+}
+
+/* pixel (x right, y down from the top), RGB 0..255 */
+static const unsigned char *px_at(const frame *f, int x, int y) {
+  return f->rgba + ((size_t)(f->h - 1 - y) * (size_t)f->w + (size_t)x) * 4;
+}
+
+/* Count the pixels of the (2r+1)^2 patch around the projection of r_ned that pass test. */
+static int count_patch(const frame *f, const double r_ned[3], int r,
+                       int (*test)(const unsigned char *), int *total) {
+  double p[2];
+  int n = 0;
+  *total = 0;
+  if (!mlv_project(f->sc, r_ned, p)) return 0;
+  int cx = (int)p[0], cy = (int)p[1];
+  for (int y = cy - r; y <= cy + r; y++)
+    for (int x = cx - r; x <= cx + r; x++) {
+      if (x < 0 || y < 0 || x >= f->w || y >= f->h) continue;
+      (*total)++;
+      n += test(px_at(f, x, y));
+    }
+  return n;
+}
+
+/* the test glider is pure green: lit, it stays strongly green; nothing else in the scene is */
+static int is_glider(const unsigned char *c) { return c[1] > 60 && c[1] > 2 * c[0] && c[1] > 2 * c[2]; }
+/* the updraft colour on the ground: orange, red well above blue and green */
+static int is_gust(const unsigned char *c) { return c[0] > c[1] + 40 && c[0] > c[2] + 90; }
+
+static void state_at(const ml_model *m, double x, double y, double h, double psi_deg,
+                     ml_state *s, ml_derived *d) {
+  ml_error err;
+  ml_state_init(m, s, &err);
+  double r[3] = {x, y, -h}, w[3] = {0, 0, 0};
+  ml_state_set(m, s, r, 10.0, 0.1, 0.0, 0.0, 0.05, psi_deg * M_PI / 180, w);
+  ml_derive(m, s, d);
+}
+
+/* If this fails, the glider is not drawn where the scene says the aircraft is (wrong
+ * transform, camera or mesh), in the chase view and on the map. */
+TEST(glider_covers_its_projected_position) {
+  ml_model *m = load("paper-case2");
+  ENSURE(m);
+  for (int cam = 0; cam < 3; cam += 2) { /* chase, top */
+    mlv_options o = mlv_default_options();
+    o.width = 320, o.height = 180;
+    o.camera = (mlv_camera_kind)cam;
+    o.overlay = 0;
+    o.glider_rgb[0] = 0, o.glider_rgb[1] = 1, o.glider_rgb[2] = 0;
+    ml_state s;
+    ml_derived d;
+    state_at(m, -20, 0, 1000, 0, &s, &d);
+    frame f = {0};
+    ENSURE(draw(&f, m, &o, &s, &d, NULL) == 0);
+    int total, n = count_patch(&f, s.x.r, 1, is_glider, &total);
+    fprintf(stderr, "camera %d: %d of %d glider pixels\n", cam, n, total);
+    /* and nowhere far from it: 30 m to the side on the ground is not glider-coloured */
+    double away[3] = {s.x.r[0], s.x.r[1] + 30, -f.sc->plane_h};
+    int n_away = count_patch(&f, away, 1, is_glider, &total);
+    frame_free(&f);
+    ENSURE(total == 9);
+    ENSURE(n >= 5);
+    ENSURE(n_away == 0);
+  }
+  free(m);
+}
+
+/* If this fails, the gust field is not drawn where the wind fields put it: Case 2's sin^2
+ * gust spans x = 0..60 m at any y; outside it the ground carries no updraft colour. */
+TEST(gust_colour_where_the_gust_is) {
+  ml_model *m = load("paper-case2");
+  ENSURE(m);
+  mlv_options o = mlv_default_options();
+  o.width = 320, o.height = 180;
+  o.camera = MLV_CAMERA_TOP;
+  o.overlay = 0;
+  ml_state s;
+  ml_derived d;
+  state_at(m, -60, 40, 1000, 0, &s, &d); /* glider parked away from the sample points */
+  frame f = {0};
+  ENSURE(draw(&f, m, &o, &s, &d, NULL) == 0);
+  const double z = -f.sc->plane_h;
+  int total;
+  for (int k = 0; k < 3; k++) {
+    double y = -45 + 40 * k + 5; /* between grid lines */
+    double in[3] = {25, y, z}, in2[3] = {35, y, z};
+    double out_s[3] = {-35, y, z}, out_n[3] = {95, y, z};
+    ENSURE(count_patch(&f, in, 2, is_gust, &total) >= 15);
+    ENSURE(total == 25);
+    ENSURE(count_patch(&f, in2, 2, is_gust, &total) >= 15);
+    ENSURE(count_patch(&f, out_s, 2, is_gust, &total) == 0);
+    ENSURE(count_patch(&f, out_n, 2, is_gust, &total) == 0);
+  }
+  frame_free(&f);
+  free(m);
+}
+
+static uint64_t fnv(const unsigned char *p, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; i++) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+/* If this fails, the same state does not give the same image (llvmpipe not bit-stable, or
+ * the scene depends on something besides its inputs): recorded videos would not repeat. */
+TEST(same_state_same_frame) {
+  ml_model *m = load("paper-case2");
+  ENSURE(m);
+  mlv_options o = mlv_default_options();
+  o.width = 160, o.height = 90;
+  ml_state s;
+  ml_derived d;
+  ml_error err;
+  ml_state_init(m, &s, &err);
+  mlv_track tr = {0, 0, NULL, 0.049};
+  for (int k = 0; k < 600; k++) {
+    ml_step(m, &s, NULL);
+    ml_derive(m, &s, &d);
+    ENSURE(mlv_track_add(&tr, &s, &d) == 0);
+  }
+  frame a = {0}, b = {0};
+  ENSURE(draw(&a, m, &o, &s, &d, &tr) == 0);
+  uint64_t h1 = fnv(a.rgba, (size_t)a.w * (size_t)a.h * 4);
+  ENSURE(mlr_render(a.ctx, a.sc, a.rgba, &err) == ML_OK); /* again, same context */
+  uint64_t h2 = fnv(a.rgba, (size_t)a.w * (size_t)a.h * 4);
+  ENSURE(draw(&b, m, &o, &s, &d, &tr) == 0); /* a new scene and context */
+  uint64_t h3 = fnv(b.rgba, (size_t)b.w * (size_t)b.h * 4);
+  frame_free(&a);
+  frame_free(&b);
+  mlv_track_free(&tr);
+  ENSURE(h1 == h2);
+  ENSURE(h1 == h3);
+  free(m);
+}
+
+/* decode a PNG fully with libpng; returns 0 and the size and luminance variance, or -1 */
+static int decode(const char *path, int *w, int *h, double *var) {
+  png_image img;
+  memset(&img, 0, sizeof img);
+  img.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&img, path)) return -1;
+  img.format = PNG_FORMAT_RGB;
+  unsigned char *buf = malloc(PNG_IMAGE_SIZE(img));
+  if (!buf || !png_image_finish_read(&img, NULL, buf, 0, NULL)) {
+    free(buf);
+    png_image_free(&img);
+    return -1;
+  }
+  *w = (int)img.width, *h = (int)img.height;
+  double s = 0, s2 = 0, n = (double)img.width * img.height;
+  for (size_t i = 0; i < (size_t)n; i++) {
+    double l = 0.3 * buf[3 * i] + 0.59 * buf[3 * i + 1] + 0.11 * buf[3 * i + 2];
+    s += l, s2 += l * l;
+  }
+  *var = s2 / n - (s / n) * (s / n);
+  free(buf);
+  return 0;
+}
+
+/* If this fails, a recorded flight does not give a readable sequence: PNGs that libpng cannot
+ * decode, of the wrong size, blank, or other files left in the folder. */
+TEST(recorder_writes_whole_frames_and_overview) {
+  ml_model *m = load("paper-case2");
+  ENSURE(m);
+  char dir[] = "/tmp/microlift-test-render-XXXXXX";
+  ENSURE(mkdtemp(dir));
+  mlr_recorder_opts o = mlr_recorder_default_opts();
+  o.dir = dir;
+  o.fps = 10;
+  o.view.width = 160, o.view.height = 90;
+  ml_error err;
+  mlr_recorder *rec = mlr_recorder_open(m, &o, &err);
+  ENSURE(rec);
+  ml_state s;
+  ml_derived d;
+  ml_state_init(m, &s, &err);
+  ml_derive(m, &s, &d);
+  ENSURE(mlr_recorder_step(rec, &s, &d, &err) == ML_OK);
+  for (int k = 0; k < 400; k++) { /* 2 s at 5 ms: frames at 0, 0.1, ..., 2.0 s */
+    ml_step(m, &s, NULL);
+    ml_derive(m, &s, &d);
+    ENSURE(mlr_recorder_step(rec, &s, &d, &err) == ML_OK);
+  }
+  ENSURE(mlr_recorder_frames(rec) == 21);
+  ENSURE(mlr_recorder_close(rec, &err) == ML_OK);
+  DIR *dd = opendir(dir);
+  ENSURE(dd);
+  struct dirent *e;
+  int n_frames = 0, n_overview = 0, n_other = 0, bad = 0;
+  while ((e = readdir(dd))) {
+    if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
+    char path[1200];
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    int w = 0, h = 0, idx = -1;
+    double var = 0;
+    if (strcmp(e->d_name, "overview.png") == 0) n_overview++;
+    else if (sscanf(e->d_name, "frame_%06d.png", &idx) == 1 && idx >= 0 && idx < 21) n_frames++;
+    else n_other++;
+    if (decode(path, &w, &h, &var) != 0 || w != 160 || h != 90 || var < 50) bad++;
+    remove(path);
+  }
+  closedir(dd);
+  rmdir(dir);
+  ENSURE(n_frames == 21);
+  ENSURE(n_overview == 1);
+  ENSURE(n_other == 0);
+  ENSURE(bad == 0);
+  free(m);
+}
+
+/* If this fails, an output folder that cannot exist is not refused up front as bad input
+ * (exit 2 at the command line), or the recorder leaves something behind. */
+TEST(recorder_refuses_unwritable_folder) {
+  ml_model *m = load("paper-case2");
+  ENSURE(m);
+  char file[] = "/tmp/microlift-test-render-file-XXXXXX";
+  int fd = mkstemp(file);
+  ENSURE(fd >= 0);
+  close(fd);
+  char dir[1200];
+  snprintf(dir, sizeof dir, "%s/frames", file); /* under a regular file */
+  mlr_recorder_opts o = mlr_recorder_default_opts();
+  o.dir = dir;
+  o.view.width = 160, o.view.height = 90;
+  ml_error err;
+  err.msg[0] = '\0';
+  mlr_recorder *rec = mlr_recorder_open(m, &o, &err);
+  o.dir = file; /* a regular file itself */
+  ml_error err2;
+  mlr_recorder *rec2 = mlr_recorder_open(m, &o, &err2);
+  remove(file);
+  ENSURE(rec == NULL);
+  ENSURE(strstr(err.msg, dir) != NULL);
+  ENSURE(rec2 == NULL);
+  ENSURE(strstr(err2.msg, "expected a folder") != NULL);
+  free(m);
+}
+
+/* If this fails, the built-in sailplane is not the 18 m, ~7 m long T-tail aircraft, or the
+ * OBJ reader accepts broken input without naming the line. */
+TEST(mesh_is_the_sailplane_and_reader_names_errors) {
+  mlv_mesh me;
+  ml_error err;
+  ENSURE(mlv_mesh_default(&me, &err) == ML_OK);
+  ENSURE_NEAR(me.bbox_max[1] - me.bbox_min[1], 18.0, 0.05);   /* span */
+  ENSURE_NEAR(me.bbox_max[0] - me.bbox_min[0], 7.0, 0.3);     /* length */
+  ENSURE(-me.bbox_min[2] > 1.4);                               /* T-tail on top of the fin */
+  ENSURE(me.n_tri > 100 && me.n_tri < 5000);                   /* low-poly */
+  mlv_mesh_free(&me);
+  ENSURE(mlv_mesh_parse(&me, "v 0 0 0\nv 1 0 0\nf 1 2 3\n", "bad.obj", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "bad.obj:3") != NULL);
+  ENSURE(mlv_mesh_parse(&me, "v 0 0\n", "bad2.obj", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "bad2.obj:1") != NULL);
+  ENSURE(mlv_mesh_parse(&me, "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl gold\nf 1 2 3\n", "m.obj", &err) ==
+         ML_EINPUT);
+  ENSURE(strstr(err.msg, "m.obj:4") != NULL);
+}
