@@ -112,6 +112,18 @@ static void set_law(const problem *P, ml_spline_law *law, const double *x) {
   ml_spline_law_update(law);
 }
 
+/* The goal's quantities (ML_GOAL_* order) of a state: m/s, deg, deg/s; psi continuous. */
+static void final_values(const ml_state *s, const ml_derived *d, double fin[ML_GOAL_N]) {
+  fin[ML_GOAL_V] = d->V;
+  fin[ML_GOAL_BETA] = d->beta * k_r2d;
+  fin[ML_GOAL_PHI] = d->phi * k_r2d;
+  fin[ML_GOAL_PSI] = d->psi * k_r2d;
+  fin[ML_GOAL_THETA] = d->theta * k_r2d;
+  fin[ML_GOAL_P] = s->x.omega[0] * k_r2d;
+  fin[ML_GOAL_Q] = s->x.omega[1] * k_r2d;
+  fin[ML_GOAL_R] = s->x.omega[2] * k_r2d;
+}
+
 /* Fly with unknowns x on law; out[n_out]. Returns 0, or -1 if the flight failed. */
 static int fly_values(const problem *P, ml_spline_law *law, const double *x, double *out) {
   const ml_model *m = P->m;
@@ -147,9 +159,8 @@ static int fly_values(const problem *P, ml_spline_law *law, const double *x, dou
   }
   out[0] = d.h - P->h0;
   const ml_goal *g = &m->goal;
-  double fin[ML_GOAL_N] = {d.V,           d.beta * k_r2d,        d.phi * k_r2d,
-                           d.psi * k_r2d, d.theta * k_r2d,       s.x.omega[0] * k_r2d,
-                           s.x.omega[1] * k_r2d, s.x.omega[2] * k_r2d};
+  double fin[ML_GOAL_N];
+  final_values(&s, &d, fin);
   for (int i = 0; i < P->n_eq; i++) out[1 + i] = fin[P->eq_kind[i]] - g->value[P->eq_kind[i]];
   return 0;
 }
@@ -738,9 +749,8 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
     res->hT_m = d.h;
     res->gain_m = d.h - d0.h;
     res->ht_gain_m = d.ht - d0.ht;
-    double fin[ML_GOAL_N] = {d.V,           d.beta * k_r2d,        d.phi * k_r2d,
-                             d.psi * k_r2d, d.theta * k_r2d,       s.x.omega[0] * k_r2d,
-                             s.x.omega[1] * k_r2d, s.x.omega[2] * k_r2d};
+    double fin[ML_GOAL_N];
+    final_values(&s, &d, fin);
     res->max_residual = 0;
     for (int k = 0; k < ML_GOAL_N; k++) {
       res->residual[k] = m->goal.has[k] ? fin[k] - m->goal.value[k] : 0.0;

@@ -215,3 +215,26 @@ TEST(bad_input) {
   ENSURE(strstr(err.msg, "nodes"));
   free(m);
 }
+
+/* Cases 2 and 3 with 5 nodes per control (the full cases: test_optimize_slow.c). A failure
+ * means the seeded search no longer finds a manoeuvre that uses the gust while meeting the
+ * final conditions (a glide that misses the gust loses about 4 m). */
+TEST(case2_small) {
+  opt_case c;
+  ENSURE(opt_run_case(&c, "paper-case2", 0.0, 5, 0, NULL) == 0);
+  ENSURE(c.res.converged);
+  ENSURE(c.res.max_residual < 1e-4);
+  ENSURE(c.res.path_excess <= 1e-4);
+  ENSURE(c.max_updraft > 4.0);
+  ENSURE(c.res.gain_m > 5.0);
+}
+
+TEST(case3_small) {
+  opt_case c;
+  ENSURE(opt_run_case(&c, "paper-case3", 1.0, 5, 0, NULL) == 0);
+  ENSURE(c.res.converged);
+  ENSURE(c.res.max_residual < 1e-4);
+  ENSURE(c.res.path_excess <= 1e-4);
+  ENSURE(c.max_y > 10.0);
+  ENSURE(c.res.gain_m > 5.0);
+}
