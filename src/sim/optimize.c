@@ -370,13 +370,24 @@ static double infeasibility(const candidate *c) {
 /* Ranking of attempts still on their way: altitude, less 10 m per unit of infeasibility. */
 static double merit(const candidate *c) { return c->gain - 10.0 * infeasibility(c); }
 
-/* Is a better than b? Feasible beats infeasible; then gain, or then infeasibility. */
+/* Did the search that gave c stop at one of its tolerances (not at its budget)? */
+static int stopped_at_tol(const candidate *c) {
+  return c->code == NLOPT_SUCCESS || c->code == NLOPT_FTOL_REACHED ||
+         c->code == NLOPT_XTOL_REACHED || c->code == NLOPT_ROUNDOFF_LIMITED;
+}
+
+/* Is a better than b? Feasible beats infeasible; then gain (within a millimetre, a search
+ * that stopped at its tolerances beats one that ran out of budget), or infeasibility. */
 static int better(const problem *P, const candidate *a, const candidate *b) {
   if (!b->valid) return a->valid;
   if (!a->valid) return 0;
   int fa = feasible(P, a), fb = feasible(P, b);
   if (fa != fb) return fa;
-  if (fa) return a->gain > b->gain;
+  if (fa) {
+    if (fabs(a->gain - b->gain) <= 1e-3 && stopped_at_tol(a) != stopped_at_tol(b))
+      return stopped_at_tol(a);
+    return a->gain > b->gain;
+  }
   return infeasibility(a) < infeasibility(b);
 }
 
@@ -758,9 +769,7 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
     }
     res->path_excess = best->path_excess;
     res->nlopt_code = best->code;
-    int stopped_at_tol = best->code == NLOPT_SUCCESS || best->code == NLOPT_FTOL_REACHED ||
-                         best->code == NLOPT_XTOL_REACHED || best->code == NLOPT_ROUNDOFF_LIMITED;
-    res->converged = stopped_at_tol && feasible(&P, best) && sr == ML_STEP_OK &&
+    res->converged = stopped_at_tol(best) && feasible(&P, best) && sr == ML_STEP_OK &&
                      res->max_residual <= o->accept;
     res->evaluations = P.flights + (mc ? Pc.flights : 0);
     if (res->converged)
