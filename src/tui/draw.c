@@ -644,8 +644,11 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
   cy++;
   if (isfinite(score))
     tui_screen_printf(sc, cx, cy++, w - 4, sign_role(score, 0.05) | TUI_BOLD,
-                      "SCORE %+.1f m: h_t gained against a still-air glide (sink %.2f m/s)", score,
-                      sink0);
+                      "SCORE %+.1f m: h_t gained against a still-air glide", score);
+  if (isfinite(score))
+    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_UNIT,
+                      "      (hands-off, %.1f m/s, sinking %.2f m/s: %.1f m in %.0f s)", d0->V,
+                      sink0, sink0 * f->s.t, f->s.t);
   const tui_ghost *g = &f->ghost;
   if (g->loaded && strcmp(g->scenario, f->model->name) == 0) {
     double ght = g->d.ht - g->ht0;
