@@ -237,7 +237,7 @@ static int write_plots(const char *dir, run *runs, const ml_model *m,
   panels[NP - 1].ymax = ymax;
   panels[NP - 1].equal_aspect = 1;
   /* no figure title: the runs are named in the legend, the case in the folder */
-  mlp_figure fig = {NULL, 3, 4, panels, NP, 2800, 1900};
+  mlp_figure fig = {NULL, 4, 3, panels, NP, 1400, 1900};
   char path[1100];
   snprintf(path, sizeof path, "%s/plots.png", dir);
   int rc = mlp_write_png(&fig, path, msg, msg_len);
