@@ -22,6 +22,30 @@ int app_frames_option(const char *cmd, int argc, char **argv, int *i, mlr_record
 mlr_recorder *app_recorder_open(const char *cmd, const ml_model *m, const mlr_recorder_opts *o,
                                 int *rc);
 
+/* Frames of a terminal flight (fly, replay), as an observer of tui_flight: */
+typedef struct app_frames {
+  const char *cmd;
+  mlr_recorder_opts opt; /* opt.dir: --frames DIR, or NULL */
+  int always;            /* record every step (replay --frames), else while f->recording (R) */
+  mlr_recorder *rec;     /* open while a flight is being recorded */
+  char dir[1100];        /* the folder of the flight being recorded */
+  int failed;            /* a recorder failed: message in err, no more frames */
+  ml_error err;
+  long frames;           /* frames written, all flights */
+  char last_dir[1100];   /* the folder of the last sequence closed */
+} app_frames;
+
+/* Take --frames/--fps/--size/--camera out of argv (in place, *argc reduced) into fr;
+ * returns 0 or the exit status (after a usage message). */
+int app_frames_args(const char *cmd, int *argc, char **argv, app_frames *fr);
+struct tui_observer;
+/* The observer that records fr's flights: the first to opt.dir, later ones (restart, new
+ * scenario) to opt.dir-2, -3, ...; without --frames (fly), to microlift-SCENARIO-N-frames
+ * (the first N not in use) when recording is switched on. */
+struct tui_observer app_frames_observer(app_frames *fr);
+/* Close the open sequence (writes overview.png); 0, or 1 after printing a failure. */
+int app_frames_close(app_frames *fr);
+
 int cmd_render(int argc, char **argv);
 
 #endif

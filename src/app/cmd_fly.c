@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app_render.h"
 #include "app_tui.h"
 
 static const char k_fly_help[] =
@@ -20,7 +21,11 @@ static const char k_fly_help[] =
     "  --every S         CSV row interval, s (default 0.05; a multiple of the step)\n"
     "  --hz N            screen frames per second (default 30)\n"
     "  --duration S      simulated time, s (default: the scenario's duration_s)\n"
-    "  --set SEC.KEY=V   override a scenario key (repeatable)\n";
+    "  --set SEC.KEY=V   override a scenario key (repeatable)\n" APP_FRAMES_HELP
+    "                    (fly: recording starts on, and R toggles the frames with the CSV,\n"
+    "                    which without --csv goes to microlift-SCENARIO-N.csv; a restart\n"
+    "                    records to DIR-2, ...; drawing takes real time: --size 640x360\n"
+    "                    keeps the flight smooth on a small machine)\n";
 
 int app_flight_args(const char *cmd, int argc, char **argv, app_flight_opts *o) {
   memset(o, 0, sizeof *o);
@@ -129,6 +134,8 @@ int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *o
 int cmd_fly(int argc, char **argv) {
   const char *cmd = "fly";
   app_flight_opts o;
+  app_frames fr;
+  if (app_frames_args(cmd, &argc, argv, &fr)) return 2;
   int rc = app_flight_args(cmd, argc, argv, &o);
   if (rc || o.help) {
     if (o.help) fputs(k_fly_help, stdout);
@@ -146,6 +153,10 @@ int cmd_fly(int argc, char **argv) {
   memset(f, 0, sizeof *f);
   memset(rec, 0, sizeof *rec);
   rc = app_flight_setup(cmd, &o, f, rec);
+  if (!rc && fr.opt.dir) { /* PNG frames while recording (key R) */
+    tui_flight_observe(f, app_frames_observer(&fr));
+    f->recording = 1;
+  }
   if (!rc) {
     ml_error err;
     tui_term *term = tui_term_open(&err);
@@ -155,6 +166,8 @@ int cmd_fly(int argc, char **argv) {
       rc = tui_run(f, term, o.hz);
       tui_term_close(term); /* the terminal is back before anything is printed */
       int rrc = app_flight_report(cmd, f, rec, stdout);
+      if (!rc) rc = rrc;
+      rrc = app_frames_close(&fr);
       if (!rc) rc = rrc;
     }
   }

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "app_render.h"
 #include "app_tui.h"
 
 static const char k_replay_help[] =
@@ -20,11 +21,13 @@ static const char k_replay_help[] =
     "  --screen-size WxH   size of that screen (default 80x24)\n"
     "  --ghost FILE        fly a control law alongside as a ghost (as in fly)\n"
     "  --duration S        simulated time, s (default: the scenario's duration_s)\n"
-    "  --set SEC.KEY=V     override a scenario key (repeatable)\n";
+    "  --set SEC.KEY=V     override a scenario key (repeatable)\n" APP_FRAMES_HELP;
 
 int cmd_replay(int argc, char **argv) {
   const char *cmd = "replay";
   app_flight_opts o;
+  app_frames fr;
+  if (app_frames_args(cmd, &argc, argv, &fr)) return 2;
   int rc = app_flight_args(cmd, argc, argv, &o);
   if (rc || o.help) {
     if (o.help) fputs(k_replay_help, stdout);
@@ -49,9 +52,12 @@ int cmd_replay(int argc, char **argv) {
     goto done;
   }
   if ((rc = app_flight_setup(cmd, &o, f, rec))) goto done;
-  /* Further observers (a frame recorder: --frames DIR) are added here with
-   * tui_flight_observe(); they see every step and f->recording (key R). */
+  /* --frames DIR: PNG frames of the whole flight, whatever R does to the CSV */
+  fr.always = 1;
+  if (fr.opt.dir) tui_flight_observe(f, app_frames_observer(&fr));
   rc = tui_replay(f, &ks);
+  int frc = app_frames_close(&fr);
+  if (!rc) rc = frc;
   int rrc = app_flight_report(cmd, f, rec, stderr);
   if (!rc) rc = rrc;
   if (!rc && o.screen) {

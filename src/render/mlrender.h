@@ -221,6 +221,10 @@ mlr_recorder *mlr_recorder_open(const ml_model *m, const mlr_recorder_opts *opt,
  * renders a frame whenever simulated time reaches the next frame time. */
 ml_status mlr_recorder_step(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
                             ml_error *err);
+/* Follow a step without recording it (recording paused): the track goes on, no frame is
+ * drawn; the next mlr_recorder_step draws a frame at once and numbering goes on. */
+ml_status mlr_recorder_skip(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
+                            ml_error *err);
 /* Frames written so far (queued frames included). */
 long mlr_recorder_frames(const mlr_recorder *rec);
 /* Write the queued frames and DIR/overview.png (the whole flight over the field); frees. */

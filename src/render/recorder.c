@@ -21,6 +21,7 @@ struct mlr_recorder {
   long n_frames;
   double t0, t_next;
   int started, have_last;
+  int gap; /* frames were skipped: restart the frame clock at the next step */
   ml_state last_s;
   ml_derived last_d;
 };
@@ -116,6 +117,16 @@ fail:
 
 long mlr_recorder_frames(const mlr_recorder *rec) { return rec->n_frames; }
 
+ml_status mlr_recorder_skip(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
+                            ml_error *err) {
+  if (mlv_track_add(&rec->track, s, d) != 0) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  rec->last_s = *s;
+  rec->last_d = *d;
+  rec->have_last = 1;
+  rec->gap = 1;
+  return ML_OK;
+}
+
 static ml_status draw_to_writer(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
                                 const char *name, ml_error *err) {
   unsigned char *buf = mlr_writer_acquire(rec->writer);
@@ -139,6 +150,12 @@ ml_status mlr_recorder_step(mlr_recorder *rec, const ml_state *s, const ml_deriv
   rec->last_s = *s;
   rec->last_d = *d;
   rec->have_last = 1;
+  /* after a pause in recording (mlr_recorder_skip), frames go on from now, numbered on */
+  if (rec->gap) {
+    rec->gap = 0;
+    rec->t0 = s->t - (double)rec->n_frames / rec->opt.fps;
+    rec->t_next = s->t;
+  }
   /* one frame for each frame time reached (a coarse caller repeats the frame) */
   while (s->t + 1e-9 >= rec->t_next) {
     char name[32];

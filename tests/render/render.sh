@@ -139,6 +139,26 @@ bad_input)
   run "$bin" render "$work/missing.csv" --frames "$work/f"; expect_rc 2; expect_err "missing.csv: cannot open"
   [ -e "$work/f" ] && fail "a frames folder was made for bad input"
   ;;
+replay_frames)
+  # replay --frames records the key-script flight (10 s at 5 fps: 51 frames and the
+  # overview), and only reads it: the final state hash is the same with and without frames.
+  keys="$PWD/tests/render/paper-case2.keys"
+  cd "$work" || fail "cd"
+  run "$bin" replay paper-case2 --keys "$keys" --frames "$work/f" --fps 5 --size 160x90 \
+    --camera chase
+  expect_rc 0
+  h1=$(grep -o 'state hash [0-9a-f]*' "$work/out" "$work/err" | head -1 | awk '{print $3}')
+  [ "$(ls "$work/f" | grep -c '^frame_[0-9]\{6\}\.png$')" -eq 51 ] || fail "expected 51 frames: $(ls "$work/f" | wc -l)"
+  [ -f "$work/f/overview.png" ] || fail "no overview.png"
+  "$pngcheck" "$work"/f/*.png >/dev/null || fail "a frame does not decode"
+  run "$bin" replay paper-case2 --keys "$keys"
+  expect_rc 0
+  h2=$(grep -o 'state hash [0-9a-f]*' "$work/out" "$work/err" | head -1 | awk '{print $3}')
+  [ -n "$h1" ] && [ "$h1" = "$h2" ] || fail "recording frames changed the flight: $h1 vs $h2"
+  ls "$work" | grep -q '^microlift-.*\.csv$' && fail "replay --frames wrote a CSV it was not asked for"
+  run "$bin" replay paper-case2 --keys "$keys" --frames "$work/none/f"
+  expect_rc 2; expect_err "cannot make the frames folder"
+  ;;
 *)
   fail "unknown case $case_name"
   ;;

@@ -1,0 +1,101 @@
+/* app_frames.c: PNG frames of a terminal flight (microlift fly, replay): an observer of the
+ * flight that feeds the renderer's recorder. The renderer only reads the flight. */
+#include <string.h>
+#include <unistd.h>
+
+#include "app_render.h"
+#include "app_tui.h"
+
+int app_frames_args(const char *cmd, int *argc, char **argv, app_frames *fr) {
+  memset(fr, 0, sizeof *fr);
+  fr->cmd = cmd;
+  fr->opt = mlr_recorder_default_opts();
+  int n = 1;
+  for (int i = 1; i < *argc; i++) {
+    int j = i, r = app_frames_option(cmd, *argc, argv, &j, &fr->opt);
+    if (r == 2) return 2;
+    if (r == 1) {
+      i = j; /* the option and its value are dropped */
+      continue;
+    }
+    argv[n++] = argv[i];
+  }
+  argv[n] = NULL;
+  *argc = n;
+  return 0;
+}
+
+/* the folder of flight n (1, 2, ...) */
+static void target_dir(const app_frames *fr, const tui_flight *f, char *out, size_t size) {
+  if (fr->opt.dir) {
+    if (f->flight_no <= 1) snprintf(out, size, "%s", fr->opt.dir);
+    else snprintf(out, size, "%s-%d", fr->opt.dir, f->flight_no);
+    return;
+  }
+  for (int k = 1; k < 100000; k++) {
+    snprintf(out, size, "microlift-%s-%d-frames", f->model->name, k);
+    if (access(out, F_OK) != 0) return;
+  }
+}
+
+static int close_sequence(app_frames *fr) {
+  if (!fr->rec) return 0;
+  fr->frames += mlr_recorder_frames(fr->rec);
+  ml_status st = mlr_recorder_close(fr->rec, &fr->err);
+  fr->rec = NULL;
+  if (st != ML_OK) {
+    fr->failed = 1;
+    return 1;
+  }
+  snprintf(fr->last_dir, sizeof fr->last_dir, "%s", fr->dir);
+  return 0;
+}
+
+static int frames_step(void *ctx, const tui_flight *f) {
+  app_frames *fr = ctx;
+  if (fr->failed) return fr->always ? 1 : 0;
+  int on = fr->always || f->recording;
+  if (!fr->rec) {
+    if (!on) return 0;
+    target_dir(fr, f, fr->dir, sizeof fr->dir);
+    mlr_recorder_opts o = fr->opt;
+    o.dir = fr->dir;
+    if (!(fr->rec = mlr_recorder_open(f->model, &o, &fr->err))) {
+      fr->failed = 1;
+      /* replay stops (2: the folder, 1: no OSMesa); the terminal flight flies on and
+       * reports the failure at the end */
+      return fr->always ? (strstr(fr->err.msg, "OSMesa") ? 1 : 2) : 0;
+    }
+  }
+  ml_status st = on ? mlr_recorder_step(fr->rec, &f->s, &f->d, &fr->err)
+                    : mlr_recorder_skip(fr->rec, &f->s, &f->d, &fr->err);
+  if (st != ML_OK) {
+    mlr_recorder_abort(fr->rec);
+    fr->rec = NULL;
+    fr->failed = 1;
+    return fr->always ? 1 : 0;
+  }
+  return 0;
+}
+
+static void frames_end(void *ctx, const tui_flight *f) {
+  (void)f;
+  close_sequence(ctx);
+}
+
+tui_observer app_frames_observer(app_frames *fr) {
+  /* the first state of each flight is its first frame: on_start feeds it like a step */
+  tui_observer o = {fr, frames_step, frames_step, frames_end};
+  return o;
+}
+
+int app_frames_close(app_frames *fr) {
+  int rc = close_sequence(fr);
+  if (fr->failed) {
+    fprintf(stderr, "microlift %s: frames: %s\n", fr->cmd, fr->err.msg);
+    return 1;
+  }
+  if (fr->last_dir[0])
+    fprintf(stderr, "recorded %ld PNG frames, last sequence in %s\n", fr->frames, fr->last_dir);
+  return rc;
+}
