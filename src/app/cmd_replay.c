@@ -46,7 +46,7 @@ int cmd_replay(int argc, char **argv) {
   }
   tui_flight *f = calloc(1, sizeof *f);
   tui_recorder *rec = calloc(1, sizeof *rec);
-  tui_screen *sc = malloc(sizeof *sc);
+  tui_screen *sc = calloc(1, sizeof *sc);
   if (!f || !rec || !sc) {
     rc = 1;
     goto done;

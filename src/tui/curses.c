@@ -86,7 +86,7 @@ tui_term *tui_term_open(ml_error *err) {
     return NULL;
   }
   tui_term *t = calloc(1, sizeof *t);
-  if (t) t->last = malloc(sizeof *t->last);
+  if (t) t->last = calloc(1, sizeof *t->last);
   if (!t || !t->last) {
     if (t) free(t);
     ml_fail(err, ML_ERUNTIME, "out of memory");

@@ -385,24 +385,42 @@ static void draw_map(const tui_view *v, tui_screen *sc, tui_rect r) {
   double ay = f->s.x.r[1] + 0.35 * sin(ps) * mf.cx * mf.mpc;
   mf.x0 = round(ax / mf.mpr) * mf.mpr;
   mf.y0 = round(ay / mf.mpc) * mf.mpc;
-  for (int j = 0; j < in.h; j++)
-    for (int i = 0; i < in.w; i++) {
-      double xn = mf.x0 + (mf.cy - j) * mf.mpr, ye = mf.y0 + (i - mf.cx) * mf.mpc;
-      /* strongest updraft over three samples along north, where the bands vary */
-      double u = 0;
-      for (int k = -1; k <= 1; k++) {
-        double uk = updraft_at(f->model, xn + k * mf.mpr / 3, ye, v->h);
-        if (fabs(uk) > fabs(u)) u = uk;
+  /* the updraft at the aircraft's altitude band (10 m), from the cache when it still fits */
+  tui_map_cache *mc = &sc->map;
+  double h_band = (floor(v->h / 10.0) + 0.5) * 10.0;
+  if (!(mc->valid && mc->flight_no == f->flight_no && mc->model == (const void *)f->model &&
+        mc->w == in.w && mc->h == in.h && mc->x0 == mf.x0 && mc->y0 == mf.y0 &&
+        mc->mpr == mf.mpr && mc->h_band == h_band)) {
+    for (int j = 0; j < in.h; j++)
+      for (int i = 0; i < in.w; i++) {
+        double xn = mf.x0 + (mf.cy - j) * mf.mpr, ye = mf.y0 + (i - mf.cx) * mf.mpc;
+        /* strongest updraft over three samples along north, where the bands vary */
+        double u = 0;
+        for (int k = -1; k <= 1; k++) {
+          double uk = updraft_at(f->model, xn + k * mf.mpr / 3, ye, h_band);
+          if (fabs(uk) > fabs(u)) u = uk;
+        }
+        tui_cell c = {' ', TUI_R_NORMAL};
+        if (u >= 3.0) c = (tui_cell){'#', TUI_R_LIFT3};
+        else if (u >= 1.5) c = (tui_cell){'+', TUI_R_LIFT2};
+        else if (u >= 0.5) c = (tui_cell){':', TUI_R_LIFT1};
+        else if (u >= 0.1) c = (tui_cell){'.', TUI_R_LIFT1};
+        else if (u <= -0.5) c = (tui_cell){'-', TUI_R_SINK1};
+        mc->cell[j][i] = c;
       }
-      char ch = ' ';
-      uint8_t a = TUI_R_NORMAL;
-      if (u >= 3.0) ch = '#', a = TUI_R_LIFT3;
-      else if (u >= 1.5) ch = '+', a = TUI_R_LIFT2;
-      else if (u >= 0.5) ch = ':', a = TUI_R_LIFT1;
-      else if (u >= 0.1) ch = '.', a = TUI_R_LIFT1;
-      else if (u <= -0.5) ch = '-', a = TUI_R_SINK1;
-      tui_screen_put(sc, in.x + i, in.y + j, ch, a);
-    }
+    mc->valid = 1;
+    mc->flight_no = f->flight_no;
+    mc->model = f->model;
+    mc->w = in.w;
+    mc->h = in.h;
+    mc->x0 = mf.x0;
+    mc->y0 = mf.y0;
+    mc->mpr = mf.mpr;
+    mc->h_band = h_band;
+  }
+  for (int j = 0; j < in.h; j++)
+    for (int i = 0; i < in.w; i++)
+      tui_screen_put(sc, in.x + i, in.y + j, mc->cell[j][i].ch, mc->cell[j][i].attr);
   if (f->ghost.loaded && f->ghost.visible && strcmp(f->ghost.scenario, f->model->name) == 0) {
     draw_map_track(&f->ghost.track, &mf, sc, in, 'o', TUI_R_GHOST);
     int i, j;

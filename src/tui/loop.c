@@ -14,7 +14,7 @@ static double now_s(void) {
 }
 
 int tui_run(tui_flight *f, tui_term *term, double frame_hz) {
-  tui_screen *sc = malloc(sizeof *sc);
+  tui_screen *sc = calloc(1, sizeof *sc);
   if (!sc) return 1;
   int rc = tui_flight_begin(f);
   const double frame = 1.0 / frame_hz;

@@ -307,9 +307,21 @@ typedef struct tui_cell {
   uint8_t attr;  /* tui_role | TUI_BOLD */
 } tui_cell;
 
+/* The map's shading of the (steady) wind field, kept between frames and recomputed only when
+ * the map moves by a cell, zooms, resizes, the altitude band or the flight changes. */
+typedef struct tui_map_cache {
+  int valid;
+  int flight_no, w, h;
+  double x0, y0, mpr, h_band;
+  const void *model;
+  tui_cell cell[TUI_MAX_H][TUI_MAX_W];
+} tui_map_cache;
+
+/* Allocate zeroed (calloc): the map cache starts invalid. */
 typedef struct tui_screen {
   int w, h;
   tui_cell cell[TUI_MAX_H][TUI_MAX_W];
+  tui_map_cache map;
 } tui_screen;
 
 /* Clear to w x h (clamped to TUI_MAX_*) blanks. */

@@ -331,7 +331,7 @@ TEST(every_key_does_what_the_help_says) {
       remove(rec.last_written);
     }
     if (b->action == TUI_ACT_HELP) {
-      tui_screen *sc = malloc(sizeof *sc);
+      tui_screen *sc = calloc(1, sizeof *sc);
       ENSURE(sc);
       tui_draw(f, sc, 80, 24);
       int has = tui_screen_contains(sc, "HELP") && tui_screen_contains(sc, "trim: hold");
@@ -373,7 +373,7 @@ TEST(ghost_flies_its_law_alongside) {
  * a larger terminal gets a larger map. */
 TEST(screen_layout_and_sizes) {
   tui_flight *f = open_flight("gust-practice", 3.0);
-  tui_screen *sc = malloc(sizeof *sc);
+  tui_screen *sc = calloc(1, sizeof *sc);
   ENSURE(f && sc);
   ENSURE(replay_text(f, "2.0 Space\n") == 0);
   tui_draw(f, sc, 80, 24);
@@ -409,7 +409,7 @@ TEST(screen_layout_and_sizes) {
  * right end (the view from the cockpit). Reversed, a pilot would fly the wrong way. */
 TEST(attitude_indicator_horizon) {
   tui_flight *f = open_flight("calm-glide", 1.0);
-  tui_screen *sc = malloc(sizeof *sc);
+  tui_screen *sc = calloc(1, sizeof *sc);
   ENSURE(f && sc);
   /* set an attitude directly: bank 20 deg right, pitch 0 */
   double r0[3] = {0, 0, -1000}, om[3] = {0, 0, 0};
@@ -431,7 +431,7 @@ TEST(attitude_indicator_horizon) {
 
 static void replay_outputs(const char *script, uint64_t *hash, char *screen, size_t n) {
   tui_flight *f = open_flight("gust-practice", 40.0);
-  tui_screen *sc = malloc(sizeof *sc);
+  tui_screen *sc = calloc(1, sizeof *sc);
   if (!f || !sc) return;
   replay_text(f, script);
   *hash = ml_state_hash(&f->s);
