@@ -620,7 +620,7 @@ static void draw_chooser(const tui_flight *f, tui_screen *sc) {
   const char *const *names = ml_builtin_scenario_names();
   int n = 0;
   while (names[n]) n++;
-  int w = 60, h = n + 5;
+  int w = 66, h = n + 6;
   int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
   tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
   tui_screen_box(sc, x, y, w, h, "SCENARIOS  (Up/Down, Enter flies, Esc)");
@@ -630,8 +630,28 @@ static void draw_chooser(const tui_flight *f, tui_screen *sc) {
     tui_screen_printf(sc, x + 2, y + 1 + i, w - 4, a, "%s %s", i == f->chooser_sel ? ">" : " ",
                       names[i]);
   }
-  tui_screen_text(sc, x + 2, y + h - 3, w - 4, TUI_R_UNIT,
-                  "the flight restarts on the scenario you choose");
+  /* the description line of the selected scenario's text (no parse: a frame is cheap) */
+  const char *text = ml_builtin_text(names[f->chooser_sel]);
+  const char *desc = text ? strstr(text, "\ndescription") : NULL;
+  if (desc) desc = strchr(desc, '=');
+  if (desc) {
+    desc++;
+    while (*desc == ' ') desc++;
+    int len = (int)strcspn(desc, "\n"), row = 0;
+    while (len > 0 && row < 3) { /* word-wrapped to the box */
+      int cut = len;
+      if (cut > w - 4) {
+        cut = w - 4;
+        while (cut > 0 && desc[cut] != ' ') cut--;
+        if (cut == 0) cut = w - 4;
+      }
+      tui_screen_printf(sc, x + 2, y + n + 2 + row, w - 4, TUI_R_LABEL, "%.*s", cut, desc);
+      while (cut < len && desc[cut] == ' ') cut++;
+      desc += cut;
+      len -= cut;
+      row++;
+    }
+  }
 }
 
 static void draw_result(const tui_flight *f, tui_screen *sc) {
