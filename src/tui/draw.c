@@ -24,6 +24,8 @@ typedef struct tui_view {
   double lim[3]; /* |deflection| limits */
   int warn_table, warn_limit[3], warn_ground, warn_speed, warn_bank;
   double ground_s; /* seconds to the ground at the present sink rate, or -1 */
+  double score;    /* h_t gained against a hands-off still-air glide so far, m */
+  double ghost_dht; /* h_t gained by the ghost so far (NAN without one) */
 } tui_view;
 
 typedef struct tui_instrument {
@@ -146,6 +148,15 @@ static void upd_warnings(tui_view *v, const tui_flight *f) {
   v->warn_ground = d->h < 60.0 || (v->ground_s >= 0 && v->ground_s < 10.0);
   v->warn_speed = d->V > 40.0; /* an ultralight's never-exceed speed is about here */
   v->warn_bank = fabs(d->phi) > 60.0 / R2D;
+}
+
+/* The score as the result screen will give it, live: h_t gained against what a hands-off
+ * glide at the starting speed would have lost in still air by now. */
+static void upd_score(tui_view *v, const tui_flight *f) {
+  double sink0 = ml_still_air_sink(f->model, f->d0.V, f->d0.h);
+  v->score = isfinite(sink0) ? (f->d.ht - f->d0.ht) + sink0 * f->s.t : NAN;
+  const tui_ghost *g = &f->ghost;
+  v->ghost_dht = g->loaded && strcmp(g->scenario, f->model->name) == 0 ? g->d.ht - g->ht0 : NAN;
 }
 
 /* ------------------------------------------------------------------ draw: flight panel */
@@ -333,6 +344,18 @@ static void draw_controls(const tui_view *v, tui_screen *sc, tui_rect r) {
   readout(sc, x, y++, w, "trim", b, TUI_R_VALUE, "deg trimmed");
   tui_screen_text(sc, x, y++, w, TUI_R_UNIT, "bars: pull, right >");
   (void)w;
+}
+
+static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
+  tui_screen_box(sc, r.x, r.y, r.w, r.h, "SCORE");
+  int x = r.x + 1, w = r.w - 2;
+  char b[32];
+  fmt(b, sizeof b, "%+6.1f", v->score);
+  readout8(sc, x, r.y + 1, w, "vs glide", b, sign_role(v->score, 0.05), "m h_t");
+  if (isfinite(v->ghost_dht)) {
+    snprintf(b, sizeof b, "%+6.1f", (v->d->ht - v->f->d0.ht) - v->ghost_dht);
+    readout8(sc, x, r.y + 2, w, "vs ghost", b, TUI_R_GHOST, "m h_t");
+  }
 }
 
 /* ------------------------------------------------------------------ map and side view */
@@ -541,8 +564,8 @@ static void draw_hints(const tui_view *v, tui_screen *sc, tui_rect r) {
 
 /* ------------------------------------------------------------------ the instruments */
 
-enum { I_STATUS, I_ATTITUDE, I_HEADING, I_SLIP, I_NUMBERS, I_MICROLIFT, I_CONTROLS, I_MAP, I_SIDE,
-       I_WARN, I_HINTS, I_COUNT };
+enum { I_STATUS, I_ATTITUDE, I_HEADING, I_SLIP, I_NUMBERS, I_MICROLIFT, I_CONTROLS, I_SCORE,
+       I_MAP, I_SIDE, I_WARN, I_HINTS, I_COUNT };
 
 static const tui_instrument k_instruments[I_COUNT] = {
     [I_STATUS] = {"status", NULL, draw_status},
@@ -552,6 +575,7 @@ static const tui_instrument k_instruments[I_COUNT] = {
     [I_NUMBERS] = {"flight numbers", NULL, draw_numbers},
     [I_MICROLIFT] = {"microlift", upd_microlift, draw_microlift},
     [I_CONTROLS] = {"controls", upd_controls, draw_controls},
+    [I_SCORE] = {"score", upd_score, draw_score},
     [I_MAP] = {"map", NULL, draw_map},
     [I_SIDE] = {"side view", NULL, draw_side},
     [I_WARN] = {"warnings", upd_warnings, draw_warnings},
@@ -572,6 +596,7 @@ static void layout(int w, int h, tui_rect rect[I_COUNT]) {
   rect[I_NUMBERS] = (tui_rect){1, 15, aw - 2, 8};
   rect[I_MICROLIFT] = (tui_rect){w - cw, 1, cw, 11};
   rect[I_CONTROLS] = (tui_rect){w - cw, 12, cw, 7};
+  rect[I_SCORE] = (tui_rect){w - cw, 19, cw, 4};
   rect[I_MAP] = (tui_rect){aw, 1, bw, bottom - side_h};
   rect[I_SIDE] = (tui_rect){aw, bottom - side_h + 1, bw, side_h};
   rect[I_WARN] = (tui_rect){1, h == TUI_MIN_H ? h - 1 : h - 2, w - 1, 1};
