@@ -483,15 +483,16 @@ static void pilot_seed(problem *P, const pilot_plan *plan, double *x) {
     double psi_cmd = 0;
     for (int i = 0; i < plan->n; i++)
       if (s.t >= plan->t[i]) psi_cmd = plan->psi[i];
+    /* bank ordered from the heading error (1.5 deg per deg, at most 45 deg) */
     double phi_cmd = fmax(-45.0, fmin(45.0, 1.5 * (psi_cmd - d.psi * k_r2d)));
-    double p_dps = s.x.omega[0] * k_r2d, q_dps = s.x.omega[1] * k_r2d,
-           r_dps = s.x.omega[2] * k_r2d;
+    double p_dps = s.x.omega[0] * k_r2d, q_dps = s.x.omega[1] * k_r2d;
     ml_controls c;
-    /* +da rolls left: roll right toward phi_cmd needs -da */
-    c.da = -(1.0 * (phi_cmd - d.phi * k_r2d) - 0.8 * p_dps);
+    /* +da rolls left: rolling right toward phi_cmd needs -da; roll damping on p */
+    c.da = -((phi_cmd - d.phi * k_r2d) - 0.8 * p_dps);
     /* +dr yaws left: cancel sideslip (beta > 0 is wind from the right: yaw right, -dr) */
-    c.dr = -2.0 * d.beta * k_r2d + 0.5 * r_dps * 0.0;
-    c.de = de0 + 0.3 * q_dps - 0.6 * (fabs(d.phi) * k_r2d) / 45.0 * 1.0;
+    c.dr = -2.0 * d.beta * k_r2d;
+    /* +de pitches nose down: damp the pitch rate, pull a little more in a bank */
+    c.de = de0 + 0.3 * q_dps - 0.6 * fabs(d.phi * k_r2d) / 45.0;
     c = ml_controls_clip(&m->ac, c);
     while (k_node < P->n && P->law[0].t[k_node] <= s.t + 0.5 * m->step_s) {
       double u[3] = {c.de, c.da, c.dr};
@@ -554,7 +555,6 @@ static int make_seeds(problem *P, const ml_opt_result *warm, candidate *seeds) {
     pilot_seed(P, &plan, seeds[ns].x);
     ns++;
   }
-  (void)m;
   return ns;
 }
 
@@ -778,8 +778,9 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
     else if (!feasible(&P, best))
       snprintf(res->message, sizeof res->message, "not converged: no attempt met the final "
                "conditions (best: residual %.3g, path excess %.3g deg); the goal may be "
-               "unreachable in %.3g s", res->max_residual, fmax(0.0, best->path_excess),
-               m->duration_s);
+               "unreachable in %.3g s%s", res->max_residual, fmax(0.0, best->path_excess),
+               m->duration_s, P.failed || (mc && Pc.failed) ? " (some trial flights "
+               "diverged to a non-finite state)" : "");
     else
       snprintf(res->message, sizeof res->message, "not converged: the solver stopped (NLopt "
                "code %d) before its tolerances", best->code);
