@@ -238,3 +238,22 @@ TEST(case3_small) {
   ENSURE(c.max_y > 10.0);
   ENSURE(c.res.gain_m > 5.0);
 }
+
+/* The finite differences are shared among threads, each on its own copy of the law: a
+ * failure means the optimum depends on the number of threads (a race, or shared scratch). */
+TEST(thread_count_independent) {
+  ml_model *m = opt_load("paper-case1", 1.0);
+  ENSURE(m);
+  ml_opt_result r[2];
+  ml_error err;
+  for (int i = 0; i < 2; i++) {
+    ml_opt_options o;
+    ml_opt_defaults(&o);
+    o.nodes = 5;
+    o.threads = i + 1;
+    ENSURE(ml_optimize(m, &o, NULL, &r[i], &err) == ML_OK);
+  }
+  ENSURE(memcmp(r[0].node, r[1].node, sizeof r[0].node) == 0);
+  ENSURE(r[0].evaluations == r[1].evaluations);
+  free(m);
+}
