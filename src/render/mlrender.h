@@ -180,7 +180,7 @@ const char *mlr_context_renderer(const mlr_context *ctx);
 
 /* ------------------------------------------------------------------ PNG */
 
-/* Write an RGBA image (bottom row first if bottom_up) as an RGB PNG, zlib level 1, SUB
+/* Write an RGBA image (bottom row first if bottom_up) as an RGB PNG, zlib level 1, no
  * filter, to path (through a temporary name in the same folder and a rename). */
 ml_status mlr_png_write(const char *path, const unsigned char *rgba, int w, int h, int bottom_up,
                         ml_error *err);

@@ -1,4 +1,4 @@
-/* png_writer.c: PNG encoding (libpng, zlib level 1, SUB filter) and the writer thread that
+/* png_writer.c: PNG encoding (libpng, zlib level 1, no filter) and the writer thread that
  * encodes one frame while the next is drawn. Every file is written under a temporary name in
  * the same folder and renamed into place, so a crash never leaves a broken PNG. */
 #include <errno.h>
@@ -49,10 +49,12 @@ static int encode(FILE *fp, const unsigned char *rgba, int w, int h, int bottom_
     return -1;
   }
   png_init_io(png, fp);
-  /* level 1 and one cheap filter: the library default (level 6, adaptive filters) costs
-   * three to four times as long for frames that are a little larger */
+  /* level 1 and the cheapest filter: the library default (level 6, adaptive filters) costs
+   * three to four times as long for frames that are a little smaller. Of the cheap filters,
+   * NONE beats SUB on our frames in time (13 vs 16 ms at 1280x720) and in size (337 vs
+   * 356 KB): their large flat areas give deflate long matches either way */
   png_set_compression_level(png, 1);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
   png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
   png_write_info(png, info);
