@@ -152,7 +152,9 @@ int cmd_fly(int argc, char **argv) {
   }
   memset(f, 0, sizeof *f);
   memset(rec, 0, sizeof *rec);
-  rc = app_flight_setup(cmd, &o, f, rec);
+  if (o.csv && strcmp(o.csv, "-") == 0)
+    rc = app_usage_error(cmd, "--csv -: the terminal is in use; give a file name");
+  if (!rc) rc = app_flight_setup(cmd, &o, f, rec);
   if (!rc && fr.opt.dir) { /* PNG frames while recording (key R) */
     tui_flight_observe(f, app_frames_observer(&fr));
     f->recording = 1;

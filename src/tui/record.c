@@ -33,6 +33,13 @@ static void target_name(const tui_recorder *r, const tui_flight *f, char *out, s
 }
 
 static int open_file(tui_recorder *r, const tui_flight *f) {
+  if (r->path && strcmp(r->path, "-") == 0) { /* standard output: every flight, one stream */
+    r->f = stdout;
+    r->is_stdout = 1;
+    ml_csv_header(r->f);
+    r->rows = 0;
+    return 0;
+  }
   target_name(r, f, r->final, sizeof r->final);
   snprintf(r->tmp, sizeof r->tmp, "%s.tmp.%ld", r->final, (long)getpid());
   r->f = fopen(r->tmp, "w");
@@ -63,6 +70,15 @@ static int write_row(tui_recorder *r, const tui_flight *f) {
 
 int tui_recorder_close(tui_recorder *r) {
   if (!r->f) return r->failed;
+  if (r->is_stdout) {
+    r->f = NULL;
+    r->is_stdout = 0;
+    if (fflush(stdout) != 0 && !r->failed) {
+      ml_fail(&r->err, ML_ERUNTIME, "standard output: write failed");
+      r->failed = 1;
+    }
+    return r->failed;
+  }
   int bad = ferror(r->f) != 0;
   if (fclose(r->f) != 0) bad = 1;
   r->f = NULL;

@@ -253,13 +253,15 @@ void tui_flight_say(tui_flight *f, const char *fmt, ...) __attribute__((format(p
 /* An observer that writes the trajectory CSV (ml_csv_row) every every_steps steps while
  * f->recording is set. The first flight goes to path (written under a temporary name and
  * renamed when the flight ends); later flights (restart, new scenario) to path with -2, -3
- * before the extension. With path NULL, files are named microlift-SCENARIO-N.csv in dir
- * (the first N not in use) and opened when recording is first switched on. */
+ * before the extension; path "-" is standard output (all flights in one stream). With path
+ * NULL, files are named microlift-SCENARIO-N.csv in dir (the first N not in use) and opened
+ * when recording is first switched on. */
 typedef struct tui_recorder {
   const char *path;
   const char *dir;
   long every_steps;
   FILE *f;
+  int is_stdout;           /* path "-": rows to standard output */
   char tmp[1100], final[1024];
   long rows;
   int failed;              /* a write failed: message in err */

@@ -30,7 +30,7 @@ def main():
     try:
         while True:
             p = tmux("capture-pane", "-p")
-            if "FLIGHT OVER" in p or "EXIT=" in p:
+            if "FLIGHT OVER" in p or re.search(r"^EXIT=", p, re.M):
                 break
             m = re.search(r"speed\s+([-\d.]+)", p)
             V = float(m.group(1)) if m else None

@@ -71,6 +71,14 @@ usage)
   run "$bin" replay gust-practice --keys "$work/k" --every 0.0033; expect_rc 2; expect_err "--every"
   run "$bin" replay gust-practice --keys "$work/k" --screen "$work/s.txt" --screen-size 60x20
   expect_rc 0; grep -q "too small" "$work/s.txt" || fail "60x20 screen lacks the too-small message"
+  # --csv - : the trajectory on standard output (header and a row every 0.05 s), the
+  # summary on standard error
+  printf '0.5 Down\n' > "$work/k1s"
+  run "$bin" replay calm-glide --keys "$work/k1s" --duration 1 --csv -; expect_rc 0
+  [ "$(echo "$out" | wc -l)" -eq 22 ] || fail "--csv - gave $(echo "$out" | wc -l) lines, not 22"
+  echo "$out" | head -1 | grep -q "^t_s," || fail "--csv - lacks the header"
+  [ -e ./- ] && fail "--csv - wrote a file named -"
+  run "$bin" fly --csv -; expect_rc 2; expect_err "--csv -"
   run "$bin" replay --help; expect_rc 0; echo "$out" | grep -q -- "--keys FILE" || fail "no help"
   run "$bin" fly --help; expect_rc 0; echo "$out" | grep -q -- "--ghost FILE" || fail "no help"
   ;;
