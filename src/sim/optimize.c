@@ -102,7 +102,7 @@ typedef struct problem {
   double *xc, *val, *jac, *scratch;
   int have, have_jac;
   long flights;
-  int failed;          /* a flight left the finite range */
+  int failed;          /* a trial flight reached the ground or diverged */
 } problem;
 
 static void set_law(const problem *P, ml_spline_law *law, const double *x) {
@@ -136,7 +136,9 @@ static int fly_values(const problem *P, ml_spline_law *law, const double *x, dou
   ml_derived d;
   int bad = 0;
   for (long k = 0; k <= P->n_steps; k++) {
-    if (k > 0 && ml_step(m, &s, &src) == ML_STEP_NONFINITE) {
+    /* a flight that ends on the ground (or diverges) ends early, as `sim` ends it: it
+     * counts as failed, with the worst values, so the solver backs away from it */
+    if (k > 0 && ml_step(m, &s, &src) != ML_STEP_OK) {
       bad = 1;
       break;
     }
@@ -780,7 +782,7 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
                "conditions (best: residual %.3g, path excess %.3g deg); the goal may be "
                "unreachable in %.3g s%s", res->max_residual, fmax(0.0, best->path_excess),
                m->duration_s, P.failed || (mc && Pc.failed) ? " (some trial flights "
-               "diverged to a non-finite state)" : "");
+               "reached the ground or diverged)" : "");
     else
       snprintf(res->message, sizeof res->message, "not converged: the solver stopped (NLopt "
                "code %d) before its tolerances", best->code);
