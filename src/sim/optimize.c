@@ -15,9 +15,15 @@
  * and state. The result does not depend on the number of threads.
  *
  * Poor local optima: with search on, the solver starts from several seeds (the trimmed
- * glide, the warm start, and turns or S-turns flown by a simple heading-hold pilot), screens
- * them with a short budget, and polishes the best feasible one; --restarts adds searches from
- * deterministic perturbations of the best. */
+ * glide, and turns or S-turns flown by a simple heading-hold pilot), screens them with a
+ * short budget and polishes the most promising; a warm start (continuation from a related
+ * optimum) replaces the seeds; restarts add searches from deterministic perturbations of
+ * the best. Only a feasible optimum counts as one.
+ *
+ * Speed: the search may fly a coarser step (where the reduced-gradient equation allows it);
+ * its optimum is then carried to the scenario's step by a Gauss-Newton projection onto the
+ * final conditions, and the result is always the flight on the scenario's step, as `sim`
+ * flies it. */
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <nlopt.h>
