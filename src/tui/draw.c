@@ -2,6 +2,7 @@
  * meters): update reads the flight and computes what the instrument shows into the view;
  * draw puts the view into a rectangle of the screen model. Nothing here writes the flight. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "tui.h"
@@ -186,6 +187,25 @@ static void draw_attitude(const tui_view *v, tui_screen *sc, tui_rect r) {
       double X = (i - cx) * deg_col;
       int j = iround(cy + (v->theta_deg - X * sF) / (deg_row * cF));
       if (j >= 0 && j < ih) tui_screen_put(sc, r.x + 1 + i, r.y + 1 + j, ch, TUI_R_GROUND | TUI_BOLD);
+    }
+  }
+  /* the pitch ladder: short rungs every 10 deg above and below the horizon, labelled */
+  if (fabs(cF) > 0.5) {
+    for (int k = -30; k <= 30; k += 10) {
+      if (k == 0) continue;
+      for (int i = iround(cx) - 4; i <= iround(cx) + 4; i++) {
+        if (abs(i - iround(cx)) < 2) continue;
+        double X = (i - cx) * deg_col;
+        int j = iround(cy + (v->theta_deg - k - X * sF) / (deg_row * cF));
+        if (j >= 0 && j < ih && i >= 0 && i < iw)
+          tui_screen_put(sc, r.x + 1 + i, r.y + 1 + j, '-', (k > 0 ? TUI_R_SKY : TUI_R_GROUND));
+      }
+      int il = iround(cx) + 6;
+      double X = (il - cx) * deg_col;
+      int j = iround(cy + (v->theta_deg - k - X * sF) / (deg_row * cF));
+      if (j >= 0 && j < ih && il + 1 < iw)
+        tui_screen_printf(sc, r.x + 1 + il, r.y + 1 + j, 2, k > 0 ? TUI_R_SKY : TUI_R_GROUND,
+                          "%d", abs(k));
     }
   }
   /* the aircraft symbol, fixed in the middle */
