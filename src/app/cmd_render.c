@@ -222,10 +222,13 @@ int cmd_render(int argc, char **argv) {
     h_min = fmin(h_min, tr.row[k][C_H]);
     clm = fmax(clm, fabs(tr.row[k][C_CLM]));
   }
-  double half = 0.5 * fmax(b[1] - b[0], b[3] - b[2]) + fmax(80.0, 0.4 * fmax(b[1] - b[0], b[3] - b[2]));
+  double half = 0.5 * fmax(b[1] - b[0], b[3] - b[2]) + fmax(150.0, 0.5 * fmax(b[1] - b[0], b[3] - b[2]));
   double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
   ro.view.region[0] = cx - half, ro.view.region[1] = cx + half;
   ro.view.region[2] = cy - half, ro.view.region[3] = cy + half;
+  double pad = fmax(30.0, 0.2 * fmax(b[1] - b[0], b[3] - b[2]));
+  ro.view.view_box[0] = b[0] - pad, ro.view.view_box[1] = b[1] + pad;
+  ro.view.view_box[2] = b[2] - pad, ro.view.view_box[3] = b[3] + pad;
   ro.view.plane_h_m = fmax(0.0, 5 * floor((h_min - 20) / 5));
   static const double nice[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5};
   int kn = 0;

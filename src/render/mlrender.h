@@ -75,6 +75,8 @@ typedef struct mlv_options {
                               NAN: below the expected flight */
   double region[4];        /* x_min, x_max, y_min, y_max of the coloured field, m (NED);
                               all 0: around the expected flight */
+  double view_box[4];      /* x_min, x_max, y_min, y_max the overview and top cameras frame
+                              (the track so far widens it); all 0: around the expected flight */
   float glider_rgb[3];     /* body colour of the glider */
   int overlay;             /* draw the text overlay and the legend */
   int fit_track;           /* overview and top cameras frame the track, not the field */
@@ -139,8 +141,9 @@ typedef struct mlv_scene {
   double plane_h;           /* reference plane altitude, m */
   double clm_range;         /* colour scale in use */
   double glider_scale;      /* the glider and ribbon drawn this many times true size */
+  double view_box[4];       /* what the fixed cameras frame when opt.view_box is unset */
   double region[4];         /* field extent in use (x_min, x_max, y_min, y_max), m */
-  float *coarse;            /* (24 x 24 x 3): U, dU/dx, dU/dy at cell centres of region */
+  float *coarse;            /* (32 x 32 x 3): U, dU/dx, dU/dy at cell centres of region */
   double coarse_gmax;       /* largest |grad U| there, 1/s */
   mlv_mesh mesh;
   const ml_model *model;

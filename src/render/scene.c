@@ -274,7 +274,7 @@ static void wind_at(const ml_model *m, double x, double y, double h, double *U, 
   *dUdy = -g[2][1];
 }
 
-enum { FIELD_TEX = 256, COARSE_N = 24 };
+enum { FIELD_TEX = 512, COARSE_N = 32 };
 
 static int field_build(mlv_scene *sc) {
   const ml_model *m = sc->model;
@@ -353,11 +353,19 @@ mlv_scene *mlv_scene_new(const ml_model *m, const mlv_options *opt, ml_error *er
   if (opt->region[1] > opt->region[0] && opt->region[3] > opt->region[2]) {
     memcpy(sc->region, opt->region, sizeof sc->region);
   } else {
-    double R = fmin(fmax(0.7 * reach, 100.0), 2000.0);
+    double R = fmin(fmax(0.8 * reach, 150.0), 2000.0);
     double psi = in->psi_deg * M_PI / 180;
     double cx = in->x_m + 0.35 * reach * cos(psi), cy = in->y_m + 0.35 * reach * sin(psi);
     sc->region[0] = cx - R, sc->region[1] = cx + R;
     sc->region[2] = cy - R, sc->region[3] = cy + R;
+  }
+  {
+    /* what the fixed cameras frame (the track may widen it): around the expected flight */
+    double Rv = fmin(fmax(0.45 * reach, 60.0), 2000.0);
+    double psi = in->psi_deg * M_PI / 180;
+    double cx = in->x_m + 0.35 * reach * cos(psi), cy = in->y_m + 0.35 * reach * sin(psi);
+    sc->view_box[0] = cx - Rv, sc->view_box[1] = cx + Rv;
+    sc->view_box[2] = cy - Rv, sc->view_box[3] = cy + Rv;
   }
   sc->clm_range = opt->clm_range > 0 ? opt->clm_range : 0.05;
   if (mlv_font_atlas(&sc->font) || field_build(sc)) {
@@ -381,7 +389,8 @@ void mlv_scene_free(mlv_scene *sc) {
 
 /* ------------------------------------------------------------------ camera */
 
-/* the box the fixed cameras frame: the field region, or the track (with the state) */
+/* the box the fixed cameras frame: the view box (with the track so far), or the track alone
+ * (with the state) for the overview image */
 static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *tr, double b[4],
                       double *h_top) {
   *h_top = -s->x.r[2];
@@ -389,7 +398,8 @@ static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *t
     b[0] = b[1] = s->x.r[0];
     b[2] = b[3] = s->x.r[1];
   } else {
-    memcpy(b, sc->region, 4 * sizeof b[0]);
+    const double *vb = sc->opt.view_box;
+    memcpy(b, (vb[1] > vb[0] && vb[3] > vb[2]) ? vb : sc->view_box, 4 * sizeof b[0]);
   }
   for (int i = 0; tr && i < tr->n; i++) {
     const double *r = tr->p[i].r;
@@ -754,28 +764,35 @@ static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const m
 }
 
 /* metre marks: labels of the 50 m lines near the glider (or the frame centre) */
+/* metre marks: labels of the 50 m lines through the 50 m crossing nearest the glider, each
+ * kept clear of the one drawn before it */
 static void grid_labels(mlv_scene *sc, const ml_state *s, int scale) {
   const double *R = sc->region, z = -sc->plane_h;
   double gx = 50 * round(s->x.r[0] / 50), gy = 50 * round(s->x.r[1] / 50);
   double reach = sc->opt.camera == MLV_CAMERA_CHASE ? 150 : 1e9;
   char buf[32];
-  for (double x = ceil(R[0] / 50) * 50; x <= R[1]; x += 50) {
-    if (fabs(x - s->x.r[0]) > reach) continue;
-    double p[3] = {x, fmin(fmax(gy, R[2]), R[3]), z}, px[2];
-    if (!mlv_project(sc, p, px)) continue;
-    if (px[0] < 0 || px[1] < 0 || px[0] > sc->opt.width - 40 || px[1] > sc->opt.height - 12)
-      continue;
-    snprintf(buf, sizeof buf, "x %.0f m", x);
-    text_shadowed(sc, px[0] + 2, px[1] + 2, scale, buf);
-  }
-  for (double y = ceil(R[2] / 50) * 50; y <= R[3]; y += 50) {
-    if (fabs(y - s->x.r[1]) > reach || fabs(y - gy) < 1e-9) continue;
-    double p[3] = {fmin(fmax(gx, R[0]), R[1]), y, z}, px[2];
-    if (!mlv_project(sc, p, px)) continue;
-    if (px[0] < 0 || px[1] < 0 || px[0] > sc->opt.width - 40 || px[1] > sc->opt.height - 12)
-      continue;
-    snprintf(buf, sizeof buf, "y %.0f m", y);
-    text_shadowed(sc, px[0] + 2, px[1] + 2, scale, buf);
+  for (int axis = 0; axis < 2; axis++) {
+    double last[2] = {-1e9, -1e9};
+    const double lo = R[2 * axis], hi = R[2 * axis + 1];
+    for (double v = ceil(lo / 50) * 50; v <= hi; v += 50) {
+      if (fabs(v - s->x.r[axis]) > reach) continue;
+      if (axis == 1 && fabs(v - gy) < 1e-9) continue; /* the crossing has its x label */
+      double p[3] = {axis ? fmin(fmax(gx, R[0]), R[1]) : v, axis ? v : fmin(fmax(gy, R[2]), R[3]),
+                     z},
+             px[2];
+      if (!mlv_project(sc, p, px)) continue;
+      snprintf(buf, sizeof buf, "%c %.0f m", axis ? 'y' : 'x', v);
+      int w = text_width(buf, scale);
+      if (px[0] < 0 || px[1] < 0 || px[0] > sc->opt.width - w || px[1] > sc->opt.height - 12)
+        continue;
+      if (fabs(px[0] - last[0]) < w + 8 * scale && fabs(px[1] - last[1]) < 12 * scale) continue;
+      /* not under the readout (top left) or the legend (bottom right) */
+      if (px[0] < 200 * scale && px[1] < 72 * scale) continue;
+      if (px[0] + w > sc->opt.width - 135 * scale && px[1] + 12 * scale > sc->opt.height - 82 * scale)
+        continue;
+      text_shadowed(sc, px[0] + 2, px[1] + 2, scale, buf);
+      last[0] = px[0], last[1] = px[1];
+    }
   }
 }
 

@@ -107,9 +107,10 @@ TEST(glider_covers_its_projected_position) {
     ENSURE(draw(&f, m, &o, &s, &d, NULL) == 0);
     int total, n = count_patch(&f, s.x.r, 1, is_glider, &total);
     fprintf(stderr, "camera %d: %d of %d glider pixels\n", cam, n, total);
-    /* and nowhere far from it: 30 m to the side on the ground is not glider-coloured */
-    double away[3] = {s.x.r[0], s.x.r[1] + 30, -f.sc->plane_h};
-    int n_away = count_patch(&f, away, 1, is_glider, &total);
+    /* and not beyond it: the ground past a wing tip (the fixed cameras draw the glider
+     * glider_scale times true size) is not glider-coloured */
+    double away[3] = {s.x.r[0], s.x.r[1] + 0.8 * 18.0 * f.sc->glider_scale, -f.sc->plane_h};
+    int total_away, n_away = count_patch(&f, away, 1, is_glider, &total_away);
     frame_free(&f);
     ENSURE(total == 9);
     ENSURE(n >= 5);
