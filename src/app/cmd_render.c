@@ -222,7 +222,7 @@ int cmd_render(int argc, char **argv) {
     h_min = fmin(h_min, tr.row[k][C_H]);
     clm = fmax(clm, fabs(tr.row[k][C_CLM]));
   }
-  double half = 0.5 * fmax(b[1] - b[0], b[3] - b[2]) + fmax(150.0, 0.5 * fmax(b[1] - b[0], b[3] - b[2]));
+  double half = 0.5 * fmax(b[1] - b[0], b[3] - b[2]) + fmax(300.0, 0.5 * fmax(b[1] - b[0], b[3] - b[2]));
   double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
   ro.view.region[0] = cx - half, ro.view.region[1] = cx + half;
   ro.view.region[2] = cy - half, ro.view.region[3] = cy + half;

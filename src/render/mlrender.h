@@ -143,7 +143,8 @@ typedef struct mlv_scene {
   double glider_scale;      /* the glider and ribbon drawn this many times true size */
   double view_box[4];       /* what the fixed cameras frame when opt.view_box is unset */
   double region[4];         /* field extent in use (x_min, x_max, y_min, y_max), m */
-  float *coarse;            /* (32 x 32 x 3): U, dU/dx, dU/dy at cell centres of region */
+  int coarse_n;             /* cells of the coarse grid each way (about 10 m) */
+  float *coarse;            /* (coarse_n x coarse_n x 3): U, dU/dx, dU/dy at cell centres */
   double coarse_gmax;       /* largest |grad U| there, 1/s */
   mlv_mesh mesh;
   const ml_model *model;

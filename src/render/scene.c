@@ -274,7 +274,7 @@ static void wind_at(const ml_model *m, double x, double y, double h, double *U, 
   *dUdy = -g[2][1];
 }
 
-enum { FIELD_TEX = 512, COARSE_N = 32 };
+enum { FIELD_TEX = 512 };
 
 static int field_build(mlv_scene *sc) {
   const ml_model *m = sc->model;
@@ -283,7 +283,11 @@ static int field_build(mlv_scene *sc) {
   double umax = 0;
   double *u = malloc(sizeof(double) * FIELD_TEX * FIELD_TEX);
   unsigned char *px = malloc((size_t)FIELD_TEX * FIELD_TEX * 4);
-  sc->coarse = malloc(sizeof(float) * 3 * COARSE_N * COARSE_N);
+  /* about 10 m cells (columns and arrows keep their spacing), at most 64 x 64 */
+  double side = fmax(R[1] - R[0], R[3] - R[2]);
+  sc->coarse_n = (int)fmin(64.0, fmax(8.0, round(side / 10.5)));
+  const int nc = sc->coarse_n;
+  sc->coarse = malloc(sizeof(float) * 3 * (size_t)(nc * nc));
   if (!u || !px || !sc->coarse) {
     free(u);
     free(px);
@@ -313,13 +317,13 @@ static int field_build(mlv_scene *sc) {
   sc->field.generation = 1;
   /* coarse grid for the curtain and the gradient arrows: U, dU/dx, dU/dy at cell centres */
   double gmax = 0;
-  for (int i = 0; i < COARSE_N; i++)
-    for (int j = 0; j < COARSE_N; j++) {
-      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / COARSE_N;
-      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / COARSE_N;
+  for (int i = 0; i < nc; i++)
+    for (int j = 0; j < nc; j++) {
+      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / nc;
+      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / nc;
       double U, dx, dy;
       wind_at(m, x, y, h, &U, &dx, &dy);
-      float *c = &sc->coarse[3 * (i * COARSE_N + j)];
+      float *c = &sc->coarse[3 * (i * nc + j)];
       c[0] = (float)U, c[1] = (float)dx, c[2] = (float)dy;
       gmax = fmax(gmax, hypot(dx, dy));
     }
@@ -353,7 +357,7 @@ mlv_scene *mlv_scene_new(const ml_model *m, const mlv_options *opt, ml_error *er
   if (opt->region[1] > opt->region[0] && opt->region[3] > opt->region[2]) {
     memcpy(sc->region, opt->region, sizeof sc->region);
   } else {
-    double R = fmin(fmax(0.8 * reach, 150.0), 2000.0);
+    double R = fmin(fmax(reach, 300.0), 2000.0);
     double psi = in->psi_deg * M_PI / 180;
     double cx = in->x_m + 0.35 * reach * cos(psi), cy = in->y_m + 0.35 * reach * sin(psi);
     sc->region[0] = cx - R, sc->region[1] = cx + R;
@@ -595,18 +599,19 @@ static void gradient_arrows(mlv_scene *sc) {
   if (sc->coarse_gmax < 1e-4) return;
   const double *R = sc->region;
   const double z = -sc->plane_h - 0.1;
-  const double cell = fmin(R[1] - R[0], R[3] - R[2]) / COARSE_N;
+  const int nc = sc->coarse_n;
+  const double cell = fmin(R[1] - R[0], R[3] - R[2]) / nc;
   static const float col[3] = {1.0f, 0.97f, 0.85f};
   mlv_batch *b = begin(sc, MLV_LINES);
   b->blend = 1;
   b->line_width = 1.4f;
-  for (int i = 0; i < COARSE_N; i++)
-    for (int j = 0; j < COARSE_N; j++) {
-      const float *c = &sc->coarse[3 * (i * COARSE_N + j)];
+  for (int i = 0; i < nc; i++)
+    for (int j = 0; j < nc; j++) {
+      const float *c = &sc->coarse[3 * (i * nc + j)];
       double g = hypot(c[1], c[2]);
       if (g < 0.08 * sc->coarse_gmax) continue;
-      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / COARSE_N;
-      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / COARSE_N;
+      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / nc;
+      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / nc;
       double len = 0.85 * cell * g / sc->coarse_gmax;
       double ux = c[1] / g, uy = c[2] / g;
       double t0[3] = {x - 0.5 * len * ux, y - 0.5 * len * uy, z};
@@ -629,17 +634,18 @@ static void columns(mlv_scene *sc, double h_top) {
   const double *R = sc->region;
   const double umax = sc->field_umax;
   const double z0 = -sc->plane_h, z1 = -h_top;
-  const double cell = fmin(R[1] - R[0], R[3] - R[2]) / COARSE_N;
+  const int nc = sc->coarse_n;
+  const double cell = fmin(R[1] - R[0], R[3] - R[2]) / nc;
   const double half_w = 0.16 * cell;
   mlv_batch *b = begin(sc, MLV_TRIANGLES);
   b->blend = 1;
   static const float base[3] = {1.0f, 0.62f, 0.22f}, top[3] = {1.0f, 0.90f, 0.70f};
-  for (int i = 0; i < COARSE_N; i += 2)
-    for (int j = 1; j < COARSE_N; j += 2) {
-      float u = sc->coarse[3 * (i * COARSE_N + j)];
+  for (int i = 0; i < nc; i += 2)
+    for (int j = 1; j < nc; j += 2) {
+      float u = sc->coarse[3 * (i * nc + j)];
       if (u < 0.12 * umax) continue;
-      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / COARSE_N;
-      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / COARSE_N;
+      double x = R[0] + (R[1] - R[0]) * (i + 0.5) / nc;
+      double y = R[2] + (R[3] - R[2]) * (j + 0.5) / nc;
       double vx = x - sc->eye[0], vy = y - sc->eye[1], dist = hypot(vx, vy);
       /* near the eye a column would fill the frame: fade out from 40 m, drop within 12 m */
       if (dist < 12) continue;
