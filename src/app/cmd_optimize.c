@@ -227,7 +227,7 @@ static int write_plots(const char *dir, run *runs, const ml_model *m,
         z[i * NG + j] = -w[2];
       }
     field = (mlp_field){z, NG, NG, xmin, xmax, ymin, ymax, 0, 0, 0, MLP_PAL_SEQUENTIAL,
-                        "updraft U [m/s]"};
+                        "U [m/s]"};
     panels[NP - 1].field = &field;
   }
   panels[NP - 1].x_fixed = panels[NP - 1].y_fixed = 1;

@@ -178,7 +178,7 @@ static void draw_field(const mlp_field *f, PLFLT vp_right_ndc) {
 
   /* colour bar to the right of the viewport */
   PLFLT cb_w, cb_h;
-  PLINT label_opts[1] = {PL_COLORBAR_LABEL_RIGHT};
+  PLINT label_opts[1] = {PL_COLORBAR_LABEL_TOP}; /* above: beside it the tick labels collide */
   const char *labels[1] = {f->label ? f->label : ""};
   const char *axis_opts[1] = {"bcvtm"};
   PLFLT ticks[1] = {0.0};
@@ -248,10 +248,16 @@ static void draw_legend(const mlp_panel *p) {
 
 static void draw_panel(const mlp_panel *p, PLFLT cx0, PLFLT cx1, PLFLT cy0, PLFLT cy1,
                        int width_px, int height_px) {
-  /* margins in pixels: room for tick labels and axis labels left and below, the title above,
+  /* margins in character heights (the text's size grows with the page): room for tick
+   * labels and the axis label left (at 4.6) and below (at 2.8), the title above (at 1.2),
    * and the colour bar to the right when there is a field */
-  PLFLT vx0 = cx0 + 88.0 / width_px, vx1 = cx1 - (p->field ? 120.0 : 28.0) / width_px;
-  PLFLT vy0 = cy0 + 62.0 / height_px, vy1 = cy1 - 40.0 / height_px;
+  PLFLT def_mm, ht_mm, sx0, sx1, sy0, sy1;
+  plgchr(&def_mm, &ht_mm);
+  plgspa(&sx0, &sx1, &sy0, &sy1);
+  double cw = ht_mm / (sx1 - sx0), ch = ht_mm / (sy1 - sy0);
+  double right = p->field ? fmax(90.0 / width_px, 6.5 * cw) : fmax(28.0 / width_px, 2.0 * cw);
+  PLFLT vx0 = cx0 + fmax(88.0 / width_px, 6.4 * cw), vx1 = cx1 - right;
+  PLFLT vy0 = cy0 + fmax(62.0 / height_px, 4.4 * ch), vy1 = cy1 - fmax(40.0 / height_px, 2.8 * ch);
 
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
   for (int k = 0; k < p->n_curves; k++) {
