@@ -142,6 +142,7 @@ typedef struct mlv_scene {
   double clm_range;         /* colour scale in use */
   double glider_scale;      /* the glider and ribbon drawn this many times true size */
   double view_box[4];       /* what the fixed cameras frame when opt.view_box is unset */
+  double detail_box[4];     /* where columns and arrows are drawn (set by the camera) */
   double region[4];         /* field extent in use (x_min, x_max, y_min, y_max), m */
   int coarse_n;             /* cells of the coarse grid each way (about 10 m) */
   float *coarse;            /* (coarse_n x coarse_n x 3): U, dU/dx, dU/dy at cell centres */

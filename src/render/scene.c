@@ -432,11 +432,17 @@ static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
     sc->znear = 0.5, sc->zfar = 6000;
     look_at(eye, target, up, sc->view);
     perspective(50 * M_PI / 180, aspect, sc->znear, sc->zfar, sc->proj);
+    /* columns and arrows within 250 m: beyond, they are clutter in the haze */
+    sc->detail_box[0] = r[0] - 250, sc->detail_box[1] = r[0] + 250;
+    sc->detail_box[2] = r[1] - 250, sc->detail_box[3] = r[1] + 250;
   } else {
     double b[4], h_top;
     frame_box(sc, s, tr, b, &h_top);
     double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
     double hx = 0.5 * (b[1] - b[0]), hy = 0.5 * (b[3] - b[2]);
+    double m = 0.6 * fmax(hx, hy); /* columns and arrows: what is framed, and a margin */
+    sc->detail_box[0] = b[0] - m, sc->detail_box[1] = b[1] + m;
+    sc->detail_box[2] = b[2] - m, sc->detail_box[3] = b[3] + m;
     if (sc->opt.camera == MLV_CAMERA_TOP) {
       /* straight down, north up, east right; orthographic so that the map is to scale */
       double half_h = fmax(hx, hy / aspect) * 1.04;
@@ -612,6 +618,9 @@ static void gradient_arrows(mlv_scene *sc) {
       if (g < 0.08 * sc->coarse_gmax) continue;
       double x = R[0] + (R[1] - R[0]) * (i + 0.5) / nc;
       double y = R[2] + (R[3] - R[2]) * (j + 0.5) / nc;
+      if (x < sc->detail_box[0] || x > sc->detail_box[1] || y < sc->detail_box[2] ||
+          y > sc->detail_box[3])
+        continue;
       double len = 0.85 * cell * g / sc->coarse_gmax;
       double ux = c[1] / g, uy = c[2] / g;
       double t0[3] = {x - 0.5 * len * ux, y - 0.5 * len * uy, z};
@@ -646,6 +655,9 @@ static void columns(mlv_scene *sc, double h_top) {
       if (u < 0.12 * umax) continue;
       double x = R[0] + (R[1] - R[0]) * (i + 0.5) / nc;
       double y = R[2] + (R[3] - R[2]) * (j + 0.5) / nc;
+      if (x < sc->detail_box[0] || x > sc->detail_box[1] || y < sc->detail_box[2] ||
+          y > sc->detail_box[3])
+        continue;
       double vx = x - sc->eye[0], vy = y - sc->eye[1], dist = hypot(vx, vy);
       /* near the eye a column would fill the frame: fade out from 40 m, drop within 12 m */
       if (dist < 12) continue;
