@@ -11,13 +11,14 @@ size=${3:-80x24}
 w=${size%x*}
 h=${size#*x}
 sock="mltui-bench-$$"
-trap 'tmux -L "$sock" kill-server 2>/dev/null' EXIT
 tmux -L "$sock" -f /dev/null new-session -d -x "$w" -y "$h" "env TERM=xterm-256color bash --norc --noprofile"
-tmux -L "$sock" send-keys "'$bin' fly gust-practice; exit" Enter
-shell=$(tmux -L "$sock" display-message -p '#{pane_pid}')
+pidfile=$(mktemp)
+trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "$pidfile"' EXIT
+# sh writes its PID, then becomes the flight (exec keeps the PID)
+tmux -L "$sock" send-keys "sh -c 'echo \$\$ > \"\$1\"; exec \"\$0\" fly gust-practice' '$bin' '$pidfile'; exit" Enter
 pid=""
 for _ in $(seq 100); do
-  pid=$(pgrep -P "$shell" | head -1)
+  pid=$(cat "$pidfile")
   [ -n "$pid" ] && tmux -L "$sock" capture-pane -p | grep -q ATTITUDE && break
   sleep 0.1
 done

@@ -12,6 +12,7 @@ set -u
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 case_name=$2
 sock="mltui-$case_name-$$"
+pidfile=$(mktemp)
 fail() {
   echo "FAIL $case_name: $*" >&2
   echo "--- pane:" >&2
@@ -19,7 +20,7 @@ fail() {
   tmux -L "$sock" kill-server 2>/dev/null
   exit 1
 }
-trap 'tmux -L "$sock" kill-server 2>/dev/null' EXIT
+trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "$pidfile"' EXIT
 pane() { tmux -L "$sock" capture-pane -p 2>/dev/null; }
 # wait_for PATTERN [SECONDS]: poll the pane until grep -E finds PATTERN
 wait_for() {
@@ -43,7 +44,8 @@ field() { pane | grep -oE -- "$1 +[-+]?[0-9.]+" | head -1 | grep -oE -- "[-+]?[0
 start() { # start W H: a shell in a WxH terminal running the flight, then its exit status
   tmux -L "$sock" -f /dev/null new-session -d -x "$1" -y "$2" "env PS1='$ ' TERM=xterm-256color bash --norc --noprofile" \
     || fail "tmux did not start"
-  tmux -L "$sock" send-keys "'$bin' fly gust-practice; echo EXIT=\$?" Enter
+  # sh writes its PID, then becomes the flight (exec keeps the PID): no pgrep needed
+  tmux -L "$sock" send-keys "sh -c 'echo \$\$ > \"\$1\"; exec \"\$0\" fly gust-practice' '$bin' '$pidfile'; echo EXIT=\$?" Enter
 }
 tty_sane() { # the shell's terminal is back in cooked mode: icanon, echo, icrnl all on
   tmux -L "$sock" send-keys "stty -a | tr ' ;' '\n\n' | grep -cx -e icanon -e echo -e icrnl | sed 's/^/TTY=/'" Enter
@@ -119,9 +121,8 @@ too_small)
 sigterm)
   start 100 30
   wait_for "ATTITUDE" || fail "no instruments"
-  shell=$(tmux -L "$sock" display-message -p '#{pane_pid}')
-  pid=$(pgrep -P "$shell" | head -1)
-  [ -n "$pid" ] || fail "no flight process under the shell $shell"
+  pid=$(cat "$pidfile")
+  [ -n "$pid" ] || fail "no PID of the flight"
   kill -TERM "$pid"
   wait_for "^EXIT=143" || fail "SIGTERM did not end the flight with status 143"
   tty_sane
