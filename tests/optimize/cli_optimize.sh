@@ -4,16 +4,7 @@
 set -u
 bin="$1"
 case_name="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-run() {
-  "$@" >"$work/out" 2>"$work/err"
-  rc=$?
-  out=$(cat "$work/out")
-  err=$(cat "$work/err")
-}
-expect_rc() { [ "$rc" -eq "$1" ] || fail "expected exit $1, got $rc: $err"; }
+. "$(dirname "$0")/../lib.sh"
 
 # the last row of a trajectory CSV, columns t_s..r_dps and ht_m, compared to 1e-9 (relative
 # to max(1, |value|))

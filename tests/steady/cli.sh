@@ -4,19 +4,7 @@
 set -u
 bin="$1"
 case_name="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-
-# run CMD...: sets $rc, $out, $err
-run() {
-  "$@" >"$work/out" 2>"$work/err"
-  rc=$?
-  out=$(cat "$work/out")
-  err=$(cat "$work/err")
-}
-expect_rc() { [ "$rc" -eq "$1" ] || fail "expected exit $1, got $rc: $err"; }
-expect_err() { grep -qE -- "$1" "$work/err" || fail "stderr does not match /$1/: $err"; }
+. "$(dirname "$0")/../lib.sh"
 # a PNG of the given width: signature and IHDR
 expect_png() {
   [ -s "$1" ] || fail "no plot at $1"
