@@ -1,6 +1,7 @@
 /* draw.c: GL drawing of an abstract scene (mlr_): legacy fixed-function GL, as OSMesa's
  * llvmpipe gives it. The scene says what to draw; this file only says how. */
 #include <stddef.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -24,16 +25,45 @@ static void first_use(mlr_context *c) {
   gl->glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
 }
 
-static GLuint upload(const mlr_gl *gl, GLuint tex, const mlv_image *img, GLint filter) {
+/* Upload an image as a texture; mipmapped (levels averaged here, 2x2 boxes) when asked:
+ * the field seen at a grazing angle samples far fewer texels that way, which is what
+ * llvmpipe spends its time on. */
+static GLuint upload(const mlr_gl *gl, GLuint tex, const mlv_image *img, GLint filter,
+                     int mipmap) {
   if (!tex) gl->glGenTextures(1, &tex);
   gl->glBindTexture(GL_TEXTURE_2D, tex);
-  gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                      mipmap ? GL_LINEAR_MIPMAP_NEAREST : filter);
   gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
   gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   gl->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   GLenum fmt = img->channels == 1 ? GL_ALPHA : GL_RGBA;
   gl->glTexImage2D(GL_TEXTURE_2D, 0, (GLint)fmt, img->w, img->h, 0, fmt, GL_UNSIGNED_BYTE,
                    img->pixels);
+  if (!mipmap) return tex;
+  int w = img->w, h = img->h, ch = img->channels, level = 0;
+  const unsigned char *src = img->pixels;
+  unsigned char *prev = NULL;
+  while (w > 1 || h > 1) {
+    int nw = w > 1 ? w / 2 : 1, nh = h > 1 ? h / 2 : 1;
+    unsigned char *dst = malloc((size_t)nw * (size_t)nh * (size_t)ch);
+    if (!dst) break; /* fewer levels: GL then treats the texture as incomplete; rare */
+    for (int y = 0; y < nh; y++)
+      for (int x = 0; x < nw; x++)
+        for (int k = 0; k < ch; k++) {
+          int x0 = 2 * x < w ? 2 * x : w - 1, x1 = 2 * x + 1 < w ? 2 * x + 1 : x0;
+          int y0 = 2 * y < h ? 2 * y : h - 1, y1 = 2 * y + 1 < h ? 2 * y + 1 : y0;
+          unsigned sum = src[((size_t)y0 * w + x0) * ch + k] + src[((size_t)y0 * w + x1) * ch + k] +
+                         src[((size_t)y1 * w + x0) * ch + k] + src[((size_t)y1 * w + x1) * ch + k];
+          dst[((size_t)y * nw + x) * ch + k] = (unsigned char)((sum + 2) / 4);
+        }
+    gl->glTexImage2D(GL_TEXTURE_2D, ++level, (GLint)fmt, nw, nh, 0, fmt, GL_UNSIGNED_BYTE, dst);
+    free(prev);
+    prev = dst;
+    src = dst;
+    w = nw, h = nh;
+  }
+  free(prev);
   return tex;
 }
 
@@ -49,12 +79,12 @@ ml_status mlr_render(mlr_context *c, const mlv_scene *sc, unsigned char *rgba, m
     c->bound = rgba;
   }
   if (!c->tex_font || c->font_generation != sc->font.generation) {
-    c->tex_font = upload(gl, c->tex_font, &sc->font, GL_NEAREST);
+    c->tex_font = upload(gl, c->tex_font, &sc->font, GL_NEAREST, 0);
     c->font_generation = sc->font.generation;
   }
   if (!c->tex_field || c->field_generation != sc->field.generation ||
       c->field_pixels != sc->field.pixels) {
-    c->tex_field = upload(gl, c->tex_field, &sc->field, GL_LINEAR);
+    c->tex_field = upload(gl, c->tex_field, &sc->field, GL_LINEAR, 1);
     c->field_generation = sc->field.generation;
     c->field_pixels = sc->field.pixels;
   }
