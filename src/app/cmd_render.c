@@ -104,9 +104,9 @@ static int read_csv(const char *cmd, const char *path, traj *tr) {
     char *p = line;
     for (int k = 0; k < n_fields; k++) {
       char *end;
-      errno = 0;
       vals[k] = strtod(p, &end);
-      if (end == p || errno == ERANGE || !isfinite(vals[k]) || (*end != ',' && *end != '\0') ||
+      /* ERANGE on underflow (denormals the writer may print) is fine; overflow is inf */
+      if (end == p || !isfinite(vals[k]) || (*end != ',' && *end != '\0') ||
           (*end == '\0' && k + 1 < n_fields)) {
         rc = app_usage_error(cmd, "%s:%d: field %d: expected a number (%d fields a row)", path,
                              lineno, k + 1, n_fields);

@@ -138,6 +138,10 @@ bad_input)
   run "$bin" render "$work/c2.csv"; expect_rc 2; expect_err "--frames"
   run "$bin" render "$work/missing.csv" --frames "$work/f"; expect_rc 2; expect_err "missing.csv: cannot open"
   [ -e "$work/f" ] && fail "a frames folder was made for bad input"
+  # a denormal (strtod's ERANGE on underflow), as %.10g may print one, is a number
+  sed '3s/,[^,]*$/,-8.458032985e-310/' "$work/c2.csv" >"$work/denormal.csv"
+  run "$bin" render "$work/denormal.csv" --scenario paper-case2 --frames "$work/d" --fps 1 --size 160x90
+  expect_rc 0
   ;;
 replay_frames)
   # replay --frames records the key-script flight (10 s at 5 fps: 51 frames and the
