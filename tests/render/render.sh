@@ -5,17 +5,7 @@ set -u
 bin="$1"
 pngcheck="$2"
 case_name="$3"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-
-run() {
-  "$@" >"$work/out" 2>"$work/err"
-  rc=$?
-  err=$(cat "$work/err")
-}
-expect_rc() { [ "$rc" -eq "$1" ] || fail "expected exit $1, got $rc: $err"; }
-expect_err() { grep -qE -- "$1" "$work/err" || fail "stderr does not match /$1/: $err"; }
+. "$(dirname "$0")/../lib.sh" # $work, fail, run, expect_rc, expect_err
 
 # a recorded paper-case2 flight (10 s, a row every 0.05 s)
 "$bin" sim paper-case2 --csv "$work/c2.csv" >/dev/null || fail "sim failed"
