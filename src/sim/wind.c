@@ -61,8 +61,11 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3],
     break;
   case ML_WIND_THERMAL: {
     double dx = r[0] - f->center_m[0], dy = r[1] - f->center_m[1];
-    double R2 = f->radius_m * f->radius_m;
-    double U = f->core_mps * exp(-(dx * dx + dy * dy) / R2);
+    double R2 = f->radius_m * f->radius_m, d2 = dx * dx + dy * dy;
+    /* beyond 6 radii the column is below a rounding unit of its core (exp(-36) = 2e-16):
+     * zero there, which spares the exponential on most of a flight */
+    if (d2 > 36.0 * R2) break;
+    double U = f->core_mps * exp(-d2 / R2);
     w[2] -= U;
     grad[2][0] += U * 2.0 * dx / R2; /* d(-U)/dx */
     grad[2][1] += U * 2.0 * dy / R2;
