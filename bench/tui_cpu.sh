@@ -13,7 +13,7 @@ h=${size#*x}
 sock="mltui-bench-$$"
 tmux -L "$sock" -f /dev/null new-session -d -x "$w" -y "$h" "env TERM=xterm-256color bash --norc --noprofile"
 pidfile=$(mktemp)
-trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "$pidfile"' EXIT
+trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "$pidfile" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
 # sh writes its PID, then becomes the flight (exec keeps the PID)
 tmux -L "$sock" send-keys "sh -c 'echo \$\$ > \"\$1\"; exec \"\$0\" fly gust-practice' '$bin' '$pidfile'; exit" Enter
 pid=""

@@ -20,7 +20,7 @@ fail() {
   tmux -L "$sock" kill-server 2>/dev/null
   exit 1
 }
-trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "$pidfile"' EXIT
+trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "$pidfile" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
 pane() { tmux -L "$sock" capture-pane -p 2>/dev/null; }
 # wait_for PATTERN [SECONDS]: poll the pane until grep -E finds PATTERN
 wait_for() {
