@@ -83,11 +83,22 @@ static void readout8(tui_screen *sc, int x, int y, int w, const char *label, con
   readout_w(sc, x, y, w, 8, label, value, vattr, unit);
 }
 
+/* A value that prints as zero prints without a minus sign: "-0.00" reads as sinking air. */
+static void unsign_zero(char *buf, int plus) {
+  char *minus = strchr(buf, '-');
+  if (!minus) return;
+  for (const char *p = minus + 1; *p; p++)
+    if (*p >= '1' && *p <= '9') return;
+  *minus = plus ? '+' : ' ';
+}
+
 static void fmt(char *buf, size_t n, const char *f, double v) {
-  if (isfinite(v))
+  if (isfinite(v)) {
     snprintf(buf, n, f, v);
-  else
+    unsign_zero(buf, strchr(f, '+') != NULL);
+  } else {
     snprintf(buf, n, "--");
+  }
 }
 
 /* ------------------------------------------------------------------ update: the numbers */
