@@ -49,8 +49,8 @@ static int gsl_residual(const gsl_vector *u, void *p, gsl_vector *f) {
   return GSL_SUCCESS;
 }
 
-ml_status mli_trim_glide(const ml_model *m, double V, double h, ml_glide_trim *out,
-                         ml_error *err) {
+ml_status ml_trim_glide(const ml_model *m, double V, double h, ml_glide_trim *out,
+                        ml_error *err) {
   memset(out, 0, sizeof *out);
   if (!(V > 0.0) || !isfinite(V))
     return ml_fail(err, ML_EINPUT, "glide trim: airspeed %g m/s: expected a positive speed", V);
@@ -118,11 +118,6 @@ ml_status mli_trim_glide(const ml_model *m, double V, double h, ml_glide_trim *o
   if (!(out->gamma < 0.0))
     return ml_fail(err, ML_EINPUT, "glide trim at V = %g m/s: no descending glide", V);
   return ML_OK;
-}
-
-ml_status ml_trim_glide(const ml_model *m, double V_mps, double h_m, ml_glide_trim *out,
-                        ml_error *err) {
-  return mli_trim_glide(m, V_mps, h_m, out, err);
 }
 
 void ml_model_defaults(ml_model *m) {
@@ -200,7 +195,7 @@ ml_status ml_model_finish(ml_model *m, ml_error *err) {
   for (int i = 0; i < n; i++) {
     ml_glide_trim g;
     double V = m->polar_V0 + i * m->polar_dV;
-    if (mli_trim_glide(m, V, 0.0, &g, NULL) == ML_OK)
+    if (ml_trim_glide(m, V, 0.0, &g, NULL) == ML_OK)
       m->polar_sink_ratio[i] = -sin(g.gamma);
     else
       m->polar_sink_ratio[i] = NAN;

@@ -345,7 +345,7 @@ ml_status ml_state_init(const ml_model *m, ml_state *s, ml_error *err) {
   const double d2r = M_PI / 180.0;
   if (in->trim_glide) {
     ml_glide_trim g;
-    ml_status st = mli_trim_glide(m, in->V_mps, in->h_m, &g, err);
+    ml_status st = ml_trim_glide(m, in->V_mps, in->h_m, &g, err);
     if (st != ML_OK) {
       char msg[sizeof err->msg];
       snprintf(msg, sizeof msg, "%s", err ? err->msg : "");

@@ -244,7 +244,7 @@ ml_status ml_trim_steady(const ml_model *m, double V, double h, double beta, dou
   if (!(worst <= TRIM_TOL)) {
     /* walk from the calm wings-level glide to the target conditions in n steps */
     ml_glide_trim g0;
-    if (mli_trim_glide(open, V, h, &g0, NULL) == ML_OK || isfinite(g0.alpha)) {
+    if (ml_trim_glide(open, V, h, &g0, NULL) == ML_OK || isfinite(g0.alpha)) {
       for (int n = 1; n <= 64 && !(worst <= TRIM_TOL); n *= 4) {
         double w[TRIM_N] = {g0.alpha, g0.theta, 0.0, g0.de, 0.0, 0.0};
         double wk = 0.0;
