@@ -10,12 +10,7 @@
 #include <time.h>
 
 #include "microlift.h"
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "bench_clock.h"
 
 static int bench_case(const char *name) {
   ml_model *m[2] = {malloc(sizeof(ml_model)), malloc(sizeof(ml_model))};

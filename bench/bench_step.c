@@ -8,12 +8,7 @@
 #include <time.h>
 
 #include "microlift.h"
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "bench_clock.h"
 
 /* Run for sim_s simulated seconds, restarting the flight on ground contact; returns wall s. */
 static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out) {

@@ -7,12 +7,7 @@
 #include <time.h>
 
 #include "tui.h"
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "bench_clock.h"
 
 int main(void) {
   tui_flight *f = calloc(1, sizeof *f);

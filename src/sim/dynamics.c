@@ -73,8 +73,13 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) L[i][j] *= inv_qn;
 
-  double w[3] = {0, 0, 0}, grad[3][3] = {{0}};
-  if (winds) mli_wind(m, x->r, w, grad);
+  double w[3], grad[3][3];
+  if (winds) {
+    mli_wind(m, x->r, w, grad); /* sets both */
+  } else {
+    memset(w, 0, sizeof w);
+    memset(grad, 0, sizeof grad);
+  }
 
   const double *v = x->v, *om = x->omega;
   double Lw[3], v_r[3];

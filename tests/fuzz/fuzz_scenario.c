@@ -4,15 +4,14 @@
 #include <string.h>
 
 #include "microlift.h"
+#include "fuzz_text.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static ml_model m;
-  char *text = malloc(size + 1);
+  char *text = fuzz_text(data, size);
   if (!text) return 0;
-  memcpy(text, data, size);
-  text[size] = '\0';
   ml_error err;
   const char *sets[] = {"scenario.duration_s=1"};
   if (ml_model_parse(&m, text, "fuzz.ini", sets, 1, &err) == ML_OK) {

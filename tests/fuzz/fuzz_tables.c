@@ -4,14 +4,13 @@
 #include <string.h>
 
 #include "microlift.h"
+#include "fuzz_text.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  char *text = malloc(size + 1);
+  char *text = fuzz_text(data, size);
   if (!text) return 0;
-  memcpy(text, data, size);
-  text[size] = '\0';
   ml_error err;
   ml_control_table tab;
   if (ml_control_table_parse(&tab, text, "fuzz.csv", &err) == ML_OK) {

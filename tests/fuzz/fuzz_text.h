@@ -1,0 +1,16 @@
+/* fuzz_text.h: a fuzz input as a NUL-terminated string (the parsers take text). */
+#ifndef MICROLIFT_FUZZ_TEXT_H
+#define MICROLIFT_FUZZ_TEXT_H
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* malloc'd copy of data with a terminating NUL, or NULL */
+static inline char *fuzz_text(const uint8_t *data, size_t size) {
+  char *text = malloc(size + 1);
+  if (!text) return NULL;
+  memcpy(text, data, size);
+  text[size] = '\0';
+  return text;
+}
+#endif
