@@ -5,7 +5,7 @@
 # OSMesa's too) from /proc/PID/stat, and prints the share of one core. VIEW: off (default),
 # panel or full: the out-the-window view switched on (key v) in symbols mode, 256 colours,
 # UTF-8 block symbols, the chase camera. Targets: <= 2 % without the view; with it (full)
-# <= 15 % at 120x40 and <= 25 % at 200x60.
+# <= 15 % at 120x40 and <= 25 % at 200x60 (measured: 5 to 7 % and 8 to 9 %).
 #   bash bench/tui_cpu.sh build/src/app/microlift 20 80x24
 #   bash bench/tui_cpu.sh build/src/app/microlift 20 120x40 full
 set -u

@@ -492,7 +492,8 @@ typedef struct tui_otw_cell {
 } tui_otw_cell;
 
 /* The view's renderer (view.c): the off-screen scene drawn into an RGBA buffer (OSMesa,
- * loaded when first asked for) and turned into cells or terminal graphics by libchafa. */
+ * loaded when first asked for) and turned into half-block cells, or into terminal graphics
+ * by libchafa. */
 typedef struct tui_otw tui_otw;
 /* colours: 8, 16, 256 or 1 << 24 (truecolor), as the terminal gives them; utf8: block
  * symbols may be used; output: symbols, sixel or kitty (auto resolved by the caller). */
@@ -509,6 +510,10 @@ const tui_otw_cell *tui_otw_cells(const tui_otw *o);
 const char *tui_otw_graphics(const tui_otw *o, size_t *len);
 /* The output in use after tui_otw_new (auto resolved). */
 tui_view_output tui_otw_output(const tui_otw *o);
+/* Symbols through libchafa's symbol fitter (on) rather than view.c's half blocks (off, the
+ * default): the same picture at many times the cost, for the test that compares the two
+ * and for bench_view. */
+void tui_otw_fit_with_chafa(tui_otw *o, int on);
 
 /* ------------------------------------------------------------------ terminal and loop */
 

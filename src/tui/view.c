@@ -6,7 +6,13 @@
  *
  * Cost: the frame is drawn at 1 x 2 pixels a cell (square pixels on 1:2 cells, one for each
  * half block) for symbols, without the scene's text overlay, and not at all while the state
- * has not moved (paused). libchafa's symbol fitting is most of the cost (bench_view). */
+ * has not moved (paused). At two pixels a cell the best block symbol is known without a
+ * search: the upper half block in the top pixel's colour over the bottom's (a space when the
+ * two are one colour), so symbols are made here (half_blocks) rather than by libchafa's
+ * symbol fitter, which scales every cell to 8 x 8 pixels and tries symbols on it: the same
+ * picture at about 1/30 of the CPU (bench_view prints both; test_view compares them).
+ * libchafa stays for what only it does: the terminal's graphics protocols (sixel, kitty)
+ * and its terminal database. */
 #include <chafa.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,6 +45,7 @@ struct tui_otw {
   ChafaTermInfo *term;
   int cols, rows_n, cell_w, cell_h;
   tui_otw_cell *cells;
+  int chafa_symbols; /* symbols through libchafa's fitter (tui_otw_fit_with_chafa) */
   GString *gfx;
   unsigned char *lut; /* RGB (5 bits each) -> 256-colour palette index */
 };
@@ -164,10 +171,10 @@ void tui_otw_follow(tui_otw *o, const tui_flight *f) {
   mlv_track_add(&o->track, &f->s, &f->d);
 }
 
-/* the chafa canvas for cols x rows in the output and colours in use */
-static int canvas_for(tui_otw *o, int cols, int rows, int cell_w, int cell_h) {
-  if (o->canvas && o->cols == cols && o->rows_n == rows && o->cell_w == cell_w &&
-      o->cell_h == cell_h)
+/* the cells for cols x rows, and the chafa canvas for them when chafa is used */
+static int canvas_for(tui_otw *o, int cols, int rows, int cell_w, int cell_h, int chafa) {
+  if (o->cells && o->cols == cols && o->rows_n == rows && o->cell_w == cell_w &&
+      o->cell_h == cell_h && (o->canvas || !chafa))
     return 0;
   if (o->canvas) chafa_canvas_unref(o->canvas);
   if (o->config) chafa_canvas_config_unref(o->config);
@@ -184,12 +191,58 @@ static int canvas_for(tui_otw *o, int cols, int rows, int cell_w, int cell_h) {
   chafa_canvas_config_set_dither_mode(c, CHAFA_DITHER_MODE_NONE);
   chafa_canvas_config_set_work_factor(c, 0.2f); /* a few symbols tried a cell: cheap, good */
   chafa_canvas_config_set_preprocessing_enabled(c, FALSE);
-  o->canvas = chafa_canvas_new(c);
+  o->canvas = chafa ? chafa_canvas_new(c) : NULL;
   tui_otw_cell *q = realloc(o->cells, sizeof *q * (size_t)(cols * rows));
-  if (!o->canvas || !q) return -1;
+  if ((chafa && !o->canvas) || !q) return -1;
   o->cells = q;
   o->cols = cols, o->rows_n = rows, o->cell_w = cell_w, o->cell_h = cell_h;
   return 0;
+}
+
+void tui_otw_fit_with_chafa(tui_otw *o, int on) {
+  o->chafa_symbols = on;
+  o->have_drawn = 0;
+}
+
+/* the cells of a cols x 2 rows picture (GL's rows: the bottom row first), a cell two pixels
+ * one above the other: the upper half block in the top pixel's colour on the bottom pixel's,
+ * a space when they are one colour in the terminal's palette; without UTF-8, a space in the
+ * mean of the two */
+static void half_blocks(tui_otw *o, const unsigned char *rgba, int cols, int rows) {
+  size_t stride = (size_t)cols * 4;
+  int ph = 2 * rows;
+  for (int y = 0; y < rows; y++) {
+    const unsigned char *top = rgba + (size_t)(ph - 1 - 2 * y) * stride;
+    const unsigned char *bot = rgba + (size_t)(ph - 2 - 2 * y) * stride;
+    for (int x = 0; x < cols; x++, top += 4, bot += 4) {
+      tui_otw_cell *c = &o->cells[y * cols + x];
+      int a = (top[0] << 16) | (top[1] << 8) | top[2];
+      int b = (bot[0] << 16) | (bot[1] << 8) | bot[2];
+      if (!o->utf8) {
+        int m = (((top[0] + bot[0] + 1) / 2) << 16) | (((top[1] + bot[1] + 1) / 2) << 8) |
+                ((top[2] + bot[2] + 1) / 2);
+        c->ch = ' ', c->fg = c->bg = palette(o, m);
+        continue;
+      }
+      c->fg = palette(o, a), c->bg = palette(o, b);
+      c->ch = c->fg == c->bg ? ' ' : 0x2580; /* U+2580 UPPER HALF BLOCK */
+    }
+  }
+}
+
+/* the cells through libchafa's symbol fitter: the picture is in o->rows (top row first) */
+static void chafa_cells(tui_otw *o, int cols, int rows) {
+  for (int y = 0; y < rows; y++)
+    for (int x = 0; x < cols; x++) {
+      tui_otw_cell *c = &o->cells[y * cols + x];
+      gint fg, bg;
+      c->ch = chafa_canvas_get_char_at(o->canvas, x, y);
+      chafa_canvas_get_colors_at(o->canvas, x, y, &fg, &bg);
+      if (bg < 0) bg = fg < 0 ? 0 : fg;
+      if (fg < 0) fg = bg;
+      c->fg = palette(o, fg), c->bg = palette(o, bg);
+      if (c->fg == c->bg) c->ch = ' '; /* one colour: a blank sends less, looks the same */
+    }
 }
 
 ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, int cell_w,
@@ -246,30 +299,24 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
   if (mlv_scene_build(sc, &f->s, &f->d, &o->track) != 0)
     return ml_fail(err, ML_ERUNTIME, "view: out of memory");
   if (mlr_render(o->ctx, sc, o->rgba, err) != ML_OK) return ML_ERUNTIME;
-  /* chafa takes the top row first */
-  size_t stride = (size_t)pw * 4;
-  for (int y = 0; y < ph; y++)
-    memcpy(o->rows + (size_t)y * stride, o->rgba + (size_t)(ph - 1 - y) * stride, stride);
-  if (canvas_for(o, cols, rows, cell_w, cell_h) != 0)
+  if (canvas_for(o, cols, rows, cell_w, cell_h, graphics || o->chafa_symbols) != 0)
     return ml_fail(err, ML_ERUNTIME, "view: out of memory");
-  chafa_canvas_draw_all_pixels(o->canvas, CHAFA_PIXEL_RGBA8_UNASSOCIATED, o->rows, pw, ph,
-                               (gint)stride);
-  if (graphics) {
-    GString *g = chafa_canvas_print(o->canvas, o->term);
-    g_string_assign(o->gfx, g->str);
-    g_string_free(g, TRUE);
+  if (!graphics && !o->chafa_symbols) {
+    half_blocks(o, o->rgba, cols, rows);
   } else {
-    for (int y = 0; y < rows; y++)
-      for (int x = 0; x < cols; x++) {
-        tui_otw_cell *c = &o->cells[y * cols + x];
-        gint fg, bg;
-        c->ch = chafa_canvas_get_char_at(o->canvas, x, y);
-        chafa_canvas_get_colors_at(o->canvas, x, y, &fg, &bg);
-        if (bg < 0) bg = fg < 0 ? 0 : fg;
-        if (fg < 0) fg = bg;
-        c->fg = palette(o, fg), c->bg = palette(o, bg);
-        if (c->fg == c->bg) c->ch = ' '; /* one colour: a blank sends less, looks the same */
-      }
+    /* chafa takes the top row first */
+    size_t stride = (size_t)pw * 4;
+    for (int y = 0; y < ph; y++)
+      memcpy(o->rows + (size_t)y * stride, o->rgba + (size_t)(ph - 1 - y) * stride, stride);
+    chafa_canvas_draw_all_pixels(o->canvas, CHAFA_PIXEL_RGBA8_UNASSOCIATED, o->rows, pw, ph,
+                                 (gint)stride);
+    if (graphics) {
+      GString *g = chafa_canvas_print(o->canvas, o->term);
+      g_string_assign(o->gfx, g->str);
+      g_string_free(g, TRUE);
+    } else {
+      chafa_cells(o, cols, rows);
+    }
   }
   o->have_drawn = 1;
   o->drawn_t = f->s.t;

@@ -126,3 +126,68 @@ TEST(graphics_output_is_one_image_in_its_protocol) {
   tui_flight_close(f);
   free(f);
 }
+
+/* the two colours of a cell, top and bottom, from its symbol; 0 for a symbol that is not a
+ * space or a half or full block */
+static int cell_halves(const tui_otw_cell *c, int32_t *top, int32_t *bottom) {
+  switch (c->ch) {
+  case ' ':
+    *top = *bottom = c->bg;
+    return 1;
+  case 0x2580:
+    *top = c->fg, *bottom = c->bg;
+    return 1; /* upper half block */
+  case 0x2584:
+    *top = c->bg, *bottom = c->fg;
+    return 1; /* lower half block */
+  case 0x2588:
+    *top = *bottom = c->fg;
+    return 1; /* full block */
+  default:
+    return 0;
+  }
+}
+
+/* If this fails, the view's own half blocks are not the picture libchafa's symbol fitter
+ * makes of the same frame (the fitter was the first way the view made its cells, and is the
+ * independent computation here): at two pixels a cell both must give every cell the top
+ * pixel's colour above the bottom pixel's. Cells are compared by those two colours, since
+ * the fitter may say the same thing with the lower half block and the colours swapped. With
+ * dithering and preprocessing off, the fitter's 8 x 8 scaling of a 1 x 2 cell only repeats
+ * pixels, so the two must agree exactly, cell for cell. */
+TEST(half_blocks_are_the_picture_libchafa_fits) {
+  tui_flight *f = calloc(1, sizeof *f);
+  ml_error err;
+  ENSURE(f && tui_flight_open(f, "gust-practice", NULL, 0, &err) == ML_OK);
+  f->view = TUI_VIEW_FULL;
+  for (int cam = 0; cam < 2; cam++) {
+    f->view_camera = cam;
+    const int cols = 100, rows = 34, n = cols * rows;
+    tui_otw *a = tui_otw_new(1 << 24, 1, TUI_OUT_SYMBOLS),
+            *b = tui_otw_new(1 << 24, 1, TUI_OUT_SYMBOLS);
+    ENSURE(a && b);
+    tui_otw_fit_with_chafa(b, 1);
+    ENSURE(view_of(f, a, 10, cols, rows) == 0);
+    f->s.t -= 0.5; /* the same moment for both */
+    ENSURE(view_of(f, b, 10, cols, rows) == 0);
+    const tui_otw_cell *ca = tui_otw_cells(a), *cb = tui_otw_cells(b);
+    ENSURE(ca && cb);
+    int same = 0, two = 0;
+    for (int i = 0; i < n; i++) {
+      int32_t at, ab, bt, bb;
+      ENSURE(cell_halves(&ca[i], &at, &ab)); /* the view's own: spaces and upper halves */
+      ENSURE(ca[i].ch == ' ' || ca[i].ch == 0x2580);
+      two += ca[i].ch != ' ';
+      if (!cell_halves(&cb[i], &bt, &bb)) continue;
+      same += at == bt && ab == bb;
+    }
+    fprintf(stderr, "%s: %d of %d cells the same colours; %d cells of two colours\n",
+            cam ? "chase" : "cockpit", same, n, two);
+    ENSURE(same == n);
+    ENSURE(two > cols / 2); /* the frame has edges inside cells (the horizon at least) */
+    tui_otw_free(a);
+    tui_otw_free(b);
+  }
+  tui_flight_close(f);
+  free(f);
+}
