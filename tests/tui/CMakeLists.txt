@@ -28,12 +28,13 @@ if(TMUX_EXECUTABLE)
     set_tests_properties(tui.tmux.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          LABELS nosanitize TIMEOUT 300)
   endforeach()
-  # the out-the-window view in the terminal (test_view checks its cells under ASan)
+  # the out-the-window view in the terminal, in the sanitized build too: view.sh collects
+  # the sanitizers' reports from files (the pane closes with the program) and fails on any
   foreach(case level bank modes resize no_osmesa)
     add_test(NAME tui.view.${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view.sh $<TARGET_FILE:microlift> ${case})
     set_tests_properties(tui.view.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         LABELS nosanitize TIMEOUT 300)
+                         TIMEOUT 300)
   endforeach()
   # the lessons in a real terminal: a scripted pilot passes every one (about 150 s of wall
   # time, the lessons' own), hands-off fails every one (at x8); test_lessons flies the same

@@ -1,6 +1,6 @@
 #!/bin/bash
 # view.sh BIN CASE: the out-the-window view (key v) in a real terminal (tmux, so symbols
-# mode), read back with capture-pane -e and the cells' background colours classified as sky
+# mode; the plain and the sanitized build), read back with capture-pane -e and the cells' background colours classified as sky
 # (blue above red) or ground. Each case has its own tmux server, killed at the end; every wait
 # polls with a generous timeout (loaded machines).
 #   level      level flight: sky cells above ground cells, the horizon level
@@ -13,18 +13,25 @@ set -u
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 case_name=$2
 sock="mlview-$case_name-$$"
-trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
-. "$(dirname "$0")/tmux_lib.sh"
+san=$(mktemp -d)
+trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -rf "$san" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/tmux_lib.sh"
 # (the HUD's "ML vario" follows its vario's m/s: "m/s +ML vario" is the HUD, not the
 # microlift panel's line of the same name)
 # TERM=tmux-256color (no back-colour erase): curses writes the view's coloured blanks as
 # cells rather than erasing runs of them, so that capture-pane -N reads their colours back
+# A sanitized binary (the ASan build's tests) writes its reports to files in $san rather than
+# to the pane, which closes with the program; the end of every case looks for them. The leak
+# checker is told of the libraries that keep their allocations to the end by design (ncurses,
+# OSMesa: tests/tui/lsan.supp). An unsanitized binary ignores these variables.
 start() { # start W H [ENV...]: the flight in a WxH terminal (256 colours, UTF-8)
   local w=$1 h=$2
   shift 2
+  local sanenv="ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}:log_path=$san/asan UBSAN_OPTIONS=print_stacktrace=1:log_path=$san/ubsan LSAN_OPTIONS=suppressions=$here/lsan.supp:print_suppressions=0"
   tmux -L "$sock" -f /dev/null new-session -d -x "$w" -y "$h" \
-    "env TERM=tmux-256color LANG=C.UTF-8 $* '$bin' fly gust-practice" || fail "tmux did not start"
-  wait_for "ATTITUDE" || fail "no instruments"
+    "env TERM=tmux-256color LANG=C.UTF-8 $sanenv $* '$bin' fly gust-practice" || fail "tmux did not start"
+  wait_for "ATTITUDE" 60 || fail "no instruments"
 }
 # cells X0 Y0 W H: the view's cells as rows of S (sky), G (ground) or . (neither), from the
 # 256-colour backgrounds tmux reports (SGR state carries over cells and lines)
@@ -164,5 +171,15 @@ no_osmesa)
   fail "unknown case"
   ;;
 esac
+# quit, and wait for the program to end (its pane closes with it): then any sanitizer report
+# is complete
 tmux -L "$sock" send-keys q
+deadline=$((SECONDS + 60))
+while [ $SECONDS -lt $deadline ] && tmux -L "$sock" has-session 2>/dev/null; do sleep 0.2; done
+tmux -L "$sock" has-session 2>/dev/null && fail "q did not end the flight"
+if ls "$san"/* >/dev/null 2>&1; then
+  echo "FAIL $case_name: the sanitizers reported:" >&2
+  cat "$san"/* >&2
+  exit 1
+fi
 exit 0
