@@ -10,50 +10,27 @@
 /* The rows of those options, writing into the recorder options *ro. The defaults are those
  * of mlr_recorder_default_opts. After parsing, app_frames_check says whether --video can be
  * made (ffmpeg found). */
+// clang-format off
 #define APP_FRAMES_OPTS(ro)                                                                        \
-  {.name = "--frames",                                                                             \
-   .kind = APP_STR,                                                                                \
-   .dst = &(ro)->dir,                                                                              \
-   .meta = "DIR",                                                                                  \
+  {.name = "--frames", .kind = APP_STR, .dst = &(ro)->dir, .meta = "DIR",                          \
    .help = "record PNG frames DIR/frame_000000.png ... and DIR/overview.png (DIR is made if "      \
            "missing; frames of an earlier sequence are removed)"},                                 \
-      {.name = "--fps",                                                                            \
-       .kind = APP_NUM,                                                                            \
-       .dst = &(ro)->fps,                                                                          \
-       .meta = "N",                                                                                \
-       .lo = 0.1,                                                                                  \
-       .hi = 1000,                                                                                 \
-       .help = "frames per simulated second",                                                      \
-       .def = "30"},                                                                               \
-      {.name = "--size",                                                                           \
-       .kind = APP_FN,                                                                             \
-       .dst = &(ro)->view,                                                                         \
-       .meta = "WxH",                                                                              \
-       .unit = "pixels",                                                                           \
-       .help = "frame size, 16 to 8192 each",                                                      \
-       .def = "1280x720",                                                                          \
-       .fn = app_opt_frame_size},                                                                  \
-      {.name = "--camera",                                                                         \
-       .kind = APP_FN,                                                                             \
-       .dst = &(ro)->view.camera,                                                                  \
-       .meta = "C",                                                                                \
-       .help = "chase (behind and above), cockpit (the pilot's eye), overview (fixed) or top "     \
-               "(map)",                                                                            \
-       .def = "chase",                                                                             \
-       .fn = app_opt_camera},                                                                      \
-      {.name = "--video",                                                                          \
-       .kind = APP_FN,                                                                             \
-       .dst = &(ro)->video,                                                                        \
-       .meta = "OUT.mp4",                                                                          \
-       .help = "also (or only) an H.264 video of the frames at --fps, made by ffmpeg (written as " \
-               ".OUT.mp4.tmp and renamed when finished)",                                          \
-       .fn = app_opt_video},                                                                       \
-  {                                                                                                \
-    .name = "--aa", .kind = APP_INT, .dst = &(ro)->view.aa, .meta = "N", .lo = 1, .hi = 4,         \
-    .help = "anti-aliasing: N x N samples a pixel, 1 (off) .. 4; the drawing costs about N^2 "     \
-            "times as much",                                                                       \
-    .def = "1"                                                                                     \
-  }
+  {.name = "--fps", .kind = APP_NUM, .dst = &(ro)->fps, .meta = "N", .lo = 0.1, .hi = 1000,        \
+   .help = "frames per simulated second", .def = "30"},                                            \
+  {.name = "--size", .kind = APP_FN, .dst = &(ro)->view, .meta = "WxH", .unit = "pixels",          \
+   .help = "frame size, 16 to 8192 each", .def = "1280x720", .fn = app_opt_frame_size},            \
+  {.name = "--camera", .kind = APP_FN, .dst = &(ro)->view.camera, .meta = "C",                     \
+   .help = "chase (behind and above), cockpit (the pilot's eye), overview (fixed) or top (map)",   \
+   .def = "chase", .fn = app_opt_camera},                                                          \
+  {.name = "--video", .kind = APP_FN, .dst = &(ro)->video, .meta = "OUT.mp4",                      \
+   .help = "also (or only) an H.264 video of the frames at --fps, made by ffmpeg (written as "     \
+           ".OUT.mp4.tmp and renamed when finished)",                                              \
+   .fn = app_opt_video},                                                                           \
+  {.name = "--aa", .kind = APP_INT, .dst = &(ro)->view.aa, .meta = "N", .lo = 1, .hi = 4,          \
+   .help = "anti-aliasing: N x N samples a pixel, 1 (off) .. 4; the drawing costs about N^2 "      \
+           "times as much",                                                                        \
+   .def = "1"}
+// clang-format on
 
 /* APP_FN parsers of those rows (cmd_render.c, built with the renderer, not only with the
  * TUI): --size into an mlv_options, --camera into an mlv_camera_kind, --video (a name ending

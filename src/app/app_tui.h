@@ -20,23 +20,21 @@ typedef struct app_flight_opts {
 
 /* The rows fly and replay share, and the end of their tables: writing into the
  * app_flight_opts *o and the recorder options *ro. */
+// clang-format off
 #define APP_FLIGHT_OPTS(o, ro)                                                                     \
-  {.name = "--ghost",                                                                              \
-   .kind = APP_STR,                                                                                \
-   .dst = &(o)->ghost,                                                                             \
-   .meta = "FILE",                                                                                 \
+  {.name = "--ghost", .kind = APP_STR, .dst = &(o)->ghost, .meta = "FILE",                         \
    .help = "fly a control law (CSV t_s,de_deg,da_deg,dr_deg, e.g. from microlift optimize) "       \
            "alongside as a ghost, drawn on the map and scored against at the end"},                \
-      APP_OPT_EVERY(&(o)->every), APP_OPT_DURATION(&(o)->duration),                                \
-      {.name = "--stick",                                                                          \
-       .kind = APP_FN,                                                                             \
-       .dst = &(o)->stick,                                                                         \
-       .meta = "MODE",                                                                             \
-       .def = "stay",                                                                              \
-       .fn = app_opt_stick,                                                                        \
-       .help = "stay: a control stays where a press or a mouse drag leaves it; spring: it "        \
-               "returns slowly to centre 0.6 s after the last press"},                             \
-      APP_OPT_SET, APP_FRAMES_OPTS(ro), APP_OPT_END
+  APP_OPT_EVERY(&(o)->every),                                                                      \
+  APP_OPT_DURATION(&(o)->duration),                                                                \
+  {.name = "--stick", .kind = APP_FN, .dst = &(o)->stick, .meta = "MODE", .def = "stay",           \
+   .fn = app_opt_stick,                                                                            \
+   .help = "stay: a control stays where a press or a mouse drag leaves it; spring: it returns "    \
+           "slowly to centre 0.6 s after the last press"},                                         \
+  APP_OPT_SET,                                                                                     \
+  APP_FRAMES_OPTS(ro),                                                                             \
+  APP_OPT_END
+// clang-format on
 
 /* --stick stay|spring into the tui_stick_mode at o->dst (an APP_FN row). */
 int app_opt_stick(const char *cmd, const app_opt *o, const char *text);

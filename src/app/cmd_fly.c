@@ -141,29 +141,20 @@ int cmd_fly(int argc, char **argv) {
   app_frames fr;
   app_frames_init(&fr, cmd);
   app_args args;
+  // clang-format off
   const app_opt opts[] = {
-      {.name = "--hz",
-       .kind = APP_NUM,
-       .dst = &o.hz,
-       .meta = "N",
-       .lo = 1,
-       .hi = 240,
-       .help = "screen frames per second",
-       .def = "30"},
-      {.name = "--view",
-       .kind = APP_FN,
-       .dst = &o,
-       .meta = "OUT",
+      {.name = "--hz", .kind = APP_NUM, .dst = &o.hz, .meta = "N", .lo = 1, .hi = 240,
+       .help = "screen frames per second", .def = "30"},
+      {.name = "--view", .kind = APP_FN, .dst = &o, .meta = "OUT",
        .help = "the out-the-window view (key v) as symbols (character cells), sixel or kitty "
-               "graphics, or auto (symbols inside tmux or screen, else what the terminal "
-               "offers)",
-       .def = "auto",
-       .fn = opt_view},
+               "graphics, or auto (symbols inside tmux or screen, else what the terminal offers)",
+       .def = "auto", .fn = opt_view},
       APP_OPT_CSV(&o.csv,
                   "record the flight to OUT (recording starts on; R toggles it; after a restart "
                   "the next flight goes to OUT-2.csv, ...). Without --csv, R records to "
                   "microlift-SCENARIO-N.csv in the current directory"),
       APP_FLIGHT_OPTS(&o, &fr.opt)};
+  // clang-format on
   const app_cmd_spec spec = {
       .name = cmd,
       .usage = "[SCENARIO] [options]",

@@ -318,38 +318,20 @@ int cmd_modes(int argc, char **argv) {
   const char *cmd = "modes";
   const char *v_text = NULL, *csv = NULL, *plot = NULL;
   double h = NAN, m33 = NAN;
+  // clang-format off
   const app_opt opts[] = {
-      {.name = "--V",
-       .kind = APP_STR,
-       .dst = &v_text,
-       .meta = "LIST",
-       .unit = "m/s",
-       .help = "airspeed",
-       .note = "the scenario's initial V_mps"},
-      {.name = "--h",
-       .kind = APP_NUM,
-       .dst = &h,
-       .meta = "M",
-       .unit = "m",
-       .help = "altitude",
-       .lo = -1000,
-       .hi = 11000,
-       .note = "the scenario's initial h_m"},
-      {.name = "--M33-over-m",
-       .kind = APP_NUM,
-       .dst = &m33,
-       .meta = "R",
-       .help = "apparent mass M = diag(0, 0, R m); wins over the file and --set",
-       .lo = 0,
-       .hi = 100,
-       .note = "the scenario's"},
+      {.name = "--V", .kind = APP_STR, .dst = &v_text, .meta = "LIST", .unit = "m/s",
+       .help = "airspeed", .note = "the scenario's initial V_mps"},
+      APP_OPT_ALTITUDE(&h, NULL, "the scenario's initial h_m"),
+      APP_OPT_M33_RATIO(&m33, "; wins over the file and --set", "the scenario's"),
       APP_OPT_SET,
       APP_OPT_CSV(&csv, "V_mps,h_m,M33_kg,mode,re_1ps,im_1ps,period_s,damping_ratio,t_half_s,"
-                        "t_double_s: one row per real root or complex pair (im > 0), empty where a "
-                        "field does not apply ('-': standard output)"),
+                  "t_double_s: one row per real root or complex pair (im > 0), empty where a "
+                  "field does not apply ('-': standard output)"),
       APP_OPT_PLOT(&plot, "the roots in the complex plane coloured by V, and the time to "
-                          "double (or halve) of each mode against V") APP_OPT_END,
+                   "double (or halve) of each mode against V") APP_OPT_END,
   };
+  // clang-format on
   const app_cmd_spec spec = {
       .name = cmd,
       .usage = "[SCENARIO] [options]",

@@ -300,30 +300,22 @@ int cmd_render(int argc, char **argv) {
   const char *cmd = "render";
   const char *scenario = NULL, *csv2 = NULL, *labels = NULL;
   mlr_recorder_opts ro = mlr_recorder_default_opts();
+  // clang-format off
   const app_opt opts[] = {
-      {.name = "--scenario",
-       .kind = APP_STR,
-       .dst = &scenario,
-       .meta = "S",
+      {.name = "--scenario", .kind = APP_STR, .dst = &scenario, .meta = "S",
        .help = "the scenario flown (wind fields drawn on the ground), a built-in name or an "
                ".ini path",
        .def = ML_DEFAULT_SCENARIO},
       APP_OPT_SET,
-      {.name = "--compare",
-       .kind = APP_STR,
-       .dst = &csv2,
-       .meta = "B.csv",
+      {.name = "--compare", .kind = APP_STR, .dst = &csv2, .meta = "B.csv",
        .help = "draw a second flight alongside (its ribbon green-yellow-red, its glider pale "
                "yellow, both in the legend; the camera frames both)"},
-      {.name = "--labels",
-       .kind = APP_STR,
-       .dst = &labels,
-       .meta = "A,B",
-       .help = "their names in the legend (with --compare)",
-       .note = "the file names"},
+      {.name = "--labels", .kind = APP_STR, .dst = &labels, .meta = "A,B",
+       .help = "their names in the legend (with --compare)", .note = "the file names"},
       APP_FRAMES_OPTS(&ro),
       APP_OPT_END,
   };
+  // clang-format on
   const app_cmd_spec spec = {
       .name = cmd,
       .usage = "TRAJ.csv --frames DIR | --video OUT.mp4 [options]",

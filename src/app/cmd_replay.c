@@ -20,29 +20,20 @@ int cmd_replay(int argc, char **argv) {
   app_flight_opts o = {.duration = NAN};
   app_frames fr;
   app_frames_init(&fr, cmd);
+  // clang-format off
   const app_opt opts[] = {
-      {.name = "--keys",
-       .kind = APP_STR,
-       .dst = &o.keys,
-       .meta = "FILE",
+      {.name = "--keys", .kind = APP_STR, .dst = &o.keys, .meta = "FILE",
        .help = "the key script (required)"},
       APP_OPT_CSV(&o.csv,
                   "write the trajectory CSV ('-': standard output; recording starts on, R "
                   "toggles it). Without --csv, R records to microlift-SCENARIO-N.csv in the "
                   "current directory"),
-      {.name = "--screen",
-       .kind = APP_STR,
-       .dst = &o.screen,
-       .meta = "OUT.txt",
+      {.name = "--screen", .kind = APP_STR, .dst = &o.screen, .meta = "OUT.txt",
        .help = "write the final screen, as the terminal flight draws it, as text"},
-      {.name = "--screen-size",
-       .kind = APP_FN,
-       .dst = &o,
-       .meta = "WxH",
-       .help = "size of that screen, in characters",
-       .def = "80x24",
-       .fn = opt_screen_size},
+      {.name = "--screen-size", .kind = APP_FN, .dst = &o, .meta = "WxH",
+       .help = "size of that screen, in characters", .def = "80x24", .fn = opt_screen_size},
       APP_FLIGHT_OPTS(&o, &fr.opt)};
+  // clang-format on
   const app_cmd_spec spec = {
       .name = cmd,
       .usage = "SCENARIO --keys FILE [options]",

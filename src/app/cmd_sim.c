@@ -70,11 +70,9 @@ static void print_summary(FILE *o, const ml_model *m, const ml_state *s, const s
 int cmd_sim(int argc, char **argv) {
   const char *cmd = "sim";
   sim_opts so = {NULL, NULL, 0.05, NAN, NAN};
+  // clang-format off
   const app_opt opts[] = {
-      {.name = "--controls",
-       .kind = APP_STR,
-       .dst = &so.controls,
-       .meta = "FILE",
+      {.name = "--controls", .kind = APP_STR, .dst = &so.controls, .meta = "FILE",
        .help = "control law: CSV t_s,de_deg,da_deg,dr_deg (absolute deflections, deg), linear "
                "in time, or, after a line '# law = spline-nodes' (as optimize writes), the "
                "natural cubic spline through those nodes",
@@ -82,18 +80,12 @@ int cmd_sim(int argc, char **argv) {
       APP_OPT_CSV(&so.csv, "write the trajectory CSV to OUT ('-' for standard output)"),
       APP_OPT_EVERY(&so.every),
       APP_OPT_DURATION(&so.duration),
-      {.name = "--step",
-       .kind = APP_NUM,
-       .dst = &so.step,
-       .meta = "S",
-       .unit = "s",
-       .help = "RK4 step",
-       .lo = 1e-6,
-       .hi = 0.05,
-       .note = "the scenario's step_s, 0.005"},
+      {.name = "--step", .kind = APP_NUM, .dst = &so.step, .meta = "S", .unit = "s",
+       .help = "RK4 step", .lo = 1e-6, .hi = 0.05, .note = "the scenario's step_s, 0.005"},
       APP_OPT_SET,
       APP_OPT_END,
   };
+  // clang-format on
   const app_cmd_spec spec = {
       .name = cmd,
       .usage = "SCENARIO [options]",

@@ -119,25 +119,76 @@ static void curve_label(const sweep *s, int c, char *buf, size_t n) {
   if (!buf[0]) snprintf(buf, n, "%s", "(the sweep)");
 }
 
+/* The columns of a point, in the CSV and in the printed table: the CSV's name, and the
+ * table's heading, width and decimals (heading NULL: CSV only). Both are written from
+ * point_values, so the two cannot list different things. */
+enum { N_COLS = 18 };
+static const struct trim_col {
+  const char *csv, *head;
+  int width, prec;
+} k_cols[N_COLS] = {
+    {"V_mps", "V_mps", 8, 3},
+    {"h_m", NULL, 0, 0},
+    {"beta_deg", "beta_deg", 8, 3},
+    {"dUdx_1ps", "dUdx", 5, 2},
+    {"dUdy_1ps", "dUdy", 5, 2},
+    {"alpha_deg", "alpha_deg", 9, 4},
+    {"gamma_deg", "gamma_deg", 9, 4},
+    {"phi_deg", "phi_deg", 7, 3},
+    {"de_deg", "de_deg", 7, 3},
+    {"da_deg", "da_deg", 7, 3},
+    {"dr_deg", "dr_deg", 7, 3},
+    {"sink_mps", "sink_mps", 8, 4},
+    {"efficiency", "E", 6, 3},
+    {"CL", "CL", 8, 5},
+    {"CD", "CD", 8, 6},
+    {"CLm", "CLm", 8, 5},
+    {"converged", "ok", 2, 0},
+    {"max_residual", NULL, 0, 0},
+};
+enum { COL_OK = 16, COL_RESIDUAL = 17 };
+
+static void point_values(const ml_trim *t, double v[N_COLS]) {
+  const double r2d = 180.0 / M_PI;
+  const double x[N_COLS] = {t->V,
+                            t->h,
+                            t->beta * r2d,
+                            t->dUdx_B,
+                            t->dUdy_B,
+                            t->alpha * r2d,
+                            t->gamma * r2d,
+                            t->phi * r2d,
+                            t->ctl.de,
+                            t->ctl.da,
+                            t->ctl.dr,
+                            t->sink,
+                            t->efficiency,
+                            t->CL,
+                            t->CD,
+                            t->CLm,
+                            t->converged && t->within_limits,
+                            t->max_residual};
+  memcpy(v, x, sizeof x);
+}
+
 static int write_csv(const char *cmd, const sweep *s, const char *path) {
   app_outfile out = {0};
   ml_error err;
   int rc = app_report(cmd, app_outfile_open(&out, path, &err), &err);
   if (rc) return rc;
   FILE *f = out.f;
-  const double r2d = 180.0 / M_PI;
-  fprintf(f, "V_mps,h_m,beta_deg,dUdx_1ps,dUdy_1ps,alpha_deg,gamma_deg,phi_deg,de_deg,da_deg,"
-             "dr_deg,sink_mps,efficiency,CL,CD,CLm,converged,max_residual\n");
-  for (int c = 0; c < s->n_curves; c++)
-    for (int i = 0; i < s->nx; i++) {
-      const ml_trim *t = &s->pts[(size_t)c * s->nx + i];
-      fprintf(f,
-              "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
-              "%.10g,%.10g,%.10g,%.10g,%d,%.3e\n",
-              t->V, t->h, t->beta * r2d, t->dUdx_B, t->dUdy_B, t->alpha * r2d, t->gamma * r2d,
-              t->phi * r2d, t->ctl.de, t->ctl.da, t->ctl.dr, t->sink, t->efficiency, t->CL, t->CD,
-              t->CLm, t->converged && t->within_limits, t->max_residual);
-    }
+  for (int k = 0; k < N_COLS; k++) fprintf(f, "%s%c", k_cols[k].csv, k + 1 < N_COLS ? ',' : '\n');
+  for (int i = 0; i < s->n_curves * s->nx; i++) {
+    double v[N_COLS];
+    point_values(&s->pts[i], v);
+    for (int k = 0; k < N_COLS; k++)
+      if (k == COL_OK)
+        fprintf(f, "%d,", (int)v[k]);
+      else if (k == COL_RESIDUAL)
+        fprintf(f, "%.3e\n", v[k]);
+      else
+        fprintf(f, "%.10g,", v[k]);
+  }
   return app_report(cmd, app_outfile_commit(&out, &err), &err);
 }
 
@@ -249,79 +300,27 @@ typedef struct trim_opts {
 /* The options of trim, from its table (and --help), into o and the value lists of s; returns
  * what app_parse returns. */
 static int trim_args(int argc, char **argv, trim_opts *o, sweep *s, app_args *args) {
+  // clang-format off
   const app_opt opts[] = {
-      {.name = "--V",
-       .kind = APP_LIST,
-       .dst = &s->val[VAR_V],
-       .meta = "LIST",
-       .unit = "m/s",
-       .help = "airspeed",
-       .lo = 0.5,
-       .hi = 300,
-       .def = "10"},
-      {.name = "--h",
-       .kind = APP_NUM,
-       .dst = &o->h,
-       .meta = "M",
-       .unit = "m",
-       .help = "altitude",
-       .lo = -1000,
-       .hi = 11000,
-       .def = "1000"},
-      {.name = "--beta",
-       .kind = APP_LIST,
-       .dst = &s->val[VAR_BETA],
-       .meta = "LIST",
-       .unit = "deg",
-       .help = "sideslip",
-       .lo = -89,
-       .hi = 89,
-       .def = "0"},
-      {.name = "--dUdy",
-       .kind = APP_LIST,
-       .dst = &s->val[VAR_DUDY],
-       .meta = "LIST",
-       .unit = "1/s",
-       .help = "updraft gradient along the span dU/dy_B",
-       .lo = -100,
-       .hi = 100,
-       .def = "0"},
-      {.name = "--dUdx",
-       .kind = APP_LIST,
-       .dst = &s->val[VAR_DUDX],
-       .meta = "LIST",
-       .unit = "1/s",
-       .help = "updraft gradient along the body x axis dU/dx_B",
-       .lo = -100,
-       .hi = 100,
-       .def = "0"},
-      {.name = "--M33-over-m",
-       .kind = APP_NUM,
-       .dst = &o->m33_ratio,
-       .meta = "R",
-       .help = "apparent mass M = diag(0, 0, R m)",
-       .lo = 0,
-       .hi = 100,
-       .note = "the aircraft's, 0.5"},
-      {.name = "--M33",
-       .kind = APP_NUM,
-       .dst = &o->m33_kg,
-       .meta = "KG",
-       .unit = "kg",
-       .help = "apparent mass M = diag(0, 0, KG)",
-       .lo = 0,
-       .hi = 1e5},
-      {.name = "--aircraft",
-       .kind = APP_STR,
-       .dst = &o->aircraft,
-       .meta = "FILE",
-       .help = "aircraft file or built-in name",
-       .def = "ash26e"},
+      {.name = "--V", .kind = APP_LIST, .dst = &s->val[VAR_V], .meta = "LIST", .unit = "m/s",
+       .help = "airspeed", .lo = 0.5, .hi = 300, .def = "10"},
+      APP_OPT_ALTITUDE(&o->h, "1000", NULL),
+      {.name = "--beta", .kind = APP_LIST, .dst = &s->val[VAR_BETA], .meta = "LIST", .unit = "deg",
+       .help = "sideslip", .lo = -89, .hi = 89, .def = "0"},
+      {.name = "--dUdy", .kind = APP_LIST, .dst = &s->val[VAR_DUDY], .meta = "LIST", .unit = "1/s",
+       .help = "updraft gradient along the span dU/dy_B", .lo = -100, .hi = 100, .def = "0"},
+      {.name = "--dUdx", .kind = APP_LIST, .dst = &s->val[VAR_DUDX], .meta = "LIST", .unit = "1/s",
+       .help = "updraft gradient along the body x axis dU/dx_B", .lo = -100, .hi = 100, .def = "0"},
+      APP_OPT_M33_RATIO(&o->m33_ratio, "", "the aircraft's, 0.5"),
+      {.name = "--M33", .kind = APP_NUM, .dst = &o->m33_kg, .meta = "KG", .unit = "kg",
+       .help = "apparent mass M = diag(0, 0, KG)", .lo = 0, .hi = 1e5},
+      APP_OPT_AIRCRAFT(&o->aircraft, "aircraft file or built-in name"),
       APP_OPT_CSV(&o->csv, "one row per point ('-' for standard output)"),
       APP_OPT_PLOT(&o->plot, "alpha, sink rate, efficiency and de against the swept variable "
-                             "with the most values (beta first), one curve per value of the "
-                             "others") APP_OPT_END,
+                   "with the most values (beta first), one curve per value of the "
+                   "others") APP_OPT_END,
   };
+  // clang-format on
   const app_cmd_spec spec = {
       .name = "trim",
       .usage = "[options]",
@@ -353,19 +352,17 @@ static void print_sweep(FILE *o, const ml_model *m, const sweep *s, int n_ok) {
   if (n_total == 1) {
     print_point(o, m, &s->pts[0]);
   } else {
-    const double r2d = 180.0 / M_PI;
-    fprintf(o, "   V_mps beta_deg  dUdx  dUdy alpha_deg gamma_deg phi_deg  de_deg  da_deg  "
-               "dr_deg sink_mps      E       CL       CD      CLm ok\n");
-    for (int c = 0; c < s->n_curves; c++)
-      for (int i = 0; i < s->nx; i++) {
-        const ml_trim *t = &s->pts[(size_t)c * s->nx + i];
-        fprintf(o,
-                "%8.3f %8.3f %5.2f %5.2f %9.4f %9.4f %7.3f %7.3f %7.3f %7.3f %8.4f %6.3f "
-                "%8.5f %8.6f %8.5f %2d\n",
-                t->V, t->beta * r2d, t->dUdx_B, t->dUdy_B, t->alpha * r2d, t->gamma * r2d,
-                t->phi * r2d, t->ctl.de, t->ctl.da, t->ctl.dr, t->sink, t->efficiency, t->CL, t->CD,
-                t->CLm, t->converged && t->within_limits);
-      }
+    for (int k = 0; k < N_COLS; k++)
+      if (k_cols[k].head) fprintf(o, "%s%*s", k ? " " : "", k_cols[k].width, k_cols[k].head);
+    fputc('\n', o);
+    for (int i = 0; i < n_total; i++) {
+      double v[N_COLS];
+      point_values(&s->pts[i], v);
+      for (int k = 0; k < N_COLS; k++)
+        if (k_cols[k].head)
+          fprintf(o, "%s%*.*f", k ? " " : "", k_cols[k].width, k_cols[k].prec, v[k]);
+      fputc('\n', o);
+    }
     fprintf(o,
             "\nper curve, against %s (values between sweep points from a parabola through "
             "the three best):\n",

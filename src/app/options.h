@@ -117,6 +117,27 @@ int app_parse_size(const char *text, int w_lo, int w_hi, int h_lo, int h_hi, int
 #define APP_OPT_END                                                                                \
   { .kind = APP_END }
 
+/* Rows the analyses share (trim, polar, modes, optimize). --h into the double *p: def is its
+ * default value, or NULL and note says where it comes from. */
+#define APP_OPT_ALTITUDE(p, def_, note_)                                                           \
+  {                                                                                                \
+    .name = "--h", .kind = APP_NUM, .dst = (p), .meta = "M", .unit = "m", .help = "altitude",      \
+    .lo = -1000, .hi = 11000, .def = (def_), .note = (note_)                                       \
+  }
+/* --M33-over-m into the double *p (NAN: not given); what follows "M = diag(0, 0, R m)" in the
+ * help, and where the value comes from when not given. */
+#define APP_OPT_M33_RATIO(p, more, note_)                                                          \
+  {                                                                                                \
+    .name = "--M33-over-m", .kind = APP_NUM, .dst = (p), .meta = "R",                              \
+    .help = "apparent mass M = diag(0, 0, R m)" more, .lo = 0, .hi = 100, .note = (note_)          \
+  }
+/* --aircraft into the const char *p: a file or a built-in name, ash26e by default. */
+#define APP_OPT_AIRCRAFT(p, what)                                                                  \
+  {                                                                                                \
+    .name = "--aircraft", .kind = APP_STR, .dst = (p), .meta = "FILE", .help = (what),             \
+    .def = "ash26e"                                                                                \
+  }
+
 /* Where a command's summary goes: standard output, unless --csv writes the CSV there. */
 FILE *app_summary_stream(const char *csv_path);
 /* Is path "-" (standard output)? */
