@@ -126,143 +126,164 @@ static int mode_times(const ml_modes *md, int n, ml_mode_kind k, int dbl, double
 }
 
 #if ML_WITH_PLOT
-static int write_plot(const char *cmd, const ml_model *m, const ml_modes *md, int n,
-                      const char *path) {
-  /* top: the roots of each V (one shade per V, dark = slow, light = fast), both members of a
-   * pair, all of them and zoomed on the slow ones; the lags (-chi V / c, far left) are left
-   * out of the view, their values are in the table. bottom: times to double or halve */
-  int n_grp = n < MAX_V_GROUPS ? n : MAX_V_GROUPS, per = (n + n_grp - 1) / n_grp;
-  n_grp = (n + per - 1) / per;
-  size_t cap = (size_t)n * 2 * ML_LIN_N;
-  double *px = malloc(cap * sizeof *px), *py = malloc(cap * sizeof *py);
-  double *vx = malloc((size_t)n * sizeof *vx);
-  double *ty = malloc((size_t)n * 2 * N_PLOT_KINDS * sizeof *ty);
-  mlp_curve *cv = calloc((size_t)n_grp + 2 * N_PLOT_KINDS, sizeof *cv);
-  char(*labels)[48] = calloc((size_t)n_grp + 2 * N_PLOT_KINDS, sizeof *labels);
-  int rc = 1;
-  if (!px || !py || !vx || !ty || !cv || !labels) {
-    fprintf(stderr, "microlift %s: out of memory\n", cmd);
-    goto done;
-  }
-  double re_lo = 0.0, re_hi = 0.0, im_hi = 0.0, slow_re_lo = 0.0, slow_re_hi = 0.0, slow_im = 0.0;
+/* What the four panels are made of: the roots' curves (one a group of speeds, n_grp of
+ * them) and the times' curves (tc: the slow modes from tc[0], the fast from
+ * tc[N_PLOT_KINDS]), their buffers, and the extents the panels are fitted to. */
+typedef struct modes_plot {
+  int n, n_grp, per; /* speeds, groups of them, speeds a group */
+  double *px, *py, *vx, *ty;
+  mlp_curve *cv, *tc;
+  char (*labels)[48];
+  double re_lo, re_hi, im_hi;             /* all the roots but the lags */
+  double slow_re_lo, slow_re_hi, slow_im; /* phugoid, spiral, zero roots */
+  int n_slow, n_fast;
+  double slow_hi, fast_hi; /* the longest times */
+} modes_plot;
+
+/* top: the roots of each V (one shade per V, dark = slow, light = fast), both members of a
+ * pair; the lags (-chi V / c, far left) are left out of the view, their values are in the
+ * table */
+static void root_curves(modes_plot *p, const ml_modes *md) {
   size_t k = 0;
-  for (int c = 0; c < n_grp; c++) {
+  for (int c = 0; c < p->n_grp; c++) {
     size_t start = k;
-    int j0 = c * per, j1 = j0 + per - 1 < n - 1 ? j0 + per - 1 : n - 1;
+    int j0 = c * p->per, j1 = j0 + p->per - 1 < p->n - 1 ? j0 + p->per - 1 : p->n - 1;
     for (int j = j0; j <= j1; j++)
       for (int i = 0; i < md[j].n; i++) {
         const ml_mode *mo = &md[j].mode[i];
         if (mo->kind == ML_MODE_LAG) continue;
         for (int s = mo->im > 0.0 ? -1 : 1; s <= 1; s += 2) {
-          px[k] = mo->re;
-          py[k] = s * mo->im;
+          p->px[k] = mo->re;
+          p->py[k] = s * mo->im;
           k++;
         }
-        re_lo = fmin(re_lo, mo->re);
-        re_hi = fmax(re_hi, mo->re);
-        im_hi = fmax(im_hi, mo->im);
+        p->re_lo = fmin(p->re_lo, mo->re);
+        p->re_hi = fmax(p->re_hi, mo->re);
+        p->im_hi = fmax(p->im_hi, mo->im);
         if (mo->kind == ML_MODE_PHUGOID || mo->kind == ML_MODE_SPIRAL || mo->kind == ML_MODE_ZERO) {
-          slow_re_lo = fmin(slow_re_lo, mo->re);
-          slow_re_hi = fmax(slow_re_hi, mo->re);
-          slow_im = fmax(slow_im, mo->im);
+          p->slow_re_lo = fmin(p->slow_re_lo, mo->re);
+          p->slow_re_hi = fmax(p->slow_re_hi, mo->re);
+          p->slow_im = fmax(p->slow_im, mo->im);
         }
       }
     if (j1 > j0)
-      snprintf(labels[c], sizeof labels[c], "V = %g-%g m/s", md[j0].V, md[j1].V);
+      snprintf(p->labels[c], sizeof p->labels[c], "V = %g-%g m/s", md[j0].V, md[j1].V);
     else
-      snprintf(labels[c], sizeof labels[c], "V = %g m/s", md[j0].V);
-    mlp_curve *q = &cv[c];
-    q->label = (n_grp <= 8 || c == 0 || c == n_grp - 1) ? labels[c] : NULL;
-    q->x = px + start;
-    q->y = py + start;
+      snprintf(p->labels[c], sizeof p->labels[c], "V = %g m/s", md[j0].V);
+    mlp_curve *q = &p->cv[c];
+    q->label = (p->n_grp <= 8 || c == 0 || c == p->n_grp - 1) ? p->labels[c] : NULL;
+    q->x = p->px + start;
+    q->y = p->py + start;
     q->n = (int)(k - start);
-    q->rgb = mlp_color_family(0, c, n_grp);
+    q->rgb = mlp_color_family(0, c, p->n_grp);
     q->style = MLP_POINTS;
   }
-  for (int j = 0; j < n; j++) vx[j] = md[j].V;
-  /* bottom left: the slow modes' doubling (solid) and halving (dashed) times; bottom right:
-   * the fast modes' halving times */
-  mlp_curve *tc = cv + n_grp;
-  int n_slow = 0, n_fast = 0;
-  double slow_hi = 0.0, fast_hi = 0.0;
+}
+
+/* bottom left: the slow modes' doubling (solid) and halving (dashed) times; bottom right:
+ * the fast modes' halving times */
+static void time_curves(modes_plot *p, const ml_modes *md) {
+  int n = p->n;
+  for (int j = 0; j < n; j++) p->vx[j] = md[j].V;
   for (int q = 0; q < N_PLOT_KINDS; q++)
     for (int dbl = 1; dbl >= 0; dbl--) {
-      double *y = ty + ((size_t)q * 2 + (size_t)dbl) * (size_t)n;
+      double *y = p->ty + ((size_t)q * 2 + (size_t)dbl) * (size_t)n;
       if (!mode_times(md, n, k_plot_kinds[q], dbl, y)) continue;
       int slow = q < N_SLOW;
-      mlp_curve *c = slow ? &tc[n_slow] : &tc[N_PLOT_KINDS + n_fast];
-      char *lab = labels[n_grp + (slow ? n_slow : N_PLOT_KINDS + n_fast)];
+      mlp_curve *c = slow ? &p->tc[p->n_slow] : &p->tc[N_PLOT_KINDS + p->n_fast];
+      char *lab = p->labels[p->n_grp + (slow ? p->n_slow : N_PLOT_KINDS + p->n_fast)];
       snprintf(lab, 48, "%s, %s", k_plot_label[q], dbl ? "t#ddouble#u" : "t#dhalf#u");
+      double *hi = slow ? &p->slow_hi : &p->fast_hi;
       for (int j = 0; j < n; j++)
-        if (isfinite(y[j])) {
-          if (slow)
-            slow_hi = fmax(slow_hi, y[j]);
-          else
-            fast_hi = fmax(fast_hi, y[j]);
-        }
+        if (isfinite(y[j])) *hi = fmax(*hi, y[j]);
       c->label = lab;
-      c->x = vx;
+      c->x = p->vx;
       c->y = y;
       c->n = n;
       c->rgb = mlp_color(q);
       c->style = n < 6 ? (dbl ? MLP_LINE_POINTS : MLP_POINTS) : dbl ? MLP_SOLID : MLP_DASHED;
       if (slow)
-        n_slow++;
+        p->n_slow++;
       else
-        n_fast++;
+        p->n_fast++;
     }
-  mlp_panel panels[4];
-  memset(panels, 0, sizeof panels);
+}
+
+/* the roots, all of them and zoomed on the slow ones, above the times */
+static void modes_panels(const modes_plot *p, mlp_panel panels[4]) {
+  memset(panels, 0, 4 * sizeof *panels);
   panels[0].title = "Roots of the glide (the lags at -#gxV/c left out)";
   panels[1].title = "Slow roots: phugoid, spiral, heading and height";
-  for (int p = 0; p < 2; p++) {
-    panels[p].xlabel = "Re #gl [1/s]  (right of 0: grows)";
-    panels[p].ylabel = "Im #gl [1/s]";
-    panels[p].curves = cv;
-    panels[p].n_curves = n_grp;
-    panels[p].legend = n_grp > 1 && p == 0 ? MLP_LEGEND_TOP_LEFT : MLP_LEGEND_NONE;
-    panels[p].x_fixed = panels[p].y_fixed = 1;
+  for (int k = 0; k < 2; k++) {
+    panels[k].xlabel = "Re #gl [1/s]  (right of 0: grows)";
+    panels[k].ylabel = "Im #gl [1/s]";
+    panels[k].curves = p->cv;
+    panels[k].n_curves = p->n_grp;
+    panels[k].legend = p->n_grp > 1 && k == 0 ? MLP_LEGEND_TOP_LEFT : MLP_LEGEND_NONE;
+    panels[k].x_fixed = panels[k].y_fixed = 1;
   }
-  double span = fmax(re_hi - re_lo, 0.1), sspan = fmax(slow_re_hi - slow_re_lo, 0.02);
-  panels[0].xmin = re_lo - 0.05 * span;
-  panels[0].xmax = re_hi + 0.05 * span;
-  panels[0].ymin = -1.15 * fmax(im_hi, 0.1);
-  panels[0].ymax = 1.15 * fmax(im_hi, 0.1);
-  panels[1].xmin = slow_re_lo - 0.15 * sspan;
-  panels[1].xmax = slow_re_hi + 0.15 * sspan;
-  panels[1].ymin = -1.15 * fmax(slow_im, 0.05);
-  panels[1].ymax = 1.15 * fmax(slow_im, 0.05);
+  double span = fmax(p->re_hi - p->re_lo, 0.1), sspan = fmax(p->slow_re_hi - p->slow_re_lo, 0.02);
+  panels[0].xmin = p->re_lo - 0.05 * span;
+  panels[0].xmax = p->re_hi + 0.05 * span;
+  panels[0].ymin = -1.15 * fmax(p->im_hi, 0.1);
+  panels[0].ymax = 1.15 * fmax(p->im_hi, 0.1);
+  panels[1].xmin = p->slow_re_lo - 0.15 * sspan;
+  panels[1].xmax = p->slow_re_hi + 0.15 * sspan;
+  panels[1].ymin = -1.15 * fmax(p->slow_im, 0.05);
+  panels[1].ymax = 1.15 * fmax(p->slow_im, 0.05);
   panels[2].title = "Slow modes: time to double (solid) or halve (dashed)";
-  panels[2].curves = tc;
-  panels[2].n_curves = n_slow;
+  panels[2].curves = p->tc;
+  panels[2].n_curves = p->n_slow;
   panels[2].y_fixed = 1;
-  panels[2].ymax = fmin(1.05 * slow_hi, 60.0);
+  panels[2].ymax = fmin(1.05 * p->slow_hi, 60.0);
   panels[3].title = "Fast modes: time to halve (double: solid)";
-  panels[3].curves = tc + N_PLOT_KINDS;
-  panels[3].n_curves = n_fast;
+  panels[3].curves = p->tc + N_PLOT_KINDS;
+  panels[3].n_curves = p->n_fast;
   panels[3].y_fixed = 1;
-  panels[3].ymax = 1.1 * fast_hi;
-  for (int p = 2; p < 4; p++) {
-    panels[p].xlabel = "airspeed V [m/s]";
-    panels[p].ylabel = "time [s]";
-    panels[p].legend = MLP_LEGEND_TOP_RIGHT;
-    panels[p].ymin = 0.0;
-    if (!(panels[p].ymax > 0.0)) panels[p].ymax = 1.0;
+  panels[3].ymax = 1.1 * p->fast_hi;
+  for (int k = 2; k < 4; k++) {
+    panels[k].xlabel = "airspeed V [m/s]";
+    panels[k].ylabel = "time [s]";
+    panels[k].legend = MLP_LEGEND_TOP_RIGHT;
+    panels[k].ymin = 0.0;
+    if (!(panels[k].ymax > 0.0)) panels[k].ymax = 1.0;
   }
-  char title[256];
-  snprintf(title, sizeof title,
-           "Linear modes of the glide in still air: %s, h = %g m, "
-           "M#d33#u/m = %.3g",
-           m->ac.name, md[0].h, m->ac.apparent_mass[2][2] / m->ac.mass_kg);
-  mlp_figure fig = {title, 2, 2, panels, 4, 0, 0};
-  rc = app_write_plot(cmd, &fig, path);
-done:
-  free(px);
-  free(py);
-  free(vx);
-  free(ty);
-  free(cv);
-  free(labels);
+}
+
+static int write_plot(const char *cmd, const ml_model *m, const ml_modes *md, int n,
+                      const char *path) {
+  modes_plot p = {.n = n};
+  p.n_grp = n < MAX_V_GROUPS ? n : MAX_V_GROUPS;
+  p.per = (n + p.n_grp - 1) / p.n_grp;
+  p.n_grp = (n + p.per - 1) / p.per;
+  size_t cap = (size_t)n * 2 * ML_LIN_N;
+  p.px = malloc(cap * sizeof *p.px), p.py = malloc(cap * sizeof *p.py);
+  p.vx = malloc((size_t)n * sizeof *p.vx);
+  p.ty = malloc((size_t)n * 2 * N_PLOT_KINDS * sizeof *p.ty);
+  p.cv = calloc((size_t)p.n_grp + 2 * N_PLOT_KINDS, sizeof *p.cv);
+  p.labels = calloc((size_t)p.n_grp + 2 * N_PLOT_KINDS, sizeof *p.labels);
+  int rc = 1;
+  if (!p.px || !p.py || !p.vx || !p.ty || !p.cv || !p.labels) {
+    fprintf(stderr, "microlift %s: out of memory\n", cmd);
+  } else {
+    p.tc = p.cv + p.n_grp;
+    root_curves(&p, md);
+    time_curves(&p, md);
+    mlp_panel panels[4];
+    modes_panels(&p, panels);
+    char title[256];
+    snprintf(title, sizeof title,
+             "Linear modes of the glide in still air: %s, h = %g m, M#d33#u/m = %.3g", m->ac.name,
+             md[0].h, m->ac.apparent_mass[2][2] / m->ac.mass_kg);
+    mlp_figure fig = {title, 2, 2, panels, 4, 0, 0};
+    rc = app_write_plot(cmd, &fig, path);
+  }
+  free(p.px);
+  free(p.py);
+  free(p.vx);
+  free(p.ty);
+  free(p.cv);
+  free(p.labels);
   return rc;
 }
 #endif

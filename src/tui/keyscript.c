@@ -33,6 +33,85 @@ static ml_status bad(tui_keyscript *ks, ml_error *err, const char *source, int l
   return ml_fail(err, ML_EINPUT, "%s:%d: %s", source, line, what);
 }
 
+/* The mouse event of a line, TIME mouse press|drag|release COL ROW, into ev; 0, or -1 with
+ * what is wrong in msg. */
+static int mouse_event(char **tok, int nt, tui_key_event *ev, char *msg, size_t n) {
+  static const char *const kinds[] = {"press", "drag", "release"};
+  char shown[200], *e;
+  ev->mouse = 0;
+  for (int k = 0; k < 3; k++)
+    if (nt > 2 && strcmp(tok[2], kinds[k]) == 0) ev->mouse = (tui_mouse_kind)(TUI_MOUSE_PRESS + k);
+  if (!ev->mouse) {
+    tui_printable(shown, sizeof shown, nt > 2 ? tok[2] : "", 40);
+    snprintf(msg, n, "mouse: expected press, drag or release, found '%s'", shown);
+    return -1;
+  }
+  if (nt != 5) {
+    snprintf(msg, n, "mouse: expected TIME mouse press|drag|release COL ROW");
+    return -1;
+  }
+  for (int k = 0; k < 2; k++) {
+    errno = 0;
+    long v = strtol(tok[3 + k], &e, 10);
+    if (e == tok[3 + k] || *e || errno || v < -1000 || v > 1000) {
+      tui_printable(shown, sizeof shown, tok[3 + k], 40);
+      snprintf(msg, n, "mouse: %s: expected a whole number of cells from -1000 to 1000, found '%s'",
+               k ? "ROW" : "COL", shown);
+      return -1;
+    }
+    *(k ? &ev->row : &ev->col) = (int)v;
+  }
+  return 0;
+}
+
+/* The key event of a line, TIME KEY [xCOUNT], into ev; 0, or -1 with what is wrong in msg. */
+static int key_event(char **tok, int nt, tui_key_event *ev, char *msg, size_t n) {
+  char shown[200], *e;
+  if (nt > 3) {
+    snprintf(msg, n, "expected TIME KEY [xCOUNT], found more");
+    return -1;
+  }
+  if (strlen(tok[1]) >= sizeof ev->key || tui_key_action(tok[1]) == TUI_ACT_NONE) {
+    tui_printable(shown, sizeof shown, tok[1], 40);
+    snprintf(msg, n,
+             "key: '%s' is not a key of the keymap (microlift fly --help lists them) or mouse",
+             shown);
+    return -1;
+  }
+  snprintf(ev->key, sizeof ev->key, "%s", tok[1]);
+  if (nt == 3) {
+    errno = 0;
+    long count = (tok[2][0] == 'x') ? strtol(tok[2] + 1, &e, 10) : 0;
+    if (tok[2][0] != 'x' || e == tok[2] + 1 || *e || errno || count < 1 || count > 1000) {
+      tui_printable(shown, sizeof shown, tok[2], 40);
+      snprintf(msg, n, "count: expected xN with N from 1 to 1000, found '%s'", shown);
+      return -1;
+    }
+    ev->count = (int)count;
+  }
+  return 0;
+}
+
+/* The event of one line's tokens (at least two) after the previous event's time last_t into
+ * ev; 0, or -1 with what is wrong in msg. */
+static int line_event(char **tok, int nt, double last_t, tui_key_event *ev, char *msg, size_t n) {
+  char shown[200];
+  memset(ev, 0, sizeof *ev);
+  ev->count = 1;
+  if (ml_parse_number(tok[0], &ev->t) || ev->t < 0) {
+    tui_printable(shown, sizeof shown, tok[0], 40);
+    snprintf(msg, n, "time: expected seconds >= 0, found '%s'", shown);
+    return -1;
+  }
+  if (ev->t < last_t) {
+    snprintf(msg, n, "time: %g is before the previous event (%g): times must not decrease", ev->t,
+             last_t);
+    return -1;
+  }
+  return strcmp(tok[1], "mouse") == 0 ? mouse_event(tok, nt, ev, msg, n)
+                                      : key_event(tok, nt, ev, msg, n);
+}
+
 ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *source,
                               ml_error *err) {
   ks->n = 0;
@@ -60,81 +139,19 @@ ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *s
     }
     if (nt == 0) continue;
     if (nt == 1) return bad(ks, err, source, line, "expected TIME KEY [xCOUNT]: no key");
-    char *e, shown[200], msg[320];
-    double t;
-    if (ml_parse_number(tok[0], &t) || t < 0) {
-      tui_printable(shown, sizeof shown, tok[0], 40);
-      snprintf(msg, sizeof msg, "time: expected seconds >= 0, found '%s'", shown);
-      return bad(ks, err, source, line, msg);
-    }
-    if (t < last_t) {
-      snprintf(msg, sizeof msg,
-               "time: %g is before the previous event (%g): times must not "
-               "decrease",
-               t, last_t);
-      return bad(ks, err, source, line, msg);
-    }
-    tui_mouse_kind mouse = 0;
-    long count = 1, cr[2] = {0, 0};
-    if (strcmp(tok[1], "mouse") == 0) {
-      static const char *const kinds[] = {"press", "drag", "release"};
-      for (int k = 0; k < 3; k++)
-        if (nt > 2 && strcmp(tok[2], kinds[k]) == 0) mouse = (tui_mouse_kind)(TUI_MOUSE_PRESS + k);
-      if (!mouse) {
-        tui_printable(shown, sizeof shown, nt > 2 ? tok[2] : "", 40);
-        snprintf(msg, sizeof msg, "mouse: expected press, drag or release, found '%s'", shown);
-        return bad(ks, err, source, line, msg);
-      }
-      if (nt != 5)
-        return bad(ks, err, source, line, "mouse: expected TIME mouse press|drag|release COL ROW");
-      for (int k = 0; k < 2; k++) {
-        errno = 0;
-        cr[k] = strtol(tok[3 + k], &e, 10);
-        if (e == tok[3 + k] || *e || errno || cr[k] < -1000 || cr[k] > 1000) {
-          tui_printable(shown, sizeof shown, tok[3 + k], 40);
-          snprintf(msg, sizeof msg,
-                   "mouse: %s: expected a whole number of cells from -1000 to "
-                   "1000, found '%s'",
-                   k ? "ROW" : "COL", shown);
-          return bad(ks, err, source, line, msg);
-        }
-      }
-    } else {
-      if (nt > 3) return bad(ks, err, source, line, "expected TIME KEY [xCOUNT], found more");
-      if (strlen(tok[1]) >= sizeof ks->ev[0].key || tui_key_action(tok[1]) == TUI_ACT_NONE) {
-        tui_printable(shown, sizeof shown, tok[1], 40);
-        snprintf(msg, sizeof msg,
-                 "key: '%s' is not a key of the keymap (microlift fly --help "
-                 "lists them) or mouse",
-                 shown);
-        return bad(ks, err, source, line, msg);
-      }
-      if (nt == 3) {
-        errno = 0;
-        count = (tok[2][0] == 'x') ? strtol(tok[2] + 1, &e, 10) : 0;
-        if (tok[2][0] != 'x' || e == tok[2] + 1 || *e || errno || count < 1 || count > 1000) {
-          tui_printable(shown, sizeof shown, tok[2], 40);
-          snprintf(msg, sizeof msg, "count: expected xN with N from 1 to 1000, found '%s'", shown);
-          return bad(ks, err, source, line, msg);
-        }
-      }
-    }
+    tui_key_event ev;
+    char msg[320];
+    if (line_event(tok, nt, last_t, &ev, msg, sizeof msg)) return bad(ks, err, source, line, msg);
     if (ks->n == cap) {
       int nc = cap ? 2 * cap : 64;
-      tui_key_event *ev = realloc(ks->ev, (size_t)nc * sizeof *ev);
-      if (!ev) return bad(ks, err, source, line, "out of memory");
-      ks->ev = ev;
+      tui_key_event *q = realloc(ks->ev, (size_t)nc * sizeof *q);
+      if (!q) return bad(ks, err, source, line, "out of memory");
+      ks->ev = q;
       cap = nc;
     }
-    tui_key_event *ev = &ks->ev[ks->n++];
-    ev->t = t;
-    snprintf(ev->key, sizeof ev->key, "%s", mouse ? "" : tok[1]);
-    ev->count = (int)count;
-    ev->mouse = mouse;
-    ev->col = (int)cr[0];
-    ev->row = (int)cr[1];
-    ev->line = line;
-    last_t = t;
+    ev.line = line;
+    ks->ev[ks->n++] = ev;
+    last_t = ev.t;
   }
   return ML_OK;
 }
