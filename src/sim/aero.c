@@ -27,13 +27,9 @@ static ml_status parse_table(ml_aero_table *t, const char *text, const char *sou
   int line = 0, header_seen = 0;
   while (*p) {
     line++;
-    const char *end = strchr(p, '\n');
-    size_t len = end ? (size_t)(end - p) : strlen(p);
     char buf[512];
-    if (len >= sizeof buf) return ml_fail(err, ML_EINPUT, "%s:%d: line too long", source, line);
-    memcpy(buf, p, len);
-    buf[len] = '\0';
-    p = end ? end + 1 : p + len;
+    if (ml_text_line(&p, buf, sizeof buf) >= sizeof buf)
+      return ml_fail(err, ML_EINPUT, "%s:%d: line too long", source, line);
     char *s = buf;
     while (*s == ' ' || *s == '\t' || *s == '\r') s++;
     if (*s == '\0' || *s == '#') continue;

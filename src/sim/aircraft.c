@@ -12,6 +12,21 @@ double ml_apparent_mass_estimate(const ml_aircraft *ac, double rho) {
   return rho * (M_PI / 4.0) * ac->area_m2 * (ac->area_m2 / ac->span_m);
 }
 
+/* A symmetric 3x3 matrix of [aircraft], from the keys of its upper triangle (key[i][j],
+ * j >= i); diagonal elements in [lo_diag, hi], the others in [-hi, hi]. Returns < 0 on an
+ * error (reported by the ini reader). */
+static int read_symmetric(mli_ini *ini, const char *const key[3][3], double lo_diag, double hi,
+                          const char *unit, double out[3][3]) {
+  for (int i = 0; i < 3; i++)
+    for (int j = i; j < 3; j++) {
+      double v = 0;
+      double lo = i == j ? lo_diag : -hi;
+      if (mli_ini_num(ini, "aircraft", key[i][j], lo, hi, unit, &v) < 0) return -1;
+      out[i][j] = out[j][i] = v;
+    }
+  return 0;
+}
+
 /* Read an aero table given in an aircraft file: relative to that file, or embedded. */
 static ml_status load_table(ml_aircraft *ac, const char *ac_source, int builtin, const char *rel,
                             ml_error *err) {
@@ -77,22 +92,11 @@ static ml_status parse_aircraft(ml_aircraft *ac, const char *text, const char *s
   static const char *const inertia_keys[3][3] = {{"Ixx_kgm2", "Ixy_kgm2", "Ixz_kgm2"},
                                                  {"Ixy_kgm2", "Iyy_kgm2", "Iyz_kgm2"},
                                                  {"Ixz_kgm2", "Iyz_kgm2", "Izz_kgm2"}};
-  for (int i = 0; i < 3; i++)
-    for (int j = i; j < 3; j++) {
-      double v = 0;
-      double lo = i == j ? 1e-6 : -1e9;
-      if (mli_ini_num(&ini, "aircraft", inertia_keys[i][j], lo, 1e9, "kg m^2", &v) < 0) goto done;
-      ac->inertia[i][j] = ac->inertia[j][i] = v;
-    }
+  if (read_symmetric(&ini, inertia_keys, 1e-6, 1e9, "kg m^2", ac->inertia) < 0) goto done;
   static const char *const am_keys[3][3] = {{"M11_kg", "M12_kg", "M13_kg"},
                                             {"M12_kg", "M22_kg", "M23_kg"},
                                             {"M13_kg", "M23_kg", "M33_kg"}};
-  for (int i = 0; i < 3; i++)
-    for (int j = i; j < 3; j++) {
-      double v = 0;
-      if (mli_ini_num(&ini, "aircraft", am_keys[i][j], -1e7, 1e7, "kg", &v) < 0) goto done;
-      ac->apparent_mass[i][j] = ac->apparent_mass[j][i] = v;
-    }
+  if (read_symmetric(&ini, am_keys, -1e7, 1e7, "kg", ac->apparent_mass) < 0) goto done;
   double ratio;
   int hr = mli_ini_num(&ini, "aircraft", "M33_over_m", -0.99, 100, "(ratio)", &ratio);
   if (hr < 0) goto done;

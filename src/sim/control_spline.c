@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "microlift.h"
+#include "internal.h"
 
 static const char k_node_marker[] = "law = spline-nodes";
 static const char k_sampled_marker[] = "law = sampled";
@@ -95,22 +95,33 @@ int ml_spline_law_is_node_file(const char *text) {
   return 0;
 }
 
+const char *const mli_law_names[4] = {"t_s", "de_deg", "da_deg", "dr_deg"};
+
+ml_status mli_law_columns(char *const *f, int nf, int max, int col[4], const char *source, int line,
+                          ml_error *err) {
+  for (int c = 0; c < nf && c < max; c++)
+    for (int k = 0; k < 4; k++)
+      if (strcmp(f[c], mli_law_names[k]) == 0) col[k] = c;
+  for (int k = 0; k < 4; k++)
+    if (col[k] < 0)
+      return ml_fail(err, ML_EINPUT,
+                     "%s:%d: header: missing column %s (expected "
+                     "t_s,de_deg,da_deg,dr_deg)",
+                     source, line, mli_law_names[k]);
+  return ML_OK;
+}
+
 ml_status ml_spline_law_parse(ml_spline_law *law, const char *text, const char *source,
                               ml_error *err) {
   memset(law, 0, sizeof *law);
   for (int c = 0; c < 3; c++) law->limit[c] = INFINITY;
-  static const char *const names[4] = {"t_s", "de_deg", "da_deg", "dr_deg"};
   int col[4] = {-1, -1, -1, -1}, ncols = 0, header = 0, line = 0;
   const char *p = text;
   while (*p) {
     line++;
-    const char *end = strchr(p, '\n');
-    size_t len = end ? (size_t)(end - p) : strlen(p);
     char buf[4096];
+    size_t len = ml_text_line(&p, buf, sizeof buf);
     if (len >= sizeof buf) return ml_fail(err, ML_EINPUT, "%s:%d: line too long", source, line);
-    memcpy(buf, p, len);
-    buf[len] = '\0';
-    p = end ? end + 1 : p + len;
     if (len && buf[len - 1] == '\r') buf[len - 1] = '\0';
     const char *com = comment_text(buf);
     if (com) {
@@ -142,15 +153,8 @@ ml_status ml_spline_law_parse(ml_spline_law *law, const char *text, const char *
     if (!header) {
       header = 1;
       ncols = nf;
-      for (int c = 0; c < nf && c < 32; c++)
-        for (int k = 0; k < 4; k++)
-          if (strcmp(f[c], names[k]) == 0) col[k] = c;
-      for (int k = 0; k < 4; k++)
-        if (col[k] < 0)
-          return ml_fail(err, ML_EINPUT,
-                         "%s:%d: header: missing column %s (expected "
-                         "t_s,de_deg,da_deg,dr_deg)",
-                         source, line, names[k]);
+      ml_status st = mli_law_columns(f, nf, 32, col, source, line, err);
+      if (st != ML_OK) return st;
       continue;
     }
     if (nf != ncols)
@@ -161,7 +165,8 @@ ml_status ml_spline_law_parse(ml_spline_law *law, const char *text, const char *
     double v[4];
     for (int k = 0; k < 4; k++)
       if (ml_parse_number(f[col[k]], &v[k]))
-        return ml_fail(err, ML_EINPUT, "%s:%d: %s: expected a number", source, line, names[k]);
+        return ml_fail(err, ML_EINPUT, "%s:%d: %s: expected a number", source, line,
+                       mli_law_names[k]);
     if (law->n > 0 && !(v[0] > law->t[law->n - 1]))
       return ml_fail(err, ML_EINPUT, "%s:%d: t_s = %g: node times must increase", source, line,
                      v[0]);

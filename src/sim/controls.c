@@ -4,37 +4,43 @@
 #include <string.h>
 
 #include "inifile.h"
+#include "internal.h"
+
+/* The table's four columns, in the order of a row: t, de, da, dr. */
+static void columns(ml_control_table *tab, double **col[4]) {
+  col[0] = &tab->t;
+  col[1] = &tab->de;
+  col[2] = &tab->da;
+  col[3] = &tab->dr;
+}
 
 void ml_control_table_free(ml_control_table *tab) {
   if (tab->spline) {
     ml_spline_law_free(tab->spline);
     free(tab->spline);
   }
-  free(tab->t);
-  free(tab->de);
-  free(tab->da);
-  free(tab->dr);
+  double **col[4];
+  columns(tab, col);
+  for (int k = 0; k < 4; k++) free(*col[k]);
   memset(tab, 0, sizeof *tab);
 }
 
 static int push(ml_control_table *tab, int *cap, const double row[4]) {
+  double **col[4];
+  columns(tab, col);
   if (tab->n == *cap) {
-    int nc = *cap ? 2 * *cap : 64;
-    double *t = realloc(tab->t, (size_t)nc * sizeof *t);
-    if (t) tab->t = t;
-    double *a = realloc(tab->de, (size_t)nc * sizeof *a);
-    if (a) tab->de = a;
-    double *b = realloc(tab->da, (size_t)nc * sizeof *b);
-    if (b) tab->da = b;
-    double *c = realloc(tab->dr, (size_t)nc * sizeof *c);
-    if (c) tab->dr = c;
-    if (!t || !a || !b || !c) return 0;
+    int nc = *cap ? 2 * *cap : 64, ok = 1;
+    for (int k = 0; k < 4; k++) { /* every column grown (or kept where that fails) */
+      double *a = realloc(*col[k], (size_t)nc * sizeof *a);
+      if (a)
+        *col[k] = a;
+      else
+        ok = 0;
+    }
+    if (!ok) return 0;
     *cap = nc;
   }
-  tab->t[tab->n] = row[0];
-  tab->de[tab->n] = row[1];
-  tab->da[tab->n] = row[2];
-  tab->dr[tab->n] = row[3];
+  for (int k = 0; k < 4; k++) (*col[k])[tab->n] = row[k];
   tab->n++;
   return 1;
 }
@@ -75,19 +81,14 @@ ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const 
   int col[4] = {-1, -1, -1, -1};
   int ncols = 0;
   const char *p = text;
-  static const char *const names[4] = {"t_s", "de_deg", "da_deg", "dr_deg"};
   while (*p) {
     line++;
-    const char *end = strchr(p, '\n');
-    size_t len = end ? (size_t)(end - p) : strlen(p);
     char buf[4096];
+    size_t len = ml_text_line(&p, buf, sizeof buf);
     if (len >= sizeof buf) {
       ml_control_table_free(tab);
       return ml_fail(err, ML_EINPUT, "%s:%d: line too long", source, line);
     }
-    memcpy(buf, p, len);
-    buf[len] = '\0';
-    p = end ? end + 1 : p + len;
     if (len && buf[len - 1] == '\r') buf[len - 1] = '\0';
     char *s = buf;
     while (*s == ' ' || *s == '\t') s++;
@@ -98,17 +99,11 @@ ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const 
       /* the header names the columns; extra columns (the optimizer's) are ignored */
       header = 1;
       ncols = nf;
-      for (int c = 0; c < nf && c < 64; c++)
-        for (int k = 0; k < 4; k++)
-          if (strcmp(f[c], names[k]) == 0) col[k] = c;
-      for (int k = 0; k < 4; k++)
-        if (col[k] < 0) {
-          ml_control_table_free(tab);
-          return ml_fail(err, ML_EINPUT,
-                         "%s:%d: header: missing column %s (expected "
-                         "t_s,de_deg,da_deg,dr_deg)",
-                         source, line, names[k]);
-        }
+      ml_status st = mli_law_columns(f, nf, 64, col, source, line, err);
+      if (st != ML_OK) {
+        ml_control_table_free(tab);
+        return st;
+      }
       continue;
     }
     double row[4] = {0};
@@ -119,7 +114,8 @@ ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const 
     for (int k = 0; k < 4; k++)
       if (col[k] >= 64 || ml_parse_number(f[col[k]], &row[k])) {
         ml_control_table_free(tab);
-        return ml_fail(err, ML_EINPUT, "%s:%d: %s: expected a number", source, line, names[k]);
+        return ml_fail(err, ML_EINPUT, "%s:%d: %s: expected a number", source, line,
+                       mli_law_names[k]);
       }
     if (tab->n > 0 && row[0] < tab->t[tab->n - 1]) {
       ml_control_table_free(tab);

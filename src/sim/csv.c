@@ -41,6 +41,16 @@ int ml_csv_split(char *line, char **field, int max) {
   }
 }
 
+size_t ml_text_line(const char **text, char *buf, size_t size) {
+  const char *p = *text, *end = strchr(p, '\n');
+  size_t len = end ? (size_t)(end - p) : strlen(p);
+  if (len >= size) return len;
+  memcpy(buf, p, len);
+  buf[len] = '\0';
+  *text = end ? end + 1 : p + len;
+  return len;
+}
+
 void ml_csv_header(FILE *f, const ml_model *m) {
   fprintf(f,
           "# microlift trajectory: scenario %s, apparent_mass_model = %s, M33 = %.6g kg, "

@@ -19,21 +19,17 @@ double mlu_dot(const double a[3], const double b[3]) {
 double mlu_norm(const double a[3]) { return sqrt(mlu_dot(a, a)); }
 
 void mlu_mat_vec(const double m[3][3], const double v[3], double out[3]) {
-  double x = m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2];
-  double y = m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2];
-  double z = m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2];
-  out[0] = x;
-  out[1] = y;
-  out[2] = z;
+  double r[3]; /* out may be v */
+  for (int i = 0; i < 3; i++) r[i] = mlu_dot(m[i], v);
+  for (int i = 0; i < 3; i++) out[i] = r[i];
 }
 
+/* m^T v: the products and sums in the same order as mlu_mat_vec of the transpose */
 void mlu_mat_t_vec(const double m[3][3], const double v[3], double out[3]) {
-  double x = m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2];
-  double y = m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2];
-  double z = m[0][2] * v[0] + m[1][2] * v[1] + m[2][2] * v[2];
-  out[0] = x;
-  out[1] = y;
-  out[2] = z;
+  double mt[3][3];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) mt[i][j] = m[j][i];
+  mlu_mat_vec(mt, v, out);
 }
 
 int mlu_chol3(const double a[3][3], double l[3][3]) {

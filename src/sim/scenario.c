@@ -41,9 +41,24 @@ const char *ml_builtin_text(const char *name) {
     if ((x) < 0) return ML_EINPUT;                                                                 \
   } while (0)
 
+/* Three keys giving north (or x), east (or y) and up (or h), read into NED (down = -up);
+ * limits: |north|, |east| <= lim_ne, |up| <= lim_up. ned is written only when all three read. */
+static ml_status read_ned(mli_ini *ini, const char *sec, const char *const key[3], double lim_ne,
+                          double lim_up, const char *unit, double ned[3]) {
+  double v[3] = {0, 0, 0};
+  for (int i = 0; i < 3; i++) {
+    double lim = i < 2 ? lim_ne : lim_up;
+    TRY(mli_ini_num(ini, sec, key[i], -lim, lim, unit, &v[i]));
+  }
+  ned[0] = v[0];
+  ned[1] = v[1];
+  ned[2] = -v[2];
+  return ML_OK;
+}
+
 /* [wind NAME] type = gradient: dU/dx and dU/dy, or any NED gradient, zero at a point. */
 static ml_status parse_gradient(mli_ini *ini, const char *sec, ml_wind_field *f) {
-  double dUdx = 0, dUdy = 0, x = 0, y = 0, h = 0;
+  double dUdx = 0, dUdy = 0;
   TRY(mli_ini_num(ini, sec, "dUdx_1ps", -10, 10, "1/s", &dUdx));
   TRY(mli_ini_num(ini, sec, "dUdy_1ps", -10, 10, "1/s", &dUdy));
   f->grad[2][0] = -dUdx;
@@ -64,13 +79,8 @@ static ml_status parse_gradient(mli_ini *ini, const char *sec, ml_wind_field *f)
       return mli_ini_error(ini, e, "expected 9 numbers (row-major d w_i / d x_j, NED, 1/s)");
     for (int i = 0; i < 9; i++) f->grad[i / 3][i % 3] += g[i];
   }
-  TRY(mli_ini_num(ini, sec, "x_m", -1e6, 1e6, "m", &x));
-  TRY(mli_ini_num(ini, sec, "y_m", -1e6, 1e6, "m", &y));
-  TRY(mli_ini_num(ini, sec, "h_m", -1e5, 1e5, "m", &h));
-  f->point[0] = x;
-  f->point[1] = y;
-  f->point[2] = -h;
-  return ML_OK;
+  static const char *const point_keys[3] = {"x_m", "y_m", "h_m"};
+  return read_ned(ini, sec, point_keys, 1e6, 1e5, "m", f->point);
 }
 
 static ml_status parse_wind(mli_ini *ini, const char *sec, ml_wind_field *f) {
@@ -93,14 +103,8 @@ static ml_status parse_wind(mli_ini *ini, const char *sec, ml_wind_field *f) {
   case ML_WIND_CALM:
     break;
   case ML_WIND_UNIFORM: {
-    double n = 0, e = 0, up = 0;
-    TRY(mli_ini_num(ini, sec, "north_mps", -200, 200, "m/s", &n));
-    TRY(mli_ini_num(ini, sec, "east_mps", -200, 200, "m/s", &e));
-    TRY(mli_ini_num(ini, sec, "updraft_mps", -50, 50, "m/s", &up));
-    f->wind_ned[0] = n;
-    f->wind_ned[1] = e;
-    f->wind_ned[2] = -up;
-    break;
+    static const char *const wind_keys[3] = {"north_mps", "east_mps", "updraft_mps"};
+    return read_ned(ini, sec, wind_keys, 200, 50, "m/s", f->wind_ned);
   }
   case ML_WIND_GRADIENT:
     return parse_gradient(ini, sec, f);

@@ -5,7 +5,8 @@
  *   (wash callback, free stream, wake wash) => right-hand side
  *   (LU of the influence matrix, right-hand side) => ring strengths  (GSL)
  *   (strengths, previous strengths) => loads (Kutta-Joukowski + dGamma/dt)
- * Everything is allocated by ml_uvlm_create(); a step allocates nothing. */
+ * Everything is allocated by ml_uvlm_create() (the arrays in one block); a step allocates
+ * nothing. */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
@@ -21,6 +22,7 @@ struct ml_uvlm {
   double S, c_mean, dt;
   double ca, sa;         /* cos, sin alpha */
   double shift[3];       /* wake displacement per step, V dt (cos a, 0, sin a) */
+  double *block;         /* one allocation holding every array of doubles below (lay_out) */
   double *ye;            /* ns + 1 strip edges, y (m) */
   double *dy, *chord;    /* ns: strip width, strip chord */
   double (*cp)[3];       /* n control points */
@@ -127,26 +129,11 @@ static double x_le_at(const ml_uvlm_def *d, double y) {
 
 void ml_uvlm_free(ml_uvlm *u) {
   if (!u) return;
-  free(u->ye);
-  free(u->dy);
-  free(u->chord);
-  free(u->cp);
-  free(u->ring);
-  free(u->area);
-  free(u->te);
+  free(u->block);
   if (u->lu) gsl_matrix_free(u->lu);
   if (u->lu_s) gsl_matrix_free(u->lu_s);
   if (u->perm) gsl_permutation_free(u->perm);
   if (u->perm_s) gsl_permutation_free(u->perm_s);
-  free(u->kern);
-  free(u->hist);
-  free(u->hist_r);
-  free(u->gam);
-  free(u->gam_prev);
-  free(u->gam_s);
-  free(u->rhs);
-  free(u->wash);
-  free(u->far_gamma);
   free(u);
 }
 
@@ -318,6 +305,37 @@ done:
   return st;
 }
 
+/* The next count doubles of the block at base (NULL: only counting). */
+static double *part(double *base, size_t *at, size_t count) {
+  double *p = base ? base + *at : NULL;
+  *at += count;
+  return p;
+}
+
+/* The arrays of doubles of u, one after the other from base (zeroed by the caller); with base
+ * NULL only their total is counted (and the pointers stay NULL). Returns that total. */
+static size_t lay_out(ml_uvlm *u, double *base) {
+  const size_t n = (size_t)u->n, ns = (size_t)u->ns, K = (size_t)u->K, nh = (size_t)u->nh;
+  size_t at = 0;
+  u->ye = part(base, &at, ns + 1);
+  u->dy = part(base, &at, ns);
+  u->chord = part(base, &at, ns);
+  u->cp = (double(*)[3])part(base, &at, 3 * n);
+  u->ring = (double(*)[4][3])part(base, &at, 12 * n);
+  u->area = part(base, &at, n);
+  u->te = (double(*)[3])part(base, &at, 3 * (ns + 1));
+  u->kern = part(base, &at, K * nh * ns);
+  u->hist = part(base, &at, (K + 1) * ns);
+  u->hist_r = part(base, &at, (K + 1) * ns);
+  u->gam = part(base, &at, n);
+  u->gam_prev = part(base, &at, n);
+  u->gam_s = part(base, &at, n);
+  u->rhs = part(base, &at, n);
+  u->wash = part(base, &at, n);
+  u->far_gamma = part(base, &at, ns);
+  return at;
+}
+
 ml_status ml_uvlm_create(const ml_uvlm_def *d, ml_uvlm **out, ml_error *err) {
   *out = NULL;
   ml_status st = check_def(d, err);
@@ -338,30 +356,14 @@ ml_status ml_uvlm_create(const ml_uvlm_def *d, ml_uvlm **out, ml_error *err) {
   u->shift[0] = d->V_mps * u->dt * u->ca;
   u->shift[1] = 0.0;
   u->shift[2] = d->V_mps * u->dt * u->sa;
-  size_t n = (size_t)u->n, ns = (size_t)u->ns, K = (size_t)u->K;
-  u->ye = malloc((ns + 1) * sizeof *u->ye);
-  u->dy = malloc(ns * sizeof *u->dy);
-  u->chord = malloc(ns * sizeof *u->chord);
-  u->cp = malloc(n * sizeof *u->cp);
-  u->ring = malloc(n * sizeof *u->ring);
-  u->area = malloc(n * sizeof *u->area);
-  u->te = malloc((ns + 1) * sizeof *u->te);
+  size_t n = (size_t)u->n;
+  u->block = calloc(lay_out(u, NULL), sizeof *u->block);
+  if (u->block) lay_out(u, u->block);
   u->lu = gsl_matrix_alloc(n, n);
   u->lu_s = gsl_matrix_alloc(n, n);
   u->perm = gsl_permutation_alloc(n);
   u->perm_s = gsl_permutation_alloc(n);
-  u->kern = K ? malloc(K * (size_t)u->nh * ns * sizeof *u->kern) : NULL;
-  u->hist = malloc((K + 1) * ns * sizeof *u->hist);
-  u->hist_r = malloc((K + 1) * ns * sizeof *u->hist_r);
-  u->gam = calloc(n, sizeof *u->gam);
-  u->gam_prev = calloc(n, sizeof *u->gam_prev);
-  u->gam_s = calloc(n, sizeof *u->gam_s);
-  u->rhs = malloc(n * sizeof *u->rhs);
-  u->wash = malloc(n * sizeof *u->wash);
-  u->far_gamma = calloc(ns, sizeof *u->far_gamma);
-  if (!u->ye || !u->dy || !u->chord || !u->cp || !u->ring || !u->area || !u->te || !u->lu ||
-      !u->lu_s || !u->perm || !u->perm_s || (K && !u->kern) || !u->hist || !u->hist_r || !u->gam ||
-      !u->gam_prev || !u->gam_s || !u->rhs || !u->wash || !u->far_gamma) {
+  if (!u->block || !u->lu || !u->lu_s || !u->perm || !u->perm_s) {
     ml_uvlm_free(u);
     return ml_fail(err, ML_ERUNTIME, "uvlm: out of memory for %d x %d panels and %d steps", d->nc,
                    d->ns, d->max_steps);

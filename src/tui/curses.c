@@ -192,6 +192,15 @@ int tui_term_signal(const tui_term *t) {
   return (int)g_signal;
 }
 
+/* The names (keymap.c's, as key scripts write them) of the keys that are not one printable
+ * character. */
+static const struct {
+  int code;
+  const char *name;
+} k_key_names[] = {{KEY_UP, "Up"},       {KEY_DOWN, "Down"},   {KEY_LEFT, "Left"},
+                   {KEY_RIGHT, "Right"}, {' ', "Space"},       {'\n', "Enter"},
+                   {'\r', "Enter"},      {KEY_ENTER, "Enter"}, {27, "Esc"}};
+
 int tui_term_key(tui_term *t, int timeout_ms, char name[16]) {
   if (g_signal) return -1;
   wtimeout(stdscr, timeout_ms < 0 ? 0 : timeout_ms);
@@ -214,33 +223,15 @@ int tui_term_key(tui_term *t, int timeout_ms, char name[16]) {
       t->mouse_kind = TUI_MOUSE_PRESS;
     break;
   }
-  case KEY_UP:
-    strcpy(name, "Up");
-    break;
-  case KEY_DOWN:
-    strcpy(name, "Down");
-    break;
-  case KEY_LEFT:
-    strcpy(name, "Left");
-    break;
-  case KEY_RIGHT:
-    strcpy(name, "Right");
-    break;
-  case ' ':
-    strcpy(name, "Space");
-    break;
-  case '\n':
-  case '\r':
-  case KEY_ENTER:
-    strcpy(name, "Enter");
-    break;
-  case 27:
-    strcpy(name, "Esc");
-    break;
   case KEY_RESIZE:
     t->resized = 1;
     break;
   default:
+    for (size_t i = 0; i < sizeof k_key_names / sizeof k_key_names[0]; i++)
+      if (c == k_key_names[i].code) {
+        strcpy(name, k_key_names[i].name);
+        return 1;
+      }
     if (c > 32 && c < 127) {
       name[0] = (char)c;
       name[1] = '\0';

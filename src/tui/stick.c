@@ -44,30 +44,34 @@ static double clamp_pull(const tui_stick *st, const ml_aircraft *ac, double pull
   return clampd(pull, st->de_trim - ac->de_max_deg, st->de_trim + ac->de_max_deg);
 }
 
+/* A key's step on an axis: +step for the key named (pull, right), -step for its opposite. */
+static double key_step(int positive, double step) { return positive ? step : -step; }
+
 void tui_stick_press(tui_stick *st, const ml_aircraft *ac, tui_action a, double t) {
   const tui_stick_params *p = &st->par;
+  int axis; /* held_until's: 0 pull, 1 roll, 2 yaw */
   switch (a) {
   case TUI_ACT_PULL:
   case TUI_ACT_PUSH:
-    st->pull =
-        clamp_pull(st, ac, st->pull + (a == TUI_ACT_PULL ? p->de_step_deg : -p->de_step_deg));
-    st->held_until[0] = t + p->hold_s;
+    st->pull = clamp_pull(st, ac, st->pull + key_step(a == TUI_ACT_PULL, p->de_step_deg));
+    axis = 0;
     break;
   case TUI_ACT_ROLL_LEFT:
   case TUI_ACT_ROLL_RIGHT:
-    st->right = clampd(st->right + (a == TUI_ACT_ROLL_RIGHT ? p->da_step_deg : -p->da_step_deg),
+    st->right = clampd(st->right + key_step(a == TUI_ACT_ROLL_RIGHT, p->da_step_deg),
                        -ac->da_max_deg, ac->da_max_deg);
-    st->held_until[1] = t + p->hold_s;
+    axis = 1;
     break;
   case TUI_ACT_YAW_LEFT:
   case TUI_ACT_YAW_RIGHT:
-    st->pedal = clampd(st->pedal + (a == TUI_ACT_YAW_RIGHT ? p->dr_step_deg : -p->dr_step_deg),
+    st->pedal = clampd(st->pedal + key_step(a == TUI_ACT_YAW_RIGHT, p->dr_step_deg),
                        -ac->dr_max_deg, ac->dr_max_deg);
-    st->held_until[2] = t + p->hold_s;
+    axis = 2;
     break;
   default:
-    break;
+    return;
   }
+  st->held_until[axis] = t + p->hold_s;
 }
 
 void tui_stick_mouse(tui_stick *st, const ml_aircraft *ac, tui_mouse_kind kind, int col, int row,

@@ -698,6 +698,11 @@ int ml_parse_number(const char *text, double *out);
  * on the line, which may be more than max (those are not stored). No quoting: our files have
  * none. */
 int ml_csv_split(char *line, char **field, int max);
+/* The next line of a text: the characters at *text up to its '\n' (or the end of the text),
+ * without the '\n', copied into buf (size bytes) with a terminating NUL, and *text moved past
+ * the line. Returns the line's length; a length >= size means it does not fit, and then buf
+ * and *text are left as they were. */
+size_t ml_text_line(const char **text, char *buf, size_t size);
 
 /* FNV-1a hash of a state's bits (for determinism tests). */
 uint64_t ml_state_hash(const ml_state *s);
