@@ -57,6 +57,124 @@ static ml_status load_table(ml_aircraft *ac, const char *ac_source, int builtin,
   return st;
 }
 
+/* [aircraft]'s required keys, size, mass, inertia and apparent mass. Returns 0, or -1 with
+ * the error reported. */
+static int read_mass_properties(mli_ini *ini, ml_aircraft *ac, const char *source, ml_error *err) {
+  static const char *const req[] = {"span_m",   "area_m2",  "length_m",  "Ixx_kgm2",
+                                    "Iyy_kgm2", "Izz_kgm2", "aero_table"};
+  for (size_t i = 0; i < sizeof req / sizeof req[0]; i++)
+    if (!mli_ini_find(ini, "aircraft", req[i])) {
+      ml_fail(err, ML_EINPUT, "%s: [aircraft] %s: missing (required)", source, req[i]);
+      return -1;
+    }
+  /* mark nothing used yet: mli_ini_find above marked them, the getters below read them */
+  if (mli_ini_str(ini, "aircraft", "name", ac->name, sizeof ac->name) < 0) return -1;
+  if (mli_ini_num(ini, "aircraft", "span_m", 0.1, 1000, "m", &ac->span_m) < 0) return -1;
+  if (mli_ini_num(ini, "aircraft", "area_m2", 0.01, 10000, "m^2", &ac->area_m2) < 0) return -1;
+  if (mli_ini_num(ini, "aircraft", "length_m", 0.1, 1000, "m", &ac->length_m) < 0) return -1;
+  double W = 0, mass = 0;
+  int hw = mli_ini_num(ini, "aircraft", "weight_N", 1e-3, 1e8, "N", &W);
+  int hm = mli_ini_num(ini, "aircraft", "mass_kg", 1e-4, 1e7, "kg", &mass);
+  if (hw < 0 || hm < 0) return -1;
+  if (hw == hm) {
+    ml_fail(err, ML_EINPUT, "%s: [aircraft]: give exactly one of weight_N and mass_kg", source);
+    return -1;
+  }
+  ac->mass_kg = hw ? W / ML_G0 : mass;
+  static const char *const inertia_keys[3][3] = {{"Ixx_kgm2", "Ixy_kgm2", "Ixz_kgm2"},
+                                                 {"Ixy_kgm2", "Iyy_kgm2", "Iyz_kgm2"},
+                                                 {"Ixz_kgm2", "Iyz_kgm2", "Izz_kgm2"}};
+  if (read_symmetric(ini, inertia_keys, 1e-6, 1e9, "kg m^2", ac->inertia) < 0) return -1;
+  static const char *const am_keys[3][3] = {{"M11_kg", "M12_kg", "M13_kg"},
+                                            {"M12_kg", "M22_kg", "M23_kg"},
+                                            {"M13_kg", "M23_kg", "M33_kg"}};
+  if (read_symmetric(ini, am_keys, -1e7, 1e7, "kg", ac->apparent_mass) < 0) return -1;
+  double ratio;
+  int hr = mli_ini_num(ini, "aircraft", "M33_over_m", -0.99, 100, "(ratio)", &ratio);
+  if (hr < 0) return -1;
+  if (hr) ac->apparent_mass[2][2] = ratio * ac->mass_kg;
+  return 0;
+}
+
+/* The optional settings: [damping], [limits], the apparent-mass model, [envelope]. Returns 0,
+ * or -1 with the error reported. */
+static int read_handling(mli_ini *ini, ml_aircraft *ac) {
+  ac->damping = 1;
+  ac->Clp = -0.80;
+  ac->Clr = 0.40;
+  ac->Cmq = -25.0;
+  ac->Cnp = -0.20;
+  ac->Cnr = -0.06;
+  if (mli_ini_bool(ini, "damping", "enabled", &ac->damping) < 0) return -1;
+  const char *dk[] = {"Clp", "Clr", "Cmq", "Cnp", "Cnr"};
+  double *dv[] = {&ac->Clp, &ac->Clr, &ac->Cmq, &ac->Cnp, &ac->Cnr};
+  for (int i = 0; i < 5; i++)
+    if (mli_ini_num(ini, "damping", dk[i], -1000, 1000, "(per unit rate)", dv[i]) < 0) return -1;
+  ac->de_max_deg = 25;
+  ac->da_max_deg = 20;
+  ac->dr_max_deg = 25;
+  if (mli_ini_num(ini, "limits", "de_max_deg", 0, 90, "deg", &ac->de_max_deg) < 0 ||
+      mli_ini_num(ini, "limits", "da_max_deg", 0, 90, "deg", &ac->da_max_deg) < 0 ||
+      mli_ini_num(ini, "limits", "dr_max_deg", 0, 90, "deg", &ac->dr_max_deg) < 0)
+    return -1;
+  /* how the apparent mass enters the equations (docs/model.md section 3.8) */
+  int amm = ML_AMM_TRANSLATIONAL;
+  if (mli_ini_choice(ini, "aircraft", "apparent_mass_model", ml_apparent_mass_model_names, &amm) <
+      0)
+    return -1;
+  ac->apparent_mass_model = (ml_apparent_mass_model)amm;
+  /* aerodynamics outside Table 1 (docs/model.md section 4.5) */
+  ac->envelope = (ml_envelope){
+      .CD0 = 0.013, .CN90 = 1.2, .CY90 = 0.25, .Cm90 = 1.2, .Cn90 = 0.06, .blend_deg = 20.0};
+  const char *ek[] = {"CD0", "CN90", "CY90", "Cm90", "Cn90"};
+  double *ev[] = {&ac->envelope.CD0, &ac->envelope.CN90, &ac->envelope.CY90, &ac->envelope.Cm90,
+                  &ac->envelope.Cn90};
+  for (int i = 0; i < 5; i++)
+    if (mli_ini_num(ini, "envelope", ek[i], 0, 10, "(coefficient)", ev[i]) < 0) return -1;
+  if (mli_ini_num(ini, "envelope", "blend_deg", 0.1, 90, "deg", &ac->envelope.blend_deg) < 0)
+    return -1;
+  return 0;
+}
+
+/* A trapezoidal planform (optional: both chords, consistent with span and area) and chi.
+ * Returns 0, or -1 with the error reported. */
+static int read_planform_chi(mli_ini *ini, ml_aircraft *ac, const char *source, ml_error *err) {
+  int hcr = mli_ini_num(ini, "aircraft", "root_chord_m", 1e-3, 1000, "m", &ac->root_chord_m);
+  int hct = mli_ini_num(ini, "aircraft", "tip_chord_m", 1e-3, 1000, "m", &ac->tip_chord_m);
+  if (hcr < 0 || hct < 0) return -1;
+  if (hcr != hct) {
+    ml_fail(err, ML_EINPUT,
+            "%s: [aircraft]: give both root_chord_m and tip_chord_m (a "
+            "trapezoidal wing) or neither",
+            source);
+    return -1;
+  }
+  if (hcr) {
+    double S = 0.5 * ac->span_m * (ac->root_chord_m + ac->tip_chord_m);
+    if (fabs(S - ac->area_m2) > 1e-3 * ac->area_m2) {
+      ml_fail(err, ML_EINPUT,
+              "%s: [aircraft] root_chord_m, tip_chord_m: span (c_r + c_t) / 2 "
+              "= %g m^2, but area_m2 = %g",
+              source, S, ac->area_m2);
+      return -1;
+    }
+  }
+  /* chi: a number, or uvlm (from the planform, by the vortex-lattice solver); else the
+   * model takes (2/pi) C_L_alpha of the aero table */
+  mli_ini_entry *ce = mli_ini_find(ini, "aircraft", "chi");
+  if (ce && strcmp(ce->value, "uvlm") == 0) {
+    ml_error uerr;
+    if (ml_uvlm_aircraft_chi(ac, &ac->chi, &ac->chi_uvlm_CL_alpha, &uerr) != ML_OK) {
+      mli_ini_error(ini, ce, "%s", uerr.msg);
+      return -1;
+    }
+  } else if (mli_ini_num(ini, "aircraft", "chi", 1e-6, 100, "(lag factor, or uvlm)", &ac->chi) <
+             0) {
+    return -1;
+  }
+  return 0;
+}
+
 static ml_status parse_aircraft(ml_aircraft *ac, const char *text, const char *source, int builtin,
                                 ml_error *err) {
   memset(ac, 0, sizeof *ac);
@@ -68,108 +186,9 @@ static ml_status parse_aircraft(ml_aircraft *ac, const char *text, const char *s
     ml_fail(err, ML_EINPUT, "%s: missing section [aircraft]", source);
     goto done;
   }
-  static const char *const req[] = {"span_m",   "area_m2",  "length_m",  "Ixx_kgm2",
-                                    "Iyy_kgm2", "Izz_kgm2", "aero_table"};
-  for (size_t i = 0; i < sizeof req / sizeof req[0]; i++)
-    if (!mli_ini_find(&ini, "aircraft", req[i])) {
-      ml_fail(err, ML_EINPUT, "%s: [aircraft] %s: missing (required)", source, req[i]);
-      goto done;
-    }
-  /* mark nothing used yet: mli_ini_find above marked them, the getters below read them */
-  if (mli_ini_str(&ini, "aircraft", "name", ac->name, sizeof ac->name) < 0) goto done;
-  if (mli_ini_num(&ini, "aircraft", "span_m", 0.1, 1000, "m", &ac->span_m) < 0) goto done;
-  if (mli_ini_num(&ini, "aircraft", "area_m2", 0.01, 10000, "m^2", &ac->area_m2) < 0) goto done;
-  if (mli_ini_num(&ini, "aircraft", "length_m", 0.1, 1000, "m", &ac->length_m) < 0) goto done;
-  double W = 0, mass = 0;
-  int hw = mli_ini_num(&ini, "aircraft", "weight_N", 1e-3, 1e8, "N", &W);
-  int hm = mli_ini_num(&ini, "aircraft", "mass_kg", 1e-4, 1e7, "kg", &mass);
-  if (hw < 0 || hm < 0) goto done;
-  if (hw == hm) {
-    ml_fail(err, ML_EINPUT, "%s: [aircraft]: give exactly one of weight_N and mass_kg", source);
+  if (read_mass_properties(&ini, ac, source, err) < 0 || read_handling(&ini, ac) < 0 ||
+      read_planform_chi(&ini, ac, source, err) < 0)
     goto done;
-  }
-  ac->mass_kg = hw ? W / ML_G0 : mass;
-  static const char *const inertia_keys[3][3] = {{"Ixx_kgm2", "Ixy_kgm2", "Ixz_kgm2"},
-                                                 {"Ixy_kgm2", "Iyy_kgm2", "Iyz_kgm2"},
-                                                 {"Ixz_kgm2", "Iyz_kgm2", "Izz_kgm2"}};
-  if (read_symmetric(&ini, inertia_keys, 1e-6, 1e9, "kg m^2", ac->inertia) < 0) goto done;
-  static const char *const am_keys[3][3] = {{"M11_kg", "M12_kg", "M13_kg"},
-                                            {"M12_kg", "M22_kg", "M23_kg"},
-                                            {"M13_kg", "M23_kg", "M33_kg"}};
-  if (read_symmetric(&ini, am_keys, -1e7, 1e7, "kg", ac->apparent_mass) < 0) goto done;
-  double ratio;
-  int hr = mli_ini_num(&ini, "aircraft", "M33_over_m", -0.99, 100, "(ratio)", &ratio);
-  if (hr < 0) goto done;
-  if (hr) ac->apparent_mass[2][2] = ratio * ac->mass_kg;
-
-  ac->damping = 1;
-  ac->Clp = -0.80;
-  ac->Clr = 0.40;
-  ac->Cmq = -25.0;
-  ac->Cnp = -0.20;
-  ac->Cnr = -0.06;
-  if (mli_ini_bool(&ini, "damping", "enabled", &ac->damping) < 0) goto done;
-  const char *dk[] = {"Clp", "Clr", "Cmq", "Cnp", "Cnr"};
-  double *dv[] = {&ac->Clp, &ac->Clr, &ac->Cmq, &ac->Cnp, &ac->Cnr};
-  for (int i = 0; i < 5; i++)
-    if (mli_ini_num(&ini, "damping", dk[i], -1000, 1000, "(per unit rate)", dv[i]) < 0) goto done;
-  ac->de_max_deg = 25;
-  ac->da_max_deg = 20;
-  ac->dr_max_deg = 25;
-  if (mli_ini_num(&ini, "limits", "de_max_deg", 0, 90, "deg", &ac->de_max_deg) < 0 ||
-      mli_ini_num(&ini, "limits", "da_max_deg", 0, 90, "deg", &ac->da_max_deg) < 0 ||
-      mli_ini_num(&ini, "limits", "dr_max_deg", 0, 90, "deg", &ac->dr_max_deg) < 0)
-    goto done;
-  /* how the apparent mass enters the equations (docs/model.md section 3.8) */
-  int amm = ML_AMM_TRANSLATIONAL;
-  if (mli_ini_choice(&ini, "aircraft", "apparent_mass_model", ml_apparent_mass_model_names, &amm) <
-      0)
-    goto done;
-  ac->apparent_mass_model = (ml_apparent_mass_model)amm;
-  /* aerodynamics outside Table 1 (docs/model.md section 4.5) */
-  ac->envelope = (ml_envelope){
-      .CD0 = 0.013, .CN90 = 1.2, .CY90 = 0.25, .Cm90 = 1.2, .Cn90 = 0.06, .blend_deg = 20.0};
-  const char *ek[] = {"CD0", "CN90", "CY90", "Cm90", "Cn90"};
-  double *ev[] = {&ac->envelope.CD0, &ac->envelope.CN90, &ac->envelope.CY90, &ac->envelope.Cm90,
-                  &ac->envelope.Cn90};
-  for (int i = 0; i < 5; i++)
-    if (mli_ini_num(&ini, "envelope", ek[i], 0, 10, "(coefficient)", ev[i]) < 0) goto done;
-  if (mli_ini_num(&ini, "envelope", "blend_deg", 0.1, 90, "deg", &ac->envelope.blend_deg) < 0)
-    goto done;
-  /* a trapezoidal planform (optional): both chords, consistent with span and area */
-  int hcr = mli_ini_num(&ini, "aircraft", "root_chord_m", 1e-3, 1000, "m", &ac->root_chord_m);
-  int hct = mli_ini_num(&ini, "aircraft", "tip_chord_m", 1e-3, 1000, "m", &ac->tip_chord_m);
-  if (hcr < 0 || hct < 0) goto done;
-  if (hcr != hct) {
-    ml_fail(err, ML_EINPUT,
-            "%s: [aircraft]: give both root_chord_m and tip_chord_m (a "
-            "trapezoidal wing) or neither",
-            source);
-    goto done;
-  }
-  if (hcr) {
-    double S = 0.5 * ac->span_m * (ac->root_chord_m + ac->tip_chord_m);
-    if (fabs(S - ac->area_m2) > 1e-3 * ac->area_m2) {
-      ml_fail(err, ML_EINPUT,
-              "%s: [aircraft] root_chord_m, tip_chord_m: span (c_r + c_t) / 2 "
-              "= %g m^2, but area_m2 = %g",
-              source, S, ac->area_m2);
-      goto done;
-    }
-  }
-  /* chi: a number, or uvlm (from the planform, by the vortex-lattice solver); else the
-   * model takes (2/pi) C_L_alpha of the aero table */
-  mli_ini_entry *ce = mli_ini_find(&ini, "aircraft", "chi");
-  if (ce && strcmp(ce->value, "uvlm") == 0) {
-    ml_error uerr;
-    if (ml_uvlm_aircraft_chi(ac, &ac->chi, &ac->chi_uvlm_CL_alpha, &uerr) != ML_OK) {
-      mli_ini_error(&ini, ce, "%s", uerr.msg);
-      goto done;
-    }
-  } else if (mli_ini_num(&ini, "aircraft", "chi", 1e-6, 100, "(lag factor, or uvlm)", &ac->chi) <
-             0) {
-    goto done;
-  }
   char table[256];
   if (mli_ini_str(&ini, "aircraft", "aero_table", table, sizeof table) < 0) goto done;
   if (mli_ini_check_unused(&ini) != ML_OK) goto done;

@@ -33,6 +33,62 @@ static ml_status bad(tui_keyscript *ks, ml_error *err, const char *source, int l
   return ml_fail(err, ML_EINPUT, "%s:%d: %s", source, line, what);
 }
 
+/* The rest of an event line `TIME mouse press|drag|release COL ROW` (tok[0 .. nt - 1]):
+ * *mouse and the cell cr (column, row). Returns NULL, or what is wrong (in msg, or a fixed
+ * text). */
+static const char *parse_mouse(char *const *tok, int nt, tui_mouse_kind *mouse, long cr[2],
+                               char *msg, size_t size) {
+  char shown[200], *e;
+  static const char *const kinds[] = {"press", "drag", "release"};
+  for (int k = 0; k < 3; k++)
+    if (nt > 2 && strcmp(tok[2], kinds[k]) == 0) *mouse = (tui_mouse_kind)(TUI_MOUSE_PRESS + k);
+  if (!*mouse) {
+    tui_printable(shown, sizeof shown, nt > 2 ? tok[2] : "", 40);
+    snprintf(msg, size, "mouse: expected press, drag or release, found '%s'", shown);
+    return msg;
+  }
+  if (nt != 5) return "mouse: expected TIME mouse press|drag|release COL ROW";
+  for (int k = 0; k < 2; k++) {
+    errno = 0;
+    cr[k] = strtol(tok[3 + k], &e, 10);
+    if (e == tok[3 + k] || *e || errno || cr[k] < -1000 || cr[k] > 1000) {
+      tui_printable(shown, sizeof shown, tok[3 + k], 40);
+      snprintf(msg, size,
+               "mouse: %s: expected a whole number of cells from -1000 to "
+               "1000, found '%s'",
+               k ? "ROW" : "COL", shown);
+      return msg;
+    }
+  }
+  return NULL;
+}
+
+/* The rest of an event line `TIME KEY [xCOUNT]` (tok[0 .. nt - 1]): a key of the keymap and
+ * *count. Returns NULL, or what is wrong (in msg, or a fixed text). */
+static const char *parse_key(char *const *tok, int nt, long *count, char *msg, size_t size) {
+  char shown[200], *e;
+  if (nt > 3) return "expected TIME KEY [xCOUNT], found more";
+  if (strlen(tok[1]) >= sizeof(((tui_key_event *)0)->key) ||
+      tui_key_action(tok[1]) == TUI_ACT_NONE) {
+    tui_printable(shown, sizeof shown, tok[1], 40);
+    snprintf(msg, size,
+             "key: '%s' is not a key of the keymap (microlift fly --help "
+             "lists them) or mouse",
+             shown);
+    return msg;
+  }
+  if (nt == 3) {
+    errno = 0;
+    *count = (tok[2][0] == 'x') ? strtol(tok[2] + 1, &e, 10) : 0;
+    if (tok[2][0] != 'x' || e == tok[2] + 1 || *e || errno || *count < 1 || *count > 1000) {
+      tui_printable(shown, sizeof shown, tok[2], 40);
+      snprintf(msg, size, "count: expected xN with N from 1 to 1000, found '%s'", shown);
+      return msg;
+    }
+  }
+  return NULL;
+}
+
 ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *source,
                               ml_error *err) {
   ks->n = 0;
@@ -43,13 +99,9 @@ ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *s
   if (strncmp(p, "\xef\xbb\xbf", 3) == 0) p += 3; /* a UTF-8 byte-order mark, as editors write */
   while (*p) {
     line++;
-    const char *end = strchr(p, '\n');
-    size_t len = end ? (size_t)(end - p) : strlen(p);
     char buf[512];
-    if (len >= sizeof buf) return bad(ks, err, source, line, "line too long");
-    memcpy(buf, p, len);
-    buf[len] = '\0';
-    p = end ? end + 1 : p + len;
+    if (ml_text_line(&p, buf, sizeof buf) >= sizeof buf)
+      return bad(ks, err, source, line, "line too long");
     char *hash = strchr(buf, '#');
     if (hash) *hash = '\0';
     char *tok[6];
@@ -60,7 +112,7 @@ ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *s
     }
     if (nt == 0) continue;
     if (nt == 1) return bad(ks, err, source, line, "expected TIME KEY [xCOUNT]: no key");
-    char *e, shown[200], msg[320];
+    char shown[200], msg[320];
     double t;
     if (ml_parse_number(tok[0], &t) || t < 0) {
       tui_printable(shown, sizeof shown, tok[0], 40);
@@ -76,49 +128,10 @@ ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *s
     }
     tui_mouse_kind mouse = 0;
     long count = 1, cr[2] = {0, 0};
-    if (strcmp(tok[1], "mouse") == 0) {
-      static const char *const kinds[] = {"press", "drag", "release"};
-      for (int k = 0; k < 3; k++)
-        if (nt > 2 && strcmp(tok[2], kinds[k]) == 0) mouse = (tui_mouse_kind)(TUI_MOUSE_PRESS + k);
-      if (!mouse) {
-        tui_printable(shown, sizeof shown, nt > 2 ? tok[2] : "", 40);
-        snprintf(msg, sizeof msg, "mouse: expected press, drag or release, found '%s'", shown);
-        return bad(ks, err, source, line, msg);
-      }
-      if (nt != 5)
-        return bad(ks, err, source, line, "mouse: expected TIME mouse press|drag|release COL ROW");
-      for (int k = 0; k < 2; k++) {
-        errno = 0;
-        cr[k] = strtol(tok[3 + k], &e, 10);
-        if (e == tok[3 + k] || *e || errno || cr[k] < -1000 || cr[k] > 1000) {
-          tui_printable(shown, sizeof shown, tok[3 + k], 40);
-          snprintf(msg, sizeof msg,
-                   "mouse: %s: expected a whole number of cells from -1000 to "
-                   "1000, found '%s'",
-                   k ? "ROW" : "COL", shown);
-          return bad(ks, err, source, line, msg);
-        }
-      }
-    } else {
-      if (nt > 3) return bad(ks, err, source, line, "expected TIME KEY [xCOUNT], found more");
-      if (strlen(tok[1]) >= sizeof ks->ev[0].key || tui_key_action(tok[1]) == TUI_ACT_NONE) {
-        tui_printable(shown, sizeof shown, tok[1], 40);
-        snprintf(msg, sizeof msg,
-                 "key: '%s' is not a key of the keymap (microlift fly --help "
-                 "lists them) or mouse",
-                 shown);
-        return bad(ks, err, source, line, msg);
-      }
-      if (nt == 3) {
-        errno = 0;
-        count = (tok[2][0] == 'x') ? strtol(tok[2] + 1, &e, 10) : 0;
-        if (tok[2][0] != 'x' || e == tok[2] + 1 || *e || errno || count < 1 || count > 1000) {
-          tui_printable(shown, sizeof shown, tok[2], 40);
-          snprintf(msg, sizeof msg, "count: expected xN with N from 1 to 1000, found '%s'", shown);
-          return bad(ks, err, source, line, msg);
-        }
-      }
-    }
+    const char *wrong = strcmp(tok[1], "mouse") == 0
+                            ? parse_mouse(tok, nt, &mouse, cr, msg, sizeof msg)
+                            : parse_key(tok, nt, &count, msg, sizeof msg);
+    if (wrong) return bad(ks, err, source, line, wrong);
     if (ks->n == cap) {
       int nc = cap ? 2 * cap : 64;
       tui_key_event *ev = realloc(ks->ev, (size_t)nc * sizeof *ev);
