@@ -95,19 +95,30 @@ int ml_spline_law_is_node_file(const char *text) {
   return 0;
 }
 
-const char *const mli_law_names[4] = {"t_s", "de_deg", "da_deg", "dr_deg"};
+static const char *const k_law_names[4] = {"t_s", "de_deg", "da_deg", "dr_deg"};
 
-ml_status mli_law_columns(char *const *f, int nf, int max, int col[4], const char *source, int line,
-                          ml_error *err) {
+ml_status mli_law_header_read(mli_law_header *h, char *const *f, int nf, int max,
+                              const char *source, int line, ml_error *err) {
+  h->seen = 1;
+  h->ncols = nf;
+  for (int k = 0; k < 4; k++) h->col[k] = -1;
   for (int c = 0; c < nf && c < max; c++)
     for (int k = 0; k < 4; k++)
-      if (strcmp(f[c], mli_law_names[k]) == 0) col[k] = c;
+      if (strcmp(f[c], k_law_names[k]) == 0) h->col[k] = c;
   for (int k = 0; k < 4; k++)
-    if (col[k] < 0)
+    if (h->col[k] < 0)
       return ml_fail(err, ML_EINPUT,
                      "%s:%d: header: missing column %s (expected "
                      "t_s,de_deg,da_deg,dr_deg)",
-                     source, line, mli_law_names[k]);
+                     source, line, k_law_names[k]);
+  return ML_OK;
+}
+
+ml_status mli_law_values(const mli_law_header *h, char *const *f, double v[4], const char *source,
+                         int line, ml_error *err) {
+  for (int k = 0; k < 4; k++)
+    if (ml_parse_number(f[h->col[k]], &v[k]))
+      return ml_fail(err, ML_EINPUT, "%s:%d: %s: expected a number", source, line, k_law_names[k]);
   return ML_OK;
 }
 
@@ -115,7 +126,8 @@ ml_status ml_spline_law_parse(ml_spline_law *law, const char *text, const char *
                               ml_error *err) {
   memset(law, 0, sizeof *law);
   for (int c = 0; c < 3; c++) law->limit[c] = INFINITY;
-  int col[4] = {-1, -1, -1, -1}, ncols = 0, header = 0, line = 0;
+  mli_law_header hdr = {0};
+  int line = 0;
   const char *p = text;
   while (*p) {
     line++;
@@ -150,23 +162,19 @@ ml_status ml_spline_law_parse(ml_spline_law *law, const char *text, const char *
     snprintf(row, sizeof row, "%s", s);
     char *f[32];
     int nf = ml_csv_split(row, f, 32);
-    if (!header) {
-      header = 1;
-      ncols = nf;
-      ml_status st = mli_law_columns(f, nf, 32, col, source, line, err);
+    if (!hdr.seen) {
+      ml_status st = mli_law_header_read(&hdr, f, nf, 32, source, line, err);
       if (st != ML_OK) return st;
       continue;
     }
-    if (nf != ncols)
-      return ml_fail(err, ML_EINPUT, "%s:%d: expected %d columns, found %d", source, line, ncols,
-                     nf);
+    if (nf != hdr.ncols)
+      return ml_fail(err, ML_EINPUT, "%s:%d: expected %d columns, found %d", source, line,
+                     hdr.ncols, nf);
     if (law->n == ML_LAW_MAX_NODES)
       return ml_fail(err, ML_EINPUT, "%s:%d: more than %d nodes", source, line, ML_LAW_MAX_NODES);
     double v[4];
-    for (int k = 0; k < 4; k++)
-      if (ml_parse_number(f[col[k]], &v[k]))
-        return ml_fail(err, ML_EINPUT, "%s:%d: %s: expected a number", source, line,
-                       mli_law_names[k]);
+    ml_status st = mli_law_values(&hdr, f, v, source, line, err);
+    if (st != ML_OK) return st;
     if (law->n > 0 && !(v[0] > law->t[law->n - 1]))
       return ml_fail(err, ML_EINPUT, "%s:%d: t_s = %g: node times must increase", source, line,
                      v[0]);

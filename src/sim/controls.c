@@ -76,10 +76,9 @@ static ml_status parse_spline_nodes(ml_control_table *tab, const char *text, con
 ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const char *source,
                                  ml_error *err) {
   memset(tab, 0, sizeof *tab);
-  int cap = 0, line = 0, header = 0;
+  int cap = 0, line = 0;
   if (ml_spline_law_is_node_file(text)) return parse_spline_nodes(tab, text, source, err);
-  int col[4] = {-1, -1, -1, -1};
-  int ncols = 0;
+  mli_law_header hdr = {0};
   const char *p = text;
   while (*p) {
     line++;
@@ -95,11 +94,8 @@ ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const 
     if (*s == '\0' || *s == '#') continue;
     char *f[64];
     int nf = ml_csv_split(s, f, 64);
-    if (!header) {
-      /* the header names the columns; extra columns (the optimizer's) are ignored */
-      header = 1;
-      ncols = nf;
-      ml_status st = mli_law_columns(f, nf, 64, col, source, line, err);
+    if (!hdr.seen) { /* extra columns (the optimizer's) are ignored */
+      ml_status st = mli_law_header_read(&hdr, f, nf, 64, source, line, err);
       if (st != ML_OK) {
         ml_control_table_free(tab);
         return st;
@@ -107,16 +103,15 @@ ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const 
       continue;
     }
     double row[4] = {0};
-    if (nf < ncols) {
+    if (nf < hdr.ncols) {
       ml_control_table_free(tab);
-      return ml_fail(err, ML_EINPUT, "%s:%d: expected %d columns", source, line, ncols);
+      return ml_fail(err, ML_EINPUT, "%s:%d: expected %d columns", source, line, hdr.ncols);
     }
-    for (int k = 0; k < 4; k++)
-      if (col[k] >= 64 || ml_parse_number(f[col[k]], &row[k])) {
-        ml_control_table_free(tab);
-        return ml_fail(err, ML_EINPUT, "%s:%d: %s: expected a number", source, line,
-                       mli_law_names[k]);
-      }
+    ml_status st = mli_law_values(&hdr, f, row, source, line, err);
+    if (st != ML_OK) {
+      ml_control_table_free(tab);
+      return st;
+    }
     if (tab->n > 0 && row[0] < tab->t[tab->n - 1]) {
       ml_control_table_free(tab);
       return ml_fail(err, ML_EINPUT, "%s:%d: t_s = %g: times must not decrease", source, line,

@@ -20,12 +20,19 @@ typedef int (*mli_opt_fn)(void *ctx, int thread, const double *x, double *out);
 int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
                      const ml_opt_options *o, double *x, double *out, long *evaluations);
 
-/* Control laws as text (controls.c: tables; control_spline.c: spline nodes): the columns, in
- * this order, and the header row that names them. The columns of t_s, de_deg, da_deg, dr_deg
- * among the header's fields f[0 .. min(nf, max) - 1] go into col[] (extra columns are
- * ignored); a missing one is an error at source:line. */
-extern const char *const mli_law_names[4];
-ml_status mli_law_columns(char *const *f, int nf, int max, int col[4], const char *source, int line,
-                          ml_error *err);
+/* Control laws as text (controls.c: tables; control_spline.c: spline nodes): a header row
+ * naming the columns t_s, de_deg, da_deg, dr_deg (in any order, among others), then rows.
+ * mli_law_header reads the header row's fields f[0 .. nf - 1] (the first max of them looked at)
+ * into h; a missing column is an error at source:line. mli_law_values: the four numbers of a
+ * row, t_s first, from the columns the header named. */
+typedef struct mli_law_header {
+  int seen;   /* the header row has been read */
+  int ncols;  /* the fields it has */
+  int col[4]; /* the field of t_s, de_deg, da_deg, dr_deg */
+} mli_law_header;
+ml_status mli_law_header_read(mli_law_header *h, char *const *f, int nf, int max,
+                              const char *source, int line, ml_error *err);
+ml_status mli_law_values(const mli_law_header *h, char *const *f, double v[4], const char *source,
+                         int line, ml_error *err);
 
 #endif

@@ -44,34 +44,29 @@ static double clamp_pull(const tui_stick *st, const ml_aircraft *ac, double pull
   return clampd(pull, st->de_trim - ac->de_max_deg, st->de_trim + ac->de_max_deg);
 }
 
-/* A key's step on an axis: +step for the key named (pull, right), -step for its opposite. */
-static double key_step(int positive, double step) { return positive ? step : -step; }
+/* The stick keys: the axis each moves (held_until's: 0 pull, 1 roll right, 2 yaw right) and
+ * the way (+1 along the axis, -1 against it). */
+static const struct {
+  tui_action action;
+  int axis, way;
+} k_stick_keys[] = {{TUI_ACT_PULL, 0, 1},       {TUI_ACT_PUSH, 0, -1},
+                    {TUI_ACT_ROLL_RIGHT, 1, 1}, {TUI_ACT_ROLL_LEFT, 1, -1},
+                    {TUI_ACT_YAW_RIGHT, 2, 1},  {TUI_ACT_YAW_LEFT, 2, -1}};
 
 void tui_stick_press(tui_stick *st, const ml_aircraft *ac, tui_action a, double t) {
   const tui_stick_params *p = &st->par;
-  int axis; /* held_until's: 0 pull, 1 roll, 2 yaw */
-  switch (a) {
-  case TUI_ACT_PULL:
-  case TUI_ACT_PUSH:
-    st->pull = clamp_pull(st, ac, st->pull + key_step(a == TUI_ACT_PULL, p->de_step_deg));
-    axis = 0;
-    break;
-  case TUI_ACT_ROLL_LEFT:
-  case TUI_ACT_ROLL_RIGHT:
-    st->right = clampd(st->right + key_step(a == TUI_ACT_ROLL_RIGHT, p->da_step_deg),
-                       -ac->da_max_deg, ac->da_max_deg);
-    axis = 1;
-    break;
-  case TUI_ACT_YAW_LEFT:
-  case TUI_ACT_YAW_RIGHT:
-    st->pedal = clampd(st->pedal + key_step(a == TUI_ACT_YAW_RIGHT, p->dr_step_deg),
-                       -ac->dr_max_deg, ac->dr_max_deg);
-    axis = 2;
-    break;
-  default:
+  for (size_t i = 0; i < sizeof k_stick_keys / sizeof k_stick_keys[0]; i++) {
+    if (k_stick_keys[i].action != a) continue;
+    const int axis = k_stick_keys[i].axis;
+    double *v[3] = {&st->pull, &st->right, &st->pedal};
+    const double step[3] = {p->de_step_deg, p->da_step_deg, p->dr_step_deg};
+    const double max[3] = {ac->de_max_deg, ac->da_max_deg, ac->dr_max_deg};
+    double moved = *v[axis] + (k_stick_keys[i].way > 0 ? step[axis] : -step[axis]);
+    /* pull within the elevator's travel from the trimmed position; roll and yaw from centre */
+    *v[axis] = axis == 0 ? clamp_pull(st, ac, moved) : clampd(moved, -max[axis], max[axis]);
+    st->held_until[axis] = t + p->hold_s;
     return;
   }
-  st->held_until[axis] = t + p->hold_s;
 }
 
 void tui_stick_mouse(tui_stick *st, const ml_aircraft *ac, tui_mouse_kind kind, int col, int row,
