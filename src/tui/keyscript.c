@@ -122,13 +122,9 @@ ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *s
   if (strncmp(p, "\xef\xbb\xbf", 3) == 0) p += 3; /* a UTF-8 byte-order mark, as editors write */
   while (*p) {
     line++;
-    const char *end = strchr(p, '\n');
-    size_t len = end ? (size_t)(end - p) : strlen(p);
     char buf[512];
-    if (len >= sizeof buf) return bad(ks, err, source, line, "line too long");
-    memcpy(buf, p, len);
-    buf[len] = '\0';
-    p = end ? end + 1 : p + len;
+    if (ml_text_line(&p, buf, sizeof buf) >= sizeof buf)
+      return bad(ks, err, source, line, "line too long");
     char *hash = strchr(buf, '#');
     if (hash) *hash = '\0';
     char *tok[6];
