@@ -50,6 +50,62 @@ static double lifting_line_slope(double AR, double taper, int N) {
   return cla;
 }
 
+/* A lattice of d at alpha_deg with room for max_steps steps of wake (both set in d), and
+ * (if still is not NULL) its steady loads in still air; NULL after a message if d is
+ * refused. */
+static ml_uvlm *lattice(ml_uvlm_def *d, double alpha_deg, int max_steps, ml_uvlm_loads *still) {
+  d->alpha_rad = alpha_deg * M_PI / 180.0;
+  d->max_steps = max_steps;
+  ml_uvlm *u = NULL;
+  ml_error err;
+  if (ml_uvlm_create(d, &u, &err) != ML_OK) {
+    fprintf(stderr, "%s\n", err.msg);
+    return NULL;
+  }
+  if (still) ml_uvlm_steady(u, 0.0, NULL, NULL, still);
+  return u;
+}
+
+/* Start u impulsively (not from the steady solution) in wash and advance it `steps` steps,
+ * leaving the last loads in *l; cl_hist (if not NULL) gets C_L after the start and after each
+ * step (steps + 1 values). 0, or -1 after a message. */
+static int fly(ml_uvlm *u, ml_uvlm_wash_fn wash, const void *ud, int steps, ml_uvlm_loads *l,
+               double *cl_hist) {
+  ml_error err;
+  if (ml_uvlm_start(u, 0, wash, ud, l, &err) != ML_OK) {
+    fprintf(stderr, "start: %s\n", err.msg);
+    return -1;
+  }
+  for (int k = 0; k <= steps; k++) {
+    if (k > 0 && ml_uvlm_advance(u, wash, ud, l, &err) != ML_OK) {
+      fprintf(stderr, "step %d: %s\n", k, err.msg);
+      return -1;
+    }
+    if (cl_hist) cl_hist[k] = l->CL;
+  }
+  return 0;
+}
+
+/* The Fig. 2 experiment's defaults over `chords` chords flown on an nc x ns lattice. */
+static ml_uvlm_fig2_spec fig2_spec(double chords, int nc, int ns) {
+  ml_uvlm_fig2_spec s;
+  ml_uvlm_fig2_defaults(&s);
+  s.chords = chords;
+  s.nc = nc;
+  s.ns = ns;
+  return s;
+}
+
+/* ml_uvlm_fig2_run; 0, or -1 after a message. */
+static int fig2_run(const ml_uvlm_fig2_spec *s, ml_uvlm_fig2 *r) {
+  ml_error err;
+  if (ml_uvlm_fig2_run(s, r, &err) != ML_OK) {
+    fprintf(stderr, "fig2: %s\n", err.msg);
+    return -1;
+  }
+  return 0;
+}
+
 static double slope(ml_uvlm_def d) {
   double cla = NAN;
   ml_error err;
@@ -122,13 +178,9 @@ TEST(lift_slope_two_dimensional_limit) {
  * wake kernels of the left half are the right half's, mirrored). */
 TEST(symmetric_loading) {
   ml_uvlm_def d = wing(8.0, 0.5, 6, 20);
-  d.alpha_rad = 4.0 * M_PI / 180.0;
-  d.max_steps = 40;
-  ml_uvlm *u;
-  ml_error err;
-  ENSURE(ml_uvlm_create(&d, &u, &err) == ML_OK);
   ml_uvlm_loads l;
-  ml_uvlm_steady(u, 0.0, NULL, NULL, &l);
+  ml_uvlm *u = lattice(&d, 4.0, 40, &l);
+  ENSURE(u);
   ENSURE(l.CL > 0.3);
   int n = ml_uvlm_n_panels(u), ns = d.ns;
   const double *g = ml_uvlm_gamma(u, 1);
@@ -138,8 +190,7 @@ TEST(symmetric_loading) {
     int r = p / ns, j = p % ns;
     ENSURE_NEAR(g[p], g[r * ns + ns - 1 - j], 1e-12 * gmax);
   }
-  ENSURE(ml_uvlm_start(u, 0, NULL, NULL, &l, &err) == ML_OK);
-  for (int k = 0; k < 40; k++) ENSURE(ml_uvlm_advance(u, NULL, NULL, &l, &err) == ML_OK);
+  ENSURE(fly(u, NULL, NULL, 40, &l, NULL) == 0);
   g = ml_uvlm_gamma(u, 0);
   for (int p = 0; p < n; p++) {
     int r = p / ns, j = p % ns;
@@ -162,33 +213,26 @@ static void roll_wash(const void *ud, double t, int n, const double (*x)[3], dou
  * the lift is odd in the angle of attack. */
 TEST(zero_lift_at_zero_angle) {
   ml_uvlm_def d = wing(10.0, 0.6, 6, 20);
-  d.max_steps = 30;
-  ml_uvlm *u;
-  ml_error err;
-  ENSURE(ml_uvlm_create(&d, &u, &err) == ML_OK);
   ml_uvlm_loads l;
-  ml_uvlm_steady(u, 0.0, NULL, NULL, &l);
+  ml_uvlm *u = lattice(&d, 0.0, 30, &l);
+  ENSURE(u);
   ENSURE(l.CL == 0.0);
-  ENSURE(ml_uvlm_start(u, 0, NULL, NULL, &l, &err) == ML_OK);
-  for (int k = 0; k < 30; k++) ENSURE(ml_uvlm_advance(u, NULL, NULL, &l, &err) == ML_OK);
+  ENSURE(fly(u, NULL, NULL, 30, &l, NULL) == 0);
   ENSURE(l.CL == 0.0);
   double rate = 0.02; /* (m/s) per m of span */
   ml_uvlm_steady(u, 0.0, roll_wash, &rate, &l);
   double cl[20];
   ENSURE_SMALL(l.CL, 1e-14);
-  ENSURE(ml_uvlm_start(u, 0, roll_wash, &rate, &l, &err) == ML_OK);
-  for (int k = 0; k < 30; k++) ENSURE(ml_uvlm_advance(u, roll_wash, &rate, &l, &err) == ML_OK);
+  ENSURE(fly(u, roll_wash, &rate, 30, &l, NULL) == 0);
   ENSURE_SMALL(l.CL, 1e-14);
   ml_uvlm_section_cl(u, cl);
   ENSURE(cl[19] > 1e-3); /* the right wing, going up into the wash, lifts */
   for (int j = 0; j < 20; j++) ENSURE_NEAR(cl[j], -cl[19 - j], 1e-13);
   ml_uvlm_free(u);
   double CLp, CLm;
-  d.max_steps = 0;
   for (int s = 0; s < 2; s++) {
-    d.alpha_rad = (s ? -5.0 : 5.0) * M_PI / 180.0;
-    ENSURE(ml_uvlm_create(&d, &u, &err) == ML_OK);
-    ml_uvlm_steady(u, 0.0, NULL, NULL, &l);
+    u = lattice(&d, s ? -5.0 : 5.0, 0, &l);
+    ENSURE(u);
     *(s ? &CLm : &CLp) = l.CL;
     ml_uvlm_free(u);
   }
@@ -202,11 +246,9 @@ TEST(zero_lift_at_zero_angle) {
  * everywhere case (a) of Fig. 2 is case (b). */
 TEST(uniform_wind_no_microlift) {
   ml_uvlm_def d = wing(27.59, 0.54, 8, 16);
-  d.alpha_rad = 2.0 * M_PI / 180.0;
-  d.max_steps = 120;
-  ml_uvlm *u;
+  ml_uvlm *u = lattice(&d, 2.0, 120, NULL);
+  ENSURE(u);
   ml_error err;
-  ENSURE(ml_uvlm_create(&d, &u, &err) == ML_OK);
   double w = 0.4; /* m/s of updraft at 10 m/s */
   ml_uvlm_loads ls, l;
   ml_uvlm_steady(u, 0.0, uniform_wash, &w, &ls);
@@ -219,15 +261,11 @@ TEST(uniform_wind_no_microlift) {
   }
   ml_uvlm_free(u);
   /* and the Fig. 2 experiment without a gradient has no microlift at all */
-  ml_uvlm_fig2_spec s;
-  ml_uvlm_fig2_defaults(&s);
+  ml_uvlm_fig2_spec s = fig2_spec(3.0, 4, 8);
   s.gradient = 0.0;
-  s.chords = 3.0;
-  s.nc = 4;
-  s.ns = 8;
   s.alpha_rad = 0.05;
   ml_uvlm_fig2 r;
-  ENSURE(ml_uvlm_fig2_run(&s, &r, &err) == ML_OK);
+  ENSURE(fig2_run(&s, &r) == 0);
   for (int k = 0; k < r.n; k++) {
     ENSURE_SMALL(r.CLm_uvlm[k], 1e-12);
     ENSURE(r.CL_a[k] > 0.25);
@@ -270,10 +308,9 @@ TEST(wagner_kussner) {
   ml_uvlm_def d = wing(100.0, 1.0, 24, 8);
   const double sc = 1.0 / 24.0; /* a step flies one panel */
   d.step_s = sc / d.V_mps;
-  d.max_steps = 360;
-  ml_uvlm *u;
+  ml_uvlm *u = lattice(&d, 0.0, 360, NULL);
+  ENSURE(u);
   ml_error err;
-  ENSURE(ml_uvlm_create(&d, &u, &err) == ML_OK);
   double w = 0.01 * d.V_mps, cl2d = 2.0 * M_PI * 0.01, cl[8];
   gust_front g = {w, d.V_mps};
   ml_uvlm_loads l;
@@ -300,21 +337,15 @@ TEST(wagner_kussner) {
  * that never reaches the steady state would mean lost or doubled shed vorticity. */
 TEST(sudden_start_settles) {
   ml_uvlm_def d = wing(6.0, 1.0, 6, 16);
-  d.alpha_rad = 3.0 * M_PI / 180.0;
-  d.max_steps = 6 * 60; /* 60 chords */
-  ml_uvlm *u;
-  ml_error err;
-  ENSURE(ml_uvlm_create(&d, &u, &err) == ML_OK);
   ml_uvlm_loads ls, l;
-  ml_uvlm_steady(u, 0.0, NULL, NULL, &ls);
-  ENSURE(ml_uvlm_start(u, 0, NULL, NULL, &l, &err) == ML_OK);
-  double prev = 0.0;
-  for (int k = 0; k < d.max_steps; k++) {
-    ENSURE(ml_uvlm_advance(u, NULL, NULL, &l, &err) == ML_OK);
-    if (k > 2) ENSURE(l.CL >= prev - 1e-12); /* monotone build-up after the start */
-    prev = l.CL;
-  }
+  ml_uvlm *u = lattice(&d, 3.0, 6 * 60, &ls); /* 60 chords */
+  ENSURE(u);
+  double cl[6 * 60 + 1];
+  ENSURE(fly(u, NULL, NULL, d.max_steps, &l, cl) == 0);
+  for (int k = 4; k <= d.max_steps; k++)
+    ENSURE(cl[k] >= cl[k - 1] - 1e-12); /* monotone build-up after the start */
   ENSURE(fabs(l.CL / ls.CL - 1.0) < 0.01);
+  ml_error err;
   ENSURE(ml_uvlm_advance(u, NULL, NULL, &l, &err) == ML_EINPUT); /* past the wake's size */
   ml_uvlm_free(u);
 }
@@ -325,16 +356,11 @@ TEST(sudden_start_settles) {
  * downwash, the factor C_L_alpha / 2 pi (3.6 % at AR 100). Within 1 % of that. A miss means
  * the split of the unsteady Bernoulli term (Theodorsen's) is wrong. */
 TEST(added_mass_two_dimensional) {
-  ml_uvlm_fig2_spec s;
-  ml_uvlm_fig2_defaults(&s);
+  ml_uvlm_fig2_spec s = fig2_spec(4.0, 8, 24);
   s.AR = 100.0;
   s.taper = 1.0;
-  s.chords = 4.0;
-  s.nc = 8;
-  s.ns = 24;
   ml_uvlm_fig2 r;
-  ml_error err;
-  ENSURE(ml_uvlm_fig2_run(&s, &r, &err) == ML_OK);
+  ENSURE(fig2_run(&s, &r) == 0);
   double am = r.added[r.n - 1], ref = 0.5 * M_PI * s.gradient * r.CL_alpha / (2.0 * M_PI);
   fprintf(stderr, "added mass %.6f, flat plate %.6f (%+.2f %%)\n", am, ref,
           100.0 * (am / ref - 1.0));
@@ -352,19 +378,14 @@ TEST(added_mass_two_dimensional) {
  * reports. (Long: a 1024-panel run; the fast variant below checks the same convergence on
  * small meshes.) */
 static double fig2_change(int nc, int ns, double chords, double *scale) {
-  ml_uvlm_fig2_spec s;
-  ml_uvlm_fig2_defaults(&s);
-  s.chords = chords;
+  ml_uvlm_fig2_spec s = fig2_spec(chords, nc, ns);
   ml_uvlm_fig2 a, b;
-  ml_error err;
-  s.nc = nc;
-  s.ns = ns;
   s.step_chords = 1.0 / nc;
-  if (ml_uvlm_fig2_run(&s, &a, &err) != ML_OK) return NAN;
+  if (fig2_run(&s, &a) != 0) return NAN;
   s.nc = 2 * nc;
   s.ns = 2 * ns;
   s.step_chords = 0.5 / nc;
-  if (ml_uvlm_fig2_run(&s, &b, &err) != ML_OK) {
+  if (fig2_run(&s, &b) != 0) {
     ml_uvlm_fig2_free(&a);
     return NAN;
   }
@@ -401,14 +422,9 @@ TEST(fig2_mesh_convergence_fast) {
  * (the wing's three-quarter chord sits behind the c.g., in weaker updraft), the wake lag down
  * (the circulation trails a growing wind). */
 TEST(fig2_breakdown) {
-  ml_uvlm_fig2_spec s;
-  ml_uvlm_fig2_defaults(&s);
-  s.chords = 8.0;
-  s.nc = 6;
-  s.ns = 16;
+  ml_uvlm_fig2_spec s = fig2_spec(8.0, 6, 16);
   ml_uvlm_fig2 r;
-  ml_error err;
-  ENSURE(ml_uvlm_fig2_run(&s, &r, &err) == ML_OK);
+  ENSURE(fig2_run(&s, &r) == 0);
   ENSURE_NEAR(r.chi, 2.0 / M_PI * r.CL_alpha, 1e-15);
   ENSURE_NEAR(r.CLm_model_steady, 0.5 * M_PI * 0.005, 1e-15);
   for (int k = 0; k < r.n; k++)
@@ -423,7 +439,7 @@ TEST(fig2_breakdown) {
   /* moving the c.g. to the three-quarter chord of the MAC cancels most of the chordwise part */
   s.xcg = 0.75;
   ml_uvlm_fig2 r2;
-  ENSURE(ml_uvlm_fig2_run(&s, &r2, &err) == ML_OK);
+  ENSURE(fig2_run(&s, &r2) == 0);
   ENSURE(fabs(r2.chordwise[e]) < 0.1 * fabs(r.chordwise[e]));
   ml_uvlm_fig2_free(&r);
   ml_uvlm_fig2_free(&r2);
@@ -431,15 +447,10 @@ TEST(fig2_breakdown) {
 
 /* Determinism: the same inputs give the same bits. */
 TEST(fig2_deterministic) {
-  ml_uvlm_fig2_spec s;
-  ml_uvlm_fig2_defaults(&s);
-  s.chords = 3.0;
-  s.nc = 4;
-  s.ns = 8;
+  ml_uvlm_fig2_spec s = fig2_spec(3.0, 4, 8);
   ml_uvlm_fig2 a, b;
-  ml_error err;
-  ENSURE(ml_uvlm_fig2_run(&s, &a, &err) == ML_OK);
-  ENSURE(ml_uvlm_fig2_run(&s, &b, &err) == ML_OK);
+  ENSURE(fig2_run(&s, &a) == 0);
+  ENSURE(fig2_run(&s, &b) == 0);
   ENSURE(memcmp(a.CLm_uvlm, b.CLm_uvlm, (size_t)a.n * sizeof *a.CLm_uvlm) == 0);
   ENSURE(memcmp(a.CL_a, b.CL_a, (size_t)a.n * sizeof *a.CL_a) == 0);
   ml_uvlm_fig2_free(&a);
@@ -477,25 +488,13 @@ static void ramp_wash(const void *ud, double t, int n, const double (*x)[3], dou
 
 TEST(ramp_is_sum_of_steps) {
   ml_uvlm_def d = wing(12.0, 0.5, 4, 12);
-  d.max_steps = 60;
-  ml_uvlm *u;
-  ml_error err;
-  ENSURE(ml_uvlm_create(&d, &u, &err) == ML_OK);
+  ml_uvlm *u = lattice(&d, 0.0, 60, NULL);
+  ENSURE(u);
   const double dt = ml_uvlm_step(u), rate = 0.3; /* (m/s)/s */
   double step[61], ramp[61], unit = 1.0;
   ml_uvlm_loads l;
-  ENSURE(ml_uvlm_start(u, 0, uniform_wash, &unit, &l, &err) == ML_OK);
-  step[0] = l.CL;
-  for (int k = 1; k <= 60; k++) {
-    ENSURE(ml_uvlm_advance(u, uniform_wash, &unit, &l, &err) == ML_OK);
-    step[k] = l.CL;
-  }
-  ENSURE(ml_uvlm_start(u, 0, ramp_wash, &rate, &l, &err) == ML_OK);
-  ramp[0] = l.CL;
-  for (int k = 1; k <= 60; k++) {
-    ENSURE(ml_uvlm_advance(u, ramp_wash, &rate, &l, &err) == ML_OK);
-    ramp[k] = l.CL;
-  }
+  ENSURE(fly(u, uniform_wash, &unit, 60, &l, step) == 0);
+  ENSURE(fly(u, ramp_wash, &rate, 60, &l, ramp) == 0);
   ENSURE(ramp[0] == 0.0);
   for (int n = 1; n <= 60; n++) {
     double sum = 0.0;
