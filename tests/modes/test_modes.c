@@ -6,30 +6,16 @@
 #include "microlift.h"
 #include "test.h"
 
-/* The calm-glide scenario (the aircraft in still air, step 5 ms) with M33 = ratio m. */
-static ml_model *modes_model(double ratio) {
-  ml_model *m = malloc(sizeof *m);
-  char set[64];
-  snprintf(set, sizeof set, "aircraft.M33_over_m=%g", ratio);
-  const char *sets[1] = {set};
-  ml_error err;
-  if (!m || ml_model_load(m, "calm-glide", sets, 1, &err) != ML_OK) {
-    if (m) fprintf(stderr, "%s\n", err.msg);
-    free(m);
-    return NULL;
-  }
-  return m;
-}
-
-/* The same with an apparent-mass model (translational, paper, kirchhoff). */
-static ml_model *modes_model_amm(double ratio, const char *amm) {
+/* The calm-glide scenario (the aircraft in still air, step 5 ms) with M33 = ratio m and, if
+ * amm is not NULL, that apparent-mass model (translational, paper, kirchhoff). */
+static ml_model *modes_model(double ratio, const char *amm) {
   ml_model *m = malloc(sizeof *m);
   char set[64], set2[80];
   snprintf(set, sizeof set, "aircraft.M33_over_m=%g", ratio);
-  snprintf(set2, sizeof set2, "aircraft.apparent_mass_model=%s", amm);
+  snprintf(set2, sizeof set2, "aircraft.apparent_mass_model=%s", amm ? amm : "");
   const char *sets[2] = {set, set2};
   ml_error err;
-  if (!m || ml_model_load(m, "calm-glide", sets, 2, &err) != ML_OK) {
+  if (!m || ml_model_load(m, "calm-glide", sets, amm ? 2 : 1, &err) != ML_OK) {
     if (m) fprintf(stderr, "%s\n", err.msg);
     free(m);
     return NULL;
@@ -48,6 +34,22 @@ static ml_modes *modes_at(const ml_model *m, double V) {
   return md;
 }
 
+/* What a test checks of one model's modes (im: 0 for M = 0, 1 for M33 = m/2). */
+typedef void (*modes_check)(const ml_model *m, const ml_modes *md, int im);
+
+/* check on calm-glide's modes at V_mps, first with M = 0, then with M33 = m/2. */
+static void with_and_without_apparent_mass(double V_mps, modes_check check) {
+  for (int im = 0; im < 2; im++) {
+    ml_model *m = modes_model(im ? 0.5 : 0.0, NULL);
+    ENSURE(m);
+    ml_modes *md = modes_at(m, V_mps);
+    ENSURE(md);
+    check(m, md, im);
+    free(md);
+    free(m);
+  }
+}
+
 /* The index of the slowest mode of a kind, or -1. */
 static int find_mode(const ml_modes *md, ml_mode_kind k) {
   int best = -1;
@@ -55,6 +57,37 @@ static int find_mode(const ml_modes *md, ml_mode_kind k) {
     if (md->mode[i].kind == k && (best < 0 || fabs(md->mode[i].re) < fabs(md->mode[best].re)))
       best = i;
   return best;
+}
+
+/* kinematic_rows_closed_form on one model (im: 0 for M = 0, 1 for M33 = m/2) */
+static void kinematic_rows(const ml_model *m, const ml_modes *md, int im) {
+  double th = md->trim.theta, u = md->x0.x.v[0], w = md->x0.x.v[2];
+  const double(*A)[ML_LIN_N] = md->A;
+  const double tol = 1e-8;
+  ENSURE_NEAR(A[ML_LIN_PHI][ML_LIN_P], 1.0, tol);
+  ENSURE_NEAR(A[ML_LIN_PHI][ML_LIN_R], tan(th), tol);
+  ENSURE_SMALL(A[ML_LIN_PHI][ML_LIN_Q], tol);
+  ENSURE_NEAR(A[ML_LIN_THETA][ML_LIN_Q], 1.0, tol);
+  ENSURE_SMALL(A[ML_LIN_THETA][ML_LIN_R], tol);
+  ENSURE_NEAR(A[ML_LIN_PSI][ML_LIN_R], 1.0 / cos(th), tol);
+  ENSURE_SMALL(A[ML_LIN_PSI][ML_LIN_P], tol);
+  ENSURE_NEAR(A[ML_LIN_H][ML_LIN_U], sin(th), tol);
+  ENSURE_NEAR(A[ML_LIN_H][ML_LIN_W], -cos(th), tol);
+  ENSURE_NEAR(A[ML_LIN_H][ML_LIN_THETA], u * cos(th) + w * sin(th), tol * u);
+  ENSURE_NEAR(A[ML_LIN_H][ML_LIN_PHI], 0.0, tol * u); /* v = 0 at the trim */
+  ENSURE_NEAR(A[ML_LIN_H][ML_LIN_V], 0.0, tol);
+  for (int k = ML_LIN_PHI; k <= ML_LIN_PSI; k++)
+    for (int j = ML_LIN_U; j <= ML_LIN_W; j++) ENSURE_SMALL(A[k][j], tol);
+  double rate = m->chi * 12.0 / m->ac.chord_m, coupling = 0.0;
+  ENSURE_NEAR(md->lag_rate, rate, 1e-12 * rate);
+  for (int i = ML_LIN_G; i < ML_LIN_N; i++)
+    for (int j = 0; j < ML_LIN_N; j++) ENSURE_NEAR(A[i][j], i == j ? -rate : 0.0, 1e-9 * rate);
+  for (int i = 0; i < ML_LIN_G; i++)
+    for (int j = ML_LIN_G; j < ML_LIN_N; j++) coupling = fmax(coupling, fabs(A[i][j]));
+  if (im)
+    ENSURE(coupling > 0.1);
+  else
+    ENSURE(coupling == 0.0);
 }
 
 /* The attitude and height rows of A are kinematics with closed forms at a wings-level point
@@ -66,42 +99,44 @@ static int find_mode(const ml_modes *md, ml_mode_kind k) {
  * elsewhere: otherwise the lag block does not decouple as it must in calm
  * air. With M = 0 the rigid-body rows must not depend on G at all (no apparent mass, no
  * microlift); with M33 = m/2 they must (F^_m = M L G L^T v). */
-TEST(kinematic_rows_closed_form) {
-  for (int im = 0; im < 2; im++) {
-    ml_model *m = modes_model(im ? 0.5 : 0.0);
-    ENSURE(m);
-    ml_modes *md = modes_at(m, 12.0);
-    ENSURE(md);
-    double th = md->trim.theta, u = md->x0.x.v[0], w = md->x0.x.v[2];
-    double(*A)[ML_LIN_N] = md->A;
-    const double tol = 1e-8;
-    ENSURE_NEAR(A[ML_LIN_PHI][ML_LIN_P], 1.0, tol);
-    ENSURE_NEAR(A[ML_LIN_PHI][ML_LIN_R], tan(th), tol);
-    ENSURE_SMALL(A[ML_LIN_PHI][ML_LIN_Q], tol);
-    ENSURE_NEAR(A[ML_LIN_THETA][ML_LIN_Q], 1.0, tol);
-    ENSURE_SMALL(A[ML_LIN_THETA][ML_LIN_R], tol);
-    ENSURE_NEAR(A[ML_LIN_PSI][ML_LIN_R], 1.0 / cos(th), tol);
-    ENSURE_SMALL(A[ML_LIN_PSI][ML_LIN_P], tol);
-    ENSURE_NEAR(A[ML_LIN_H][ML_LIN_U], sin(th), tol);
-    ENSURE_NEAR(A[ML_LIN_H][ML_LIN_W], -cos(th), tol);
-    ENSURE_NEAR(A[ML_LIN_H][ML_LIN_THETA], u * cos(th) + w * sin(th), tol * u);
-    ENSURE_NEAR(A[ML_LIN_H][ML_LIN_PHI], 0.0, tol * u); /* v = 0 at the trim */
-    ENSURE_NEAR(A[ML_LIN_H][ML_LIN_V], 0.0, tol);
-    for (int k = ML_LIN_PHI; k <= ML_LIN_PSI; k++)
-      for (int j = ML_LIN_U; j <= ML_LIN_W; j++) ENSURE_SMALL(A[k][j], tol);
-    double rate = m->chi * 12.0 / m->ac.chord_m, coupling = 0.0;
-    ENSURE_NEAR(md->lag_rate, rate, 1e-12 * rate);
-    for (int i = ML_LIN_G; i < ML_LIN_N; i++)
-      for (int j = 0; j < ML_LIN_N; j++) ENSURE_NEAR(A[i][j], i == j ? -rate : 0.0, 1e-9 * rate);
-    for (int i = 0; i < ML_LIN_G; i++)
-      for (int j = ML_LIN_G; j < ML_LIN_N; j++) coupling = fmax(coupling, fabs(A[i][j]));
-    if (im)
-      ENSURE(coupling > 0.1);
-    else
-      ENSURE(coupling == 0.0);
-    free(md);
-    free(m);
+TEST(kinematic_rows_closed_form) { with_and_without_apparent_mass(12.0, kinematic_rows); }
+
+/* eigen_decomposition_consistent on one model (im: 0 for M = 0, 1 for M33 = m/2) */
+static void eigen_decomposition(const ml_model *m, const ml_modes *md, int im) {
+  (void)m;
+  (void)im;
+  int roots = 0;
+  for (int k = 0; k < md->n; k++) {
+    const ml_mode *mo = &md->mode[k];
+    roots += mo->im > 0.0 ? 2 : 1;
+    double lam = hypot(mo->re, mo->im), res = 0.0, vn = 0.0;
+    for (int i = 0; i < ML_LIN_N; i++) {
+      double ar = 0.0, ai = 0.0;
+      for (int j = 0; j < ML_LIN_N; j++) {
+        ar += md->A[i][j] * mo->vec_re[j];
+        ai += md->A[i][j] * mo->vec_im[j];
+      }
+      ar -= mo->re * mo->vec_re[i] - mo->im * mo->vec_im[i];
+      ai -= mo->re * mo->vec_im[i] + mo->im * mo->vec_re[i];
+      res = fmax(res, hypot(ar, ai));
+      vn += mo->vec_re[i] * mo->vec_re[i] + mo->vec_im[i] * mo->vec_im[i];
+    }
+    ENSURE_NEAR(vn, 1.0, 1e-12);
+    ENSURE(res <= 1e-8 * fmax(lam, 1.0) * 70.0); /* 70: the largest |A_ij| scale (lags) */
+    for (int j = 0; j < md->n; j++) {
+      /* w_j . v_k with complex arithmetic (w . v, no conjugate) */
+      const ml_mode *mj = &md->mode[j];
+      double dr = 0.0, di = 0.0;
+      for (int i = 0; i < ML_LIN_N; i++) {
+        dr += mj->left_re[i] * mo->vec_re[i] - mj->left_im[i] * mo->vec_im[i];
+        di += mj->left_re[i] * mo->vec_im[i] + mj->left_im[i] * mo->vec_re[i];
+      }
+      ENSURE_NEAR(dr, j == k ? 1.0 : 0.0, 1e-7);
+      ENSURE_NEAR(di, 0.0, 1e-7);
+    }
   }
+  ENSURE(roots == ML_LIN_N);
+  ENSURE(md->residual < 1e-9);
 }
 
 /* A v = lambda v holds for every mode (unit v), w_j . v_k = 1 for j = k and 0 otherwise
@@ -109,48 +144,7 @@ TEST(kinematic_rows_closed_form) {
  * root is counted once (19 with both members of each pair), and the trim is an equilibrium
  * of the derivative. A failure means the reported roots or the modal coordinates that the
  * rate tests rely on are not those of the linear system. */
-TEST(eigen_decomposition_consistent) {
-  for (int im = 0; im < 2; im++) {
-    ml_model *m = modes_model(im ? 0.5 : 0.0);
-    ENSURE(m);
-    ml_modes *md = modes_at(m, 10.0);
-    ENSURE(md);
-    int roots = 0;
-    for (int k = 0; k < md->n; k++) {
-      const ml_mode *mo = &md->mode[k];
-      roots += mo->im > 0.0 ? 2 : 1;
-      double lam = hypot(mo->re, mo->im), res = 0.0, vn = 0.0;
-      for (int i = 0; i < ML_LIN_N; i++) {
-        double ar = 0.0, ai = 0.0;
-        for (int j = 0; j < ML_LIN_N; j++) {
-          ar += md->A[i][j] * mo->vec_re[j];
-          ai += md->A[i][j] * mo->vec_im[j];
-        }
-        ar -= mo->re * mo->vec_re[i] - mo->im * mo->vec_im[i];
-        ai -= mo->re * mo->vec_im[i] + mo->im * mo->vec_re[i];
-        res = fmax(res, hypot(ar, ai));
-        vn += mo->vec_re[i] * mo->vec_re[i] + mo->vec_im[i] * mo->vec_im[i];
-      }
-      ENSURE_NEAR(vn, 1.0, 1e-12);
-      ENSURE(res <= 1e-8 * fmax(lam, 1.0) * 70.0); /* 70: the largest |A_ij| scale (lags) */
-      for (int j = 0; j < md->n; j++) {
-        /* w_j . v_k with complex arithmetic (w . v, no conjugate) */
-        const ml_mode *mj = &md->mode[j];
-        double dr = 0.0, di = 0.0;
-        for (int i = 0; i < ML_LIN_N; i++) {
-          dr += mj->left_re[i] * mo->vec_re[i] - mj->left_im[i] * mo->vec_im[i];
-          di += mj->left_re[i] * mo->vec_im[i] + mj->left_im[i] * mo->vec_re[i];
-        }
-        ENSURE_NEAR(dr, j == k ? 1.0 : 0.0, 1e-7);
-        ENSURE_NEAR(di, 0.0, 1e-7);
-      }
-    }
-    ENSURE(roots == ML_LIN_N);
-    ENSURE(md->residual < 1e-9);
-    free(md);
-    free(m);
-  }
-}
+TEST(eigen_decomposition_consistent) { with_and_without_apparent_mass(10.0, eigen_decomposition); }
 
 /* Fly a small deviation y0 = 2 Re(a v) along mode k's eigenvector from the trim with ml_step
  * (controls held at trim, still air) for T seconds, beside a reference flight from the trim
@@ -221,6 +215,33 @@ static int fly_mode(const ml_model *m, const ml_modes *md, int k, double amplitu
   return 0;
 }
 
+/* phugoid_and_spiral_rates_match_simulation on one model (im: 0 for M = 0, 1 for M33 = m/2) */
+static void phugoid_and_spiral_rates(const ml_model *m, const ml_modes *md, int im) {
+  int ph = find_mode(md, ML_MODE_PHUGOID), sp = find_mode(md, ML_MODE_SPIRAL);
+  ENSURE(ph >= 0 && sp >= 0);
+  /* at 10 m/s this aircraft's phugoid and spiral both diverge (with M = 0 doubling in
+   * about 14 s and 4.5 s) */
+  ENSURE(md->mode[ph].im > 0.0 && md->mode[ph].re > 0.0);
+  ENSURE(md->mode[sp].im == 0.0 && md->mode[sp].re > 0.0);
+  double rate, freq, shape;
+  ENSURE(fly_mode(m, md, ph, 1e-4, 30.0, &rate, &freq, &shape) == 0);
+  fprintf(stderr,
+          "M33/m = %.1f phugoid: lambda %.6f +- %.6f i, flown %.6f +- %.6f i, "
+          "shape %.2e\n",
+          im ? 0.5 : 0.0, md->mode[ph].re, md->mode[ph].im, rate, freq, shape);
+  ENSURE_NEAR(rate, md->mode[ph].re, 0.02 * md->mode[ph].re);
+  ENSURE_NEAR(freq, md->mode[ph].im, 0.02 * md->mode[ph].im);
+  ENSURE(shape < 0.02);
+  ENSURE(fly_mode(m, md, sp, 1e-4, 20.0, &rate, &freq, &shape) == 0);
+  fprintf(stderr,
+          "M33/m = %.1f spiral: lambda %.6f, flown %.6f (phase drift %.1e), "
+          "shape %.2e\n",
+          im ? 0.5 : 0.0, md->mode[sp].re, rate, freq, shape);
+  ENSURE_NEAR(rate, md->mode[sp].re, 0.02 * md->mode[sp].re);
+  ENSURE_SMALL(freq, 1e-3);
+  ENSURE(shape < 0.02);
+}
+
 /* The phugoid and the spiral at 10 m/s, flown by the simulator from a small deviation along
  * their eigenvectors, grow at the predicted rate (and the phugoid swings at the predicted
  * frequency) to 2 %, with M = 0 and M33 = m/2: the numbers `microlift modes` prints are
@@ -229,66 +250,31 @@ static int fly_mode(const ml_model *m, const ml_modes *md, int k, double amplitu
  * misnamed. The flown deviation also stays within 2 % of the linear prediction of its shape
  * over the run, so the mode is separated, not a mixture that happens to fit. */
 TEST(phugoid_and_spiral_rates_match_simulation) {
-  for (int im = 0; im < 2; im++) {
-    ml_model *m = modes_model(im ? 0.5 : 0.0);
-    ENSURE(m);
-    ml_modes *md = modes_at(m, 10.0);
-    ENSURE(md);
-    int ph = find_mode(md, ML_MODE_PHUGOID), sp = find_mode(md, ML_MODE_SPIRAL);
-    ENSURE(ph >= 0 && sp >= 0);
-    /* at 10 m/s this aircraft's phugoid and spiral both diverge (with M = 0 doubling in
-     * about 14 s and 4.5 s) */
-    ENSURE(md->mode[ph].im > 0.0 && md->mode[ph].re > 0.0);
-    ENSURE(md->mode[sp].im == 0.0 && md->mode[sp].re > 0.0);
+  with_and_without_apparent_mass(10.0, phugoid_and_spiral_rates);
+}
+
+/* fast_modes_decay_as_predicted on one model (im: 0 for M = 0, 1 for M33 = m/2) */
+static void fast_mode_rates(const ml_model *m, const ml_modes *md, int im) {
+  int kinds[2] = {ML_MODE_SHORT_PERIOD, ML_MODE_ROLL};
+  for (int q = 0; q < 2; q++) {
+    int k = find_mode(md, (ml_mode_kind)kinds[q]);
+    ENSURE(k >= 0);
     double rate, freq, shape;
-    ENSURE(fly_mode(m, md, ph, 1e-4, 30.0, &rate, &freq, &shape) == 0);
-    fprintf(stderr,
-            "M33/m = %.1f phugoid: lambda %.6f +- %.6f i, flown %.6f +- %.6f i, "
-            "shape %.2e\n",
-            im ? 0.5 : 0.0, md->mode[ph].re, md->mode[ph].im, rate, freq, shape);
-    ENSURE_NEAR(rate, md->mode[ph].re, 0.02 * md->mode[ph].re);
-    ENSURE_NEAR(freq, md->mode[ph].im, 0.02 * md->mode[ph].im);
-    ENSURE(shape < 0.02);
-    ENSURE(fly_mode(m, md, sp, 1e-4, 20.0, &rate, &freq, &shape) == 0);
-    fprintf(stderr,
-            "M33/m = %.1f spiral: lambda %.6f, flown %.6f (phase drift %.1e), "
-            "shape %.2e\n",
-            im ? 0.5 : 0.0, md->mode[sp].re, rate, freq, shape);
-    ENSURE_NEAR(rate, md->mode[sp].re, 0.02 * md->mode[sp].re);
-    ENSURE_SMALL(freq, 1e-3);
-    ENSURE(shape < 0.02);
-    free(md);
-    free(m);
+    /* over three time constants (a factor 20 of decay) */
+    double T = 3.0 / fabs(md->mode[k].re);
+    ENSURE(fly_mode(m, md, k, 1e-4, T, &rate, &freq, &shape) == 0);
+    fprintf(stderr, "M33/m = %.1f %s: lambda %.5f +- %.5f i, flown %.5f +- %.5f i\n",
+            im ? 0.5 : 0.0, ml_mode_kind_name(md->mode[k].kind), md->mode[k].re, md->mode[k].im,
+            rate, freq);
+    ENSURE_NEAR(rate, md->mode[k].re, 0.02 * fabs(md->mode[k].re));
+    ENSURE_NEAR(freq, md->mode[k].im, 0.02 * fabs(md->mode[k].im) + 1e-3);
   }
 }
 
 /* The short period and the roll subsidence, stable and fast, also decay at the predicted
  * rate when flown (2 %): the linearization is right away from the slow modes too, where
  * the rotary damping and the apparent mass's omega x (M v) dominate. */
-TEST(fast_modes_decay_as_predicted) {
-  for (int im = 0; im < 2; im++) {
-    ml_model *m = modes_model(im ? 0.5 : 0.0);
-    ENSURE(m);
-    ml_modes *md = modes_at(m, 15.0);
-    ENSURE(md);
-    int kinds[2] = {ML_MODE_SHORT_PERIOD, ML_MODE_ROLL};
-    for (int q = 0; q < 2; q++) {
-      int k = find_mode(md, (ml_mode_kind)kinds[q]);
-      ENSURE(k >= 0);
-      double rate, freq, shape;
-      /* over three time constants (a factor 20 of decay) */
-      double T = 3.0 / fabs(md->mode[k].re);
-      ENSURE(fly_mode(m, md, k, 1e-4, T, &rate, &freq, &shape) == 0);
-      fprintf(stderr, "M33/m = %.1f %s: lambda %.5f +- %.5f i, flown %.5f +- %.5f i\n",
-              im ? 0.5 : 0.0, ml_mode_kind_name(md->mode[k].kind), md->mode[k].re, md->mode[k].im,
-              rate, freq);
-      ENSURE_NEAR(rate, md->mode[k].re, 0.02 * fabs(md->mode[k].re));
-      ENSURE_NEAR(freq, md->mode[k].im, 0.02 * fabs(md->mode[k].im) + 1e-3);
-    }
-    free(md);
-    free(m);
-  }
-}
+TEST(fast_modes_decay_as_predicted) { with_and_without_apparent_mass(15.0, fast_mode_rates); }
 
 /* Rigid-body roots (both members of a pair) of a kind at one speed. */
 static int roots_of(const ml_modes *md, double re[], double im[], int kind[]) {
@@ -360,7 +346,7 @@ static void signature(const ml_modes *md, int sig[ML_MODE_NKIND][2]) {
  * move like the square root of the distance to it, so those steps are left out. */
 TEST(spectrum_continuous_in_V) {
   for (int im = 0; im < 2; im++) {
-    ml_model *m = modes_model(im ? 0.5 : 0.0);
+    ml_model *m = modes_model(im ? 0.5 : 0.0, NULL);
     ENSURE(m);
     const double V0 = 8.0, dV = 0.125;
     const int n = (int)lround((30.0 - V0) / dV) + 1;
@@ -412,7 +398,7 @@ TEST(spectrum_continuous_in_V) {
  * reaching the apparent-mass terms of the model at all. With M = 0 the lag eigenvectors are
  * pure G (the rigid body does not feel G), with M != 0 they carry a velocity part. */
 TEST(apparent_mass_changes_the_modes) {
-  ml_model *m0 = modes_model(0.0), *m1 = modes_model(0.5);
+  ml_model *m0 = modes_model(0.0, NULL), *m1 = modes_model(0.5, NULL);
   ENSURE(m0 && m1);
   ml_modes *a = modes_at(m0, 10.0), *b = modes_at(m1, 10.0);
   ENSURE(a && b);
@@ -441,7 +427,7 @@ TEST(apparent_mass_changes_the_modes) {
  * box; a short buffer is cut, terminated, and the needed length still returned. A failure
  * means the help overlay or the README would tell a pilot something the numbers do not. */
 TEST(plain_words_summary) {
-  ml_model *m = modes_model(0.0);
+  ml_model *m = modes_model(0.0, NULL);
   ENSURE(m);
   ml_modes *md = modes_at(m, 10.0);
   ENSURE(md);
@@ -480,10 +466,10 @@ TEST(plain_words_summary) {
  * A failure means `modes` analyses another model than the one the scenario flies. */
 TEST(linearization_follows_the_apparent_mass_model) {
   const double ratio = 0.5;
-  ml_model *m0 = modes_model_amm(0.0, "translational");
-  ml_model *mt = modes_model_amm(ratio, "translational");
-  ml_model *mp = modes_model_amm(ratio, "paper");
-  ml_model *mk = modes_model_amm(ratio, "kirchhoff");
+  ml_model *m0 = modes_model(0.0, "translational");
+  ml_model *mt = modes_model(ratio, "translational");
+  ml_model *mp = modes_model(ratio, "paper");
+  ml_model *mk = modes_model(ratio, "kirchhoff");
   ENSURE(m0 && mt && mp && mk);
   ml_modes *a0 = modes_at(m0, 10.0), *at = modes_at(mt, 10.0), *ap = modes_at(mp, 10.0);
   ENSURE(a0 && at && ap);
