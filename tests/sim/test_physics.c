@@ -18,6 +18,26 @@ static ml_controls smooth_at(const void *p, double t) {
   return c;
 }
 
+/* m's initial state in s, and what is derived from it in d; ml_state_init's status. */
+static ml_status start_state(const ml_model *m, ml_state *s, ml_derived *d) {
+  ml_status st = ml_state_init(m, s, NULL);
+  if (st == ML_OK) ml_derive(m, s, d);
+  return st;
+}
+
+/* Fly a and b side by side for n steps, each with its control source, from the states in sa
+ * and sb; da and db get the derived values at the end. */
+static void fly_side_by_side(const ml_model *a, ml_state *sa, const ml_control_source *srca,
+                             const ml_model *b, ml_state *sb, const ml_control_source *srcb, int n,
+                             ml_derived *da, ml_derived *db) {
+  for (int k = 0; k < n; k++) {
+    ml_step(a, sa, srca);
+    ml_step(b, sb, srcb);
+  }
+  ml_derive(a, sa, da);
+  ml_derive(b, sb, db);
+}
+
 static double xdiff(const ml_xvec *a, const ml_xvec *b) {
   const double *p = (const double *)a, *q = (const double *)b;
   double d = 0;
@@ -63,11 +83,10 @@ TEST(calm_ht_never_increases_without_apparent_mass) {
   model_from(&m, "[scenario]\nname = t\n[aircraft]\nM33_kg = 0\n[initial]\nh_m = 1000\n"
                  "V_mps = 14\n");
   ml_state s;
-  ENSURE(ml_state_init(&m, &s, NULL) == ML_OK);
+  ml_derived d;
+  ENSURE(start_state(&m, &s, &d) == ML_OK);
   smooth_law law = {s.ctl.de, 4.0, 8.0, 6.0, 1.2};
   ml_control_source src = {.at = smooth_at, .law = &law};
-  ml_derived d;
-  ml_derive(&m, &s, &d);
   double ht = d.ht;
   for (int k = 0; k < 2000; k++) {
     ml_step(&m, &s, &src);
@@ -93,9 +112,8 @@ TEST(munk_moment_conserves_energy) {
   memcpy(m.ac.apparent_mass, M, sizeof M);
   ENSURE(ml_model_finish(&m, NULL) == ML_OK);
   ml_state s;
-  ENSURE(ml_state_init(&m, &s, NULL) == ML_OK);
   ml_derived d;
-  ml_derive(&m, &s, &d);
+  ENSURE(start_state(&m, &s, &d) == ML_OK);
   double E0 = d.E_conserved, worst = 0;
   for (int k = 0; k < 20000; k++) {
     ml_step(&m, &s, NULL);
@@ -132,11 +150,10 @@ TEST(energy_budget_closes) {
       ENSURE(ml_model_finish(&m, NULL) == ML_OK);
     }
     ml_state s;
-    ENSURE(ml_state_init(&m, &s, NULL) == ML_OK);
+    ml_derived d;
+    ENSURE(start_state(&m, &s, &d) == ML_OK);
     smooth_law law = {s.ctl.de, 3.0, 5.0, 2.0, 1.5};
     ml_control_source src = {.at = smooth_at, .law = &law};
-    ml_derived d;
-    ml_derive(&m, &s, &d);
     double E0 = d.E_total, scale = 0;
     for (int k = 0; k < 1200; k++) {
       ml_step(&m, &s, &src);
@@ -311,13 +328,8 @@ TEST(galilean_uniform_wind) {
   ENSURE(ml_state_init(&b, &sb, NULL) == ML_OK);
   smooth_law law = {sa.ctl.de, 4.0, 8.0, 5.0, 1.1};
   ml_control_source src = {.at = smooth_at, .law = &law};
-  for (int k = 0; k < 2000; k++) {
-    ml_step(&a, &sa, &src);
-    ml_step(&b, &sb, &src);
-  }
   ml_derived da, db;
-  ml_derive(&a, &sa, &da);
-  ml_derive(&b, &sb, &db);
+  fly_side_by_side(&a, &sa, &src, &b, &sb, &src, 2000, &da, &db);
   ENSURE_NEAR(da.V, db.V, 1e-9);
   ENSURE_NEAR(da.alpha, db.alpha, 1e-10);
   ENSURE_NEAR(da.beta, db.beta, 1e-10);
@@ -350,13 +362,8 @@ TEST(mirror_symmetry) {
   lb.amp_a = -la.amp_a;
   lb.amp_r = -la.amp_r;
   ml_control_source srca = {.at = smooth_at, .law = &la}, srcb = {.at = smooth_at, .law = &lb};
-  for (int k = 0; k < 2000; k++) {
-    ml_step(&a, &sa, &srca);
-    ml_step(&b, &sb, &srcb);
-  }
   ml_derived da, db;
-  ml_derive(&a, &sa, &da);
-  ml_derive(&b, &sb, &db);
+  fly_side_by_side(&a, &sa, &srca, &b, &sb, &srcb, 2000, &da, &db);
   ENSURE(fabs(da.phi) > 5 * D2R); /* it did bank */
   ENSURE_NEAR(da.V, db.V, 1e-9);
   ENSURE_NEAR(da.alpha, db.alpha, 1e-10);
@@ -409,9 +416,8 @@ TEST(trimmed_glide_stays_trimmed) {
   model_from(&m, "[scenario]\nname = t\natmosphere = constant\n[initial]\nh_m = 1000\n"
                  "V_mps = 10\n");
   ml_state s;
-  ENSURE(ml_state_init(&m, &s, NULL) == ML_OK);
   ml_derived d0, d;
-  ml_derive(&m, &s, &d0);
+  ENSURE(start_state(&m, &s, &d0) == ML_OK);
   for (int k = 0; k < 2000; k++) ml_step(&m, &s, NULL);
   ml_derive(&m, &s, &d);
   ENSURE_NEAR(d.V, d0.V, 1e-6);
