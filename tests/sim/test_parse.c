@@ -1,5 +1,7 @@
 /* test_parse.c: scenario, aircraft and control-table parsers: every error path names the
  * file, the line and the key, and returns ML_EINPUT (exit status 2 at the command line). */
+#include <stdarg.h>
+
 #include "microlift.h"
 #include "test.h"
 
@@ -11,6 +13,41 @@ static ml_status parse(const char *text, ml_error *err) {
 
 static const char k_ok[] = "[scenario]\nname = ok\nduration_s = 10\n"
                            "[initial]\nh_m = 1000\nV_mps = 10\n";
+
+/* 1 if text (as case.ini, with the n overrides sets) is refused as bad input with a message
+ * holding every word of the NULL-ended list; 0 after a message saying what came instead. */
+static int refused_words(const char *text, const char *const *sets, int n, va_list words) {
+  ml_error err;
+  ml_status st = ml_model_parse(&g_m, text, "case.ini", sets, n, &err);
+  if (st != ML_EINPUT) {
+    fprintf(stderr, "status %d, not ML_EINPUT, for:\n%s\n", (int)st, text);
+    return 0;
+  }
+  for (const char *w = va_arg(words, const char *); w; w = va_arg(words, const char *))
+    if (!strstr(err.msg, w)) {
+      fprintf(stderr, "message '%s' lacks '%s'\n", err.msg, w);
+      return 0;
+    }
+  return 1;
+}
+
+/* refused_words for text alone: refused(text, word, ..., NULL) */
+static int refused(const char *text, ...) {
+  va_list ap;
+  va_start(ap, text);
+  int r = refused_words(text, NULL, 0, ap);
+  va_end(ap);
+  return r;
+}
+
+/* refused_words for k_ok with the one override set: set_refused(set, word, ..., NULL) */
+static int set_refused(const char *set, ...) {
+  va_list ap;
+  va_start(ap, set);
+  int r = refused_words(k_ok, &set, 1, ap);
+  va_end(ap);
+  return r;
+}
 
 /* A valid file parses (the baseline the error cases below differ from by one line). */
 TEST(parse_valid) {
@@ -24,60 +61,44 @@ TEST(parse_valid) {
 /* An unknown key is reported with its line: a silently ignored typo (V_mp = 30) would fly
  * a different scenario than the user wrote. */
 TEST(parse_unknown_key) {
-  ml_error err;
   const char *t = "[scenario]\nname = x\n[initial]\nh_m = 1000\nV_mp = 30\n";
-  ENSURE(parse(t, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini:5:") != NULL);
-  ENSURE(strstr(err.msg, "V_mp") != NULL);
-  ENSURE(strstr(err.msg, "unknown key") != NULL);
+  ENSURE(refused(t, "case.ini:5:", "V_mp", "unknown key", NULL));
 }
 
 /* A bad number names file, line, key and what was expected. */
 TEST(parse_bad_number) {
-  ml_error err;
   const char *t = "[scenario]\nname = x\n[initial]\nh_m = 1000\nV_mps = fast\n";
-  ENSURE(parse(t, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini:5:") != NULL);
-  ENSURE(strstr(err.msg, "V_mps") != NULL);
-  ENSURE(strstr(err.msg, "expected a number") != NULL);
+  ENSURE(refused(t, "case.ini:5:", "V_mps", "expected a number", NULL));
   const char *r = "[scenario]\nname = x\nstep_s = 0.2\n[initial]\nh_m = 1000\n";
-  ENSURE(parse(r, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini:3:") != NULL);
-  ENSURE(strstr(err.msg, "step_s") != NULL);
+  ENSURE(refused(r, "case.ini:3:", "step_s", NULL));
 }
 
 /* Missing sections and missing wind types are errors that name what is missing. */
 TEST(parse_missing_section) {
-  ml_error err;
-  ENSURE(parse("[scenario]\nname = x\n", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini") && strstr(err.msg, "[initial]"));
-  ENSURE(parse("[initial]\nh_m = 100\n", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "[scenario]") != NULL);
+  ENSURE(refused("[scenario]\nname = x\n", "case.ini", "[initial]", NULL));
+  ENSURE(refused("[initial]\nh_m = 100\n", "[scenario]", NULL));
   char t[512];
   snprintf(t, sizeof t, "%s[wind g]\naxis = x\n", k_ok);
-  ENSURE(parse(t, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "type") != NULL);
+  ENSURE(refused(t, "type", NULL));
 }
 
 /* Unknown section, bad choice, bad boolean, syntax error: each with its line. */
 TEST(parse_bad_values) {
-  ml_error err;
-  char t[512];
-  snprintf(t, sizeof t, "%s[wnd g]\ntype = sin2\n", k_ok);
-  ENSURE(parse(t, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini:8:") && strstr(err.msg, "unknown section"));
-  snprintf(t, sizeof t, "%s[wind g]\ntype = tornado\n", k_ok);
-  ENSURE(parse(t, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini:8:") && strstr(err.msg, "expected one of"));
-  snprintf(t, sizeof t, "%s[aircraft]\nmunk_moment = perhaps\n", k_ok);
-  ENSURE(parse(t, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini:8:") && strstr(err.msg, "true or false"));
-  snprintf(t, sizeof t, "%sthis line has no equals sign\n", k_ok);
-  ENSURE(parse(t, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini:7:") && strstr(err.msg, "syntax"));
-  snprintf(t, sizeof t, "%s[aircraft]\nM33_kg = 10\nM33_over_m = 1\n", k_ok);
-  ENSURE(parse(t, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "at most one") != NULL);
+  /* lines after k_ok's, and the words the message must hold (the second may be NULL) */
+  static const struct {
+    const char *extra, *word1, *word2;
+  } bad[] = {
+      {"[wnd g]\ntype = sin2\n", "case.ini:8:", "unknown section"},
+      {"[wind g]\ntype = tornado\n", "case.ini:8:", "expected one of"},
+      {"[aircraft]\nmunk_moment = perhaps\n", "case.ini:8:", "true or false"},
+      {"this line has no equals sign\n", "case.ini:7:", "syntax"},
+      {"[aircraft]\nM33_kg = 10\nM33_over_m = 1\n", "at most one", NULL},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    char t[512];
+    snprintf(t, sizeof t, "%s%s", k_ok, bad[i].extra);
+    ENSURE(refused(t, bad[i].word1, bad[i].word2, NULL));
+  }
 }
 
 /* A speed that cannot be trimmed is an error at start, naming the [initial] section. */
@@ -97,9 +118,8 @@ TEST(load_unknown_and_unreadable) {
   ENSURE(ml_model_load(&g_m, "/nonexistent/dir/x.ini", NULL, 0, &err) == ML_EINPUT);
   ENSURE(strstr(err.msg, "/nonexistent/dir/x.ini") && strstr(err.msg, "cannot open"));
   /* an aircraft file that does not exist, named from the scenario line that asks for it */
-  ENSURE(parse("[scenario]\nname = x\n[aircraft]\nmodel = nowhere.ini\n[initial]\nh_m = 10\n",
-               &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "case.ini:4:") && strstr(err.msg, "nowhere.ini"));
+  ENSURE(refused("[scenario]\nname = x\n[aircraft]\nmodel = nowhere.ini\n[initial]\nh_m = 10\n",
+                 "case.ini:4:", "nowhere.ini", NULL));
 }
 
 /* --set overrides are checked like file lines, and do override. */
@@ -109,21 +129,15 @@ TEST(set_overrides) {
   ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", sets, 2, &err) == ML_OK);
   ENSURE(g_m.ac.apparent_mass[2][2] == 0.0);
   ENSURE(g_m.init.V_mps == 12.0);
-  const char *bad[] = {"initial.V_mps=abc"};
-  ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", bad, 1, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "--set initial.V_mps=abc") && strstr(err.msg, "expected a number"));
-  const char *unknown[] = {"initial.speed=3"};
-  ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", unknown, 1, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "--set initial.speed=3") && strstr(err.msg, "unknown key"));
+  ENSURE(set_refused("initial.V_mps=abc", "--set initial.V_mps=abc", "expected a number", NULL));
+  ENSURE(set_refused("initial.speed=3", "--set initial.speed=3", "unknown key", NULL));
   /* an override replaces the file's apparent-mass option instead of conflicting with it */
   char t[512];
   snprintf(t, sizeof t, "%s[aircraft]\nM33_over_m = 1\n", k_ok);
   const char *m0[] = {"aircraft.M33_kg=0"};
   ENSURE(ml_model_parse(&g_m, t, "case.ini", m0, 1, &err) == ML_OK);
   ENSURE(g_m.has_apparent_mass == 0);
-  const char *malformed[] = {"V_mps=3"};
-  ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", malformed, 1, &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "SECTION.KEY=VALUE") != NULL);
+  ENSURE(set_refused("V_mps=3", "SECTION.KEY=VALUE", NULL));
 }
 
 /* The M33 options: kg, ratio, the geometric estimate (~6.6 kg at 1000 m), none. */
