@@ -9,13 +9,13 @@
 
 #include "microlift.h"
 
-/* A scenario with M33 = ratio * m (ratio < 0: as the scenario says); NULL on error. */
-static inline ml_model *opt_load(const char *name, double ratio) {
+/* A scenario with sets (NULL or one "--set" override) and M33 = ratio * m (ratio < 0: as the
+ * scenario says); NULL after a message on error. */
+static inline ml_model *opt_load_set(const char *name, double ratio, const char *const *sets) {
   ml_model *m = malloc(sizeof *m);
   ml_error err;
-  if (!m) return NULL;
-  if (ml_model_load(m, name, NULL, 0, &err) != ML_OK) {
-    fprintf(stderr, "%s\n", err.msg);
+  if (!m || ml_model_load(m, name, sets, sets ? 1 : 0, &err) != ML_OK) {
+    fprintf(stderr, "%s\n", m ? err.msg : "out of memory");
     free(m);
     return NULL;
   }
@@ -23,11 +23,17 @@ static inline ml_model *opt_load(const char *name, double ratio) {
     memset(m->ac.apparent_mass, 0, sizeof m->ac.apparent_mass);
     m->ac.apparent_mass[2][2] = ratio * m->ac.mass_kg;
     if (ml_model_finish(m, &err) != ML_OK) {
+      fprintf(stderr, "%s\n", err.msg);
       free(m);
       return NULL;
     }
   }
   return m;
+}
+
+/* opt_load_set without overrides */
+static inline ml_model *opt_load(const char *name, double ratio) {
+  return opt_load_set(name, ratio, NULL);
 }
 
 typedef struct opt_case {
@@ -61,22 +67,15 @@ static inline int opt_run_case(opt_case *c, const char *name, double ratio, int 
   c->max_ht_rise = -INFINITY;
   c->min_y = INFINITY;
   c->max_y = -INFINITY;
-  ml_model *m = malloc(sizeof *m);
-  ml_error err;
+  ml_model *m = opt_load_set(name, ratio, sets);
   if (!m) return -1;
-  if (ml_model_load(m, name, sets, sets ? 1 : 0, &err) != ML_OK) {
-    fprintf(stderr, "%s\n", err.msg);
-    free(m);
-    return -1;
-  }
-  memset(m->ac.apparent_mass, 0, sizeof m->ac.apparent_mass);
-  m->ac.apparent_mass[2][2] = ratio * m->ac.mass_kg;
+  ml_error err;
   ml_opt_options o;
   ml_opt_defaults(&o);
   if (nodes) o.nodes = nodes;
   if (max_evals) o.max_evals = max_evals;
   int rc = -1;
-  if (ml_model_finish(m, &err) == ML_OK && ml_optimize(m, &o, NULL, &c->res, &err) == ML_OK) {
+  if (ml_optimize(m, &o, NULL, &c->res, &err) == ML_OK) {
     ml_spline_law law;
     if (ml_opt_law(m, &c->res, &law, &err) == ML_OK) {
       ml_control_source src = {.at = ml_spline_law_at, .law = &law};

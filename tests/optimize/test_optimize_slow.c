@@ -28,27 +28,23 @@ TEST(paper_case1) {
   ENSURE(c[1].res.gain_m > c[0].res.gain_m);
 }
 
-/* Case 2: the optimum turns onto the gust crest: it meets more than 4 of the 5 m/s and gains
- * altitude, which a glide that misses the gust (about -4 m) never does. */
-TEST(paper_case2) {
+/* Cases 2 and 3 on both models: the optimum meets an updraft stronger than min_updraft_mps
+ * and gains more than 5 m; with min_y_m not NaN, its track also reaches beyond y = min_y_m. */
+static void check_gust_case(const char *name, double min_updraft_mps, double min_y_m) {
   opt_case c[2];
-  check_case("paper-case2", c);
+  check_case(name, c);
   if (ml_test_failures) return;
   for (int i = 0; i < 2; i++) {
-    ENSURE(c[i].max_updraft > 4.0);
+    if (!isnan(min_y_m)) ENSURE(c[i].max_y > min_y_m);
+    ENSURE(c[i].max_updraft > min_updraft_mps);
     ENSURE(c[i].res.gain_m > 5.0);
   }
 }
 
+/* Case 2: the optimum turns onto the gust crest: it meets more than 4 of the 5 m/s and gains
+ * altitude, which a glide that misses the gust (about -4 m) never does. */
+TEST(paper_case2) { check_gust_case("paper-case2", 4.0, NAN); }
+
 /* Case 3: the local search from the trimmed glide stays outside the band (y < 0); the
  * seeded search must sidestep into it and gain altitude there. */
-TEST(paper_case3) {
-  opt_case c[2];
-  check_case("paper-case3", c);
-  if (ml_test_failures) return;
-  for (int i = 0; i < 2; i++) {
-    ENSURE(c[i].max_y > 10.0);
-    ENSURE(c[i].max_updraft > 2.0);
-    ENSURE(c[i].res.gain_m > 5.0);
-  }
-}
+TEST(paper_case3) { check_gust_case("paper-case3", 2.0, 10.0); }
