@@ -7,12 +7,6 @@
 
 #include "tui_test.h"
 
-static void close_flight(tui_flight *f) {
-  if (!f) return;
-  tui_flight_close(f);
-  free(f);
-}
-
 /* Replay script text on f; returns the replay status, or -1 if the script does not parse. */
 static int replay_text(tui_flight *f, const char *script) {
   tui_keyscript ks;
@@ -33,31 +27,87 @@ static void held_key(char *buf, size_t size, const char *key, double t0, double 
     n += (size_t)snprintf(buf + n, size - n, "%.3f %s\n", t, key);
 }
 
+/* Where a titled box's top-left corner is: "+ TITLE" on the screen; 0 if found. */
 static int find_box(const tui_screen *sc, const char *title, int *bx, int *by);
 
+/* scenario opened as open_flight does, with a screen model to draw it on in *sc; NULL (and
+ * *sc NULL) after a message if either is not to be had. */
+static tui_flight *open_with_screen(const char *scenario, double duration_s, tui_screen **sc) {
+  tui_flight *f = open_flight(scenario, duration_s);
+  *sc = f ? calloc(1, sizeof **sc) : NULL;
+  if (f && !*sc) {
+    fprintf(stderr, "screen model: out of memory\n");
+    close_flight(f);
+    f = NULL;
+  }
+  return f;
+}
+
+static void close_with_screen(tui_flight *f, tui_screen *sc) {
+  free(sc);
+  close_flight(f);
+}
+
+/* ENSURE(ok), with the screen dumped to stderr first when it fails (ok is read twice: no
+ * side effects). */
+#define ENSURE_ON_SCREEN(sc, ok)                                                                   \
+  do {                                                                                             \
+    if (!(ok)) tui_screen_dump((sc), stderr);                                                      \
+    ENSURE(ok);                                                                                    \
+  } while (0)
+
 /* ------------------------------------------------------------------ key scripts */
+
+/* Key scripts read as file `source`: bad ones, each to be refused as bad input with a message
+ * holding want1 and want2 (NULL: no word asked for), and a good one that must parse. */
+typedef struct script_cases {
+  const char *source, *good;
+  struct {
+    const char *script, *want1, *want2;
+  } bad[9]; /* up to the first NULL script */
+} script_cases;
+
+/* How many of c's scripts go otherwise than they should, each with a message; the good one
+ * parsed into *ks for the caller to free (-1 if it does not parse, and *ks is not to be
+ * freed). */
+static int scripts_missed(const script_cases *c, tui_keyscript *ks) {
+  int missed = 0;
+  ml_error err;
+  for (int i = 0; c->bad[i].script; i++) {
+    ml_status st = tui_keyscript_parse(ks, c->bad[i].script, c->source, &err);
+    if (st == ML_OK) tui_keyscript_free(ks);
+    if (st == ML_EINPUT && (!c->bad[i].want1 || strstr(err.msg, c->bad[i].want1)) &&
+        (!c->bad[i].want2 || strstr(err.msg, c->bad[i].want2)))
+      continue;
+    fprintf(stderr, "script \"%s\": status %d, message '%s'\n", c->bad[i].script, (int)st,
+            st == ML_OK ? "" : err.msg);
+    missed++;
+  }
+  if (tui_keyscript_parse(ks, c->good, c->source, &err) != ML_OK) {
+    fprintf(stderr, "good script \"%s\" refused: %s\n", c->good, err.msg);
+    return -1;
+  }
+  return missed;
+}
 
 /* A script with an unknown key, times out of order or a bad count must be refused with the
  * file and line; otherwise a typo would replay a different flight without a word. */
 TEST(keyscript_errors_name_the_line) {
+  static const script_cases c = {
+      "k.txt",
+      /* the good one: comments, blank lines, counts, equal times */
+      "# start\n\n0.5 Down x3  # pull\n0.5 Space\n2 q\n",
+      {{"# c\n1.0 Up\n2.0 Sideways\n", "k.txt:3:", "Sideways"},
+       {"1.0 Up\n0.5 Down\n", "k.txt:2:", "time"},
+       {"1.0 Up x0\n", "k.txt:1:", "count"},
+       {"1.0 Up 3\n", "k.txt:1:", NULL},
+       {"\n\nabc Up\n", "k.txt:3:", NULL},
+       {"-1 Up\n", NULL, NULL},
+       {"1.0\n", NULL, NULL},
+       {"1.0 Up x2 extra\n", NULL, NULL}},
+  };
   tui_keyscript ks;
-  ml_error err;
-  ENSURE(tui_keyscript_parse(&ks, "# c\n1.0 Up\n2.0 Sideways\n", "k.txt", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "k.txt:3:") && strstr(err.msg, "Sideways"));
-  ENSURE(tui_keyscript_parse(&ks, "1.0 Up\n0.5 Down\n", "k.txt", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "k.txt:2:") && strstr(err.msg, "time"));
-  ENSURE(tui_keyscript_parse(&ks, "1.0 Up x0\n", "k.txt", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "k.txt:1:") && strstr(err.msg, "count"));
-  ENSURE(tui_keyscript_parse(&ks, "1.0 Up 3\n", "k.txt", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "k.txt:1:"));
-  ENSURE(tui_keyscript_parse(&ks, "\n\nabc Up\n", "k.txt", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "k.txt:3:"));
-  ENSURE(tui_keyscript_parse(&ks, "-1 Up\n", "k.txt", &err) == ML_EINPUT);
-  ENSURE(tui_keyscript_parse(&ks, "1.0\n", "k.txt", &err) == ML_EINPUT);
-  ENSURE(tui_keyscript_parse(&ks, "1.0 Up x2 extra\n", "k.txt", &err) == ML_EINPUT);
-  /* a good one: comments, blank lines, counts, equal times */
-  ENSURE(tui_keyscript_parse(&ks, "# start\n\n0.5 Down x3  # pull\n0.5 Space\n2 q\n", "k.txt",
-                             &err) == ML_OK);
+  ENSURE(scripts_missed(&c, &ks) == 0);
   ENSURE(ks.n == 3 && ks.ev[0].count == 3 && ks.ev[0].line == 3 && ks.ev[2].t == 2.0);
   ENSURE(strcmp(ks.ev[1].key, "Space") == 0);
   tui_keyscript_free(&ks);
@@ -133,22 +183,35 @@ TEST(roll_right_banks_and_turns_right) {
   close_flight(yaw);
 }
 
+/* calm-glide flown for duration_s with the spring stick and script; de0_deg (if not NULL)
+ * gets the elevator before the script. NULL after a message if the flight does not open or
+ * the script does not replay. */
+static tui_flight *fly_spring(double duration_s, const char *script, double *de0_deg) {
+  tui_flight *f = open_flight("calm-glide", duration_s);
+  if (!f) return NULL;
+  f->stick.par.mode = TUI_STICK_SPRING;
+  if (de0_deg) *de0_deg = f->s.ctl.de;
+  int rc = replay_text(f, script);
+  if (rc != 0) {
+    fprintf(stderr, "replay of \"%s\" with the spring stick: %d\n", script, rc);
+    close_flight(f);
+    return NULL;
+  }
+  return f;
+}
+
 /* The spring stick recentres once the key is let go (no key-up event in a terminal): the
  * control must come back to the trim position, and stay there while the key repeats. */
 TEST(spring_stick_holds_while_repeating_and_recentres) {
-  tui_flight *f = open_flight("calm-glide", 1.0);
-  ENSURE(f);
-  f->stick.par.mode = TUI_STICK_SPRING;
-  double de0 = f->s.ctl.de;
+  double de0;
   char script[8192] = "";
   held_key(script, sizeof script, "Down", 0.1, 1.0);
-  ENSURE(replay_text(f, script) == 0);
+  tui_flight *f = fly_spring(1.0, script, &de0);
+  ENSURE(f);
   ENSURE(f->s.ctl.de < de0 - 5.0); /* held: still pulled at the end */
   close_flight(f);
-  f = open_flight("calm-glide", 5.0);
+  f = fly_spring(5.0, "0.1 Down x6\n", NULL);
   ENSURE(f);
-  f->stick.par.mode = TUI_STICK_SPRING;
-  ENSURE(replay_text(f, "0.1 Down x6\n") == 0);
   ENSURE_NEAR(f->s.ctl.de, de0, 1e-12);          /* let go at 0.1 s: back to trim long before 5 s */
   ENSURE(f->stick.par.mode == TUI_STICK_SPRING); /* kept over the flight */
   close_flight(f);
@@ -199,16 +262,12 @@ TEST(mouse_drag_is_a_continuous_stick) {
   ENSURE_NEAR(f->stick.de_trim - f->stick.pull, f->model->ac.de_max_deg, 1e-12);
   close_flight(f);
 
-  f = open_flight("calm-glide", 4.0);
+  f = fly_spring(4.0, "0.5 mouse press 0 0\n0.6 mouse drag 0 3\n2.0 Space\n", NULL);
   ENSURE(f);
-  f->stick.par.mode = TUI_STICK_SPRING;
-  ENSURE(replay_text(f, "0.5 mouse press 0 0\n0.6 mouse drag 0 3\n2.0 Space\n") == 0);
   ENSURE_NEAR(f->s.ctl.de, de0 - 3.0, 1e-12); /* held 1.4 s: the spring does not pull back */
   close_flight(f);
-  f = open_flight("calm-glide", 4.0);
+  f = fly_spring(4.0, "0.5 mouse press 0 0\n0.6 mouse drag 0 3\n0.7 mouse release 0 3\n", NULL);
   ENSURE(f);
-  f->stick.par.mode = TUI_STICK_SPRING;
-  ENSURE(replay_text(f, "0.5 mouse press 0 0\n0.6 mouse drag 0 3\n0.7 mouse release 0 3\n") == 0);
   ENSURE_NEAR(f->s.ctl.de, de0, 1e-12); /* let go: back to trim */
   close_flight(f);
 }
@@ -216,19 +275,18 @@ TEST(mouse_drag_is_a_continuous_stick) {
 /* Mouse lines of a key script: a bad kind, missing or non-integer cells, too many fields
  * are refused naming file and line; good ones carry kind and cells. */
 TEST(keyscript_mouse_lines) {
+  static const script_cases c = {
+      "k",
+      "1 mouse press 3 4\n1.5 mouse drag -2 9\n2 Up x2\n",
+      {{"1 mouse click 3 4\n", "k:1: mouse", "click"},
+       {"1 mouse press 3\n", "k:1: mouse", NULL},
+       {"\n1 mouse drag 3 x4\n", "k:2: mouse: ROW", "x4"},
+       {"1 mouse drag 3 4 5\n", NULL, NULL},
+       {"1 mouse drag 3000 4\n", NULL, NULL},
+       {"1 Up 2 3\n", NULL, NULL}},
+  };
   tui_keyscript ks;
-  ml_error err;
-  ENSURE(tui_keyscript_parse(&ks, "1 mouse click 3 4\n", "k", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "k:1: mouse") && strstr(err.msg, "click"));
-  ENSURE(tui_keyscript_parse(&ks, "1 mouse press 3\n", "k", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "k:1: mouse"));
-  ENSURE(tui_keyscript_parse(&ks, "\n1 mouse drag 3 x4\n", "k", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "k:2: mouse: ROW") && strstr(err.msg, "x4"));
-  ENSURE(tui_keyscript_parse(&ks, "1 mouse drag 3 4 5\n", "k", &err) == ML_EINPUT);
-  ENSURE(tui_keyscript_parse(&ks, "1 mouse drag 3000 4\n", "k", &err) == ML_EINPUT);
-  ENSURE(tui_keyscript_parse(&ks, "1 Up 2 3\n", "k", &err) == ML_EINPUT);
-  ENSURE(tui_keyscript_parse(&ks, "1 mouse press 3 4\n1.5 mouse drag -2 9\n2 Up x2\n", "k", &err) ==
-         ML_OK);
+  ENSURE(scripts_missed(&c, &ks) == 0);
   ENSURE(ks.n == 3 && ks.ev[0].mouse == TUI_MOUSE_PRESS && ks.ev[0].col == 3 && ks.ev[0].row == 4 &&
          ks.ev[1].mouse == TUI_MOUSE_DRAG && ks.ev[1].col == -2 && ks.ev[2].mouse == 0 &&
          ks.ev[2].count == 2);
@@ -478,9 +536,9 @@ TEST(ghost_flies_its_law_alongside) {
 /* The layout at 80x24 shows every panel with numbers; below 80x24 it says it is too small;
  * a larger terminal gets a larger map. */
 TEST(screen_layout_and_sizes) {
-  tui_flight *f = open_flight("gust-practice", 3.0);
-  tui_screen *sc = calloc(1, sizeof *sc);
-  ENSURE(f && sc);
+  tui_screen *sc;
+  tui_flight *f = open_with_screen("gust-practice", 3.0, &sc);
+  ENSURE(f);
   ENSURE(replay_text(f, "2.0 Space\n") == 0);
   tui_draw(f, sc, 80, 24);
   ENSURE(sc->w == 80 && sc->h == 24);
@@ -489,11 +547,8 @@ TEST(screen_layout_and_sizes) {
       "netto",         "h_t",   "C_Lm",      "beta*",    "F_m",       "HDG 000", "PAUSED",
       "gust-practice", "alpha", "L/D",       "load",     "slip",      "turn",    "updraft"};
   for (size_t i = 0; i < sizeof must / sizeof must[0]; i++) {
-    if (!tui_screen_contains(sc, must[i])) {
-      fprintf(stderr, "80x24 screen lacks '%s':\n", must[i]);
-      tui_screen_dump(sc, stderr);
-    }
-    ENSURE(tui_screen_contains(sc, must[i]));
+    if (!tui_screen_contains(sc, must[i])) fprintf(stderr, "80x24 screen lacks '%s':\n", must[i]);
+    ENSURE_ON_SCREEN(sc, tui_screen_contains(sc, must[i]));
   }
   ENSURE(!tui_screen_contains(sc, "too small"));
   tui_draw(f, sc, 60, 20);
@@ -508,17 +563,16 @@ TEST(screen_layout_and_sizes) {
   for (int x = mx + 1; x < sc->w && sc->cell[1][x].ch != '+'; x++) edge++;
   ENSURE(edge > 70);
   ENSURE(tui_screen_contains(sc, "arrows stick"));
-  free(sc);
-  close_flight(f);
+  close_with_screen(f, sc);
 }
 
 /* Extreme values keep to their fields: a number wider than its field loses decimals or
  * saturates (">999"), so it never runs into the bar, unit or panel next to it (seen before:
  * "alpha  -139.5 +", "vario  -71.92[", "3452 m flown+"). */
 TEST(readouts_keep_to_their_fields) {
-  tui_flight *f = open_flight("gust-practice", 1.0);
-  tui_screen *sc = calloc(1, sizeof *sc);
-  ENSURE(f && sc);
+  tui_screen *sc;
+  tui_flight *f = open_with_screen("gust-practice", 1.0, &sc);
+  ENSURE(f);
   ml_derived *d = &f->d;
   d->V = 79.4;
   d->alpha = -139.5 / R2D;
@@ -553,10 +607,8 @@ TEST(readouts_keep_to_their_fields) {
       !tui_screen_contains(sc, "m app.mass") || !tui_screen_contains(sc, "%W") ||
       !tui_screen_contains(sc, "L/D <-9") || !tui_screen_contains(sc, "km/h"))
     bad = 1;
-  if (bad) tui_screen_dump(sc, stderr);
-  ENSURE(!bad);
-  free(sc);
-  close_flight(f);
+  ENSURE_ON_SCREEN(sc, !bad);
+  close_with_screen(f, sc);
 }
 
 /* ------------------------------------------------------------------ coach and plain words */
@@ -666,9 +718,9 @@ TEST(peak_hold_keeps_a_gust_pulse) {
 /* Every symbol of the microlift and score panels is on the help's symbols page, at the start
  * of a line; every help line fits its box (none loses its end) and ends with a full stop. */
 TEST(help_explains_every_panel_symbol) {
-  tui_flight *f = open_flight("gust-practice", 3.0);
-  tui_screen *sc = calloc(1, sizeof *sc);
-  ENSURE(f && sc);
+  tui_screen *sc;
+  tui_flight *f = open_with_screen("gust-practice", 3.0, &sc);
+  ENSURE(f);
   static const char *const symbols[] = {"updraft",  "dU/dxy", "G ",       "grad",  "cross",
                                         "F_m",      "C_Lm",   "ML vario", "beta*", "ML gain",
                                         "air work", "drag",   "flow",     "score"};
@@ -708,11 +760,9 @@ TEST(help_explains_every_panel_symbol) {
     if (!tui_screen_contains(sc, want)) fprintf(stderr, "glossary lacks %s\n", symbols[i]);
     ENSURE(tui_screen_contains(sc, want));
   }
-  free(sc);
-  close_flight(f);
+  close_with_screen(f, sc);
 }
 
-/* Where a titled box's top-left corner is: "+ TITLE" on the screen; 0 if found. */
 static int find_box(const tui_screen *sc, const char *title, int *bx, int *by) {
   size_t n = strlen(title);
   for (int y = 0; y < sc->h; y++)
@@ -736,9 +786,9 @@ TEST(layout_80x24_and_160x48) {
   static const int sizes[2][2] = {{80, 24}, {160, 48}};
   for (int k = 0; k < 2; k++) {
     int w = sizes[k][0], h = sizes[k][1], bottom = h == 24 ? 22 : h - 3;
-    tui_flight *f = open_flight("gust-practice", 60.0);
-    tui_screen *sc = calloc(1, sizeof *sc);
-    ENSURE(f && sc);
+    tui_screen *sc;
+    tui_flight *f = open_with_screen("gust-practice", 60.0, &sc);
+    ENSURE(f);
     /* 160 columns early in the flight: 200 m over 120 columns, samples 2.5 m apart */
     ENSURE(replay_text(f, k == 0 ? "1 Down x3\n20 Down x6\n40 Up x6\n59 Space\n"
                                  : "1 Down x3\n5 Down x6\n9 Up x6\n12 Space\n") == 0);
@@ -785,10 +835,8 @@ TEST(layout_80x24_and_160x48) {
       }
     if (first < 0 || gap || lastc - first < 10)
       bad = 1, fprintf(stderr, "side-view track %d..%d gap %d\n", first, lastc, gap);
-    if (bad) tui_screen_dump(sc, stderr);
-    ENSURE(!bad);
-    free(sc);
-    close_flight(f);
+    ENSURE_ON_SCREEN(sc, !bad);
+    close_with_screen(f, sc);
   }
 }
 
@@ -796,9 +844,9 @@ TEST(layout_80x24_and_160x48) {
  * band (east, y = 120..180 m) must be on the map, a column of shading from top to bottom
  * east of the aircraft, with the first band (north, x = 150..250 m) across it. */
 TEST(start_map_shows_the_nearest_features) {
-  tui_flight *f = open_flight("gust-practice", 1.0);
-  tui_screen *sc = calloc(1, sizeof *sc);
-  ENSURE(f && sc);
+  tui_screen *sc;
+  tui_flight *f = open_with_screen("gust-practice", 1.0, &sc);
+  ENSURE(f);
   tui_draw(f, sc, 80, 24);
   int mx, my;
   ENSURE(find_box(sc, "MAP", &mx, &my) == 0);
@@ -818,23 +866,21 @@ TEST(start_map_shows_the_nearest_features) {
     for (int x = mx + 1; x < mx + 25; x++) n += sc->cell[y][x].ch != ' ';
     if (n == 24) row = 1;
   }
-  if (!column || !row) tui_screen_dump(sc, stderr);
-  ENSURE(column && row);
+  ENSURE_ON_SCREEN(sc, column && row);
   /* and a scenario with its feature close ahead keeps the default 20 m a row */
   close_flight(f);
   f = open_flight("sharp-gust", 1.0);
   ENSURE(f);
   ENSURE(tui_map_start_zoom(f, 24, 13) == 1);
-  free(sc);
-  close_flight(f);
+  close_with_screen(f, sc);
 }
 
 /* The attitude indicator: nose up puts the horizon below the middle, a right bank raises its
  * right end (the view from the cockpit). Reversed, a pilot would fly the wrong way. */
 TEST(attitude_indicator_horizon) {
-  tui_flight *f = open_flight("calm-glide", 1.0);
-  tui_screen *sc = calloc(1, sizeof *sc);
-  ENSURE(f && sc);
+  tui_screen *sc;
+  tui_flight *f = open_with_screen("calm-glide", 1.0, &sc);
+  ENSURE(f);
   /* set an attitude directly: bank 20 deg right, pitch 0 */
   double r0[3] = {0, 0, -1000}, om[3] = {0, 0, 0};
   ml_state_set(f->model, &f->s, r0, 12, 0.05, 0, 20 / R2D, 0, 0, om);
@@ -847,16 +893,15 @@ TEST(attitude_indicator_horizon) {
     if (right < 0 && sc->cell[y][24].ch == '.') right = y;
   }
   ENSURE(left > 0 && right > 0 && right < left);
-  free(sc);
-  close_flight(f);
+  close_with_screen(f, sc);
 }
 
 /* ------------------------------------------------------------------ determinism */
 
 static void replay_outputs(const char *script, uint64_t *hash, char *screen, size_t n) {
-  tui_flight *f = open_flight("gust-practice", 40.0);
-  tui_screen *sc = calloc(1, sizeof *sc);
-  if (!f || !sc) return;
+  tui_screen *sc;
+  tui_flight *f = open_with_screen("gust-practice", 40.0, &sc);
+  if (!f) return;
   replay_text(f, script);
   *hash = ml_state_hash(&f->s);
   tui_draw(f, sc, 80, 24);
@@ -865,8 +910,7 @@ static void replay_outputs(const char *script, uint64_t *hash, char *screen, siz
     tui_screen_dump(sc, m);
     fclose(m);
   }
-  free(sc);
-  close_flight(f);
+  close_with_screen(f, sc);
 }
 
 /* The same scenario and key script give the same flight to the bit and the same screen. */

@@ -1,7 +1,6 @@
 /* test_view.c: the out-the-window view's cells (view.c: the scene through OSMesa and
  * libchafa), without a terminal. Truecolor cells, so each colour is the RGB drawn. */
-#include "test.h"
-#include "tui.h"
+#include "tui_test.h"
 
 static int is_sky(int32_t rgb) {
   int r = (rgb >> 16) & 255, b = rgb & 255;
@@ -41,9 +40,8 @@ static int view_of(tui_flight *f, tui_otw *o, double phi_deg, int cols, int rows
  * banked right the horizon must tilt (the ground higher on the right, as the right wing goes
  * down), banked left the other way, by about tan(bank) of the width. */
 TEST(cockpit_view_sky_above_ground_and_bank_tilts_horizon) {
-  tui_flight *f = calloc(1, sizeof *f);
-  ml_error err;
-  ENSURE(f && tui_flight_open(f, "gust-practice", NULL, 0, &err) == ML_OK);
+  tui_flight *f = open_flight("gust-practice", 0);
+  ENSURE(f);
   f->view = TUI_VIEW_FULL;
   f->view_camera = 0;
   const int cols = 80, rows = 30;
@@ -77,24 +75,22 @@ TEST(cockpit_view_sky_above_ground_and_bank_tilts_horizon) {
   ENSURE(rl - rr >= 8 && rl - rr <= 18);
   ENSURE(lr - ll >= 8 && lr - ll <= 18);
   tui_otw_free(o);
-  tui_flight_close(f);
-  free(f);
+  close_flight(f);
 }
 
 /* If this fails, the view does not say what it needs: without OSMesa the render fails with a
  * message naming the package, short enough for the status line. */
 TEST(view_without_osmesa_says_what_to_install) {
-  tui_flight *f = calloc(1, sizeof *f);
-  ml_error err;
-  ENSURE(f && tui_flight_open(f, "gust-practice", NULL, 0, &err) == ML_OK);
+  tui_flight *f = open_flight("gust-practice", 0);
+  ENSURE(f);
   setenv("ML_OSMESA_LIBRARY", "libOSMesa-not-installed.so.8", 1);
   tui_otw *o = tui_otw_new(256, 1, TUI_OUT_SYMBOLS);
   ENSURE(o);
+  ml_error err;
   ml_status st = tui_otw_render(o, f, 40, 20, 0, 0, &err);
   unsetenv("ML_OSMESA_LIBRARY");
   tui_otw_free(o);
-  tui_flight_close(f);
-  free(f);
+  close_flight(f);
   ENSURE(st != ML_OK);
   ENSURE(strstr(err.msg, "libosmesa6") != NULL);
   ENSURE(strlen(err.msg) < 60);
@@ -104,11 +100,11 @@ TEST(view_without_osmesa_says_what_to_install) {
  * be one image in that protocol (a sixel DCS "ESC P ... q", or a kitty APC "ESC _G"), not
  * cells. The terminal's entry is xterm's (which libchafa's database gives both). */
 TEST(graphics_output_is_one_image_in_its_protocol) {
-  tui_flight *f = calloc(1, sizeof *f);
-  ml_error err;
-  ENSURE(f && tui_flight_open(f, "gust-practice", NULL, 0, &err) == ML_OK);
+  tui_flight *f = open_flight("gust-practice", 0);
+  ENSURE(f);
   setenv("TERM", "xterm-256color", 1);
   unsetenv("TMUX");
+  ml_error err;
   for (int k = 0; k < 2; k++) {
     tui_view_output out = k ? TUI_OUT_KITTY : TUI_OUT_SIXEL;
     tui_otw *o = tui_otw_new(256, 1, out);
@@ -123,8 +119,7 @@ TEST(graphics_output_is_one_image_in_its_protocol) {
     ENSURE(g[0] == 0x1b && g[1] == (k ? '_' : 'P'));
     tui_otw_free(o);
   }
-  tui_flight_close(f);
-  free(f);
+  close_flight(f);
 }
 
 /* the two colours of a cell, top and bottom, from its symbol; 0 for a symbol that is not a
@@ -156,9 +151,8 @@ static int cell_halves(const tui_otw_cell *c, int32_t *top, int32_t *bottom) {
  * dithering and preprocessing off, the fitter's 8 x 8 scaling of a 1 x 2 cell only repeats
  * pixels, so the two must agree exactly, cell for cell. */
 TEST(half_blocks_are_the_picture_libchafa_fits) {
-  tui_flight *f = calloc(1, sizeof *f);
-  ml_error err;
-  ENSURE(f && tui_flight_open(f, "gust-practice", NULL, 0, &err) == ML_OK);
+  tui_flight *f = open_flight("gust-practice", 0);
+  ENSURE(f);
   f->view = TUI_VIEW_FULL;
   for (int cam = 0; cam < 2; cam++) {
     f->view_camera = cam;
@@ -188,6 +182,5 @@ TEST(half_blocks_are_the_picture_libchafa_fits) {
     tui_otw_free(a);
     tui_otw_free(b);
   }
-  tui_flight_close(f);
-  free(f);
+  close_flight(f);
 }

@@ -23,4 +23,11 @@ static inline tui_flight *open_flight(const char *scenario, double duration_s) {
   return f;
 }
 
+/* Close and free a flight of open_flight (NULL: nothing). */
+static inline void close_flight(tui_flight *f) {
+  if (!f) return;
+  tui_flight_close(f);
+  free(f);
+}
+
 #endif
