@@ -10,32 +10,27 @@ foreach(name cockpit_view_sky_above_ground_and_bank_tilts_horizon view_without_o
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/src/render/lsan.supp:print_suppressions=0")
 endforeach()
 ml_add_test_binary(test_lessons SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_lessons.c LIBS mltui)
-foreach(case golden bad_scripts usage no_terminal lessons)
-  add_test(NAME tui.replay.${case}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay.sh $<TARGET_FILE:microlift> ${case})
-  set_tests_properties(tui.replay.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       TIMEOUT 300)
-endforeach()
+# tui_script_tests(script prefix labels case...): one ctest prefix.case a case of a shell
+# script here, run as `bash script BIN CASE` from the top of the repository ("" : no labels)
+function(tui_script_tests script prefix labels)
+  foreach(case IN LISTS ARGN)
+    add_test(NAME ${prefix}.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:microlift> ${case})
+    set_tests_properties(${prefix}.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         LABELS "${labels}" TIMEOUT 300)
+  endforeach()
+endfunction()
+tui_script_tests(replay.sh tui.replay "" golden bad_scripts usage no_terminal lessons)
 # In tmux: the real terminal. Labelled nosanitize: ncurses keeps its allocations to the end
 # of the process, which the leak checker reports, and the timing of a sanitized binary in a
 # pseudo-terminal is not what these tests are about. The replay tests above cover the same
 # input path and screen, unlabelled.
 find_program(TMUX_EXECUTABLE tmux)
 if(TMUX_EXECUTABLE)
-  foreach(case start_keys help quit too_small sigterm sigint mouse)
-    add_test(NAME tui.tmux.${case}
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tmux.sh $<TARGET_FILE:microlift> ${case})
-    set_tests_properties(tui.tmux.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         LABELS nosanitize TIMEOUT 300)
-  endforeach()
+  tui_script_tests(tmux.sh tui.tmux nosanitize start_keys help quit too_small sigterm sigint mouse)
   # the out-the-window view in the terminal, in the sanitized build too: view.sh collects
   # the sanitizers' reports from files (the pane closes with the program) and fails on any
-  foreach(case level bank modes resize no_osmesa)
-    add_test(NAME tui.view.${case}
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view.sh $<TARGET_FILE:microlift> ${case})
-    set_tests_properties(tui.view.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         TIMEOUT 300)
-  endforeach()
+  tui_script_tests(view.sh tui.view "" level bank modes resize no_osmesa)
   # the lessons in a real terminal: a scripted pilot passes every one (about 150 s of wall
   # time, the lessons' own), hands-off fails every one (at x8); test_lessons flies the same
   # rules headless, fast, under the sanitizers too

@@ -26,6 +26,10 @@ start() { # start W H: a shell in a WxH terminal running the flight, then its ex
   # sh writes its PID, then becomes the flight (exec keeps the PID): no pgrep needed
   tmux -L "$sock" send-keys "sh -c 'echo \$\$ > \"\$1\"; exec \"\$0\" fly gust-practice' '$bin' '$pidfile'; echo EXIT=\$?" Enter
 }
+start_flying() { # start 100 30, and wait for the instruments
+  start 100 30
+  wait_for "ATTITUDE" || fail "no instruments"
+}
 tty_sane() { # the shell's terminal is back in cooked mode: icanon, echo, icrnl all on
   tmux -L "$sock" send-keys "stty -a | tr ' ;' '\n\n' | grep -cx -e icanon -e echo -e icrnl | sed 's/^/TTY=/'" Enter
   wait_for "^TTY=3" 20 || fail "terminal not restored"
@@ -33,8 +37,7 @@ tty_sane() { # the shell's terminal is back in cooked mode: icanon, echo, icrnl 
 
 case $case_name in
 start_keys)
-  start 100 30
-  wait_for "ATTITUDE" || fail "no instruments"
+  start_flying
   wait_for "t +[0-9.]+ / 300 s" || fail "no time on the status line"
   t1=$(pane | grep -oE "t +[0-9.]+ / 300" | grep -oE "[0-9.]+" | head -1)
   e1=$(field "elev")
@@ -57,31 +60,21 @@ start_keys)
   done
   awk -v a="$t1" -v b="${t2:-0}" 'BEGIN { exit !(b > a + 0.5) }' || fail "time did not run ($t1 -> $t2)"
   # pause stops the clock
-  tmux -L "$sock" send-keys Space
-  wait_for "PAUSED" || fail "no PAUSED"
-  tmux -L "$sock" send-keys q
-  wait_for "^EXIT=0" || fail "no clean exit"
+  press Space "PAUSED" "no PAUSED"
+  press q "^EXIT=0" "no clean exit"
   ;;
 help)
-  start 100 30
-  wait_for "ATTITUDE" || fail "no instruments"
-  tmux -L "$sock" send-keys h
-  wait_for "HELP" || fail "help did not open"
+  start_flying
+  press h "HELP" "help did not open"
   wait_for "trim: hold present elevator" || fail "help lacks the trim key"
-  tmux -L "$sock" send-keys h
-  wait_gone "HELP" || fail "help did not close"
-  tmux -L "$sock" send-keys '?'
-  wait_for "HELP" || fail "? did not open help"
-  tmux -L "$sock" send-keys Escape
-  wait_gone "HELP" || fail "Esc did not close help"
-  tmux -L "$sock" send-keys q
-  wait_for "^EXIT=0" || fail "no clean exit"
+  press_gone h "HELP" "help did not close"
+  press '?' "HELP" "? did not open help"
+  press_gone Escape "HELP" "Esc did not close help"
+  press q "^EXIT=0" "no clean exit"
   ;;
 quit)
-  start 100 30
-  wait_for "ATTITUDE" || fail "no instruments"
-  tmux -L "$sock" send-keys q
-  wait_for "^EXIT=0" || fail "q did not quit with status 0"
+  start_flying
+  press q "^EXIT=0" "q did not quit with status 0"
   wait_gone "ATTITUDE" || fail "the flight screen is still shown after quitting"
   pane | grep -q "gust-practice: t = " || fail "no summary after quitting"
   tty_sane
@@ -93,13 +86,11 @@ too_small)
   wait_for "ATTITUDE" || fail "no instruments after growing to 100x30"
   tmux -L "$sock" resize-window -x 70 -y 30
   wait_for "too small" || fail "no too-small message after shrinking to 70 columns"
-  tmux -L "$sock" send-keys q
-  wait_for "^EXIT=0" || fail "q did not quit from the too-small screen"
+  press q "^EXIT=0" "q did not quit from the too-small screen"
   tty_sane
   ;;
 sigterm)
-  start 100 30
-  wait_for "ATTITUDE" || fail "no instruments"
+  start_flying
   pid=$(cat "$pidfile")
   [ -n "$pid" ] || fail "no PID of the flight"
   kill -TERM "$pid"
@@ -107,17 +98,14 @@ sigterm)
   tty_sane
   ;;
 sigint)
-  start 100 30
-  wait_for "ATTITUDE" || fail "no instruments"
-  tmux -L "$sock" send-keys C-c
-  wait_for "^EXIT=130" || fail "Ctrl-C did not end the flight with status 130"
+  start_flying
+  press C-c "^EXIT=130" "Ctrl-C did not end the flight with status 130"
   tty_sane
   ;;
 mouse)
   start 100 30
   wait_for "CONTROLS" || fail "no instruments"
-  tmux -L "$sock" send-keys Space
-  wait_for "PAUSED" || fail "no PAUSED"
+  press Space "PAUSED" "no PAUSED"
   # the box's top-left corner on the screen (0-based), from the pane itself
   row=$(pane | grep -n "+ CONTROLS" | head -1 | cut -d: -f1); row=$((row - 1))
   col=$(pane | grep "+ CONTROLS" | head -1 | awk '{ print index($0, "+ CONTROLS") - 1 }')
@@ -129,8 +117,7 @@ mouse)
   x=$((col + 3)); y=$((row + 3))
   sgr 0 $x $y M; sgr 32 $((x + 1)) $((y + 2)) M; sgr 32 $((x + 3)) $((y + 4)) M
   sgr 0 $((x + 3)) $((y + 4)) m
-  tmux -L "$sock" send-keys Space
-  wait_gone "PAUSED" || fail "did not resume"
+  press_gone Space "PAUSED" "did not resume"
   deadline=$((SECONDS + 30)); ok=0
   while [ $SECONDS -lt $deadline ]; do
     e2=$(field "elev"); a2=$(field "ail")
@@ -141,8 +128,7 @@ mouse)
   sleep 1.5 # released: the stay stick keeps it
   e3=$(field "elev")
   [ "$e3" = "$e2" ] || fail "the stick moved after the release ($e2 -> $e3)"
-  tmux -L "$sock" send-keys q
-  wait_for "^EXIT=0" || fail "no clean exit"
+  press q "^EXIT=0" "no clean exit"
   tty_sane
   ;;
 *)

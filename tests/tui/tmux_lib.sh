@@ -27,3 +27,14 @@ wait_gone() {
   done
   return 1
 }
+# press KEY PATTERN MESSAGE: send one key (a tmux key name), then wait for PATTERN on the pane,
+# or fail with MESSAGE
+press() {
+  tmux -L "$sock" send-keys "$1"
+  wait_for "$2" || fail "$3"
+}
+# press_gone KEY PATTERN MESSAGE: the same, waiting for PATTERN to leave the pane
+press_gone() {
+  tmux -L "$sock" send-keys "$1"
+  wait_gone "$2" || fail "$3"
+}
