@@ -297,7 +297,6 @@ TEST(keyscript_mouse_lines) {
 
 typedef struct key_case {
   tui_action action;
-  const char *scenario;
   const char *script;     /* %s: the key under test */
   const char *ref_script; /* the reference flight's; NULL: the script without the key */
   int (*check)(const tui_flight *f, const tui_flight *ref);
@@ -398,36 +397,38 @@ static int ck_quit(const tui_flight *f, const tui_flight *r) {
   return fabs(f->s.t - 1.0) < 0.003 && f->stick.pull == 0; /* the pull after q never came */
 }
 
+/* The scenario every key case flies (ck_record looks for its name in the recording's). */
+static const char k_key_scenario[] = "gust-practice";
+
 /* What each key should do, through the key script and the one input path. "%s" is the key
  * under test; the reference flight flies the same script without it (key replaced by
  * nothing), and the check compares the two. */
 static const key_case k_cases[] = {
-    {TUI_ACT_PULL, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_pull},
-    {TUI_ACT_PUSH, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_push},
-    {TUI_ACT_ROLL_LEFT, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_roll_left},
-    {TUI_ACT_ROLL_RIGHT, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_roll_right},
-    {TUI_ACT_YAW_LEFT, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_yaw_left},
-    {TUI_ACT_YAW_RIGHT, "gust-practice", "1.0 %s\n1.2 Space\n", NULL, ck_yaw_right},
-    {TUI_ACT_CENTRE, "gust-practice", "0.5 Down x4\n0.5 Right x4\n0.5 x x4\n0.52 %s\n0.6 Space\n",
-     NULL, ck_centre},
-    {TUI_ACT_TRIM, "gust-practice", "0.5 Down x4\n0.52 %s\n0.6 Space\n", NULL, ck_trim},
-    {TUI_ACT_PAUSE, "gust-practice", "1.0 %s\n", NULL, ck_pause},
-    {TUI_ACT_STEP, "gust-practice", "1.0 Space\n1.0 %s x3\n", NULL, ck_step},
-    {TUI_ACT_FASTER, "gust-practice", "0.5 %s x9\n", NULL, ck_faster},
-    {TUI_ACT_SLOWER, "gust-practice", "0.5 %s x9\n", NULL, ck_slower},
+    {TUI_ACT_PULL, "1.0 %s\n1.2 Space\n", NULL, ck_pull},
+    {TUI_ACT_PUSH, "1.0 %s\n1.2 Space\n", NULL, ck_push},
+    {TUI_ACT_ROLL_LEFT, "1.0 %s\n1.2 Space\n", NULL, ck_roll_left},
+    {TUI_ACT_ROLL_RIGHT, "1.0 %s\n1.2 Space\n", NULL, ck_roll_right},
+    {TUI_ACT_YAW_LEFT, "1.0 %s\n1.2 Space\n", NULL, ck_yaw_left},
+    {TUI_ACT_YAW_RIGHT, "1.0 %s\n1.2 Space\n", NULL, ck_yaw_right},
+    {TUI_ACT_CENTRE, "0.5 Down x4\n0.5 Right x4\n0.5 x x4\n0.52 %s\n0.6 Space\n", NULL, ck_centre},
+    {TUI_ACT_TRIM, "0.5 Down x4\n0.52 %s\n0.6 Space\n", NULL, ck_trim},
+    {TUI_ACT_PAUSE, "1.0 %s\n", NULL, ck_pause},
+    {TUI_ACT_STEP, "1.0 Space\n1.0 %s x3\n", NULL, ck_step},
+    {TUI_ACT_FASTER, "0.5 %s x9\n", NULL, ck_faster},
+    {TUI_ACT_SLOWER, "0.5 %s x9\n", NULL, ck_slower},
     /* after the restart the pull is gone: the new flight is a fresh one, bit for bit */
-    {TUI_ACT_RESTART, "gust-practice", "0.4 Down x9\n1.0 %s\n", "", ck_restart},
-    {TUI_ACT_CHOOSER, "gust-practice", "1.0 %s\n", NULL, ck_chooser},
-    {TUI_ACT_RECORD, "gust-practice", "1.0 %s\n", NULL, ck_record},
-    {TUI_ACT_ZOOM_IN, "gust-practice", "1.0 %s\n", NULL, ck_zoom_in},
-    {TUI_ACT_ZOOM_OUT, "gust-practice", "1.0 %s x2\n", NULL, ck_zoom_out},
-    {TUI_ACT_GHOST, "gust-practice", "1.0 %s\n", NULL, ck_ghost},
-    {TUI_ACT_VIEW, "gust-practice", "1.0 %s x2\n", NULL, ck_view},
-    {TUI_ACT_VIEW_CAMERA, "gust-practice", "1.0 %s\n", NULL, ck_view_camera},
-    {TUI_ACT_HELP, "gust-practice", "1.0 %s\n", NULL, ck_help},
-    {TUI_ACT_SELECT, "gust-practice", "1.0 o\n1.0 Down\n1.0 %s\n", NULL, ck_select},
-    {TUI_ACT_BACK, "gust-practice", "0.5 h\n0.5 %s\n1.0 o\n1.0 %s\n", NULL, ck_back},
-    {TUI_ACT_QUIT, "gust-practice", "1.0 %s\n1.5 Down\n", NULL, ck_quit},
+    {TUI_ACT_RESTART, "0.4 Down x9\n1.0 %s\n", "", ck_restart},
+    {TUI_ACT_CHOOSER, "1.0 %s\n", NULL, ck_chooser},
+    {TUI_ACT_RECORD, "1.0 %s\n", NULL, ck_record},
+    {TUI_ACT_ZOOM_IN, "1.0 %s\n", NULL, ck_zoom_in},
+    {TUI_ACT_ZOOM_OUT, "1.0 %s x2\n", NULL, ck_zoom_out},
+    {TUI_ACT_GHOST, "1.0 %s\n", NULL, ck_ghost},
+    {TUI_ACT_VIEW, "1.0 %s x2\n", NULL, ck_view},
+    {TUI_ACT_VIEW_CAMERA, "1.0 %s\n", NULL, ck_view_camera},
+    {TUI_ACT_HELP, "1.0 %s\n", NULL, ck_help},
+    {TUI_ACT_SELECT, "1.0 o\n1.0 Down\n1.0 %s\n", NULL, ck_select},
+    {TUI_ACT_BACK, "0.5 h\n0.5 %s\n1.0 o\n1.0 %s\n", NULL, ck_back},
+    {TUI_ACT_QUIT, "1.0 %s\n1.5 Down\n", NULL, ck_quit},
 };
 
 static void without_key(char *out, size_t n, const char *script) {
@@ -457,7 +458,7 @@ TEST(every_key_does_what_the_help_says) {
     snprintf(script, sizeof script, kc->script, b->key, b->key);
     without_key(ref_script, sizeof ref_script, kc->script);
     double dur = 2.0;
-    tui_flight *f = open_flight(kc->scenario, dur), *r = open_flight(kc->scenario, dur);
+    tui_flight *f = open_flight(k_key_scenario, dur), *r = open_flight(k_key_scenario, dur);
     ENSURE(f && r);
     tui_recorder rec;
     tui_recorder_init(&rec, NULL, dir, 10);
