@@ -104,17 +104,12 @@ ml_status mlv_mesh_parse(mlv_mesh *mesh, const char *text, const char *source, m
   const char *p = text;
   while (*p && st == ML_OK) {
     line++;
-    const char *end = strchr(p, '\n');
-    size_t len = end ? (size_t)(end - p) : strlen(p);
     char buf[512];
-    if (len >= sizeof buf) {
+    if (ml_text_line(&p, buf, sizeof buf) >= sizeof buf) {
       st = ml_fail(err, ML_EINPUT, "%s:%d: line longer than %zu characters", source, line,
                    sizeof buf - 1);
       break;
     }
-    memcpy(buf, p, len);
-    buf[len] = '\0';
-    p = end ? end + 1 : p + len;
     char *s = buf;
     while (isspace((unsigned char)*s)) s++;
     if (s[0] == 'v' && s[1] == ' ') {

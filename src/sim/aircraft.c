@@ -50,7 +50,7 @@ static ml_status load_table(ml_aircraft *ac, const char *ac_source, int builtin,
     return ml_aero_table_build(&ac->aero, text, norm, err);
   }
   char *text = ml_read_file(path, err);
-  if (!text) return ML_EINPUT;
+  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
   snprintf(ac->aero_source, sizeof ac->aero_source, "%s", path);
   ml_status st = ml_aero_table_build(&ac->aero, text, path, err);
   free(text);
@@ -209,7 +209,7 @@ ml_status ml_aircraft_load(ml_aircraft *ac, const char *name_or_path, ml_error *
   if (strcmp(name_or_path, "ash26e") == 0 || strcmp(name_or_path, ML_BUILTIN_AIRCRAFT) == 0)
     return ml_aircraft_default(ac, err);
   char *text = ml_read_file(name_or_path, err);
-  if (!text) return ML_EINPUT;
+  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
   ml_status st = parse_aircraft(ac, text, name_or_path, 0, err);
   free(text);
   return st;

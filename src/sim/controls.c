@@ -136,7 +136,7 @@ ml_status ml_control_table_load(ml_control_table *tab, const char *path, ml_erro
   char *text = ml_read_file(path, err);
   if (!text) {
     memset(tab, 0, sizeof *tab);
-    return ML_EINPUT;
+    return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
   }
   ml_status st = ml_control_table_parse(tab, text, path, err);
   free(text);

@@ -83,9 +83,11 @@ static int handler(void *user, const char *section, const char *name, const char
     }
   }
   if (!add_entry(c->ini, section, name, value, c->source, c->rd->line)) {
-    if (c->ini->err && c->ini->err->msg[0] == '\0')
-      ml_fail(c->ini->err, ML_ERUNTIME, "%s: out of memory", c->source);
-    c->ini->status = ML_EINPUT;
+    /* add_entry says what was wrong with the input; without a message, memory ran out (a
+     * run-time failure, exit 1, not bad input) */
+    int no_memory = !c->ini->err || c->ini->err->msg[0] == '\0';
+    if (no_memory && c->ini->err) ml_fail(c->ini->err, ML_ERUNTIME, "%s: out of memory", c->source);
+    c->ini->status = no_memory ? ML_ERUNTIME : ML_EINPUT;
     return 0;
   }
   return 1;
@@ -128,8 +130,11 @@ ml_status mli_ini_add_sets(mli_ini *ini, const char *const *sets, int n, ml_erro
     key[lk] = '\0';
     char src[300];
     snprintf(src, sizeof src, "--set %s", s);
-    if (!add_entry(ini, section, key, eq + 1, src, 0))
-      return ml_fail(err, ML_EINPUT, "--set %s: too long", s);
+    if (err) err->msg[0] = '\0';
+    if (!add_entry(ini, section, key, eq + 1, src, 0)) { /* too long, or out of memory */
+      if (err && err->msg[0]) return ml_fail(err, ML_EINPUT, "--set %s: too long", s);
+      return ml_fail(err, ML_ERUNTIME, "--set %s: out of memory", s);
+    }
   }
   return ML_OK;
 }

@@ -97,7 +97,7 @@ ml_status ml_lesson_load(ml_lesson *l, const char *name_or_path, ml_error *err) 
     return ml_lesson_parse(l, text, source, err);
   }
   char *text = ml_read_file(name_or_path, err);
-  if (!text) return ML_EINPUT;
+  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
   ml_status st = ml_lesson_parse(l, text, name_or_path, err);
   free(text);
   return st;

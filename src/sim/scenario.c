@@ -198,7 +198,14 @@ static ml_status load_aircraft(ml_model *m, mli_ini *ini, const char *source, ml
     }
     ml_error aerr;
     st = ml_aircraft_load(&m->ac, path, &aerr);
-    if (st != ML_OK) return mli_ini_error(ini, me, "%s", aerr.msg);
+    if (st != ML_OK) {
+      /* the aircraft file's message, placed at this line; memory running out stays a
+       * run-time failure, not the scenario's fault */
+      ml_status wrapped = mli_ini_error(ini, me, "%s", aerr.msg);
+      if (st != ML_ERUNTIME) return wrapped;
+      if (err) err->code = ML_ERUNTIME;
+      return ML_ERUNTIME;
+    }
   } else {
     st = ml_aircraft_default(&m->ac, err);
     if (st != ML_OK) return st;
@@ -432,7 +439,7 @@ ml_status ml_model_load(ml_model *m, const char *name_or_path, const char *const
     return ml_model_parse(m, text, source, sets, n_sets, err);
   }
   char *text = ml_read_file(name_or_path, err);
-  if (!text) return ML_EINPUT;
+  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
   ml_status st = ml_model_parse(m, text, name_or_path, sets, n_sets, err);
   free(text);
   return st;

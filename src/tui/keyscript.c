@@ -141,7 +141,10 @@ ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *s
     if (ks->n == cap) {
       int nc = cap ? 2 * cap : 64;
       tui_key_event *q = realloc(ks->ev, (size_t)nc * sizeof *q);
-      if (!q) return bad(ks, err, source, line, "out of memory");
+      if (!q) { /* not the script's fault: a run-time failure (exit 1), not bad input */
+        tui_keyscript_free(ks);
+        return ml_fail(err, ML_ERUNTIME, "%s:%d: out of memory", source, line);
+      }
       ks->ev = q;
       cap = nc;
     }
@@ -156,7 +159,7 @@ ml_status tui_keyscript_load(tui_keyscript *ks, const char *path, ml_error *err)
   ks->n = 0;
   ks->ev = NULL;
   char *text = ml_read_file(path, err);
-  if (!text) return ML_EINPUT;
+  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
   ml_status st = tui_keyscript_parse(ks, text, path, err);
   free(text);
   return st;

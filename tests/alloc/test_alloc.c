@@ -2,9 +2,10 @@
  * and realloc, so every allocation the library makes (its own code: the static libraries'
  * calls, not those inside GSL, NLopt or inih) goes through the counting allocator below,
  * which can fail the N-th one. Each case runs a loader (or the optimizer) once to count its
- * allocations, then again failing each of them in turn: every run must come back with an
- * error status and a message, never crash, never report success with a part missing; the
- * ASan build checks that nothing leaks on those error paths. */
+ * allocations, then again failing each of them in turn: every run must come back with
+ * ML_ERUNTIME and a message (memory running out is not the input's fault: the command exits
+ * 1, not 2), never crash, never report success with a part missing; the ASan build checks
+ * that nothing leaks on those error paths. */
 #include <execinfo.h>
 #include <stdatomic.h>
 #include <stdint.h>
@@ -66,7 +67,7 @@ static long sweep(const char *what, run_fn fn, void *ctx) {
     err.msg[0] = '\0';
     st = fn(ctx, &err);
     atomic_store(&g_fail_at, 0);
-    if (st == ML_OK || err.msg[0] == '\0') {
+    if (st != ML_ERUNTIME || err.msg[0] == '\0') {
       fprintf(stderr, "%s: allocation %ld of %ld failed, yet status %d, message '%s'\n", what, k, n,
               (int)st, err.msg);
       return -1;
@@ -124,7 +125,8 @@ static ml_status optimize_small(void *ctx, ml_error *err) {
   return ml_optimize(m, &o, NULL, &r, err);
 }
 
-/* A failure: a loader crashed, leaked (ASan), or took an allocation failure for success. */
+/* A failure: a loader crashed, leaked (ASan), took an allocation failure for success, or
+ * blamed the input for it. */
 TEST(scenario_loader_survives_every_allocation_failure) {
   ENSURE(sweep("paper-case2", load_scenario, "paper-case2") > 0);
   ENSURE(sweep("scenarios/thermal.ini", load_scenario, "scenarios/thermal.ini") > 0);
