@@ -132,8 +132,7 @@ static double fly(const char *name, int lesson, int *passed) {
           ml_lesson_measure_unit(f->lesson.measure),
           f->lesson.at_least ? ">=" : "<=", f->lesson.threshold,
           *passed == 1 ? "passed" : "not passed");
-  tui_flight_close(f);
-  free(f);
+  close_flight(f);
   return v;
 }
 
@@ -194,8 +193,7 @@ TEST(lesson_task_holds_the_start) {
   ENSURE(tui_screen_contains(sc, "LESSON NOT PASSED: peak microlift vario +0 m/s (pass >= "));
   ENSURE(tui_screen_contains(sc, "Turn earlier"));
   free(sc);
-  tui_flight_close(f);
-  free(f);
+  close_flight(f);
 }
 
 /* Every built-in lesson parses, in course order 1, 2, ..., with a task, a reference and a
@@ -256,6 +254,5 @@ TEST(a_stall_passes_no_lesson) {
   ENSURE(f->outside_s > TUI_LESSON_OUTSIDE_S);
   ENSURE(ml_lesson_passed(&f->lesson, f->lesson_value)); /* the number alone would pass */
   ENSURE(tui_lesson_passed(f) == 0);
-  tui_flight_close(f);
-  free(f);
+  close_flight(f);
 }
