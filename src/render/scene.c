@@ -800,6 +800,43 @@ static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
   end(sc, b);
 }
 
+/* The microlift force at the glider: an arrow from the c.g. along F_m (body to Earth axes:
+ * L^T), a span long at a quarter of the weight (at most 1.2 spans, so that its head stays in
+ * the chase camera's frame), in the ribbon's colour for the sign of C_Lm at full strength,
+ * so that what the ribbon records is seen as it acts. From the cockpit it would start
+ * behind the eye: not drawn there. */
+static void force_arrow(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
+  if (!sc->opt.force_arrow || sc->opt.camera == MLV_CAMERA_COCKPIT) return;
+  const double span = sc->glider_scale * (sc->mesh.bbox_max[1] - sc->mesh.bbox_min[1]);
+  const double weight = sc->model->ac.mass_kg * ML_G0;
+  const double len = fmin(span * d->Fm_N / (0.25 * weight), 1.2 * span);
+  if (!(len > 0.05 * span)) return; /* too short to see */
+  double fe[3], ye[3], yb[3] = {0, 1, 0};
+  mlu_mat_t_vec(d->L, d->F_m, fe);
+  mlu_mat_t_vec(d->L, yb, ye);
+  double n = mlu_norm(fe), u[3], side[3];
+  for (int j = 0; j < 3; j++) u[j] = fe[j] / n;
+  /* the head's barbs in the plane of the arrow and the wing */
+  double yu = mlu_dot(ye, u);
+  for (int j = 0; j < 3; j++) side[j] = ye[j] - yu * u[j];
+  double ns = mlu_norm(side);
+  if (ns < 1e-9) side[0] = 1, side[1] = side[2] = 0, ns = 1;
+  const double *r = s->x.r;
+  double tip[3], barb[2][3];
+  for (int j = 0; j < 3; j++) {
+    tip[j] = r[j] + len * u[j];
+    for (int k = 0; k < 2; k++)
+      barb[k][j] = tip[j] - 0.3 * len * u[j] + (k ? 1 : -1) * 0.15 * len * side[j] / ns;
+  }
+  float rgb[3];
+  mlv_clm_color(d->CLm >= 0 ? sc->clm_range : -sc->clm_range, sc->clm_range, rgb);
+  mlv_batch *b = begin(sc, MLV_LINES);
+  b->line_width = 2.5f;
+  line(sc, r, tip, rgb, 1.0f);
+  for (int k = 0; k < 2; k++) line(sc, tip, barb[k], rgb, 1.0f);
+  end(sc, b);
+}
+
 /* the track so far: ribbon along the wings coloured by C_Lm, shadow, drop lines each second */
 static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr,
                   int family) {
@@ -1042,6 +1079,7 @@ int mlv_scene_build_pair(mlv_scene *sc, const ml_state *s, const ml_derived *d, 
   }
   track(sc, s, d, tr, 0);
   glider(sc, s, d, sc->opt.glider_rgb);
+  force_arrow(sc, s, d);
   if (sc->cmp_s) {
     track(sc, sc->cmp_s, sc->cmp_d, sc->cmp_tr, 1);
     glider(sc, sc->cmp_s, sc->cmp_d, k_glider2);

@@ -271,6 +271,7 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
     vo.width = pw, vo.height = ph;
     vo.overlay = 0; /* the instruments are the terminal's; the text would be unreadable */
     vo.coarse = !graphics;
+    vo.force_arrow = 1; /* the microlift force, as it acts (chase camera) */
     if (!(o->scene = mlv_scene_new(f->model, &vo, err))) return ML_ERUNTIME;
     o->model = f->model;
     o->flight_no = f->flight_no;

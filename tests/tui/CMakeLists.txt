@@ -5,7 +5,8 @@ ml_add_test_binary(test_tui SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_tui.c LIBS 
 # framebuffer records to the end (src/render/lsan.supp)
 ml_add_test_binary(test_view SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_view.c LIBS mltui)
 foreach(name cockpit_view_sky_above_ground_and_bank_tilts_horizon view_without_osmesa_says_what_to_install
-             graphics_output_is_one_image_in_its_protocol half_blocks_are_the_picture_libchafa_fits)
+             graphics_output_is_one_image_in_its_protocol half_blocks_are_the_picture_libchafa_fits
+             chase_view_shows_the_microlift_force)
   set_tests_properties(test_view.${name} PROPERTIES ENVIRONMENT
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/src/render/lsan.supp:print_suppressions=0")
 endforeach()

@@ -1,5 +1,6 @@
 /* test_view.c: the out-the-window view's cells (view.c: the scene through OSMesa and
  * libchafa), without a terminal. Truecolor cells, so each colour is the RGB drawn. */
+#include "mlrender.h"
 #include "tui_test.h"
 
 static int is_sky(int32_t rgb) {
@@ -182,5 +183,64 @@ TEST(half_blocks_are_the_picture_libchafa_fits) {
     tui_otw_free(a);
     tui_otw_free(b);
   }
+  close_flight(f);
+}
+
+/* cells of the view whose top or bottom colour is within tol a channel of rgb */
+static int cells_of_colour(const tui_otw_cell *c, int n, const float rgb[3], int tol) {
+  int k = 0;
+  for (int i = 0; i < n; i++) {
+    int32_t h[2] = {c[i].ch == ' ' ? c[i].bg : c[i].fg, c[i].bg};
+    int hit = 0;
+    for (int j = 0; j < 2; j++) {
+      int ok = 1;
+      for (int q = 0; q < 3; q++)
+        ok &= abs(((h[j] >> (16 - 8 * q)) & 255) - (int)lroundf(255 * rgb[q])) <= tol;
+      hit |= ok;
+    }
+    k += hit;
+  }
+  return k;
+}
+
+/* If this fails, the chase view does not show the microlift force as it acts: flown
+ * hands-off into gust-practice's band at 56.2 s (|F_m| about a sixth of the weight, C_Lm
+ * negative) the arrow must appear in the full-strength colour of negative C_Lm, and not at
+ * 5 s in calm air (F_m = 0) nor from the cockpit, where it is not drawn. */
+TEST(chase_view_shows_the_microlift_force) {
+  tui_flight *f = open_flight("gust-practice", 0);
+  ENSURE(f);
+  f->view = TUI_VIEW_FULL;
+  f->view_camera = 1;
+  const int cols = 100, rows = 34;
+  tui_otw *o = tui_otw_new(1 << 24, 1, TUI_OUT_SYMBOLS);
+  ENSURE(o);
+  float neg[3];
+  mlv_clm_color(-1, 1, neg);
+  ml_error err;
+  int calm = -1, gust = -1, cockpit = -1;
+  while (!f->ended && f->s.t < 56.2) {
+    tui_flight_step(f);
+    tui_otw_follow(o, f);
+    if (calm < 0 && f->s.t >= 5.0) {
+      ENSURE(f->d.Fm_N < 1e-6);
+      ENSURE(tui_otw_render(o, f, cols, rows, 0, 0, &err) == ML_OK);
+      calm = cells_of_colour(tui_otw_cells(o), cols * rows, neg, 12);
+    }
+  }
+  fprintf(stderr, "t = %.2f s: |F_m| = %.1f N (weight %.0f N), C_Lm %+.4f\n", f->s.t, f->d.Fm_N,
+          f->model->ac.mass_kg * ML_G0, f->d.CLm);
+  ENSURE(f->d.Fm_N > 0.1 * f->model->ac.mass_kg * ML_G0 && f->d.CLm < 0);
+  ENSURE(tui_otw_render(o, f, cols, rows, 0, 0, &err) == ML_OK);
+  gust = cells_of_colour(tui_otw_cells(o), cols * rows, neg, 12);
+  f->view_camera = 0;
+  ENSURE(tui_otw_render(o, f, cols, rows, 0, 0, &err) == ML_OK);
+  cockpit = cells_of_colour(tui_otw_cells(o), cols * rows, neg, 12);
+  fprintf(stderr, "cells of the arrow's colour: calm %d, in the gust %d, cockpit %d\n", calm, gust,
+          cockpit);
+  ENSURE(calm == 0);
+  ENSURE(gust >= 8);
+  ENSURE(cockpit == 0);
+  tui_otw_free(o);
   close_flight(f);
 }

@@ -91,6 +91,8 @@ typedef struct mlv_options {
   char labels[2][32];  /* names of the two flights of a comparison (legend, readout) */
   int aa;              /* anti-aliasing: drawn at aa x aa samples a pixel and averaged
                           (1 = off, up to 4) */
+  int force_arrow;     /* an arrow of the microlift force F_m at the glider (not from the
+                          cockpit): a span long at a quarter of the weight */
 } mlv_options;
 
 mlv_options mlv_default_options(void);
