@@ -1,5 +1,5 @@
 /* app_render.h: the frame-recording options the commands share (--frames, --fps, --size,
- * --camera, --video, --aa), parsed into a recorder's options. */
+ * --camera, --video, --force-arrow, --aa), parsed into a recorder's options. */
 #ifndef MICROLIFT_APP_RENDER_H
 #define MICROLIFT_APP_RENDER_H
 
@@ -26,6 +26,9 @@
    .help = "also (or only) an H.264 video of the frames at --fps, made by ffmpeg (written as "     \
            ".OUT.mp4.tmp and renamed when finished)",                                              \
    .fn = app_opt_video},                                                                           \
+  {.name = "--force-arrow", .kind = APP_FLAG, .dst = &(ro)->view.force_arrow, .flag = 1,          \
+   .help = "draw the microlift force F_m as an arrow at the glider (not from the cockpit), a "     \
+           "span long at a quarter of the weight"},                                                \
   {.name = "--aa", .kind = APP_INT, .dst = &(ro)->view.aa, .meta = "N", .lo = 1, .hi = 4,          \
    .help = "anti-aliasing: N x N samples a pixel, 1 (off) .. 4; the drawing costs about N^2 "      \
            "times as much",                                                                        \

@@ -51,10 +51,10 @@ mlr_recorder *app_recorder_open(const char *cmd, const ml_model *m, const mlr_re
 
 /* ------------------------------------------------------------------ the CSV */
 
-enum { C_T, C_X, C_Y, C_H, C_PHI, C_THETA, C_PSI, C_V, C_HT, C_CLM, C_U, C_NZ, NCOL };
-static const char *const k_col[NCOL] = {"t_s",     "x_m",       "y_m",         "h_m",
-                                        "phi_deg", "theta_deg", "psi_deg",     "V_mps",
-                                        "ht_m",    "CLm",       "updraft_mps", "nz"};
+enum { C_T, C_X, C_Y, C_H, C_PHI, C_THETA, C_PSI, C_V, C_HT, C_CLM, C_U, C_NZ, C_FM, NCOL };
+static const char *const k_col[NCOL] = {"t_s",         "x_m",     "y_m",   "h_m",  "phi_deg",
+                                        "theta_deg",   "psi_deg", "V_mps", "ht_m", "CLm",
+                                        "updraft_mps", "nz",      "Fm_N"};
 enum { N_REQUIRED = C_PSI + 1 };
 
 typedef struct traj {
@@ -167,6 +167,10 @@ static void state_at(const ml_model *m, const traj *tr, int k, double t, ml_stat
   d->CLm = v[C_CLM];
   d->updraft = v[C_U];
   d->nz = v[C_NZ];
+  /* the CSV has |F_m| and the sign of C_Lm; with M = diag(0, 0, M33) (app_render_flights
+   * checks) F_m = M L G L^T v lies along z_B, against it for positive C_Lm */
+  d->Fm_N = v[C_FM];
+  d->F_m[2] = d->CLm > 0 ? -v[C_FM] : v[C_FM];
 }
 
 /* the frame times in time order with the rows of A (rows first on a tie); B is taken at the
@@ -248,6 +252,21 @@ int app_render_flights(const char *cmd, const ml_model *m, const char *csv, cons
   traj tr = {0, NULL}, tr2 = {0, NULL};
   mlr_recorder *rec = NULL;
   int rc;
+  if (ro.view.force_arrow) {
+    /* the CSV holds |F_m| only: its direction follows when M acts along z_B alone */
+    const double(*M)[3] = m->ac.apparent_mass;
+    int z_only = 1;
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) z_only &= (i == 2 && j == 2) || M[i][j] == 0.0;
+    if (!z_only) {
+      rc = app_usage_error(cmd,
+                           "--force-arrow: %s's apparent mass is not diag(0, 0, M33), so "
+                           "the direction of F_m is not in the CSV (replay --force-arrow "
+                           "draws it from the flight itself)",
+                           m->name);
+      goto done;
+    }
+  }
   if ((rc = read_csv(cmd, csv, &tr))) goto done;
   if (csv2 && (rc = read_csv(cmd, csv2, &tr2))) goto done;
   if (csv2) {

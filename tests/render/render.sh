@@ -235,6 +235,29 @@ compare)
   expect_rc 2; expect_err "missing.csv: cannot open"
   [ -e "$work/g" ] && fail "a frames folder was made for bad input"
   ;;
+force_arrow)
+  # --force-arrow: render rebuilds F_m from the CSV's |F_m| and C_Lm's sign, which holds for
+  # M = diag(0, 0, M33) only: frames for gust-practice, a usage error (and no folder) when the
+  # scenario's M has another entry; replay draws it from the flight.
+  "$bin" sim gust-practice --duration 2 --csv "$work/g.csv" >/dev/null || fail "sim"
+  run "$bin" render "$work/g.csv" --scenario gust-practice --force-arrow --frames "$work/f" \
+    --fps 2 --size 160x90
+  expect_rc 0
+  [ "$(ls "$work/f" | grep -c '^frame_[0-9]\{6\}\.png$')" -eq 5 ] || fail "expected 5 frames"
+  # the same glider with an apparent mass along x as well (M11 = 3 kg)
+  sed -e 's|^\[aircraft\]$|[aircraft]\nM11_kg = 3|' \
+    -e "s|^aero_table = .*|aero_table = $PWD/assets/aero/ash26e_table1.csv|" \
+    assets/aircraft/ash26e.ini >"$work/m11.ini"
+  sed -e 's|^model = ash26e$|model = m11.ini|' -e 's|^name = gust-practice$|name = m11|' \
+    scenarios/gust-practice.ini >"$work/m11-scenario.ini"
+  run "$bin" render "$work/g.csv" --scenario "$work/m11-scenario.ini" --force-arrow \
+    --frames "$work/g"
+  expect_rc 2; expect_err "--force-arrow: m11's apparent mass is not diag"
+  [ -e "$work/g" ] && fail "a frames folder was made for a refused --force-arrow"
+  run "$bin" replay gust-practice --keys /dev/null --duration 1 --force-arrow --frames "$work/h" \
+    --fps 2 --size 160x90
+  expect_rc 0
+  ;;
 optimize_video)
   # optimize --video makes DIR/compare.mp4 of its two runs (ffprobe: the scenario's 10 s at
   # 30 fps, 301 frames, 1280x720).

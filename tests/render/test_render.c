@@ -462,3 +462,48 @@ TEST(compare_draws_two_ribbon_families) {
   ENSURE(gb_green == 0);
   ENSURE(gb >= 5);
 }
+
+/* If this fails, the force arrow is not the microlift force: with F_m set to a fifth of the
+ * weight against z_B (positive C_Lm: upwards in level flight) the chase view must show the
+ * arrow's shaft, in the full-strength colour of positive C_Lm, halfway along F_m from the
+ * c.g. (the arrow is a span long at a quarter of the weight: 0.8 spans here), and nothing
+ * there without --force-arrow or with F_m turned the other way. */
+TEST(force_arrow_along_the_microlift_force) {
+  ml_model *m = load("gust-practice");
+  ENSURE(m);
+  const double weight = m->ac.mass_kg * ML_G0;
+  float pos[3];
+  mlv_clm_color(0.05, 0.05, pos);
+  int hits[3];
+  for (int k = 0; k < 3; k++) { /* arrow on, off, F_m reversed */
+    mlv_options o = mlv_default_options();
+    o.width = 320, o.height = 180;
+    o.overlay = 0;
+    o.clm_range = 0.05;
+    o.force_arrow = k != 1;
+    ml_state s;
+    ml_derived d;
+    state_at(m, 0, 0, 600, 0, &s, &d);
+    d.Fm_N = 0.2 * weight;
+    d.F_m[0] = d.F_m[1] = 0, d.F_m[2] = k == 2 ? d.Fm_N : -d.Fm_N;
+    d.CLm = k == 2 ? -0.05 : 0.05;
+    frame f = {0};
+    ENSURE(draw(&f, m, &o, &s, &d, NULL) == 0);
+    /* halfway along the arrow: F_m from body to Earth axes (L^T), 0.4 spans from the c.g. */
+    double fe[3], half = 0.4 * f.sc->glider_scale * 18.0 / (0.2 * weight);
+    mlu_mat_t_vec(d.L, (double[3]){0, 0, -d.Fm_N}, fe);
+    double mid[3] = {s.x.r[0] + half * fe[0], s.x.r[1] + half * fe[1], s.x.r[2] + half * fe[2]};
+    double p[2];
+    ENSURE(mlv_project(f.sc, mid, p));
+    hits[k] = 0;
+    for (int y = (int)p[1] - 1; y <= (int)p[1] + 1; y++)
+      for (int x = (int)p[0] - 1; x <= (int)p[0] + 1; x++)
+        if (x >= 0 && y >= 0 && x < f.w && y < f.h) hits[k] += near_rgb(px_at(&f, x, y), pos, 8);
+    frame_free(&f);
+  }
+  free(m);
+  fprintf(stderr, "arrow-coloured pixels at the shaft's middle: on %d, off %d, reversed %d\n",
+          hits[0], hits[1], hits[2]);
+  ENSURE(hits[0] >= 2);
+  ENSURE(hits[1] == 0 && hits[2] == 0);
+}
