@@ -36,18 +36,30 @@ static int view_of(tui_flight *f, tui_otw *o, double phi_deg, int cols, int rows
   return 0;
 }
 
+/* gust-practice at its start with the view full screen from camera (0 cockpit, 1 chase),
+ * and (o not NULL) a truecolor symbols view of it, block symbols if utf8; NULL after a
+ * message */
+static tui_flight *view_flight(int camera, int utf8, tui_otw **o) {
+  tui_flight *f = open_flight("gust-practice", 0);
+  if (!f) return NULL;
+  f->view = TUI_VIEW_FULL;
+  f->view_camera = camera;
+  if (o && !(*o = tui_otw_new(1 << 24, utf8, TUI_OUT_SYMBOLS))) {
+    close_flight(f);
+    return NULL;
+  }
+  return f;
+}
+
 /* If this fails, the cockpit view does not show the world the glider is in: in level flight
  * the sky must fill the top of the view and the ground its bottom, with the horizon level;
  * banked right the horizon must tilt (the ground higher on the right, as the right wing goes
  * down), banked left the other way, by about tan(bank) of the width. */
 TEST(cockpit_view_sky_above_ground_and_bank_tilts_horizon) {
-  tui_flight *f = open_flight("gust-practice", 0);
-  ENSURE(f);
-  f->view = TUI_VIEW_FULL;
-  f->view_camera = 0;
+  tui_otw *o = NULL;
+  tui_flight *f = view_flight(0, 0, &o);
+  ENSURE(f && tui_otw_output(o) == TUI_OUT_SYMBOLS);
   const int cols = 80, rows = 30;
-  tui_otw *o = tui_otw_new(1 << 24, 0, TUI_OUT_SYMBOLS);
-  ENSURE(o && tui_otw_output(o) == TUI_OUT_SYMBOLS);
   ENSURE(view_of(f, o, 0, cols, rows) == 0);
   const tui_otw_cell *c = tui_otw_cells(o);
   ENSURE(c);
@@ -152,9 +164,8 @@ static int cell_halves(const tui_otw_cell *c, int32_t *top, int32_t *bottom) {
  * dithering and preprocessing off, the fitter's 8 x 8 scaling of a 1 x 2 cell only repeats
  * pixels, so the two must agree exactly, cell for cell. */
 TEST(half_blocks_are_the_picture_libchafa_fits) {
-  tui_flight *f = open_flight("gust-practice", 0);
+  tui_flight *f = view_flight(0, 1, NULL);
   ENSURE(f);
-  f->view = TUI_VIEW_FULL;
   for (int cam = 0; cam < 2; cam++) {
     f->view_camera = cam;
     const int cols = 100, rows = 34, n = cols * rows;
@@ -208,13 +219,10 @@ static int cells_of_colour(const tui_otw_cell *c, int n, const float rgb[3], int
  * negative) the arrow must appear in the full-strength colour of negative C_Lm, and not at
  * 5 s in calm air (F_m = 0) nor from the cockpit, where it is not drawn. */
 TEST(chase_view_shows_the_microlift_force) {
-  tui_flight *f = open_flight("gust-practice", 0);
+  tui_otw *o = NULL;
+  tui_flight *f = view_flight(1, 1, &o);
   ENSURE(f);
-  f->view = TUI_VIEW_FULL;
-  f->view_camera = 1;
   const int cols = 100, rows = 34;
-  tui_otw *o = tui_otw_new(1 << 24, 1, TUI_OUT_SYMBOLS);
-  ENSURE(o);
   float neg[3];
   mlv_clm_color(-1, 1, neg);
   ml_error err;
