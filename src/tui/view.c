@@ -176,8 +176,14 @@ static int canvas_for(tui_otw *o, int cols, int rows, int cell_w, int cell_h, in
   if (o->cells && o->cols == cols && o->rows_n == rows && o->cell_w == cell_w &&
       o->cell_h == cell_h && (o->canvas || !chafa))
     return 0;
+  tui_otw_cell *q = realloc(o->cells, sizeof *q * (size_t)(cols * rows));
+  if (!q) return -1;
+  o->cells = q;
+  o->cols = cols, o->rows_n = rows, o->cell_w = cell_w, o->cell_h = cell_h;
   if (o->canvas) chafa_canvas_unref(o->canvas);
   if (o->config) chafa_canvas_config_unref(o->config);
+  o->canvas = NULL, o->config = NULL;
+  if (!chafa) return 0;
   o->config = chafa_canvas_config_new();
   ChafaCanvasConfig *c = o->config;
   chafa_canvas_config_set_geometry(c, cols, rows);
@@ -191,12 +197,8 @@ static int canvas_for(tui_otw *o, int cols, int rows, int cell_w, int cell_h, in
   chafa_canvas_config_set_dither_mode(c, CHAFA_DITHER_MODE_NONE);
   chafa_canvas_config_set_work_factor(c, 0.2f); /* a few symbols tried a cell: cheap, good */
   chafa_canvas_config_set_preprocessing_enabled(c, FALSE);
-  o->canvas = chafa ? chafa_canvas_new(c) : NULL;
-  tui_otw_cell *q = realloc(o->cells, sizeof *q * (size_t)(cols * rows));
-  if ((chafa && !o->canvas) || !q) return -1;
-  o->cells = q;
-  o->cols = cols, o->rows_n = rows, o->cell_w = cell_w, o->cell_h = cell_h;
-  return 0;
+  o->canvas = chafa_canvas_new(c);
+  return o->canvas ? 0 : -1;
 }
 
 void tui_otw_fit_with_chafa(tui_otw *o, int on) {
@@ -204,17 +206,19 @@ void tui_otw_fit_with_chafa(tui_otw *o, int on) {
   o->have_drawn = 0;
 }
 
-/* the cells of a cols x 2 rows picture (GL's rows: the bottom row first), a cell two pixels
- * one above the other: the upper half block in the top pixel's colour on the bottom pixel's,
- * a space when they are one colour in the terminal's palette; without UTF-8, a space in the
- * mean of the two */
-static void half_blocks(tui_otw *o, const unsigned char *rgba, int cols, int rows) {
-  size_t stride = (size_t)cols * 4;
-  int ph = 2 * rows;
+/* the cells of a pw x ph picture (GL's rows: the bottom row first; pw = cols and ph =
+ * 2 rows unless the frame was held at its smallest size), a cell two pixels one above the
+ * other: the upper half block in the top pixel's colour on the bottom pixel's, a space when
+ * they are one colour in the terminal's palette; without UTF-8, a space in the mean of the
+ * two */
+static void half_blocks(tui_otw *o, const unsigned char *rgba, int pw, int ph, int cols, int rows) {
+  size_t stride = (size_t)pw * 4;
   for (int y = 0; y < rows; y++) {
-    const unsigned char *top = rgba + (size_t)(ph - 1 - 2 * y) * stride;
-    const unsigned char *bot = rgba + (size_t)(ph - 2 - 2 * y) * stride;
-    for (int x = 0; x < cols; x++, top += 4, bot += 4) {
+    const unsigned char *top_row = rgba + (size_t)(ph - 1 - 2 * y * ph / (2 * rows)) * stride;
+    const unsigned char *bot_row = rgba + (size_t)(ph - 1 - (2 * y + 1) * ph / (2 * rows)) * stride;
+    for (int x = 0; x < cols; x++) {
+      const unsigned char *top = top_row + (size_t)(x * pw / cols) * 4;
+      const unsigned char *bot = bot_row + (size_t)(x * pw / cols) * 4;
       tui_otw_cell *c = &o->cells[y * cols + x];
       int a = (top[0] << 16) | (top[1] << 8) | top[2];
       int b = (bot[0] << 16) | (bot[1] << 8) | bot[2];
@@ -303,7 +307,7 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
   if (canvas_for(o, cols, rows, cell_w, cell_h, graphics || o->chafa_symbols) != 0)
     return ml_fail(err, ML_ERUNTIME, "view: out of memory");
   if (!graphics && !o->chafa_symbols) {
-    half_blocks(o, o->rgba, cols, rows);
+    half_blocks(o, o->rgba, pw, ph, cols, rows);
   } else {
     /* chafa takes the top row first */
     size_t stride = (size_t)pw * 4;
