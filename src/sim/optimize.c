@@ -39,26 +39,21 @@ enum { MAX_THREADS = 16, MAX_SEEDS = 48 };
 static const double k_r2d = 180.0 / M_PI;
 
 void ml_opt_defaults(ml_opt_options *o) {
-  memset(o, 0, sizeof *o);
-  o->nodes = 10;
-  o->threads = 2;
-  o->restarts = 0;
-  o->seed = 1;
-  o->max_evals = 400;
-  o->central = 0;
-  o->search = 1;
-  o->fd_step = 1e-6;
-  o->tol = 1e-7;
-  o->coarse = 0;
-  o->accept = 1e-4;
-  o->sample_s = 0.05;
-  o->window_s = 0.5;
-  o->alpha_max_deg = 25;
-  o->beta_max_deg = 15;
-  o->theta_max_deg = 60;
-  o->phi_max_deg = 60;
-  o->progress = NULL;
-  o->progress_ctx = NULL;
+  /* what is not named is 0 (forward differences, no coarse pass, no progress callback) */
+  *o = (ml_opt_options){.nodes = 10,
+                        .threads = 2,
+                        .seed = 1,
+                        .max_evals = 400,
+                        .search = 1,
+                        .fd_step = 1e-6,
+                        .tol = 1e-7,
+                        .accept = 1e-4,
+                        .sample_s = 0.05,
+                        .window_s = 0.5,
+                        .alpha_max_deg = 25,
+                        .beta_max_deg = 15,
+                        .theta_max_deg = 60,
+                        .phi_max_deg = 60};
 }
 
 static double now_s(void) {

@@ -8,18 +8,17 @@
 #include "microlift.h"
 
 void ml_uvlm_fig2_defaults(ml_uvlm_fig2_spec *s) {
-  memset(s, 0, sizeof *s);
-  s->AR = 27.59;
-  s->taper = 0.54;
-  s->gradient = 0.005;
-  s->chords = 30.0;
-  s->step_chords = 0.0; /* 1 / nc */
-  s->xcg = 0.25;
-  s->alpha_rad = 0.0;
-  s->chord_m = 0.65; /* the ash26e's mean chord and trimmed speed: only the time axis */
-  s->V_mps = 10.0;
-  s->nc = ML_UVLM_NC;
-  s->ns = ML_UVLM_NS;
+  /* step_chords 0: one panel a step (1 / nc); alpha 0. The chord and speed are the ash26e's
+   * mean chord and trimmed speed: they set only the time axis. */
+  *s = (ml_uvlm_fig2_spec){.AR = 27.59,
+                           .taper = 0.54,
+                           .gradient = 0.005,
+                           .chords = 30.0,
+                           .xcg = 0.25,
+                           .chord_m = 0.65,
+                           .V_mps = 10.0,
+                           .nc = ML_UVLM_NC,
+                           .ns = ML_UVLM_NS};
 }
 
 void ml_uvlm_fig2_free(ml_uvlm_fig2 *r) {
