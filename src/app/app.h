@@ -73,5 +73,6 @@ int cmd_optimize(int argc, char **argv);
 int cmd_modes(int argc, char **argv);  /* cmd_modes.c: linear modes, docs/model.md section 11 */
 int cmd_render(int argc, char **argv); /* cmd_render.c (ML_WITH_RENDER) */
 int cmd_uvlm(int argc, char **argv);   /* cmd_uvlm.c: vortex-lattice check of the model */
+int cmd_study(int argc, char **argv);  /* cmd_study.c: a command over a grid of parameters */
 
 #endif

@@ -20,6 +20,7 @@ static const app_command k_commands[] = {
     {"polar", cmd_polar, "drag polars and hodographs with a microlift coefficient"},
     {"modes", cmd_modes, "linear modes (flying qualities) of the glide, per airspeed"},
     {"optimize", cmd_optimize, "optimal manoeuvre of a scenario's goal, M = 0 vs M != 0"},
+    {"study", cmd_study, "a command over a study's grid of parameters, resumable, sharded"},
     {"uvlm", cmd_uvlm, "vortex-lattice check of the microlift model (the paper's Fig. 2)"},
 };
 static const int k_n_commands = (int)(sizeof k_commands / sizeof k_commands[0]);

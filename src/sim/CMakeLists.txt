@@ -7,7 +7,8 @@ set(ML_EMBEDDED
   scenarios/lesson-4-sharp-edge.ini scenarios/lesson-5-ghost-case2.ini
   scenarios/lesson-6-ghost-case3.ini
   assets/ghosts/lesson-5-ghost-case2.csv assets/ghosts/lesson-6-ghost-case3.csv
-  assets/aircraft/ash26e.ini assets/aero/ash26e_table1.csv)
+  assets/aircraft/ash26e.ini assets/aero/ash26e_table1.csv
+  studies/paper-claims.ini studies/m33-sweep.ini)
 ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 
 add_library(mlsim STATIC

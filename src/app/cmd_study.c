@@ -1,0 +1,123 @@
+/* cmd_study.c: microlift study STUDY (a built-in name or an INI file): its points on the
+ * cores of this machine, or one shard of them (a Slurm job array, GNU parallel), and
+ * microlift study merge, which joins shard folders (study.h). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "study.h"
+
+/* "K/N" (1 <= K <= N) or "slurm" (the array task's place among the array's tasks) */
+static int parse_shard(const char *text, long *k, long *n) {
+  char buf[64];
+  const char *what = text;
+  if (strcmp(text, "slurm") == 0) {
+    const char *id = getenv("SLURM_ARRAY_TASK_ID"), *cnt = getenv("SLURM_ARRAY_TASK_COUNT");
+    const char *mn = getenv("SLURM_ARRAY_TASK_MIN");
+    if (!id || !cnt)
+      return app_usage_error("study", "--shard slurm: SLURM_ARRAY_TASK_ID and "
+                                      "SLURM_ARRAY_TASK_COUNT are not set (not in a job array?)");
+    snprintf(buf, sizeof buf, "%ld/%s", atol(id) - (mn ? atol(mn) : 0) + 1, cnt);
+    what = buf;
+  }
+  char *e;
+  *k = strtol(what, &e, 10);
+  if (e == what || *e != '/') goto bad;
+  const char *s = e + 1;
+  *n = strtol(s, &e, 10);
+  if (e == s || *e || *n < 1 || *k < 1 || *k > *n) goto bad;
+  return 0;
+bad:
+  return app_usage_error("study",
+                         "--shard %s: expected K/N with 1 <= K <= N, or slurm (an array of "
+                         "consecutive task ids)",
+                         what);
+}
+
+static int study_merge_cmd(int argc, char **argv) {
+  const char *out = NULL;
+  const char **dirs = calloc((size_t)argc, sizeof *dirs);
+  int n = 0;
+  if (!dirs) return 1;
+  for (int i = 2; i < argc; i++) {
+    if (strcmp(argv[i], "--out") == 0 && i + 1 < argc)
+      out = argv[++i];
+    else if (strncmp(argv[i], "--out=", 6) == 0)
+      out = argv[i] + 6;
+    else if (strcmp(argv[i], "--help") == 0) {
+      printf("usage: microlift study merge DIR... --out DIR\n"
+             "Merge the shard folders of one study (study --shard) into one: the missing and "
+             "duplicate\npoints are named; results.csv is the one a single run writes. Exit "
+             "status 0, 1 if points\nare missing, 2 for bad usage or folders of different "
+             "studies.\n");
+      free(dirs);
+      return 0;
+    } else if (argv[i][0] == '-') {
+      free(dirs);
+      return app_usage_error("study",
+                             "merge: %s: unknown option (see microlift study merge "
+                             "--help)",
+                             argv[i]);
+    } else
+      dirs[n++] = argv[i];
+  }
+  int rc = 0;
+  if (!n || !out) rc = app_usage_error("study", "merge: expected DIR... --out DIR");
+  if (!rc) rc = study_merge(dirs, n, out);
+  free(dirs);
+  return rc;
+}
+
+int cmd_study(int argc, char **argv) {
+  if (argc >= 2 && strcmp(argv[1], "merge") == 0) return study_merge_cmd(argc, argv);
+  const char *outdir = NULL, *shard = "1/1";
+  int jobs = 0, restart = 0, quiet = 0;
+  // clang-format off
+  const app_opt opts[] = {
+      {.name = "--out", .kind = APP_STR, .dst = &outdir, .meta = "DIR",
+       .help = "the study's folder: results.csv, table.txt, study.png, points/ (one file per "
+               "finished point), study.ini", .note = "study-NAME"},
+      {.name = "--jobs", .kind = APP_INT, .dst = &jobs, .meta = "N", .lo = 1, .hi = 256,
+       .help = "points run at once", .note = "the cores"},
+      {.name = "--restart", .kind = APP_FLAG, .dst = &restart, .flag = 1,
+       .help = "discard the points already in DIR (needed when DIR holds another definition)"},
+      {.name = "--shard", .kind = APP_STR, .dst = &shard, .meta = "K/N",
+       .help = "run only the points p with p mod N = K - 1; slurm: K and N of the job array's "
+               "task (SLURM_ARRAY_TASK_ID, _MIN, _COUNT)", .def = "1/1"},
+      {.name = "--quiet", .kind = APP_FLAG, .dst = &quiet, .flag = 1,
+       .help = "no progress, no table on standard output"},
+      APP_OPT_END,
+  };
+  // clang-format on
+  const app_cmd_spec spec = {
+      .name = "study",
+      .usage = "STUDY [options] | merge DIR... --out DIR",
+      .about = "Run a command (optimize or sim) over the product of a study's axes, one row of "
+               "DIR/results.csv\nper point. STUDY is a built-in study (paper-claims, m33-sweep) "
+               "or an INI file ([study]\nname, description, command, scenario, options, figure, "
+               "rows, columns; [axis NAME] param,\nvalues, aliases; [claims]: README "
+               "\"Studies\"). The same command again skips the points\nalready in DIR.\n",
+      .opts = opts,
+      .positional = "STUDY",
+      .epilog = "Exit status 0 when every point of the shard has its row (a point that did not "
+                "converge is\na row that says so), 1 on a failure or an interruption (the "
+                "finished points are kept),\n2 for bad usage, a bad definition, or DIR holding "
+                "another definition.\n",
+  };
+  app_args args;
+  int rc = app_parse(&spec, argc, argv, &args);
+  if (rc) return app_args_end(&args, rc);
+  if (!args.positional)
+    return app_args_end(&args, app_usage_error("study", "missing STUDY (e.g. paper-claims; see "
+                                                        "microlift study --help)"));
+  study_run_opts o = {.jobs = jobs, .restart = restart, .quiet = quiet};
+  if ((rc = parse_shard(shard, &o.shard_k, &o.shard_n))) return app_args_end(&args, rc);
+  study_def d;
+  if ((rc = study_def_load(&d, args.positional))) return app_args_end(&args, rc);
+  char dir[1024];
+  snprintf(dir, sizeof dir, outdir ? "%s" : "study-%s", outdir ? outdir : d.name);
+  o.dir = dir;
+  rc = study_run(&d, &o);
+  study_def_free(&d);
+  return app_args_end(&args, rc);
+}

@@ -1,0 +1,117 @@
+/* study.h: microlift study: a command (optimize or sim) run over the product of axes of
+ * parameters, each point's summary figures one row of DIR/results.csv (README "Studies").
+ *
+ * study_def.c reads a definition (INI, built-in or a file) and enumerates its points;
+ * study_point.c runs one point in-process through the library; study_run.c runs the points
+ * of a shard on a pool of threads, writing each finished point atomically; study_out.c writes
+ * results.csv, table.txt and study.png, and merges shard folders (cmd_study.c). */
+#ifndef MICROLIFT_APP_STUDY_H
+#define MICROLIFT_APP_STUDY_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+enum { STUDY_MAX_AXES = 8, STUDY_MAX_CLAIMS = 16, STUDY_TEXT = 256 };
+
+typedef enum study_cmd { STUDY_OPTIMIZE = 0, STUDY_SIM } study_cmd;
+
+/* An axis: what it varies (param) and its values. param is "scenario" (the positional
+ * argument), "--OPTION" (a command option given the value) or "SEC.KEY" (an override
+ * --set SEC.KEY=VALUE). A value may stand for overrides of its own (alias, "SEC.KEY=V", one
+ * or more separated by spaces) given in the axis' section as VALUE = SEC.KEY=V. */
+typedef struct study_axis {
+  char name[32];
+  char param[64];
+  int n;
+  char **value; /* n labels as written */
+  char **alias; /* n: the overrides a value stands for, or NULL */
+  int line;     /* of the values key, for messages */
+} study_axis;
+
+typedef struct study_claim {
+  char match[96]; /* words that must all be values of a row */
+  char text[128];
+} study_claim;
+
+typedef struct study_def {
+  char name[64];
+  char description[STUDY_TEXT];
+  char source[1024]; /* the file, or "built-in NAME" */
+  char *text;        /* the definition as read (written to DIR/study.ini) */
+  study_cmd cmd;
+  char scenario[128];                       /* when no axis is the scenario */
+  char options[512];                        /* the command's options, as on its command line */
+  char main_fig[48];                        /* the column pivoted in table.txt and plotted */
+  int row_axes[STUDY_MAX_AXES], n_row_axes; /* table rows (in order), the rest... */
+  int col_axis;                             /* ...and its columns */
+  int n_axes;
+  study_axis axes[STUDY_MAX_AXES];
+  int n_claims;
+  study_claim claims[STUDY_MAX_CLAIMS];
+  long n_points;
+  uint64_t hash; /* of what decides the points' results (not the description) */
+} study_def;
+
+/* Read a definition: a built-in name or an INI file. 0, or 2 after a message naming the
+ * file, line and key. */
+int study_def_load(study_def *d, const char *name_or_path);
+int study_def_parse(study_def *d, const char *text, const char *source);
+void study_def_free(study_def *d);
+/* The names of the built-in studies, NULL-terminated. */
+const char *const *study_builtin_names(void);
+
+/* Point p's value index on axis a (the last axis varies fastest). */
+int study_point_value(const study_def *d, long p, int a);
+/* "case=paper-case2 model=paper M33=0.5": the point's parameters (its key). */
+void study_point_key(const study_def *d, long p, char *buf, size_t len);
+/* The point's command line (argv[0] is the command's name); free with study_argv_free. */
+int study_point_argv(const study_def *d, long p, char ***argv_out);
+void study_argv_free(char **argv);
+
+/* The row of one point: the CSV line (no newline) of the figures, wall time last. */
+typedef struct study_row {
+  long point;
+  char *csv;
+} study_row;
+
+/* The header of results.csv after the axes' columns (no newline). */
+const char *study_figures_header(study_cmd cmd);
+/* Check a point's command line before any point runs; 0 or 2 after a message. */
+int study_point_check(const study_def *d, long p);
+/* Run point p in-process (threads: finite-difference threads of optimize); the row's figures
+ * into *csv (malloc'd, no newline, the axes' values first). Returns 0, or 1 on a failure of
+ * the machine (out of memory): a point that does not converge or fails its input is a row. */
+int study_point_run(const study_def *d, long p, int threads, char **csv);
+
+/* results.csv, table.txt (also printed when print) and study.png in dir from the rows
+ * (rows[i] for point i, NULL: missing); 0 or 1 after a message. */
+int study_write_results(const study_def *d, const char *dir, char *const *rows);
+int study_write_table(const study_def *d, const char *dir, char *const *rows, int print);
+int study_write_plot(const study_def *d, const char *dir, char *const *rows);
+
+/* The options of a run of the points. */
+typedef struct study_run_opts {
+  const char *dir;
+  int jobs;
+  int restart;
+  long shard_k, shard_n; /* 1-based shard k of n (1 of 1: all) */
+  int quiet;
+} study_run_opts;
+/* Run the study's points of the shard in opts->dir; the exit status (0, 1 some point did not
+ * converge or was interrupted, 2 bad usage or a changed definition). */
+int study_run(const study_def *d, const study_run_opts *o);
+/* Merge shard folders into out; the exit status. */
+int study_merge(const char *const *dirs, int n, const char *out);
+
+/* Shared by study_run.c and study_out.c: the rows of the finished points found in dir (each
+ * points/NNNNNN.csv of this study's hash and the point's key); rows[] has n_points entries. */
+int study_read_points(const study_def *d, const char *dir, char **rows, long *n_found);
+/* Does dir hold a study (study.ini)? Its definition into d (0), or 2 after a message; -1 if
+ * dir holds none. */
+int study_dir_def(const char *dir, study_def *d);
+/* Write one point's file (temp and rename); 0 or 1 after a message. */
+int study_write_point(const study_def *d, const char *dir, long p, const char *csv);
+/* Create dir and dir/points; write dir/study.ini; 0 or 2 after a message. */
+int study_dir_init(const study_def *d, const char *dir);
+
+#endif

@@ -1,0 +1,254 @@
+/* study_point.c: one point of a study, run in-process through the library as the command
+ * runs it (optimize: the M = 0 run, then the M run continued from its optimum; sim: the
+ * scenario flown with its trimmed controls held), and its summary figures as a CSV row.
+ *
+ * Everything here is re-entrant: the model is loaded per point, the optimizer keeps its
+ * state (and its NLopt objects) per call, so points run on threads side by side. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "app.h"
+#include "study.h"
+
+static const char k_opt_header[] =
+    "status,M33_kg,M33_over_m,gain_M0_m,gain_M_m,improvement_pct,converged,converged_M0,"
+    "converged_M,max_residual,evaluations,ht_gain_M0_m,ht_gain_M_m,aero_M0_m,aero_M_m,"
+    "microlift_m,flow_m,artefact_m,moment_M_m,air_M0_m,air_M_m,message,wall_s";
+static const char k_sim_header[] =
+    "status,M33_kg,M33_over_m,h0_m,hT_m,gain_m,ht_gain_m,aero_m,microlift_m,flow_m,artefact_m,"
+    "moment_m,air_m,message,wall_s";
+
+const char *study_figures_header(study_cmd cmd) {
+  return cmd == STUDY_OPTIMIZE ? k_opt_header : k_sim_header;
+}
+
+/* what a point's command line holds */
+typedef struct point_opts {
+  ml_opt_options o;
+  double ratio, seed, duration;
+} point_opts;
+
+/* The options a point of optimize (or sim) takes: optimize's own (microlift optimize
+ * --help), without those that write files or print. */
+static int point_parse(study_cmd cmd, int argc, char **argv, point_opts *c, app_args *args) {
+  // clang-format off
+  const app_opt opt_rows[] = {
+      {.name = "--nodes", .kind = APP_INT, .dst = &c->o.nodes, .meta = "N",
+       .help = "nodes per control", .lo = 3, .hi = ML_LAW_MAX_NODES, .def = "10"},
+      APP_OPT_M33_RATIO(&c->ratio, " for the M run", "the scenario's"),
+      {.name = "--restarts", .kind = APP_INT, .dst = &c->o.restarts, .meta = "K", .lo = 0,
+       .hi = 1000, .help = "extra searches from deterministic perturbations", .def = "0"},
+      {.name = "--seed", .kind = APP_NUM, .dst = &c->seed, .meta = "S", .lo = 0, .hi = 4e9,
+       .help = "seed of those perturbations", .def = "1"},
+      {.name = "--no-search", .kind = APP_FLAG, .dst = &c->o.search, .flag = 0,
+       .help = "start from the trimmed glide (and the continuation) only"},
+      {.name = "--max-evals", .kind = APP_INT, .dst = &c->o.max_evals, .meta = "N", .lo = 1,
+       .hi = 1e7, .help = "objective evaluations per local search", .def = "400"},
+      {.name = "--central", .kind = APP_FLAG, .dst = &c->o.central, .flag = 1,
+       .help = "central differences (default forward)"},
+      APP_OPT_SET,
+      APP_OPT_END,
+  };
+  const app_opt sim_rows[] = {
+      APP_OPT_DURATION(&c->duration),
+      APP_OPT_M33_RATIO(&c->ratio, "", "the scenario's"),
+      APP_OPT_SET,
+      APP_OPT_END,
+  };
+  // clang-format on
+  const app_cmd_spec spec = {
+      .name = cmd == STUDY_OPTIMIZE ? "optimize" : "sim",
+      .usage = "SCENARIO [options]",
+      .about = "A study's point.\n",
+      .opts = cmd == STUDY_OPTIMIZE ? opt_rows : sim_rows,
+      .positional = "SCENARIO",
+  };
+  return app_parse(&spec, argc, argv, args);
+}
+
+/* The point's model (with its --set overrides and --M33-over-m) into m, its options into c;
+ * 0, 2 (bad input, message in err) or 1 (the machine). */
+static int point_model(const study_def *d, long p, ml_model *m, point_opts *c, ml_error *err) {
+  char **argv;
+  if (study_point_argv(d, p, &argv)) return 1;
+  int argc = 0;
+  while (argv[argc]) argc++;
+  memset(c, 0, sizeof *c);
+  ml_opt_defaults(&c->o);
+  c->ratio = c->duration = NAN;
+  app_args args;
+  int rc = point_parse(d->cmd, argc, argv, c, &args);
+  if (rc == 0 && !args.positional)
+    rc = (ml_fail(err, ML_EINPUT, "no scenario: give [study] scenario or a scenario axis"), 2);
+  else if (rc)
+    ml_fail(err, ML_EINPUT, "bad options (the message above)");
+  if (rc == 0 && ml_model_load(m, args.positional, args.sets, args.n_sets, err) != ML_OK) rc = 2;
+  if (rc == 0 && isfinite(c->duration)) m->duration_s = c->duration;
+  if (rc == 0 && isfinite(c->ratio)) {
+    ml_aircraft_set_M33(&m->ac, c->ratio * m->ac.mass_kg);
+    if (ml_model_finish(m, err) != ML_OK) rc = 2;
+  }
+  if (rc == 0 && d->cmd == STUDY_OPTIMIZE && !m->goal.present)
+    rc = (ml_fail(err, ML_EINPUT, "%s: no [goal] section: optimize needs one", m->source), 2);
+  c->o.seed = (uint64_t)c->seed;
+  app_args_end(&args, 0);
+  study_argv_free(argv);
+  return rc;
+}
+
+int study_point_check(const study_def *d, long p) {
+  ml_model *m = malloc(sizeof *m);
+  if (!m) return 1;
+  point_opts c;
+  ml_error err = {0};
+  int rc = point_model(d, p, m, &c, &err);
+  free(m);
+  if (rc) {
+    char key[512];
+    study_point_key(d, p, key, sizeof key);
+    fprintf(stderr, "microlift study: %s: point %ld (%s): %s\n", d->source, p, key, err.msg);
+  }
+  return rc;
+}
+
+/* the axes' values, then the figures */
+static void row_start(const study_def *d, long p, char *buf, size_t len) {
+  buf[0] = '\0';
+  for (int i = 0; i < d->n_axes; i++) {
+    size_t n = strlen(buf);
+    snprintf(buf + n, len - n, "%s,", d->axes[i].value[study_point_value(d, p, i)]);
+  }
+}
+
+/* a message as one CSV field, unquoted: no commas, quotes or line breaks */
+static void csv_text(char *dst, size_t len, const char *s) {
+  size_t n = 0;
+  for (; *s && n + 1 < len; s++) dst[n++] = (*s == ',' || *s == '\n') ? ';' : *s == '"' ? '\'' : *s;
+  dst[n] = '\0';
+}
+
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* the state at T of the law flown as `sim --controls` flies it, derived */
+static ml_status fly_law(const ml_model *m, const ml_opt_result *r, ml_derived *dT, ml_error *err) {
+  ml_spline_law law;
+  ml_status st = ml_opt_law(m, r, &law, err);
+  if (st != ML_OK) return st;
+  ml_control_source src = {.at = ml_spline_law_at, .law = &law};
+  ml_state s;
+  ml_fly(m, &src, &s, NULL, NULL, err);
+  ml_derive(m, &s, dT);
+  ml_spline_law_free(&law);
+  return ML_OK;
+}
+
+typedef struct opt_runs {
+  ml_opt_result r[2]; /* M0, M */
+  ml_derived dT[2];
+  double M33_kg, ratio;
+} opt_runs;
+
+/* the two runs of optimize: M = 0, then M continued from its optimum */
+static ml_status optimize_runs(const ml_model *m, const ml_opt_options *o, opt_runs *R,
+                               ml_error *err) {
+  ml_model *m0 = malloc(sizeof *m0);
+  if (!m0) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  memcpy(m0, m, sizeof *m);
+  ml_aircraft_set_M33(&m0->ac, 0.0);
+  ml_status st = ml_model_finish(m0, err);
+  const ml_model *mm[2] = {m0, m};
+  for (int i = 0; i < 2 && st == ML_OK; i++) {
+    st = ml_optimize(mm[i], o, i ? &R->r[0] : NULL, &R->r[i], err);
+    if (st == ML_OK) st = fly_law(mm[i], &R->r[i], &R->dT[i], err);
+  }
+  free(m0);
+  R->M33_kg = m->ac.apparent_mass[2][2];
+  R->ratio = R->M33_kg / m->ac.mass_kg;
+  return st;
+}
+
+static void optimize_row(const opt_runs *R, char *buf, size_t len) {
+  const ml_opt_result *a = &R->r[0], *b = &R->r[1];
+  const double *g0 = R->dT[0].ht_gain, *g1 = R->dT[1].ht_gain;
+  int conv = a->converged && b->converged;
+  double imp = a->gain_m != 0.0 ? 100.0 * (b->gain_m - a->gain_m) / fabs(a->gain_m) : NAN;
+  char msg[300];
+  csv_text(msg, sizeof msg, conv ? "" : !b->converged ? b->message : a->message);
+  size_t n = strlen(buf);
+  snprintf(buf + n, len - n,
+           "%s,%.6g,%.6g,%.6f,%.6f,%.4f,%d,%d,%d,%.3e,%ld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
+           "%.6f,%.6f,%.6f,%s",
+           conv ? "converged" : "not converged", R->M33_kg, R->ratio, a->gain_m, b->gain_m, imp,
+           conv, a->converged, b->converged, fmax(a->max_residual, b->max_residual),
+           a->evaluations + b->evaluations, a->ht_gain_m, b->ht_gain_m, g0[ML_WORK_AERO],
+           g1[ML_WORK_AERO], g1[ML_WORK_MICROLIFT], g1[ML_WORK_APPARENT] - g1[ML_WORK_ARTEFACT],
+           g1[ML_WORK_ARTEFACT], g1[ML_WORK_MOMENT], g0[ML_WORK_AIR], g1[ML_WORK_AIR], msg);
+}
+
+static void sim_row(const ml_model *m, const ml_state *s0, const ml_state *s, char *buf,
+                    size_t len) {
+  ml_derived d0, d;
+  ml_derive(m, s0, &d0);
+  ml_derive(m, s, &d);
+  const double *g = d.ht_gain;
+  size_t n = strlen(buf);
+  snprintf(buf + n, len - n, "ok,%.6g,%.6g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,",
+           m->ac.apparent_mass[2][2], m->ac.apparent_mass[2][2] / m->ac.mass_kg, d0.h, d.h,
+           d.h - d0.h, d.ht - d0.ht, g[ML_WORK_AERO], g[ML_WORK_MICROLIFT],
+           g[ML_WORK_APPARENT] - g[ML_WORK_ARTEFACT], g[ML_WORK_ARTEFACT], g[ML_WORK_MOMENT],
+           g[ML_WORK_AIR]);
+}
+
+/* a point that failed its input or the run: a row that says so, the figures empty */
+static void error_row(study_cmd cmd, const char *why, char *buf, size_t len) {
+  char msg[300];
+  csv_text(msg, sizeof msg, why);
+  int n_empty = cmd == STUDY_OPTIMIZE ? 20 : 12;
+  size_t n = strlen(buf);
+  n += (size_t)snprintf(buf + n, len - n, "error,");
+  for (int i = 0; i < n_empty && n < len; i++) n += (size_t)snprintf(buf + n, len - n, ",");
+  snprintf(buf + n, len - n, "%s", msg);
+}
+
+int study_point_run(const study_def *d, long p, int threads, char **csv) {
+  double t0 = now_s();
+  size_t len = 4096;
+  char *buf = malloc(len);
+  ml_model *m = malloc(sizeof *m);
+  if (!buf || !m) return free(buf), free(m), 1;
+  row_start(d, p, buf, len);
+  point_opts c;
+  ml_error err = {0};
+  int rc = point_model(d, p, m, &c, &err);
+  if (rc == 1) return free(buf), free(m), 1;
+  if (rc == 0 && d->cmd == STUDY_OPTIMIZE) {
+    c.o.threads = threads;
+    opt_runs R;
+    memset(&R, 0, sizeof R);
+    if (optimize_runs(m, &c.o, &R, &err) == ML_OK)
+      optimize_row(&R, buf, len);
+    else
+      rc = 2;
+  } else if (rc == 0) {
+    ml_state s0, s;
+    if (ml_state_init(m, &s0, &err) == ML_OK) {
+      ml_control_source held = {0}; /* the trimmed controls, as sim without --controls */
+      ml_fly(m, &held, &s, NULL, NULL, &err);
+      sim_row(m, &s0, &s, buf, len);
+    } else {
+      rc = 2;
+    }
+  }
+  if (rc) error_row(d->cmd, err.msg, buf, len);
+  size_t n = strlen(buf);
+  snprintf(buf + n, len - n, ",%.3f", now_s() - t0);
+  free(m);
+  *csv = buf;
+  return 0;
+}
