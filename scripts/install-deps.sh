@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages microlift builds, tests and runs with (as root, or with
-# sudo). Does nothing when they are all present.
+# sudo). Does nothing when they are all present. slurm-wlm, munge and parallel: the study
+# tests run a shard of a study on a real single-node Slurm and through GNU parallel.
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config
       libgsl-dev libnlopt-dev libinih-dev libncurses-dev
       libosmesa6-dev libpng-dev zlib1g-dev libplplot-dev plplot-driver-cairo
       libchafa-dev libglib2.0-dev ffmpeg
-      tmux python3 clang-format)
+      tmux python3 clang-format
+      slurm-wlm munge parallel)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")

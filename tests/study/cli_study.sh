@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# Command-line tests of microlift study: cli_study.sh BINARY CASE. The study is
+# tests/study/small.ini (6 optimize points of under a second each). Each case says what a
+# failure means.
+set -u
+bin="$1"
+case_name="$2"
+here="$(dirname "$0")"
+. "$here/../lib.sh"
+small="$here/small.ini"
+
+# results.csv without the wall times (the last field of each row): what must be the same
+# whichever way the points were run
+strip() { awk 'NR <= 2 { print; next } { sub(/,[^,]*$/, ""); print }' "$1"; }
+same_results() {
+  diff <(strip "$1") <(strip "$2") >"$work/diff" || fail "results differ: $1 vs $2: $(cat "$work/diff")"
+}
+# the uninterrupted run on all cores, the reference of the other ways
+reference() {
+  run "$bin" study "$small" --out "$work/ref" --quiet
+  expect_rc 0
+  [ "$(grep -c '^[0-9]' "$work/ref/results.csv")" -eq 6 ] || fail "expected 6 rows: $(cat "$work/ref/results.csv")"
+}
+
+case "$case_name" in
+definition)
+  # a bad definition exits 2 naming the file, line and key, and writes nothing; a point's
+  # row holds what `microlift optimize` prints for the same command line (the study runs the
+  # optimizer in-process, so a failure means the two disagree)
+  printf '[study]\nname = bad\ncommand = optimize\nfrobnicate = 1\n[axis a]\nparam = --nodes\nvalues = 3\n' >"$work/bad.ini"
+  run "$bin" study "$work/bad.ini" --out "$work/bad"; expect_rc 2
+  expect_err "bad.ini:4: \[study\] frobnicate: unknown key"
+  [ -e "$work/bad" ] && fail "a bad definition wrote its folder"
+  printf '[study]\nname = bad\ncommand = optimize\nscenario = paper-case2\n[axis a]\nparam = --nodes\nvalues = 2\n' >"$work/bad2.ini"
+  run "$bin" study "$work/bad2.ini" --out "$work/bad"; expect_rc 2
+  expect_err "point 0 \(a=2\)"
+  run "$bin" study "$work/nothere.ini"; expect_rc 2
+  expect_err "not a built-in study"
+  run "$bin" study "$small" --out "$work/s" --quiet --jobs 2; expect_rc 0
+  run "$bin" optimize paper-case2 --nodes 3 --no-search --max-evals 8 --M33-over-m 0.5 \
+      --set aircraft.apparent_mass_model=translational --out "$work/o" --quiet
+  python3 - "$work/s/results.csv" "$work/o/summary.csv" <<'PY' || fail "study row differs from optimize"
+import csv, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith('#')))
+row = [r for r in rows if r["model"] == "translational" and r["M33"] == "0.5"][0]
+runs = {r["run"]: r for r in csv.DictReader(open(sys.argv[2]))}
+for mine, theirs in (("gain_M0_m", runs["M0"]["gain_m"]), ("gain_M_m", runs["M"]["gain_m"]),
+                     ("microlift_m", runs["M"]["ht_microlift_m"])):
+    if row[mine] != theirs:
+        print(mine, row[mine], theirs); sys.exit(1)
+PY
+  grep -q "improvement_pct by model and M33" "$work/s/table.txt" || fail "table.txt: $(cat "$work/s/table.txt")"
+  [ -s "$work/s/study.png" ] || fail "no study.png"
+  ;;
+list)
+  # the built-in studies have the points the issue names (27 and 84) and the shards
+  # partition them: a failure means a shard would run a point twice or never
+  run "$bin" study paper-claims --list; expect_rc 0
+  echo "$out" | grep -q "^27 points" || fail "paper-claims: $out"
+  [ "$(echo "$out" | grep -c ': microlift optimize')" -eq 27 ] || fail "paper-claims lists: $out"
+  echo "$out" | grep -q "case=paper-case2 model=translational M33=0.5: microlift optimize --set aircraft.apparent_mass_model=translational --M33-over-m 0.5 paper-case2" \
+    || fail "paper-claims point: $out"
+  run "$bin" study m33-sweep --list; expect_rc 0
+  echo "$out" | grep -q "^84 points" || fail "m33-sweep: $out"
+  for k in 1 2 3; do
+    "$bin" study paper-claims --list --shard $k/3 | awk '/: microlift/ { print $1 }' >>"$work/ids"
+  done
+  [ "$(sort -n "$work/ids" | tr '\n' ' ')" = "$(seq 0 26 | tr '\n' ' ')" ] || fail "shards: $(sort -n "$work/ids" | tr '\n' ' ')"
+  run "$bin" study paper-claims --list --shard 4/3; expect_rc 2
+  SLURM_ARRAY_TASK_ID=7 SLURM_ARRAY_TASK_MIN=5 SLURM_ARRAY_TASK_COUNT=3 \
+    "$bin" study paper-claims --list --shard slurm >"$work/sl" || fail "--shard slurm"
+  diff <(grep ': microlift' "$work/sl") <("$bin" study paper-claims --list --shard 3/3 | grep ': microlift') \
+    || fail "--shard slurm is not shard ID - MIN + 1"
+  ;;
+resume_after_kill)
+  # kill -9 after some points, the same command again: the results equal an uninterrupted
+  # run (a failure: a point lost, half-written, run twice with a different answer, or a
+  # finished one not skipped)
+  reference
+  "$bin" study "$small" --out "$work/k" --jobs 1 --quiet >/dev/null 2>&1 &
+  pid=$!
+  for _ in $(seq 1 1200); do
+    [ "$(ls "$work/k/points" 2>/dev/null | grep -c '^[0-9]*\.csv$')" -ge 2 ] && break
+    sleep 0.05
+  done
+  kill -9 $pid
+  wait $pid 2>/dev/null
+  n=$(ls "$work/k/points" | grep -c '^[0-9]*\.csv$')
+  [ "$n" -ge 2 ] && [ "$n" -lt 6 ] || fail "killed with $n points of 6 finished"
+  run "$bin" study "$small" --out "$work/k" --jobs 2; expect_rc 0
+  echo "$err" | grep -q "$((6 - n)) to run ($n already in" || fail "finished points not skipped: $err"
+  same_results "$work/ref/results.csv" "$work/k/results.csv"
+  ls "$work/k/points" | grep -q tmp && fail "temporary files left: $(ls "$work/k/points")"
+  ;;
+changed_definition)
+  # the same DIR with a changed definition is refused (exit 2, nothing lost) unless
+  # --restart; a failure means points of one definition could be mixed into another's table
+  reference
+  sed 's/values = paper, translational/values = paper, kirchhoff/' "$small" >"$work/changed.ini"
+  cp "$work/ref/results.csv" "$work/before.csv"
+  run "$bin" study "$work/changed.ini" --out "$work/ref"; expect_rc 2
+  expect_err "holds study test-small .* --restart"
+  cmp -s "$work/before.csv" "$work/ref/results.csv" || fail "the refused run changed results.csv"
+  run "$bin" study "$work/changed.ini" --out "$work/ref" --restart --quiet; expect_rc 0
+  grep -q ",kirchhoff," "$work/ref/results.csv" || fail "restart did not run the new definition"
+  grep -q ",translational," "$work/ref/results.csv" && fail "restart kept the old points"
+  head -1 "$work/ref/results.csv" | grep -q "definition hash $(head -1 "$work/before.csv" | sed 's/.*hash \([0-9a-f]*\).*/\1/')" \
+    && fail "the hash did not change with the definition"
+  ;;
+shards_merge)
+  # two shards merged equal one run; a missing shard's points and a duplicate are named
+  reference
+  for k in 1 2; do
+    run "$bin" study "$small" --shard $k/2 --out "$work/s$k" --quiet; expect_rc 0
+  done
+  [ "$(grep -c '^[0-9]' "$work/s1/results.csv")" -eq 3 ] || fail "shard 1 rows: $(cat "$work/s1/results.csv")"
+  run "$bin" study merge "$work/s1" "$work/s2" --out "$work/m"; expect_rc 0
+  same_results "$work/ref/results.csv" "$work/m/results.csv"
+  run "$bin" study merge "$work/s1" --out "$work/m1"; expect_rc 1
+  expect_err "missing point 1 \(model=paper M33=0.5\)"
+  cp -r "$work/s2" "$work/s2copy"
+  run "$bin" study merge "$work/s1" "$work/s2" "$work/s2copy" --out "$work/m2"; expect_rc 0
+  expect_err "duplicate point 1 "
+  same_results "$work/ref/results.csv" "$work/m2/results.csv"
+  run "$bin" study merge "$work/s1" "$work/nothere" --out "$work/m3"; expect_rc 2
+  ;;
+parallel)
+  # the shards through GNU parallel (here on this machine; over hosts with --sshlogin, see
+  # the README) merged equal the local run
+  command -v parallel >/dev/null || { echo "SKIPPED: GNU parallel not installed"; exit 77; }
+  reference
+  parallel --will-cite -j 3 "$bin" study "$small" --shard {}/3 --out "$work/p{}" --quiet --jobs 1 \
+    ::: 1 2 3 || fail "parallel failed"
+  run "$bin" study merge "$work/p1" "$work/p2" "$work/p3" --out "$work/pm"; expect_rc 0
+  same_results "$work/ref/results.csv" "$work/pm/results.csv"
+  ;;
+*)
+  fail "unknown case $case_name"
+  ;;
+esac
+exit 0
