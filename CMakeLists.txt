@@ -63,6 +63,7 @@ if(ML_WITH_PLOT)
   add_subdirectory(src/plot)
 endif()
 if(ML_WITH_RENDER)
+  add_subdirectory(src/audio) # the sound of recordings and of the terminal flight
   add_subdirectory(src/render)
 endif()
 if(ML_WITH_TUI)

@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config
       libgsl-dev libnlopt-dev libinih-dev libncurses-dev
       libosmesa6-dev libpng-dev zlib1g-dev libplplot-dev plplot-driver-cairo
-      libchafa-dev libglib2.0-dev ffmpeg
+      libchafa-dev libglib2.0-dev ffmpeg libpulse-dev pulseaudio pulseaudio-utils
       tmux python3 clang-format)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -8,7 +8,7 @@ if(ML_WITH_RENDER)
   target_link_libraries(microlift PRIVATE mlrender)
 endif()
 if(ML_WITH_TUI)
-  target_sources(microlift PRIVATE cmd_fly.c cmd_replay.c app_frames.c cmd_lessons.c
+  target_sources(microlift PRIVATE cmd_fly.c cmd_replay.c app_frames.c app_audio.c cmd_lessons.c
                                    lesson_store.c)
   target_link_libraries(microlift PRIVATE mltui)
 endif()

@@ -36,6 +36,16 @@ typedef struct app_flight_opts {
   APP_OPT_END
 // clang-format on
 
+// clang-format off
+#define APP_OPT_AUDIO(p, v)                                                                        \
+  {.name = "--audio-source", .kind = APP_FN, .dst = (p), .meta = "S", .def = "te",                 \
+   .fn = app_opt_audio_source,                                                                     \
+   .help = "what the audio vario follows: te (total energy), netto, or ml (the microlift vario "   \
+           "alone); key A changes it in flight"},                                              \
+  {.name = "--volume", .kind = APP_INT, .dst = (v), .meta = "N", .lo = 0, .hi = 5, .def = "5",    \
+   .help = "the audio vario's volume, 0 (silent) to 5, 6 dB a step"}
+// clang-format on
+
 /* --stick stay|spring into the tui_stick_mode at o->dst (an APP_FN row). */
 int app_opt_stick(const char *cmd, const app_opt *o, const char *text);
 
@@ -47,6 +57,36 @@ int app_flight_args(const app_cmd_spec *spec, int argc, char **argv, app_flight_
 int app_flight_setup(const char *cmd, const app_flight_opts *o, tui_flight *f, tui_recorder *rec);
 /* Commit the CSV and print a one-line summary of the flight to out; 0 or 1. */
 int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *out);
+
+/* The audio vario of fly and replay (app_audio.c): the flight's tone to a WAV file per
+ * flight (replay --audio OUT.wav: OUT.wav, OUT-2.wav after a restart, ...) and/or to the
+ * live player (fly --audio on|auto; no sound server: a note, and the flight flies on). */
+typedef struct app_audio {
+  const char *cmd;
+  const char *wav;   /* replay --audio OUT.wav, or NULL */
+  int live;          /* fly --audio: 0 off, 1 on, 2 auto */
+  mla_source source; /* --audio-source */
+  int volume;        /* --volume */
+  tui_tone tone;
+  mla_player *player; /* the live tone, or NULL */
+  mla_wav w;
+  int open, failed; /* a WAV file is being written; a write failed (message in err) */
+  ml_error err;
+  long files;
+  char last[1024]; /* the last WAV file committed */
+} app_audio;
+
+void app_audio_init(app_audio *au, const char *cmd);
+/* Before the flight begins: check the WAV's name, connect the player, attach the tone as an
+ * observer of f (f->audio set when there is a tone); 0 or the exit status. */
+int app_audio_setup(app_audio *au, tui_flight *f);
+/* Commit the last WAV, stop the player; 0, or the exit status after a message. */
+int app_audio_close(app_audio *au);
+/* APP_FN parsers: --audio on|off|auto into an int (0, 1, 2); --audio-source te|netto|ml into
+ * an mla_source; a WAV file's name (ending in .wav) into a const char *. */
+int app_opt_audio_live(const char *cmd, const app_opt *o, const char *text);
+int app_opt_audio_source(const char *cmd, const app_opt *o, const char *text);
+int app_opt_wav(const char *cmd, const app_opt *o, const char *text);
 
 /* The best result of each lesson between sessions (lesson_store.c). */
 enum { APP_LESSON_MAX = 64 };

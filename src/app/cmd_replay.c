@@ -20,6 +20,8 @@ int cmd_replay(int argc, char **argv) {
   app_flight_opts o = {.duration = NAN};
   app_frames fr;
   app_frames_init(&fr, cmd);
+  app_audio au;
+  app_audio_init(&au, cmd);
   // clang-format off
   const app_opt opts[] = {
       {.name = "--keys", .kind = APP_STR, .dst = &o.keys, .meta = "FILE",
@@ -32,6 +34,10 @@ int cmd_replay(int argc, char **argv) {
        .help = "write the final screen, as the terminal flight draws it, as text"},
       {.name = "--screen-size", .kind = APP_FN, .dst = &o, .meta = "WxH",
        .help = "size of that screen, in characters", .def = "80x24", .fn = opt_screen_size},
+      {.name = "--audio", .kind = APP_FN, .dst = &au.wav, .meta = "OUT.wav",
+       .help = "write the audio vario's tone of the flight (the samples fly --audio plays, "
+               "mono 16-bit at 48 kHz; after a restart OUT-2.wav, ...)", .fn = app_opt_wav},
+      APP_OPT_AUDIO(&au.source, &au.volume),
       APP_FLIGHT_OPTS(&o, &fr.opt)};
   // clang-format on
   const app_cmd_spec spec = {
@@ -76,11 +82,14 @@ int cmd_replay(int argc, char **argv) {
     goto done;
   }
   if ((rc = app_flight_setup(cmd, &o, f, rec))) goto done;
+  if ((rc = app_audio_setup(&au, f))) goto done;
   /* --frames DIR, --video OUT.mp4: frames of the whole flight, whatever R does to the CSV */
   fr.always = 1;
   if (fr.opt.dir || fr.opt.video) tui_flight_observe(f, app_frames_observer(&fr));
   rc = tui_replay(f, &ks);
   int frc = app_frames_close(&fr);
+  if (!rc) rc = frc;
+  frc = app_audio_close(&au);
   if (!rc) rc = frc;
   int rrc = app_flight_report(cmd, f, rec, stderr);
   if (!rc) rc = rrc;
@@ -93,6 +102,7 @@ int cmd_replay(int argc, char **argv) {
     if (app_outfile_commit(&out, &err)) rc = app_report(cmd, ML_ERUNTIME, &err);
   }
 done:
+  app_audio_close(&au);
   if (rec) tui_recorder_close(rec);
   if (f && f->model) tui_flight_close(f);
   free(f);

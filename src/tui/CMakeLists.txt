@@ -7,6 +7,6 @@ pkg_check_modules(NCURSES REQUIRED IMPORTED_TARGET ncursesw)
 pkg_check_modules(CHAFA REQUIRED IMPORTED_TARGET chafa)
 add_library(mltui STATIC
   keymap.c stick.c keyscript.c flight.c coach.c record.c screen.c draw.c curses.c loop.c
-  modes_help.c hud.c view.c)
+  modes_help.c hud.c view.c tone.c)
 target_include_directories(mltui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mltui PUBLIC mlsim mlrender PRIVATE PkgConfig::NCURSES PkgConfig::CHAFA)
+target_link_libraries(mltui PUBLIC mlsim mlrender mlaudio PRIVATE PkgConfig::NCURSES PkgConfig::CHAFA)

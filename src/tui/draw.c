@@ -850,6 +850,9 @@ static void draw_status(const tui_view *v, tui_screen *sc, tui_rect r) {
   int n = snprintf(buf, sizeof buf, " microlift  %s  t %6.*f / %.0f s  %s", f->model->name,
                    f->paused ? 3 : 1, f->s.t, f->model->duration_s, scale);
   if (f->paused) n += snprintf(buf + n, sizeof buf - (size_t)n, "  PAUSED");
+  if (f->audio) /* the audio vario: what it follows, or off */
+    n += snprintf(buf + n, sizeof buf - (size_t)n, "  audio %s",
+                  f->audio_muted ? "off" : mla_source_name(f->audio_source));
   /* the apparent-mass model in use, where the line has room for it */
   const char *amm = ml_apparent_mass_model_name(f->model->ac.apparent_mass_model);
   int room = r.w - n - 16 - (f->recording ? 7 : 0);
@@ -1060,14 +1063,13 @@ static void draw_help(const tui_flight *f, tui_screen *sc) {
   /* the notes below the keys, after a blank line where that still leaves a blank line
    * between them and the glider's modes (row 18) */
   int ly = y + 1 + (row + 1) / 2;
-  if (ly + 4 < y + 17) ly++;
+  if (ly + 3 < y + 17) ly++;
   static const char *const notes[] = {
-      "Stick: a press moves it a step (elevator 0.5, aileron 2, rudder 2.5 deg);",
-      "it stays there (--stick spring recentres). Mouse: drag in CONTROLS.",
-      "Fly slowly, cross the bands square on; where the gradient runs along the",
-      "span, slip towards beta*. Arrows: the symbols of the panels.",
+      "Stick: a press moves it a step (elevator 0.5, aileron 2, rudder 2.5 deg),",
+      "it stays (--stick spring recentres); mouse: drag in CONTROLS. Fly slowly,",
+      "cross square on; on a spanwise gradient slip to beta*. Arrows: symbols.",
   };
-  for (int i = 0; i < 4 && ly + i < y + h - 1; i++)
+  for (int i = 0; i < 3 && ly + i < y + h - 1; i++)
     tui_screen_text(sc, x + 2, ly + i, w - 4, TUI_R_UNIT, notes[i]);
   tui_modes_help_draw(sc, &modes, x + 2, y + 18);
 }

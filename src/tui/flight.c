@@ -548,6 +548,9 @@ int tui_flight_act(tui_flight *f, tui_action a) {
   case TUI_ACT_HELP:
     f->help = 1;
     return TUI_HANDLED | TUI_REDRAW;
+  case TUI_ACT_AUDIO:
+  case TUI_ACT_AUDIO_SOURCE:
+    return tui_tone_act(f, a);
   case TUI_ACT_SELECT:
   case TUI_ACT_BACK:
   case TUI_ACT_NONE:

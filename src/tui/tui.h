@@ -30,6 +30,7 @@
 
 #include "lesson.h"
 #include "microlift.h"
+#include "mlaudio.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -56,12 +57,14 @@ typedef enum tui_action {
   TUI_ACT_RECORD,     /* recording on / off (observers read tui_flight.recording) */
   TUI_ACT_ZOOM_IN,    /* map scale: fewer metres per character */
   TUI_ACT_ZOOM_OUT,
-  TUI_ACT_GHOST,       /* show / hide the ghost */
-  TUI_ACT_VIEW,        /* out-the-window view: off, panel, full screen */
-  TUI_ACT_VIEW_CAMERA, /* view camera: cockpit, chase */
-  TUI_ACT_HELP,        /* help overlay on / off */
-  TUI_ACT_SELECT,      /* Enter: in the chooser, fly the selected scenario */
-  TUI_ACT_BACK,        /* Esc: close the overlay or chooser */
+  TUI_ACT_GHOST,        /* show / hide the ghost */
+  TUI_ACT_VIEW,         /* out-the-window view: off, panel, full screen */
+  TUI_ACT_VIEW_CAMERA,  /* view camera: cockpit, chase */
+  TUI_ACT_HELP,         /* help overlay on / off */
+  TUI_ACT_AUDIO,        /* the audio vario: sound on / off */
+  TUI_ACT_AUDIO_SOURCE, /* the audio vario follows: total energy, netto, microlift */
+  TUI_ACT_SELECT,       /* Enter: in the chooser, fly the selected scenario */
+  TUI_ACT_BACK,         /* Esc: close the overlay or chooser */
   TUI_ACT_QUIT,
   TUI_ACT_COUNT
 } tui_action;
@@ -284,6 +287,10 @@ struct tui_flight {
   double lesson_value; /* the measure so far (NAN before the window opens) */
   double lm_ml0, lm_ht0, lm_wsum, lm_csum;
   int lm_open;
+  /* the audio vario (tui_tone observers read these): audio is set when a tone is attached
+   * (fly --audio, replay --audio, a video with sound) */
+  int audio, audio_muted;
+  mla_source audio_source;
 };
 
 /* Make a flight of a scenario (built-in name or path) with --set overrides. */
@@ -351,6 +358,36 @@ typedef struct tui_coach {
 void tui_coach_of(const tui_flight *f, tui_coach *c);
 /* Advice in plain words from the cues: up to n sentences into out[n][len]; returns how many. */
 int tui_coach_advice(const tui_flight *f, const tui_coach *c, char out[][96], int n);
+
+/* ------------------------------------------------------------------ the audio vario */
+
+/* An observer of the flight's vario readings: it sets the tone's reading after each step
+ * (total energy, netto, the microlift vario P_microlift / (m g)) and hands the samples up to
+ * that step's time to sink (a live player, a WAV file); f->audio_muted and f->audio_source
+ * (keys a, A) act on the tone. The samples of a flight are those of its readings over
+ * simulated time only: the live tone and a file of the same flight hold the same samples. */
+typedef struct tui_tone {
+  mla_synth synth;
+  /* 0, or an exit status that stops the run (after on_start or on_step); NULL: no output */
+  int (*sink)(void *ctx, const tui_flight *f, const int16_t *x, size_t n);
+  void *ctx;
+  int16_t buf[4096];
+} tui_tone;
+
+void tui_tone_init(tui_tone *t, const mla_params *p,
+                   int (*sink)(void *ctx, const tui_flight *f, const int16_t *x, size_t n),
+                   void *ctx);
+/* The readings of the flight's present state. */
+mla_reading tui_tone_reading(const tui_flight *f);
+/* A flight begins: the tone restarts at its time. */
+void tui_tone_start(tui_tone *t, const tui_flight *f);
+/* After a step: the samples up to f's time go to the sink when out is set, else are
+ * dropped (a recording paused); returns the sink's status. */
+int tui_tone_step(tui_tone *t, const tui_flight *f, int out);
+/* The observer calling those (every sample to the sink). */
+tui_observer tui_tone_observer(tui_tone *t);
+/* Keys a (sound on/off) and A (the next source), from tui_flight_act. */
+int tui_tone_act(tui_flight *f, tui_action a);
 
 /* ------------------------------------------------------------------ CSV recorder */
 

@@ -17,3 +17,8 @@ if(TARGET mlrender)
   ml_layer_test(render_gl_private mlrender render_gl.h unreachable)
   ml_layer_test(render_gl_table_private mlrender gl_table.h unreachable)
 endif()
+if(TARGET mlaudio)
+  ml_layer_test(audio_public mlaudio mlaudio.h ok)
+  # the simulation library knows nothing of the audio vario
+  ml_layer_test(sim_has_no_audio mlsim mlaudio.h unreachable)
+endif()

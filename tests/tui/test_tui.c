@@ -403,6 +403,13 @@ static const char k_key_scenario[] = "gust-practice";
 /* What each key should do, through the key script and the one input path. "%s" is the key
  * under test; the reference flight flies the same script without it (key replaced by
  * nothing), and the check compares the two. */
+/* Without a tone attached (these flights have none) the audio keys say so and leave the
+ * flight as it was; test_audio_keys below presses them with a tone. */
+static int ck_audio(const tui_flight *f, const tui_flight *r) {
+  return strstr(f->message, "no audio vario") && ml_state_hash(&f->s) == ml_state_hash(&r->s) &&
+         !f->audio_muted && f->audio_source == MLA_SRC_TE;
+}
+
 static const key_case k_cases[] = {
     {TUI_ACT_PULL, "1.0 %s\n1.2 Space\n", NULL, ck_pull},
     {TUI_ACT_PUSH, "1.0 %s\n1.2 Space\n", NULL, ck_push},
@@ -429,6 +436,8 @@ static const key_case k_cases[] = {
     {TUI_ACT_SELECT, "1.0 o\n1.0 Down\n1.0 %s\n", NULL, ck_select},
     {TUI_ACT_BACK, "0.5 h\n0.5 %s\n1.0 o\n1.0 %s\n", NULL, ck_back},
     {TUI_ACT_QUIT, "1.0 %s\n1.5 Down\n", NULL, ck_quit},
+    {TUI_ACT_AUDIO, "1.0 %s\n", NULL, ck_audio},
+    {TUI_ACT_AUDIO_SOURCE, "1.0 %s\n", NULL, ck_audio},
 };
 
 static void without_key(char *out, size_t n, const char *script) {
@@ -958,4 +967,22 @@ TEST(readme_lists_every_key) {
     if (!found) fprintf(stderr, "README keymap table lacks %s\n", want);
     ENSURE(found);
   }
+}
+
+/* With a tone attached, a mutes and unmutes, A steps through the sources te, netto, ml and
+ * back, each saying so; neither changes the flight (the same state bits as without them). */
+TEST(audio_keys_mute_and_pick_source) {
+  tui_flight *f = open_flight("gust-practice", 2.0), *r = open_flight("gust-practice", 2.0);
+  ENSURE(f && r);
+  f->audio = 1;
+  ENSURE(replay_text(f, "0.5 a\n0.6 A\n0.7 A\n") == 0);
+  ENSURE(f->audio_muted && f->audio_source == MLA_SRC_MICROLIFT);
+  ENSURE(strstr(f->message, "audio off: microlift vario"));
+  ENSURE(replay_text(r, "") == 0);
+  ENSURE(ml_state_hash(&f->s) == ml_state_hash(&r->s));
+  tui_flight_act(f, TUI_ACT_AUDIO);
+  tui_flight_act(f, TUI_ACT_AUDIO_SOURCE);
+  ENSURE(!f->audio_muted && f->audio_source == MLA_SRC_TE && strstr(f->message, "audio on"));
+  close_flight(f);
+  close_flight(r);
 }

@@ -1,0 +1,15 @@
+# The audio variometer: the synthesizer measured from its samples (GSL's FFT, zero
+# crossings), WAV files; replay's WAV and the video's audio track (audio.sh); the live tone
+# from a PulseAudio server started for the test (live.sh).
+if(ML_WITH_RENDER)
+  ml_add_test_binary(test_audio SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_audio.c
+                     LIBS mlaudio PkgConfig::GSL)
+endif()
+if(ML_WITH_TUI)
+  foreach(case wav_twice wav_keys wav_bad)
+    add_test(NAME audio.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/audio.sh
+             $<TARGET_FILE:microlift> ${case})
+    set_tests_properties(audio.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         TIMEOUT 300)
+  endforeach()
+endif()
