@@ -10,8 +10,9 @@
 #include "bench_clock.h"
 #include "microlift.h"
 
-/* Run for sim_s simulated seconds, restarting the flight on ground contact; returns wall s. */
-static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out) {
+/* Run for sim_s simulated seconds, restarting the flight on ground contact; returns wall s
+ * (and the thread's CPU seconds in *cpu). */
+static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out, double *cpu) {
   ml_state s0, s;
   ml_error err;
   if (ml_state_init(m, &s0, &err) != ML_OK) {
@@ -21,7 +22,7 @@ static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out) {
   s = s0;
   long n = (long)(sim_s / m->step_s), every = (long)(0.05 / m->step_s + 0.5);
   ml_derived d;
-  double t0 = now_s();
+  double t0 = now_s(), c0 = thread_cpu_s();
   for (long k = 1; k <= n; k++) {
     if (ml_step(m, &s, NULL) != ML_STEP_OK) s = s0;
     if (csv && k % every == 0) {
@@ -30,6 +31,7 @@ static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out) {
     }
   }
   double wall = now_s() - t0;
+  if (cpu) *cpu = thread_cpu_s() - c0;
   *steps_out = n;
   return wall;
 }
@@ -45,15 +47,17 @@ int main(int argc, char **argv) {
     return 2;
   }
   long n;
-  run(&m, 50.0, NULL, &n); /* warm up */
-  double best = 1e30;
+  run(&m, 50.0, NULL, &n, NULL); /* warm up */
+  double best = 1e30, best_cpu = 1e30;
   for (int r = 0; r < 3; r++) {
-    double w = run(&m, sim_s, NULL, &n);
+    double c, w = run(&m, sim_s, NULL, &n, &c);
     if (w < best) best = w;
+    if (c < best_cpu) best_cpu = c;
   }
   printf("scenario %s, %d wind fields, step %.4f s (%.0f Hz), %ld steps per run\n", name, m.n_wind,
          m.step_s, 1.0 / m.step_s, n);
-  printf("steps per second (one core, best of 3): %.3f M\n", (double)n / best / 1e6);
+  printf("steps per second (one core, best of 3): %.3f M (per CPU second: %.3f M)\n",
+         (double)n / best / 1e6, (double)n / best_cpu / 1e6);
   printf("real-time factor at %.0f Hz, no output: %.0f x\n", 1.0 / m.step_s, sim_s / best);
   char path[] = "/tmp/microlift-bench-XXXXXX";
   int fd = mkstemp(path);
@@ -63,7 +67,7 @@ int main(int argc, char **argv) {
     return 1;
   }
   ml_csv_header(f, &m);
-  double wc = run(&m, sim_s, f, &n);
+  double wc = run(&m, sim_s, f, &n, NULL);
   long bytes = ftell(f);
   fclose(f);
   remove(path);
