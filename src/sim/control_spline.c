@@ -55,17 +55,24 @@ ml_status ml_spline_law_init(ml_spline_law *law, int n, double T_s, const double
 }
 
 void ml_spline_law_update(ml_spline_law *law) {
-  for (int c = 0; c < 3; c++) gsl_spline_init(law->spline[c], law->t, law->node[c], (size_t)law->n);
+  for (int c = 0; c < 3; c++) {
+    gsl_spline_init(law->spline[c], law->t, law->node[c], (size_t)law->n);
+    law->zero[c] = 1;
+    for (int k = 0; k < law->n; k++)
+      if (law->node[c][k] != 0.0 || signbit(law->node[c][k])) law->zero[c] = 0;
+  }
 }
 
 ml_controls ml_spline_law_at(const void *p, double t) {
   const ml_spline_law *law = p;
   double u[3];
   /* stage times may pass T by a rounding error; beyond the end nodes the law is held */
-  double tc = fmin(fmax(t, law->t[0]), law->t[law->n - 1]);
+  const double t0 = law->t[0], t1 = law->t[law->n - 1];
+  double tc = t > t0 ? (t < t1 ? t : t1) : t0; /* fmin(fmax(t, t0), t1), NaN too */
   for (int c = 0; c < 3; c++) {
-    double v = gsl_spline_eval(law->spline[c], tc, NULL);
-    u[c] = fmax(-law->limit[c], fmin(law->limit[c], v));
+    /* GSL's spline through +0 nodes is +0 everywhere: y_lo = +0 plus products of zeros */
+    double v = law->zero[c] ? 0.0 : gsl_spline_eval(law->spline[c], tc, NULL);
+    u[c] = mli_clamp(v, -law->limit[c], law->limit[c]);
   }
   return (ml_controls){u[0], u[1], u[2]};
 }

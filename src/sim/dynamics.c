@@ -71,7 +71,7 @@ typedef struct mli_eval {
   double MTv[3], vdot[3], omdot[3], Jom[3];
 } mli_eval;
 
-/* Stage 1: (quat, r, v; winds) => L, wind, v_r, V, alpha, beta, rho, qbar. */
+/* Stage 1: (quat, r, v; winds) => L, wind, v_r, V, h, alpha, beta. */
 static void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds, mli_eval *e) {
   /* L from the quaternion, divided by |q|^2 so a stage's unnormalised q is fine */
   mlu_quat_to_dcm(x->quat, e->L);
@@ -91,10 +91,14 @@ static void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds, mli
   mlu_mat_t_vec(e->L, x->v, e->v_earth);
   e->V = mlu_norm(e->v_r);
   e->h = -x->r[2];
+  e->alpha = atan2(e->v_r[2], e->v_r[0]);
+  e->beta = e->V > 0.0 ? asin(mli_clamp(e->v_r[1] / e->V, -1.0, 1.0)) : 0.0;
+}
+
+/* Stage 1b: (h, V) => rho, qbar. */
+static void stage_air(const ml_model *m, mli_eval *e) {
   e->rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(e->h);
   e->qbar = 0.5 * e->rho * e->V * e->V;
-  e->alpha = atan2(e->v_r[2], e->v_r[0]);
-  e->beta = e->V > 0.0 ? asin(fmax(-1.0, fmin(1.0, e->v_r[1] / e->V))) : 0.0;
 }
 
 /* Stage 2: (alpha, beta, omega, V, qbar; ctl) => coef, outside, F_A, Q: the whole-envelope
@@ -324,6 +328,7 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   ctl = ml_controls_clip(&m->ac, ctl);
   mli_eval e;
   stage_kinematics(m, x, winds, &e);
+  stage_air(m, &e);
   stage_aerodynamics(m, x, ctl, &e);
   stage_apparent_mass(m, x, &e);
   stage_accelerations(m, x, &e);
@@ -348,6 +353,18 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   }
   if (d) fill_derived(m, x, ctl, psi_ref, &e, P, d);
   return e.outside;
+}
+
+void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a) {
+  mli_eval e;
+  stage_kinematics(m, &s->x, 1, &e);
+  a->V = e.V;
+  a->alpha = e.alpha;
+  a->beta = e.beta;
+  double psi;
+  mlu_dcm_to_euler(e.L, &a->phi, &a->theta, &psi);
+  a->psi = mlu_unwrap(psi, s->psi_cont);
+  a->h = e.h;
 }
 
 void ml_derivatives(const ml_model *m, const ml_state *s, ml_controls ctl, ml_xvec *dx,

@@ -10,6 +10,19 @@
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d);
 
+/* fmax(lo, fmin(hi, v)) to the bit for lo < hi (NaN gives hi, as there), without the two
+ * calls into libm: a tie returns a value equal to the bound, which is the bound's value. */
+static inline double mli_clamp(double v, double lo, double hi) {
+  return v > lo ? (v < hi ? v : hi) : (v != v ? hi : lo);
+}
+
+/* The flight angles of s as ml_derive reports them, to the bit, without the other readouts
+ * (for the optimizer's path samples and final values). */
+typedef struct mli_angles {
+  double V, alpha, beta, phi, theta, psi, h; /* m/s, rad (psi continuous), m */
+} mli_angles;
+void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a);
+
 /* The optimizer's local search on any function (optimize.c), for tests and other problems:
  * maximize out[0] over -1 <= x[i] <= 1 subject to out[1 .. n_eq] = 0 and
  * out[1 + n_eq .. n_eq + n_ineq] <= 0, where fn(ctx, thread, x, out) fills out and returns 0

@@ -101,7 +101,7 @@ static void set_law(const problem *P, ml_spline_law *law, const double *x) {
 }
 
 /* The goal's quantities (ML_GOAL_* order) of a state: m/s, deg, deg/s; psi continuous. */
-static void final_values(const ml_state *s, const ml_derived *d, double fin[ML_GOAL_N]) {
+static void final_values(const ml_state *s, const mli_angles *d, double fin[ML_GOAL_N]) {
   fin[ML_GOAL_V] = d->V;
   fin[ML_GOAL_BETA] = d->beta * k_r2d;
   fin[ML_GOAL_PHI] = d->phi * k_r2d;
@@ -121,7 +121,7 @@ static int fly_values(const problem *P, ml_spline_law *law, const double *x, dou
   s.ctl = ml_spline_law_at(law, s.t);
   double *ineq = out + 1 + P->n_eq;
   for (int i = 0; i < P->n_ineq; i++) ineq[i] = -INFINITY;
-  ml_derived d;
+  mli_angles d; /* what the samples need of ml_derive's readouts, the same bits */
   int bad = 0;
   for (long k = 0; k <= P->n_steps; k++) {
     /* a flight that ends on the ground (or diverges) ends early, as `sim` ends it: it
@@ -131,7 +131,7 @@ static int fly_values(const problem *P, ml_spline_law *law, const double *x, dou
       break;
     }
     if (k % P->sample_every != 0 && k != P->n_steps) continue;
-    ml_derive(m, &s, &d);
+    mli_flight_angles(m, &s, &d);
     int w = (int)floor(s.t / P->o->window_s);
     if (w >= P->n_win) w = P->n_win - 1;
     if (w < 0) w = 0;
@@ -747,7 +747,9 @@ static ml_status fly_result(const problem *P, const candidate *best, int failed,
   res->gain_m = d.h - d0.h;
   res->ht_gain_m = d.ht - d0.ht;
   double fin[ML_GOAL_N];
-  final_values(&s, &d, fin);
+  mli_angles a;
+  mli_flight_angles(m, &s, &a);
+  final_values(&s, &a, fin);
   res->max_residual = 0;
   for (int k = 0; k < ML_GOAL_N; k++) {
     res->residual[k] = m->goal.has[k] ? fin[k] - m->goal.value[k] : 0.0;

@@ -49,11 +49,13 @@ static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *sr
   memcpy(k1, &dx, sizeof k1);
   axpy(y, y0, 0.5 * h, k1);
   memcpy(&xs, y, sizeof xs);
-  outside |= mli_deriv(m, &xs, controls_at(s, src, t + 0.5 * h), 1, 0.0, &dx, NULL);
+  /* the two midpoint stages share one evaluation of the law (a law is a function of t) */
+  const ml_controls c_mid = controls_at(s, src, t + 0.5 * h);
+  outside |= mli_deriv(m, &xs, c_mid, 1, 0.0, &dx, NULL);
   memcpy(k2, &dx, sizeof k2);
   axpy(y, y0, 0.5 * h, k2);
   memcpy(&xs, y, sizeof xs);
-  outside |= mli_deriv(m, &xs, controls_at(s, src, t + 0.5 * h), 1, 0.0, &dx, NULL);
+  outside |= mli_deriv(m, &xs, c_mid, 1, 0.0, &dx, NULL);
   memcpy(k3, &dx, sizeof k3);
   axpy(y, y0, h, k3);
   memcpy(&xs, y, sizeof xs);

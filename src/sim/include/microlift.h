@@ -725,6 +725,7 @@ typedef struct ml_spline_law {
   double node[3][ML_LAW_MAX_NODES]; /* de, da, dr at the nodes, deg */
   double limit[3];                  /* |de|, |da|, |dr| clip, deg */
   void *spline[3];                  /* GSL gsl_spline per control, owned */
+  int zero[3];                      /* the control's nodes are all +0 (set by update) */
 } ml_spline_law;
 
 /* Allocate a law of n nodes over [0, T] (t_k = k T / (n - 1)) with all node values 0. */
