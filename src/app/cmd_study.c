@@ -68,10 +68,27 @@ static int study_merge_cmd(int argc, char **argv) {
   return rc;
 }
 
+/* --list: the shard's points, as `microlift COMMAND ...` lines */
+static int list_points(const study_def *d, const study_run_opts *o) {
+  printf("%s: %s\n%ld points (definition hash %016llx)\n", d->name, d->description, d->n_points,
+         (unsigned long long)d->hash);
+  for (long p = 0; p < d->n_points; p++) {
+    if (p % o->shard_n != o->shard_k - 1) continue;
+    char key[512], **argv;
+    study_point_key(d, p, key, sizeof key);
+    if (study_point_argv(d, p, &argv)) return 1;
+    printf("%ld %s: microlift", p, key);
+    for (int i = 0; argv[i]; i++) printf(" %s", argv[i]);
+    printf("\n");
+    study_argv_free(argv);
+  }
+  return 0;
+}
+
 int cmd_study(int argc, char **argv) {
   if (argc >= 2 && strcmp(argv[1], "merge") == 0) return study_merge_cmd(argc, argv);
   const char *outdir = NULL, *shard = "1/1";
-  int jobs = 0, restart = 0, quiet = 0;
+  int jobs = 0, restart = 0, quiet = 0, list = 0;
   // clang-format off
   const app_opt opts[] = {
       {.name = "--out", .kind = APP_STR, .dst = &outdir, .meta = "DIR",
@@ -84,6 +101,8 @@ int cmd_study(int argc, char **argv) {
       {.name = "--shard", .kind = APP_STR, .dst = &shard, .meta = "K/N",
        .help = "run only the points p with p mod N = K - 1; slurm: K and N of the job array's "
                "task (SLURM_ARRAY_TASK_ID, _MIN, _COUNT)", .def = "1/1"},
+      {.name = "--list", .kind = APP_FLAG, .dst = &list, .flag = 1,
+       .help = "print the points (of the shard) and their command lines; run nothing"},
       {.name = "--quiet", .kind = APP_FLAG, .dst = &quiet, .flag = 1,
        .help = "no progress, no table on standard output"},
       APP_OPT_END,
@@ -117,7 +136,7 @@ int cmd_study(int argc, char **argv) {
   char dir[1024];
   snprintf(dir, sizeof dir, outdir ? "%s" : "study-%s", outdir ? outdir : d.name);
   o.dir = dir;
-  rc = study_run(&d, &o);
+  rc = list ? list_points(&d, &o) : study_run(&d, &o);
   study_def_free(&d);
   return app_args_end(&args, rc);
 }
