@@ -11,7 +11,7 @@
  *   columns = M33                 ; the axis of its columns (default: the last)
  *   [axis NAME]                   ; one per axis, in order (the last varies fastest)
  *   param = scenario | --OPTION | SEC.KEY
- *   values = a, b, c | start:stop:step
+ *   values = a, b, start:stop:step, ... (a list; a range expands to its values)
  *   VALUE = SEC.KEY=V ...         ; optional: the overrides VALUE stands for
  *   [claims]
  *   WORDS = TEXT                  ; printed beside the rows whose values include all WORDS
@@ -180,34 +180,41 @@ static int push_value(study_axis *a, const char *s, size_t n, int *cap) {
   return 0;
 }
 
-/* "a, b, c" or "start:stop:step" (parsed as the commands parse their ranges) */
-static int axis_values(parse_ctx *c, study_axis *a, const char *text) {
-  int cap = 0;
-  if (strchr(text, ':')) {
-    char opt[96];
-    snprintf(opt, sizeof opt, "%s:%d: [axis %s] values", c->d->source, a->line, a->name);
-    app_values v;
-    if (app_parse_values("study", opt, text, -1e300, 1e300, &v)) return 2;
-    for (int i = 0; i < v.n; i++) {
-      char buf[32];
-      snprintf(buf, sizeof buf, "%.10g", v.v[i]);
-      if (push_value(a, buf, strlen(buf), &cap)) return app_values_free(&v), 1;
-    }
-    app_values_free(&v);
-    return 0;
+/* one item of a values list: a range start:stop:step (parsed as the commands parse their
+ * ranges) expands to its values */
+static int axis_range(parse_ctx *c, study_axis *a, const char *item, int *cap) {
+  char opt[96];
+  snprintf(opt, sizeof opt, "%s:%d: [axis %s] values", c->d->source, a->line, a->name);
+  app_values v;
+  if (app_parse_values("study", opt, item, -1e300, 1e300, &v)) return 2;
+  for (int i = 0; i < v.n; i++) {
+    char buf[32];
+    snprintf(buf, sizeof buf, "%.10g", v.v[i]);
+    if (push_value(a, buf, strlen(buf), cap)) return app_values_free(&v), 1;
   }
+  app_values_free(&v);
+  return 0;
+}
+
+/* "a, b, start:stop:step, c" */
+static int axis_values(parse_ctx *c, study_axis *a, const char *text) {
+  int cap = 0, rc;
   for (const char *s = text;;) {
     const char *comma = strchr(s, ',');
     size_t n = comma ? (size_t)(comma - s) : strlen(s);
-    if (push_value(a, s, n, &cap)) return 1;
-    if (!a->value[a->n - 1][0]) {
-      def_error(c, a->line, "[axis %s] values: an empty value in '%s'", a->name, text);
-      return 2;
-    }
-    if (!comma) break;
+    char *item = trimmed_dup(s, n);
+    if (!item) return 1;
+    if (!item[0])
+      rc = (def_error(c, a->line, "[axis %s] values: an empty value in '%s'", a->name, text), 2);
+    else if (strchr(item, ':'))
+      rc = axis_range(c, a, item, &cap);
+    else
+      rc = push_value(a, item, strlen(item), &cap) ? 1 : 0;
+    free(item);
+    if (rc) return rc;
+    if (!comma) return 0;
     s = comma + 1;
   }
-  return 0;
 }
 
 static int find_axis(const study_def *d, const char *name, size_t n) {
