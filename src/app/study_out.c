@@ -124,7 +124,7 @@ static void print_pivot(const study_def *d, char *const *rows, FILE *f) {
           d->main_fig, head, ca->name);
   fprintf(f, "%-28s", head);
   for (int k = 0; k < ca->n; k++) fprintf(f, " %12s", ca->value[k]);
-  fprintf(f, "%s\n", d->n_claims ? "   claimed" : "");
+  fprintf(f, "%s\n", d->n_claims ? "   claims and notes" : "");
   for (long r = 0; r < table_rows(d); r++) {
     char label[256], claims[512];
     row_label(d, table_point(d, r, 0), label, sizeof label);
@@ -212,6 +212,8 @@ int study_write_plot(const study_def *d, const char *dir, char *const *rows) {
   if (!xs || !curves || !panels || !labels || !titles)
     return free(xs), free(curves), free(panels), free(labels), free(titles), 1;
   double *ys = xs + n_rows * nx;
+  const char *xlabel = strstr(d->axes[d->col_axis].param, "M33") ? "M#d33#u/m (as flown)"
+                                                                 : d->axes[d->col_axis].name;
   for (long r = 0; r < n_rows; r++) {
     int pan = (int)(r / per_panel), c = (int)(r % per_panel);
     char label[256];
@@ -230,7 +232,7 @@ int study_write_plot(const study_def *d, const char *dir, char *const *rows) {
       snprintf(titles[pan], sizeof titles[pan], "%s = %s", split ? d->axes[a0].name : d->name,
                split ? d->axes[a0].value[study_point_value(d, table_point(d, r, 0), a0)] : "");
       panels[pan] = (mlp_panel){.title = titles[pan],
-                                .xlabel = d->axes[d->col_axis].name,
+                                .xlabel = xlabel,
                                 .ylabel = d->main_fig,
                                 .curves = curves + r,
                                 .n_curves = (int)per_panel,

@@ -706,6 +706,24 @@ static void search(problem *S, const ml_opt_options *o, const ml_opt_result *war
   }
 }
 
+/* A search that ran out of evaluations (NLopt's MAXEVAL) at a feasible point has stalled, not
+ * failed: near the optimum SLSQP's quasi-Newton matrix, built from finite-difference
+ * gradients of path maxima that switch between samples, can leave it creeping along an
+ * active path constraint (paper Case 2, translational, M33 = m/2: the continuation from the
+ * M = 0 optimum met the conditions to 2e-6 and stopped at 400 evaluations). Search afresh
+ * from that point (a new matrix), at most twice, while it does better. A search that stopped
+ * at its tolerances, or an infeasible one, is left as it is. */
+static void resume_stalled(problem *P, candidate *best, candidate *trial, int max_evals,
+                           double t0) {
+  for (int k = 0; k < 2 && best->code == NLOPT_MAXEVAL_REACHED && feasible(P, best); k++) {
+    *trial = *best;
+    local_search(P, trial, max_evals);
+    say(P, "resumed", trial, t0);
+    if (!better(P, trial, best)) break;
+    *best = *trial;
+  }
+}
+
 /* Carry the optimum of the coarse search over to the scenario's step (problem P). */
 static void refine(problem *P, candidate *best, int max_evals, double t0) {
   int code = best->code;
@@ -808,7 +826,9 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
   candidate *best = calloc(1, sizeof *best), *trial = calloc(1, sizeof *trial);
   if (seeds && best && trial) {
     search(S, o, warm, seeds, best, trial, t0);
+    resume_stalled(S, best, trial, o->max_evals, t0);
     if (mc) refine(&P, best, o->max_evals, t0);
+    if (mc) resume_stalled(&P, best, trial, o->max_evals, t0);
     st = fly_result(&P, best, P.failed || (mc && Pc.failed), res, err);
     res->evaluations = P.flights + (mc ? Pc.flights : 0);
   }

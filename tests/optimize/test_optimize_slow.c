@@ -48,3 +48,40 @@ TEST(paper_case2) { check_gust_case("paper-case2", 4.0, NAN); }
 /* Case 3: the local search from the trimmed glide stays outside the band (y < 0); the
  * seeded search must sidestep into it and gain altitude there. */
 TEST(paper_case3) { check_gust_case("paper-case3", 2.0, 10.0); }
+
+/* Case 2 in the translational model with M33 = m/2, continued from the M = 0 optimum as
+ * `optimize` continues it: that single search met the conditions to 2e-6 and ran out of its
+ * 400 evaluations creeping along an active path limit. The optimizer searches afresh from
+ * such a stalled point; a failure means the run again ends "not converged" at its budget
+ * (or it ended on another optimum than the seeded search finds). */
+TEST(case2_translational_continuation_converges) {
+  const char *sets[] = {"aircraft.apparent_mass_model=translational"};
+  ml_model *m0 = opt_load_set("paper-case2", 0.0, sets),
+           *m = opt_load_set("paper-case2", 0.5, sets);
+  ENSURE(m0 && m);
+  if (!m0 || !m) {
+    free(m0);
+    free(m);
+    return;
+  }
+  ml_opt_options o;
+  ml_opt_defaults(&o);
+  ml_opt_result r0, r, seeded;
+  ml_error err;
+  ENSURE(ml_optimize(m0, &o, NULL, &r0, &err) == ML_OK);
+  ENSURE(r0.converged);
+  ENSURE(ml_optimize(m, &o, &r0, &r, &err) == ML_OK);
+  fprintf(stderr, "continued: gain %.4f m, residual %.2e, code %d: %s\n", r.gain_m, r.max_residual,
+          r.nlopt_code, r.message);
+  ENSURE(r.converged);
+  ENSURE(r.max_residual < 1e-4);
+  ENSURE(r.path_excess <= 1e-4);
+  ENSURE(r.nlopt_code != 5); /* NLOPT_MAXEVAL_REACHED */
+  /* the other route to the same optimum: the seeded search without the continuation (it
+   * converges there); the two must agree on the altitude gained to a millimetre */
+  ENSURE(ml_optimize(m, &o, NULL, &seeded, &err) == ML_OK);
+  ENSURE(seeded.converged);
+  ENSURE_NEAR(r.gain_m, seeded.gain_m, 1e-3);
+  free(m0);
+  free(m);
+}
