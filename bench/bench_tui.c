@@ -26,8 +26,8 @@ int main(void) {
     int n = 0;
     double spent = 0, t0 = now_s();
     do {
-      for (int i = 0; i < 7 && !f->ended; i++) tui_flight_step(f);
-      if (f->ended) tui_flight_act(f, TUI_ACT_RESTART);
+      for (int i = 0; i < 7 && !f->ss.ended; i++) tui_flight_step(f);
+      if (f->ss.ended) tui_flight_act(f, TUI_ACT_RESTART);
       double a = now_s();
       tui_draw(f, sc, sizes[k][0], sizes[k][1]);
       spent += now_s() - a;
@@ -40,9 +40,9 @@ int main(void) {
   int n = 0;
   double t0 = now_s(), t1;
   do {
-    for (int i = 0; i < 200 && !f->ended; i++) tui_flight_step(f);
+    for (int i = 0; i < 200 && !f->ss.ended; i++) tui_flight_step(f);
     n += 200;
-    if (f->ended) tui_flight_act(f, TUI_ACT_RESTART);
+    if (f->ss.ended) tui_flight_act(f, TUI_ACT_RESTART);
     t1 = now_s();
   } while (t1 - t0 < 1.0);
   double us = 1e6 * (t1 - t0) / n;

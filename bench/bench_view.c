@@ -35,11 +35,11 @@ int main(void) {
         int n = 0;
         double wall = 0, cpu = 0;
         for (int i = 0; i < 160; i++) {
-          for (int j = 0; j < 7 && !f->ended; j++) {
+          for (int j = 0; j < 7 && !f->ss.ended; j++) {
             tui_flight_step(f);
             tui_otw_follow(o, f);
           }
-          if (f->ended) tui_flight_act(f, TUI_ACT_RESTART);
+          if (f->ss.ended) tui_flight_act(f, TUI_ACT_RESTART);
           double a = now_s(), c = cpu_s();
           if (tui_otw_render(o, f, sizes[k][0], sizes[k][1], 0, 0, &err) != ML_OK) {
             fprintf(stderr, "bench_view: %s\n", err.msg);

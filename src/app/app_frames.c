@@ -33,7 +33,7 @@ static void target_dir(const app_frames *fr, const tui_flight *f, char *out, siz
     return;
   }
   for (int k = 1; k < 100000; k++) {
-    snprintf(out, size, "microlift-%s-%d-frames", f->model->name, k);
+    snprintf(out, size, "microlift-%s-%d-frames", f->ss.model->name, k);
     if (access(out, F_OK) != 0) return;
   }
 }
@@ -70,15 +70,15 @@ static int frames_step(void *ctx, const tui_flight *f) {
       target_video(fr, f, fr->video, sizeof fr->video);
       o.video = fr->video;
     }
-    if (!(fr->rec = mlr_recorder_open(f->model, &o, &fr->err))) {
+    if (!(fr->rec = mlr_recorder_open(f->ss.model, &o, &fr->err))) {
       fr->failed = 1;
       /* replay stops (2: the folder, 1: no OSMesa or ffmpeg); the terminal flight flies on
        * and reports the failure at the end */
       return fr->always ? (fr->err.code == ML_EINPUT ? 2 : 1) : 0;
     }
   }
-  ml_status st = on ? mlr_recorder_step(fr->rec, &f->s, &f->d, &fr->err)
-                    : mlr_recorder_skip(fr->rec, &f->s, &f->d, &fr->err);
+  ml_status st = on ? mlr_recorder_step(fr->rec, &f->ss.s, &f->ss.d, &fr->err)
+                    : mlr_recorder_skip(fr->rec, &f->ss.s, &f->ss.d, &fr->err);
   if (st != ML_OK) {
     mlr_recorder_abort(fr->rec);
     fr->rec = NULL;

@@ -55,19 +55,19 @@ int app_flight_setup(const char *cmd, const app_flight_opts *o, tui_flight *f, t
   const char *scenario = o->scenario ? o->scenario : ML_DEFAULT_SCENARIO;
   ml_status st = tui_flight_open(f, scenario, o->sets, o->n_sets, &err);
   if (st != ML_OK) return app_report(cmd, st, &err);
-  if (o->duration > 0) f->model->duration_s = f->duration_s = o->duration;
+  if (o->duration > 0) f->ss.owned->duration_s = f->duration_s = o->duration;
   f->stick.par.mode = o->stick;
   f->view_output = o->view_output;
   long every_steps;
-  int rc = app_every_steps(cmd, o->every, f->model->step_s, &every_steps);
+  int rc = app_every_steps(cmd, o->every, f->ss.model->step_s, &every_steps);
   if (rc) return rc;
   if (o->ghost && (rc = app_report(cmd, tui_flight_load_ghost(f, o->ghost, &err), &err))) return rc;
-  const char *law_for = f->ghost.law_for;
-  if (o->ghost && law_for[0] && strcmp(law_for, f->model->name) != 0) {
+  const char *law_for = f->ss.ghost.law_for;
+  if (o->ghost && law_for[0] && strcmp(law_for, f->ss.model->name) != 0) {
     fprintf(stderr,
             "microlift %s: warning: %s was optimized for %s, not %s: the ghost flies it "
             "here all the same\n",
-            cmd, o->ghost, law_for, f->model->name);
+            cmd, o->ghost, law_for, f->ss.model->name);
     tui_flight_say(f, "ghost law is for %.30s, not this scenario", law_for);
   }
   tui_recorder_init(rec, o->csv, ".", every_steps);
@@ -76,46 +76,52 @@ int app_flight_setup(const char *cmd, const app_flight_opts *o, tui_flight *f, t
   return 0;
 }
 
+/* Why the flight stopped, in words: the session's end, or what the front end did. */
+static const char *end_words(const tui_flight *f) {
+  if (f->ss.ended != ML_END_NONE) return ml_end_name(f->ss.ended);
+  if (f->stop_why) return f->stop_why;
+  return f->paused ? "paused" : "stopped";
+}
+
 int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *out) {
   int rc = tui_recorder_close(rec);
   if (rc) fprintf(stderr, "microlift %s: %s\n", cmd, rec->err.msg);
-  if (rc && f->s.steps == 0) return rc; /* nothing was flown: no summary of it */
-  const ml_derived *d = &f->d, *d0 = &f->d0;
+  if (rc && f->ss.s.steps == 0) return rc; /* nothing was flown: no summary of it */
+  const ml_derived *d = &f->ss.d, *d0 = &f->ss.d0;
   fprintf(out,
-          "%s: t = %.2f s%s: altitude %.1f -> %.1f m (%+.1f), h_t %+.2f m, "
+          "%s: t = %.2f s (%s): altitude %.1f -> %.1f m (%+.1f), h_t %+.2f m, "
           "h_t from microlift %+.3f m, max |C_Lm| %.4f\n",
-          f->model->name, f->s.t,
-          f->ended == TUI_END_GROUND      ? " (ground contact)"
-          : f->ended == TUI_END_DURATION  ? " (end of scenario)"
-          : f->ended == TUI_END_OVERSPEED ? " (airframe overspeed)"
-          : f->ended == TUI_END_NONFINITE ? " (the integration diverged)"
-                                          : "",
-          d0->h, d->h, d->h - d0->h, d->ht - d0->ht, d->ht_gain[1], fabs(f->max_clm));
+          f->ss.model->name, f->ss.s.t, end_words(f), d0->h, d->h, d->h - d0->h, d->ht - d0->ht,
+          d->ht_gain[1], fabs(f->ss.st.max_clm));
   ml_score sc;
-  ml_flight_score(f->model, d0, d, f->s.t, &sc);
+  ml_session_score(&f->ss, &sc);
   fprintf(out,
           "score %+.2f m of h_t against a still-air glide (%s apparent-mass model): "
           "air %+.2f, microlift %+.3f, flow %+.3f, drag %+.2f m\n",
-          sc.score, ml_apparent_mass_model_name(f->model->ac.apparent_mass_model), sc.air,
+          sc.score, ml_apparent_mass_model_name(f->ss.model->ac.apparent_mass_model), sc.air,
           sc.microlift, sc.flow, sc.drag);
-  if (f->model->ac.apparent_mass_model == ML_AMM_PAPER)
+  if (f->ss.model->ac.apparent_mass_model == ML_AMM_PAPER)
     fprintf(out,
             "model artefact %+.2f m of h_t (the paper model's omega x (M v_r)), not in "
             "the score\n",
             sc.artefact);
   if (sc.outside > 0.05)
     fprintf(out, "warning: %+.2f m of h_t gained outside the aerodynamic data\n", sc.outside);
-  if (f->lesson.present) {
-    const ml_lesson *l = &f->lesson;
-    int pass = tui_lesson_passed(f);
+  if (f->ss.lesson.present) {
+    const ml_lesson *l = &f->ss.lesson;
+    int pass = ml_session_verdict(&f->ss);
     fprintf(out, "lesson %d (%s): %s %+.4g %s, pass %s %g: %s (%.2f s outside the data)\n",
-            l->order, l->title, ml_lesson_measure_words(l->measure), f->lesson_value,
+            l->order, l->title, ml_lesson_measure_words(l->measure), f->ss.lr.value,
             ml_lesson_measure_unit(l->measure), l->at_least ? ">=" : "<=", l->threshold,
-            pass == 1 ? "passed" : "not passed", f->outside_s);
+            pass == 1 ? "passed" : "not passed", f->ss.st.outside_s);
   }
-  fprintf(out, "state hash %016" PRIx64 " after %" PRId64 " steps\n", ml_state_hash(&f->s),
-          f->s.steps);
+  fprintf(out, "state hash %016" PRIx64 " after %" PRId64 " steps\n", ml_state_hash(&f->ss.s),
+          f->ss.s.steps);
   if (rec->last_written[0]) fprintf(out, "recorded %s\n", rec->last_written);
+  if (ml_end_status(f->ss.ended) != ML_OK) { /* the flight failed: a run-time end */
+    fprintf(stderr, "microlift %s: %s: %s\n", cmd, f->ss.model->source, f->ss.end_msg);
+    if (!rc) rc = 1;
+  }
   return rc;
 }
 
@@ -130,9 +136,10 @@ static int opt_view(const char *cmd, const app_opt *opt, const char *text) {
 
 /* Each lesson flight that comes to its end counts in the lesson results. */
 static void lesson_end(void *ctx, const tui_flight *f) {
-  if (f->lesson.present && f->ended != TUI_END_NONE && f->lm_open)
-    app_lesson_store_add(ctx, &f->lesson, f->model->name, f->lesson_value,
-                         tui_lesson_passed(f) == 1);
+  if (f->ss.lesson.present && f->ss.ended != ML_END_NONE && f->ss.ended != ML_END_STOPPED &&
+      f->ss.lr.open)
+    app_lesson_store_add(ctx, &f->ss.lesson, f->ss.model->name, f->ss.lr.value,
+                         ml_session_verdict(&f->ss) == 1);
 }
 
 int cmd_fly(int argc, char **argv) {
@@ -211,14 +218,14 @@ int cmd_fly(int argc, char **argv) {
         fprintf(stderr, "microlift %s: warning: %s\n", cmd, store_err.msg);
       else if (app_lesson_store_save(&store, &store_err))
         fprintf(stderr, "microlift %s: lesson results: %s\n", cmd, store_err.msg);
-      else if (f->lesson.present)
+      else if (f->ss.lesson.present)
         printf("lesson results: %s\n", store.path);
       rrc = app_frames_close(&fr);
       if (!rc) rc = rrc;
     }
   }
   tui_recorder_close(rec);
-  if (f->model) tui_flight_close(f);
+  if (f->ss.model) tui_flight_close(f);
   free(f);
   free(rec);
   return app_args_end(&args, rc);

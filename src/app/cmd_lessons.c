@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "app_tui.h"
+#include "app_lessons.h"
 #include "options.h"
 
 int cmd_lessons(int argc, char **argv) {

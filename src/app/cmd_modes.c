@@ -98,6 +98,7 @@ static int write_csv(const char *cmd, const ml_model *m, const ml_modes *md, int
   return 0;
 }
 
+#if ML_WITH_PLOT
 /* The named rigid-body modes, in the order of the plot's curves; the slow ones (a pilot's
  * business) and the fast ones (over in a second) get a panel each. */
 static const ml_mode_kind k_plot_kinds[] = {ML_MODE_PHUGOID, ML_MODE_SPIRAL, ML_MODE_SHORT_PERIOD,
@@ -125,7 +126,6 @@ static int mode_times(const ml_modes *md, int n, ml_mode_kind k, int dbl, double
   return any;
 }
 
-#if ML_WITH_PLOT
 /* What the four panels are made of: the roots' curves (one a group of speeds, n_grp of
  * them) and the times' curves (tc: the slow modes from tc[0], the fast from
  * tc[N_PLOT_KINDS]), their buffers, and the extents the panels are fitted to. */
@@ -410,6 +410,8 @@ int cmd_modes(int argc, char **argv) {
   if (csv && (rc = write_csv(cmd, m, md, n_ok, csv))) goto done;
 #if ML_WITH_PLOT
   if (plot && (rc = write_plot(cmd, m, md, n_ok, plot))) goto done;
+#else
+  (void)plot; /* no --plot without PLplot */
 #endif
 done:
   app_values_free(&vs);

@@ -128,8 +128,14 @@ static ml_status write_outputs(const char *dir, const char *scenario, run *r, ml
   traj_writer w = {r, out.f, every, 0, n_steps, cap};
   ml_control_source src = {.at = ml_spline_law_at, .law = &law};
   ml_state s;
-  ml_fly(r->m, &src, &s, sample_row, &w, err);
+  /* a flight that ended early (the result's message says why) keeps its rows up to there */
+  ml_end end;
+  st = ml_fly(r->m, &src, &s, sample_row, &w, &end, err);
   ml_spline_law_free(&law);
+  if (st != ML_OK && end == ML_END_STOPPED) {
+    app_outfile_abort(&out);
+    return st;
+  }
   return app_outfile_commit(&out, err);
 }
 

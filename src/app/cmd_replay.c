@@ -94,7 +94,7 @@ int cmd_replay(int argc, char **argv) {
   }
 done:
   if (rec) tui_recorder_close(rec);
-  if (f && f->model) tui_flight_close(f);
+  if (f && f->ss.model) tui_flight_close(f);
   free(f);
   free(rec);
   free(sc);

@@ -11,36 +11,23 @@ typedef struct sim_opts {
   double every, duration, step;
 } sim_opts;
 
-/* What the trajectory loop keeps: the CSV rows and the summary's extremes. */
-typedef struct sim_run {
-  FILE *csv;
-  long every_steps, n_steps, k; /* k: steps done at the current call */
-  ml_derived d0, d;
-  double max_clm, max_nz, min_nz;
-  int row_written; /* the row of step k is in the CSV */
-} sim_run;
-
-static void sim_each(const ml_model *m, const ml_state *s, void *ud) {
-  sim_run *r = ud;
-  ml_derive(m, s, &r->d);
-  if (r->k == 0) {
-    r->d0 = r->d;
-    r->max_clm = r->d.CLm;
-    r->max_nz = r->min_nz = r->d.nz;
-  }
-  if (fabs(r->d.CLm) > fabs(r->max_clm)) r->max_clm = r->d.CLm;
-  r->max_nz = fmax(r->max_nz, r->d.nz);
-  r->min_nz = fmin(r->min_nz, r->d.nz);
-  r->row_written = r->csv && (r->k % r->every_steps == 0 || r->k == r->n_steps);
-  if (r->row_written) ml_csv_row(r->csv, m, s, &r->d);
-  r->k++;
+/* The lesson's verdict of a flight of a lesson scenario (headless: a control law flies it). */
+static void print_lesson(FILE *o, const ml_session *ss) {
+  const ml_lesson *l = &ss->lesson;
+  int pass = ml_session_verdict(ss);
+  fprintf(o, "  lesson %d (%s): %s %+.4g %s, pass %s %g: %s (%.2f s outside the data)\n", l->order,
+          l->title, ml_lesson_measure_words(l->measure), ss->lr.value,
+          ml_lesson_measure_unit(l->measure), l->at_least ? ">=" : "<=", l->threshold,
+          pass == 1 ? "passed" : "not passed", ss->st.outside_s);
 }
 
-static void print_summary(FILE *o, const ml_model *m, const ml_state *s, const sim_run *r,
-                          const char *end_reason) {
+static void print_summary(FILE *o, const ml_session *ss) {
   const double r2d = 180.0 / M_PI;
-  const ml_derived *d0 = &r->d0, *d = &r->d;
-  fprintf(o, "scenario %s (%s): %s at t = %.2f s\n", m->name, m->source, end_reason, s->t);
+  const ml_model *m = ss->model;
+  const ml_state *s = &ss->s;
+  const ml_derived *d0 = &ss->d0, *d = &ss->d;
+  fprintf(o, "scenario %s (%s): %s at t = %.2f s\n", m->name, m->source, ml_end_name(ss->ended),
+          s->t);
   fprintf(o, "apparent-mass model %s, M33 = %.3g kg\n",
           ml_apparent_mass_model_name(m->ac.apparent_mass_model), m->ac.apparent_mass[2][2]);
   fprintf(o, "                 start        end\n");
@@ -50,12 +37,13 @@ static void print_summary(FILE *o, const ml_model *m, const ml_state *s, const s
   fprintf(o, "  alpha [deg]%10.3f %10.3f\n", d0->alpha * r2d, d->alpha * r2d);
   fprintf(o, "  x [m]      %10.1f %10.1f\n", m->init.x_m, s->x.r[0]);
   fprintf(o, "  y [m]      %10.1f %10.1f\n", m->init.y_m, s->x.r[1]);
-  fprintf(o, "  max |C_Lm| %10.4f   n_z range %.3f .. %.3f g\n", r->max_clm, r->min_nz, r->max_nz);
+  fprintf(o, "  max |C_Lm| %10.4f   n_z range %.3f .. %.3f g\n", ss->st.max_clm, ss->st.min_nz,
+          ss->st.max_nz);
   fprintf(o,
           "  h_t from microlift %+.3f m, apparent-mass terms %+.3f m, aerodynamic force %+.3f m\n",
           d->ht_gain[1], d->ht_gain[2], d->ht_gain[0]);
   ml_score sc;
-  ml_flight_score(m, d0, d, s->t, &sc);
+  ml_session_score(ss, &sc);
   fprintf(o,
           "  score %+.3f m against a still-air glide: air %+.3f, microlift %+.3f, flow %+.3f, "
           "drag %+.3f m\n",
@@ -65,6 +53,19 @@ static void print_summary(FILE *o, const ml_model *m, const ml_state *s, const s
             sc.artefact);
   if (sc.outside > 0.05)
     fprintf(o, "  warning: %+.3f m of h_t gained outside the aerodynamic data\n", sc.outside);
+  if (ss->lesson.present) print_lesson(o, ss);
+}
+
+/* Fly the session to its end, a CSV row every every_steps steps and at the end (the last
+ * finite state). */
+static void sim_fly(ml_session *ss, FILE *csv, long every_steps) {
+  if (csv) ml_csv_row(csv, ss->model, &ss->s, &ss->d);
+  ml_end why = ML_END_NONE;
+  while (why == ML_END_NONE) {
+    why = ml_session_step(ss);
+    if (csv && why != ML_END_NONFINITE && (ss->s.steps % every_steps == 0 || why != ML_END_NONE))
+      ml_csv_row(csv, ss->model, &ss->s, &ss->d);
+  }
 }
 
 int cmd_sim(int argc, char **argv) {
@@ -92,66 +93,63 @@ int cmd_sim(int argc, char **argv) {
       .about = "Run SCENARIO (a built-in name or an .ini path) on the fixed step, headless.\n",
       .opts = opts,
       .positional = "SCENARIO",
-      .epilog = "Without --csv, prints a summary table. Ends at the duration, on ground contact\n"
-                "(h <= 0), or on a non-finite state (exit 1).\n",
+      .epilog = "Without --csv, prints a summary table (with the lesson's verdict for a lesson).\n"
+                "Ends at the duration, on ground contact (h <= 0), or, as a run-time failure\n"
+                "(exit 1, no CSV), on a non-finite state or above the airframe's 80 m/s.\n",
   };
   app_args args;
   int rc = app_parse(&spec, argc, argv, &args);
   if (rc) return app_args_end(&args, rc);
   const char *scenario = args.positional ? args.positional : ML_DEFAULT_SCENARIO;
 
-  ml_model *m = malloc(sizeof *m);
+  ml_session *ss = malloc(sizeof *ss);
   ml_control_table tab = {0};
   app_outfile out = {0};
-  sim_run run = {0};
+  FILE *csv = NULL;
+  long every_steps = 1;
   ml_error err;
-  if (!m) return app_args_end(&args, 1);
-  if ((rc = app_load_model(cmd, m, scenario, args.sets, args.n_sets))) goto done;
+  if (!ss) return app_args_end(&args, 1);
+  if ((rc = app_report(cmd, ml_session_open(ss, scenario, args.sets, args.n_sets, &err), &err))) {
+    free(ss);
+    return app_args_end(&args, rc);
+  }
+  ml_model *m = ss->owned;
   if (so.step > 0) m->step_s = so.step;
   if (so.duration > 0) m->duration_s = so.duration;
-  if ((rc = app_every_steps(cmd, so.every, m->step_s, &run.every_steps))) goto done;
+  if ((rc = app_every_steps(cmd, so.every, m->step_s, &every_steps))) goto done;
   if (so.controls && (rc = app_report(cmd, ml_control_table_load(&tab, so.controls, &err), &err)))
     goto done;
+  if (so.controls) ss->src = ml_control_table_source(&tab);
+  /* the start's own status: a scenario that cannot start is its input's fault or a run-time
+   * failure, as ml_state_init says */
+  if ((rc = app_report(cmd, ml_session_start(ss, &err), &err))) goto done;
   if (so.csv) {
     if ((rc = app_outfile_open(&out, so.csv, &err))) {
       rc = app_report(cmd, ML_EINPUT, &err);
       goto done;
     }
-    run.csv = out.f;
+    csv = out.f;
     ml_csv_header(out.f, m);
   }
-  run.n_steps = lround(m->duration_s / m->step_s);
-  ml_control_source src = so.controls ? ml_control_table_source(&tab) : (ml_control_source){0};
-  ml_state s;
-  ml_step_result res = ml_fly(m, &src, &s, sim_each, &run, &err);
-  if (run.k == 0) { /* the start failed: no state was flown */
-    rc = app_report(cmd, ML_EINPUT, &err);
+  sim_fly(ss, csv, every_steps);
+  if ((rc = ml_end_status(ss->ended) ? 1 : 0)) { /* a failed flight leaves no CSV */
+    print_summary(app_summary_stream(so.csv), ss);
+    fprintf(stderr, "microlift sim: %s: %s\n", m->source, ss->end_msg);
     goto done;
   }
-  if (res == ML_STEP_NONFINITE) {
-    fprintf(stderr,
-            "microlift sim: %s: the state became non-finite at t = %.3f s (step %ld): "
-            "v = (%g, %g, %g) m/s, omega = (%g, %g, %g) rad/s, r = (%g, %g, %g) m\n",
-            m->source, s.t, run.k - 1, s.x.v[0], s.x.v[1], s.x.v[2], s.x.omega[0], s.x.omega[1],
-            s.x.omega[2], s.x.r[0], s.x.r[1], s.x.r[2]);
-    rc = 1;
-    goto done;
-  }
-  /* the last state of a flight cut short on the ground is always a row */
-  if (run.csv && res == ML_STEP_GROUND && !run.row_written) ml_csv_row(run.csv, m, &s, &run.d);
-  if (run.csv) {
-    run.csv = NULL;
+  if (csv) {
+    csv = NULL;
     if ((rc = app_outfile_commit(&out, &err))) {
       rc = app_report(cmd, ML_ERUNTIME, &err);
       goto done;
     }
   }
-  print_summary(app_summary_stream(so.csv), m, &s, &run,
-                res == ML_STEP_GROUND ? "ground contact" : "end of scenario");
+  print_summary(app_summary_stream(so.csv), ss);
 done:
-  if (run.csv) app_outfile_abort(&out);
+  if (csv) app_outfile_abort(&out);
   ml_control_table_free(&tab);
-  free(m);
+  ml_session_close(ss);
+  free(ss);
   return app_args_end(&args, rc);
 }
 

@@ -10,7 +10,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "app_tui.h"
+#include "app_lessons.h"
 
 static const char k_magic[] = "# microlift lesson results 1";
 

@@ -8,8 +8,8 @@ static const app_command k_commands[] = {
 #if ML_WITH_TUI
     {"fly", cmd_fly, "fly a scenario by keyboard in the terminal"},
     {"replay", cmd_replay, "fly a scenario from a key script, headless"},
-    {"lessons", cmd_lessons, "the built-in lessons, in order, with your best results"},
 #endif
+    {"lessons", cmd_lessons, "the built-in lessons, in order, with your best results"},
     {"sim", cmd_sim, "run a scenario headless with given control laws"},
     {"scenarios", cmd_scenarios, "list the built-in scenarios"},
     {"show", cmd_show, "print a scenario file"},

@@ -61,9 +61,13 @@ ml_status ml_trim_glide(const ml_model *m, double V, double h, ml_glide_trim *ou
   a0 = fmax(-20.0 * M_PI / 180, fmin(20.0 * M_PI / 180, a0));
 
   gsl_multiroot_fsolver *s = gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, 3);
-  if (!s) return ml_fail(err, ML_ERUNTIME, "glide trim: out of memory");
-  gsl_multiroot_function fn = {gsl_residual, 3, &c};
   gsl_vector *u = gsl_vector_alloc(3);
+  if (!s || !u) {
+    if (s) gsl_multiroot_fsolver_free(s);
+    if (u) gsl_vector_free(u);
+    return ml_fail(err, ML_ERUNTIME, "glide trim: out of memory");
+  }
+  gsl_multiroot_function fn = {gsl_residual, 3, &c};
   gsl_vector_set(u, 0, a0);
   gsl_vector_set(u, 1, a0 - 0.06);
   gsl_vector_set(u, 2, 0.0);

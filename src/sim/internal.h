@@ -3,6 +3,7 @@
 #define MICROLIFT_INTERNAL_H
 
 #include "microlift.h"
+#include "session.h" /* and lesson.h */
 
 /* Derivatives of x with controls ctl. winds = 0 evaluates in calm air whatever the model's
  * fields (for the glide trim). Returns 1 if the aerodynamic data was left. psi_ref (rad) is
@@ -34,5 +35,18 @@ ml_status mli_law_header_read(mli_law_header *h, char *const *f, int nf, int max
                               const char *source, int line, ml_error *err);
 ml_status mli_law_values(const mli_law_header *h, char *const *f, double v[4], const char *source,
                          int line, ml_error *err);
+
+/* The scenario reader (scenario.c): the one test of "a built-in name or a path", giving the
+ * text (built-in, or read into *owned, which the caller frees) and the source name for
+ * messages; one INI parse of a text into the model and (l not NULL) its [lesson]; both. */
+struct mli_ini;
+ml_status mli_scenario_text(const char *name_or_path, const char **text, char **owned, char *source,
+                            size_t n, ml_error *err);
+ml_status mli_scenario_parse(ml_model *m, ml_lesson *l, const char *text, const char *source,
+                             const char *const *sets, int n_sets, ml_error *err);
+ml_status mli_scenario_load(ml_model *m, ml_lesson *l, const char *name_or_path,
+                            const char *const *sets, int n_sets, ml_error *err);
+/* Read the [lesson] entries of a parsed scenario into l (lesson.c). */
+ml_status mli_lesson_read(ml_lesson *l, struct mli_ini *ini);
 
 #endif

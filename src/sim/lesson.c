@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "inifile.h"
+#include "internal.h"
 #include "lesson.h"
 
 static const char *const k_keys[ML_LM_COUNT + 1] = {
@@ -34,7 +35,7 @@ int ml_lesson_passed(const ml_lesson *l, double value) {
     if ((x) < 0) return ini->status ? ini->status : ML_EINPUT;                                     \
   } while (0)
 
-static ml_status read_lesson(ml_lesson *l, mli_ini *ini) {
+ml_status mli_lesson_read(ml_lesson *l, mli_ini *ini) {
   for (int i = 0; i < ini->n; i++) ini->e[i].used = strcmp(ini->e[i].section, "lesson") != 0;
   double order = 0;
   TRY(mli_ini_num(ini, "lesson", "order", 1, 99, "", &order));
@@ -81,7 +82,7 @@ ml_status ml_lesson_parse(ml_lesson *l, const char *text, const char *source, ml
   if (st == ML_OK && mli_ini_has_section(&ini, "lesson")) {
     ini.err = err;
     l->present = 1;
-    st = read_lesson(l, &ini);
+    st = mli_lesson_read(l, &ini);
   }
   mli_ini_free(&ini);
   return st;
@@ -89,17 +90,11 @@ ml_status ml_lesson_parse(ml_lesson *l, const char *text, const char *source, ml
 
 ml_status ml_lesson_load(ml_lesson *l, const char *name_or_path, ml_error *err) {
   memset(l, 0, sizeof *l);
-  if (!strchr(name_or_path, '/') && !strstr(name_or_path, ".ini")) {
-    const char *text = ml_builtin_text(name_or_path);
-    if (!text) return ml_fail(err, ML_EINPUT, "%s: unknown scenario", name_or_path);
-    char source[300];
-    snprintf(source, sizeof source, "builtin:%s", name_or_path);
-    return ml_lesson_parse(l, text, source, err);
-  }
-  char *text = ml_read_file(name_or_path, err);
-  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
-  ml_status st = ml_lesson_parse(l, text, name_or_path, err);
-  free(text);
+  const char *text;
+  char *owned, source[300];
+  ml_status st = mli_scenario_text(name_or_path, &text, &owned, source, sizeof source, err);
+  if (st == ML_OK) st = ml_lesson_parse(l, text, source, err);
+  free(owned);
   return st;
 }
 

@@ -83,11 +83,12 @@ ml_status ml_model_finish(ml_model *m, ml_error *err) {
   int n = (int)(sizeof m->polar_sink_ratio / sizeof m->polar_sink_ratio[0]);
   for (int i = 0; i < n; i++) {
     ml_glide_trim g;
+    ml_error e;
     double V = m->polar_V0 + i * m->polar_dV;
-    if (ml_trim_glide(m, V, 0.0, &g, NULL) == ML_OK)
-      m->polar_sink_ratio[i] = -sin(g.gamma);
-    else
-      m->polar_sink_ratio[i] = NAN;
+    ml_status st = ml_trim_glide(m, V, 0.0, &g, &e);
+    if (st == ML_ERUNTIME) /* the solver could not be had: not an untrimmable speed */
+      return ml_fail(err, st, "%s: still-air polar: %s", m->source, e.msg);
+    m->polar_sink_ratio[i] = st == ML_OK ? -sin(g.gamma) : NAN;
   }
   m->polar_n = n;
   return ML_OK;

@@ -737,10 +737,22 @@ static ml_status fly_result(const problem *P, const candidate *best, int failed,
   ml_control_source src = {.at = ml_spline_law_at, .law = &law};
   ml_state s;
   ml_derived d0, d;
-  ml_state_init(m, &s, err);
+  if ((st = ml_state_init(m, &s, err)) != ML_OK) {
+    ml_spline_law_free(&law);
+    return st;
+  }
   s.ctl = ml_spline_law_at(&law, 0.0);
   ml_derive(m, &s, &d0);
-  ml_step_result sr = ml_fly(m, &src, &s, NULL, NULL, err);
+  /* a flight that reaches the ground, diverges or overspeeds is not a converged optimum; only
+   * a failure to fly at all (memory) is an error */
+  ml_end end;
+  ml_error fly_err;
+  st = ml_fly(m, &src, &s, NULL, NULL, &end, &fly_err);
+  if (st != ML_OK && end == ML_END_STOPPED) {
+    ml_spline_law_free(&law);
+    if (err) *err = fly_err;
+    return st;
+  }
   ml_derive(m, &s, &d);
   res->h0_m = d0.h;
   res->hT_m = d.h;
@@ -755,7 +767,7 @@ static ml_status fly_result(const problem *P, const candidate *best, int failed,
   }
   res->path_excess = best->path_excess;
   res->nlopt_code = best->code;
-  res->converged = stopped_at_tol(best) && feasible(P, best) && sr == ML_STEP_OK &&
+  res->converged = stopped_at_tol(best) && feasible(P, best) && end == ML_END_DURATION &&
                    res->max_residual <= P->o->accept;
   if (res->converged)
     snprintf(res->message, sizeof res->message,
@@ -769,6 +781,9 @@ static ml_status fly_result(const problem *P, const candidate *best, int failed,
              "unreachable in %.3g s%s",
              res->max_residual, fmax(0.0, best->path_excess), m->duration_s,
              failed ? " (some trial flights reached the ground or diverged)" : "");
+  else if (end != ML_END_DURATION)
+    snprintf(res->message, sizeof res->message, "not converged: the best law's flight ended (%s)",
+             ml_end_name(end));
   else
     snprintf(res->message, sizeof res->message,
              "not converged: the solver stopped (NLopt "

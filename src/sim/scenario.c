@@ -147,8 +147,7 @@ static ml_status parse_wind(mli_ini *ini, const char *sec, ml_wind_field *f) {
                      ini->source, sec);
     f->seed = (uint64_t)seed;
     f->n_modes = (int)modes;
-    ml_wind_random_build(f);
-    break;
+    return ml_wind_random_build(f, ini->err);
   }
   }
   return ML_OK;
@@ -404,9 +403,12 @@ static ml_status build(ml_model *m, mli_ini *ini, const char *source, ml_error *
   return ml_model_finish(m, err);
 }
 
-ml_status ml_model_parse(ml_model *m, const char *text, const char *source, const char *const *sets,
-                         int n_sets, ml_error *err) {
+/* Parse text once into the model and (l not NULL) the lesson: the --set overrides apply to
+ * both, and both readers take their keys from the same entries. */
+ml_status mli_scenario_parse(ml_model *m, ml_lesson *l, const char *text, const char *source,
+                             const char *const *sets, int n_sets, ml_error *err) {
   memset(m, 0, sizeof *m);
+  if (l) memset(l, 0, sizeof *l);
   mli_ini ini = {0};
   ml_status st = mli_ini_parse(&ini, text, source, err);
   if (st == ML_OK) st = mli_ini_add_sets(&ini, sets, n_sets, err);
@@ -414,17 +416,28 @@ ml_status ml_model_parse(ml_model *m, const char *text, const char *source, cons
     ini.err = err;
     st = build(m, &ini, source, err);
   }
+  if (st == ML_OK && l && mli_ini_has_section(&ini, "lesson")) {
+    l->present = 1;
+    st = mli_lesson_read(l, &ini);
+  }
   mli_ini_free(&ini);
   return st;
 }
 
-ml_status ml_model_load(ml_model *m, const char *name_or_path, const char *const *sets, int n_sets,
-                        ml_error *err) {
+ml_status ml_model_parse(ml_model *m, const char *text, const char *source, const char *const *sets,
+                         int n_sets, ml_error *err) {
+  return mli_scenario_parse(m, NULL, text, source, sets, n_sets, err);
+}
+
+/* The one test of "a built-in name or a path": a name has no '/' and no ".ini". */
+ml_status mli_scenario_text(const char *name_or_path, const char **text, char **owned, char *source,
+                            size_t n, ml_error *err) {
+  *owned = NULL;
   if (!strchr(name_or_path, '/') && !strstr(name_or_path, ".ini")) {
     char path[300];
     snprintf(path, sizeof path, "scenarios/%s.ini", name_or_path);
-    const char *text = mli_embedded(path);
-    if (!text) {
+    *text = mli_embedded(path);
+    if (!*text) {
       char list[600] = "";
       for (int i = 0; k_builtin[i]; i++) {
         if (i) strncat(list, ", ", sizeof list - strlen(list) - 1);
@@ -434,13 +447,27 @@ ml_status ml_model_load(ml_model *m, const char *name_or_path, const char *const
                      "%s: unknown scenario (built-in: %s; or give a path to an .ini file)",
                      name_or_path, list);
     }
-    char source[300];
-    snprintf(source, sizeof source, "builtin:%s", name_or_path);
-    return ml_model_parse(m, text, source, sets, n_sets, err);
+    snprintf(source, n, "builtin:%s", name_or_path);
+    return ML_OK;
   }
-  char *text = ml_read_file(name_or_path, err);
-  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
-  ml_status st = ml_model_parse(m, text, name_or_path, sets, n_sets, err);
-  free(text);
+  *owned = ml_read_file(name_or_path, err);
+  if (!*owned) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
+  *text = *owned;
+  snprintf(source, n, "%s", name_or_path);
+  return ML_OK;
+}
+
+ml_status mli_scenario_load(ml_model *m, ml_lesson *l, const char *name_or_path,
+                            const char *const *sets, int n_sets, ml_error *err) {
+  const char *text;
+  char *owned, source[300];
+  ml_status st = mli_scenario_text(name_or_path, &text, &owned, source, sizeof source, err);
+  if (st == ML_OK) st = mli_scenario_parse(m, l, text, source, sets, n_sets, err);
+  free(owned);
   return st;
+}
+
+ml_status ml_model_load(ml_model *m, const char *name_or_path, const char *const *sets, int n_sets,
+                        ml_error *err) {
+  return mli_scenario_load(m, NULL, name_or_path, sets, n_sets, err);
 }

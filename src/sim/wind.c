@@ -5,13 +5,11 @@
 
 #include "microlift.h"
 
-void ml_wind_random_build(ml_wind_field *f) {
+ml_status ml_wind_random_build(ml_wind_field *f, ml_error *err) {
   /* GSL's MT19937 is specified bit for bit, so a seed gives the same field everywhere. */
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-  if (!rng) {
-    f->n_modes = 0;
-    return;
-  }
+  if (!rng) /* not calm air in its place: the scenario asked for this field */
+    return ml_fail(err, ML_ERUNTIME, "[wind %s]: out of memory for its random generator", f->name);
   gsl_rng_set(rng, (unsigned long)f->seed);
   int n = f->n_modes;
   if (n > ML_MAX_MODES) n = ML_MAX_MODES;
@@ -30,6 +28,7 @@ void ml_wind_random_build(ml_wind_field *f) {
     f->mode_amp[k] = f->core_mps * sqrt(2.0 / n);
   }
   gsl_rng_free(rng);
+  return ML_OK;
 }
 
 void ml_wind_at(const ml_model *m, const double r[3], double w[3], double grad[3][3]) {

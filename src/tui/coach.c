@@ -16,21 +16,14 @@ static double wrap180(double a) {
 }
 
 void tui_coach_of(const tui_flight *f, tui_coach *c) {
-  const ml_derived *d = &f->d;
+  const ml_derived *d = &f->ss.d;
   c->grad_1ps = hypot(d->dUdx, d->dUdy);
   c->flat = !(c->grad_1ps >= TUI_COACH_FLAT_1PS);
   /* the gradient points where the updraft grows (Earth axes, x north, y east) */
   double grad_dir = atan2(d->dUdy, d->dUdx) * R2D;
   c->grad_rel_deg = c->flat ? NAN : wrap180(grad_dir - d->psi * R2D);
-  /* the ground track against the gradient: along it, the track crosses the iso-updraft
-   * lines square on (90); across it, it runs along them (0) */
-  double vn = d->v_earth[0], ve = d->v_earth[1];
-  if (c->flat || hypot(vn, ve) < 0.1) {
-    c->cross_deg = NAN;
-  } else {
-    double a = fabs(wrap180(atan2(ve, vn) * R2D - grad_dir)); /* 0..180 */
-    c->cross_deg = 90.0 - fmin(a, 180.0 - a);
-  }
+  /* the ground track against the gradient (the lesson's measure of it, session.c) */
+  c->cross_deg = ml_crossing_deg(d, NULL);
   /* beta*: the sideslip within the data's range that gives most microlift. In level flight
    * C_Lm grows with gx cos(alpha) cos(beta) + gy sin(beta) (docs/model.md section 6, gx along the
    * heading, gy along the span). Eq. 22's atan is its stationary point, a maximum when gx
@@ -56,18 +49,18 @@ void tui_coach_of(const tui_flight *f, tui_coach *c) {
   else
     c->slip = c->beta_star_deg > 0 ? "slip right" : "slip left";
   if (c->flat) c->beta_star_deg = NAN;
-  c->ml_vario_mps = f->ml_vario;
-  c->ml_vario_pk_mps = f->ml_vario_pk;
-  c->clm_pk = f->clm_pk;
+  c->ml_vario_mps = f->ss.st.ml_vario;
+  c->ml_vario_pk_mps = f->ss.st.ml_vario_pk;
+  c->clm_pk = f->ss.st.clm_pk;
   /* the budget as the score counts it (physical sources, the artefact apart) */
   ml_score sc;
-  ml_flight_score(f->model, &f->d0, d, f->s.t, &sc);
+  ml_session_score(&f->ss, &sc);
   c->ml_m = sc.microlift;
   c->air_m = sc.air;
   c->drag_m = sc.drag;
   c->flow_m = sc.flow;
   c->artefact_m = sc.artefact;
-  c->paper = f->model->ac.apparent_mass_model == ML_AMM_PAPER;
+  c->paper = f->ss.model->ac.apparent_mass_model == ML_AMM_PAPER;
 }
 
 int tui_coach_advice(const tui_flight *f, const tui_coach *c, char out[][96], int n) {
@@ -96,7 +89,7 @@ int tui_coach_advice(const tui_flight *f, const tui_coach *c, char out[][96], in
              "Microlift against you (%+.2f m/s): the updraft falls along the "
              "track.",
              c->ml_vario_pk_mps);
-  if (k < n && !c->flat && f->d.V > 14)
+  if (k < n && !c->flat && f->ss.d.V > 14)
     snprintf(out[k++], 96, "Slower is more: microlift grows as the speed falls.");
   return k;
 }

@@ -144,7 +144,7 @@ static void fmt(char *buf, size_t n, const char *f, double v) {
 /* ------------------------------------------------------------------ update: the numbers */
 
 static void upd_flight(tui_view *v, const tui_flight *f) {
-  const ml_derived *d = &f->d;
+  const ml_derived *d = &f->ss.d;
   v->V = d->V;
   v->h = d->h;
   v->vario = d->vario;
@@ -157,29 +157,30 @@ static void upd_flight(tui_view *v, const tui_flight *f) {
   v->nz = d->nz;
   /* turn rate: heading rate from the Euler-angle rates (docs/model.md section 2) */
   double sF = sin(d->phi), cF = cos(d->phi), cT = cos(d->theta);
-  v->turn_dps = fabs(cT) > 1e-6 ? (f->s.x.omega[1] * sF + f->s.x.omega[2] * cF) / cT * R2D : 0.0;
+  v->turn_dps =
+      fabs(cT) > 1e-6 ? (f->ss.s.x.omega[1] * sF + f->ss.s.x.omega[2] * cF) / cT * R2D : 0.0;
   v->phi_deg = d->phi * R2D;
   v->theta_deg = d->theta * R2D;
   v->psi_deg = fmod(fmod(d->psi * R2D, 360.0) + 360.0, 360.0);
 }
 
 static void upd_microlift(tui_view *v, const tui_flight *f) {
-  const ml_derived *d = &f->d;
+  const ml_derived *d = &f->ss.d;
   v->U = d->updraft;
   v->dUdx = d->dUdx;
   v->dUdy = d->dUdy;
   /* the reduced gradient G as an updraft gradient (G is d w / d x in NED: updraft = -w_z) */
-  v->G_x = -f->s.x.G[2][0];
-  v->G_y = -f->s.x.G[2][1];
+  v->G_x = -f->ss.s.x.G[2][0];
+  v->G_y = -f->ss.s.x.G[2][1];
   v->Fm = d->Fm_N;
-  v->Fm_pct = 100.0 * d->Fm_N / (f->model->ac.mass_kg * ML_G0);
+  v->Fm_pct = 100.0 * d->Fm_N / (f->ss.model->ac.mass_kg * ML_G0);
   v->CLm = d->CLm;
   tui_coach_of(f, &v->coach);
 }
 
 static void upd_controls(tui_view *v, const tui_flight *f) {
-  const ml_aircraft *ac = &f->model->ac;
-  v->ctl = f->s.ctl;
+  const ml_aircraft *ac = &f->ss.model->ac;
+  v->ctl = f->ss.s.ctl;
   v->lim[0] = ac->de_max_deg;
   v->lim[1] = ac->da_max_deg;
   v->lim[2] = ac->dr_max_deg;
@@ -188,8 +189,8 @@ static void upd_controls(tui_view *v, const tui_flight *f) {
 }
 
 static void upd_warnings(tui_view *v, const tui_flight *f) {
-  const ml_derived *d = &f->d;
-  v->warn_table = d->out_of_table || f->s.out_of_table;
+  const ml_derived *d = &f->ss.d;
+  v->warn_table = d->out_of_table || f->ss.s.out_of_table;
   v->ground_s = d->sink > 0.05 ? d->h / d->sink : -1;
   v->warn_ground = d->h < 60.0 || (v->ground_s >= 0 && v->ground_s < 10.0);
   v->warn_speed = d->V > 40.0; /* an ultralight's never-exceed speed is about here */
@@ -199,10 +200,10 @@ static void upd_warnings(tui_view *v, const tui_flight *f) {
 /* The score as the result screen will give it, live: h_t gained against what a hands-off
  * glide at the starting speed would have lost in still air by now. */
 static void upd_score(tui_view *v, const tui_flight *f) {
-  ml_flight_score(f->model, &f->d0, &f->d, f->s.t, &v->sc);
+  ml_session_score(&f->ss, &v->sc);
   v->score = v->sc.score;
-  const tui_ghost *g = &f->ghost;
-  v->ghost_dht = g->loaded && strcmp(g->scenario, f->model->name) == 0 ? g->d.ht - g->ht0 : NAN;
+  const ml_ghost *g = &f->ss.ghost;
+  v->ghost_dht = g->loaded && strcmp(g->scenario, f->ss.model->name) == 0 ? g->d.ht - g->ht0 : NAN;
 }
 
 /* ------------------------------------------------------------------ draw: flight panel */
@@ -489,9 +490,9 @@ static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
   tui_screen_box(sc, r.x, r.y, r.w, r.h, "SCORE so far");
   int x = r.x + 1, w = r.w - 2, y = r.y + 1;
   char b[128];
-  if (v->f->lesson.present) { /* the lesson's measure first: what this flight is judged on */
+  if (v->f->ss.lesson.present) { /* the lesson's measure first: what this flight is judged on */
     lesson_line(v->f, b, sizeof b, 0);
-    int pass = tui_lesson_passed(v->f);
+    int pass = ml_session_verdict(&v->f->ss);
     tui_screen_text(sc, x, y, 8, TUI_R_LABEL, "lesson");
     tui_screen_text(sc, x + 8, y++, w - 8, (pass == 1 ? TUI_R_GOOD : TUI_R_VALUE) | TUI_BOLD, b);
   }
@@ -501,7 +502,7 @@ static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
   if (y < r.y + r.h - 1)
     readout8(sc, x, y++, w, "ML gain", b, sign_role(v->coach.ml_m, 0.005), "m h_t");
   if (isfinite(v->ghost_dht) && y < r.y + r.h - 1) {
-    fmt(b, 32, "%+6.1f", (v->d->ht - v->f->d0.ht) - v->ghost_dht);
+    fmt(b, 32, "%+6.1f", (v->d->ht - v->f->ss.d0.ht) - v->ghost_dht);
     readout8(sc, x, y++, w, "vs ghost", b, TUI_R_GHOST, "m h_t");
   }
   if (v->sc.outside > 0.05 && y < r.y + r.h - 1) { /* energy made beyond the data: flag it */
@@ -533,11 +534,11 @@ static int wrap_text(tui_screen *sc, int x, int y, int w, int max_rows, uint8_t 
 
 /* The lesson's measure so far, "h_t from microlift +0.12 m (pass >= 0.20)", into buf. */
 static void lesson_line(const tui_flight *f, char *buf, size_t n, int words) {
-  const ml_lesson *l = &f->lesson;
+  const ml_lesson *l = &f->ss.lesson;
   const char *unit = ml_lesson_measure_unit(l->measure);
   char val[24];
-  if (isfinite(f->lesson_value))
-    snprintf(val, sizeof val, "%+.3g", f->lesson_value);
+  if (isfinite(f->ss.lr.value))
+    snprintf(val, sizeof val, "%+.3g", f->ss.lr.value);
   else
     snprintf(val, sizeof val, "--");
   if (words)
@@ -549,7 +550,7 @@ static void lesson_line(const tui_flight *f, char *buf, size_t n, int words) {
 
 /* The lesson's page: title, task, hints, the criterion (the start overlay and help page 3) */
 static void draw_lesson_page(const tui_flight *f, tui_screen *sc, int x, int y, int w, int h) {
-  const ml_lesson *l = &f->lesson;
+  const ml_lesson *l = &f->ss.lesson;
   int cy = y, end = y + h;
   cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_VALUE | TUI_BOLD, l->task);
   cy++;
@@ -577,7 +578,7 @@ static void draw_lesson_intro(const tui_flight *f, tui_screen *sc) {
   int w = 72, h = 18;
   int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
   char title[128];
-  snprintf(title, sizeof title, "LESSON %d: %s", f->lesson.order, f->lesson.title);
+  snprintf(title, sizeof title, "LESSON %d: %s", f->ss.lesson.order, f->ss.lesson.title);
   tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
   tui_screen_box(sc, x, y, w, h, title);
   draw_lesson_page(f, sc, x + 2, y + 1, w - 4, h - 3);
@@ -589,16 +590,16 @@ static void draw_lesson_intro(const tui_flight *f, tui_screen *sc) {
 static void draw_coach(const tui_view *v, tui_screen *sc, tui_rect r) {
   const tui_flight *f = v->f;
   char title[64];
-  if (f->lesson.present)
-    snprintf(title, sizeof title, "LESSON %d: %s", f->lesson.order, f->lesson.title);
+  if (f->ss.lesson.present)
+    snprintf(title, sizeof title, "LESSON %d: %s", f->ss.lesson.order, f->ss.lesson.title);
   else
     snprintf(title, sizeof title, "COACH");
   tui_screen_box(sc, r.x, r.y, r.w, r.h, title);
   char adv[6][96];
   int n = tui_coach_advice(f, &v->coach, adv, 6);
   int y = r.y + 1, end = r.y + r.h - 1;
-  if (f->lesson.present) {
-    y += wrap_text(sc, r.x + 1, y, r.w - 2, end - y, TUI_R_VALUE, f->lesson.task);
+  if (f->ss.lesson.present) {
+    y += wrap_text(sc, r.x + 1, y, r.w - 2, end - y, TUI_R_VALUE, f->ss.lesson.task);
     char b[128];
     lesson_line(f, b, sizeof b, 1);
     if (y < end) y++;
@@ -637,7 +638,7 @@ static int map_cell(const map_frame *mf, double x, double y, int *i, int *j) {
   return 1;
 }
 
-static void draw_map_track(const tui_track *tr, const map_frame *mf, tui_screen *sc, tui_rect in,
+static void draw_map_track(const ml_track *tr, const map_frame *mf, tui_screen *sc, tui_rect in,
                            char ch, uint8_t attr) {
   for (int k = 0; k < tr->n; k++) {
     int i, j;
@@ -659,7 +660,7 @@ static map_frame map_frame_at(tui_rect in, double mpr, double x, double y, doubl
 }
 
 int tui_map_start_zoom(const tui_flight *f, int w, int h) {
-  const ml_model *m = f->model;
+  const ml_model *m = f->ss.model;
   /* the start: the initial state, whatever the flight has done since */
   ml_state s0;
   ml_error err;
@@ -696,11 +697,11 @@ int tui_map_start_zoom(const tui_flight *f, int w, int h) {
 /* The zoom the map draws at: the start zoom of this flight and size, and the pilot's steps */
 static int map_zoom(const tui_flight *f, tui_screen *sc, tui_rect in) {
   tui_map_cache *mc = &sc->map;
-  if (mc->zoom_flight_no != f->flight_no || mc->zoom_model != (const void *)f->model ||
+  if (mc->zoom_flight_no != f->flight_no || mc->zoom_model != (const void *)f->ss.model ||
       mc->zoom_w != in.w || mc->zoom_h != in.h) {
     mc->start_zoom = tui_map_start_zoom(f, in.w, in.h);
     mc->zoom_flight_no = f->flight_no;
-    mc->zoom_model = f->model;
+    mc->zoom_model = f->ss.model;
     mc->zoom_w = in.w;
     mc->zoom_h = in.h;
   }
@@ -715,16 +716,17 @@ static void draw_map(const tui_view *v, tui_screen *sc, tui_rect r) {
   double mpr = 10.0 * ldexp(1.0, map_zoom(f, sc, in));
   /* the title carries the scale and the position; narrow, in short */
   if (in.w >= 40)
-    snprintf(title, sizeof title, "MAP  N up  %g m/row  x %.0f y %.0f m", mpr, f->s.x.r[0],
-             f->s.x.r[1]);
+    snprintf(title, sizeof title, "MAP  N up  %g m/row  x %.0f y %.0f m", mpr, f->ss.s.x.r[0],
+             f->ss.s.x.r[1]);
   else
-    snprintf(title, sizeof title, "MAP N up %gm/row x%.0f y%.0f", mpr, f->s.x.r[0], f->s.x.r[1]);
+    snprintf(title, sizeof title, "MAP N up %gm/row x%.0f y%.0f", mpr, f->ss.s.x.r[0],
+             f->ss.s.x.r[1]);
   tui_screen_box(sc, r.x, r.y, r.w, r.h, title);
-  map_frame mf = map_frame_at(in, mpr, f->s.x.r[0], f->s.x.r[1], v->psi_deg / R2D);
+  map_frame mf = map_frame_at(in, mpr, f->ss.s.x.r[0], f->ss.s.x.r[1], v->psi_deg / R2D);
   /* the updraft at the aircraft's altitude band (10 m), from the cache when it still fits */
   tui_map_cache *mc = &sc->map;
   double h_band = (floor(v->h / 10.0) + 0.5) * 10.0;
-  if (!(mc->valid && mc->flight_no == f->flight_no && mc->model == (const void *)f->model &&
+  if (!(mc->valid && mc->flight_no == f->flight_no && mc->model == (const void *)f->ss.model &&
         mc->w == in.w && mc->h == in.h && mc->x0 == mf.x0 && mc->y0 == mf.y0 && mc->mpr == mf.mpr &&
         mc->h_band == h_band)) {
     for (int j = 0; j < in.h; j++)
@@ -733,7 +735,7 @@ static void draw_map(const tui_view *v, tui_screen *sc, tui_rect r) {
         /* strongest updraft over three samples along north, where the bands vary */
         double u = 0;
         for (int k = -1; k <= 1; k++) {
-          double uk = updraft_at(f->model, xn + k * mf.mpr / 3, ye, h_band);
+          double uk = updraft_at(f->ss.model, xn + k * mf.mpr / 3, ye, h_band);
           if (fabs(uk) > fabs(u)) u = uk;
         }
         tui_cell c = {' ', TUI_R_NORMAL};
@@ -751,7 +753,7 @@ static void draw_map(const tui_view *v, tui_screen *sc, tui_rect r) {
       }
     mc->valid = 1;
     mc->flight_no = f->flight_no;
-    mc->model = f->model;
+    mc->model = f->ss.model;
     mc->w = in.w;
     mc->h = in.h;
     mc->x0 = mf.x0;
@@ -762,16 +764,16 @@ static void draw_map(const tui_view *v, tui_screen *sc, tui_rect r) {
   for (int j = 0; j < in.h; j++)
     for (int i = 0; i < in.w; i++)
       tui_screen_put(sc, in.x + i, in.y + j, mc->cell[j][i].ch, mc->cell[j][i].attr);
-  if (f->ghost.loaded && f->ghost.visible && strcmp(f->ghost.scenario, f->model->name) == 0) {
-    draw_map_track(&f->ghost.track, &mf, sc, in, 'o', TUI_R_GHOST);
+  if (f->ghost_visible && ml_session_ghost_flies(&f->ss)) {
+    draw_map_track(&f->ss.ghost.track, &mf, sc, in, 'o', TUI_R_GHOST);
     int i, j;
-    map_cell(&mf, f->ghost.s.x.r[0], f->ghost.s.x.r[1], &i, &j);
+    map_cell(&mf, f->ss.ghost.s.x.r[0], f->ss.ghost.s.x.r[1], &i, &j);
     if (i >= 0 && j >= 0 && i < in.w && j < in.h)
       tui_screen_put(sc, in.x + i, in.y + j, 'G', TUI_R_GHOST | TUI_BOLD);
   }
-  draw_map_track(&f->track, &mf, sc, in, '*', TUI_R_TRACK);
+  draw_map_track(&f->ss.track, &mf, sc, in, '*', TUI_R_TRACK);
   int i, j;
-  map_cell(&mf, f->s.x.r[0], f->s.x.r[1], &i, &j);
+  map_cell(&mf, f->ss.s.x.r[0], f->ss.s.x.r[1], &i, &j);
   if (i >= 0 && j >= 0 && i < in.w && j < in.h)
     tui_screen_put(sc, in.x + i, in.y + j, heading_char(v->psi_deg), TUI_R_AIRCRAFT | TUI_BOLD);
   /* the legend of the shading, in the bottom edge */
@@ -787,11 +789,9 @@ static void draw_side(const tui_view *v, tui_screen *sc, tui_rect r) {
   const tui_flight *f = v->f;
   tui_screen_box(sc, r.x, r.y, r.w, r.h, "SIDE VIEW  altitude");
   tui_rect in = {r.x + 1, r.y + 1, r.w - 2, r.h - 2};
-  const tui_track *tr = &f->track;
-  const tui_track *gt =
-      (f->ghost.loaded && f->ghost.visible && strcmp(f->ghost.scenario, f->model->name) == 0)
-          ? &f->ghost.track
-          : NULL;
+  const ml_track *tr = &f->ss.track;
+  const ml_track *gt =
+      (f->ghost_visible && ml_session_ghost_flies(&f->ss)) ? &f->ss.ghost.track : NULL;
   double hmin = v->h, hmax = v->h, smax = fmax(tr->dist, 200.0);
   for (int k = 0; k < tr->n; k++) hmin = fmin(hmin, tr->h[k]), hmax = fmax(hmax, tr->h[k]);
   if (gt) {
@@ -806,7 +806,7 @@ static void draw_side(const tui_view *v, tui_screen *sc, tui_rect r) {
   int lw = 5; /* altitude labels on the left */
   int pw = in.w - lw;
   for (int pass = 0; pass < 2; pass++) {
-    const tui_track *t = pass == 0 ? gt : tr;
+    const ml_track *t = pass == 0 ? gt : tr;
     if (!t) continue;
     /* a line through the samples, so the track stays solid however far apart they lie */
     int pi = 0, pj = 0;
@@ -847,11 +847,11 @@ static void draw_status(const tui_view *v, tui_screen *sc, tui_rect r) {
   else
     snprintf(scale, sizeof scale, "x1/%g", 1 / ts);
   char buf[256];
-  int n = snprintf(buf, sizeof buf, " microlift  %s  t %6.*f / %.0f s  %s", f->model->name,
-                   f->paused ? 3 : 1, f->s.t, f->model->duration_s, scale);
+  int n = snprintf(buf, sizeof buf, " microlift  %s  t %6.*f / %.0f s  %s", f->ss.model->name,
+                   f->paused ? 3 : 1, f->ss.s.t, f->ss.model->duration_s, scale);
   if (f->paused) n += snprintf(buf + n, sizeof buf - (size_t)n, "  PAUSED");
   /* the apparent-mass model in use, where the line has room for it */
-  const char *amm = ml_apparent_mass_model_name(f->model->ac.apparent_mass_model);
+  const char *amm = ml_apparent_mass_model_name(f->ss.model->ac.apparent_mass_model);
   int room = r.w - n - 16 - (f->recording ? 7 : 0);
   if (room >= (int)strlen(amm) + 5)
     snprintf(buf + n, sizeof buf - (size_t)n, "  M:%s", amm);
@@ -891,7 +891,7 @@ static void draw_warnings(const tui_view *v, tui_screen *sc, tui_rect r) {
     x += 1 + tui_screen_text(sc, x, r.y, r.x + r.w - x, TUI_R_ALERT | TUI_BOLD, buf);
   }
   const tui_flight *f = v->f;
-  if (f->message[0] && f->s.t - f->message_t <= 4.0 && f->s.t >= f->message_t)
+  if (f->message[0] && f->ss.s.t - f->message_t <= 4.0 && f->ss.s.t >= f->message_t)
     tui_screen_text(sc, x + 1, r.y, r.x + r.w - x - 1, TUI_R_TITLE, f->message);
 }
 
@@ -1006,15 +1006,16 @@ static const char *const k_glossary[] = {
 static void draw_help(const tui_flight *f, tui_screen *sc) {
   tui_modes_text modes; /* the keys' page: the glider's modes at the scenario's speed, as far
                          * as room allows */
-  tui_modes_help_text(f->model, f->scenario, f->help == 1 ? sc->h - 21 : 0, &modes);
+  tui_modes_help_text(f->ss.model, f->ss.scenario, f->help == 1 ? sc->h - 21 : 0, &modes);
   int w = 78, h = modes.n_lines ? 19 + modes.n_lines : 20;
   int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
   if (y < 0) y = 0;
   tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
-  int pages = f->lesson.present ? 3 : 2;
+  int pages = f->ss.lesson.present ? 3 : 2;
   char title[128];
   if (f->help == 3)
-    snprintf(title, sizeof title, "HELP 3/3: LESSON %d: %s", f->lesson.order, f->lesson.title);
+    snprintf(title, sizeof title, "HELP 3/3: LESSON %d: %s", f->ss.lesson.order,
+             f->ss.lesson.title);
   else
     snprintf(title, sizeof title,
              f->help == 2 ? "HELP 2/%d: the symbols  (h or Esc closes)"
@@ -1111,17 +1112,18 @@ static void draw_chooser(const tui_flight *f, tui_screen *sc) {
 }
 
 static void draw_result(const tui_flight *f, tui_screen *sc) {
-  const ml_derived *d = &f->d, *d0 = &f->d0;
-  const ml_lesson *l = &f->lesson;
+  const ml_derived *d = &f->ss.d, *d0 = &f->ss.d0;
+  const ml_lesson *l = &f->ss.lesson;
   int w = 70, h = l->present ? 22 : 16;
   int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
   tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
-  const char *why = f->ended == TUI_END_GROUND      ? "GROUND CONTACT"
-                    : f->ended == TUI_END_NONFINITE ? "SIMULATION DIVERGED"
-                    : f->ended == TUI_END_OVERSPEED ? "AIRFRAME OVERSPEED"
-                                                    : "END OF SCENARIO";
+  const char *why = f->ss.ended == ML_END_GROUND      ? "GROUND CONTACT"
+                    : f->ss.ended == ML_END_NONFINITE ? "SIMULATION DIVERGED"
+                    : f->ss.ended == ML_END_OVERSPEED ? "AIRFRAME OVERSPEED"
+                    : f->ss.ended == ML_END_OUTSIDE   ? "TOO LONG OUTSIDE THE DATA"
+                                                      : "END OF SCENARIO";
   char title[64];
-  snprintf(title, sizeof title, "FLIGHT OVER: %s at t = %.1f s", why, f->s.t);
+  snprintf(title, sizeof title, "FLIGHT OVER: %s at t = %.1f s", why, f->ss.s.t);
   tui_screen_box(sc, x, y, w, h, title);
   int cx = x + 2, cy = y + 1;
   double dh = d->h - d0->h, dht = d->ht - d0->ht;
@@ -1132,17 +1134,17 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
   /* the score counts physical sources only, against what a hands-off glide in still air
    * would have lost over the same time */
   ml_score sco;
-  ml_flight_score(f->model, d0, d, f->s.t, &sco);
-  double score = sco.score, sink0 = ml_still_air_sink(f->model, d0->V, d0->h);
+  ml_session_score(&f->ss, &sco);
+  double score = sco.score, sink0 = ml_still_air_sink(f->ss.model, d0->V, d0->h);
   tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_LABEL,
                     "h_t from: air %+.1f  microlift %+.2f  flow %+.2f  drag %+.1f m", sco.air,
                     sco.microlift, sco.flow, sco.drag);
   tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_LABEL,
-                    "max C_Lm %+.3f   max F_m %.0f N   distance %.0f m", f->max_clm, f->max_fm,
-                    f->track.dist);
+                    "max C_Lm %+.3f   max F_m %.0f N   distance %.0f m", f->ss.st.max_clm,
+                    f->ss.st.max_fm, f->ss.track.dist);
   cy++;
   if (l->present) { /* the lesson's verdict: value against threshold, and what next */
-    int pass = tui_lesson_passed(f);
+    int pass = ml_session_verdict(&f->ss);
     char crit[128];
     lesson_line(f, crit, sizeof crit, 1);
     tui_screen_printf(sc, cx, cy++, w - 4, (pass == 1 ? TUI_R_GOOD : TUI_R_BAD) | TUI_BOLD,
@@ -1151,13 +1153,13 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
     if (pass == 1) {
       const char *names[32];
       int n = ml_lesson_builtin(names, 32), k = 0;
-      while (k < n && strcmp(names[k], f->model->name) != 0) k++;
+      while (k < n && strcmp(names[k], f->ss.model->name) != 0) k++;
       if (k + 1 < n)
         tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_TITLE, "Next: o, then %s.", names[k + 1]);
       else
         tui_screen_text(sc, cx, cy++, w - 4, TUI_R_TITLE,
                         "The last lesson: free practice in gust-practice.");
-    } else if (f->left_data) { /* a stall or a slip beyond the data spoils any technique */
+    } else if (f->ss.st.left_data) { /* a stall or a slip beyond the data spoils any technique */
       cy += wrap_text(sc, cx, cy, w - 4, 2, TUI_R_TITLE,
                       "You left the aerodynamic data (a stall, or a slip beyond 15 deg): "
                       "gentler inputs, watch alpha and beta, and fly again (r).");
@@ -1173,8 +1175,8 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
   if (isfinite(score))
     tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_UNIT,
                       "      (hands-off, %.1f m/s, sinking %.2f m/s: %.1f m in %.0f s)", d0->V,
-                      sink0, sink0 * f->s.t, f->s.t);
-  if (f->model->ac.apparent_mass_model == ML_AMM_PAPER)
+                      sink0, sink0 * f->ss.s.t, f->ss.s.t);
+  if (f->ss.model->ac.apparent_mass_model == ML_AMM_PAPER)
     tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_UNIT,
                       "model artefact %+.1f m h_t (the paper's omega x M v_r): not scored",
                       sco.artefact);
@@ -1182,8 +1184,8 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
     tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_ALERT | TUI_BOLD,
                       "%+.1f m of h_t gained outside the aerodynamic data: not trustworthy",
                       sco.outside);
-  const tui_ghost *g = &f->ghost;
-  if (g->loaded && strcmp(g->scenario, f->model->name) == 0) {
+  const ml_ghost *g = &f->ss.ghost;
+  if (g->loaded && strcmp(g->scenario, f->ss.model->name) == 0) {
     double ght = g->d.ht - g->ht0;
     tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_GHOST,
                       "ghost (control law): gained %+.1f m h_t, %+.1f m alt", ght, g->d.h - g->h0);
@@ -1212,13 +1214,13 @@ void tui_draw(const tui_flight *f, tui_screen *sc, int w, int h) {
     draw_too_small(sc, w, h);
     return;
   }
-  tui_view v = {.f = f, .d = &f->d};
+  tui_view v = {.f = f, .d = &f->ss.d};
   for (int i = 0; i < I_COUNT; i++)
     if (k_instruments[i].update) k_instruments[i].update(&v, f);
   tui_rect rect[I_COUNT];
   layout(sc->w, sc->h, rect);
   /* the out-the-window view (hud.c) in place of the map and side view, or full screen */
-  int view = f->ended || f->chooser || f->help || f->lesson_intro ? TUI_VIEW_OFF : f->view;
+  int view = f->ss.ended || f->chooser || f->help || f->lesson_intro ? TUI_VIEW_OFF : f->view;
   sc->view_w = sc->view_h = 0;
   for (int i = 0; i < I_COUNT && view != TUI_VIEW_FULL; i++) {
     if (i == I_HINTS && sc->h == TUI_MIN_H) continue; /* 24 lines: warnings take the last */
@@ -1230,7 +1232,7 @@ void tui_draw(const tui_flight *f, tui_screen *sc, int w, int h) {
   if (view != TUI_VIEW_OFF)
     tui_view_layout(f, sc, rect[I_MAP].x, rect[I_MAP].y, rect[I_MAP].w,
                     rect[I_SIDE].y + rect[I_SIDE].h - rect[I_MAP].y);
-  if (f->ended) draw_result(f, sc);
+  if (f->ss.ended) draw_result(f, sc);
   if (f->chooser) draw_chooser(f, sc);
   if (f->lesson_intro && !f->help && !f->chooser) draw_lesson_intro(f, sc);
   if (f->help) draw_help(f, sc);

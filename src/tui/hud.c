@@ -16,9 +16,9 @@ static const char *camera_name(const tui_flight *f) { return f->view_camera ? "c
 
 /* the HUD: what a pilot reads without looking down, in one line */
 static void hud_line(const tui_flight *f, tui_screen *sc, int y) {
-  const ml_derived *d = &f->d;
+  const ml_derived *d = &f->ss.d;
   /* microlift vario: the climb rate the microlift force's power gives, P_m / (m g) */
-  double ml_vario = d->P_microlift / (f->model->ac.mass_kg * ML_G0);
+  double ml_vario = d->P_microlift / (f->ss.model->ac.mass_kg * ML_G0);
   char buf[160];
   int n = snprintf(buf, sizeof buf,
                    " V %5.1f m/s  h %6.1f m  vario %+5.2f m/s  ML vario %+5.2f m/s"
@@ -27,7 +27,8 @@ static void hud_line(const tui_flight *f, tui_screen *sc, int y) {
   tui_screen_fill(sc, 0, y, sc->w, 1, ' ', TUI_R_HILITE);
   tui_screen_text(sc, 0, y, sc->w, TUI_R_HILITE | TUI_BOLD, buf);
   /* the latest message (e.g. what the view needs), as the warnings line shows it */
-  if (f->message[0] && f->s.t - f->message_t <= 4.0 && f->s.t >= f->message_t && n + 2 < sc->w)
+  if (f->message[0] && f->ss.s.t - f->message_t <= 4.0 && f->ss.s.t >= f->message_t &&
+      n + 2 < sc->w)
     tui_screen_text(sc, n + 1, y, sc->w - n - 1, TUI_R_TITLE, f->message);
   else if (n + 30 < sc->w)
     tui_screen_printf(sc, sc->w - 27, y, 27, TUI_R_HILITE, "%s  v view  V camera ", camera_name(f));

@@ -59,6 +59,7 @@ int tui_run(tui_flight *f, tui_term *term, double frame_hz) {
       int k = tui_term_key(term, (int)ceil(wait * 1000.0), key);
       if (k < 0) {
         rc = 128 + tui_term_signal(term);
+        f->stop_why = "a signal";
         break;
       }
       if (k == 0) break;
@@ -75,6 +76,7 @@ int tui_run(tui_flight *f, tui_term *term, double frame_hz) {
       }
       if (tui_flight_key(f, key) & TUI_QUIT) {
         quit = 1;
+        f->stop_why = "quit";
         break;
       }
       if ((rc = f->obs_status)) break;
@@ -90,10 +92,10 @@ int tui_run(tui_flight *f, tui_term *term, double frame_hz) {
       continue;
     }
     acc += elapsed * tui_flight_time_scale(f);
-    while (acc >= f->model->step_s && tui_flight_running(f) && !rc) {
+    while (acc >= f->ss.model->step_s && tui_flight_running(f) && !rc) {
       rc = tui_flight_step(f);
       tui_otw_follow(view, f);
-      acc -= f->model->step_s;
+      acc -= f->ss.model->step_s;
     }
   }
   tui_flight_finish(f);

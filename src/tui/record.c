@@ -27,7 +27,7 @@ static void target_name(const tui_recorder *r, const tui_flight *f, char *out, s
     return;
   }
   for (int n = 1; n < 100000; n++) {
-    snprintf(out, size, "%s/microlift-%s-%d.csv", r->dir, f->model->name, n);
+    snprintf(out, size, "%s/microlift-%s-%d.csv", r->dir, f->ss.model->name, n);
     if (access(out, F_OK) != 0) return;
   }
 }
@@ -36,7 +36,7 @@ static int open_file(tui_recorder *r, const tui_flight *f) {
   if (r->path && strcmp(r->path, "-") == 0) { /* standard output: every flight, one stream */
     r->f = stdout;
     r->is_stdout = 1;
-    ml_csv_header(r->f, f->model);
+    ml_csv_header(r->f, f->ss.model);
     r->rows = 0;
     return 0;
   }
@@ -48,7 +48,7 @@ static int open_file(tui_recorder *r, const tui_flight *f) {
     r->failed = 1;
     return 2;
   }
-  ml_csv_header(r->f, f->model);
+  ml_csv_header(r->f, f->ss.model);
   r->rows = 0;
   return 0;
 }
@@ -58,7 +58,7 @@ static int write_row(tui_recorder *r, const tui_flight *f) {
     int rc = open_file(r, f);
     if (rc) return rc;
   }
-  ml_csv_row(r->f, f->model, &f->s, &f->d);
+  ml_csv_row(r->f, f->ss.model, &f->ss.s, &f->ss.d);
   r->rows++;
   if (ferror(r->f)) {
     ml_fail(&r->err, ML_ERUNTIME, "%s: write failed (disk full?)", r->final);
@@ -102,7 +102,7 @@ static int rec_start(void *ctx, const tui_flight *f) {
 static int rec_step(void *ctx, const tui_flight *f) {
   tui_recorder *r = ctx;
   if (!f->recording) return 0;
-  if (f->s.steps % r->every_steps == 0 || f->ended) return write_row(r, f);
+  if (f->ss.s.steps % r->every_steps == 0 || f->ss.ended) return write_row(r, f);
   return 0;
 }
 

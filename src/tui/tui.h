@@ -30,6 +30,7 @@
 
 #include "lesson.h"
 #include "microlift.h"
+#include "session.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -172,49 +173,6 @@ void tui_printable(char *out, size_t n, const char *s, size_t max_chars);
 
 /* ------------------------------------------------------------------ flight session */
 
-enum { TUI_TRACK_MAX = 1200 };
-#define TUI_PEAK_HOLD_S 2.0 /* peak hold of the microlift vario and the C_Lm bar, s */
-#define TUI_LESSON_OUTSIDE_S                                                                       \
-  1.0 /* a lesson flight longer well outside the aero data fails, s */ /* track points kept;       \
-                                                                          thinned by two when full \
-                                                                        */
-
-typedef struct tui_track {
-  int n;
-  double every_s;                           /* sampling interval (doubles when thinned) */
-  double next_t;                            /* next sample time */
-  float x[TUI_TRACK_MAX], y[TUI_TRACK_MAX]; /* NED, m */
-  float h[TUI_TRACK_MAX], s[TUI_TRACK_MAX]; /* altitude, distance flown over ground (m) */
-  double dist, px, py;                      /* distance so far, last position */
-} tui_track;
-
-typedef enum tui_end {
-  TUI_END_NONE = 0,
-  TUI_END_DURATION,
-  TUI_END_GROUND,
-  TUI_END_NONFINITE,
-  TUI_END_OVERSPEED, /* airspeed above TUI_V_BREAK_MPS: the airframe would not survive */
-} tui_end;
-
-/* Airspeed at which the flight ends as an airframe failure (a spiral dive left alone). The
- * reduced-gradient lag rate chi V / c also outruns the fixed RK4 step near 90 m/s. */
-#define TUI_V_BREAK_MPS 80.0
-
-typedef struct tui_ghost {
-  int loaded;
-  int visible;
-  int done;             /* the ghost reached the ground or went non-finite */
-  ml_control_table law; /* the control law it flies */
-  ml_control_source src;
-  ml_state s; /* the shadow flight, stepped alongside the pilot's */
-  ml_derived d;
-  double h0, ht0;
-  tui_track track;
-  char scenario[64]; /* the scenario the ghost belongs to */
-  char law_for[64];  /* the scenario its file says it was optimized for ("" unknown) */
-  char path[256];
-} tui_ghost;
-
 typedef struct tui_flight tui_flight;
 
 /* Observers follow a flight without changing it: a CSV recorder, a frame recorder (the
@@ -237,14 +195,13 @@ typedef struct tui_observer {
 
 enum { TUI_MAX_OBSERVERS = 4 };
 
+/* The terminal's side of a flight: the session (model, lesson, state, statistics, ghost,
+ * tracks, end; the library's ml_session) and what only the terminal has: the stick, the
+ * view, the chooser, help, messages and observers. */
 struct tui_flight {
-  ml_model *model;         /* owned; reloaded by the scenario chooser */
-  char scenario[256];      /* name or path it was loaded from */
+  ml_session ss;           /* the flight (its model reloaded by the scenario chooser) */
   const char *const *sets; /* --set overrides, applied to the first scenario only */
   int n_sets;
-  ml_state s;
-  ml_derived d;
-  ml_derived d0; /* at the start of the flight */
   tui_stick stick;
   /* view and session */
   int paused;
@@ -257,33 +214,16 @@ struct tui_flight {
   int view_camera; /* 0 cockpit, 1 chase */
   int view_output; /* a tui_view_output (fly --view) */
   int flight_no;   /* 1, 2, ... (restarts and new scenarios) */
-  tui_end ended;
-  /* statistics of this flight */
-  double max_clm; /* largest |C_Lm| (signed) */
-  double max_fm;  /* largest |F_m|, N */
-  double ht_max;
-  int left_data;    /* the flight went outside the aerodynamic data at some time */
-  double outside_s; /* time well outside it (5 deg beyond its alpha, beta edges), s */
-  /* coach: peak holds over TUI_PEAK_HOLD_S of simulated time (a 0.1 s gust pulse stays
-   * readable) */
-  double ml_vario;                   /* P_microlift / (m g): microlift's share of the climb, m/s */
-  double ml_vario_pk, ml_vario_pk_t; /* largest |.| in the hold, and when it was taken */
-  double clm_pk, clm_pk_t;
-  tui_track track;
-  tui_ghost ghost;
-  char message[96]; /* last message (status line) */
-  double message_t; /* simulated time it was set */
+  int ghost_visible;
+  const char *stop_why; /* ss.ended == ML_END_STOPPED: what stopped it ("quit", ...) */
+  char message[96];     /* last message (status line) */
+  double message_t;     /* simulated time it was set */
   tui_observer obs[TUI_MAX_OBSERVERS];
   int n_obs;
   int obs_status;    /* first non-zero status an observer returned */
   double duration_s; /* > 0: the simulated time of every scenario flown (--duration) */
-  /* the lesson of the scenario (lesson.present = 0 for none): the task shown at the start
-   * (lesson_intro holds the time until a key), the measure over its window */
-  ml_lesson lesson;
+  /* the lesson's task is shown at the start: lesson_intro holds the time until a key */
   int lesson_intro;
-  double lesson_value; /* the measure so far (NAN before the window opens) */
-  double lm_ml0, lm_ht0, lm_wsum, lm_csum;
-  int lm_open;
 };
 
 /* Make a flight of a scenario (built-in name or path) with --set overrides. */
@@ -292,10 +232,6 @@ ml_status tui_flight_open(tui_flight *f, const char *scenario, const char *const
 /* Fly the control law in path as a ghost (a shadow state stepped alongside). A path that
  * names a built-in file (assets/ghosts/...) is read from the program. */
 ml_status tui_flight_load_ghost(tui_flight *f, const char *path, ml_error *err);
-/* The lesson's result: 1 passed, 0 failed (also when the flight spent more than
- * TUI_LESSON_OUTSIDE_S well outside the aerodynamic data, or an energy measure passes only
- * with the energy gained outside it), -1 no lesson or no value yet. */
-int tui_lesson_passed(const tui_flight *f);
 /* Add an observer (before the first tui_flight_begin). Returns 0, or -1 if full. */
 int tui_flight_observe(tui_flight *f, tui_observer obs);
 /* Start the flight: calls the observers' on_start. Returns 0 or an observer's status. */
@@ -345,8 +281,8 @@ typedef struct tui_coach {
   int paper;            /* the paper model flies (the artefact is there) */
 } tui_coach;
 
-#define TUI_COACH_FLAT_1PS 0.002    /* 1/s: about 3 % of a practice band's steepest slope */
-#define TUI_COACH_BETA_MAX_DEG 15.0 /* the aerodynamic data's sideslip range */
+#define TUI_COACH_FLAT_1PS ML_FLAT_GRADIENT_1PS /* 1/s (session.h) */
+#define TUI_COACH_BETA_MAX_DEG 15.0             /* the aerodynamic data's sideslip range */
 
 void tui_coach_of(const tui_flight *f, tui_coach *c);
 /* Advice in plain words from the cues: up to n sentences into out[n][len]; returns how many. */

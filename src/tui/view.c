@@ -162,13 +162,13 @@ tui_view_output tui_otw_output(const tui_otw *o) { return o->out; }
 
 void tui_otw_follow(tui_otw *o, const tui_flight *f) {
   if (!o) return;
-  if (f->flight_no != o->track_flight || f->model != o->track_model) {
+  if (f->flight_no != o->track_flight || f->ss.model != o->track_model) {
     mlv_track_free(&o->track); /* a new flight: a new ribbon */
     o->track.min_dt = 0.099;
     o->track_flight = f->flight_no;
-    o->track_model = f->model;
+    o->track_model = f->ss.model;
   }
-  mlv_track_add(&o->track, &f->s, &f->d);
+  mlv_track_add(&o->track, &f->ss.s, &f->ss.d);
 }
 
 /* the cells for cols x rows, and the chafa canvas for them when chafa is used */
@@ -255,8 +255,8 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
   int graphics = o->out == TUI_OUT_SIXEL || o->out == TUI_OUT_KITTY;
   if (cell_w <= 0 || cell_h <= 0) cell_w = 10, cell_h = 20; /* the terminal did not say */
   /* nothing moved: the last picture stands */
-  if (o->have_drawn && o->drawn_t == f->s.t && o->drawn_flight == f->flight_no &&
-      o->model == f->model && o->drawn_cam == f->view_camera && o->drawn_cols == cols &&
+  if (o->have_drawn && o->drawn_t == f->ss.s.t && o->drawn_flight == f->flight_no &&
+      o->model == f->ss.model && o->drawn_cam == f->view_camera && o->drawn_cols == cols &&
       o->drawn_rows == rows)
     return ML_OK;
   /* pixels: 1 x 2 a cell for symbols (all that half blocks show); for graphics the cells'
@@ -268,7 +268,7 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
   }
   if (pw < 16) pw = 16;
   if (ph < 16) ph = 16;
-  if (!o->scene || o->model != f->model || o->flight_no != f->flight_no) {
+  if (!o->scene || o->model != f->ss.model || o->flight_no != f->flight_no) {
     mlv_scene_free(o->scene);
     o->scene = NULL;
     mlv_options vo = mlv_default_options();
@@ -276,8 +276,8 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
     vo.overlay = 0; /* the instruments are the terminal's; the text would be unreadable */
     vo.coarse = !graphics;
     vo.force_arrow = 1; /* the microlift force, as it acts (chase camera) */
-    if (!(o->scene = mlv_scene_new(f->model, &vo, err))) return ML_ERUNTIME;
-    o->model = f->model;
+    if (!(o->scene = mlv_scene_new(f->ss.model, &vo, err))) return ML_ERUNTIME;
+    o->model = f->ss.model;
     o->flight_no = f->flight_no;
   }
   if (!o->ctx || o->px_w != pw || o->px_h != ph) {
@@ -301,7 +301,7 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
   sc->opt.width = pw, sc->opt.height = ph;
   sc->opt.camera = f->view_camera ? MLV_CAMERA_CHASE : MLV_CAMERA_COCKPIT;
   tui_otw_follow(o, f);
-  if (mlv_scene_build(sc, &f->s, &f->d, &o->track) != 0)
+  if (mlv_scene_build(sc, &f->ss.s, &f->ss.d, &o->track) != 0)
     return ml_fail(err, ML_ERUNTIME, "view: out of memory");
   if (mlr_render(o->ctx, sc, o->rgba, err) != ML_OK) return ML_ERUNTIME;
   if (canvas_for(o, cols, rows, cell_w, cell_h, graphics || o->chafa_symbols) != 0)
@@ -324,7 +324,7 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
     }
   }
   o->have_drawn = 1;
-  o->drawn_t = f->s.t;
+  o->drawn_t = f->ss.s.t;
   o->drawn_flight = f->flight_no;
   o->drawn_cam = f->view_camera;
   o->drawn_cols = cols, o->drawn_rows = rows;

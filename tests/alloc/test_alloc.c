@@ -7,6 +7,8 @@
  * 1, not 2), never crash, never report success with a part missing; the ASan build checks
  * that nothing leaks on those error paths. */
 #include <execinfo.h>
+#include <gsl/gsl_multiroots.h>
+#include <gsl/gsl_rng.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -41,6 +43,22 @@ static int fail_now(void) {
     backtrace_symbols_fd(b, backtrace(b, 16), 2);
   }
   return 1;
+}
+/* GSL's generator is allocated inside GSL, out of the wrapped calls' reach: it is wrapped by
+ * name (--wrap=gsl_rng_alloc) and counted as one allocation. */
+gsl_rng *__real_gsl_rng_alloc(const gsl_rng_type *T);
+gsl_rng *__wrap_gsl_rng_alloc(const gsl_rng_type *T);
+gsl_rng *__wrap_gsl_rng_alloc(const gsl_rng_type *T) {
+  return fail_now() ? NULL : __real_gsl_rng_alloc(T);
+}
+/* The glide trim's solver (GSL's too), which every trimmed start allocates. */
+gsl_multiroot_fsolver *__real_gsl_multiroot_fsolver_alloc(const gsl_multiroot_fsolver_type *T,
+                                                          size_t n);
+gsl_multiroot_fsolver *__wrap_gsl_multiroot_fsolver_alloc(const gsl_multiroot_fsolver_type *T,
+                                                          size_t n);
+gsl_multiroot_fsolver *__wrap_gsl_multiroot_fsolver_alloc(const gsl_multiroot_fsolver_type *T,
+                                                          size_t n) {
+  return fail_now() ? NULL : __real_gsl_multiroot_fsolver_alloc(T, n);
 }
 void *__wrap_malloc(size_t n) { return fail_now() ? NULL : __real_malloc(n); }
 void *__wrap_calloc(size_t n, size_t size) { return fail_now() ? NULL : __real_calloc(n, size); }
@@ -125,12 +143,84 @@ static ml_status optimize_small(void *ctx, ml_error *err) {
   return ml_optimize(m, &o, NULL, &r, err);
 }
 
+static ml_status parse_scenario(void *ctx, ml_error *err) {
+  static ml_model m;
+  return ml_model_parse(&m, ctx, "random.ini", NULL, 0, err);
+}
+
+/* A session opened, started and flown a few steps, then closed. */
+static ml_status open_session(void *ctx, ml_error *err) {
+  ml_session *ss = malloc(sizeof *ss);
+  if (!ss) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  ml_status st = ml_session_open(ss, ctx, NULL, 0, err);
+  if (st == ML_OK && (st = ml_session_start(ss, err)) == ML_OK)
+    for (int k = 0; k < 10; k++) ml_session_step(ss);
+  if (st == ML_OK) ml_session_close(ss);
+  free(ss);
+  return st;
+}
+
+/* The terminal flight's open: its session, the trimmed start, the lesson's ghost. */
+static ml_status open_flight(void *ctx, ml_error *err) {
+  tui_flight *f = calloc(1, sizeof *f);
+  if (!f) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  ml_status st = tui_flight_open(f, ctx, NULL, 0, err);
+  if (st == ML_OK) tui_flight_close(f);
+  free(f);
+  return st;
+}
+
+/* The scenario chooser: open calm-glide, choose the next scenario. An allocation that fails
+ * must leave the flight as it was and say so, not be taken silently. */
+static ml_status choose_next(void *ctx, ml_error *err) {
+  (void)ctx;
+  tui_flight *f = calloc(1, sizeof *f);
+  if (!f) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  ml_status st = tui_flight_open(f, "calm-glide", NULL, 0, err);
+  if (st != ML_OK) {
+    free(f);
+    return st;
+  }
+  tui_flight_key(f, "o");
+  tui_flight_key(f, "Down");
+  tui_flight_key(f, "Enter");
+  if (strcmp(f->ss.model->name, "calm-glide") == 0) /* not chosen: the message says why */
+    st = ml_fail(err, strstr(f->message, "out of memory") ? ML_ERUNTIME : ML_EINPUT, "chooser: %s",
+                 f->message[0] ? f->message : "(no message)");
+  tui_flight_close(f);
+  free(f);
+  return st;
+}
+
 /* A failure: a loader crashed, leaked (ASan), took an allocation failure for success, or
  * blamed the input for it. */
 TEST(scenario_loader_survives_every_allocation_failure) {
   ENSURE(sweep("paper-case2", load_scenario, "paper-case2") > 0);
   ENSURE(sweep("scenarios/thermal.ini", load_scenario, "scenarios/thermal.ini") > 0);
 }
+
+/* A random field whose generator cannot be had: the load fails, it does not fly calm air. */
+TEST(random_wind_survives_a_failed_generator) {
+  ENSURE(sweep("random wind", parse_scenario,
+               "[scenario]\nname = r\n[initial]\nh_m = 500\nV_mps = 20\n"
+               "[wind turbulence]\ntype = random\nseed = 7\nrms_mps = 1\n") > 0);
+}
+
+/* Opening a session parses the scenario once; every failure an error, nothing leaked. */
+TEST(session_survives_every_allocation_failure) {
+  ENSURE(sweep("session lesson-1-crossing", open_session, "lesson-1-crossing") > 0);
+  ENSURE(sweep("session scenarios/thermal.ini", open_session, "scenarios/thermal.ini") > 0);
+}
+
+/* A flight whose start fails for memory (the glide trim's solver) is a run-time failure,
+ * not the input's fault (exit 1, not 2); the lesson's ghost too. */
+TEST(flight_open_survives_every_allocation_failure) {
+  ENSURE(sweep("flight calm-glide", open_flight, "calm-glide") > 0);
+  ENSURE(sweep("flight lesson-5-ghost-case2", open_flight, "lesson-5-ghost-case2") > 0);
+}
+
+/* The chooser loads the next scenario: an allocation failure is said, not dropped. */
+TEST(chooser_says_out_of_memory) { ENSURE(sweep("chooser", choose_next, NULL) > 0); }
 
 TEST(aircraft_loader_survives_every_allocation_failure) {
   ENSURE(sweep("assets/aircraft/ash26e.ini", load_aircraft, "assets/aircraft/ash26e.ini") > 0);

@@ -109,13 +109,14 @@ controls_file)
   expect_err "bad.csv:3: de_deg: expected a number"
   ;;
 ground_and_nonfinite)
-  # ground contact ends the run cleanly; a diverging integration is a runtime failure (1)
+  # ground contact ends the run cleanly; a diverging integration is a runtime failure (1):
+  # here RK4 runs away within one step (to 4e11 m/s), caught as above the airframe's speed
   run "$bin" sim calm-glide --set initial.h_m=3 --csv "$work/g.csv"; expect_rc 0
   echo "$out" | grep -q "ground contact" || fail "no ground-contact report: $out"
   tail -1 "$work/g.csv" | awk -F, '{ exit !($4 <= 0) }' || fail "last row is not on the ground"
   run "$bin" sim sharp-gust --set aircraft.chi=100 --set scenario.step_s=0.05 \
       --set aircraft.M33_over_m=1 --csv "$work/nf.csv"
-  expect_rc 1; expect_err "non-finite at t = "
+  expect_rc 1; expect_err "integration diverged"
   [ -e "$work/nf.csv" ] && fail "a CSV of a failed run was left"
   true
   ;;

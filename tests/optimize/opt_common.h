@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "microlift.h"
+#include "session.h"
 
 /* A scenario with sets (NULL or one "--set" override) and M33 = ratio * m (ratio < 0: as the
  * scenario says); NULL after a message on error. */
@@ -80,8 +81,9 @@ static inline int opt_run_case(opt_case *c, const char *name, double ratio, int 
     if (ml_opt_law(m, &c->res, &law, &err) == ML_OK) {
       ml_control_source src = {.at = ml_spline_law_at, .law = &law};
       ml_state s;
+      ml_end end;
       c->k = 0;
-      if (ml_fly(m, &src, &s, opt_sample, c, &err) == ML_STEP_OK) rc = 0;
+      if (ml_fly(m, &src, &s, opt_sample, c, &end, &err) == ML_OK && end == ML_END_DURATION) rc = 0;
       ml_spline_law_free(&law);
     }
   } else {

@@ -131,8 +131,9 @@ TEST(controls_file_round_trip_bits) {
   ml_control_source sa = {.at = ml_spline_law_at, .law = &law},
                     sb = {.at = ml_control_table_at, .law = &tab};
   ml_state s1, s2;
-  ENSURE(ml_fly(m, &sa, &s1, NULL, NULL, &err) == ML_STEP_OK);
-  ENSURE(ml_fly(m, &sb, &s2, NULL, NULL, &err) == ML_STEP_OK);
+  ml_end end;
+  ENSURE(ml_fly(m, &sa, &s1, NULL, NULL, &end, &err) == ML_OK && end == ML_END_DURATION);
+  ENSURE(ml_fly(m, &sb, &s2, NULL, NULL, &end, &err) == ML_OK && end == ML_END_DURATION);
   ENSURE(ml_state_hash(&s1) == ml_state_hash(&s2));
   ml_control_table_free(&tab);
   ml_spline_law_free(&law);

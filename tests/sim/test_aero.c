@@ -182,6 +182,24 @@ TEST(isa_density) {
   ENSURE_NEAR(ml_isa_density(0.0), 1.2250, 5e-5);
 }
 
+/* Above the troposphere: the ISA table's lower stratosphere (by geopotential altitude:
+ * rho(11 km) = 0.36392, rho(15 km) = 0.19367, rho(20 km) = 0.08803 kg/m^3), and no height where the
+ * density stops being positive and finite. A failure: the lapse formula used past 44.3 km, where
+ * its temperature goes through zero (a NaN density in flight), or a jump at the tropopause. */
+TEST(isa_density_above_the_troposphere) {
+  ENSURE_NEAR(ml_isa_density(11000.0), 0.36392, 5e-5);
+  ENSURE_NEAR(ml_isa_density(15000.0), 0.19367, 5e-5);
+  ENSURE_NEAR(ml_isa_density(20000.0), 0.08803, 5e-5);
+  double below = ml_isa_density(11000.0), above = ml_isa_density(nextafter(11000.0, 1e9));
+  ENSURE(fabs(above - below) < 1e-12 && above <= below);
+  double prev = ml_isa_density(0.0);
+  for (double h = 1000.0; h <= 1e6; h *= 1.5) {
+    double rho = ml_isa_density(h);
+    ENSURE(isfinite(rho) && rho >= 0.0 && rho < prev);
+    prev = rho;
+  }
+}
+
 /* Every wind field's analytic gradient equals central differences of its wind: a wrong
  * gradient would give a wrong microlift while the wind itself looks right. */
 TEST(wind_gradients_match_differences) {
@@ -207,7 +225,7 @@ TEST(wind_gradients_match_differences) {
   f[3].n_modes = 12;
   f[3].radius_m = 50;
   f[3].core_mps = 1.5;
-  ml_wind_random_build(&f[3]);
+  ENSURE(ml_wind_random_build(&f[3], NULL) == ML_OK);
   f[4].kind = ML_WIND_GRADIENT;
   double g[3][3] = {{0.01, 0.02, 0.03}, {-0.04, 0.05, 0.06}, {0.07, -0.3, 0.2}};
   memcpy(f[4].grad, g, sizeof g);
@@ -244,8 +262,8 @@ TEST(random_field_reproducible) {
   a.radius_m = 40;
   a.core_mps = 2.0;
   b = a;
-  ml_wind_random_build(&a);
-  ml_wind_random_build(&b);
+  ENSURE(ml_wind_random_build(&a, NULL) == ML_OK);
+  ENSURE(ml_wind_random_build(&b, NULL) == ML_OK);
   ENSURE(memcmp(&a, &b, sizeof a) == 0);
   double sum2 = 0;
   int n = 0;

@@ -257,7 +257,8 @@ TEST(control_table_jumps_converge) {
     model_from(&m, text);
     ml_control_source src = ml_control_table_source(&tab);
     ml_state s;
-    ENSURE(ml_fly(&m, &src, &s, NULL, NULL, &err) == ML_STEP_OK);
+    ml_end end;
+    ENSURE(ml_fly(&m, &src, &s, NULL, NULL, &end, &err) == ML_OK && end == ML_END_DURATION);
     ml_derived d;
     ml_derive(&m, &s, &d);
     theta[i] = d.theta / D2R;

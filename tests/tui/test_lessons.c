@@ -25,23 +25,23 @@ static void stick_to(tui_flight *f, double now, double want, double step, const 
 
 /* wings: bank to phi_want (deg) with aileron proportional to the bank error and roll rate */
 static void fly_bank(tui_flight *f, double phi_want) {
-  double phi = f->d.phi * R2D, p = f->s.x.omega[0] * R2D;
+  double phi = f->ss.d.phi * R2D, p = f->ss.s.x.omega[0] * R2D;
   double want = fmax(-20, fmin(20, 0.8 * (phi_want - phi) - 0.4 * p));
   stick_to(f, f->stick.right, want, 2.0, "Right", "Left");
 }
 
 /* feet: the slip ball in the middle (this glider's adverse yaw needs rudder with aileron) */
 static void fly_ball(tui_flight *f) {
-  double want = fmax(-25, fmin(25, 0.8 * f->stick.right + 1.5 * f->d.beta * R2D));
+  double want = fmax(-25, fmin(25, 0.8 * f->stick.right + 1.5 * f->ss.d.beta * R2D));
   stick_to(f, f->stick.pedal, want, 2.5, "x", "z");
 }
 
 /* heading by bank, up to 15 deg, rolling out early: the roll is slow (4 deg/s) against the
  * turn rate (the heading tape and the turn needle) */
 static void fly_heading(tui_flight *f, double psi_want, int ball, double k) {
-  double e = fmod(psi_want - f->d.psi * R2D + 540.0, 360.0) - 180.0;
-  double sF = sin(f->d.phi), cF = cos(f->d.phi), cT = cos(f->d.theta);
-  double turn = (f->s.x.omega[1] * sF + f->s.x.omega[2] * cF) / cT * R2D;
+  double e = fmod(psi_want - f->ss.d.psi * R2D + 540.0, 360.0) - 180.0;
+  double sF = sin(f->ss.d.phi), cF = cos(f->ss.d.phi), cT = cos(f->ss.d.theta);
+  double turn = (f->ss.s.x.omega[1] * sF + f->ss.s.x.omega[2] * cF) / cT * R2D;
   fly_bank(f, fmax(-15, fmin(15, k * e - 1.2 * turn)));
   if (ball) fly_ball(f);
 }
@@ -50,16 +50,16 @@ static void fly_heading(tui_flight *f, double psi_want, int ball, double k) {
  * since the last look, 0.1 s ago), which damps the phugoid */
 static double g_last_v, g_int;
 static void fly_speed(tui_flight *f, double v_want) {
-  double vdot = f->s.t > 0.05 ? (f->d.V - g_last_v) / 0.1 : 0.0;
-  g_last_v = f->d.V;
-  g_int = fmax(-8, fmin(12, g_int + 0.05 * (f->d.V - v_want))); /* and the trim it finds */
-  double want = fmax(-8, fmin(12, g_int + 1.2 * (f->d.V - v_want) + 3.0 * vdot));
+  double vdot = f->ss.s.t > 0.05 ? (f->ss.d.V - g_last_v) / 0.1 : 0.0;
+  g_last_v = f->ss.d.V;
+  g_int = fmax(-8, fmin(12, g_int + 0.05 * (f->ss.d.V - v_want))); /* and the trim it finds */
+  double want = fmax(-8, fmin(12, g_int + 1.2 * (f->ss.d.V - v_want) + 3.0 * vdot));
   stick_to(f, f->stick.pull, want, 0.5, "Down", "Up");
 }
 
 /* the ghost's law, as the CONTROLS bars would show a pilot following it */
 static void fly_law(tui_flight *f) {
-  ml_controls c = ml_control_table_at(&f->ghost.law, f->s.t + 0.05);
+  ml_controls c = ml_control_table_at(&f->ss.ghost.law, f->ss.s.t + 0.05);
   stick_to(f, f->stick.pull, f->stick.de_trim - c.de, 0.5, "Down", "Up");
   stick_to(f, f->stick.right, -c.da, 2.0, "Right", "Left");
   stick_to(f, f->stick.pedal, -c.dr, 2.5, "x", "z");
@@ -93,17 +93,17 @@ static double fly(const char *name, int lesson, int *passed) {
   if (!f) return NAN;
   tui_flight_begin(f);
   tui_flight_key(f, "Enter"); /* the task read: fly */
-  g_last_v = f->d.V;
+  g_last_v = f->ss.d.V;
   g_int = 0;
-  while (!f->ended) {
-    if (lesson > 0 && f->s.steps % 20 == 0) pilot(f, lesson);
+  while (!f->ss.ended) {
+    if (lesson > 0 && f->ss.s.steps % 20 == 0) pilot(f, lesson);
     /* ML_LESSON_SCREEN=N:T:FILE: the 80x24 screen of lesson N's pilot at T s (the README's) */
     const char *shot = getenv("ML_LESSON_SCREEN");
     int sn = 0;
     double st = 0;
     char sp[256];
     if (shot && sscanf(shot, "%d:%lf:%255s", &sn, &st, sp) == 3 && sn == lesson &&
-        f->s.steps == lround(st / f->model->step_s)) {
+        f->ss.s.steps == lround(st / f->ss.model->step_s)) {
       tui_screen *sc = calloc(1, sizeof *sc);
       FILE *out = fopen(sp, "w");
       if (sc && out) {
@@ -113,24 +113,24 @@ static double fly(const char *name, int lesson, int *passed) {
       if (out) fclose(out);
       free(sc);
     }
-    if (getenv("ML_PILOT_LOG") && f->s.steps % 100 == 0)
+    if (getenv("ML_PILOT_LOG") && f->ss.s.steps % 100 == 0)
       fprintf(stderr,
               "t %5.1f psi %6.1f phi %6.1f p %6.1f right %5.1f da %5.1f beta %5.1f V %5.1f\n",
-              f->s.t, f->d.psi * R2D, f->d.phi * R2D, f->s.x.omega[0] * R2D, f->stick.right,
-              f->s.ctl.da, f->d.beta * R2D, f->d.V);
+              f->ss.s.t, f->ss.d.psi * R2D, f->ss.d.phi * R2D, f->ss.s.x.omega[0] * R2D,
+              f->stick.right, f->ss.s.ctl.da, f->ss.d.beta * R2D, f->ss.d.V);
     tui_flight_step(f);
   }
   tui_flight_finish(f);
   fprintf(stderr,
           "  end: x %.0f y %.0f h %.0f psi %.0f phi %.0f V %.1f t %.1f, %.2f s outside the data\n",
-          f->s.x.r[0], f->s.x.r[1], f->d.h, f->d.psi * R2D, f->d.phi * R2D, f->d.V, f->s.t,
-          f->outside_s);
-  double v = f->lesson_value;
-  *passed = tui_lesson_passed(f);
+          f->ss.s.x.r[0], f->ss.s.x.r[1], f->ss.d.h, f->ss.d.psi * R2D, f->ss.d.phi * R2D,
+          f->ss.d.V, f->ss.s.t, f->ss.st.outside_s);
+  double v = f->ss.lr.value;
+  *passed = ml_session_verdict(&f->ss);
   fprintf(stderr, "%-22s %-9s %-20s %+9.4f %s (pass %s %g): %s\n", name,
-          lesson ? "pilot" : "hands-off", ml_lesson_measure_words(f->lesson.measure), v,
-          ml_lesson_measure_unit(f->lesson.measure),
-          f->lesson.at_least ? ">=" : "<=", f->lesson.threshold,
+          lesson ? "pilot" : "hands-off", ml_lesson_measure_words(f->ss.lesson.measure), v,
+          ml_lesson_measure_unit(f->ss.lesson.measure),
+          f->ss.lesson.at_least ? ">=" : "<=", f->ss.lesson.threshold,
           *passed == 1 ? "passed" : "not passed");
   close_flight(f);
   return v;
@@ -188,7 +188,7 @@ TEST(lesson_task_holds_the_start) {
   tui_flight_key(f, "Left");
   ENSURE(f->help == 3);
   tui_flight_key(f, "Esc");
-  while (!f->ended) tui_flight_step(f);
+  while (!f->ss.ended) tui_flight_step(f);
   tui_draw(f, sc, 80, 24);
   ENSURE(tui_screen_contains(sc, "LESSON NOT PASSED: peak microlift vario +0 m/s (pass >= "));
   ENSURE(tui_screen_contains(sc, "Turn earlier"));
@@ -244,15 +244,15 @@ TEST(a_stall_passes_no_lesson) {
   ENSURE(f);
   tui_flight_begin(f);
   tui_flight_key(f, "Enter");
-  while (!f->ended) {
-    if (f->s.steps == 100) press(f, "Down", 20);
+  while (!f->ss.ended) {
+    if (f->ss.s.steps == 100) press(f, "Down", 20);
     tui_flight_step(f);
   }
   tui_flight_finish(f);
-  fprintf(stderr, "clumsy: peak C_Lm %+.3f, %.2f s outside the data\n", f->lesson_value,
-          f->outside_s);
-  ENSURE(f->outside_s > TUI_LESSON_OUTSIDE_S);
-  ENSURE(ml_lesson_passed(&f->lesson, f->lesson_value)); /* the number alone would pass */
-  ENSURE(tui_lesson_passed(f) == 0);
+  fprintf(stderr, "clumsy: peak C_Lm %+.3f, %.2f s outside the data\n", f->ss.lr.value,
+          f->ss.st.outside_s);
+  ENSURE(f->ss.st.outside_s > ML_LESSON_OUTSIDE_S);
+  ENSURE(ml_lesson_passed(&f->ss.lesson, f->ss.lr.value)); /* the number alone would pass */
+  ENSURE(ml_session_verdict(&f->ss) == 0);
   close_flight(f);
 }

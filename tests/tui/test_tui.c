@@ -139,10 +139,10 @@ TEST(pull_back_raises_nose_and_slows) {
   held_key(script, sizeof script, "Down", 0.5, 2.5);
   ENSURE(replay_text(base, "") == 0);
   ENSURE(replay_text(pull, script) == 0);
-  double dtheta = (pull->d.theta - base->d.theta) * R2D, dV = pull->d.V - base->d.V;
+  double dtheta = (pull->ss.d.theta - base->ss.d.theta) * R2D, dV = pull->ss.d.V - base->ss.d.V;
   fprintf(stderr, "pull 2 s: theta %+.2f deg, V %+.2f m/s, de %.2f deg\n", dtheta, dV,
-          pull->s.ctl.de);
-  ENSURE(pull->s.ctl.de < base->s.ctl.de - 5.0); /* the elevator went trailing edge up */
+          pull->ss.s.ctl.de);
+  ENSURE(pull->ss.s.ctl.de < base->ss.s.ctl.de - 5.0); /* the elevator went trailing edge up */
   ENSURE(dtheta > 3.0);
   ENSURE(dV < -0.5);
   close_flight(base);
@@ -160,26 +160,27 @@ TEST(roll_right_banks_and_turns_right) {
   /* five presses of stick right held for 1.5 s, then centred (the stay stick) */
   ENSURE(replay_text(base, "") == 0);
   ENSURE(replay_text(roll, "0.5 Right x5\n2.0 c\n") == 0);
-  fprintf(stderr, "roll right: phi %+.1f deg, psi %+.1f deg\n", roll->d.phi * R2D,
-          (roll->d.psi - base->d.psi) * R2D);
-  ENSURE(roll->d.phi * R2D > 5.0);
-  ENSURE((roll->d.psi - base->d.psi) * R2D > 5.0);
-  double base_psi = base->d.psi;
+  fprintf(stderr, "roll right: phi %+.1f deg, psi %+.1f deg\n", roll->ss.d.phi * R2D,
+          (roll->ss.d.psi - base->ss.d.psi) * R2D);
+  ENSURE(roll->ss.d.phi * R2D > 5.0);
+  ENSURE((roll->ss.d.psi - base->ss.d.psi) * R2D > 5.0);
+  double base_psi = base->ss.d.psi;
   close_flight(base);
   close_flight(roll);
 
   tui_flight *left = open_flight("calm-glide", 8.0);
   ENSURE(left);
   ENSURE(replay_text(left, "0.5 Left x5\n2.0 c\n") == 0);
-  ENSURE(left->d.phi * R2D < -5.0);
-  ENSURE((left->d.psi - base_psi) * R2D < -5.0);
+  ENSURE(left->ss.d.phi * R2D < -5.0);
+  ENSURE((left->ss.d.psi - base_psi) * R2D < -5.0);
   close_flight(left);
 
   tui_flight *yaw = open_flight("calm-glide", 1.5);
   ENSURE(yaw);
   ENSURE(replay_text(yaw, "0.5 x x3\n") == 0);
-  fprintf(stderr, "right pedal: r %+.2f deg/s, dr %.1f\n", yaw->s.x.omega[2] * R2D, yaw->s.ctl.dr);
-  ENSURE(yaw->s.ctl.dr < 0 && yaw->s.x.omega[2] > 0);
+  fprintf(stderr, "right pedal: r %+.2f deg/s, dr %.1f\n", yaw->ss.s.x.omega[2] * R2D,
+          yaw->ss.s.ctl.dr);
+  ENSURE(yaw->ss.s.ctl.dr < 0 && yaw->ss.s.x.omega[2] > 0);
   close_flight(yaw);
 }
 
@@ -190,7 +191,7 @@ static tui_flight *fly_spring(double duration_s, const char *script, double *de0
   tui_flight *f = open_flight("calm-glide", duration_s);
   if (!f) return NULL;
   f->stick.par.mode = TUI_STICK_SPRING;
-  if (de0_deg) *de0_deg = f->s.ctl.de;
+  if (de0_deg) *de0_deg = f->ss.s.ctl.de;
   int rc = replay_text(f, script);
   if (rc != 0) {
     fprintf(stderr, "replay of \"%s\" with the spring stick: %d\n", script, rc);
@@ -208,11 +209,11 @@ TEST(spring_stick_holds_while_repeating_and_recentres) {
   held_key(script, sizeof script, "Down", 0.1, 1.0);
   tui_flight *f = fly_spring(1.0, script, &de0);
   ENSURE(f);
-  ENSURE(f->s.ctl.de < de0 - 5.0); /* held: still pulled at the end */
+  ENSURE(f->ss.s.ctl.de < de0 - 5.0); /* held: still pulled at the end */
   close_flight(f);
   f = fly_spring(5.0, "0.1 Down x6\n", NULL);
   ENSURE(f);
-  ENSURE_NEAR(f->s.ctl.de, de0, 1e-12);          /* let go at 0.1 s: back to trim long before 5 s */
+  ENSURE_NEAR(f->ss.s.ctl.de, de0, 1e-12);       /* let go at 0.1 s: back to trim long before 5 s */
   ENSURE(f->stick.par.mode == TUI_STICK_SPRING); /* kept over the flight */
   close_flight(f);
 }
@@ -225,11 +226,11 @@ TEST(stay_stick_keeps_its_deflection) {
   tui_flight *f = open_flight("calm-glide", 5.0);
   ENSURE(f);
   ENSURE(f->stick.par.mode == TUI_STICK_STAY);
-  double de0 = f->s.ctl.de;
+  double de0 = f->ss.s.ctl.de;
   ENSURE(replay_text(f, "0.1 Down x6\n0.1 Left x3\n0.1 x x2\n") == 0);
-  ENSURE_NEAR(f->s.ctl.de, de0 - 3.0, 1e-12);
-  ENSURE_NEAR(f->s.ctl.da, 6.0, 1e-12);
-  ENSURE_NEAR(f->s.ctl.dr, -5.0, 1e-12);
+  ENSURE_NEAR(f->ss.s.ctl.de, de0 - 3.0, 1e-12);
+  ENSURE_NEAR(f->ss.s.ctl.da, 6.0, 1e-12);
+  ENSURE_NEAR(f->ss.s.ctl.dr, -5.0, 1e-12);
   /* c centres all three */
   ENSURE(tui_flight_key(f, "r") & TUI_NEW_FLIGHT);
   ENSURE(f->stick.par.mode == TUI_STICK_STAY);
@@ -243,7 +244,7 @@ TEST(stay_stick_keeps_its_deflection) {
 TEST(mouse_drag_is_a_continuous_stick) {
   tui_flight *f = open_flight("calm-glide", 3.0);
   ENSURE(f);
-  double de0 = f->s.ctl.de;
+  double de0 = f->ss.s.ctl.de;
   ENSURE(replay_text(f, "0.2 mouse drag 30 9\n" /* no press: ignored */
                         "0.5 mouse press 12 3\n"
                         "0.6 mouse drag 13 5\n"
@@ -251,24 +252,24 @@ TEST(mouse_drag_is_a_continuous_stick) {
                         "0.8 mouse release 16 7\n"
                         "1.0 mouse drag 0 0\n" /* released: ignored */
                         "1.2 Space\n") == 0);
-  ENSURE_NEAR(f->s.ctl.de, de0 - 4.0, 1e-12); /* pulled 4 deg: trailing edge up */
-  ENSURE_NEAR(f->s.ctl.da, -4.0, 1e-12);      /* stick right: da < 0 */
+  ENSURE_NEAR(f->ss.s.ctl.de, de0 - 4.0, 1e-12); /* pulled 4 deg: trailing edge up */
+  ENSURE_NEAR(f->ss.s.ctl.da, -4.0, 1e-12);      /* stick right: da < 0 */
   ENSURE(!f->stick.grabbed);
   /* a second grab goes on from where the first left it; dragging far beyond the limits
    * clips at them */
   ENSURE(tui_flight_mouse(f, TUI_MOUSE_PRESS, 5, 5) & TUI_HANDLED);
   tui_flight_mouse(f, TUI_MOUSE_DRAG, 5 - 200, 5 - 300);
-  ENSURE_NEAR(f->stick.right, -f->model->ac.da_max_deg, 1e-12);
-  ENSURE_NEAR(f->stick.de_trim - f->stick.pull, f->model->ac.de_max_deg, 1e-12);
+  ENSURE_NEAR(f->stick.right, -f->ss.model->ac.da_max_deg, 1e-12);
+  ENSURE_NEAR(f->stick.de_trim - f->stick.pull, f->ss.model->ac.de_max_deg, 1e-12);
   close_flight(f);
 
   f = fly_spring(4.0, "0.5 mouse press 0 0\n0.6 mouse drag 0 3\n2.0 Space\n", NULL);
   ENSURE(f);
-  ENSURE_NEAR(f->s.ctl.de, de0 - 3.0, 1e-12); /* held 1.4 s: the spring does not pull back */
+  ENSURE_NEAR(f->ss.s.ctl.de, de0 - 3.0, 1e-12); /* held 1.4 s: the spring does not pull back */
   close_flight(f);
   f = fly_spring(4.0, "0.5 mouse press 0 0\n0.6 mouse drag 0 3\n0.7 mouse release 0 3\n", NULL);
   ENSURE(f);
-  ENSURE_NEAR(f->s.ctl.de, de0, 1e-12); /* let go: back to trim */
+  ENSURE_NEAR(f->ss.s.ctl.de, de0, 1e-12); /* let go: back to trim */
   close_flight(f);
 }
 
@@ -303,41 +304,41 @@ typedef struct key_case {
 } key_case;
 
 static int ck_pull(const tui_flight *f, const tui_flight *r) {
-  return f->s.ctl.de < r->s.ctl.de - 0.4;
+  return f->ss.s.ctl.de < r->ss.s.ctl.de - 0.4;
 }
 static int ck_push(const tui_flight *f, const tui_flight *r) {
-  return f->s.ctl.de > r->s.ctl.de + 0.4;
+  return f->ss.s.ctl.de > r->ss.s.ctl.de + 0.4;
 }
 static int ck_roll_left(const tui_flight *f, const tui_flight *r) {
-  return f->s.ctl.da > r->s.ctl.da + 1;
+  return f->ss.s.ctl.da > r->ss.s.ctl.da + 1;
 }
 static int ck_roll_right(const tui_flight *f, const tui_flight *r) {
-  return f->s.ctl.da < r->s.ctl.da - 1;
+  return f->ss.s.ctl.da < r->ss.s.ctl.da - 1;
 }
 static int ck_yaw_left(const tui_flight *f, const tui_flight *r) {
-  return f->s.ctl.dr > r->s.ctl.dr + 1;
+  return f->ss.s.ctl.dr > r->ss.s.ctl.dr + 1;
 }
 static int ck_yaw_right(const tui_flight *f, const tui_flight *r) {
-  return f->s.ctl.dr < r->s.ctl.dr - 1;
+  return f->ss.s.ctl.dr < r->ss.s.ctl.dr - 1;
 }
 static int ck_centre(const tui_flight *f, const tui_flight *r) {
   /* at 0.6 s the reference still holds its pull, roll and pedal; the centred one does not */
   return r->stick.pull > 0 && r->stick.right > 0 && r->stick.pedal > 0 && f->stick.pull == 0 &&
-         f->stick.right == 0 && f->stick.pedal == 0 && f->s.ctl.de == f->stick.de_trim &&
-         f->s.ctl.da == 0 && f->s.ctl.dr == 0;
+         f->stick.right == 0 && f->stick.pedal == 0 && f->ss.s.ctl.de == f->stick.de_trim &&
+         f->ss.s.ctl.da == 0 && f->ss.s.ctl.dr == 0;
 }
 static int ck_trim(const tui_flight *f, const tui_flight *r) {
   /* 4 pulls of 0.5 deg, then trim: the pulled elevator is now the hands-off one */
   return fabs(f->stick.de_trim - (r->stick.de_trim - 2.0)) < 1e-9 && f->stick.pull == 0 &&
-         fabs(f->s.ctl.de - f->stick.de_trim) < 1e-9;
+         fabs(f->ss.s.ctl.de - f->stick.de_trim) < 1e-9;
 }
 static int ck_pause(const tui_flight *f, const tui_flight *r) {
   (void)r;
-  return f->paused && fabs(f->s.t - 1.0) < 0.003 && !f->ended;
+  return f->paused && fabs(f->ss.s.t - 1.0) < 0.003 && !f->ss.ended;
 }
 static int ck_step(const tui_flight *f, const tui_flight *r) {
   (void)r;
-  return f->paused && f->s.steps == 200 + 3;
+  return f->paused && f->ss.s.steps == 200 + 3;
 }
 static int ck_faster(const tui_flight *f, const tui_flight *r) {
   (void)r;
@@ -348,8 +349,8 @@ static int ck_slower(const tui_flight *f, const tui_flight *r) {
   return f->scale_exp == -2 && tui_flight_time_scale(f) == 0.25;
 }
 static int ck_restart(const tui_flight *f, const tui_flight *r) {
-  return f->flight_no == 2 && f->s.t == r->s.t && f->s.steps == r->s.steps &&
-         ml_state_hash(&f->s) == ml_state_hash(&r->s);
+  return f->flight_no == 2 && f->ss.s.t == r->ss.s.t && f->ss.s.steps == r->ss.s.steps &&
+         ml_state_hash(&f->ss.s) == ml_state_hash(&r->ss.s);
 }
 static int ck_chooser(const tui_flight *f, const tui_flight *r) {
   (void)r;
@@ -369,15 +370,16 @@ static int ck_zoom_out(const tui_flight *f, const tui_flight *r) {
 }
 static int ck_ghost(const tui_flight *f, const tui_flight *r) {
   (void)r;
-  return f->ghost.loaded ? f->ghost.visible == 0 : strstr(f->message, "no ghost") != NULL;
+  return f->ss.ghost.loaded ? f->ghost_visible == 0 : strstr(f->message, "no ghost") != NULL;
 }
 static int ck_view(const tui_flight *f, const tui_flight *r) {
   /* twice: full screen; the flight itself is the reference's, bit for bit */
   return r->view == TUI_VIEW_OFF && f->view == TUI_VIEW_FULL &&
-         ml_state_hash(&f->s) == ml_state_hash(&r->s);
+         ml_state_hash(&f->ss.s) == ml_state_hash(&r->ss.s);
 }
 static int ck_view_camera(const tui_flight *f, const tui_flight *r) {
-  return r->view_camera == 0 && f->view_camera == 1 && ml_state_hash(&f->s) == ml_state_hash(&r->s);
+  return r->view_camera == 0 && f->view_camera == 1 &&
+         ml_state_hash(&f->ss.s) == ml_state_hash(&r->ss.s);
 }
 static int ck_help(const tui_flight *f, const tui_flight *r) {
   (void)r;
@@ -385,16 +387,16 @@ static int ck_help(const tui_flight *f, const tui_flight *r) {
 }
 static int ck_select(const tui_flight *f, const tui_flight *r) {
   const char *const *names = ml_builtin_scenario_names();
-  return strcmp(r->model->name, names[0]) == 0 && strcmp(f->model->name, names[1]) == 0 &&
+  return strcmp(r->ss.model->name, names[0]) == 0 && strcmp(f->ss.model->name, names[1]) == 0 &&
          f->chooser == 0 && f->flight_no == 2;
 }
 static int ck_back(const tui_flight *f, const tui_flight *r) {
   (void)r;
-  return f->help == 0 && f->chooser == 0 && f->s.t > 1.9;
+  return f->help == 0 && f->chooser == 0 && f->ss.s.t > 1.9;
 }
 static int ck_quit(const tui_flight *f, const tui_flight *r) {
   (void)r;
-  return fabs(f->s.t - 1.0) < 0.003 && f->stick.pull == 0; /* the pull after q never came */
+  return fabs(f->ss.s.t - 1.0) < 0.003 && f->stick.pull == 0; /* the pull after q never came */
 }
 
 /* The scenario every key case flies (ck_record looks for its name in the recording's). */
@@ -469,7 +471,7 @@ TEST(every_key_does_what_the_help_says) {
     int ok = kc->check(f, r);
     if (!ok)
       fprintf(stderr, "key %s (%s) did not do what the help says: t %.3f steps %lld\n", b->key,
-              b->help, f->s.t, (long long)f->s.steps);
+              b->help, f->ss.s.t, (long long)f->ss.s.steps);
     ENSURE(ok);
     if (b->action == TUI_ACT_RECORD) {
       /* recording on at 1.0 s: a CSV with its comment line, a header and the rows from 1.0 s
@@ -501,11 +503,11 @@ TEST(every_key_does_what_the_help_says) {
 TEST(duration_holds_for_the_chooser) {
   tui_flight *f = open_flight("gust-practice", 0);
   ENSURE(f);
-  f->model->duration_s = f->duration_s = 2.0;
+  f->ss.owned->duration_s = f->duration_s = 2.0;
   ENSURE(replay_text(f, "0.5 o\n0.5 Down\n0.5 Enter\n") == 0);
-  ENSURE(f->flight_no == 2 && strcmp(f->model->name, "gust-practice") != 0);
-  ENSURE(f->model->duration_s == 2.0 && f->ended == TUI_END_DURATION);
-  ENSURE_NEAR(f->s.t, 2.0, 1e-9);
+  ENSURE(f->flight_no == 2 && strcmp(f->ss.model->name, "gust-practice") != 0);
+  ENSURE(f->ss.model->duration_s == 2.0 && f->ss.ended == ML_END_DURATION);
+  ENSURE_NEAR(f->ss.s.t, 2.0, 1e-9);
   close_flight(f);
 }
 
@@ -520,15 +522,16 @@ TEST(ghost_flies_its_law_alongside) {
   ENSURE(fd >= 0);
   FILE *g = fdopen(fd, "w");
   ENSURE(g);
-  fprintf(g, "t_s,de_deg,da_deg,dr_deg\n0,%.17g,0,0\n100,%.17g,0,0\n", f->s.ctl.de, f->s.ctl.de);
+  fprintf(g, "t_s,de_deg,da_deg,dr_deg\n0,%.17g,0,0\n100,%.17g,0,0\n", f->ss.s.ctl.de,
+          f->ss.s.ctl.de);
   fclose(g);
   ml_error err;
   ENSURE(tui_flight_load_ghost(f, path, &err) == ML_OK);
   remove(path);
   ENSURE(replay_text(f, "1.0 g\n") == 0);
-  ENSURE(f->ghost.visible == 0 && f->ghost.track.n > 5);
-  ENSURE(f->ghost.s.steps == f->s.steps);
-  ENSURE(ml_state_hash(&f->ghost.s) == ml_state_hash(&f->s));
+  ENSURE(f->ghost_visible == 0 && f->ss.ghost.track.n > 5);
+  ENSURE(f->ss.ghost.s.steps == f->ss.s.steps);
+  ENSURE(ml_state_hash(&f->ss.ghost.s) == ml_state_hash(&f->ss.s));
   close_flight(f);
 }
 
@@ -574,7 +577,7 @@ TEST(readouts_keep_to_their_fields) {
   tui_screen *sc;
   tui_flight *f = open_with_screen("gust-practice", 1.0, &sc);
   ENSURE(f);
-  ml_derived *d = &f->d;
+  ml_derived *d = &f->ss.d;
   d->V = 79.4;
   d->alpha = -139.5 / R2D;
   d->beta = -139.0 / R2D;
@@ -589,7 +592,7 @@ TEST(readouts_keep_to_their_fields) {
   d->ht_gain[ML_WORK_AERO] = -1234.5;
   d->ht_gain[ML_WORK_MICROLIFT] = 0.004;
   d->ht_gain[ML_WORK_APPARENT] = 118.52;
-  f->track.dist = 34520.0;
+  f->ss.track.dist = 34520.0;
   tui_draw(f, sc, 80, 24);
   char row[24][128];
   for (int y = 0; y < 24; y++) {
@@ -638,8 +641,8 @@ TEST(coach_cues_closed_forms) {
       {-90, 180, 90, NAN, "any slip", 0},
   };
   for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
-    ml_state_set(f->model, &f->s, r0, 12, 0.05, 0, 0, 0, k[i].psi_deg / R2D, om);
-    ml_derive(f->model, &f->s, &f->d);
+    ml_state_set(f->ss.model, &f->ss.s, r0, 12, 0.05, 0, 0, 0, k[i].psi_deg / R2D, om);
+    ml_derive(f->ss.model, &f->ss.s, &f->ss.d);
     tui_coach_of(f, &c);
     fprintf(stderr, "psi %4.0f: grad %+.1f cross %.1f beta* %+.1f %s\n", k[i].psi_deg,
             c.grad_rel_deg, c.cross_deg, c.beta_star_deg, c.slip);
@@ -672,7 +675,7 @@ TEST(energy_budget_air_work_and_drag) {
   tui_coach c;
   tui_coach_of(f, &c);
   fprintf(stderr, "calm: air %+.6f drag %+.6f aero %+.6f m\n", c.air_m, c.drag_m,
-          f->d.ht_gain[ML_WORK_AERO]);
+          f->ss.d.ht_gain[ML_WORK_AERO]);
   ENSURE(c.drag_m < -5.0);
   ENSURE(fabs(c.air_m) < 1e-5 * fabs(c.drag_m));
   close_flight(f);
@@ -680,7 +683,7 @@ TEST(energy_budget_air_work_and_drag) {
   ENSURE(f);
   double last = 0;
   int monotone = 1;
-  for (int i = 0; i < 4400 && !f->ended; i++) {
+  for (int i = 0; i < 4400 && !f->ss.ended; i++) {
     tui_flight_step(f);
     tui_coach_of(f, &c);
     if (c.drag_m > last + 1e-9) monotone = 0;
@@ -688,7 +691,7 @@ TEST(energy_budget_air_work_and_drag) {
   }
   tui_coach_of(f, &c);
   fprintf(stderr, "band: air %+.2f drag %+.2f ML %+.3f m at x %.0f m\n", c.air_m, c.drag_m, c.ml_m,
-          f->s.x.r[0]);
+          f->ss.s.x.r[0]);
   ENSURE(monotone && c.air_m > 2.0 && c.drag_m < 0);
   close_flight(f);
 }
@@ -700,19 +703,19 @@ TEST(peak_hold_keeps_a_gust_pulse) {
   tui_flight *f = open_flight("sharp-gust", 8.0);
   ENSURE(f);
   double vmax = 0, tmax = 0, cmax = 0;
-  while (!f->ended && f->s.t < 8.0) {
+  while (!f->ss.ended && f->ss.s.t < 8.0) {
     tui_flight_step(f);
-    if (fabs(f->ml_vario) > fabs(vmax)) vmax = f->ml_vario, tmax = f->s.t;
-    if (fabs(f->d.CLm) > fabs(cmax)) cmax = f->d.CLm;
-    if (vmax != 0 && fabs(f->s.t - (tmax + 1.5)) < 0.0025) {
+    if (fabs(f->ss.st.ml_vario) > fabs(vmax)) vmax = f->ss.st.ml_vario, tmax = f->ss.s.t;
+    if (fabs(f->ss.d.CLm) > fabs(cmax)) cmax = f->ss.d.CLm;
+    if (vmax != 0 && fabs(f->ss.s.t - (tmax + 1.5)) < 0.0025) {
       fprintf(stderr, "pulse %+.3f m/s at %.2f s; at +1.5 s: %+.4f, held %+.3f; C_Lm held %+.3f\n",
-              vmax, tmax, f->ml_vario, f->ml_vario_pk, f->clm_pk);
-      ENSURE(fabs(f->ml_vario) < 0.2 * fabs(vmax));
-      ENSURE(f->ml_vario_pk == vmax && f->clm_pk == cmax);
+              vmax, tmax, f->ss.st.ml_vario, f->ss.st.ml_vario_pk, f->ss.st.clm_pk);
+      ENSURE(fabs(f->ss.st.ml_vario) < 0.2 * fabs(vmax));
+      ENSURE(f->ss.st.ml_vario_pk == vmax && f->ss.st.clm_pk == cmax);
     }
   }
   ENSURE(vmax > 0.05 && tmax < 5.0);
-  ENSURE(fabs(f->ml_vario_pk) < 0.2 * fabs(vmax) && fabs(f->clm_pk) < 0.2 * fabs(cmax));
+  ENSURE(fabs(f->ss.st.ml_vario_pk) < 0.2 * fabs(vmax) && fabs(f->ss.st.clm_pk) < 0.2 * fabs(cmax));
   close_flight(f);
 }
 
@@ -884,8 +887,8 @@ TEST(attitude_indicator_horizon) {
   ENSURE(f);
   /* set an attitude directly: bank 20 deg right, pitch 0 */
   double r0[3] = {0, 0, -1000}, om[3] = {0, 0, 0};
-  ml_state_set(f->model, &f->s, r0, 12, 0.05, 0, 20 / R2D, 0, 0, om);
-  ml_derive(f->model, &f->s, &f->d);
+  ml_state_set(f->ss.model, &f->ss.s, r0, 12, 0.05, 0, 20 / R2D, 0, 0, om);
+  ml_derive(f->ss.model, &f->ss.s, &f->ss.d);
   tui_draw(f, sc, 80, 24);
   /* in the attitude box (columns 1..25, rows 2..8): first ground row at the left and right */
   int left = -1, right = -1;
@@ -904,7 +907,7 @@ static void replay_outputs(const char *script, uint64_t *hash, char *screen, siz
   tui_flight *f = open_with_screen("gust-practice", 40.0, &sc);
   if (!f) return;
   replay_text(f, script);
-  *hash = ml_state_hash(&f->s);
+  *hash = ml_state_hash(&f->ss.s);
   tui_draw(f, sc, 80, 24);
   FILE *m = fmemopen(screen, n, "w");
   if (m) {

@@ -24,11 +24,11 @@ static int horizon_row(const tui_otw_cell *cells, int cols, int rows, int x) {
 /* the flight gust-practice at its start, at bank phi_deg (level wings: 0), cockpit camera */
 static int view_of(tui_flight *f, tui_otw *o, double phi_deg, int cols, int rows) {
   ml_error err;
-  double r[3] = {f->s.x.r[0], f->s.x.r[1], f->s.x.r[2]}, w[3] = {0, 0, 0};
-  ml_state_set(f->model, &f->s, r, f->d0.V, f->d0.alpha, 0, phi_deg * M_PI / 180, f->d0.theta,
-               f->d0.psi, w);
-  ml_derive(f->model, &f->s, &f->d);
-  f->s.t += 0.5; /* a new moment: the view draws again */
+  double r[3] = {f->ss.s.x.r[0], f->ss.s.x.r[1], f->ss.s.x.r[2]}, w[3] = {0, 0, 0};
+  ml_state_set(f->ss.model, &f->ss.s, r, f->ss.d0.V, f->ss.d0.alpha, 0, phi_deg * M_PI / 180,
+               f->ss.d0.theta, f->ss.d0.psi, w);
+  ml_derive(f->ss.model, &f->ss.s, &f->ss.d);
+  f->ss.s.t += 0.5; /* a new moment: the view draws again */
   if (tui_otw_render(o, f, cols, rows, 0, 0, &err) != ML_OK) {
     fprintf(stderr, "view: %s\n", err.msg);
     return -1;
@@ -174,7 +174,7 @@ TEST(half_blocks_are_the_picture_libchafa_fits) {
     ENSURE(a && b);
     tui_otw_fit_with_chafa(b, 1);
     ENSURE(view_of(f, a, 10, cols, rows) == 0);
-    f->s.t -= 0.5; /* the same moment for both */
+    f->ss.s.t -= 0.5; /* the same moment for both */
     ENSURE(view_of(f, b, 10, cols, rows) == 0);
     const tui_otw_cell *ca = tui_otw_cells(a), *cb = tui_otw_cells(b);
     ENSURE(ca && cb);
@@ -227,18 +227,18 @@ TEST(chase_view_shows_the_microlift_force) {
   mlv_clm_color(-1, 1, neg);
   ml_error err;
   int calm = -1, gust = -1, cockpit = -1;
-  while (!f->ended && f->s.t < 56.2) {
+  while (!f->ss.ended && f->ss.s.t < 56.2) {
     tui_flight_step(f);
     tui_otw_follow(o, f);
-    if (calm < 0 && f->s.t >= 5.0) {
-      ENSURE(f->d.Fm_N < 1e-6);
+    if (calm < 0 && f->ss.s.t >= 5.0) {
+      ENSURE(f->ss.d.Fm_N < 1e-6);
       ENSURE(tui_otw_render(o, f, cols, rows, 0, 0, &err) == ML_OK);
       calm = cells_of_colour(tui_otw_cells(o), cols * rows, neg, 12);
     }
   }
-  fprintf(stderr, "t = %.2f s: |F_m| = %.1f N (weight %.0f N), C_Lm %+.4f\n", f->s.t, f->d.Fm_N,
-          f->model->ac.mass_kg * ML_G0, f->d.CLm);
-  ENSURE(f->d.Fm_N > 0.1 * f->model->ac.mass_kg * ML_G0 && f->d.CLm < 0);
+  fprintf(stderr, "t = %.2f s: |F_m| = %.1f N (weight %.0f N), C_Lm %+.4f\n", f->ss.s.t,
+          f->ss.d.Fm_N, f->ss.model->ac.mass_kg * ML_G0, f->ss.d.CLm);
+  ENSURE(f->ss.d.Fm_N > 0.1 * f->ss.model->ac.mass_kg * ML_G0 && f->ss.d.CLm < 0);
   ENSURE(tui_otw_render(o, f, cols, rows, 0, 0, &err) == ML_OK);
   gust = cells_of_colour(tui_otw_cells(o), cols * rows, neg, 12);
   f->view_camera = 0;

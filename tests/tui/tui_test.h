@@ -19,7 +19,7 @@ static inline tui_flight *open_flight(const char *scenario, double duration_s) {
     free(f);
     return NULL;
   }
-  if (duration_s > 0) f->model->duration_s = duration_s;
+  if (duration_s > 0) f->ss.owned->duration_s = duration_s;
   return f;
 }
 

@@ -82,7 +82,8 @@ double mlu_unwrap(double a, double ref);
 
 /* ------------------------------------------------------------------ atmosphere */
 
-/* ISA troposphere density (kg/m^3) at geopotential altitude h (m); rho(1000) = 1.11164. */
+/* ISA density (kg/m^3) at geopotential altitude h (m); rho(1000) = 1.11164. The troposphere
+ * to 11 km, the isothermal 216.65 K layer above it (positive and finite at any height). */
 double ml_isa_density(double h_m);
 
 /* ------------------------------------------------------------------ aerodynamic table */
@@ -230,8 +231,9 @@ typedef struct ml_wind_field {
   double mode_phase[ML_MAX_MODES];
 } ml_wind_field;
 
-/* Fill the modes of a RANDOM field from its seed, n_modes, radius_m and core_mps. */
-void ml_wind_random_build(ml_wind_field *f);
+/* Fill the modes of a RANDOM field from its seed, n_modes, radius_m and core_mps; ML_ERUNTIME
+ * when the generator cannot be allocated. */
+ml_status ml_wind_random_build(ml_wind_field *f, ml_error *err);
 /* Add this field's wind (NED, m/s) and gradient (d w_i/d x_j) at r (NED, m). A sharp-edged
  * gust adds its wind but no gradient: its Dirac gradient enters G through ml_step's event. */
 void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], double grad[3][3]);
@@ -802,14 +804,6 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
 
 /* The law of a result (over [0, duration] of m, clipped to m's limits). */
 ml_status ml_opt_law(const ml_model *m, const ml_opt_result *r, ml_spline_law *law, ml_error *err);
-
-/* Fly the model's initial state with a control source exactly as `microlift sim --controls`
- * does (ml_state_init, controls from the law at t = 0, then lround(duration / step) steps),
- * calling each(s, ud) after the start and after every step (each may be NULL). Returns the
- * last ml_step result. */
-typedef void (*ml_fly_fn)(const ml_model *m, const ml_state *s, void *ud);
-ml_step_result ml_fly(const ml_model *m, const ml_control_source *src, ml_state *s, ml_fly_fn each,
-                      void *ud, ml_error *err);
 
 #ifdef __cplusplus
 }

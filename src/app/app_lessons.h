@@ -1,0 +1,34 @@
+/* app_lessons.h: the lessons' results between sessions (lesson_store.c): `fly` counts its
+ * lesson flights there, `lessons` lists them. No terminal needed, so a build without the TUI
+ * lists the lessons too. */
+#ifndef MICROLIFT_APP_LESSONS_H
+#define MICROLIFT_APP_LESSONS_H
+
+#include "app.h"
+
+/* The best result of each lesson between sessions (lesson_store.c). */
+enum { APP_LESSON_MAX = 64 };
+typedef struct app_lesson_result {
+  char name[128];
+  double best;
+  int passed, flights;
+} app_lesson_result;
+typedef struct app_lesson_store {
+  char path[1024];
+  app_lesson_result r[APP_LESSON_MAX];
+  int n;
+  int broken; /* the file did not read back: never overwritten */
+  int dirty;
+} app_lesson_store;
+/* The folder: $XDG_DATA_HOME/microlift, else ~/.local/share/microlift; -1 if neither. */
+int app_lesson_store_path(char *out, size_t n);
+/* Load (a missing file is an empty store); a file that does not parse: error, broken set. */
+int app_lesson_store_load(app_lesson_store *st, ml_error *err);
+const app_lesson_result *app_lesson_store_find(const app_lesson_store *st, const char *name);
+/* Count one flight of lesson l (scenario name) with its value and verdict. */
+void app_lesson_store_add(app_lesson_store *st, const ml_lesson *l, const char *name, double value,
+                          int passed);
+/* Write it back if anything changed (atomically); a broken store is not written. */
+int app_lesson_store_save(app_lesson_store *st, ml_error *err);
+
+#endif
