@@ -17,7 +17,7 @@ void tui_tone_init(tui_tone *t, const mla_params *p,
 
 mla_reading tui_tone_reading(const tui_flight *f) {
   return (mla_reading){
-      .te_mps = f->d.te_vario, .netto_mps = f->d.netto, .microlift_mps = f->ml_vario};
+      .te_mps = f->ss.d.te_vario, .netto_mps = f->ss.d.netto, .microlift_mps = f->ss.st.ml_vario};
 }
 
 void tui_tone_start(tui_tone *t, const tui_flight *f) {
@@ -26,24 +26,25 @@ void tui_tone_start(tui_tone *t, const tui_flight *f) {
   mla_synth_init(&t->synth, &p);
   t->synth.volume = volume;
   /* a flight starts at t = 0: its first sample is sample 0 */
-  t->synth.n = (int64_t)llround(f->s.t * p.rate_hz);
+  t->synth.n = (int64_t)llround(f->ss.s.t * p.rate_hz);
   t->synth.source = f->audio_source;
   t->synth.on = !f->audio_muted;
   mla_reading r = tui_tone_reading(f);
-  mla_synth_set(&t->synth, f->s.t, &r);
+  mla_synth_set(&t->synth, f->ss.s.t, &r);
 }
 
 int tui_tone_step(tui_tone *t, const tui_flight *f, int out) {
   t->synth.source = f->audio_source;
   t->synth.on = !f->audio_muted;
   mla_reading r = tui_tone_reading(f);
-  mla_synth_set(&t->synth, f->s.t, &r);
+  mla_synth_set(&t->synth, f->ss.s.t, &r);
   if (!out || !t->sink) {
-    mla_synth_skip(&t->synth, f->s.t);
+    mla_synth_skip(&t->synth, f->ss.s.t);
     return 0;
   }
   size_t n;
-  while ((n = mla_synth_render(&t->synth, f->s.t, t->buf, sizeof t->buf / sizeof t->buf[0])) > 0) {
+  while ((n = mla_synth_render(&t->synth, f->ss.s.t, t->buf, sizeof t->buf / sizeof t->buf[0])) >
+         0) {
     int rc = t->sink(t->ctx, f, t->buf, n);
     if (rc) return rc;
   }
