@@ -142,7 +142,9 @@ static ml_status fly_law(const ml_model *m, const ml_opt_result *r, ml_derived *
   if (st != ML_OK) return st;
   ml_control_source src = {.at = ml_spline_law_at, .law = &law};
   ml_state s;
-  ml_fly(m, &src, &s, NULL, NULL, err);
+  /* a flight that diverges keeps its last finite state: the budget is read there, and the
+   * optimizer's own message says the attempt failed */
+  ml_fly(m, &src, &s, NULL, NULL, NULL, err);
   ml_derive(m, &s, dT);
   ml_spline_law_free(&law);
   return ML_OK;
@@ -237,13 +239,12 @@ int study_point_run(const study_def *d, long p, int threads, char **csv) {
       rc = 2;
   } else if (rc == 0) {
     ml_state s0, s;
-    if (ml_state_init(m, &s0, &err) == ML_OK) {
-      ml_control_source held = {0}; /* the trimmed controls, as sim without --controls */
-      ml_fly(m, &held, &s, NULL, NULL, &err);
+    ml_control_source held = {0}; /* the trimmed controls, as sim without --controls */
+    if (ml_state_init(m, &s0, &err) == ML_OK &&
+        ml_fly(m, &held, &s, NULL, NULL, NULL, &err) == ML_OK)
       sim_row(m, &s0, &s, buf, len);
-    } else {
+    else
       rc = 2;
-    }
   }
   if (rc) error_row(d->cmd, err.msg, buf, len);
   size_t n = strlen(buf);

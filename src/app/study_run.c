@@ -233,6 +233,13 @@ static int run_pool(pool *P) {
     if (pthread_create(&th[started], NULL, worker, P) == 0) started++;
   if (started == 0 && jobs > 0) worker(P); /* no thread to be had: run them here */
   if (wait_pool(P)) {
+    /* a point whose file was written while the mutex was held here is in results.csv too */
+    char **all = calloc((size_t)P->d->n_points, sizeof *all);
+    long found = 0;
+    if (all) {
+      study_read_points(P->d, P->o->dir, all, &found);
+      study_write_results(P->d, P->o->dir, all);
+    }
     fprintf(stderr,
             "\nmicrolift study: interrupted: %ld points done in this run, %ld running "
             "abandoned; the same command again goes on\n",

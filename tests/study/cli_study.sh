@@ -49,6 +49,17 @@ for mine, theirs in (("gain_M0_m", runs["M0"]["gain_m"]), ("gain_M_m", runs["M"]
     if row[mine] != theirs:
         print(mine, row[mine], theirs); sys.exit(1)
 PY
+  # a sim study: its row's final altitude is the last row of `microlift sim --csv`
+  printf '[study]\nname = glide\ncommand = sim\nscenario = calm-glide\noptions = --duration 5\n[axis M33]\nparam = aircraft.M33_over_m\nvalues = 0, 1\n' >"$work/sim.ini"
+  run "$bin" study "$work/sim.ini" --out "$work/g" --quiet; expect_rc 0
+  run "$bin" sim calm-glide --duration 5 --set aircraft.M33_over_m=1 --csv "$work/g.csv"; expect_rc 0
+  python3 - "$work/g/results.csv" "$work/g.csv" <<'PY' || fail "sim study row differs from sim"
+import csv, sys
+row = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith('#')) if r["M33"] == "1"][0]
+last = list(csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith('#')))[-1]
+if abs(float(row["hT_m"]) - float(last["h_m"])) > 1e-6:
+    print(row["hT_m"], last["h_m"]); sys.exit(1)
+PY
   grep -q "improvement_pct by model and M33" "$work/s/table.txt" || fail "table.txt: $(cat "$work/s/table.txt")"
   [ -s "$work/s/study.png" ] || fail "no study.png"
   ;;
@@ -73,9 +84,9 @@ list)
     || fail "--shard slurm is not shard ID - MIN + 1"
   ;;
 resume_after_kill)
-  # kill -9 after some points, the same command again: the results equal an uninterrupted
-  # run (a failure: a point lost, half-written, run twice with a different answer, or a
-  # finished one not skipped)
+  # kill -9 after some points, Ctrl-C after one more, the same command again: the results
+  # equal an uninterrupted run (a failure: a point lost, half-written, run twice with a
+  # different answer, or a finished one not skipped)
   reference
   "$bin" study "$small" --out "$work/k" --jobs 1 --quiet >/dev/null 2>&1 &
   pid=$!
@@ -87,6 +98,21 @@ resume_after_kill)
   wait $pid 2>/dev/null
   n=$(ls "$work/k/points" | grep -c '^[0-9]*\.csv$')
   [ "$n" -ge 2 ] && [ "$n" -lt 6 ] || fail "killed with $n points of 6 finished"
+  # then Ctrl-C (SIGINT) after one more point: exit 130, the finished points kept
+  "$bin" study "$small" --out "$work/k" --jobs 1 --quiet >/dev/null 2>"$work/int.err" &
+  pid=$!
+  for _ in $(seq 1 1200); do
+    [ "$(ls "$work/k/points" | grep -c '^[0-9]*\.csv$')" -gt "$n" ] && break
+    sleep 0.05
+  done
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ $rc -eq 130 ] || fail "Ctrl-C: exit $rc, expected 130: $(cat "$work/int.err")"
+  grep -q "interrupted: .* points done" "$work/int.err" || fail "Ctrl-C message: $(cat "$work/int.err")"
+  n=$(ls "$work/k/points" | grep -c '^[0-9]*\.csv$')
+  [ "$n" -lt 6 ] || fail "Ctrl-C came after every point"
+  [ "$(grep -c '^[0-9]' "$work/k/results.csv")" -eq "$n" ] || fail "results.csv lacks finished points"
   run "$bin" study "$small" --out "$work/k" --jobs 2; expect_rc 0
   echo "$err" | grep -q "$((6 - n)) to run ($n already in" || fail "finished points not skipped: $err"
   same_results "$work/ref/results.csv" "$work/k/results.csv"
