@@ -110,12 +110,11 @@ int app_audio_setup(app_audio *au, tui_flight *f) {
   mla_params p = mla_default_params();
   tui_tone_init(&au->tone, &p, sink, au);
   au->tone.synth.volume = au->volume;
-  if (au->live) {
-    ml_error err;
-    if (!(au->player = mla_player_open(p.rate_hz, &err)))
-      /* no sound server: the flight flies without its tone, and says so */
-      fprintf(stderr, "microlift %s: %s%s\n", au->cmd, err.msg,
-              au->live == 2 ? "; flying without it" : "; flying without the tone");
+  if (au->live && !(au->player = mla_player_open(p.rate_hz, &au->note))) {
+    /* no sound server: the flight flies without its tone, says so in the status line and,
+     * once the terminal is back, on standard error */
+    au->noted = 1;
+    tui_flight_say(f, "%.60s: no tone", au->note.msg);
   }
   f->audio_source = au->source;
   if (!au->wav && !au->player) return 0;
@@ -137,6 +136,8 @@ int app_audio_close(app_audio *au) {
   au->player = NULL;
   const char *cmd = au->cmd;
   au->cmd = NULL;
+  if (au->noted && au->live == 1) /* asked for: say why there was no tone */
+    fprintf(stderr, "microlift %s: %s; flew without the tone\n", cmd, au->note.msg);
   if (au->failed) {
     fprintf(stderr, "microlift %s: audio: %s\n", cmd, au->err.msg);
     return au->err.code == ML_EINPUT ? 2 : 1;

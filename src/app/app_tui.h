@@ -69,6 +69,8 @@ typedef struct app_audio {
   int volume;        /* --volume */
   tui_tone tone;
   mla_player *player; /* the live tone, or NULL */
+  int noted;          /* the player could not start: why in note */
+  ml_error note;
   mla_wav w;
   int open, failed; /* a WAV file is being written; a write failed (message in err) */
   ml_error err;

@@ -140,6 +140,8 @@ int cmd_fly(int argc, char **argv) {
   app_flight_opts o = {.duration = NAN};
   app_frames fr;
   app_frames_init(&fr, cmd);
+  app_audio au;
+  app_audio_init(&au, cmd);
   app_args args;
   // clang-format off
   const app_opt opts[] = {
@@ -149,6 +151,12 @@ int cmd_fly(int argc, char **argv) {
        .help = "the out-the-window view (key v) as symbols (character cells), sixel or kitty "
                "graphics, or auto (symbols inside tmux or screen, else what the terminal offers)",
        .def = "auto", .fn = opt_view},
+      {.name = "--audio", .kind = APP_FN, .dst = &au.live, .meta = "on|off|auto", .def = "off",
+       .fn = app_opt_audio_live,
+       .help = "the audio vario through the sound server (PulseAudio or PipeWire's pulse "
+               "server; auto: where one answers, quietly; on: a note when none does); key a "
+               "mutes it"},
+      APP_OPT_AUDIO(&au.source, &au.volume),
       APP_OPT_CSV(&o.csv,
                   "record the flight to OUT (recording starts on; R toggles it; after a restart "
                   "the next flight goes to OUT-2.csv, ...). Without --csv, R records to "
@@ -193,6 +201,7 @@ int cmd_fly(int argc, char **argv) {
     store_warn = app_lesson_store_load(&store, &store_err) != 0;
     tui_flight_observe(f, (tui_observer){.ctx = &store, .on_end = lesson_end});
   }
+  if (!rc) rc = app_audio_setup(&au, f);
   if (!rc && (fr.opt.dir || fr.opt.video)) { /* frames while recording (key R) */
     tui_flight_observe(f, app_frames_observer(&fr));
     f->recording = 1;
@@ -215,9 +224,12 @@ int cmd_fly(int argc, char **argv) {
         printf("lesson results: %s\n", store.path);
       rrc = app_frames_close(&fr);
       if (!rc) rc = rrc;
+      rrc = app_audio_close(&au);
+      if (!rc) rc = rrc;
     }
   }
   tui_recorder_close(rec);
+  app_audio_close(&au);
   if (f->model) tui_flight_close(f);
   free(f);
   free(rec);

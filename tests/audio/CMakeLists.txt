@@ -13,3 +13,13 @@ if(ML_WITH_TUI)
                          TIMEOUT 300)
   endforeach()
 endif()
+if(ML_WITH_TUI)
+  # the live tone from a PulseAudio server started for the test: skipped (exit 77) where none
+  # can start; real time in a terminal, so not under the sanitizers
+  foreach(case sink_tone climb_beeps no_server)
+    add_test(NAME audio.live.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live.sh
+             $<TARGET_FILE:microlift> ${case})
+    set_tests_properties(audio.live.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS nosanitize)
+  endforeach()
+endif()

@@ -36,7 +36,8 @@ sim_csv_columns)
   sed -n 2p "$work/t.csv" | tr ',' '\n' > "$work/cols"
   for c in t_s x_m y_m h_m V_mps alpha_deg beta_deg phi_deg theta_deg psi_deg p_dps q_dps \
            r_dps de_deg da_deg dr_deg updraft_mps dUdx_1ps dUdy_1ps CL CD CLm Fm_N nz ht_m \
-           sink_mps out_of_table P_aero_W P_microlift_W P_apparent_W P_moment_W E_flow_J; do
+           sink_mps out_of_table P_aero_W P_microlift_W P_apparent_W P_moment_W E_flow_J \
+           te_vario_mps netto_mps ml_vario_mps; do
     grep -qx "$c" "$work/cols" || fail "CSV lacks column $c"
   done
   rows=$(($(wc -l < "$work/t.csv") - 2))
