@@ -5,7 +5,7 @@ add_executable(microlift main.c util.c options.c cmd_sim.c cmd_trim.c cmd_polar.
 target_link_libraries(microlift PRIVATE mlsim)
 if(ML_WITH_RENDER)
   target_sources(microlift PRIVATE cmd_render.c)
-  target_link_libraries(microlift PRIVATE mlrender)
+  target_link_libraries(microlift PRIVATE mlrender mlaudio)
 endif()
 if(ML_WITH_TUI)
   target_sources(microlift PRIVATE cmd_fly.c cmd_replay.c app_frames.c app_audio.c cmd_lessons.c

@@ -1,6 +1,7 @@
 /* app_frames.c: PNG frames and videos of a terminal flight (microlift fly, replay): an
  * observer of the flight that feeds the renderer's recorder. The renderer only reads the
  * flight. */
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -11,6 +12,43 @@ void app_frames_init(app_frames *fr, const char *cmd) {
   memset(fr, 0, sizeof *fr);
   fr->cmd = cmd;
   fr->opt = mlr_recorder_default_opts();
+  fr->volume = mla_default_params().volume_steps;
+}
+
+static int wav_sink(void *ctx, const tui_flight *f, const int16_t *x, size_t n) {
+  (void)f;
+  app_frames *fr = ctx;
+  return mla_wav_write(&fr->wav, x, n, &fr->err) == ML_OK ? 0 : 1;
+}
+
+/* A video begins: its sound track from the flight's present time, as .VIDEO.wav beside it. */
+static ml_status sound_open(app_frames *fr, tui_flight *f) {
+  if (!fr->opt.video || fr->opt.no_audio) return ML_OK;
+  if (!fr->tone && !(fr->tone = malloc(sizeof *fr->tone)))
+    return ml_fail(&fr->err, ML_ERUNTIME, "out of memory");
+  mla_params p = mla_default_params();
+  tui_tone_init(fr->tone, &p, wav_sink, fr);
+  fr->tone->synth.volume = fr->volume;
+  tui_tone_start(fr->tone, f);
+  char name[1200];
+  const char *slash = strrchr(fr->video, '/');
+  if (slash)
+    snprintf(name, sizeof name, "%.*s/.%s.wav", (int)(slash - fr->video), fr->video, slash + 1);
+  else
+    snprintf(name, sizeof name, ".%s.wav", fr->video);
+  if (mla_wav_open(&fr->wav, name, p.rate_hz, &fr->err) != ML_OK) return ML_EINPUT;
+  fr->wav_open = 1;
+  f->audio = 1; /* keys a and A act on the video's tone */
+  return ML_OK;
+}
+
+/* The sound track is whole: hand it to the video (which removes nothing) */
+static ml_status sound_close(app_frames *fr) {
+  if (!fr->wav_open) return ML_OK;
+  fr->wav_open = 0;
+  if (mla_wav_close(&fr->wav, &fr->err) != ML_OK) return ML_ERUNTIME;
+  mlr_recorder_set_audio(fr->rec, fr->wav.path);
+  return ML_OK;
 }
 
 /* the video of flight n: OUT.mp4, then OUT-2.mp4, ... */
@@ -41,7 +79,13 @@ static void target_dir(const app_frames *fr, const tui_flight *f, char *out, siz
 static int close_sequence(app_frames *fr) {
   if (!fr->rec) return 0;
   fr->frames += mlr_recorder_frames(fr->rec);
-  ml_status st = mlr_recorder_close(fr->rec, &fr->err);
+  int sound = fr->wav_open;
+  ml_status st = sound_close(fr);
+  if (st == ML_OK)
+    st = mlr_recorder_close(fr->rec, &fr->err);
+  else
+    mlr_recorder_abort(fr->rec);
+  if (sound) remove(fr->wav.path);
   fr->rec = NULL;
   if (st != ML_OK) {
     fr->failed = 1;
@@ -70,7 +114,10 @@ static int frames_step(void *ctx, const tui_flight *f) {
       target_video(fr, f, fr->video, sizeof fr->video);
       o.video = fr->video;
     }
-    if (!(fr->rec = mlr_recorder_open(f->model, &o, &fr->err))) {
+    if (!(fr->rec = mlr_recorder_open(f->model, &o, &fr->err)) ||
+        sound_open(fr, (tui_flight *)f) != ML_OK) {
+      if (fr->rec) mlr_recorder_abort(fr->rec);
+      fr->rec = NULL;
       fr->failed = 1;
       /* replay stops (2: the folder, 1: no OSMesa or ffmpeg); the terminal flight flies on
        * and reports the failure at the end */
@@ -79,7 +126,10 @@ static int frames_step(void *ctx, const tui_flight *f) {
   }
   ml_status st = on ? mlr_recorder_step(fr->rec, &f->s, &f->d, &fr->err)
                     : mlr_recorder_skip(fr->rec, &f->s, &f->d, &fr->err);
+  if (st == ML_OK && fr->wav_open && tui_tone_step(fr->tone, f, on)) st = ML_ERUNTIME;
   if (st != ML_OK) {
+    if (fr->wav_open) mla_wav_abort(&fr->wav);
+    fr->wav_open = 0;
     mlr_recorder_abort(fr->rec);
     fr->rec = NULL;
     fr->failed = 1;
@@ -107,6 +157,8 @@ tui_observer app_frames_observer(app_frames *fr) {
 
 int app_frames_close(app_frames *fr) {
   int rc = close_sequence(fr);
+  free(fr->tone);
+  fr->tone = NULL;
   if (fr->failed) {
     fprintf(stderr, "microlift %s: frames: %s\n", fr->cmd, fr->err.msg);
     return 1;

@@ -3,6 +3,7 @@
 #ifndef MICROLIFT_APP_RENDER_H
 #define MICROLIFT_APP_RENDER_H
 
+#include "mlaudio.h"
 #include "mlrender.h"
 
 #include "options.h"
@@ -26,6 +27,8 @@
    .help = "also (or only) an H.264 video of the frames at --fps, made by ffmpeg (written as "     \
            ".OUT.mp4.tmp and renamed when finished)",                                              \
    .fn = app_opt_video},                                                                           \
+  {.name = "--no-audio", .kind = APP_FLAG, .dst = &(ro)->no_audio, .flag = 1,                    \
+   .help = "a --video without the audio vario's tone as its sound track"},                        \
   {.name = "--force-arrow", .kind = APP_FLAG, .dst = &(ro)->view.force_arrow, .flag = 1,          \
    .help = "draw the microlift force F_m as an arrow at the glider (not from the cockpit), a "     \
            "span long at a quarter of the weight"},                                                \
@@ -64,6 +67,12 @@ typedef struct app_frames {
   ml_error err;
   long frames;         /* frames written, all flights */
   char last_dir[1100]; /* the folder of the last sequence closed */
+  /* the video's sound track: the flight's tone while it is recorded, into a hidden WAV
+   * next to the video, muxed in and removed when the video closes */
+  struct tui_tone *tone;
+  mla_wav wav;
+  int wav_open;
+  int volume; /* the tone's volume (--volume) */
 } app_frames;
 
 /* Prepare fr for command cmd: fr->opt the recorder's defaults, to be filled by the rows

@@ -201,6 +201,7 @@ int cmd_fly(int argc, char **argv) {
     store_warn = app_lesson_store_load(&store, &store_err) != 0;
     tui_flight_observe(f, (tui_observer){.ctx = &store, .on_end = lesson_end});
   }
+  fr.volume = au.volume;
   if (!rc) rc = app_audio_setup(&au, f);
   if (!rc && (fr.opt.dir || fr.opt.video)) { /* frames while recording (key R) */
     tui_flight_observe(f, app_frames_observer(&fr));

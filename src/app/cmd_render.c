@@ -49,17 +49,44 @@ mlr_recorder *app_recorder_open(const char *cmd, const ml_model *m, const mlr_re
   return rec;
 }
 
+/* --audio-source te|netto|ml into an int */
+static int app_opt_source(const char *cmd, const app_opt *o, const char *text) {
+  int k = mla_source_parse(text);
+  if (k < 0) return app_usage_error(cmd, "%s %s: expected te, netto or ml", o->name, text);
+  *(int *)o->dst = k;
+  return 0;
+}
+
 /* ------------------------------------------------------------------ the CSV */
 
-enum { C_T, C_X, C_Y, C_H, C_PHI, C_THETA, C_PSI, C_V, C_HT, C_CLM, C_U, C_NZ, C_FM, NCOL };
-static const char *const k_col[NCOL] = {"t_s",         "x_m",     "y_m",   "h_m",  "phi_deg",
-                                        "theta_deg",   "psi_deg", "V_mps", "ht_m", "CLm",
-                                        "updraft_mps", "nz",      "Fm_N"};
+enum {
+  C_T,
+  C_X,
+  C_Y,
+  C_H,
+  C_PHI,
+  C_THETA,
+  C_PSI,
+  C_V,
+  C_HT,
+  C_CLM,
+  C_U,
+  C_NZ,
+  C_FM,
+  C_TE,
+  C_NETTO,
+  C_ML, /* what the audio vario follows */
+  NCOL
+};
+static const char *const k_col[NCOL] = {
+    "t_s",  "x_m", "y_m",         "h_m", "phi_deg", "theta_deg",    "psi_deg",   "V_mps",
+    "ht_m", "CLm", "updraft_mps", "nz",  "Fm_N",    "te_vario_mps", "netto_mps", "ml_vario_mps"};
 enum { N_REQUIRED = C_PSI + 1 };
 
 typedef struct traj {
   int n;
   double (*row)[NCOL];
+  int has_tone; /* the audio vario's columns are there */
 } traj;
 
 static int read_csv(const char *cmd, const char *path, traj *tr) {
@@ -89,6 +116,7 @@ static int read_csv(const char *cmd, const char *path, traj *tr) {
       for (int k = 0; k < n_fields; k++)
         for (int c = 0; c < NCOL; c++)
           if (strcmp(field[k], k_col[c]) == 0) idx[c] = k;
+      tr->has_tone = idx[C_TE] >= 0 && idx[C_NETTO] >= 0 && idx[C_ML] >= 0;
       for (int c = 0; c < N_REQUIRED; c++)
         if (idx[c] < 0) {
           rc = app_usage_error(cmd,
@@ -102,7 +130,9 @@ static int read_csv(const char *cmd, const char *path, traj *tr) {
     if (line[0] == '\0') continue;
     int nf = ml_csv_split(line, field, n_fields);
     for (int k = 0; k < n_fields; k++)
-      if (k >= nf || ml_parse_number(field[k], &vals[k])) {
+      if (k < nf && k == idx[C_NETTO] && strcasecmp(field[k], "nan") == 0)
+        vals[k] = NAN; /* netto is not known off the still-air polar */
+      else if (k >= nf || ml_parse_number(field[k], &vals[k])) {
         rc = app_usage_error(cmd, "%s:%d: field %d: expected a number (%d fields a row)", path,
                              lineno, k + 1, n_fields);
         goto done;
@@ -216,6 +246,60 @@ static int feed(const char *cmd, const ml_model *m, const traj *ta, const traj *
   return 0;
 }
 
+/* The audio vario's tone of the rows (the readings held from one row to the next) into the
+ * WAV file wav; 0, or the exit status after a message. */
+static int traj_sound(const char *cmd, const traj *tr, mla_source src, int volume,
+                      const char *wav) {
+  mla_params p = mla_default_params();
+  mla_synth s;
+  mla_synth_init(&s, &p);
+  s.source = src;
+  s.volume = volume;
+  s.n = (int64_t)llround(tr->row[0][C_T] * p.rate_hz); /* the video starts at the first row */
+  mla_wav w;
+  ml_error err;
+  int rc = app_report(cmd, mla_wav_open(&w, wav, p.rate_hz, &err), &err);
+  int16_t buf[4096];
+  for (int k = 0; !rc && k < tr->n; k++) {
+    const double *r = tr->row[k];
+    mla_synth_set(&s, r[C_T], &(mla_reading){r[C_TE], r[C_NETTO], r[C_ML]});
+    size_t n;
+    while (!rc && (n = mla_synth_render(&s, r[C_T], buf, 4096)) > 0)
+      rc = app_report(cmd, mla_wav_write(&w, buf, n, &err), &err);
+  }
+  if (rc) {
+    mla_wav_abort(&w);
+    return rc;
+  }
+  return app_report(cmd, mla_wav_close(&w, &err), &err);
+}
+
+/* Before the video closes: its sound track from the rows, as .VIDEO.wav beside it (*wav,
+ * removed by the caller after the close); 0 or the exit status. */
+static int video_sound(const char *cmd, const traj *tr, const char *csv, mlr_recorder *rec,
+                       const mlr_recorder_opts *ro, char *wav, size_t size) {
+  wav[0] = '\0';
+  if (!ro->video || ro->no_audio) return 0;
+  if (!tr->has_tone) {
+    fprintf(stderr,
+            "microlift %s: note: %s has no te_vario_mps, netto_mps, ml_vario_mps columns (an "
+            "older file): the video has no sound track\n",
+            cmd, csv);
+    return 0;
+  }
+  const char *slash = strrchr(ro->video, '/');
+  if (slash)
+    snprintf(wav, size, "%.*s/.%s.wav", (int)(slash - ro->video), ro->video, slash + 1);
+  else
+    snprintf(wav, size, ".%s.wav", ro->video);
+  int rc = traj_sound(cmd, tr, ro->audio_source, ro->audio_volume, wav);
+  if (rc)
+    wav[0] = '\0';
+  else
+    mlr_recorder_set_audio(rec, wav);
+  return rc;
+}
+
 static void bounds(const traj *tr, double b[4], double *h_min, double *clm) {
   for (int k = 0; tr && k < tr->n; k++) {
     b[0] = fmin(b[0], tr->row[k][C_X]), b[1] = fmax(b[1], tr->row[k][C_X]);
@@ -249,7 +333,7 @@ static int parse_labels(const char *cmd, const char *labels, mlv_options *view) 
 
 int app_render_flights(const char *cmd, const ml_model *m, const char *csv, const char *csv2,
                        const char *labels, mlr_recorder_opts ro) {
-  traj tr = {0, NULL}, tr2 = {0, NULL};
+  traj tr = {0, NULL, 0}, tr2 = {0, NULL, 0};
   mlr_recorder *rec = NULL;
   int rc;
   if (ro.view.force_arrow) {
@@ -294,10 +378,13 @@ int app_render_flights(const char *cmd, const ml_model *m, const char *csv, cons
   ro.view.clm_range = nice[kn];
   if (!(rec = app_recorder_open(cmd, m, &ro, &rc))) goto done;
   if ((rc = feed(cmd, m, &tr, csv2 ? &tr2 : NULL, rec, ro.fps))) goto done;
+  char wav[1200];
+  if ((rc = video_sound(cmd, &tr, csv, rec, &ro, wav, sizeof wav))) goto done;
   ml_error err;
   long n = mlr_recorder_frames(rec);
   ml_status st = mlr_recorder_close(rec, &err);
   rec = NULL;
+  if (wav[0]) remove(wav);
   if ((rc = app_report(cmd, st, &err))) goto done;
   char what[160] = "";
   if (csv2)
@@ -332,6 +419,12 @@ int cmd_render(int argc, char **argv) {
       {.name = "--labels", .kind = APP_STR, .dst = &labels, .meta = "A,B",
        .help = "their names in the legend (with --compare)", .note = "the file names"},
       APP_FRAMES_OPTS(&ro),
+      {.name = "--audio-source", .kind = APP_FN, .dst = &ro.audio_source, .meta = "S",
+       .def = "te", .fn = app_opt_source,
+       .help = "what the video's sound track follows: te, netto or ml (the CSV's te_vario_mps, "
+               "netto_mps, ml_vario_mps)"},
+      {.name = "--volume", .kind = APP_INT, .dst = &ro.audio_volume, .meta = "N", .lo = 0,
+       .hi = 5, .def = "5", .help = "its volume, 0 (silent) to 5, 6 dB a step"},
       APP_OPT_END,
   };
   // clang-format on

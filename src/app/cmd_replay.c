@@ -82,6 +82,7 @@ int cmd_replay(int argc, char **argv) {
     goto done;
   }
   if ((rc = app_flight_setup(cmd, &o, f, rec))) goto done;
+  fr.volume = au.volume;
   if ((rc = app_audio_setup(&au, f))) goto done;
   /* --frames DIR, --video OUT.mp4: frames of the whole flight, whatever R does to the CSV */
   fr.always = 1;

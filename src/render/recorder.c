@@ -213,6 +213,10 @@ static void release(mlr_recorder *rec) {
   free(rec);
 }
 
+void mlr_recorder_set_audio(mlr_recorder *rec, const char *wav_path) {
+  if (rec->video) mlr_video_set_audio(rec->video, wav_path);
+}
+
 ml_status mlr_recorder_close(mlr_recorder *rec, ml_error *err) {
   ml_status st = ML_OK;
   if (rec->writer && rec->opt.overview && rec->have_last) {

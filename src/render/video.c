@@ -5,7 +5,12 @@
  * is written under a hidden temporary name in the same folder and renamed when ffmpeg has
  * exited cleanly: the final name only ever holds a whole file. The pipe is a socket pair so
  * that a write to an ffmpeg that died fails with EPIPE (MSG_NOSIGNAL) instead of raising
- * SIGPIPE in the whole process. */
+ * SIGPIPE in the whole process.
+ *
+ * A sound track (mlr_video_set_audio: a WAV file of the flight's tone) is muxed in a second
+ * ffmpeg run once the frames are encoded: the video stream is copied, the WAV encoded as
+ * AAC. Feeding both streams to one ffmpeg as they are made would need the two pipes kept in
+ * step to avoid a deadlock between its demuxers; the second run costs a copy of the file. */
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -29,6 +34,7 @@ struct mlr_video {
   int w, h;
   long frames;
   char path[1024], tmp[1100];
+  char audio[1100]; /* a WAV file to mux in at close, or "" */
 };
 
 /* the ffmpeg to run: ML_FFMPEG, else the first executable "ffmpeg" in PATH; 0 or -1 */
@@ -181,6 +187,41 @@ ml_status mlr_video_frame(mlr_video *v, const unsigned char *rgba, ml_error *err
 
 long mlr_video_frames(const mlr_video *v) { return v->frames; }
 
+void mlr_video_set_audio(mlr_video *v, const char *wav_path) {
+  snprintf(v->audio, sizeof v->audio, "%s", wav_path ? wav_path : "");
+}
+
+/* The encoded video v->tmp with the WAV v->audio as an AAC track, into out; ML_OK or a
+ * message with ffmpeg's last line. */
+static ml_status mux_audio(mlr_video *v, const char *out, ml_error *err) {
+  char exe[1024];
+  if (find_ffmpeg(exe, sizeof exe) != 0) return no_ffmpeg(err);
+  char *argv[] = {
+      exe,          "-hide_banner", "-loglevel", "error",     "-nostdin", "-y",   "-i",
+      v->tmp,       "-i",           v->audio,    "-map",      "0:v",      "-map", "1:a",
+      "-c:v",       "copy",         "-c:a",      "aac",       "-b:a",     "128k", "-movflags",
+      "+faststart", "-f",           "mp4",       (char *)out, NULL};
+  if (ftruncate(v->log, 0) != 0) { /* the log's tail is this run's */
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&fa, v->log, 1);
+  posix_spawn_file_actions_adddup2(&fa, v->log, 2);
+  pid_t pid;
+  int rc = posix_spawn(&pid, exe, &fa, NULL, argv, environ), status = 0;
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return ml_fail(err, ML_ERUNTIME, "cannot start %s: %s", exe, strerror(rc));
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return ML_OK;
+  char why[512];
+  log_tail(v->log, why, sizeof why);
+  remove(out);
+  return ml_fail(err, ML_ERUNTIME, "%s: adding the sound track failed: %s", v->path,
+                 why[0] ? why : "ffmpeg failed");
+}
+
 static void release(mlr_video *v) {
   if (v->fd >= 0) close(v->fd);
   if (v->log >= 0) close(v->log);
@@ -206,9 +247,16 @@ ml_status mlr_video_close(mlr_video *v, ml_error *err) {
                  : why[0]       ? why
                                 : "ffmpeg failed");
     remove(v->tmp);
-  } else if (rename(v->tmp, v->path) != 0) {
-    st = ml_fail(err, ML_ERUNTIME, "%s: cannot rename the finished video: %s", v->path,
-                 strerror(errno));
+  } else {
+    /* with a sound track: muxed into a second temporary name, which is renamed */
+    char muxed[1200];
+    snprintf(muxed, sizeof muxed, "%s.a.mp4", v->tmp);
+    const char *done = v->tmp;
+    if (v->audio[0] && (st = mux_audio(v, muxed, err)) == ML_OK) done = muxed;
+    if (st == ML_OK && rename(done, v->path) != 0)
+      st = ml_fail(err, ML_ERUNTIME, "%s: cannot rename the finished video: %s", v->path,
+                   strerror(errno));
+    if (st != ML_OK) remove(muxed);
     remove(v->tmp);
   }
   release(v);

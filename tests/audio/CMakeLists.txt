@@ -6,7 +6,7 @@ if(ML_WITH_RENDER)
                      LIBS mlaudio PkgConfig::GSL)
 endif()
 if(ML_WITH_TUI)
-  foreach(case wav_twice wav_keys wav_bad)
+  foreach(case wav_twice wav_keys wav_bad video_track)
     add_test(NAME audio.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/audio.sh
              $<TARGET_FILE:microlift> ${case})
     set_tests_properties(audio.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
@@ -16,7 +16,7 @@ endif()
 if(ML_WITH_TUI)
   # the live tone from a PulseAudio server started for the test: skipped (exit 77) where none
   # can start; real time in a terminal, so not under the sanitizers
-  foreach(case sink_tone climb_beeps no_server)
+  foreach(case sink_tone climb_beeps no_server fly_video)
     add_test(NAME audio.live.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live.sh
              $<TARGET_FILE:microlift> ${case})
     set_tests_properties(audio.live.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

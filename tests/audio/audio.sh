@@ -94,6 +94,35 @@ wav_bad)
   expect_err "--audio-source up: expected te, netto or ml"
   [ -z "$(ls -A "$work" | grep -v '^out$' | grep -v '^err$')" ] || fail "files left: $(ls -A "$work")"
   ;;
+video_track)
+  # --video carries the flight's tone as an AAC track as long as the flight (ffprobe, a
+  # reader not ours), beside the video stream; --no-audio leaves it out; the hidden WAV
+  # made for the mux is gone. The same for render, which makes the tone from the CSV's
+  # vario columns. A failure: no sound track, one of another length, or a file left behind.
+  command -v ffprobe >/dev/null || fail "no ffprobe (Debian package ffmpeg)"
+  small=(--size 160x90 --fps 10)
+  run "$bin" replay gust-practice --keys "$keys" --duration 12 --video "$work/r.mp4" "${small[@]}"
+  expect_rc 0
+  run "$bin" replay gust-practice --keys "$keys" --duration 12 --video "$work/q.mp4" "${small[@]}" \
+    --no-audio
+  expect_rc 0
+  run "$bin" sim gust-practice --duration 12 --every 0.005 --csv "$work/g.csv"
+  expect_rc 0
+  run "$bin" render "$work/g.csv" --scenario gust-practice --video "$work/g.mp4" "${small[@]}"
+  expect_rc 0
+  for v in r g; do
+    a=$(ffprobe -v error -select_streams a -show_entries stream=codec_name,duration -of csv=p=0 "$work/$v.mp4")
+    echo "$a" | grep -q "^aac," || fail "$v.mp4: no AAC sound track: '$a'"
+    python3 -c "import sys; sys.exit(abs(float('${a#aac,}') - 12.0) > 0.05)" ||
+      fail "$v.mp4: a sound track of ${a#aac,} s for a 12 s flight"
+    d=$(ffprobe -v error -select_streams v -show_entries stream=duration -of csv=p=0 "$work/$v.mp4")
+    python3 -c "import sys; sys.exit(abs(float('$d') - 12.0) > 0.15)" ||
+      fail "$v.mp4: a video stream of $d s for a 12 s flight"
+  done
+  a=$(ffprobe -v error -select_streams a -show_entries stream=codec_name -of csv=p=0 "$work/q.mp4")
+  [ -z "$a" ] || fail "--no-audio: the video has a sound track ($a)"
+  if ls -A "$work" | grep -q '\.wav\|tmp'; then fail "files left: $(ls -A "$work")"; fi
+  ;;
 *)
   fail "unknown case $case_name"
   ;;

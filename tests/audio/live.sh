@@ -9,6 +9,8 @@
 #              each recorded cycle (the median: a dropped or late block changes no period)
 #   climb_beeps  a steady 3 m/s updraft, netto source: beeps at the netto's pitch and rate
 #   no_server  --audio on with no server: a clear note, and the flight flies (exit 0)
+#   fly_video  fly --video (no server needed): the video carries the tone, as long as the
+#              flight (ffprobe)
 set -u
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 case_name=$2
@@ -134,6 +136,20 @@ no_server)
   pane | grep -q "^EXIT=0" || fail "fly failed without a sound server: $(cat "$work/fly.err")"
   grep -q "audio: no sound server answers.*flew without the tone" "$work/fly.err" ||
     fail "no clear note: $(cat "$work/fly.err")"
+  ;;
+fly_video)
+  command -v tmux >/dev/null || skip "no tmux"
+  tmux -L "$sock" -f /dev/null new-session -d -x 100 -y 30 \
+    "env TERM=xterm-256color bash --norc --noprofile" || fail "tmux did not start"
+  tmux -L "$sock" send-keys "'$bin' fly $(steady -3 | sed 's/--duration 8/--duration 4/') --video '$work/v.mp4' --size 160x90 --fps 10 2>'$work/fly.err'; echo EXIT=\$?" Enter
+  wait_for "FLIGHT OVER" 120 || fail "the flight did not end"
+  tmux -L "$sock" send-keys q
+  wait_for "^EXIT=" 60 || fail "q did not quit"
+  pane | grep -q "^EXIT=0" || fail "fly failed: $(cat "$work/fly.err")"
+  a=$(ffprobe -v error -select_streams a -show_entries stream=codec_name,duration -of csv=p=0 "$work/v.mp4")
+  echo "$a" | grep -q "^aac," || fail "no AAC sound track: '$a'"
+  python3 -c "import sys; sys.exit(abs(float('${a#aac,}') - 4.0) > 0.05)" ||
+    fail "a sound track of ${a#aac,} s for a 4 s flight"
   ;;
 *)
   fail "unknown case"

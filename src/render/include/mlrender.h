@@ -244,6 +244,9 @@ ml_status mlr_video_check(ml_error *err);
 /* Append a frame: rgba is w x h x 4, bottom row first (as mlr_render leaves it). */
 ml_status mlr_video_frame(mlr_video *v, const unsigned char *rgba, ml_error *err);
 long mlr_video_frames(const mlr_video *v);
+/* A WAV file to carry as the video's sound track (AAC), muxed in when it is closed; NULL or ""
+ * for none. The file must be whole by then; it is read, not removed. */
+void mlr_video_set_audio(mlr_video *v, const char *wav_path);
 /* Let ffmpeg finish, then rename the file to its name; ML_OK or why not (then no file). */
 ml_status mlr_video_close(mlr_video *v, ml_error *err);
 /* Stop ffmpeg; no file is left. */
@@ -257,6 +260,9 @@ typedef struct mlr_recorder_opts {
   double fps;        /* frames per simulated second (default 30) */
   mlv_options view;  /* size, camera, ... (mlv_default_options) */
   int overview;      /* write DIR/overview.png at close (default 1) */
+  int no_audio;      /* --no-audio: a video without the audio vario's sound track */
+  int audio_source;  /* render: the tone's source (an mla_source) */
+  int audio_volume;  /* render: its volume */
 } mlr_recorder_opts;
 
 mlr_recorder_opts mlr_recorder_default_opts(void);
@@ -280,6 +286,8 @@ ml_status mlr_recorder_skip(mlr_recorder *rec, const ml_state *s, const ml_deriv
                             ml_error *err);
 /* Frames written so far (queued frames included). */
 long mlr_recorder_frames(const mlr_recorder *rec);
+/* The video's sound track (a whole WAV file, see mlr_video_set_audio); before closing. */
+void mlr_recorder_set_audio(mlr_recorder *rec, const char *wav_path);
 /* Write the queued frames and DIR/overview.png (the whole flight over the field), finish the
  * video; frees. */
 ml_status mlr_recorder_close(mlr_recorder *rec, ml_error *err);
