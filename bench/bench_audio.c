@@ -68,7 +68,7 @@ static double fly_real_time(probe *pr, double dur) {
     fprintf(stderr, "bench_audio: %s\n", f ? err.msg : "out of memory");
     exit(1);
   }
-  f->model->duration_s = dur + 1;
+  f->ss.owned->duration_s = dur + 1;
   mla_params p = mla_default_params();
   tui_tone *tone = calloc(1, sizeof *tone);
   tui_tone_init(tone, &p, push, pr);
@@ -83,15 +83,15 @@ static double fly_real_time(probe *pr, double dur) {
     double t = now_s();
     acc += t - last;
     last = t;
-    while (acc >= f->model->step_s) {
+    while (acc >= f->ss.model->step_s) {
       tui_flight_step(f);
-      acc -= f->model->step_s;
+      acc -= f->ss.model->step_s;
     }
     if (pr->player && t - w0 > 1.0 && pr->n < pr->cap) { /* after a second of settling */
       size_t queued;
       long long server_us;
       mla_player_latency(pr->player, &queued, &server_us);
-      double lag = (now_s() - w0) - f->s.t;
+      double lag = (now_s() - w0) - f->ss.s.t;
       if (server_us >= 0)
         pr->lat[pr->n++] = lag + (double)queued / p.rate_hz + (double)server_us * 1e-6;
     }

@@ -71,7 +71,7 @@ static void target_dir(const app_frames *fr, const tui_flight *f, char *out, siz
     return;
   }
   for (int k = 1; k < 100000; k++) {
-    snprintf(out, size, "microlift-%s-%d-frames", f->model->name, k);
+    snprintf(out, size, "microlift-%s-%d-frames", f->ss.model->name, k);
     if (access(out, F_OK) != 0) return;
   }
 }
@@ -114,7 +114,7 @@ static int frames_step(void *ctx, const tui_flight *f) {
       target_video(fr, f, fr->video, sizeof fr->video);
       o.video = fr->video;
     }
-    if (!(fr->rec = mlr_recorder_open(f->model, &o, &fr->err)) ||
+    if (!(fr->rec = mlr_recorder_open(f->ss.model, &o, &fr->err)) ||
         sound_open(fr, (tui_flight *)f) != ML_OK) {
       if (fr->rec) mlr_recorder_abort(fr->rec);
       fr->rec = NULL;
@@ -124,8 +124,8 @@ static int frames_step(void *ctx, const tui_flight *f) {
       return fr->always ? (fr->err.code == ML_EINPUT ? 2 : 1) : 0;
     }
   }
-  ml_status st = on ? mlr_recorder_step(fr->rec, &f->s, &f->d, &fr->err)
-                    : mlr_recorder_skip(fr->rec, &f->s, &f->d, &fr->err);
+  ml_status st = on ? mlr_recorder_step(fr->rec, &f->ss.s, &f->ss.d, &fr->err)
+                    : mlr_recorder_skip(fr->rec, &f->ss.s, &f->ss.d, &fr->err);
   if (st == ML_OK && fr->wav_open && tui_tone_step(fr->tone, f, on)) st = ML_ERUNTIME;
   if (st != ML_OK) {
     if (fr->wav_open) mla_wav_abort(&fr->wav);

@@ -105,7 +105,7 @@ int cmd_replay(int argc, char **argv) {
 done:
   app_audio_close(&au);
   if (rec) tui_recorder_close(rec);
-  if (f && f->model) tui_flight_close(f);
+  if (f && f->ss.model) tui_flight_close(f);
   free(f);
   free(rec);
   free(sc);

@@ -141,7 +141,7 @@ fly_video)
   command -v tmux >/dev/null || skip "no tmux"
   tmux -L "$sock" -f /dev/null new-session -d -x 100 -y 30 \
     "env TERM=xterm-256color bash --norc --noprofile" || fail "tmux did not start"
-  tmux -L "$sock" send-keys "'$bin' fly $(steady -3 | sed 's/--duration 8/--duration 4/') --video '$work/v.mp4' --size 160x90 --fps 10 2>'$work/fly.err'; echo EXIT=\$?" Enter
+  tmux -L "$sock" send-keys "'$bin' fly $(steady -3 | sed 's/--duration 8/--duration 4/') --video '$work/v.mp4' --csv '$work/v.csv' --size 160x90 --fps 10 2>'$work/fly.err'; echo EXIT=\$?" Enter
   wait_for "FLIGHT OVER" 120 || fail "the flight did not end"
   tmux -L "$sock" send-keys q
   wait_for "^EXIT=" 60 || fail "q did not quit"
