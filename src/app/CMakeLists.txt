@@ -1,6 +1,6 @@
 # The command line: main.c dispatches to one cmd_*.c per command (the table is in main.c);
 # the commands of a front end are built with it (ML_WITH_TUI, ML_WITH_RENDER, ML_WITH_PLOT).
-add_executable(microlift main.c util.c options.c cmd_sim.c cmd_trim.c cmd_polar.c
+add_executable(microlift main.c util.c options.c cmd_sim.c cmd_trim.c cmd_polar.c cmd_derivatives.c
                cmd_optimize.c cmd_modes.c cmd_uvlm.c)
 target_link_libraries(microlift PRIVATE mlsim)
 if(ML_WITH_RENDER)

@@ -64,11 +64,12 @@ int app_write_plot(const char *cmd, const mlp_figure *fig, const char *path);
 int cmd_sim(int argc, char **argv);
 int cmd_scenarios(int argc, char **argv);
 int cmd_show(int argc, char **argv);
-int cmd_trim(int argc, char **argv);    /* cmd_trim.c: steady trim, docs/model.md section 8 */
-int cmd_polar(int argc, char **argv);   /* cmd_polar.c: polars and hodographs */
-int cmd_fly(int argc, char **argv);     /* cmd_fly.c: the terminal flight */
-int cmd_replay(int argc, char **argv);  /* cmd_replay.c: a key script, headless */
-int cmd_lessons(int argc, char **argv); /* cmd_lessons.c: the lessons and best results */
+int cmd_trim(int argc, char **argv);        /* cmd_trim.c: steady trim, docs/model.md section 8 */
+int cmd_polar(int argc, char **argv);       /* cmd_polar.c: polars and hodographs */
+int cmd_derivatives(int argc, char **argv); /* cmd_derivatives.c: rotary derivatives */
+int cmd_fly(int argc, char **argv);         /* cmd_fly.c: the terminal flight */
+int cmd_replay(int argc, char **argv);      /* cmd_replay.c: a key script, headless */
+int cmd_lessons(int argc, char **argv);     /* cmd_lessons.c: the lessons and best results */
 int cmd_optimize(int argc, char **argv);
 int cmd_modes(int argc, char **argv);  /* cmd_modes.c: linear modes, docs/model.md section 11 */
 int cmd_render(int argc, char **argv); /* cmd_render.c (ML_WITH_RENDER) */

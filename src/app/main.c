@@ -18,6 +18,7 @@ static const app_command k_commands[] = {
 #endif
     {"trim", cmd_trim, "steady glide trim in an updraft gradient, one point or sweeps"},
     {"polar", cmd_polar, "drag polars and hodographs with a microlift coefficient"},
+    {"derivatives", cmd_derivatives, "rotary derivatives of the aircraft's geometry against alpha"},
     {"modes", cmd_modes, "linear modes (flying qualities) of the glide, per airspeed"},
     {"optimize", cmd_optimize, "optimal manoeuvre of a scenario's goal, M = 0 vs M != 0"},
     {"uvlm", cmd_uvlm, "vortex-lattice check of the microlift model (the paper's Fig. 2)"},

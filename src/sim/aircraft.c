@@ -136,6 +136,58 @@ static int read_handling(mli_ini *ini, ml_aircraft *ac) {
   return 0;
 }
 
+/* [tail]: the tailplane and the fin (every key required when the section is given, the
+ * tapers default to 1). Returns 0, or -1 with the error reported. */
+static int read_tail(mli_ini *ini, ml_aircraft *ac, const char *source, ml_error *err) {
+  ac->has_tail = mli_ini_has_section(ini, "tail");
+  if (!ac->has_tail) return 0;
+  ml_tail *t = &ac->tail;
+  t->ht_taper = t->fin_taper = 1.0;
+  static const char *const keys[] = {"ht_area_m2", "ht_aspect",   "ht_taper",
+                                     "ht_arm_m",   "fin_area_m2", "fin_height_m",
+                                     "fin_taper",  "fin_arm_m",   "fin_z_m"};
+  double *dst[] = {&t->ht_area_m2,   &t->ht_aspect, &t->ht_taper,  &t->ht_arm_m, &t->fin_area_m2,
+                   &t->fin_height_m, &t->fin_taper, &t->fin_arm_m, &t->fin_z_m};
+  static const double lo[] = {1e-4, 0.2, 0.05, 1e-3, 1e-4, 1e-3, 0.05, 1e-3, -100};
+  static const double hi[] = {1e4, 50, 1, 1000, 1e4, 100, 1, 1000, 100};
+  static const char *const unit[] = {"m^2", "(ratio)", "(ratio)", "m", "m^2",
+                                     "m",   "(ratio)", "m",       "m"};
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+    int h = mli_ini_num(ini, "tail", keys[i], lo[i], hi[i], unit[i], dst[i]);
+    if (h < 0) return -1;
+    if (!h && strstr(keys[i], "taper") == NULL) {
+      ml_fail(err, ML_EINPUT, "%s: [tail] %s: missing (required with [tail])", source, keys[i]);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+/* [damping] source: constants or geometry (the default when [tail] is given). Returns 0, or -1
+ * with the error reported. */
+static int read_damping_source(mli_ini *ini, ml_aircraft *ac) {
+  static const char *const names[] = {"constants", "geometry", NULL};
+  int src = ac->has_tail ? ML_DAMPING_GEOMETRY : ML_DAMPING_CONSTANTS;
+  int h = mli_ini_choice(ini, "damping", "source", names, &src);
+  if (h < 0) return -1;
+  ac->damping_source = (ml_damping_source)src;
+  if (src == ML_DAMPING_GEOMETRY && !ac->has_tail) {
+    mli_ini_error(ini, mli_ini_find(ini, "damping", "source"),
+                  "geometry needs the tail: give [tail] (see assets/aircraft/ash26e.ini)");
+    return -1;
+  }
+  return 0;
+}
+
+/* The derivatives of the geometry (when the tail is given), once the table is loaded. */
+static ml_status build_rotary(ml_aircraft *ac, const char *source, ml_error *err) {
+  if (!ac->has_tail) return ML_OK;
+  ml_error rerr;
+  ml_status st = ml_rotary_build(ac, &rerr);
+  if (st != ML_OK) return ml_fail(err, st, "%s: %s", source, rerr.msg);
+  return ML_OK;
+}
+
 /* A trapezoidal planform (optional: both chords, consistent with span and area) and chi.
  * Returns 0, or -1 with the error reported. */
 static int read_planform_chi(mli_ini *ini, ml_aircraft *ac, const char *source, ml_error *err) {
@@ -191,9 +243,12 @@ static ml_status parse_aircraft(ml_aircraft *ac, const char *text, const char *s
     goto done;
   char table[256];
   if (mli_ini_str(&ini, "aircraft", "aero_table", table, sizeof table) < 0) goto done;
+  if (read_tail(&ini, ac, source, err) < 0 || read_damping_source(&ini, ac) < 0) goto done;
   if (mli_ini_check_unused(&ini) != ML_OK) goto done;
   ac->chord_m = ac->area_m2 / ac->span_m;
   st = load_table(ac, source, builtin, table, err);
+  /* the derivatives of the geometry need the table's C_L */
+  if (st == ML_OK) st = build_rotary(ac, source, err);
 done:
   mli_ini_free(&ini);
   return st;

@@ -97,19 +97,33 @@ static void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds, mli
   e->beta = e->V > 0.0 ? asin(fmax(-1.0, fmin(1.0, e->v_r[1] / e->V))) : 0.0;
 }
 
+/* Rotary damping (docs/model.md section 4.4): the aircraft file's constants (in the sums
+ * as first written, so their flights keep their bits), or the geometry's derivatives at
+ * alpha (rotary.c) with the fin's side force. */
+static void add_rotary_damping(const ml_aircraft *ac, const double om[3], double V, double alpha,
+                               double coef[ML_NCOEF]) {
+  double ph = om[0] * ac->span_m / (2 * V), qh = om[1] * ac->chord_m / (2 * V),
+         rh = om[2] * ac->span_m / (2 * V);
+  if (ac->damping_source == ML_DAMPING_CONSTANTS) {
+    coef[ML_CL] += ac->Clp * ph + ac->Clr * rh;
+    coef[ML_CM] += ac->Cmq * qh;
+    coef[ML_CN] += ac->Cnp * ph + ac->Cnr * rh;
+    return;
+  }
+  double d[ML_NRD];
+  ml_rotary_eval(ac, alpha, d);
+  coef[ML_CL] += d[ML_RD_CLP] * ph + d[ML_RD_CLR] * rh;
+  coef[ML_CM] += d[ML_RD_CMQ] * qh;
+  coef[ML_CN] += d[ML_RD_CNP] * ph + d[ML_RD_CNR] * rh;
+  coef[ML_CY] += d[ML_RD_CYP] * ph + d[ML_RD_CYR] * rh;
+}
+
 /* Stage 2: (alpha, beta, omega, V, qbar; ctl) => coef, outside, F_A, Q: the whole-envelope
  * coefficients with control increments, plus rotary damping. */
 static void stage_aerodynamics(const ml_model *m, const ml_xvec *x, ml_controls ctl, mli_eval *e) {
   const ml_aircraft *ac = &m->ac;
-  const double *om = x->omega, V = e->V;
   e->outside = ml_aero_coefficients(ac, e->alpha, e->beta, ctl, e->coef);
-  if (ac->damping && V > 1e-3) {
-    double ph = om[0] * ac->span_m / (2 * V), qh = om[1] * ac->chord_m / (2 * V),
-           rh = om[2] * ac->span_m / (2 * V);
-    e->coef[ML_CL] += ac->Clp * ph + ac->Clr * rh;
-    e->coef[ML_CM] += ac->Cmq * qh;
-    e->coef[ML_CN] += ac->Cnp * ph + ac->Cnr * rh;
-  }
+  if (ac->damping && e->V > 1e-3) add_rotary_damping(ac, x->omega, e->V, e->alpha, e->coef);
   memset(e->F_A, 0, sizeof e->F_A);
   memset(e->Q, 0, sizeof e->Q);
   if (m->aero_forces) {

@@ -35,4 +35,10 @@ ml_status mli_law_header_read(mli_law_header *h, char *const *f, int nf, int max
 ml_status mli_law_values(const mli_law_header *h, char *const *f, double v[4], const char *source,
                          int line, ml_error *err);
 
+/* The wing's part of the rotary derivatives (rotary.c) of ac's planform (span, root and tip
+ * chords) at body alpha (rad) carrying CL, with profile drag coefficient cd0; the lattice's
+ * lift slope in *CL_alpha (if not NULL). For tests against closed forms. */
+ml_status mli_rotary_wing(const ml_aircraft *ac, double alpha, double CL, double cd0,
+                          double out[ML_NRD], double *CL_alpha, ml_error *err);
+
 #endif

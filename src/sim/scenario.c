@@ -272,6 +272,24 @@ static ml_status read_apparent_mass(ml_model *m, mli_ini *ini, const char *sourc
   return ML_OK;
 }
 
+/* [aircraft] damping: on (the aircraft file's source), off, geometry or constants (true,
+ * false and their synonyms as for any switch). */
+static ml_status read_damping_choice(mli_ini *ini, ml_aircraft *ac) {
+  static const char *const names[] = {"off", "on",  "geometry", "constants", "false", "true",
+                                      "no",  "yes", "0",        "1",         NULL};
+  int k = -1;
+  TRY(mli_ini_choice(ini, "aircraft", "damping", names, &k));
+  if (k < 0) return ML_OK;
+  ac->damping = k != 0 && k != 4 && k != 6 && k != 8;
+  if (k == 2 || k == 3) {
+    if (k == 2 && !ac->rotary.built)
+      return mli_ini_error(ini, mli_ini_find(ini, "aircraft", "damping"),
+                           "geometry needs the aircraft's [tail] (aircraft file)");
+    ac->damping_source = k == 2 ? ML_DAMPING_GEOMETRY : ML_DAMPING_CONSTANTS;
+  }
+  return ML_OK;
+}
+
 /* [aircraft] chi (a number, or uvlm from the planform), the apparent-mass model (or the older
  * munk_moment), damping and the test switch aero_forces. */
 static ml_status read_aircraft_options(ml_model *m, mli_ini *ini) {
@@ -304,7 +322,7 @@ static ml_status read_aircraft_options(ml_model *m, mli_ini *ini) {
   }
   if (hm) amm = munk ? ML_AMM_KIRCHHOFF : ML_AMM_PAPER;
   ac->apparent_mass_model = (ml_apparent_mass_model)amm;
-  TRY(mli_ini_bool(ini, "aircraft", "damping", &ac->damping));
+  if (read_damping_choice(ini, ac) != ML_OK) return ML_EINPUT;
   TRY(mli_ini_bool(ini, "aircraft", "aero_forces", &m->aero_forces));
 
   return ML_OK;

@@ -389,6 +389,10 @@ double ml_uvlm_area(const ml_uvlm *u) { return u->S; }
 double ml_uvlm_mean_chord(const ml_uvlm *u) { return u->c_mean; }
 double ml_uvlm_step(const ml_uvlm *u) { return u->dt; }
 const ml_uvlm_def *ml_uvlm_definition(const ml_uvlm *u) { return &u->d; }
+void ml_uvlm_strips(const ml_uvlm *u, const double **y_edge, const double **chord) {
+  *y_edge = u->ye;
+  *chord = u->chord;
+}
 const double *ml_uvlm_gamma(const ml_uvlm *u, int steady_solution) {
   return steady_solution ? u->gam_s : u->gam;
 }

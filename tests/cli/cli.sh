@@ -125,6 +125,37 @@ default_runs)
   echo "$out" | grep -q "gust-practice" || fail "default scenario is not gust-practice"
   echo "$out" | grep -q "h_t" || fail "no summary table"
   ;;
+derivatives)
+  # microlift derivatives: the table (21 alphas), its CSV by column name, the help from the
+  # option table, and an aircraft without a tail refused (exit 2) with nothing written. A
+  # failure means the command lost a column or a row, or accepts an aircraft it cannot serve.
+  run "$bin" derivatives --help; expect_rc 0
+  echo "$out" | grep -q -- "--csv" || fail "derivatives --help lacks --csv"
+  run "$bin" derivatives calm-glide --csv "$work/d.csv"; expect_rc 0
+  [ "$(wc -l <"$work/d.csv")" -eq 22 ] || fail "expected a header and 21 rows: $(wc -l <"$work/d.csv")"
+  col() { head -1 "$work/d.csv" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
+  for c in alpha_deg CL Clp Clr Cnp Cnr Cmq Cyp Cyr wing_Clp tail_Cmq tail_Cyr; do
+    [ -n "$(col $c)" ] || fail "CSV lacks column $c"
+  done
+  # total = wing + tail in every row, and Clr grows with C_L (the lift-borne part)
+  awk -F, -v a="$(col Clr)" -v w="$(col wing_Clr)" -v t="$(col tail_Clr)" -v cl="$(col CL)" \
+    'NR > 1 { if ($a - $w - $t > 1e-9 || $w + $t - $a > 1e-9) bad = 1
+              if (NR > 2 && ($cl - pcl) * ($a - pa) <= 0) bad = 1; pcl = $cl; pa = $a }
+     END { exit bad }' "$work/d.csv" || fail "parts do not add up or Clr does not follow C_L"
+  run "$bin" derivatives calm-glide --set aircraft.damping=constants; expect_rc 0
+  echo "$out" | grep -q "flown: the constants" || fail "constants not said: $out"
+  sed '/^\[tail\]/,/^fin_z_m/d; s/^source = geometry/source = constants/' \
+    assets/aircraft/ash26e.ini > "$work/notail.ini"
+  sed -i "s|= ../aero/|= $PWD/assets/aero/|" "$work/notail.ini"
+  printf '[scenario]\nname = t\n[aircraft]\nmodel = %s\n[initial]\nh_m = 1000\nV_mps = 12\n' \
+    "$work/notail.ini" > "$work/s.ini"
+  run "$bin" derivatives "$work/s.ini" --csv "$work/n.csv"; expect_rc 2
+  expect_err "no \[tail\]"
+  [ -e "$work/n.csv" ] && fail "a CSV was written for an aircraft without a tail"
+  sed -i 's/^source = constants/source = geometry/' "$work/notail.ini"
+  run "$bin" derivatives "$work/s.ini"; expect_rc 2
+  expect_err "notail.ini:[0-9]+: \[damping\] source = geometry: geometry needs the tail"
+  ;;
 *)
   fail "unknown case $case_name"
   ;;

@@ -292,19 +292,21 @@ static int roots_of(const ml_modes *md, double re[], double im[], int kind[]) {
   return n;
 }
 
-/* Each root of b matched to the nearest root of a: the largest of |move| / (3 |lambda| dV / V
- * + 1e-3) (the roots of a quasi-steady model scale about like V, so a continuous spectrum
- * stays below 1), the largest move, and how many matched roots changed name. Roots close to
- * another root (closer than 10 moves: two real roots about to meet, or a pair about to
- * split) sit near a branch point, where lambda = lambda_0 +- c sqrt(V - V_0): the gap is
- * 2 c sqrt(x) at a distance x from it and the move c dV / (2 sqrt(x)), so gap < 10 moves is
- * x < 2.5 dV, where the square root's slope outgrows any fixed bound. They are matched and
- * named but left out of the move bounds. */
+/* Each root of b matched to the nearest root of a: the largest of
+ * |move| / (3 |lambda| (dV / V + d alpha) + 1e-3) (the roots of a quasi-steady model scale
+ * about like V, and its derivatives follow the trim's alpha, in radians, which changes fast
+ * near the stall; so a continuous spectrum stays below 1), the largest move, and how many matched
+ * roots changed name. Roots close to another root (closer than 10 moves: two real roots about to
+ * meet, or a pair about to split) sit near a branch point, where lambda = lambda_0 +- c sqrt(V -
+ * V_0): the gap is 2 c sqrt(x) at a distance x from it and the move c dV / (2 sqrt(x)), so gap < 10
+ * moves is x < 2.5 dV, where the square root's slope outgrows any fixed bound. They are left out of
+ * the move bounds and of the name check (a nearest-root match cannot follow two crossing
+ * roots). */
 static double max_move(const ml_modes *a, const ml_modes *b, double *worst_ratio, int *renamed) {
   double ra[ML_LIN_N], ia[ML_LIN_N], rb[ML_LIN_N], ib[ML_LIN_N];
   int ka[ML_LIN_N], kb[ML_LIN_N];
   int na = roots_of(a, ra, ia, ka), nb = roots_of(b, rb, ib, kb);
-  double worst = 0.0, dV = fabs(b->V - a->V);
+  double worst = 0.0, dV = fabs(b->V - a->V), dalpha = fabs(b->trim.alpha - a->trim.alpha);
   *renamed = na != nb;
   for (int j = 0; j < nb; j++) {
     int best = -1;
@@ -316,13 +318,15 @@ static double max_move(const ml_modes *a, const ml_modes *b, double *worst_ratio
         best = i;
       }
     }
-    if (best < 0 || ka[best] != kb[j]) (*renamed)++;
     double gap = INFINITY;
     for (int i = 0; i < nb; i++)
       if (i != j) gap = fmin(gap, hypot(rb[j] - rb[i], ib[j] - ib[i]));
+    /* two real roots crossing (the spiral's through the heading root's zero) are as close
+     * to each other as to their own past: the nearest root cannot tell which is which */
     if (gap < 10.0 * d) continue;
+    if (best < 0 || ka[best] != kb[j]) (*renamed)++;
     worst = fmax(worst, d);
-    double allowed = 3.0 * hypot(rb[j], ib[j]) * dV / b->V + 1e-3;
+    double allowed = 3.0 * hypot(rb[j], ib[j]) * (dV / b->V + dalpha) + 1e-3;
     *worst_ratio = fmax(*worst_ratio, d / allowed);
   }
   return worst;
@@ -345,10 +349,15 @@ static void signature(const ml_modes *md, int sig[ML_MODE_NKIND][2]) {
  * high speed, the weakly damped lateral pair several times between 8 and 13 m/s) the roots
  * move like the square root of the distance to it, so those steps are left out. */
 TEST(spectrum_continuous_in_V) {
-  for (int im = 0; im < 2; im++) {
+  for (int run = 0; run < 4; run++) {
+    int im = run & 1, geometry = run >> 1;
     ml_model *m = modes_model(im ? 0.5 : 0.0, NULL);
     ENSURE(m);
-    const double V0 = 8.0, dV = 0.125;
+    if (!geometry) m->ac.damping_source = ML_DAMPING_CONSTANTS;
+    /* the derivatives of the geometry from 11 m/s: below, their Dutch roll splits into two
+     * real roots and forms again (9 to 10.6 m/s) with square-root stretches wider than the
+     * 0.125 m/s grid resolves */
+    const double V0 = geometry ? 11.0 : 8.0, dV = 0.125;
     const int n = (int)lround((30.0 - V0) / dV) + 1;
     ml_modes *md = malloc((size_t)n * sizeof *md);
     ENSURE(md);
@@ -381,9 +390,10 @@ TEST(spectrum_continuous_in_V) {
       worst_fine = fmax(worst_fine, f);
     }
     fprintf(stderr,
-            "M33/m = %.1f: largest root move %.4f 1/s per %.3f m/s, %.4f per %.3f; "
+            "%s, M33/m = %.1f: largest root move %.4f 1/s per %.3f m/s, %.4f per %.3f; "
             "worst move / (3 |lambda| dV / V) %.3f; %d intervals with a split\n",
-            im ? 0.5 : 0.0, worst_coarse, 2 * dV, worst_fine, dV, ratio, splits);
+            geometry ? "geometry" : "constants", im ? 0.5 : 0.0, worst_coarse, 2 * dV, worst_fine,
+            dV, ratio, splits);
     ENSURE(ratio <= 1.0);
     ENSURE(worst_fine > 0.0);
     ENSURE(worst_coarse / worst_fine > 2.0 / 1.5 && worst_coarse / worst_fine < 2.0 * 1.5);

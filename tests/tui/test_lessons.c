@@ -242,6 +242,10 @@ TEST(hands_off_fails_every_lesson) {
 TEST(a_stall_passes_no_lesson) {
   tui_flight *f = open_flight("lesson-4-sharp-edge", 0);
   ENSURE(f);
+  /* the flight was scripted on the damping constants: with the geometry's the same pull
+   * leaves the data before the gust, and no clumsy pull found reaches it inside (a rule test,
+   * not an aircraft test) */
+  f->model->ac.damping_source = ML_DAMPING_CONSTANTS;
   tui_flight_begin(f);
   tui_flight_key(f, "Enter");
   while (!f->ended) {

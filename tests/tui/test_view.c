@@ -215,7 +215,7 @@ static int cells_of_colour(const tui_otw_cell *c, int n, const float rgb[3], int
 }
 
 /* If this fails, the chase view does not show the microlift force as it acts: flown
- * hands-off into gust-practice's band at 56.2 s (|F_m| about a sixth of the weight, C_Lm
+ * hands-off into gust-practice's band at 57.4 s (|F_m| about a fifth of the weight, C_Lm
  * negative) the arrow must appear in the full-strength colour of negative C_Lm, and not at
  * 5 s in calm air (F_m = 0) nor from the cockpit, where it is not drawn. */
 TEST(chase_view_shows_the_microlift_force) {
@@ -227,7 +227,7 @@ TEST(chase_view_shows_the_microlift_force) {
   mlv_clm_color(-1, 1, neg);
   ml_error err;
   int calm = -1, gust = -1, cockpit = -1;
-  while (!f->ended && f->s.t < 56.2) {
+  while (!f->ended && f->s.t < 57.4) {
     tui_flight_step(f);
     tui_otw_follow(o, f);
     if (calm < 0 && f->s.t >= 5.0) {

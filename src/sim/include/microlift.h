@@ -157,6 +157,37 @@ typedef struct ml_envelope {
   double blend_deg; /* width of the blend beyond the edge */
 } ml_envelope;
 
+/* The tail (aircraft file section [tail]): what the rotary derivatives of the geometry need
+ * besides the wing. Arms are from the c.g. to the surface's quarter chord, positive aft; the
+ * fin's height is that of its centre of pressure above the roll axis. */
+typedef struct ml_tail {
+  double ht_area_m2, ht_aspect, ht_taper, ht_arm_m;                /* horizontal tail */
+  double fin_area_m2, fin_height_m, fin_taper, fin_arm_m, fin_z_m; /* fin */
+} ml_tail;
+
+/* The rotary derivatives, per p^ = p b/2V, q^ = q c/2V, r^ = r b/2V, body axes. */
+enum { ML_RD_CLP, ML_RD_CLR, ML_RD_CNP, ML_RD_CNR, ML_RD_CMQ, ML_RD_CYP, ML_RD_CYR, ML_NRD };
+/* Where they come from: the aircraft file's constants, or the geometry (rotary.c). */
+typedef enum ml_damping_source { ML_DAMPING_CONSTANTS, ML_DAMPING_GEOMETRY } ml_damping_source;
+extern const char *const ml_rotary_names[ML_NRD]; /* "Clp", "Clr", ... */
+
+/* The derivatives of the geometry against alpha (rotary.c, docs/model.md section 4.4): the
+ * wing's from the vortex lattice with the table's C_L, the tail's from the surfaces' lift
+ * slopes and arms; in flight a cubic Hermite spline through the nodes (slopes from GSL's
+ * natural cubic spline), held and faded beyond the data (ml_rotary_eval). */
+enum { ML_RD_NA = 21 };
+typedef struct ml_rotary {
+  int built;                  /* the table below is filled */
+  double alpha_deg[ML_RD_NA]; /* uniform grid over the table's alpha range */
+  double CL[ML_RD_NA];        /* the table's C_L there (beta = 0) */
+  double wing[ML_NRD][ML_RD_NA], tail[ML_NRD][ML_RD_NA];
+  double total[ML_NRD][ML_RD_NA];   /* wing + tail */
+  double slope[ML_NRD][ML_RD_NA];   /* d total / d alpha_deg at the nodes */
+  double zero_lift[ML_NRD];         /* at C_L = 0: what the derivatives fade to beyond the data */
+  double wing_CL_alpha;             /* the lattice's lift slope of the wing, per rad */
+  double ht_CL_alpha, fin_CL_alpha; /* the surfaces' lift slopes, per rad */
+} ml_rotary;
+
 typedef struct ml_aircraft {
   char name[64];
   double span_m, area_m2, length_m, chord_m; /* chord = area / span */
@@ -166,16 +197,29 @@ typedef struct ml_aircraft {
   double chi_uvlm_CL_alpha; /* > 0: chi = uvlm, (2/pi) times this vortex-lattice lift slope
                                of the planform */
   double mass_kg;
-  double inertia[3][3];       /* J about the c.g., body axes, kg m^2 */
-  double apparent_mass[3][3]; /* M, symmetric, body axes, kg */
-  int damping;                /* rotary damping derivatives on (1) or off (0) */
-  double Clp, Clr, Cmq, Cnp, Cnr;
+  double inertia[3][3];             /* J about the c.g., body axes, kg m^2 */
+  double apparent_mass[3][3];       /* M, symmetric, body axes, kg */
+  int damping;                      /* rotary damping derivatives on (1) or off (0) */
+  ml_damping_source damping_source; /* [damping] source: constants or geometry */
+  double Clp, Clr, Cmq, Cnp, Cnr;   /* the constants */
+  int has_tail;                     /* [tail] given */
+  ml_tail tail;
+  ml_rotary rotary;                           /* built at load when the tail is given */
   double de_max_deg, da_max_deg, dr_max_deg;  /* |deflection| limits */
   ml_envelope envelope;                       /* aerodynamics outside the table */
   ml_apparent_mass_model apparent_mass_model; /* the aircraft's default; a scenario may change it */
   char aero_source[256];                      /* where the table came from (for messages) */
   ml_aero_table aero;
 } ml_aircraft;
+
+/* The rotary derivatives at alpha (radians) from the aircraft's source: the constants, or the
+ * geometry's table (a spline inside the table's alpha range; beyond it the edge value fades
+ * into the zero-lift value over the envelope's blend_deg, so they are continuous everywhere).
+ * Allocation-free. */
+void ml_rotary_eval(const ml_aircraft *ac, double alpha, double d[ML_NRD]);
+/* Build ac->rotary from the planform, the tail and the aero table (done by the aircraft
+ * loader when [tail] is given). */
+ml_status ml_rotary_build(ml_aircraft *ac, ml_error *err);
 
 /* The built-in ASH-26E-like aircraft (assets/aircraft/ash26e.ini, compiled in). */
 ml_status ml_aircraft_default(ml_aircraft *ac, ml_error *err);

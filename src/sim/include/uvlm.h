@@ -82,6 +82,10 @@ double ml_uvlm_area(const ml_uvlm *u);       /* m^2 */
 double ml_uvlm_mean_chord(const ml_uvlm *u); /* S / b, m */
 double ml_uvlm_step(const ml_uvlm *u);       /* s */
 const ml_uvlm_def *ml_uvlm_definition(const ml_uvlm *u);
+/* The spanwise strips: ns + 1 edges y (m, left tip first) and ns strip chords (m). A strip's
+ * control station is the y of its control points; its bound circulation (the sum of its
+ * rings' steps) is the strength of its trailing-edge ring. */
+void ml_uvlm_strips(const ml_uvlm *u, const double **y_edge, const double **chord);
 
 /* Start a flight at t = 0. steady = 0: impulsive start from rest (no wake yet, the first
  * solution sheds the starting vortex); steady = 1: the wing has flown forever in the wash of
