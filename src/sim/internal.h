@@ -3,12 +3,26 @@
 #define MICROLIFT_INTERNAL_H
 
 #include "microlift.h"
+#include "session.h" /* and lesson.h */
 
 /* Derivatives of x with controls ctl. winds = 0 evaluates in calm air whatever the model's
  * fields (for the glide trim). Returns 1 if the aerodynamic data was left. psi_ref (rad) is
  * the continuous heading to unwrap the reported psi against. */
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d);
+
+/* fmax(lo, fmin(hi, v)) to the bit for lo < hi (NaN gives hi, as there), without the two
+ * calls into libm: a tie returns a value equal to the bound, which is the bound's value. */
+static inline double mli_clamp(double v, double lo, double hi) {
+  return v > lo ? (v < hi ? v : hi) : (v != v ? hi : lo);
+}
+
+/* The flight angles of s as ml_derive reports them, to the bit, without the other readouts
+ * (for the optimizer's path samples and final values). */
+typedef struct mli_angles {
+  double V, alpha, beta, phi, theta, psi, h; /* m/s, rad (psi continuous), m */
+} mli_angles;
+void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a);
 
 /* The optimizer's local search on any function (optimize.c), for tests and other problems:
  * maximize out[0] over -1 <= x[i] <= 1 subject to out[1 .. n_eq] = 0 and
@@ -40,5 +54,18 @@ ml_status mli_law_values(const mli_law_header *h, char *const *f, double v[4], c
  * lift slope in *CL_alpha (if not NULL). For tests against closed forms. */
 ml_status mli_rotary_wing(const ml_aircraft *ac, double alpha, double CL, double cd0,
                           double out[ML_NRD], double *CL_alpha, ml_error *err);
+
+/* The scenario reader (scenario.c): the one test of "a built-in name or a path", giving the
+ * text (built-in, or read into *owned, which the caller frees) and the source name for
+ * messages; one INI parse of a text into the model and (l not NULL) its [lesson]; both. */
+struct mli_ini;
+ml_status mli_scenario_text(const char *name_or_path, const char **text, char **owned, char *source,
+                            size_t n, ml_error *err);
+ml_status mli_scenario_parse(ml_model *m, ml_lesson *l, const char *text, const char *source,
+                             const char *const *sets, int n_sets, ml_error *err);
+ml_status mli_scenario_load(ml_model *m, ml_lesson *l, const char *name_or_path,
+                            const char *const *sets, int n_sets, ml_error *err);
+/* Read the [lesson] entries of a parsed scenario into l (lesson.c). */
+ml_status mli_lesson_read(ml_lesson *l, struct mli_ini *ini);
 
 #endif
