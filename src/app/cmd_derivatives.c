@@ -170,6 +170,8 @@ int cmd_derivatives(int argc, char **argv) {
   if (csv && (rc = write_csv(cmd, &m->ac, csv))) goto done;
 #if ML_WITH_PLOT
   if (plot && (rc = write_plot(cmd, &m->ac, plot))) goto done;
+#else
+  (void)plot; /* no --plot without PLplot */
 #endif
 done:
   free(m);
