@@ -2,9 +2,13 @@
  *   steps per second of the full model (ml_step: RK4, aero spline, all wind fields,
  *   apparent mass, microlift, energy budget), and the real-time factor at 200 Hz with and
  *   without trajectory CSV output (a row every 0.05 s, with ml_derive, to a file).
- * usage: bench_step [SCENARIO] [SECONDS_OF_SIMULATED_TIME]   (defaults gust-practice, 2000) */
+ *   --batch: also the steps per second of flights stepped together (ml_step_batch) and
+ *   their ratio to the single flight's, all on this one thread.
+ * usage: bench_step [--batch] [SCENARIO] [SECONDS_OF_SIMULATED_TIME]
+ *   (defaults gust-practice, 2000) */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "bench_clock.h"
@@ -36,8 +40,63 @@ static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out, d
   return wall;
 }
 
+enum { BATCH_FLIGHTS = 2 * ML_BATCH_LANES };
+
+/* BATCH_FLIGHTS flights (started a metre apart) for sim_s simulated seconds each, stepped
+ * together by ml_step_batch; returns wall s, *cpu the thread's CPU s, *steps_out the steps
+ * of all flights. */
+static double run_batch(const ml_model *m, double sim_s, long *steps_out, double *cpu) {
+  ml_state s0[BATCH_FLIGHTS], s[BATCH_FLIGHTS];
+  ml_state *ps[BATCH_FLIGHTS];
+  ml_step_result res[BATCH_FLIGHTS];
+  for (int i = 0; i < BATCH_FLIGHTS; i++) {
+    ml_error err;
+    if (ml_state_init(m, &s0[i], &err) != ML_OK) {
+      fprintf(stderr, "%s\n", err.msg);
+      exit(1);
+    }
+    s0[i].x.r[0] += (double)i;
+    s[i] = s0[i];
+    ps[i] = &s[i];
+  }
+  long n = (long)(sim_s / m->step_s);
+  double t0 = now_s(), c0 = thread_cpu_s();
+  for (long k = 1; k <= n; k++) {
+    ml_step_batch(m, BATCH_FLIGHTS, ps, NULL, res);
+    for (int i = 0; i < BATCH_FLIGHTS; i++)
+      if (res[i] != ML_STEP_OK) s[i] = s0[i];
+  }
+  double wall = now_s() - t0;
+  *cpu = thread_cpu_s() - c0;
+  *steps_out = n * BATCH_FLIGHTS;
+  return wall;
+}
+
+/* --batch: the batched steps per second beside the single flight's */
+static void report_batch(const ml_model *m, double sim_s, double single_wall, double single_cpu,
+                         long single_n) {
+  long n;
+  double best = 1e30, best_cpu = 1e30, c;
+  run_batch(m, 10.0, &n, &c); /* warm up */
+  for (int r = 0; r < 3; r++) {
+    double w = run_batch(m, sim_s / BATCH_FLIGHTS, &n, &c);
+    if (w < best) best = w;
+    if (c < best_cpu) best_cpu = c;
+  }
+  double rate = (double)n / best, rate_cpu = (double)n / best_cpu;
+  printf("batched, %d flights in groups of %d: %.3f M steps per second (per CPU second: %.3f M)\n",
+         BATCH_FLIGHTS, ML_BATCH_LANES, rate / 1e6, rate_cpu / 1e6);
+  printf("batched against single flight: %.2f x (per CPU second: %.2f x)\n",
+         rate / ((double)single_n / single_wall), rate_cpu / ((double)single_n / single_cpu));
+}
+
 int main(int argc, char **argv) {
   ml_init();
+  int batch = argc > 1 && strcmp(argv[1], "--batch") == 0;
+  if (batch) {
+    argc--;
+    argv++;
+  }
   const char *name = argc > 1 ? argv[1] : "gust-practice";
   double sim_s = argc > 2 ? atof(argv[2]) : 2000.0;
   static ml_model m;
@@ -59,6 +118,7 @@ int main(int argc, char **argv) {
   printf("steps per second (one core, best of 3): %.3f M (per CPU second: %.3f M)\n",
          (double)n / best / 1e6, (double)n / best_cpu / 1e6);
   printf("real-time factor at %.0f Hz, no output: %.0f x\n", 1.0 / m.step_s, sim_s / best);
+  if (batch) report_batch(&m, sim_s, best, best_cpu, n);
   char path[] = "/tmp/microlift-bench-XXXXXX";
   int fd = mkstemp(path);
   FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;

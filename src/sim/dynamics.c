@@ -101,19 +101,24 @@ static void stage_air(const ml_model *m, mli_eval *e) {
   e->qbar = 0.5 * e->rho * e->V * e->V;
 }
 
+int mli_coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha, double beta,
+                     ml_controls ctl, double coef[ML_NCOEF]) {
+  int outside = ml_aero_coefficients(ac, alpha, beta, ctl, coef);
+  if (ac->damping && V > 1e-3) {
+    double ph = om[0] * ac->span_m / (2 * V), qh = om[1] * ac->chord_m / (2 * V),
+           rh = om[2] * ac->span_m / (2 * V);
+    coef[ML_CL] += ac->Clp * ph + ac->Clr * rh;
+    coef[ML_CM] += ac->Cmq * qh;
+    coef[ML_CN] += ac->Cnp * ph + ac->Cnr * rh;
+  }
+  return outside;
+}
+
 /* Stage 2: (alpha, beta, omega, V, qbar; ctl) => coef, outside, F_A, Q: the whole-envelope
  * coefficients with control increments, plus rotary damping. */
 static void stage_aerodynamics(const ml_model *m, const ml_xvec *x, ml_controls ctl, mli_eval *e) {
   const ml_aircraft *ac = &m->ac;
-  const double *om = x->omega, V = e->V;
-  e->outside = ml_aero_coefficients(ac, e->alpha, e->beta, ctl, e->coef);
-  if (ac->damping && V > 1e-3) {
-    double ph = om[0] * ac->span_m / (2 * V), qh = om[1] * ac->chord_m / (2 * V),
-           rh = om[2] * ac->span_m / (2 * V);
-    e->coef[ML_CL] += ac->Clp * ph + ac->Clr * rh;
-    e->coef[ML_CM] += ac->Cmq * qh;
-    e->coef[ML_CN] += ac->Cnp * ph + ac->Cnr * rh;
-  }
+  e->outside = mli_coefficients(ac, x->omega, e->V, e->alpha, e->beta, ctl, e->coef);
   memset(e->F_A, 0, sizeof e->F_A);
   memset(e->Q, 0, sizeof e->Q);
   if (m->aero_forces) {

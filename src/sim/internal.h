@@ -10,6 +10,23 @@
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d);
 
+/* The body-axis coefficients at (alpha, beta) with controls ctl (clipped) and the rotary
+ * damping at rates om and airspeed V (the aerodynamic stage of mli_deriv); returns 1 outside
+ * the data. */
+int mli_coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha, double beta,
+                     ml_controls ctl, double coef[ML_NCOEF]);
+
+/* The controls a step of s takes at time t from src (step.c): the law's value (its right
+ * limit), or s->ctl held when there is no law; _left: the left limit at t (the last stage). */
+ml_controls mli_controls_at(const ml_state *s, const ml_control_source *src, double t);
+ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, double t);
+
+/* The end of a step (step.c): x1, the integrated vector at t + dt, made the state of s (the
+ * quaternion renormalized, time, held controls from src, continuous heading), and the
+ * step's verdict; outside: a stage of the step left the aerodynamic data. */
+ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
+                               const ml_xvec *x1, int outside);
+
 /* fmax(lo, fmin(hi, v)) to the bit for lo < hi (NaN gives hi, as there), without the two
  * calls into libm: a tie returns a value equal to the bound, which is the bound's value. */
 static inline double mli_clamp(double v, double lo, double hi) {

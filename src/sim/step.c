@@ -24,15 +24,15 @@ static void axpy(double *out, const double *x, double a, const double *y) {
   for (int i = 0; i < ML_NX; i++) out[i] = x[i] + a * y[i];
 }
 
-static ml_controls controls_at(const ml_state *s, const ml_control_source *src, double t) {
+ml_controls mli_controls_at(const ml_state *s, const ml_control_source *src, double t) {
   if (src && src->at) return src->at(src->law, t);
   return s->ctl;
 }
 
 /* The law's left limit at t, for the last stage of a step that ends at t. */
-static ml_controls controls_left(const ml_state *s, const ml_control_source *src, double t) {
+ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, double t) {
   if (src && src->at && src->left) return src->left(src->law, t);
-  return controls_at(s, src, t);
+  return mli_controls_at(s, src, t);
 }
 
 /* One RK4 step of length h from (t, x); returns 1 if any stage left the aero table.
@@ -45,12 +45,12 @@ static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *sr
   int outside = 0;
   memcpy(y0, x, sizeof y0);
 
-  outside |= mli_deriv(m, x, controls_at(s, src, t), 1, 0.0, &dx, NULL);
+  outside |= mli_deriv(m, x, mli_controls_at(s, src, t), 1, 0.0, &dx, NULL);
   memcpy(k1, &dx, sizeof k1);
   axpy(y, y0, 0.5 * h, k1);
   memcpy(&xs, y, sizeof xs);
   /* the two midpoint stages share one evaluation of the law (a law is a function of t) */
-  const ml_controls c_mid = controls_at(s, src, t + 0.5 * h);
+  const ml_controls c_mid = mli_controls_at(s, src, t + 0.5 * h);
   outside |= mli_deriv(m, &xs, c_mid, 1, 0.0, &dx, NULL);
   memcpy(k2, &dx, sizeof k2);
   axpy(y, y0, 0.5 * h, k2);
@@ -59,7 +59,7 @@ static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *sr
   memcpy(k3, &dx, sizeof k3);
   axpy(y, y0, h, k3);
   memcpy(&xs, y, sizeof xs);
-  ml_controls c4 = at_end ? controls_left(s, src, t + h) : controls_at(s, src, t + h);
+  ml_controls c4 = at_end ? mli_controls_left(s, src, t + h) : mli_controls_at(s, src, t + h);
   outside |= mli_deriv(m, &xs, c4, 1, 0.0, &dx, NULL);
   memcpy(k4, &dx, sizeof k4);
   for (int i = 0; i < ML_NX; i++)
@@ -151,6 +151,13 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
       break;
     }
   }
+  return mli_step_finish(m, s, src, &x1, outside);
+}
+
+ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
+                               const ml_xvec *x_end, int outside) {
+  const double dt = m->step_s;
+  ml_xvec x1 = *x_end;
   /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
   double qn = sqrt(x1.quat[0] * x1.quat[0] + x1.quat[1] * x1.quat[1] + x1.quat[2] * x1.quat[2] +
                    x1.quat[3] * x1.quat[3]);

@@ -492,6 +492,17 @@ typedef enum ml_step_result {
  * crossing and apply their jump to G there. Never allocates. */
 ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src);
 
+/* Flights advanced together: ML_BATCH_LANES of them per group, in vector lanes (two: the
+ * SSE2 registers every x86-64 has; four lanes, done in halves or with AVX2, measured slower
+ * on these equations, whose table lookups and libm calls are per flight anyway). */
+enum { ML_BATCH_LANES = 2 };
+/* Advance n independent flights of m by one step each: s[i] with control source src[i]
+ * (src NULL, or src[i] NULL: s[i]'s held controls), res[i] what ml_step returns for it.
+ * Each flight's new state is, to the bit, the one ml_step gives it alone; the flights may
+ * be at different times. Never allocates. */
+void ml_step_batch(const ml_model *m, int n, ml_state *const s[],
+                   const ml_control_source *const src[], ml_step_result res[]);
+
 /* ------------------------------------------------------------------ glide trim */
 
 typedef struct ml_glide_trim {
