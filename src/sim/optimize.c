@@ -34,7 +34,8 @@
 
 #include "internal.h"
 
-enum { MAX_THREADS = 16, MAX_SEEDS = 48 };
+/* FD_BATCH: the finite-difference flights a thread flies together (ml_step_batch) */
+enum { MAX_THREADS = 16, MAX_SEEDS = 48, FD_BATCH = 2 * ML_BATCH_LANES };
 
 static const double k_r2d = 180.0 / M_PI;
 
@@ -85,6 +86,9 @@ typedef struct problem {
   mli_opt_fn fn; /* the evaluation: a flight (fly_eval) or a test's function */
   void *ctx;
   ml_spline_law law[MAX_THREADS];
+  ml_spline_law *fd_law; /* FD_BATCH laws per thread for the batched differences */
+  int n_fd_law;
+  double *fd_x, *fd_out; /* and their unknowns (nv) and values (n_out), per law */
   /* the point last evaluated, its values and (if have_jac) Jacobian (n_out x nv) */
   double *xc, *val, *jac, *scratch;
   int have, have_jac;
@@ -112,47 +116,105 @@ static void final_values(const ml_state *s, const mli_angles *d, double fin[ML_G
   fin[ML_GOAL_R] = s->x.omega[2] * k_r2d;
 }
 
-/* Fly with unknowns x on law; out[n_out]. Returns 0, or -1 if the flight failed. */
-static int fly_values(const problem *P, ml_spline_law *law, const double *x, double *out) {
-  const ml_model *m = P->m;
+/* An optimizer flight under way: its law, state, last sample and values out[n_out]. */
+typedef struct trial_flight {
+  ml_control_source src;
+  ml_state s;
+  mli_angles d; /* what the samples need of ml_derive's readouts, the same bits */
+  double *out;
+} trial_flight;
+
+static void flight_start(const problem *P, ml_spline_law *law, const double *x, double *out,
+                         trial_flight *f) {
   set_law(P, law, x);
-  ml_control_source src = {.at = ml_spline_law_at, .law = law};
-  ml_state s = P->s0;
-  s.ctl = ml_spline_law_at(law, s.t);
+  f->src = (ml_control_source){.at = ml_spline_law_at, .law = law};
+  f->s = P->s0;
+  f->s.ctl = ml_spline_law_at(law, f->s.t);
+  f->out = out;
   double *ineq = out + 1 + P->n_eq;
   for (int i = 0; i < P->n_ineq; i++) ineq[i] = -INFINITY;
-  mli_angles d; /* what the samples need of ml_derive's readouts, the same bits */
-  int bad = 0;
-  for (long k = 0; k <= P->n_steps; k++) {
-    /* a flight that ends on the ground (or diverges) ends early, as `sim` ends it: it
-     * counts as failed, with the worst values, so the solver backs away from it */
-    if (k > 0 && ml_step(m, &s, &src) != ML_STEP_OK) {
-      bad = 1;
-      break;
-    }
-    if (k % P->sample_every != 0 && k != P->n_steps) continue;
-    mli_flight_angles(m, &s, &d);
-    int w = (int)floor(s.t / P->o->window_s);
-    if (w >= P->n_win) w = P->n_win - 1;
-    if (w < 0) w = 0;
-    double q[PATH_N] = {d.alpha * k_r2d, d.beta * k_r2d, d.theta * k_r2d, d.phi * k_r2d};
-    for (int j = 0; j < P->n_path; j++) {
-      double e = fabs(q[P->path_kind[j]]) - P->path_lim[j];
-      double *slot = &ineq[w * P->n_path + j];
-      if (e > *slot) *slot = e;
-    }
+}
+
+/* The path sample after step k, if k is a sample step. */
+static void flight_sample(const problem *P, long k, trial_flight *f) {
+  if (k % P->sample_every != 0 && k != P->n_steps) return;
+  mli_flight_angles(P->m, &f->s, &f->d);
+  const mli_angles *d = &f->d;
+  int w = (int)floor(f->s.t / P->o->window_s);
+  if (w >= P->n_win) w = P->n_win - 1;
+  if (w < 0) w = 0;
+  double q[PATH_N] = {d->alpha * k_r2d, d->beta * k_r2d, d->theta * k_r2d, d->phi * k_r2d};
+  double *ineq = f->out + 1 + P->n_eq;
+  for (int j = 0; j < P->n_path; j++) {
+    double e = fabs(q[P->path_kind[j]]) - P->path_lim[j];
+    double *slot = &ineq[w * P->n_path + j];
+    if (e > *slot) *slot = e;
   }
+}
+
+/* The values of a flight that flew to the end (bad = 0) or ended early; returns 0 or -1. A
+ * flight that ends on the ground (or diverges) ends early, as `sim` ends it: it counts as
+ * failed, with the worst values, so the solver backs away from it. */
+static int flight_end(const problem *P, const trial_flight *f, int bad) {
+  double *out = f->out;
   if (bad) {
     out[0] = -1e6;
     for (int i = 1; i < P->n_out; i++) out[i] = 1e6;
     return -1;
   }
-  out[0] = d.h - P->h0;
-  const ml_goal *g = &m->goal;
+  out[0] = f->d.h - P->h0;
+  const ml_goal *g = &P->m->goal;
   double fin[ML_GOAL_N];
-  final_values(&s, &d, fin);
+  final_values(&f->s, &f->d, fin);
   for (int i = 0; i < P->n_eq; i++) out[1 + i] = fin[P->eq_kind[i]] - g->value[P->eq_kind[i]];
   return 0;
+}
+
+/* Fly with unknowns x on law; out[n_out]. Returns 0, or -1 if the flight failed. */
+static int fly_values(const problem *P, ml_spline_law *law, const double *x, double *out) {
+  trial_flight f;
+  flight_start(P, law, x, out, &f);
+  for (long k = 0; k <= P->n_steps; k++) {
+    if (k > 0 && ml_step(P->m, &f.s, &f.src) != ML_STEP_OK) return flight_end(P, &f, 1);
+    flight_sample(P, k, &f);
+  }
+  return flight_end(P, &f, 0);
+}
+
+/* n <= FD_BATCH flights, unknowns x[i] (nv each) on law[i], values out[i] (n_out each),
+ * flown together by ml_step_batch: each one the bits fly_values gives it. fail[i] = -1 if
+ * flight i failed, else 0. */
+static void fly_batch(const problem *P, int n, ml_spline_law *law, const double *x, double *out,
+                      int *fail) {
+  trial_flight f[FD_BATCH];
+  ml_state *ps[FD_BATCH];
+  const ml_control_source *pc[FD_BATCH];
+  int live[FD_BATCH], nl = n;
+  for (int i = 0; i < n; i++) {
+    flight_start(P, &law[i], x + (size_t)i * P->nv, out + (size_t)i * P->n_out, &f[i]);
+    live[i] = i;
+    flight_sample(P, 0, &f[i]);
+  }
+  for (long k = 1; k <= P->n_steps && nl > 0; k++) {
+    for (int j = 0; j < nl; j++) {
+      ps[j] = &f[live[j]].s;
+      pc[j] = &f[live[j]].src;
+    }
+    ml_step_result r[FD_BATCH];
+    ml_step_batch(P->m, nl, ps, pc, r);
+    int kept = 0;
+    for (int j = 0; j < nl; j++) {
+      int i = live[j];
+      if (r[j] != ML_STEP_OK) {
+        fail[i] = flight_end(P, &f[i], 1);
+        continue;
+      }
+      flight_sample(P, k, &f[i]);
+      live[kept++] = i;
+    }
+    nl = kept;
+  }
+  for (int j = 0; j < nl; j++) fail[live[j]] = flight_end(P, &f[live[j]], 0);
 }
 
 static int fly_eval(void *ctx, int tid, const double *x, double *out) {
@@ -168,10 +230,50 @@ typedef struct fd_job {
   int failed;
 } fd_job;
 
+/* The thread's share of directions, FD_BATCH flights at a time (the optimizer's own
+ * flights): the same columns, to the bit, as the loop of fd_worker below. */
+static void fd_batched(fd_job *J) {
+  problem *P = J->P;
+  const double h = P->o->fd_step;
+  const size_t base = (size_t)J->tid * FD_BATCH;
+  double *xs = P->fd_x + base * P->nv, *vs = P->fd_out + base * P->n_out;
+  int dir[FD_BATCH], fail[FD_BATCH], nf = 0;
+  double hp[FD_BATCH];
+  for (int j = J->tid; j < P->nv; j += P->threads) {
+    int central = P->o->central && J->x[j] + h <= 1.0 && J->x[j] - h >= -1.0;
+    for (int side = 0; side < 1 + central; side++) {
+      double *xp = xs + (size_t)nf * P->nv;
+      memcpy(xp, J->x, (size_t)P->nv * sizeof *xp);
+      hp[nf] = side ? -h : J->x[j] + h <= 1.0 ? h : -h; /* stay inside the bounds */
+      xp[j] = side ? J->x[j] - h : J->x[j] + hp[nf];
+      dir[nf++] = central ? -1 - j : j; /* central: a pair, + then - */
+    }
+    if (nf + 2 <= FD_BATCH && j + P->threads < P->nv) continue;
+    fly_batch(P, nf, P->fd_law + base, xs, vs, fail);
+    for (int f = 0; f < nf; f++) {
+      if (fail[f]) J->failed = 1;
+      const double *vp = vs + (size_t)f * P->n_out;
+      if (dir[f] >= 0) {
+        for (int i = 0; i < P->n_out; i++) P->jac[i * P->nv + dir[f]] = (vp[i] - P->val[i]) / hp[f];
+      } else {
+        int jj = -1 - dir[f];
+        const double *vm = vp + P->n_out;
+        for (int i = 0; i < P->n_out; i++) P->jac[i * P->nv + jj] = (vp[i] - vm[i]) / (2 * h);
+        f++;
+      }
+    }
+    nf = 0;
+  }
+}
+
 static void *fd_worker(void *arg) {
   fd_job *J = arg;
   problem *P = J->P;
   const ml_opt_options *o = P->o;
+  if (P->fn == fly_eval && P->fd_law) {
+    fd_batched(J);
+    return NULL;
+  }
   for (int j = J->tid; j < P->nv; j += P->threads) {
     memcpy(J->xp, J->x, (size_t)P->nv * sizeof *J->xp);
     double h = o->fd_step;
@@ -260,6 +362,10 @@ static void cb_inequality(unsigned m, double *result, unsigned n, const double *
 
 static void problem_free(problem *P) {
   for (int t = 0; t < MAX_THREADS; t++) ml_spline_law_free(&P->law[t]);
+  for (int i = 0; i < P->n_fd_law; i++) ml_spline_law_free(&P->fd_law[i]);
+  free(P->fd_law);
+  free(P->fd_x);
+  free(P->fd_out);
   free(P->xc);
   free(P->val);
   free(P->jac);
@@ -330,7 +436,17 @@ static ml_status problem_init(problem *P, const ml_model *m, const ml_opt_option
   }
   P->fn = fly_eval;
   P->ctx = P;
-  if (solver_alloc(P)) {
+  int nb = P->threads * FD_BATCH;
+  P->fd_law = calloc((size_t)nb, sizeof *P->fd_law);
+  P->fd_x = calloc((size_t)nb * (size_t)P->nv, sizeof *P->fd_x);
+  P->fd_out = calloc((size_t)nb * (size_t)P->n_out, sizeof *P->fd_out);
+  for (; P->fd_law && P->n_fd_law < nb && st == ML_OK; P->n_fd_law++)
+    st = ml_spline_law_init(&P->fd_law[P->n_fd_law], P->n, m->duration_s, P->lim, err);
+  if (st != ML_OK) {
+    problem_free(P);
+    return st;
+  }
+  if (!P->fd_law || !P->fd_x || !P->fd_out || solver_alloc(P)) {
     problem_free(P);
     return ml_fail(err, ML_ERUNTIME, "optimize: out of memory");
   }
