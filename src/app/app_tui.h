@@ -4,6 +4,7 @@
 #define MICROLIFT_APP_TUI_H
 
 #include "app.h"
+#include "app_lessons.h"
 #include "app_render.h"
 #include "tui.h"
 
@@ -36,6 +37,16 @@ typedef struct app_flight_opts {
   APP_OPT_END
 // clang-format on
 
+// clang-format off
+#define APP_OPT_AUDIO(p, v)                                                                        \
+  {.name = "--audio-source", .kind = APP_FN, .dst = (p), .meta = "S", .def = "te",                 \
+   .fn = app_opt_audio_source,                                                                     \
+   .help = "what the audio vario follows: te (total energy), netto, or ml (the microlift vario "   \
+           "alone); key A changes it in flight"},                                              \
+  {.name = "--volume", .kind = APP_INT, .dst = (v), .meta = "N", .lo = 0, .hi = 5, .def = "5",    \
+   .help = "the audio vario's volume, 0 (silent) to 5, 6 dB a step"}
+// clang-format on
+
 /* --stick stay|spring into the tui_stick_mode at o->dst (an APP_FN row). */
 int app_opt_stick(const char *cmd, const app_opt *o, const char *text);
 
@@ -48,29 +59,34 @@ int app_flight_setup(const char *cmd, const app_flight_opts *o, tui_flight *f, t
 /* Commit the CSV and print a one-line summary of the flight to out; 0 or 1. */
 int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *out);
 
-/* The best result of each lesson between sessions (lesson_store.c). */
-enum { APP_LESSON_MAX = 64 };
-typedef struct app_lesson_result {
-  char name[128];
-  double best;
-  int passed, flights;
-} app_lesson_result;
-typedef struct app_lesson_store {
-  char path[1024];
-  app_lesson_result r[APP_LESSON_MAX];
-  int n;
-  int broken; /* the file did not read back: never overwritten */
-  int dirty;
-} app_lesson_store;
-/* The folder: $XDG_DATA_HOME/microlift, else ~/.local/share/microlift; -1 if neither. */
-int app_lesson_store_path(char *out, size_t n);
-/* Load (a missing file is an empty store); a file that does not parse: error, broken set. */
-int app_lesson_store_load(app_lesson_store *st, ml_error *err);
-const app_lesson_result *app_lesson_store_find(const app_lesson_store *st, const char *name);
-/* Count one flight of lesson l (scenario name) with its value and verdict. */
-void app_lesson_store_add(app_lesson_store *st, const ml_lesson *l, const char *name, double value,
-                          int passed);
-/* Write it back if anything changed (atomically); a broken store is not written. */
-int app_lesson_store_save(app_lesson_store *st, ml_error *err);
+/* The audio vario of fly and replay (app_audio.c): the flight's tone to a WAV file per
+ * flight (replay --audio OUT.wav: OUT.wav, OUT-2.wav after a restart, ...) and/or to the
+ * live player (fly --audio on|auto; no sound server: a note, and the flight flies on). */
+typedef struct app_audio {
+  const char *cmd;
+  const char *wav;   /* replay --audio OUT.wav, or NULL */
+  int live;          /* fly --audio: 0 off, 1 on, 2 auto */
+  mla_source source; /* --audio-source */
+  int volume;        /* --volume */
+  tui_tone tone;
+  mla_player *player; /* the live tone, or NULL */
+  mla_wav w;
+  int open, failed; /* a WAV file is being written; a write failed (message in err) */
+  ml_error err;
+  long files;
+  char last[1024]; /* the last WAV file committed */
+} app_audio;
+
+void app_audio_init(app_audio *au, const char *cmd);
+/* Before the flight begins: check the WAV's name, connect the player, attach the tone as an
+ * observer of f (f->audio set when there is a tone); 0 or the exit status. */
+int app_audio_setup(app_audio *au, tui_flight *f);
+/* Commit the last WAV, stop the player; 0, or the exit status after a message. */
+int app_audio_close(app_audio *au);
+/* APP_FN parsers: --audio on|off|auto into an int (0, 1, 2); --audio-source te|netto|ml into
+ * an mla_source; a WAV file's name (ending in .wav) into a const char *. */
+int app_opt_audio_live(const char *cmd, const app_opt *o, const char *text);
+int app_opt_audio_source(const char *cmd, const app_opt *o, const char *text);
+int app_opt_wav(const char *cmd, const app_opt *o, const char *text);
 
 #endif
