@@ -381,7 +381,7 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
     if (crosses_front(m, &a, &b))
       res[l] = ml_step(m, s[l], cl); /* alone: ml_step splits the step at the front */
     else
-      res[l] = mli_step_finish(m, s[l], cl, &b, outside[l]);
+      res[l] = mli_step_finish(m, s[l], cl, &b, outside[l], &sc.c4[l]);
   }
 }
 

@@ -24,9 +24,11 @@ ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, d
 
 /* The end of a step (step.c): x1, the integrated vector at t + dt, made the state of s (the
  * quaternion renormalized, time, held controls from src, continuous heading), and the
- * step's verdict; outside: a stage of the step left the aerodynamic data. */
+ * step's verdict; outside: a stage of the step left the aerodynamic data. c_end (or NULL):
+ * the controls src gave the last stage at s->t + dt, which are the held controls there when
+ * src has no left limit (a law is a function of t: no second evaluation). */
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
-                               const ml_xvec *x1, int outside);
+                               const ml_xvec *x1, int outside, const ml_controls *c_end);
 
 /* fmax(lo, fmin(hi, v)) to the bit for lo < hi (NaN gives hi, as there), without the two
  * calls into libm: a tie returns a value equal to the bound, which is the bound's value. */

@@ -37,9 +37,10 @@ ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, d
 
 /* One RK4 step of length h from (t, x); returns 1 if any stage left the aero table.
  * at_end: the step ends at the end of ml_step's interval, so its last stage takes the law's
- * left limit there (a sub-step that ends inside the interval takes the right limit). */
+ * left limit there (a sub-step that ends inside the interval takes the right limit).
+ * c_end (if not NULL): the last stage's controls. */
 static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *src, double t,
-               const ml_xvec *x, double h, int at_end, ml_xvec *out) {
+               const ml_xvec *x, double h, int at_end, ml_xvec *out, ml_controls *c_end) {
   double y0[ML_NX], y[ML_NX], k1[ML_NX], k2[ML_NX], k3[ML_NX], k4[ML_NX];
   ml_xvec xs, dx;
   int outside = 0;
@@ -61,6 +62,7 @@ static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *sr
   memcpy(&xs, y, sizeof xs);
   ml_controls c4 = at_end ? mli_controls_left(s, src, t + h) : mli_controls_at(s, src, t + h);
   outside |= mli_deriv(m, &xs, c4, 1, 0.0, &dx, NULL);
+  if (c_end) *c_end = c4;
   memcpy(k4, &dx, sizeof k4);
   for (int i = 0; i < ML_NX; i++)
     y[i] = y0[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -114,8 +116,9 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
   ml_xvec x = s->x, x1;
   int outside = 0;
   int events = 0;
+  ml_controls c_end;
   for (;;) {
-    outside |= rk4(m, s, src, t, &x, remaining, 1, &x1);
+    outside |= rk4(m, s, src, t, &x, remaining, 1, &x1, &c_end);
     double frac;
     int k = events < ML_MAX_EVENTS_PER_STEP ? first_crossing(m, &x, &x1, &frac) : -1;
     if (k < 0) break;
@@ -126,7 +129,7 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
     double h = frac * remaining;
     ml_xvec xc;
     for (int it = 0; it < 3; it++) {
-      outside |= rk4(m, s, src, t, &x, h, 0, &xc);
+      outside |= rk4(m, s, src, t, &x, h, 0, &xc, NULL);
       double dc = past_front(f, &xc);
       if ((dc < 0.0) == (d0 < 0.0)) {
         h_lo = h;
@@ -140,7 +143,7 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
     }
     /* end the first part just past the front, so the event is not found again */
     h = h_hi;
-    outside |= rk4(m, s, src, t, &x, h, 0, &xc);
+    outside |= rk4(m, s, src, t, &x, h, 0, &xc, NULL);
     apply_gust_jump(m, f, &xc);
     x = xc;
     t += h;
@@ -151,11 +154,13 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
       break;
     }
   }
-  return mli_step_finish(m, s, src, &x1, outside);
+  /* unsplit, the last stage's time t + dt is the step's end: its controls are the law there
+   * when the law has no separate left limit */
+  return mli_step_finish(m, s, src, &x1, outside, events == 0 ? &c_end : NULL);
 }
 
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
-                               const ml_xvec *x_end, int outside) {
+                               const ml_xvec *x_end, int outside, const ml_controls *c_end) {
   const double dt = m->step_s;
   ml_xvec x1 = *x_end;
   /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
@@ -166,7 +171,7 @@ ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_
   s->x = x1;
   s->steps++;
   s->t = s->t + dt;
-  if (src && src->at) s->ctl = src->at(src->law, s->t);
+  if (src && src->at) s->ctl = c_end && !src->left ? *c_end : src->at(src->law, s->t);
   s->out_of_table = outside;
   /* continuous heading: psi = atan2(L_12, L_11) of the new attitude, unwrapped */
   const double *q = s->x.quat;
