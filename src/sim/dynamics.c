@@ -122,12 +122,18 @@ static void add_rotary_damping(const ml_aircraft *ac, const double om[3], double
   coef[ML_CY] += d[ML_RD_CYP] * ph + d[ML_RD_CYR] * rh;
 }
 
+int mli_coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha, double beta,
+                     ml_controls ctl, double coef[ML_NCOEF]) {
+  int outside = ml_aero_coefficients(ac, alpha, beta, ctl, coef);
+  if (ac->damping && V > 1e-3) add_rotary_damping(ac, om, V, alpha, coef);
+  return outside;
+}
+
 /* Stage 2: (alpha, beta, omega, V, qbar; ctl) => coef, outside, F_A, Q: the whole-envelope
  * coefficients with control increments, plus rotary damping. */
 static void stage_aerodynamics(const ml_model *m, const ml_xvec *x, ml_controls ctl, mli_eval *e) {
   const ml_aircraft *ac = &m->ac;
-  e->outside = ml_aero_coefficients(ac, e->alpha, e->beta, ctl, e->coef);
-  if (ac->damping && e->V > 1e-3) add_rotary_damping(ac, x->omega, e->V, e->alpha, e->coef);
+  e->outside = mli_coefficients(ac, x->omega, e->V, e->alpha, e->beta, ctl, e->coef);
   memset(e->F_A, 0, sizeof e->F_A);
   memset(e->Q, 0, sizeof e->Q);
   if (m->aero_forces) {
