@@ -85,6 +85,9 @@ static int audio_step(void *ctx, const tui_flight *f) {
     au->player = NULL;
     tui_flight_say((tui_flight *)f, "%.90s", au->err.msg);
   }
+  /* live, the samples of a simulated second last a second: at another time scale they
+   * would queue up or run dry, so the live tone ramps to silence there (a WAV keeps it) */
+  au->tone.quiet = au->player && tui_flight_time_scale(f) != 1.0;
   return tui_tone_step(&au->tone, f, 1);
 }
 

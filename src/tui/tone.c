@@ -28,14 +28,14 @@ void tui_tone_start(tui_tone *t, const tui_flight *f) {
   /* a flight starts at t = 0: its first sample is sample 0 */
   t->synth.n = (int64_t)llround(f->ss.s.t * p.rate_hz);
   t->synth.source = f->audio_source;
-  t->synth.on = !f->audio_muted;
+  t->synth.on = !f->audio_muted && !t->quiet;
   mla_reading r = tui_tone_reading(f);
   mla_synth_set(&t->synth, f->ss.s.t, &r);
 }
 
 int tui_tone_step(tui_tone *t, const tui_flight *f, int out) {
   t->synth.source = f->audio_source;
-  t->synth.on = !f->audio_muted;
+  t->synth.on = !f->audio_muted && !t->quiet;
   mla_reading r = tui_tone_reading(f);
   mla_synth_set(&t->synth, f->ss.s.t, &r);
   if (!out || !t->sink) {

@@ -307,6 +307,8 @@ typedef struct tui_tone {
   /* 0, or an exit status that stops the run (after on_start or on_step); NULL: no output */
   int (*sink)(void *ctx, const tui_flight *f, const int16_t *x, size_t n);
   void *ctx;
+  int quiet; /* set by the owner: the tone ramps to silence as if muted (the live tone at a
+                time scale other than 1) */
   int16_t buf[4096];
 } tui_tone;
 

@@ -9,8 +9,10 @@ if(ML_WITH_TUI)
   foreach(case wav_twice wav_keys wav_bad video_track)
     add_test(NAME audio.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/audio.sh
              $<TARGET_FILE:microlift> ${case})
+    # the videos are drawn with OSMesa, which keeps its records to the end (not ours)
     set_tests_properties(audio.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         TIMEOUT 300)
+      TIMEOUT 300 ENVIRONMENT
+      "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/src/render/lsan.supp:print_suppressions=0")
   endforeach()
 endif()
 if(ML_WITH_TUI)
