@@ -119,9 +119,9 @@ int cmd_study(int argc, char **argv) {
       .opts = opts,
       .positional = "STUDY",
       .epilog = "Exit status 0 when every point of the shard has its row (a point that did not "
-                "converge is\na row that says so), 1 on a failure or an interruption (the "
-                "finished points are kept),\n2 for bad usage, a bad definition, or DIR holding "
-                "another definition.\n",
+                "converge is\na row that says so), 1 on a failure, 130 when interrupted (Ctrl-C: "
+                "the finished points\nare kept), 2 for bad usage, a bad definition, or DIR "
+                "holding another definition.\n",
   };
   app_args args;
   int rc = app_parse(&spec, argc, argv, &args);
