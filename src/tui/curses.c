@@ -33,6 +33,7 @@ struct tui_term {
   int mouse;                 /* the terminal reports the mouse (drags too) */
   tui_mouse_kind mouse_kind; /* the last event tui_term_key returned, if a mouse one */
   int mouse_x, mouse_y;
+  int sgr_key;        /* SGR mouse reports arrive as k_sgr_code and the rest as characters */
   tui_screen *last;   /* what the terminal shows now, to send only what changed */
   int vx, vy, vw, vh; /* where the view was drawn last (w 0: nowhere) */
   view_pairs *vp;
@@ -48,6 +49,8 @@ static volatile sig_atomic_t g_curses_on;
 static const char k_mouse_on[] = "\033[?1002h\033[?1006h";
 static const char k_mouse_off[] = "\033[?1002l\033[?1006l";
 static volatile sig_atomic_t g_mouse_on;
+/* the key code curses returns for "ESC [ <" where we decode SGR reports ourselves */
+enum { k_sgr_code = KEY_MAX + 1 };
 
 static void restore_terminal(void) {
   if (g_curses_on) {
@@ -159,6 +162,12 @@ tui_term *tui_term_open(ml_error *err) {
   if (mousemask(BUTTON1_PRESSED | BUTTON1_RELEASED | REPORT_MOUSE_POSITION, NULL) != 0 &&
       has_mouse()) {
     t->mouse = 1;
+    /* we ask for SGR reports below; where the terminfo names the older X10 format (tmux,
+     * screen), curses would pass an SGR report on as loose characters: it gets a key code
+     * of its own, and tui_term_key reads and decodes the rest */
+    const char *kmous = tigetstr("kmous");
+    if (kmous == NULL || kmous == (char *)-1 || strcmp(kmous, "\033[<") != 0)
+      t->sgr_key = define_key("\033[<", k_sgr_code) == OK;
     fflush(stdout);
     if (write(STDOUT_FILENO, k_mouse_on, sizeof k_mouse_on - 1) > 0) g_mouse_on = 1;
   }
@@ -201,6 +210,36 @@ static const struct {
                    {KEY_RIGHT, "Right"}, {' ', "Space"},       {'\n', "Enter"},
                    {'\r', "Enter"},      {KEY_ENTER, "Enter"}, {27, "Esc"}};
 
+int tui_sgr_mouse_decode(const char *body, tui_mouse_kind *kind, int *x, int *y) {
+  int b, cx, cy, n = 0;
+  char end;
+  if (sscanf(body, "%d;%d;%d%c%n", &b, &cx, &cy, &end, &n) != 4 || body[n] != '\0' ||
+      (end != 'M' && end != 'm') || b < 0 || cx < 1 || cy < 1)
+    return -1;
+  if ((b & ~32) != 0) return 0; /* another button, the wheel, or a modifier held */
+  *kind = end == 'm' ? TUI_MOUSE_RELEASE : b & 32 ? TUI_MOUSE_DRAG : TUI_MOUSE_PRESS;
+  *x = cx - 1;
+  *y = cy - 1;
+  return 1;
+}
+
+/* The rest of an SGR report after "ESC [ <", read from curses: digits and ';' up to the
+ * final M or m (a report arrives in one write, so a short wait suffices). */
+static void read_sgr_mouse(tui_term *t) {
+  char body[32];
+  size_t n = 0;
+  wtimeout(stdscr, 50);
+  for (;;) {
+    int c = wgetch(stdscr);
+    if (c == ERR || n + 2 > sizeof body) return;
+    body[n++] = (char)c;
+    if (c == 'M' || c == 'm') break;
+    if (!(c == ';' || (c >= '0' && c <= '9'))) return;
+  }
+  body[n] = '\0';
+  if (tui_sgr_mouse_decode(body, &t->mouse_kind, &t->mouse_x, &t->mouse_y) != 1) t->mouse_kind = 0;
+}
+
 int tui_term_key(tui_term *t, int timeout_ms, char name[16]) {
   if (g_signal) return -1;
   wtimeout(stdscr, timeout_ms < 0 ? 0 : timeout_ms);
@@ -209,6 +248,10 @@ int tui_term_key(tui_term *t, int timeout_ms, char name[16]) {
   if (c == ERR) return 0;
   name[0] = '\0';
   t->mouse_kind = 0;
+  if (t->sgr_key && c == k_sgr_code) {
+    read_sgr_mouse(t);
+    return 1;
+  }
   switch (c) {
   case KEY_MOUSE: {
     MEVENT me;

@@ -541,6 +541,12 @@ void tui_term_view_caps(tui_term *t, int *colours, int *utf8, int *cell_w, int *
 int tui_term_mouse(const tui_term *t, tui_mouse_kind *kind, int *x, int *y);
 /* The terminating signal that arrived (0 if none). */
 int tui_term_signal(const tui_term *t);
+/* The body of an xterm SGR mouse report after its "ESC [ <": "B;X;YM" (press or drag) or
+ * "B;X;Ym" (release), X and Y 1-based. For the first button (B's low bits 0, 32 added for
+ * a drag) fills kind and the 0-based cell and returns 1; other buttons and the wheel give 0,
+ * a malformed body -1. Curses decodes these reports only where the terminfo entry names
+ * them (kmous = \E[<); tmux-256color and screen name the older X10 format. */
+int tui_sgr_mouse_decode(const char *body, tui_mouse_kind *kind, int *x, int *y);
 
 /* Fly f interactively: the real-time loop at frame_hz. Returns the exit status. */
 int tui_run(tui_flight *f, tui_term *term, double frame_hz);

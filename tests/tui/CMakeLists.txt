@@ -28,7 +28,8 @@ tui_script_tests(replay.sh tui.replay "" golden bad_scripts usage no_terminal le
 # input path and screen, unlabelled.
 find_program(TMUX_EXECUTABLE tmux)
 if(TMUX_EXECUTABLE)
-  tui_script_tests(tmux.sh tui.tmux nosanitize start_keys help quit too_small sigterm sigint mouse)
+  tui_script_tests(tmux.sh tui.tmux nosanitize start_keys help quit too_small sigterm sigint mouse
+                    mouse_tmux_term)
   # the out-the-window view in the terminal, in the sanitized build too: view.sh collects
   # the sanitizers' reports from files (the pane closes with the program) and fails on any
   tui_script_tests(view.sh tui.view "" level bank modes resize no_osmesa)

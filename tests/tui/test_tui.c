@@ -293,6 +293,27 @@ TEST(keyscript_mouse_lines) {
   tui_keyscript_free(&ks);
 }
 
+/* SGR mouse reports as a terminal writes them (xterm's ctlseqs: button 0 press, 32 added
+ * for motion, final m on release, 1-based cells): the first button's events come out with
+ * 0-based cells, other buttons and the wheel are ignored, a malformed body refused. A wrong
+ * decoding would move the stick by a cell too many, or take a wheel turn for a grab. */
+TEST(sgr_mouse_reports_decode) {
+  tui_mouse_kind k = 0;
+  int x = -9, y = -9;
+  ENSURE(tui_sgr_mouse_decode("0;12;5M", &k, &x, &y) == 1 && k == TUI_MOUSE_PRESS && x == 11 &&
+         y == 4);
+  ENSURE(tui_sgr_mouse_decode("32;200;100M", &k, &x, &y) == 1 && k == TUI_MOUSE_DRAG && x == 199 &&
+         y == 99); /* beyond the X10 format's 223 - 32 limit too */
+  ENSURE(tui_sgr_mouse_decode("0;3;4m", &k, &x, &y) == 1 && k == TUI_MOUSE_RELEASE && x == 2 &&
+         y == 3);
+  k = 0;
+  ENSURE(tui_sgr_mouse_decode("64;3;4M", &k, &x, &y) == 0 && k == 0); /* wheel up */
+  ENSURE(tui_sgr_mouse_decode("2;3;4M", &k, &x, &y) == 0 && k == 0);  /* right button */
+  ENSURE(tui_sgr_mouse_decode("0;3;4", &k, &x, &y) == -1);
+  ENSURE(tui_sgr_mouse_decode("0;0;4M", &k, &x, &y) == -1);
+  ENSURE(tui_sgr_mouse_decode("0;3;4Mx", &k, &x, &y) == -1);
+}
+
 /* ------------------------------------------------------------------ every key */
 
 typedef struct key_case {

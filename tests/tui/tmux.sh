@@ -11,6 +11,7 @@
 #   mouse        xterm SGR mouse sequences (as a terminal sends them through tmux): a press
 #                in the CONTROLS box and a drag move elevator and ailerons, which stay
 #                after the release; a press outside the box does nothing
+#   mouse_tmux_term  the same under TERM=tmux-256color (tmux's default)
 set -u
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 case_name=$2
@@ -20,8 +21,9 @@ trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "$pidfile" "${TMUX_TMPDIR:-
 . "$(dirname "$0")/tmux_lib.sh"
 # a field of the screen: the first number after LABEL
 field() { pane | grep -oE -- "$1 +[-+]?[0-9.]+" | head -1 | grep -oE -- "[-+]?[0-9.]+$"; }
-start() { # start W H: a shell in a WxH terminal running the flight, then its exit status
-  tmux -L "$sock" -f /dev/null new-session -d -x "$1" -y "$2" "env PS1='$ ' TERM=xterm-256color bash --norc --noprofile" \
+term=xterm-256color
+start() { # start W H: a shell in a WxH terminal ($term) running the flight, then its exit status
+  tmux -L "$sock" -f /dev/null new-session -d -x "$1" -y "$2" "env PS1='$ ' TERM=$term bash --norc --noprofile" \
     || fail "tmux did not start"
   # sh writes its PID, then becomes the flight (exec keeps the PID): no pgrep needed
   tmux -L "$sock" send-keys "sh -c 'echo \$\$ > \"\$1\"; exec \"\$0\" fly gust-practice' '$bin' '$pidfile'; echo EXIT=\$?" Enter
@@ -102,7 +104,10 @@ sigint)
   press C-c "^EXIT=130" "Ctrl-C did not end the flight with status 130"
   tty_sane
   ;;
-mouse)
+mouse | mouse_tmux_term)
+  # tmux's own default TERM: its terminfo names the X10 mouse format (kmous=\E[M), so
+  # curses leaves the SGR reports to us
+  [ "$case_name" = mouse_tmux_term ] && term=tmux-256color
   start 100 30
   wait_for "CONTROLS" || fail "no instruments"
   press Space "PAUSED" "no PAUSED"
