@@ -374,6 +374,31 @@ double ml_still_air_sink(const ml_model *m, double V_mps, double h_m) {
   return isfinite(ratio) ? ratio * V_mps : NAN;
 }
 
+double ml_min_sink(const ml_model *m, double h_m, double *V_mps) {
+  /* the polar's sink over equivalent airspeed is ratio(Ve) Ve / sigma^1/2 at true airspeed
+   * Ve / sigma^1/2: its minimum at Ve*, whatever the altitude. Between nodes ratio is linear,
+   * so sink is a parabola in Ve: its vertex is searched too (a node's value would stand
+   * above the true minimum and let a flight beat the reference) */
+  double best = INFINITY, best_ve = NAN;
+  for (int i = 0; i + 1 < m->polar_n; i++) {
+    double r0 = m->polar_sink_ratio[i], r1 = m->polar_sink_ratio[i + 1];
+    if (!isfinite(r0) || !isfinite(r1)) continue;
+    double v0 = m->polar_V0 + i * m->polar_dV, k = (r1 - r0) / m->polar_dV;
+    double cand[3] = {v0, v0 + m->polar_dV, k > 0 ? v0 - (r0 - k * v0) / (2 * k) : v0};
+    for (int c = 0; c < 3; c++) {
+      double ve = fmin(fmax(cand[c], v0), v0 + m->polar_dV);
+      double sink = (r0 + k * (ve - v0)) * ve;
+      if (sink < best) best = sink, best_ve = ve;
+    }
+  }
+  if (!isfinite(best)) return NAN;
+  double rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(h_m);
+  double rho_ref = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(0.0);
+  double root_sigma = sqrt(rho / rho_ref);
+  if (V_mps) *V_mps = best_ve / root_sigma;
+  return best / root_sigma;
+}
+
 /* The model's initial state: the trimmed wings-level glide, or the free state of [initial]. */
 ml_status ml_state_init(const ml_model *m, ml_state *s, ml_error *err) {
   memset(s, 0, sizeof *s);

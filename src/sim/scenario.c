@@ -79,6 +79,11 @@ static ml_status parse_gradient(mli_ini *ini, const char *sec, ml_wind_field *f)
       return mli_ini_error(ini, e, "expected 9 numbers (row-major d w_i / d x_j, NED, 1/s)");
     for (int i = 0; i < 9; i++) f->grad[i / 3][i % 3] += g[i];
   }
+  TRY(mli_ini_num(ini, sec, "extent_m", 0, 1e6, "m", &f->extent_m));
+  if (f->extent_m > 0 && f->grad[2][0] == 0 && f->grad[2][1] == 0)
+    return mli_ini_error(
+        ini, mli_ini_find(ini, sec, "extent_m"),
+        "needs a horizontal updraft gradient (dUdx_1ps or dUdy_1ps) to lie across");
   static const char *const point_keys[3] = {"x_m", "y_m", "h_m"};
   return read_ned(ini, sec, point_keys, 1e6, 1e5, "m", f->point);
 }

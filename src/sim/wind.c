@@ -38,6 +38,31 @@ void ml_wind_at(const ml_model *m, const double r[3], double w[3], double grad[3
   for (int k = 0; k < m->n_wind; k++) ml_wind_field_add(&m->wind[k], r, w, grad);
 }
 
+/* A constant gradient, zero wind at the point; with an extent, windowed across the updraft's
+ * horizontal gradient by win(s) = exp(-s^2 / (2 W^2)): the wind is lin(r) win(s) and its
+ * gradient grad win + lin (d win / ds) n^T. The window bounds the wind (|U| <= |dU/ds| W
+ * e^-1/2 at s = +-W), so no flight can climb for ever into stronger lift, and keeps the
+ * field smooth, as a shear line of finite width is. */
+static void add_gradient(const ml_wind_field *f, const double r[3], double w[3],
+                         double grad[3][3]) {
+  double lin[3] = {0, 0, 0}, n[3] = {0, 0, 0}, win = 1.0, dwin = 0.0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) lin[i] += f->grad[i][j] * (r[j] - f->point[j]);
+  double gh = hypot(f->grad[2][0], f->grad[2][1]);
+  if (f->extent_m > 0.0 && gh > 0.0) {
+    n[0] = -f->grad[2][0] / gh; /* along the updraft's (-w_z's) gradient */
+    n[1] = -f->grad[2][1] / gh;
+    double s = n[0] * (r[0] - f->point[0]) + n[1] * (r[1] - f->point[1]);
+    double W2 = f->extent_m * f->extent_m;
+    win = exp(-0.5 * s * s / W2);
+    dwin = -s / W2 * win;
+  }
+  for (int i = 0; i < 3; i++) {
+    w[i] += lin[i] * win;
+    for (int j = 0; j < 3; j++) grad[i][j] += f->grad[i][j] * win + lin[i] * dwin * n[j];
+  }
+}
+
 void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], double grad[3][3]) {
   switch (f->kind) {
   case ML_WIND_CALM:
@@ -46,12 +71,7 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
     for (int i = 0; i < 3; i++) w[i] += f->wind_ned[i];
     break;
   case ML_WIND_GRADIENT:
-    for (int i = 0; i < 3; i++) {
-      for (int j = 0; j < 3; j++) {
-        w[i] += f->grad[i][j] * (r[j] - f->point[j]);
-        grad[i][j] += f->grad[i][j];
-      }
-    }
+    add_gradient(f, r, w, grad);
     break;
   case ML_WIND_SIN2: {
     double s = r[f->axis] - f->start_m, H = f->width_m;

@@ -185,7 +185,7 @@ TEST(isa_density) {
 /* Every wind field's analytic gradient equals central differences of its wind: a wrong
  * gradient would give a wrong microlift while the wind itself looks right. */
 TEST(wind_gradients_match_differences) {
-  ml_wind_field f[6];
+  ml_wind_field f[7];
   memset(f, 0, sizeof f);
   f[0].kind = ML_WIND_SIN2;
   f[0].axis = 0;
@@ -215,8 +215,10 @@ TEST(wind_gradients_match_differences) {
   f[5].kind = ML_WIND_UNIFORM;
   f[5].wind_ned[0] = 4;
   f[5].wind_ned[1] = -2;
+  f[6] = f[4]; /* the same gradient windowed across its updraft gradient */
+  f[6].extent_m = 25;
   const double h = 1e-4;
-  for (int k = 0; k < 6; k++)
+  for (int k = 0; k < 7; k++)
     for (double x = -30; x <= 50; x += 7.3)
       for (double y = -30; y <= 40; y += 9.1) {
         double r[3] = {x, y, -500}, w[3] = {0}, G[3][3] = {{0}};
@@ -231,6 +233,33 @@ TEST(wind_gradients_match_differences) {
           for (int i = 0; i < 3; i++) ENSURE_NEAR(G[i][j], (wp[i] - wm[i]) / (2 * h), 1e-6);
         }
       }
+}
+
+/* A windowed gradient (extent W) is the constant gradient near its zero line and bounded
+ * everywhere: the updraft across it is g s exp(-s^2 / 2W^2), largest, g W e^-1/2, at s = W,
+ * and vanishing far off; along the zero line nothing changes. A window that failed would
+ * let a flight climb without limit into ever stronger lift (the score's exploit). */
+TEST(windowed_gradient_is_bounded) {
+  ml_wind_field f;
+  memset(&f, 0, sizeof f);
+  f.kind = ML_WIND_GRADIENT;
+  f.grad[2][1] = -0.2; /* dU/dy = 0.2 1/s */
+  f.extent_m = 30;
+  double top = 0, s_top = 0;
+  for (double y = -300; y <= 300; y += 0.25) {
+    double r[3] = {123.0, y, -800}, w[3] = {0}, G[3][3] = {{0}};
+    ml_wind_field_add(&f, r, w, G);
+    ENSURE_NEAR(-w[2], 0.2 * y * exp(-0.5 * y * y / 900.0), 1e-12);
+    if (-w[2] > top) top = -w[2], s_top = y;
+  }
+  ENSURE_NEAR(top, 0.2 * 30 * exp(-0.5), 1e-9);
+  ENSURE_NEAR(s_top, 30, 0.25);
+  double far[3] = {0, 400, -800}, w[3] = {0}, G[3][3] = {{0}};
+  ml_wind_field_add(&f, far, w, G);
+  ENSURE(fabs(w[2]) < 1e-30 && fabs(G[2][1]) < 1e-30);
+  double on[3] = {5000, 0, -800}, w0[3] = {0}, G0[3][3] = {{0}};
+  ml_wind_field_add(&f, on, w0, G0);
+  ENSURE(w0[2] == 0 && G0[2][1] == -0.2); /* on the zero line: the gradient itself */
 }
 
 /* The random field is reproducible from its seed and has the asked rms: a field that

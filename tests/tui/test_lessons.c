@@ -256,3 +256,67 @@ TEST(a_stall_passes_no_lesson) {
   ENSURE(tui_lesson_passed(f) == 0);
   close_flight(f);
 }
+
+/* ------------------------------------------------------------------ the score */
+
+/* The score of scenario flown with --set sets (NULL: none) and a key script. */
+static int score_of(const char *scenario, const char *set, const char *script, ml_score *sc) {
+  tui_flight *f = calloc(1, sizeof *f);
+  ml_error err;
+  const char *sets[1] = {set};
+  if (!f || tui_flight_open(f, scenario, sets, set ? 1 : 0, &err) != ML_OK) {
+    fprintf(stderr, "open %s: %s\n", scenario, f ? err.msg : "out of memory");
+    free(f);
+    return -1;
+  }
+  tui_keyscript ks;
+  int rc = tui_keyscript_parse(&ks, script, "test", &err) == ML_OK ? 0 : -1;
+  if (rc == 0) {
+    rc = tui_replay(f, &ks);
+    tui_keyscript_free(&ks);
+    ml_flight_score(f->model, &f->d0, &f->d, f->s.t, sc);
+    fprintf(stderr, "%-20s %-18s score %+8.2f m (air %+.2f, microlift %+.3f, drag %+.2f)\n",
+            scenario, set ? set : "", sc->score, sc->air, sc->microlift, sc->drag);
+  }
+  close_flight(f);
+  return rc;
+}
+
+/* The score is energy taken from the air against the best still-air glide (the polar's
+ * minimum sink): in calm air no flight scores above zero, whatever it does with the stick
+ * and whatever speed it starts at. The flights that scored before: 15 pushes and a trim in
+ * calm-glide (+22 m: the reference was the start's sink, beaten by flying nearer best
+ * glide), a start at 79 m/s with a held pull (+1532 m: the reference was the sink at
+ * 79 m/s), and hands-off starts from 8 to 60 m/s. A positive score here would reward
+ * nothing the air gave. */
+TEST(still_air_never_scores_above_zero) {
+  ml_score sc;
+  ENSURE(score_of("calm-glide", NULL, "0 Enter\n1 Up x15\n2 t\n", &sc) == 0);
+  ENSURE(sc.score <= 0.0);
+  ENSURE(score_of("calm-glide", "initial.V_mps=79", "0 Down x20\n", &sc) == 0);
+  ENSURE(sc.score <= 0.0);
+  static const char *const v0[] = {"initial.V_mps=8",  "initial.V_mps=12", "initial.V_mps=16",
+                                   "initial.V_mps=22", "initial.V_mps=35", "initial.V_mps=60"};
+  for (int i = 0; i < 6; i++) {
+    ENSURE(score_of("calm-glide", v0[i], "0 Enter\n", &sc) == 0);
+    ENSURE(sc.score <= 0.0);
+  }
+}
+
+/* Lesson 3's lateral gradient is windowed (extent_m): a clumsy flight that yaws right with
+ * rudder alone and wanders east into the lift side scored +406 m in an unbounded gradient;
+ * now the air there tops out at 3 m/s over a shear line 50 m wide and the flight, far past
+ * it, scores below zero. Hands-off in every lesson: whatever the air and microlift gave,
+ * the glide itself (drag, the flow exchange, against the minimum-sink reference) is a loss,
+ * so the score never exceeds the air's and microlift's work. */
+TEST(clumsy_and_hands_off_scores_hold_to_the_air) {
+  ml_score sc;
+  ENSURE(score_of("lesson-3-slip", NULL, "0 Enter\n1 x x4\n", &sc) == 0);
+  ENSURE(sc.score <= 0.0);
+  const char *names[32];
+  int n = ml_lesson_builtin(names, 32);
+  for (int i = 0; i < n; i++) {
+    ENSURE(score_of(names[i], NULL, "0 Enter\n", &sc) == 0);
+    ENSURE(sc.score - sc.air - sc.microlift <= 0.0);
+  }
+}

@@ -216,6 +216,9 @@ typedef struct ml_wind_field {
   double wind_ned[3];             /* UNIFORM: wind vector, m/s, NED */
   double grad[3][3];              /* GRADIENT: d w_i / d x_j, 1/s, NED */
   double point[3];                /* GRADIENT: where the wind is zero (NED, m) */
+  double extent_m;                /* GRADIENT: 0 unbounded, else the field is windowed by
+                                   * exp(-s^2 / (2 extent^2)), s the horizontal distance
+                                   * from point along the updraft's gradient */
   int axis;                       /* SIN2, SHARP: 0 = across x (s = x), 1 = across y (s = y) */
   double amplitude_mps;           /* SIN2, SHARP: updraft A (positive up) */
   double start_m;                 /* SIN2, SHARP: s0 */
@@ -423,15 +426,19 @@ void ml_derive(const ml_model *m, const ml_state *s, ml_derived *d);
  * qbar only, so the polar is kept against equivalent airspeed and holds at any altitude.
  * NAN outside the trimmable range. */
 double ml_still_air_sink(const ml_model *m, double V_mps, double h_m);
+/* The same polar's minimum sink rate (m/s) at altitude h, and the true airspeed it is flown
+ * at (V_mps may be NULL). NAN when the model has no polar. */
+double ml_min_sink(const ml_model *m, double h_m, double *V_mps);
 
-/* The flight score (docs/model.md section 12): the energy height gained against a hands-off
- * still-air glide over the same time, counting physical sources only. The h_t that the
- * PAPER model's unbalanced apparent-mass term supplied is reported beside it, never in it;
- * the h_t gained while outside the aerodynamic data is reported so a reader can flag it.
- * Every figure in metres of h_t. */
+/* The flight score (docs/model.md section 12): the energy height gained against the best
+ * still-air glide over the same time (the polar's minimum sink), counting physical sources only.
+ * The h_t that the PAPER model's unbalanced apparent-mass term supplied is reported beside it,
+ * never in it; the h_t gained while outside the aerodynamic data is reported so a reader can flag
+ * it. Every figure in metres of h_t. */
 typedef struct ml_score {
   double ht_gained; /* h_t(t) - h_t(0) */
-  double reference; /* what the hands-off glide at the start's airspeed loses in t (> 0) */
+  double reference; /* what the minimum-sink glide loses in t, at the lower of the start's
+                     * and the present altitude (> 0) */
   double score;     /* ht_gained + reference - artefact (NAN when no reference glide) */
   double artefact;  /* from the PAPER model's omega x (M v_r): not physics, not scored */
   double microlift; /* from the microlift force */
