@@ -274,7 +274,7 @@ static int score_of(const char *scenario, const char *set, const char *script, m
   if (rc == 0) {
     rc = tui_replay(f, &ks);
     tui_keyscript_free(&ks);
-    ml_flight_score(f->model, &f->d0, &f->d, f->s.t, sc);
+    ml_session_score(&f->ss, sc);
     fprintf(stderr, "%-20s %-18s score %+8.2f m (air %+.2f, microlift %+.3f, drag %+.2f)\n",
             scenario, set ? set : "", sc->score, sc->air, sc->microlift, sc->drag);
   }
