@@ -242,6 +242,10 @@ TEST(hands_off_fails_every_lesson) {
 TEST(a_stall_passes_no_lesson) {
   tui_flight *f = open_flight("lesson-4-sharp-edge", 0);
   ENSURE(f);
+  /* the flight was scripted on the damping constants: with the geometry's the same pull
+   * leaves the data before the gust, and no clumsy pull found reaches it inside (a rule test,
+   * not an aircraft test) */
+  f->ss.owned->ac.damping_source = ML_DAMPING_CONSTANTS;
   tui_flight_begin(f);
   tui_flight_key(f, "Enter");
   while (!f->ss.ended) {
@@ -303,12 +307,13 @@ TEST(still_air_never_scores_above_zero) {
   }
 }
 
-/* Lesson 3's lateral gradient is windowed (extent_m): a clumsy flight that yaws right with
- * rudder alone and wanders east into the lift side scored +406 m in an unbounded gradient;
- * now the air there tops out at 3 m/s over a shear line 50 m wide and the flight, far past
- * it, scores below zero. Hands-off in every lesson: whatever the air and microlift gave,
- * the glide itself (drag, the flow exchange, against the minimum-sink reference) is a loss,
- * so the score never exceeds the air's and microlift's work. */
+/* Lesson 3's lateral gradient is windowed (extent_m = 12): a clumsy flight that yaws right
+ * with rudder alone and wanders east into the lift side scored +406 m in an unbounded
+ * gradient; now the air there tops out at 1.5 m/s over a shear line about 25 m wide, and the
+ * flight, which turns circles through it, scores below zero. Hands-off in every lesson:
+ * whatever the air and microlift gave, the glide itself (drag, the flow exchange, against the
+ * minimum-sink reference) is a loss, so the score never exceeds the air's and microlift's
+ * work. */
 TEST(clumsy_and_hands_off_scores_hold_to_the_air) {
   ml_score sc;
   ENSURE(score_of("lesson-3-slip", NULL, "0 Enter\n1 x x4\n", &sc) == 0);
