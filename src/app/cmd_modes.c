@@ -335,10 +335,46 @@ static int load_model(const char *cmd, ml_model *m, const char *scenario, const 
   return app_report(cmd, ml_model_finish(m, &err), &err);
 }
 
+static const char k_about[] =
+    "Linear modes of the wings-level glide in still air (docs/model.md section 11):\n"
+    "trim at airspeed V and altitude h, linearize the equations of motion (the ones\n"
+    "the simulator integrates, with the scenario's aircraft, apparent mass and\n"
+    "apparent-mass model) about the trim, and name the eigenvalues from their\n"
+    "eigenvectors. The scenario's winds are left out. Without SCENARIO: the\n"
+    "aircraft ash26e alone, h = 1000 m, V = 10 m/s.\n"
+    "Then the handling summary (MIL-F-8785C levels at 1.3 V_S and minimum sink, and a roll\n"
+    "reversal at 1.4 V_S flown through the model; docs/model.md section 11).\n";
+
+static const char k_epilog[] =
+    "A LIST is a number, a,b,c or start:stop:step (stop included).\n"
+    "Modes: short_period (pitch), phugoid (speed and height), roll (roll subsidence),\n"
+    "spiral, dutch_roll (yaw and roll), lateral_real (the Dutch roll split into two real\n"
+    "roots), zero (heading, height), lag (the reduced wind gradient G, -chi V / c).\n"
+    "lambda = re +- i im in 1/s; a mode with re > 0 grows: t_double = ln 2 / re.\n"
+    "Examples:\n"
+    "  microlift modes                               (the aircraft at 10 m/s)\n"
+    "  microlift modes calm-glide --V 10,15,20,30 --M33-over-m 0\n"
+    "  microlift modes --V 8:30:0.5 --plot modes.png --csv modes.csv\n"
+    "  microlift modes paper-case2 --set aircraft.apparent_mass_model=translational\n";
+
+/* The handling summary (handling.c) at altitude h, or why there is none. */
+static void print_handling(FILE *o, const ml_model *m, double h, double da_rate) {
+  ml_handling hd;
+  ml_error err;
+  if (ml_handling_compute(m, h, da_rate, &hd, &err) != ML_OK) {
+    fprintf(o, "\nNo handling summary: %s\n", err.msg);
+    return;
+  }
+  char text[6144];
+  ml_handling_describe(m, &hd, text, sizeof text);
+  fprintf(o, "\n%s", text);
+}
+
 int cmd_modes(int argc, char **argv) {
   const char *cmd = "modes";
   const char *v_text = NULL, *csv = NULL, *plot = NULL;
-  double h = NAN, m33 = NAN;
+  double h = NAN, m33 = NAN, da_rate = 0.0;
+  int no_hq = 0;
   // clang-format off
   const app_opt opts[] = {
       {.name = "--V", .kind = APP_STR, .dst = &v_text, .meta = "LIST", .unit = "m/s",
@@ -349,6 +385,11 @@ int cmd_modes(int argc, char **argv) {
       APP_OPT_CSV(&csv, "V_mps,h_m,M33_kg,mode,re_1ps,im_1ps,period_s,damping_ratio,t_half_s,"
                   "t_double_s: one row per real root or complex pair (im > 0), empty where a "
                   "field does not apply ('-': standard output)"),
+      {.name = "--no-handling", .kind = APP_FLAG, .dst = &no_hq, .flag = 1,
+       .help = "leave out the handling summary"},
+      {.name = "--aileron-rate", .kind = APP_NUM, .dst = &da_rate, .meta = "DEG_S",
+       .unit = "deg/s", .help = "the aileron's rate in the roll reversal (0: as fast as the "
+       "pilot's law asks)", .lo = 0, .hi = 1000, .def = "0"},
       APP_OPT_PLOT(&plot, "the roots in the complex plane coloured by V, and the time to "
                    "double (or halve) of each mode against V") APP_OPT_END,
   };
@@ -356,25 +397,10 @@ int cmd_modes(int argc, char **argv) {
   const app_cmd_spec spec = {
       .name = cmd,
       .usage = "[SCENARIO] [options]",
-      .about = "Linear modes of the wings-level glide in still air (docs/model.md section 11):\n"
-               "trim at airspeed V and altitude h, linearize the equations of motion (the ones\n"
-               "the simulator integrates, with the scenario's aircraft, apparent mass and\n"
-               "apparent-mass model) about the trim, and name the eigenvalues from their\n"
-               "eigenvectors. The scenario's winds are left out. Without SCENARIO: the\n"
-               "aircraft ash26e alone, h = 1000 m, V = 10 m/s.\n",
+      .about = k_about,
       .opts = opts,
       .positional = "SCENARIO",
-      .epilog =
-          "A LIST is a number, a,b,c or start:stop:step (stop included).\n"
-          "Modes: short_period (pitch), phugoid (speed and height), roll (roll subsidence),\n"
-          "spiral, dutch_roll (yaw and roll), lateral_real (the Dutch roll split into two real\n"
-          "roots), zero (heading, height), lag (the reduced wind gradient G, -chi V / c).\n"
-          "lambda = re +- i im in 1/s; a mode with re > 0 grows: t_double = ln 2 / re.\n"
-          "Examples:\n"
-          "  microlift modes                               (the aircraft at 10 m/s)\n"
-          "  microlift modes calm-glide --V 10,15,20,30 --M33-over-m 0\n"
-          "  microlift modes --V 8:30:0.5 --plot modes.png --csv modes.csv\n"
-          "  microlift modes paper-case2 --set aircraft.apparent_mass_model=translational\n",
+      .epilog = k_epilog,
   };
   app_args args;
   int rc = app_parse(&spec, argc, argv, &args);
@@ -407,6 +433,7 @@ int cmd_modes(int argc, char **argv) {
     rc = 1;
     goto done;
   }
+  if (!no_hq) print_handling(o, m, h, da_rate);
   if (csv && (rc = write_csv(cmd, m, md, n_ok, csv))) goto done;
 #if ML_WITH_PLOT
   if (plot && (rc = write_plot(cmd, m, md, n_ok, plot))) goto done;

@@ -73,6 +73,13 @@ table)
   for k in short_period phugoid roll spiral "lag (x9)" "For the pilot" "Spiral: a bank"; do
     echo "$out" | grep -qF "$k" || fail "the table lacks '$k'"
   done
+  # the handling summary: both speeds, the five figures with levels; --no-handling drops it
+  for k in "Handling (MIL-F-8785C" "At 1.3 V_S" "At minimum sink" "spiral: " "Dutch roll: " \
+           "roll: time constant" "phugoid: " "Level 1" "Roll reversal"; do
+    echo "$out" | grep -qF "$k" || fail "the handling summary lacks '$k'"
+  done
+  run "$bin" modes --no-handling; expect_rc 0
+  echo "$out" | grep -q "Handling" && fail "--no-handling printed the summary"
   run "$bin" modes gust-practice; expect_rc 0
   echo "$out" | grep -q "^V = 12 m/s, h = 600 m" || fail "gust-practice: not its 12 m/s at 600 m: $out"
   echo "$out" | grep -q "scenario gust-practice" || fail "the scenario is not named: $out"

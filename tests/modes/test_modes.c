@@ -515,3 +515,85 @@ TEST(linearization_follows_the_apparent_mass_model) {
   free(mp);
   free(mk);
 }
+
+/* The MIL-F-8785C levels (Class I, category B) at and beside their thresholds: spiral time
+ * to double 20, 8, 4 s; Dutch roll zeta 0.08 / 0.02 / 0, zeta omega 0.15 / 0.05, omega 0.4;
+ * roll time constant 1.4, 3, 10 s; phugoid zeta 0.04, 0, else doubling in 55 s. A failure
+ * means a figure is graded against the wrong threshold or on the wrong side of it. */
+TEST(handling_levels_at_the_thresholds) {
+  ENSURE(ml_level_spiral(INFINITY) == 1 && ml_level_spiral(NAN) == 0);
+  ENSURE(ml_level_spiral(20.0) == 1 && ml_level_spiral(19.99) == 2);
+  ENSURE(ml_level_spiral(8.0) == 2 && ml_level_spiral(7.99) == 3);
+  ENSURE(ml_level_spiral(4.0) == 3 && ml_level_spiral(3.99) == 4);
+  ENSURE(ml_level_dutch_roll(0.08, 0.15 / 0.08) == 1);
+  ENSURE(ml_level_dutch_roll(0.0799, 2.0) == 2);       /* zeta just short */
+  ENSURE(ml_level_dutch_roll(0.2, 0.1499 / 0.2) == 2); /* zeta omega just short */
+  ENSURE(ml_level_dutch_roll(0.5, 0.399) == 4);        /* too slow at every level */
+  ENSURE(ml_level_dutch_roll(0.02, 0.05 / 0.02) == 2 && ml_level_dutch_roll(0.0199, 3.0) == 3);
+  ENSURE(ml_level_dutch_roll(0.0, 1.0) == 3 && ml_level_dutch_roll(-0.01, 1.0) == 4);
+  ENSURE(ml_level_dutch_roll(NAN, 1.0) == 0);
+  ENSURE(ml_level_roll(1.4) == 1 && ml_level_roll(1.41) == 2);
+  ENSURE(ml_level_roll(3.0) == 2 && ml_level_roll(3.01) == 3);
+  ENSURE(ml_level_roll(10.0) == 3 && ml_level_roll(10.01) == 4 && ml_level_roll(NAN) == 0);
+  ENSURE(ml_level_phugoid(0.04, INFINITY) == 1 && ml_level_phugoid(0.0399, INFINITY) == 2);
+  ENSURE(ml_level_phugoid(0.0, INFINITY) == 2 && ml_level_phugoid(-0.01, 55.0) == 3);
+  ENSURE(ml_level_phugoid(-0.01, 54.9) == 4);
+}
+
+/* The handling summary of the built-in aircraft: V_S from the table's C_L max (checked
+ * against W = 1/2 rho V_S^2 S C_L,max), minimum sink at a speed of lower sink than 1.3 V_S and
+ * 1.5 times the minimum-sink speed, each of the five figures with its level in the text at
+ * both speeds. A failure means a figure or a speed of the summary is missing or wrong. */
+TEST(handling_summary_present) {
+  ml_model *m = modes_model(0.5, NULL);
+  ENSURE(m);
+  ml_handling hd;
+  ml_error err;
+  ENSURE(ml_handling_compute(m, 1000.0, 0.0, &hd, &err) == ML_OK);
+  double W = 0.5 * ml_isa_density(1000.0) * hd.V_S * hd.V_S * m->ac.area_m2 * hd.CL_max;
+  ENSURE_NEAR(W, m->ac.mass_kg * ML_G0, 1e-9 * W);
+  ml_glide_trim a, b, c;
+  ENSURE(ml_trim_glide(m, hd.V_min_sink, 1000.0, &a, &err) == ML_OK);
+  ENSURE(ml_trim_glide(m, 1.3 * hd.V_S, 1000.0, &b, &err) == ML_OK);
+  ENSURE(ml_trim_glide(m, 1.5 * hd.V_min_sink, 1000.0, &c, &err) == ML_OK);
+  ENSURE(a.sink < b.sink && a.sink < c.sink);
+  static char text[8192];
+  size_t len = ml_handling_describe(m, &hd, text, sizeof text);
+  fprintf(stderr, "%s", text);
+  ENSURE(len > 0 && len < sizeof text);
+  static const char *const words[] = {
+      "At 1.3 V_S",          "At minimum sink", "spiral:",      "Dutch roll:",
+      "roll: time constant", "phugoid:",        "Roll reversal"};
+  for (size_t i = 0; i < sizeof words / sizeof words[0]; i++) ENSURE(strstr(text, words[i]));
+  for (int p = 0; p < 2; p++)
+    for (int k = 0; k < ML_HQ_N; k++) ENSURE(hd.at[p].level[k] >= 1 && hd.at[p].level[k] <= 4);
+  free(m);
+}
+
+/* The roll reversal through ml_step: at 20 m/s a finite time, longer with an aileron that
+ * moves at only 5 deg/s (it needs 8 s to go from stop to stop) and at least the time a steady
+ * full-aileron roll needs for the 60 deg (p b/2V = |Cl_da da_max / Clp|: the roll cannot be
+ * faster than its steady rate for long). A failure means the reversal is not flown through
+ * the model or the aileron's rate does not reach it. */
+TEST(roll_reversal_finite_and_slower_with_a_slow_aileron) {
+  ml_model *m = modes_model(0.5, NULL);
+  ENSURE(m);
+  ml_error err;
+  double fast, slow;
+  ENSURE(ml_roll_reversal(m, 20.0, 1000.0, 0.0, &fast, &err) == ML_OK);
+  ENSURE(ml_roll_reversal(m, 20.0, 1000.0, 5.0, &slow, &err) == ML_OK);
+  double d[ML_NRD], c0[ML_NCOEF], c1[ML_NCOEF];
+  ml_glide_trim t;
+  ENSURE(ml_trim_glide(m, 20.0, 1000.0, &t, &err) == ML_OK);
+  ml_rotary_eval(&m->ac, t.alpha, d);
+  ml_aero_coefficients(&m->ac, t.alpha, 0.0, (ml_controls){0, 0, 0}, c0);
+  ml_aero_coefficients(&m->ac, t.alpha, 0.0, (ml_controls){0, 1, 0}, c1);
+  double p_max = fabs((c1[ML_CL] - c0[ML_CL]) * m->ac.da_max_deg / d[ML_RD_CLP]) * 2.0 * 20.0 /
+                 m->ac.span_m * (180.0 / M_PI);
+  fprintf(stderr, "reversal at 20 m/s: %.2f s, slow aileron %.2f s; steady roll %.1f deg/s\n", fast,
+          slow, p_max);
+  ENSURE(isfinite(fast) && isfinite(slow));
+  ENSURE(slow > fast);
+  ENSURE(fast >= 60.0 / p_max);
+  free(m);
+}
