@@ -17,7 +17,10 @@ static const char k_aircraft_alone[] = "[scenario]\n"
                                        "V_mps = 10\n";
 
 static void print_row(FILE *o, const char *lead, double alpha, double CL, const double *d) {
-  fprintf(o, "%-9s %7.2f %7.3f", lead, alpha, CL);
+  if (isfinite(alpha))
+    fprintf(o, "%-9s %7.2f %7.3f", lead, alpha, CL);
+  else
+    fprintf(o, "%-9s %7s %7s", lead, "any", ""); /* the tail's: the same at every alpha */
   for (int k = 0; k < ML_NRD; k++) fprintf(o, " %8.4f", d[k]);
   fprintf(o, "\n");
 }
