@@ -20,12 +20,13 @@ static int write_csv(const char *cmd, const ml_aircraft *ac, const polar_run *r,
   int rc = app_report(cmd, app_outfile_open(&out, path, &err), &err);
   if (rc) return rc;
   fprintf(out.f, "AR,CLm,alpha_deg,CL,CD,efficiency,V_mps,sink_mps\n");
-  int n = (int)floor(50.0 / step_deg + 1e-9);
+  const double a_max = ml_aero_alpha_max(&ac->aero);
+  int n = (int)floor(2.0 * a_max / step_deg + 1e-9);
   for (int a = 0; a < r->ar.n; a++)
     for (int c = 0; c < r->clm.n; c++) {
       ml_polar_spec sp = {W, S, r->ar.v[a], r->clm.v[c], h};
       for (int i = 0; i <= n; i++) {
-        double al = -25.0 + i * step_deg;
+        double al = -a_max + i * step_deg;
         ml_polar_point q;
         if (ml_polar_eval(ac, &sp, al * M_PI / 180.0, &q) != 0) continue;
         fprintf(out.f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", sp.AR_N, sp.CLm, al,
@@ -73,7 +74,8 @@ static int write_plot(const char *cmd, const ml_aircraft *ac, const polar_run *r
             n_curves);
     return 1;
   }
-  int n = (int)floor(50.0 / step_deg + 1e-9) + 1;
+  const double a_max = ml_aero_alpha_max(&ac->aero);
+  int n = (int)floor(2.0 * a_max / step_deg + 1e-9) + 1;
   size_t np = (size_t)n_curves * (size_t)n;
   double *buf = malloc(4 * np * sizeof *buf);
   double *mark = malloc(4 * (size_t)n_curves * sizeof *mark);
@@ -93,7 +95,7 @@ static int write_plot(const char *cmd, const ml_aircraft *ac, const polar_run *r
       for (int i = 0; i < n; i++) {
         size_t j = (size_t)k * n + i;
         ml_polar_point q;
-        int ok = ml_polar_eval(ac, &sp, (-25.0 + i * step_deg) * M_PI / 180.0, &q) == 0;
+        int ok = ml_polar_eval(ac, &sp, (-a_max + i * step_deg) * M_PI / 180.0, &q) == 0;
         /* the polar where there is lift (the hodograph: where there is a glide) */
         cd[j] = q.CL + sp.CLm >= 0.0 ? q.CD : NAN;
         clt[j] = q.CL + sp.CLm;

@@ -15,8 +15,6 @@
 
 #include "microlift.h"
 
-static const double k_alpha0 = -25.0, k_dalpha = 5.0, k_beta0 = -15.0, k_dbeta = 5.0;
-
 /* Parity in beta of each coefficient: Cx, Cz, Cm even (+1); Cy, Cl, Cn odd (-1). */
 static const double k_parity[ML_NCOEF] = {1, -1, 1, -1, 1, -1};
 
@@ -49,12 +47,13 @@ static ml_status parse_table(ml_aero_table *t, const char *text, const char *sou
     for (int k = 0; k < 8; k++)
       if (ml_parse_number(field[k], &v[k]))
         return ml_fail(err, ML_EINPUT, "%s:%d: column %d: expected a number", source, line, k + 1);
-    double ia = (v[0] - k_alpha0) / k_dalpha, ib = v[1] / k_dbeta;
+    double ia = (v[0] - t->alpha_deg[0]) / t->d_alpha, ib = v[1] / t->d_beta;
     if (ia < 0 || ia > ML_AERO_NA - 1 || ia != floor(ia))
-      return ml_fail(err, ML_EINPUT, "%s:%d: alpha_deg: expected -25..25 in steps of 5", source,
-                     line);
+      return ml_fail(err, ML_EINPUT, "%s:%d: alpha_deg: expected %g..%g in steps of %g", source,
+                     line, t->alpha_deg[0], ml_aero_alpha_max(t), t->d_alpha);
     if (ib < 0 || ib > 3 || ib != floor(ib))
-      return ml_fail(err, ML_EINPUT, "%s:%d: beta_deg: expected 0, 5, 10 or 15", source, line);
+      return ml_fail(err, ML_EINPUT, "%s:%d: beta_deg: expected 0, %g, %g or %g", source, line,
+                     t->d_beta, 2 * t->d_beta, 3 * t->d_beta);
     int i = (int)ia, j = (int)ib;
     if (seen[i][j])
       return ml_fail(err, ML_EINPUT, "%s:%d: duplicate row for alpha %g, beta %g", source, line,
@@ -69,7 +68,7 @@ static ml_status parse_table(ml_aero_table *t, const char *text, const char *sou
     for (int j = 0; j < 4; j++)
       if (!seen[i][j])
         return ml_fail(err, ML_EINPUT, "%s: missing row for alpha %g, beta %g", source,
-                       k_alpha0 + k_dalpha * i, k_dbeta * j);
+                       t->alpha_deg[i], t->d_beta * j);
   for (int k = 0; k < ML_NCOEF; k++)
     if (k_parity[k] < 0)
       for (int i = 0; i < ML_AERO_NA; i++)
@@ -80,9 +79,17 @@ static ml_status parse_table(ml_aero_table *t, const char *text, const char *sou
 
 ml_status ml_aero_table_build(ml_aero_table *t, const char *csv_text, const char *source,
                               ml_error *err) {
+  return ml_aero_table_build_grid(t, csv_text, source, 25.0, 15.0, err);
+}
+
+ml_status ml_aero_table_build_grid(ml_aero_table *t, const char *csv_text, const char *source,
+                                   double alpha_max_deg, double beta_max_deg, ml_error *err) {
   memset(t, 0, sizeof *t);
-  for (int i = 0; i < ML_AERO_NA; i++) t->alpha_deg[i] = k_alpha0 + k_dalpha * i;
-  for (int j = 0; j < ML_AERO_NB; j++) t->beta_deg[j] = k_beta0 + k_dbeta * j;
+  /* the paper's grid: edges 25 and 15 deg, steps of 5 */
+  t->d_alpha = 2.0 * alpha_max_deg / (ML_AERO_NA - 1);
+  t->d_beta = 2.0 * beta_max_deg / (ML_AERO_NB - 1);
+  for (int i = 0; i < ML_AERO_NA; i++) t->alpha_deg[i] = -alpha_max_deg + t->d_alpha * i;
+  for (int j = 0; j < ML_AERO_NB; j++) t->beta_deg[j] = -beta_max_deg + t->d_beta * j;
   ml_status st = parse_table(t, csv_text, source, err);
   if (st != ML_OK) return st;
 
@@ -108,9 +115,9 @@ ml_status ml_aero_table_build(ml_aero_table *t, const char *csv_text, const char
           double a = t->alpha_deg[i + m], b = t->beta_deg[j + n];
           double(*pt)[ML_NCOEF] = t->patch[i][j];
           pt[c][k] = gsl_spline2d_eval(sp, a, b, xa, ya);
-          pt[4 + c][k] = k_dalpha * gsl_spline2d_eval_deriv_x(sp, a, b, xa, ya);
-          pt[8 + c][k] = k_dbeta * gsl_spline2d_eval_deriv_y(sp, a, b, xa, ya);
-          pt[12 + c][k] = k_dalpha * k_dbeta * gsl_spline2d_eval_deriv_xy(sp, a, b, xa, ya);
+          pt[4 + c][k] = t->d_alpha * gsl_spline2d_eval_deriv_x(sp, a, b, xa, ya);
+          pt[8 + c][k] = t->d_beta * gsl_spline2d_eval_deriv_y(sp, a, b, xa, ya);
+          pt[12 + c][k] = t->d_alpha * t->d_beta * gsl_spline2d_eval_deriv_xy(sp, a, b, xa, ya);
         }
     gsl_spline2d_free(sp);
     gsl_interp_accel_free(xa);
@@ -195,8 +202,8 @@ void ml_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg, dou
                   int *outside) {
   int out = 0;
   double ta, tb;
-  int i = locate(alpha_deg, k_alpha0, k_dalpha, ML_AERO_NA, &ta, &out);
-  int j = locate(beta_deg, k_beta0, k_dbeta, ML_AERO_NB, &tb, &out);
+  int i = locate(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, &out);
+  int j = locate(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, &out);
   double a0[2], a1[2], b0[2], b1[2], w[16];
   hermite(ta, a0, a1, NULL, NULL);
   hermite(tb, b0, b1, NULL, NULL);
@@ -209,8 +216,8 @@ void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_de
                         double coef[ML_NCOEF], double d_alpha[ML_NCOEF], double d_beta[ML_NCOEF]) {
   int out = 0;
   double ta, tb;
-  int i = locate(alpha_deg, k_alpha0, k_dalpha, ML_AERO_NA, &ta, &out);
-  int j = locate(beta_deg, k_beta0, k_dbeta, ML_AERO_NB, &tb, &out);
+  int i = locate(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, &out);
+  int j = locate(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, &out);
   double a0[2], a1[2], b0[2], b1[2], da0[2], da1[2], db0[2], db1[2], w[16], wa[16], wb[16];
   hermite(ta, a0, a1, da0, da1);
   hermite(tb, b0, b1, db0, db1);
@@ -221,25 +228,26 @@ void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_de
   combine(t->patch[i][j], wa, d_alpha);
   combine(t->patch[i][j], wb, d_beta);
   /* outside the table the held edge value has zero slope */
-  int a_out = alpha_deg < k_alpha0 || alpha_deg > -k_alpha0;
-  int b_out = beta_deg < k_beta0 || beta_deg > -k_beta0;
+  int a_out = alpha_deg < t->alpha_deg[0] || alpha_deg > ml_aero_alpha_max(t);
+  int b_out = beta_deg < t->beta_deg[0] || beta_deg > ml_aero_beta_max(t);
   for (int k = 0; k < ML_NCOEF; k++) {
-    d_alpha[k] = a_out ? 0.0 : d_alpha[k] / k_dalpha;
-    d_beta[k] = b_out ? 0.0 : d_beta[k] / k_dbeta;
+    d_alpha[k] = a_out ? 0.0 : d_alpha[k] / t->d_alpha;
+    d_beta[k] = b_out ? 0.0 : d_beta[k] / t->d_beta;
   }
 }
 
 /* ------------------------------------------------------------------ the whole envelope */
 
-/* Control increments of the paper's Eq. 30 (deflections in degrees). */
-static void control_increments(ml_controls c, double dC[ML_NCOEF]) {
+/* Control increments of the paper's Eq. 30 (deflections in degrees), the aircraft's
+ * coefficients (the sums in the order first written: their defaults give its bits). */
+static void control_increments(const ml_control_derivs *k, ml_controls c, double dC[ML_NCOEF]) {
   double de = c.de, da = c.da, dr = c.dr;
-  dC[ML_CX] = -0.8829e-5 * de * de - 0.1705e-4 * dr * dr - 0.3448e-4 * da * da;
-  dC[ML_CY] = 0.2976e-2 * dr;
-  dC[ML_CZ] = -0.4025e-2 * de - 0.3004e-5 * dr * dr + 0.6076e-4 * da * da;
-  dC[ML_CL] = -0.5227e-2 * da + 0.1485e-3 * dr;
-  dC[ML_CM] = -0.3422e-1 * de + 0.4824e-4 * da * da - 0.1731e-5 * dr * dr;
-  dC[ML_CN] = -0.1611e-3 * da - 0.7259e-3 * dr;
+  dC[ML_CX] = k->Cx_de2 * de * de + k->Cx_dr2 * dr * dr + k->Cx_da2 * da * da;
+  dC[ML_CY] = k->Cy_dr * dr;
+  dC[ML_CZ] = k->Cz_de * de + k->Cz_dr2 * dr * dr + k->Cz_da2 * da * da;
+  dC[ML_CL] = k->Cl_da * da + k->Cl_dr * dr;
+  dC[ML_CM] = k->Cm_de * de + k->Cm_da2 * da * da + k->Cm_dr2 * dr * dr;
+  dC[ML_CN] = k->Cn_da * da + k->Cn_dr * dr;
 }
 
 /* Wind axes of (alpha, beta) in body axes: the relative wind's direction v^, the side axis
@@ -267,11 +275,12 @@ static void wind_axes(double alpha, double beta, double vh[3], double yw[3], dou
 static void envelope_extension(const ml_aircraft *ac, double alpha, double beta, ml_controls ctl,
                                double coef[ML_NCOEF]) {
   const ml_envelope *e = &ac->envelope;
-  const double a_lim = 25.0 * (M_PI / 180.0), b_lim = 15.0 * (M_PI / 180.0);
+  const double a_lim = ml_aero_alpha_max(&ac->aero) * (M_PI / 180.0),
+               b_lim = ml_aero_beta_max(&ac->aero) * (M_PI / 180.0);
   double ac_ = fmax(-a_lim, fmin(a_lim, alpha)), bc = fmax(-b_lim, fmin(b_lim, beta));
   double cc[ML_NCOEF], dC[ML_NCOEF];
   ml_aero_eval(&ac->aero, ac_ * (180.0 / M_PI), bc * (180.0 / M_PI), cc, NULL);
-  control_increments(ctl, dC);
+  control_increments(&ac->control, ctl, dC);
   for (int k = 0; k < ML_NCOEF; k++) cc[k] += dC[k];
 
   /* distance beyond the edge, deg, and the blend weight (smoothstep) */
@@ -309,7 +318,7 @@ int ml_aero_coefficients(const ml_aircraft *ac, double alpha, double beta, ml_co
     return 1;
   }
   double dC[ML_NCOEF];
-  control_increments(ctl, dC);
+  control_increments(&ac->control, ctl, dC);
   for (int k = 0; k < ML_NCOEF; k++) coef[k] += dC[k];
   return 0;
 }

@@ -29,7 +29,7 @@ static int read_symmetric(mli_ini *ini, const char *const key[3][3], double lo_d
 
 /* Read an aero table given in an aircraft file: relative to that file, or embedded. */
 static ml_status load_table(ml_aircraft *ac, const char *ac_source, int builtin, const char *rel,
-                            ml_error *err) {
+                            double a_max, double b_max, ml_error *err) {
   char dir[256], path[512];
   mli_dirname(ac_source, dir, sizeof dir);
   mli_join(dir, rel, path, sizeof path);
@@ -47,12 +47,12 @@ static ml_status load_table(ml_aircraft *ac, const char *ac_source, int builtin,
     const char *text = mli_embedded(norm);
     if (!text) return ml_fail(err, ML_EINPUT, "%s: aero_table %s: not built in", ac_source, rel);
     snprintf(ac->aero_source, sizeof ac->aero_source, "%s", norm);
-    return ml_aero_table_build(&ac->aero, text, norm, err);
+    return ml_aero_table_build_grid(&ac->aero, text, norm, a_max, b_max, err);
   }
   char *text = ml_read_file(path, err);
   if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
   snprintf(ac->aero_source, sizeof ac->aero_source, "%s", path);
-  ml_status st = ml_aero_table_build(&ac->aero, text, path, err);
+  ml_status st = ml_aero_table_build_grid(&ac->aero, text, path, a_max, b_max, err);
   free(text);
   return st;
 }
@@ -133,6 +133,35 @@ static int read_handling(mli_ini *ini, ml_aircraft *ac) {
     if (mli_ini_num(ini, "envelope", ek[i], 0, 10, "(coefficient)", ev[i]) < 0) return -1;
   if (mli_ini_num(ini, "envelope", "blend_deg", 0.1, 90, "deg", &ac->envelope.blend_deg) < 0)
     return -1;
+  return 0;
+}
+
+/* [controls]: Eq. 30's coefficients (defaults: the paper's). Returns 0, or -1 with the
+ * error reported. */
+static int read_control_derivs(mli_ini *ini, ml_aircraft *ac) {
+  ac->control = (ml_control_derivs){.Cx_de2 = -0.8829e-5,
+                                    .Cx_dr2 = -0.1705e-4,
+                                    .Cx_da2 = -0.3448e-4,
+                                    .Cy_dr = 0.2976e-2,
+                                    .Cz_de = -0.4025e-2,
+                                    .Cz_dr2 = -0.3004e-5,
+                                    .Cz_da2 = 0.6076e-4,
+                                    .Cl_da = -0.5227e-2,
+                                    .Cl_dr = 0.1485e-3,
+                                    .Cm_de = -0.3422e-1,
+                                    .Cm_da2 = 0.4824e-4,
+                                    .Cm_dr2 = -0.1731e-5,
+                                    .Cn_da = -0.1611e-3,
+                                    .Cn_dr = -0.7259e-3};
+  ml_control_derivs *k = &ac->control;
+  static const char *const keys[] = {"Cx_de2", "Cx_dr2", "Cx_da2", "Cy_dr", "Cz_de",
+                                     "Cz_dr2", "Cz_da2", "Cl_da",  "Cl_dr", "Cm_de",
+                                     "Cm_da2", "Cm_dr2", "Cn_da",  "Cn_dr"};
+  double *dst[] = {&k->Cx_de2, &k->Cx_dr2, &k->Cx_da2, &k->Cy_dr, &k->Cz_de,
+                   &k->Cz_dr2, &k->Cz_da2, &k->Cl_da,  &k->Cl_dr, &k->Cm_de,
+                   &k->Cm_da2, &k->Cm_dr2, &k->Cn_da,  &k->Cn_dr};
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+    if (mli_ini_num(ini, "controls", keys[i], -10, 10, "(per deg or deg^2)", dst[i]) < 0) return -1;
   return 0;
 }
 
@@ -243,10 +272,16 @@ static ml_status parse_aircraft(ml_aircraft *ac, const char *text, const char *s
     goto done;
   char table[256];
   if (mli_ini_str(&ini, "aircraft", "aero_table", table, sizeof table) < 0) goto done;
-  if (read_tail(&ini, ac, source, err) < 0 || read_damping_source(&ini, ac) < 0) goto done;
+  if (read_tail(&ini, ac, source, err) < 0 || read_damping_source(&ini, ac) < 0 ||
+      read_control_derivs(&ini, ac) < 0)
+    goto done;
+  double a_max = 25.0, b_max = 15.0; /* the data's edges, deg */
+  if (mli_ini_num(&ini, "aircraft", "aero_alpha_max_deg", 1, 90, "deg", &a_max) < 0 ||
+      mli_ini_num(&ini, "aircraft", "aero_beta_max_deg", 1, 90, "deg", &b_max) < 0)
+    goto done;
   if (mli_ini_check_unused(&ini) != ML_OK) goto done;
   ac->chord_m = ac->area_m2 / ac->span_m;
-  st = load_table(ac, source, builtin, table, err);
+  st = load_table(ac, source, builtin, table, a_max, b_max, err);
   /* the derivatives of the geometry need the table's C_L */
   if (st == ML_OK) st = build_rotary(ac, source, err);
 done:

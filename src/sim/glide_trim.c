@@ -101,11 +101,12 @@ ml_status ml_trim_glide(const ml_model *m, double V, double h, ml_glide_trim *ou
                    "glide trim at V = %g m/s, h = %g m: no equilibrium found (residual %.3g)", V, h,
                    fmaxabs);
   double a_deg = alpha * 180.0 / M_PI;
-  if (fabs(a_deg) > 25.0)
+  double a_max = ml_aero_alpha_max(&m->ac.aero);
+  if (fabs(a_deg) > a_max)
     return ml_fail(err, ML_EINPUT,
                    "glide trim at V = %g m/s: needs alpha = %.2f deg, outside the aerodynamic "
-                   "data (|alpha| <= 25 deg)",
-                   V, a_deg);
+                   "data (|alpha| <= %g deg)",
+                   V, a_deg, a_max);
   if (fabs(de) > ac->de_max_deg)
     return ml_fail(err, ML_EINPUT,
                    "glide trim at V = %g m/s: needs elevator %.2f deg, beyond the limit of "

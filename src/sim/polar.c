@@ -73,7 +73,7 @@ static double best_cost(double alpha, void *vp) {
 
 /* Grid search over the table's alpha range, then Brent's method in the best grid cell. */
 static int best_alpha(best_ctx *b, double *alpha_out) {
-  const double lo = -25.0 * k_deg, hi = 25.0 * k_deg;
+  const double hi = ml_aero_alpha_max(&b->ac->aero) * k_deg, lo = -hi;
   const int n = 1000;
   int ibest = -1;
   double fbest = 1e30;

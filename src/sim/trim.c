@@ -184,14 +184,15 @@ static void fill_result(const steady_ctx *c, const ml_model *user, const double 
     out->within_limits = 0;
     snprintf(out->note, sizeof out->note, "no equilibrium found (residual %.3g)",
              out->max_residual);
-  } else if (fabs(a) > 25.0 + 1e-9 || fabs(b) > 15.0 + 1e-9) {
+  } else if (fabs(a) > ml_aero_alpha_max(&ac->aero) + 1e-9 ||
+             fabs(b) > ml_aero_beta_max(&ac->aero) + 1e-9) {
     /* (the data's own edge, beta = 15 deg, comes back from asin a few ulps outside: the
      * held edge value is then the node value, so the edge counts as inside) */
     out->within_limits = 0;
     snprintf(out->note, sizeof out->note,
              "needs alpha = %.2f deg, beta = %.2f deg: outside the aerodynamic data "
-             "(|alpha| <= 25, |beta| <= 15 deg)",
-             a, b);
+             "(|alpha| <= %g, |beta| <= %g deg)",
+             a, b, ml_aero_alpha_max(&ac->aero), ml_aero_beta_max(&ac->aero));
   } else if (fabs(out->ctl.de) > ac->de_max_deg || fabs(out->ctl.da) > ac->da_max_deg ||
              fabs(out->ctl.dr) > ac->dr_max_deg) {
     out->within_limits = 0;

@@ -105,11 +105,25 @@ typedef struct ml_aero_table {
    * the six coefficients innermost so one set of weights serves all six */
   double patch[ML_AERO_NA - 1][ML_AERO_NB - 1][16][ML_NCOEF];
   double CL_alpha_per_rad; /* slope of C_L = -Cz cos a + Cx sin a at alpha = beta = 0 */
+  double d_alpha, d_beta;  /* grid steps, deg: the data's edges over 5 and 3 steps */
 } ml_aero_table;
 
-/* Parse the Table 1 CSV text (source names it in messages) and build the spline. */
+/* The data's edges, deg: |alpha| <= alpha_deg[NA - 1], |beta| <= beta_deg[NB - 1]. */
+static inline double ml_aero_alpha_max(const ml_aero_table *t) {
+  return t->alpha_deg[ML_AERO_NA - 1];
+}
+static inline double ml_aero_beta_max(const ml_aero_table *t) {
+  return t->beta_deg[ML_AERO_NB - 1];
+}
+
+/* Parse the Table 1 CSV text (source names it in messages) and build the spline, on the
+ * paper's grid (edges 25 and 15 deg). */
 ml_status ml_aero_table_build(ml_aero_table *t, const char *csv_text, const char *source,
                               ml_error *err);
+/* The same on a grid of the given edges: alpha = -alpha_max..alpha_max in 10 steps, beta =
+ * 0..beta_max in 3 (the aircraft file's aero_alpha_max_deg, aero_beta_max_deg). */
+ml_status ml_aero_table_build_grid(ml_aero_table *t, const char *csv_text, const char *source,
+                                   double alpha_max_deg, double beta_max_deg, ml_error *err);
 /* The table's spline at (alpha, beta) in degrees; outside the table the edge value is held
  * (the raw interpolant: the flight model uses ml_aero_coefficients, which extends the data to
  * the whole envelope) and *outside (if not NULL) is set to 1, else 0. */
@@ -120,6 +134,15 @@ void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_de
                         double coef[ML_NCOEF], double d_alpha[ML_NCOEF], double d_beta[ML_NCOEF]);
 
 /* ------------------------------------------------------------------ aircraft */
+
+/* The control increments of the paper's Eq. 30 (deflections in degrees), aircraft file
+ * section [controls]: dCx = Cx_de2 de^2 + Cx_dr2 dr^2 + Cx_da2 da^2, dCy = Cy_dr dr,
+ * dCz = Cz_de de + Cz_dr2 dr^2 + Cz_da2 da^2, dCl = Cl_da da + Cl_dr dr,
+ * dCm = Cm_de de + Cm_da2 da^2 + Cm_dr2 dr^2, dCn = Cn_da da + Cn_dr dr. */
+typedef struct ml_control_derivs {
+  double Cx_de2, Cx_dr2, Cx_da2, Cy_dr, Cz_de, Cz_dr2, Cz_da2;
+  double Cl_da, Cl_dr, Cm_de, Cm_da2, Cm_dr2, Cn_da, Cn_dr;
+} ml_control_derivs;
 
 typedef struct ml_controls {
   double de; /* elevator, deg, + trailing edge down (nose down) */
@@ -208,6 +231,7 @@ typedef struct ml_aircraft {
   ml_rotary rotary;                           /* built at load when the tail is given */
   double de_max_deg, da_max_deg, dr_max_deg;  /* |deflection| limits */
   ml_envelope envelope;                       /* aerodynamics outside the table */
+  ml_control_derivs control;                  /* Eq. 30's increments */
   ml_apparent_mass_model apparent_mass_model; /* the aircraft's default; a scenario may change it */
   char aero_source[256];                      /* where the table came from (for messages) */
   ml_aero_table aero;
