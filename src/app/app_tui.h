@@ -15,6 +15,7 @@ typedef struct app_flight_opts {
   int screen_w, screen_h;
   int view_output; /* fly --view: a tui_view_output */
   tui_stick_mode stick;
+  int assist_rudder; /* --assist rudder */
   const char *const *sets;
   int n_sets;
 } app_flight_opts;
@@ -32,6 +33,10 @@ typedef struct app_flight_opts {
    .fn = app_opt_stick,                                                                            \
    .help = "stay: a control stays where a press or a mouse drag leaves it; spring: it returns "    \
            "slowly to centre 0.6 s after the last press"},                                         \
+  {.name = "--assist", .kind = APP_FN, .dst = &(o)->assist_rudder, .meta = "WHAT", .def = "none",  \
+   .fn = app_opt_assist,                                                                           \
+   .help = "rudder: the rudder follows to null the sideslip while the pedals are centred (key y "  \
+           "switches it; a lesson about the feet keeps it off); none: the pedals alone"},          \
   APP_OPT_SET,                                                                                     \
   APP_FRAMES_OPTS(ro),                                                                             \
   APP_OPT_END
@@ -47,6 +52,8 @@ typedef struct app_flight_opts {
    .help = "the audio vario's volume, 0 (silent) to 5, 6 dB a step"}
 // clang-format on
 
+/* --assist rudder|none into the int at o->dst (an APP_FN row). */
+int app_opt_assist(const char *cmd, const app_opt *o, const char *text);
 /* --stick stay|spring into the tui_stick_mode at o->dst (an APP_FN row). */
 int app_opt_stick(const char *cmd, const app_opt *o, const char *text);
 

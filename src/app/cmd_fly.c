@@ -19,6 +19,17 @@ int app_opt_stick(const char *cmd, const app_opt *o, const char *text) {
   return 0;
 }
 
+int app_opt_assist(const char *cmd, const app_opt *o, const char *text) {
+  int *on = o->dst;
+  if (strcmp(text, "rudder") == 0)
+    *on = 1;
+  else if (strcmp(text, "none") == 0)
+    *on = 0;
+  else
+    return app_usage_error(cmd, "%s %s: expected rudder or none", o->name, text);
+  return 0;
+}
+
 /* The keymap, as the help overlay lists it: one line an action, its keys together. */
 static void print_keys(FILE *out) {
   fputs("keys in flight (also in the help overlay, h):\n", out);
@@ -57,6 +68,11 @@ int app_flight_setup(const char *cmd, const app_flight_opts *o, tui_flight *f, t
   if (st != ML_OK) return app_report(cmd, st, &err);
   if (o->duration > 0) f->ss.owned->duration_s = f->duration_s = o->duration;
   f->stick.par.mode = o->stick;
+  if (o->assist_rudder && !tui_flight_set_assist(f, 1))
+    fprintf(stderr,
+            "microlift %s: --assist rudder: %s does not allow it (its lesson is about the "
+            "pedals): flying without\n",
+            cmd, f->ss.model->name);
   f->view_output = o->view_output;
   long every_steps;
   int rc = app_every_steps(cmd, o->every, f->ss.model->step_s, &every_steps);
@@ -96,7 +112,7 @@ int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *o
   ml_score sc;
   ml_session_score(&f->ss, &sc);
   fprintf(out,
-          "score %+.2f m of h_t against a still-air glide (%s apparent-mass model): "
+          "score %+.2f m of h_t against the best still-air glide (%s apparent-mass model): "
           "air %+.2f, microlift %+.3f, flow %+.3f, drag %+.2f m\n",
           sc.score, ml_apparent_mass_model_name(f->ss.model->ac.apparent_mass_model), sc.air,
           sc.microlift, sc.flow, sc.drag);

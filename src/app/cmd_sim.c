@@ -44,10 +44,11 @@ static void print_summary(FILE *o, const ml_session *ss) {
           d->ht_gain[1], d->ht_gain[2], d->ht_gain[0]);
   ml_score sc;
   ml_session_score(ss, &sc);
-  fprintf(o,
-          "  score %+.3f m against a still-air glide: air %+.3f, microlift %+.3f, flow %+.3f, "
-          "drag %+.3f m\n",
-          sc.score, sc.air, sc.microlift, sc.flow, sc.drag);
+  fprintf(
+      o,
+      "  score %+.3f m against the best still-air glide: air %+.3f, microlift %+.3f, flow %+.3f, "
+      "drag %+.3f m\n",
+      sc.score, sc.air, sc.microlift, sc.flow, sc.drag);
   if (m->ac.apparent_mass_model == ML_AMM_PAPER)
     fprintf(o, "  model artefact %+.3f m (the paper model's omega x (M v_r)), not in the score\n",
             sc.artefact);

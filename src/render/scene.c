@@ -745,6 +745,32 @@ static void columns(mlv_scene *sc, double h_top) {
   end(sc, b);
 }
 
+/* The yaw string, from the cockpit: a red thread taped to the canopy 0.8 m ahead of the eye
+ * and a little below it, 0.25 m long, streaming back with the relative air (-v_r in body
+ * axes): air from the right (beta > 0) blows its tail to the left. Drawn last, over
+ * everything, a few pixels wide so that a terminal's few pixels still show it. */
+static void yaw_string(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
+  if (sc->opt.camera != MLV_CAMERA_COCKPIT || s != sc->cur_s) return;
+  const double head_b[3] = {k_eye_body[0] + 0.8, 0.0, k_eye_body[2] + 0.1};
+  double V = sqrt(d->v_r[0] * d->v_r[0] + d->v_r[1] * d->v_r[1] + d->v_r[2] * d->v_r[2]);
+  if (!(V > 0.1)) return;
+  double tail_b[3], head[3], tail[3];
+  for (int i = 0; i < 3; i++) tail_b[i] = head_b[i] - 0.25 * d->v_r[i] / V;
+  tail_b[2] = head_b[2] + 0.02; /* it lies on the canopy, just behind and below the head */
+  mlu_mat_t_vec(d->L, head_b, head);
+  mlu_mat_t_vec(d->L, tail_b, tail);
+  for (int i = 0; i < 3; i++) {
+    head[i] += s->x.r[i];
+    tail[i] += s->x.r[i];
+  }
+  mlv_batch *b = begin(sc, MLV_LINES);
+  b->line_width = (float)fmax(2.0, sc->opt.height / 90.0);
+  b->depth_test = 0;
+  static const float red[3] = {0.9f, 0.1f, 0.1f};
+  line(sc, head, tail, red, 1.0f);
+  end(sc, b);
+}
+
 /* the glider, its shadow, the line down to it */
 static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d, const float body[3]) {
   const mlv_mesh *me = &sc->mesh;
@@ -1085,6 +1111,7 @@ int mlv_scene_build_pair(mlv_scene *sc, const ml_state *s, const ml_derived *d, 
     glider(sc, sc->cmp_s, sc->cmp_d, k_glider2);
   }
   columns(sc, h_top);
+  yaw_string(sc, s, d);
   if (sc->opt.overlay) overlay(sc, s, d);
   return sc->build_failed ? -1 : 0;
 }

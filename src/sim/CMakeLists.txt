@@ -3,10 +3,10 @@ set(ML_EMBEDDED
   scenarios/gust-practice.ini scenarios/calm-glide.ini scenarios/paper-case1.ini
   scenarios/paper-case2.ini scenarios/paper-case3.ini scenarios/lateral-gradient.ini
   scenarios/sharp-gust.ini scenarios/thermal.ini
-  scenarios/lesson-1-crossing.ini scenarios/lesson-2-square.ini scenarios/lesson-3-slip.ini
-  scenarios/lesson-4-sharp-edge.ini scenarios/lesson-5-ghost-case2.ini
-  scenarios/lesson-6-ghost-case3.ini
-  assets/ghosts/lesson-5-ghost-case2.csv assets/ghosts/lesson-6-ghost-case3.csv
+  scenarios/lesson-1-turns.ini scenarios/lesson-2-crossing.ini scenarios/lesson-3-square.ini scenarios/lesson-4-slip.ini
+  scenarios/lesson-5-sharp-edge.ini scenarios/lesson-6-ghost-case2.ini
+  scenarios/lesson-7-ghost-case3.ini
+  assets/ghosts/lesson-6-ghost-case2.csv assets/ghosts/lesson-7-ghost-case3.csv
   assets/aircraft/ash26e.ini assets/aero/ash26e_table1.csv)
 ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 

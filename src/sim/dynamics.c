@@ -411,6 +411,18 @@ double ml_still_air_sink(const ml_model *m, double V_mps, double h_m) {
   return isfinite(ratio) ? ratio * V_mps : NAN;
 }
 
+double ml_stall_speed(const ml_model *m, double h_m) {
+  const ml_aircraft *ac = &m->ac;
+  double CL_max = 0.0;
+  for (int i = -250; i <= 250; i++) { /* the table's alpha range, 0.1 deg apart */
+    double coef[ML_NCOEF], a = 0.1 * i * M_PI / 180.0;
+    ml_aero_eval(&ac->aero, 0.1 * i, 0.0, coef, NULL);
+    CL_max = fmax(CL_max, -coef[ML_CZ] * cos(a) + coef[ML_CX] * sin(a));
+  }
+  double rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(h_m);
+  return CL_max > 0.0 ? sqrt(2.0 * ac->mass_kg * ML_G0 / (rho * ac->area_m2 * CL_max)) : NAN;
+}
+
 double ml_min_sink(const ml_model *m, double h_m, double *V_mps) {
   /* the polar's sink over equivalent airspeed is ratio(Ve) Ve / sigma^1/2 at true airspeed
    * Ve / sigma^1/2: its minimum at Ve*, whatever the altitude. Between nodes ratio is linear,

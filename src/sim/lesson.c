@@ -9,11 +9,13 @@
 #include "lesson.h"
 
 static const char *const k_keys[ML_LM_COUNT + 1] = {
-    "microlift_m", "ml_vario_peak_mps", "clm_peak", "cross_deg", "ht_gain_m", "clm_mean", NULL};
-static const char *const k_units[ML_LM_COUNT] = {"m", "m/s", "", "deg", "m", ""};
-static const char *const k_words[ML_LM_COUNT] = {"h_t from microlift", "peak microlift vario",
-                                                 "peak C_Lm",          "mean crossing angle",
-                                                 "h_t gained",         "mean C_Lm"};
+    "microlift_m", "ml_vario_peak_mps", "clm_peak",          "cross_deg",
+    "ht_gain_m",   "clm_mean",          "reversal_beta_deg", NULL};
+static const char *const k_units[ML_LM_COUNT] = {"m", "m/s", "", "deg", "m", "", "deg"};
+static const char *const k_words[ML_LM_COUNT] = {
+    "h_t from microlift",         "peak microlift vario", "peak C_Lm",
+    "mean crossing angle",        "h_t gained",           "mean C_Lm",
+    "mean |slip| with a reversal"};
 
 const char *ml_lesson_measure_key(ml_lesson_measure m) {
   return m >= 0 && m < ML_LM_COUNT ? k_keys[m] : "?";
@@ -56,6 +58,10 @@ ml_status mli_lesson_read(ml_lesson *l, mli_ini *ini) {
     TRY(got = mli_ini_str(ini, "lesson", key, l->hint[l->n_hints], sizeof l->hint[0]));
     if (got) l->n_hints++;
   }
+  static const char *const assist[] = {"allowed", "off", NULL};
+  int a = 0;
+  TRY(mli_ini_choice(ini, "lesson", "assist", assist, &a));
+  l->assist_allowed = a == 0;
   int m = 0;
   TRY(mli_ini_choice(ini, "lesson", "measure", k_keys, &m));
   l->measure = (ml_lesson_measure)m;

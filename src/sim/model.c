@@ -76,6 +76,13 @@ ml_status ml_model_finish(ml_model *m, ml_error *err) {
   if (!(m->chi >= 0.0))
     return ml_fail(err, ML_EINPUT, "%s: aircraft.chi = %g: expected chi >= 0", m->source, m->chi);
 
+  if (m->init.V_over_VS > 0.0) { /* a start at a multiple of the stall speed */
+    double VS = ml_stall_speed(m, m->init.h_m);
+    if (!isfinite(VS))
+      return ml_fail(err, ML_EINPUT, "%s: initial.V_over_VS: the aerodynamic data give no lift",
+                     m->source);
+    m->init.V_mps = m->init.V_over_VS * VS;
+  }
   /* still-air polar against equivalent airspeed (sea level), for the netto variometer */
   m->polar_n = 0;
   m->polar_V0 = 5.0;

@@ -19,9 +19,9 @@
 static const char *const k_builtin[] = {"gust-practice", "calm-glide", "paper-case1", "paper-case2",
                                         "paper-case3", "lateral-gradient", "sharp-gust", "thermal",
                                         /* the lessons (their [lesson] sections: lesson.c) */
-                                        "lesson-1-crossing", "lesson-2-square", "lesson-3-slip",
-                                        "lesson-4-sharp-edge", "lesson-5-ghost-case2",
-                                        "lesson-6-ghost-case3", NULL};
+                                        "lesson-1-turns", "lesson-2-crossing", "lesson-3-square",
+                                        "lesson-4-slip", "lesson-5-sharp-edge",
+                                        "lesson-6-ghost-case2", "lesson-7-ghost-case3", NULL};
 
 const char *const *ml_builtin_scenario_names(void) { return k_builtin; }
 
@@ -338,7 +338,13 @@ static ml_status read_initial(ml_model *m, mli_ini *ini, double h0) {
   in->h_m = h0;
   TRY(mli_ini_num(ini, "initial", "x_m", -1e6, 1e6, "m", &in->x_m));
   TRY(mli_ini_num(ini, "initial", "y_m", -1e6, 1e6, "m", &in->y_m));
-  TRY(mli_ini_num(ini, "initial", "V_mps", 0.5, 150, "m/s", &in->V_mps));
+  int got_v = mli_ini_num(ini, "initial", "V_mps", 0.5, 150, "m/s", &in->V_mps);
+  TRY(got_v);
+  int got_vs = mli_ini_num(ini, "initial", "V_over_VS", 1.0, 10.0, "", &in->V_over_VS);
+  TRY(got_vs);
+  if (got_v && got_vs)
+    return mli_ini_error(ini, mli_ini_find(ini, "initial", "V_over_VS"),
+                         "give the speed once: V_mps or V_over_VS");
   TRY(mli_ini_num(ini, "initial", "psi_deg", -3600, 3600, "deg", &in->psi_deg));
   static const char *const trims[] = {"none", "glide", NULL};
   int tr = 1;

@@ -139,11 +139,16 @@ static void lesson_measure(ml_session *ss) {
   const ml_derived *d = &ss->d;
   ml_lesson_run *r = &ss->lr;
   int inside = !(d->out_of_table || ss->s.out_of_table);
+  if (r->open && (fabs(d->alpha) > ML_WELL_OUTSIDE_ALPHA_DEG / R2D ||
+                  fabs(d->beta) > ML_WELL_OUTSIDE_BETA_DEG / R2D))
+    r->outside_s += dt; /* a step inside the window, after its first */
   if (!r->open) {
     r->open = 1;
     r->ml0 = d->ht_gain[ML_WORK_MICROLIFT];
     r->ht0 = d->ht;
     r->wsum = r->csum = 0;
+    r->side = r->reversals = 0;
+    r->outside_s = 0;
     r->value = l->measure == ML_LM_ML_VARIO_PK || l->measure == ML_LM_CLM_PEAK ? -INFINITY : 0.0;
   }
   switch (l->measure) {
@@ -168,6 +173,16 @@ static void lesson_measure(ml_session *ss) {
   case ML_LM_HT_GAIN_M:
     r->value = d->ht - r->ht0;
     break;
+  case ML_LM_REVERSAL: { /* mean |beta| so far, once a reversal has been flown */
+    double phi = d->phi * R2D;
+    int side = phi > ML_REVERSAL_BANK_DEG ? 1 : phi < -ML_REVERSAL_BANK_DEG ? -1 : 0;
+    if (side && r->side && side != r->side) r->reversals++;
+    if (side) r->side = side;
+    r->wsum += dt;
+    r->csum += dt * fabs(d->beta) * R2D;
+    r->value = r->reversals > 0 ? r->csum / r->wsum : NAN;
+    break;
+  }
   case ML_LM_CLM_MEAN: /* the time average over the window so far (outside the data: 0) */
     r->wsum += dt;
     r->csum += inside ? dt * d->CLm : 0.0;
@@ -403,8 +418,9 @@ int ml_session_verdict(const ml_session *ss) {
   const ml_lesson_run *r = &ss->lr;
   if (!ss->lesson.present || !r->open || !isfinite(r->value)) return -1;
   /* beyond the aerodynamic data the model extrapolates: the peaks and means count only steps
-   * inside it (lesson_measure); a flight that spends over ML_LESSON_OUTSIDE_S well outside it
-   * (a stall, a slip past 20 deg) does not pass, and an energy measure must pass without the
+   * inside it (lesson_measure); a flight that spends over ML_LESSON_OUTSIDE_S of the lesson's
+   * window well outside it (a stall, a slip past 20 deg) does not pass (what it does after
+   * the window is not judged), and an energy measure must pass without the
    * energy gained outside the data (a follower of an optimum that rides the data's edge may
    * stray over it, but not earn its pass there) */
   ml_score sc;
@@ -412,7 +428,7 @@ int ml_session_verdict(const ml_session *ss) {
   double v = r->value;
   if (ss->lesson.measure == ML_LM_HT_GAIN_M || ss->lesson.measure == ML_LM_MICROLIFT_M)
     v -= fmax(0.0, sc.outside);
-  return ss->st.outside_s <= ML_LESSON_OUTSIDE_S && ml_lesson_passed(&ss->lesson, v);
+  return r->outside_s <= ML_LESSON_OUTSIDE_S && ml_lesson_passed(&ss->lesson, v);
 }
 
 /* ------------------------------------------------------------------ a whole flight */

@@ -26,7 +26,7 @@ typedef struct tui_view {
   double lim[3]; /* |deflection| limits */
   int warn_table, warn_limit[3], warn_ground, warn_speed, warn_bank;
   double ground_s;  /* seconds to the ground at the present sink rate, or -1 */
-  double score;     /* h_t gained against a hands-off still-air glide so far, m */
+  double score;     /* h_t gained against the best still-air glide so far, m */
   ml_score sc;      /* the score's parts (physical sources, artefact, outside the data) */
   double ghost_dht; /* h_t gained by the ghost so far (NAN without one) */
 } tui_view;
@@ -210,6 +210,24 @@ static void upd_score(tui_view *v, const tui_flight *f) {
 
 /* Attitude indicator: the horizon seen from the cockpit, 5 deg of pitch a row, 2.5 deg a
  * column (a character is about twice as tall as wide). */
+/* The yaw string, a thread taped to the canopy on the centre line: its head at (x, y), its
+ * tail on the row below streaming with the air, one cell aside per 3 deg of sideslip (up to
+ * half_w cells). Air from the right (beta > 0) blows the tail left; the cure is the pedal on
+ * the head's side ("step on the head"): here right pedal, or less left stick. */
+static void draw_yaw_string(tui_screen *sc, int x, int y, int half_w, double beta_deg) {
+  double cells = clampd(-beta_deg / 3.0, -half_w, half_w);
+  int k = iround(cells);
+  uint8_t a = (abs(k) >= 2 ? TUI_R_WARN : TUI_R_GOOD) | TUI_BOLD;
+  tui_screen_put(sc, x, y, 'o', a);
+  if (k == 0) {
+    tui_screen_put(sc, x, y + 1, '|', a);
+    return;
+  }
+  int dir = k > 0 ? 1 : -1;
+  tui_screen_put(sc, x + dir, y + 1, dir > 0 ? '\\' : '/', a);
+  for (int i = 2; i <= abs(k); i++) tui_screen_put(sc, x + dir * i, y + 1, '_', a);
+}
+
 static void draw_attitude(const tui_view *v, tui_screen *sc, tui_rect r) {
   tui_screen_box(sc, r.x, r.y, r.w, r.h, "ATTITUDE");
   int iw = r.w - 2, ih = r.h - 3; /* last inner row: the numbers */
@@ -260,6 +278,7 @@ static void draw_attitude(const tui_view *v, tui_screen *sc, tui_rect r) {
   tui_screen_text(sc, mx - 5, my, 4, TUI_R_AIRCRAFT | TUI_BOLD, "====");
   tui_screen_text(sc, mx - 1, my, 3, TUI_R_AIRCRAFT | TUI_BOLD, "-o-");
   tui_screen_text(sc, mx + 2, my, 4, TUI_R_AIRCRAFT | TUI_BOLD, "====");
+  draw_yaw_string(sc, mx, r.y + 1, iw / 2 - 1, v->beta_deg);
   /* bank marks every 10 deg, and pitch */
   double bank = v->phi_deg;
   char buf[40];
@@ -484,7 +503,7 @@ static void draw_controls(const tui_view *v, tui_screen *sc, tui_rect r) {
   }
 }
 
-/* The score so far: h_t gained against a hands-off still-air glide, microlift's part of it,
+/* The score so far: h_t gained against the best still-air glide, microlift's part of it,
  * and the ghost. */
 static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
   tui_screen_box(sc, r.x, r.y, r.w, r.h, "SCORE so far");
@@ -495,6 +514,14 @@ static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
     int pass = ml_session_verdict(&v->f->ss);
     tui_screen_text(sc, x, y, 8, TUI_R_LABEL, "lesson");
     tui_screen_text(sc, x + 8, y++, w - 8, (pass == 1 ? TUI_R_GOOD : TUI_R_VALUE) | TUI_BOLD, b);
+    double out = v->f->ss.lr.outside_s;
+    if (out > 0.0 && y < r.y + r.h - 1) { /* the out-of-data rule, live: void past its limit */
+      snprintf(b, sizeof b, "%s %.1f s outside the data", out > ML_LESSON_OUTSIDE_S ? "VOID:" : "",
+               out);
+      tui_screen_text(sc, x, y++, w,
+                      (out > ML_LESSON_OUTSIDE_S ? TUI_R_ALERT : TUI_R_WARN) | TUI_BOLD,
+                      b[0] == ' ' ? b + 1 : b);
+    }
   }
   fmt(b, 32, "%+6.1f", v->score);
   if (y < r.y + r.h - 1) readout8(sc, x, y++, w, "score", b, sign_role(v->score, 0.05), "m h_t");
@@ -567,9 +594,24 @@ static void draw_lesson_page(const tui_flight *f, tui_screen *sc, int x, int y, 
            l->at_least ? "at least" : "at most", l->threshold, unit[0] ? " " : "", unit,
            l->to_s > 0 ? " in the window" : "");
   if (cy < end) cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_TITLE, b);
-  if (l->to_s > 0 && cy < end) {
-    snprintf(b, sizeof b, "Window: %g to %g s of the flight.", l->from_s, l->to_s);
+  if (cy < end) { /* what is judged: the window, and the out-of-data rule inside it */
+    char to[32] = "the end";
+    if (l->to_s > 0) snprintf(to, sizeof to, "%g s", l->to_s);
+    snprintf(b, sizeof b,
+             "Measured from %g s to %s; more than %g s of it outside the aerodynamic data "
+             "(a stall, a slip past 20 deg) voids the flight.",
+             l->from_s, to, ML_LESSON_OUTSIDE_S);
     cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_UNIT, b);
+  }
+  if (cy < end) { /* where the flight starts, in the pilot's reference speeds */
+    const ml_model *m = f->ss.model;
+    double h0 = m->init.h_m, VS = ml_stall_speed(m, h0), Vms = NAN;
+    double sink = ml_min_sink(m, h0, &Vms);
+    snprintf(b, sizeof b,
+             "Start: trimmed at %.1f m/s, %.1f times the stall speed (%.1f m/s); minimum sink "
+             "%.2f m/s at %.1f m/s.",
+             f->ss.d0.V, f->ss.d0.V / VS, VS, sink, Vms);
+    if (isfinite(VS) && isfinite(sink)) cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_UNIT, b);
   }
   (void)crit;
 }
@@ -850,6 +892,9 @@ static void draw_status(const tui_view *v, tui_screen *sc, tui_rect r) {
   int n = snprintf(buf, sizeof buf, " microlift  %s  t %6.*f / %.0f s  %s", f->ss.model->name,
                    f->paused ? 3 : 1, f->ss.s.t, f->ss.model->duration_s, scale);
   if (f->paused) n += snprintf(buf + n, sizeof buf - (size_t)n, "  PAUSED");
+  if (f->stick.assist) /* the rudder assist: flying the rudder, or left to the feet */
+    n += snprintf(buf + n, sizeof buf - (size_t)n, "  %s",
+                  f->stick.pedal != 0.0 ? "assist:feet" : "ASSIST");
   if (f->audio) /* the audio vario: what it follows, or off */
     n += snprintf(buf + n, sizeof buf - (size_t)n, "  audio %s",
                   f->audio_muted ? "off" : mla_source_name(f->audio_source));
@@ -1002,7 +1047,7 @@ static const char *const k_glossary[] = {
     "drag     energy height lost to drag so far, m (always negative).",
     "flow     energy height exchanged with the flow's apparent mass, m.",
     "artefact the paper model's work no moment balances: not scored, m.",
-    "score    h_t gained against a hands-off still-air glide so far, m.",
+    "score    h_t gained against the best still-air glide so far, m.",
     "h_t      energy height: altitude + V^2/2g (+ rotation), m; TE: its rate.",
 };
 
@@ -1066,11 +1111,10 @@ static void draw_help(const tui_flight *f, tui_screen *sc) {
   int ly = y + 1 + (row + 1) / 2;
   if (ly + 3 < y + 17) ly++;
   static const char *const notes[] = {
-      "Stick: a press moves it a step (elevator 0.5, aileron 2, rudder 2.5 deg),",
-      "it stays (--stick spring recentres); mouse: drag in CONTROLS. Fly slowly,",
-      "cross square on; on a spanwise gradient slip to beta*. Arrows: symbols.",
+      "A press moves the stick a step (elevator 0.5, aileron 2, rudder 2.5 deg);",
+      "it stays (--stick spring recentres). Mouse: drag CONTROLS. Arrows: pages.",
   };
-  for (int i = 0; i < 3 && ly + i < y + h - 1; i++)
+  for (int i = 0; i < 2 && ly + i < y + h - 1; i++)
     tui_screen_text(sc, x + 2, ly + i, w - 4, TUI_R_UNIT, notes[i]);
   tui_modes_help_draw(sc, &modes, x + 2, y + 18);
 }
@@ -1137,7 +1181,8 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
    * would have lost over the same time */
   ml_score sco;
   ml_session_score(&f->ss, &sco);
-  double score = sco.score, sink0 = ml_still_air_sink(f->ss.model, d0->V, d0->h);
+  double score = sco.score, Vms = NAN;
+  double sink0 = ml_min_sink(f->ss.model, fmin(d0->h, d->h), &Vms);
   tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_LABEL,
                     "h_t from: air %+.1f  microlift %+.2f  flow %+.2f  drag %+.1f m", sco.air,
                     sco.microlift, sco.flow, sco.drag);
@@ -1173,11 +1218,11 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
   }
   if (isfinite(score))
     tui_screen_printf(sc, cx, cy++, w - 4, sign_role(score, 0.05) | TUI_BOLD,
-                      "SCORE %+.1f m: h_t gained against a still-air glide", score);
+                      "SCORE %+.1f m: h_t gained against the best still-air glide", score);
   if (isfinite(score))
     tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_UNIT,
-                      "      (hands-off, %.1f m/s, sinking %.2f m/s: %.1f m in %.0f s)", d0->V,
-                      sink0, sink0 * f->ss.s.t, f->ss.s.t);
+                      "      (best glide: minimum sink %.2f m/s at %.1f m/s, %.1f m in %.0f s)",
+                      sink0, Vms, sink0 * f->ss.s.t, f->ss.s.t);
   if (f->ss.model->ac.apparent_mass_model == ML_AMM_PAPER)
     tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_UNIT,
                       "model artefact %+.1f m h_t (the paper's omega x M v_r): not scored",

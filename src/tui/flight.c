@@ -22,6 +22,7 @@ static void stick_begin(tui_flight *f) {
   tui_stick_reset(&f->stick, &f->ss.model->ac, f->ss.s.ctl.de);
   ml_session_hold(&f->ss, tui_stick_controls(&f->stick, &f->ss.model->ac));
   f->lesson_intro = f->ss.lesson.present;
+  if (f->stick.assist) tui_flight_set_assist(f, 1); /* a lesson may not allow it */
 }
 
 static ml_status flight_reset(tui_flight *f, ml_error *err) {
@@ -91,6 +92,7 @@ int tui_flight_step(tui_flight *f) {
   const ml_model *m = f->ss.model;
   /* the stick's position is set between steps and held over the step (docs/model.md section 3.6) */
   tui_stick_update(&f->stick, f->ss.s.t, m->step_s);
+  tui_stick_assist(&f->stick, &m->ac, f->ss.d.beta, f->ss.s.x.omega[2], m->step_s);
   ml_session_hold(&f->ss, tui_stick_controls(&f->stick, &m->ac));
   ml_end why = ml_session_step(&f->ss);
   if (why == ML_END_NONFINITE)
@@ -108,6 +110,7 @@ int tui_flight_step(tui_flight *f) {
 /* Begin a new flight after a restart or a scenario change. */
 static int new_flight(tui_flight *f) {
   tui_flight_finish(f);
+  f->scale_exp = 0; /* a new flight starts in real time */
   ml_error err;
   if (flight_reset(f, &err) != ML_OK) {
     tui_flight_say(f, "%.90s", err.msg);
@@ -249,8 +252,129 @@ static int open_chooser(tui_flight *f) {
   return TUI_HANDLED | TUI_REDRAW;
 }
 
+/* ------------------------------------------------------------------ actions in flight */
+
+/* The actions of a flight in progress, one small function each (after htop's key table):
+ * each returns the TUI_* flags, 0 when the key does nothing now. */
+typedef int (*flight_action_fn)(tui_flight *f, tui_action a);
+
+static int act_stick(tui_flight *f, tui_action a) {
+  if (f->ss.ended) return 0;
+  tui_stick_press(&f->stick, &f->ss.model->ac, a, f->ss.s.t);
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_centre(tui_flight *f, tui_action a) {
+  (void)a;
+  tui_stick_centre(&f->stick);
+  tui_flight_say(f, "controls centred");
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_assist(tui_flight *f, tui_action a) {
+  (void)a;
+  tui_flight_set_assist(f, !f->stick.assist);
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_trim(tui_flight *f, tui_action a) {
+  (void)a;
+  tui_stick_trim(&f->stick, &f->ss.model->ac);
+  tui_flight_say(f, "trimmed: elevator %+.1f deg hands-off", f->stick.de_trim);
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_pause(tui_flight *f, tui_action a) {
+  (void)a;
+  if (f->ss.ended) return 0;
+  f->paused = !f->paused;
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_step(tui_flight *f, tui_action a) {
+  (void)a;
+  if (!f->paused || f->ss.ended)
+    tui_flight_say(f, "n steps while paused (Space pauses)");
+  else
+    tui_flight_step(f);
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_time_scale(tui_flight *f, tui_action a) {
+  f->scale_exp += a == TUI_ACT_FASTER ? 1 : -1;
+  if (f->scale_exp > 3) f->scale_exp = 3;
+  if (f->scale_exp < -2) f->scale_exp = -2;
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_restart(tui_flight *f, tui_action a) {
+  (void)a;
+  return new_flight(f);
+}
+
+static int act_chooser(tui_flight *f, tui_action a) {
+  (void)a;
+  return open_chooser(f);
+}
+
+static int act_record(tui_flight *f, tui_action a) {
+  (void)a;
+  return record_act(f);
+}
+
+static int act_zoom(tui_flight *f, tui_action a) {
+  f->map_zoom += a == TUI_ACT_ZOOM_OUT ? 1 : -1;
+  if (f->map_zoom < -6) f->map_zoom = -6;
+  if (f->map_zoom > 6) f->map_zoom = 6;
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_ghost(tui_flight *f, tui_action a) {
+  (void)a;
+  if (!f->ss.ghost.loaded)
+    tui_flight_say(f, "no ghost (fly --ghost FILE)");
+  else
+    f->ghost_visible = !f->ghost_visible;
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+/* v and V: the loop draws the view (view.c) and says when it cannot */
+static int act_view(tui_flight *f, tui_action a) {
+  if (a == TUI_ACT_VIEW)
+    f->view = (f->view + 1) % TUI_VIEW_MODES;
+  else
+    f->view_camera = !f->view_camera;
+  tui_flight_say(f, "view %s, %s camera",
+                 f->view == TUI_VIEW_OFF     ? "off"
+                 : f->view == TUI_VIEW_PANEL ? "panel"
+                                             : "full",
+                 f->view_camera ? "chase" : "cockpit");
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+static int act_help(tui_flight *f, tui_action a) {
+  (void)a;
+  f->help = 1;
+  return TUI_HANDLED | TUI_REDRAW;
+}
+
+/* by action; NULL: nothing in flight (Enter and Esc belong to the overlays) */
+static const flight_action_fn k_flight_actions[TUI_ACT_COUNT] = {
+    [TUI_ACT_PULL] = act_stick,        [TUI_ACT_PUSH] = act_stick,
+    [TUI_ACT_ROLL_LEFT] = act_stick,   [TUI_ACT_ROLL_RIGHT] = act_stick,
+    [TUI_ACT_YAW_LEFT] = act_stick,    [TUI_ACT_YAW_RIGHT] = act_stick,
+    [TUI_ACT_CENTRE] = act_centre,     [TUI_ACT_ASSIST] = act_assist,
+    [TUI_ACT_TRIM] = act_trim,         [TUI_ACT_PAUSE] = act_pause,
+    [TUI_ACT_STEP] = act_step,         [TUI_ACT_FASTER] = act_time_scale,
+    [TUI_ACT_SLOWER] = act_time_scale, [TUI_ACT_RESTART] = act_restart,
+    [TUI_ACT_CHOOSER] = act_chooser,   [TUI_ACT_RECORD] = act_record,
+    [TUI_ACT_ZOOM_IN] = act_zoom,      [TUI_ACT_ZOOM_OUT] = act_zoom,
+    [TUI_ACT_GHOST] = act_ghost,       [TUI_ACT_VIEW] = act_view,
+    [TUI_ACT_VIEW_CAMERA] = act_view,  [TUI_ACT_HELP] = act_help,
+    [TUI_ACT_AUDIO] = tui_tone_act,    [TUI_ACT_AUDIO_SOURCE] = tui_tone_act,
+};
+
 int tui_flight_act(tui_flight *f, tui_action a) {
-  const ml_aircraft *ac = &f->ss.model->ac;
   if (a == TUI_ACT_QUIT) return TUI_HANDLED | TUI_QUIT;
   if (f->chooser) return chooser_act(f, a);
   if (f->lesson_intro) { /* the lesson's task holds the start: any key flies */
@@ -258,86 +382,20 @@ int tui_flight_act(tui_flight *f, tui_action a) {
     return TUI_HANDLED | TUI_REDRAW;
   }
   if (f->help) return help_act(f, a);
-  switch (a) {
-  case TUI_ACT_PULL:
-  case TUI_ACT_PUSH:
-  case TUI_ACT_ROLL_LEFT:
-  case TUI_ACT_ROLL_RIGHT:
-  case TUI_ACT_YAW_LEFT:
-  case TUI_ACT_YAW_RIGHT:
-    if (f->ss.ended) return 0;
-    tui_stick_press(&f->stick, ac, a, f->ss.s.t);
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_CENTRE:
-    tui_stick_centre(&f->stick);
-    tui_flight_say(f, "controls centred");
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_TRIM:
-    tui_stick_trim(&f->stick, ac);
-    tui_flight_say(f, "trimmed: elevator %+.1f deg hands-off", f->stick.de_trim);
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_PAUSE:
-    if (f->ss.ended) return 0;
-    f->paused = !f->paused;
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_STEP:
-    if (!f->paused || f->ss.ended) {
-      tui_flight_say(f, "n steps while paused (Space pauses)");
-      return TUI_HANDLED | TUI_REDRAW;
-    }
-    tui_flight_step(f);
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_FASTER:
-  case TUI_ACT_SLOWER:
-    f->scale_exp += a == TUI_ACT_FASTER ? 1 : -1;
-    if (f->scale_exp > 3) f->scale_exp = 3;
-    if (f->scale_exp < -2) f->scale_exp = -2;
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_RESTART:
-    return new_flight(f);
-  case TUI_ACT_CHOOSER:
-    return open_chooser(f);
-  case TUI_ACT_RECORD:
-    return record_act(f);
-  case TUI_ACT_ZOOM_IN:
-  case TUI_ACT_ZOOM_OUT:
-    f->map_zoom += a == TUI_ACT_ZOOM_OUT ? 1 : -1;
-    if (f->map_zoom < -6) f->map_zoom = -6;
-    if (f->map_zoom > 6) f->map_zoom = 6;
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_GHOST:
-    if (!f->ss.ghost.loaded) {
-      tui_flight_say(f, "no ghost (fly --ghost FILE)");
-    } else {
-      f->ghost_visible = !f->ghost_visible;
-    }
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_VIEW:
-  case TUI_ACT_VIEW_CAMERA: /* the loop draws it (view.c) and says when it cannot */
-    if (a == TUI_ACT_VIEW)
-      f->view = (f->view + 1) % TUI_VIEW_MODES;
-    else
-      f->view_camera = !f->view_camera;
-    tui_flight_say(f, "view %s, %s camera",
-                   f->view == TUI_VIEW_OFF     ? "off"
-                   : f->view == TUI_VIEW_PANEL ? "panel"
-                                               : "full",
-                   f->view_camera ? "chase" : "cockpit");
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_HELP:
-    f->help = 1;
-    return TUI_HANDLED | TUI_REDRAW;
-  case TUI_ACT_AUDIO:
-  case TUI_ACT_AUDIO_SOURCE:
-    return tui_tone_act(f, a);
-  case TUI_ACT_SELECT:
-  case TUI_ACT_BACK:
-  case TUI_ACT_NONE:
-  case TUI_ACT_QUIT:
-  case TUI_ACT_COUNT:
-    break;
+  if (a <= TUI_ACT_NONE || a >= TUI_ACT_COUNT || !k_flight_actions[a]) return 0;
+  return k_flight_actions[a](f, a);
+}
+
+int tui_flight_set_assist(tui_flight *f, int on) {
+  if (on && f->ss.lesson.present && !f->ss.lesson.assist_allowed) {
+    f->stick.assist = 0;
+    tui_flight_say(f, "this lesson flies without the rudder assist: your feet (z x)");
+    return 0;
   }
-  return 0;
+  f->stick.assist = on;
+  tui_flight_say(f, on ? "rudder assist on: it nulls the slip while the pedals are centred (c)"
+                       : "rudder assist off: the pedals (z x) are yours");
+  return on;
 }
 
 int tui_flight_mouse(tui_flight *f, tui_mouse_kind kind, int col, int row) {

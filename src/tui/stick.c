@@ -32,7 +32,8 @@ tui_stick_params tui_stick_default_params(void) {
 void tui_stick_reset(tui_stick *st, const ml_aircraft *ac, double de_trim) {
   tui_stick_params p = tui_stick_default_params();
   p.mode = st->par.mode;
-  *st = (tui_stick){.par = p};
+  int assist = st->assist; /* the pilot's choice holds over a restart */
+  *st = (tui_stick){.par = p, .assist = assist};
   st->de_trim = fmax(-ac->de_max_deg, fmin(ac->de_max_deg, de_trim));
   for (int i = 0; i < 3; i++) st->held_until[i] = -INFINITY;
 }
@@ -122,5 +123,26 @@ void tui_stick_update(tui_stick *st, double t, double dt) {
 ml_controls tui_stick_controls(const tui_stick *st, const ml_aircraft *ac) {
   /* 0 - x, not -x: a centred stick gives +0, not -0 (same bits as a law holding 0) */
   ml_controls c = {.de = st->de_trim - st->pull, .da = 0.0 - st->right, .dr = 0.0 - st->pedal};
+  if (st->assist_flying) c.dr = st->assist_dr;
   return ml_controls_clip(ac, c);
+}
+
+/* The assist's gains: deg of rudder per deg of sideslip, per deg s of its integral, per deg/s
+ * of yaw rate. beta > 0 (air from the right) wants right rudder, dr < 0. Tuned on lesson 1's
+ * roll reversals (tests/tui/test_lessons.c, rudder_assist_centres_the_string): the string
+ * stays within a few degrees while full aileron rolls from 20 deg to 20 deg the other way. */
+#define ASSIST_KP 12.0
+#define ASSIST_KI 20.0
+#define ASSIST_KR 1.0
+
+void tui_stick_assist(tui_stick *st, const ml_aircraft *ac, double beta, double r, double dt) {
+  if (!st->assist || st->pedal != 0.0) {
+    st->assist_flying = 0;
+    st->assist_dr = st->assist_int = 0.0;
+    return;
+  }
+  const double r2d = 180.0 / M_PI, lim = ac->dr_max_deg;
+  st->assist_int = clampd(st->assist_int - ASSIST_KI * beta * r2d * dt, -lim, lim);
+  st->assist_dr = clampd(st->assist_int - ASSIST_KP * beta * r2d + ASSIST_KR * r * r2d, -lim, lim);
+  st->assist_flying = 1;
 }

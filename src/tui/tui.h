@@ -48,6 +48,7 @@ typedef enum tui_action {
   TUI_ACT_YAW_LEFT,   /* left pedal: yaw left (dr more positive) */
   TUI_ACT_YAW_RIGHT,  /* right pedal: yaw right (dr more negative) */
   TUI_ACT_CENTRE,     /* stick and pedals to centre (elevator to the trim position) */
+  TUI_ACT_ASSIST,     /* rudder assist on / off (where the lesson allows it) */
   TUI_ACT_TRIM,       /* trim: the present elevator becomes the hands-off position */
   TUI_ACT_PAUSE,      /* pause / resume */
   TUI_ACT_STEP,       /* while paused: advance one fixed simulation step */
@@ -120,6 +121,13 @@ typedef struct tui_stick {
   int grab_col, grab_row;       /* cell of the press */
   int last_row;                 /* cell row of the latest mouse event */
   double grab_pull, grab_right; /* stick at the press, deg */
+  /* the rudder assist: while on and the pedals are centred (no pedal key pressed since the
+   * last centring, or the spring stick has brought them back), the rudder follows to null
+   * the sideslip; a press of a pedal key hands the rudder back to the feet */
+  int assist;
+  int assist_flying; /* the assist moved the rudder in the last step */
+  double assist_dr;  /* its rudder, deg of surface (dr) */
+  double assist_int; /* its integral part, deg */
 } tui_stick;
 
 tui_stick_params tui_stick_default_params(void);
@@ -143,6 +151,12 @@ void tui_stick_mouse(tui_stick *st, const ml_aircraft *ac, tui_mouse_kind kind, 
  * stay stick does not move). */
 void tui_stick_update(tui_stick *st, double t, double dt);
 ml_controls tui_stick_controls(const tui_stick *st, const ml_aircraft *ac);
+/* The rudder assist over a step of dt: with st->assist on and the pedals centred, the rudder
+ * follows the sideslip beta (rad) and the yaw rate r (rad/s, body) to null the slip, as a
+ * pilot's feet keep the yaw string centred: proportional and integral in beta, a little
+ * yaw damping, at most the rudder's travel. Otherwise the assist lets go (and starts from
+ * zero when it takes over again). */
+void tui_stick_assist(tui_stick *st, const ml_aircraft *ac, double beta, double r, double dt);
 
 /* ------------------------------------------------------------------ key scripts */
 
@@ -252,6 +266,9 @@ void tui_flight_close(tui_flight *f);
 int tui_flight_key(tui_flight *f, const char *key);
 /* The same, by action. */
 int tui_flight_act(tui_flight *f, tui_action a);
+/* The rudder assist on or off (key y, fly --assist rudder): a lesson that does not allow it
+ * keeps it off and says so. Returns whether it is on. */
+int tui_flight_set_assist(tui_flight *f, int on);
 /* A mouse event on the stick (see tui_stick_mouse): a press grabs it, drags move it, a
  * release lets go. The terminal sends presses that land in the CONTROLS box only. */
 int tui_flight_mouse(tui_flight *f, tui_mouse_kind kind, int col, int row);

@@ -507,3 +507,49 @@ TEST(force_arrow_along_the_microlift_force) {
   ENSURE(hits[0] >= 2);
   ENSURE(hits[1] == 0 && hits[2] == 0);
 }
+
+/* The yaw string from the cockpit: a red thread whose tail streams with the air. Sideslip to
+ * the right (beta > 0: air from the right) blows the tail left of the head, to the left
+ * (beta < 0) right of it, and with no slip it hangs under the head. Its red pixels: the
+ * lowest ones (the tail, nearer the eye) against the highest (the head). A string drawn with
+ * the wrong sign would tell the pilot to press the wrong pedal. */
+static int is_string(const unsigned char *c) { return c[0] > 150 && c[1] < 60 && c[2] < 60; }
+
+static int string_lean(const ml_model *m, double beta_deg, double *lean_px) {
+  mlv_options o = mlv_default_options();
+  o.width = 320, o.height = 180, o.camera = MLV_CAMERA_COCKPIT;
+  o.overlay = 0;
+  ml_state s;
+  ml_derived d;
+  ml_error err;
+  ml_state_init(m, &s, &err);
+  double r[3] = {0, 0, -800}, w[3] = {0, 0, 0};
+  ml_state_set(m, &s, r, 12.0, 0.05, beta_deg * M_PI / 180, 0.0, 0.0, 0.0, w);
+  ml_derive(m, &s, &d);
+  frame f;
+  int rc = draw(&f, m, &o, &s, &d, NULL);
+  int top = f.h, bottom = -1;
+  double x_top = 0, x_bottom = 0;
+  for (int y = 0; rc == 0 && y < f.h; y++)
+    for (int x = 0; x < f.w; x++)
+      if (is_string(px_at(&f, x, y))) {
+        if (y < top) top = y, x_top = x;
+        if (y > bottom) bottom = y, x_bottom = x;
+      }
+  frame_free(&f);
+  *lean_px = x_bottom - x_top;
+  return rc == 0 && bottom > top + 3 ? 0 : -1;
+}
+
+TEST(cockpit_yaw_string_streams_with_the_air) {
+  ml_model *m = load("calm-glide");
+  ENSURE(m);
+  double right, left, none;
+  ENSURE(string_lean(m, 8.0, &right) == 0);
+  ENSURE(string_lean(m, -8.0, &left) == 0);
+  ENSURE(string_lean(m, 0.0, &none) == 0);
+  fprintf(stderr, "yaw string tail - head: beta +8 %+.0f px, -8 %+.0f px, 0 %+.0f px\n", right,
+          left, none);
+  ENSURE(right < -3 && left > 3 && fabs(none) <= 2);
+  free(m);
+}

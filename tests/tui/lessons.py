@@ -61,6 +61,7 @@ class Pilot:
         self.lesson, self.law = lesson, law
         self.last = None  # (wall time, bank, V)
         self.vint = 0.0
+        self.pint = 0.0  # lesson 1: the pedal's sum of the slip
         self.lead = 0.25  # s: how far ahead of the screen's time to read the ghost's law
 
     def look(self, p):
@@ -105,12 +106,19 @@ class Pilot:
             vdot = (s["V"] - self.last[2]) / (now - self.last[0])
         self.last = (now, s["bank"], s["V"])
         L = self.lesson
-        if L in (1, 2):
+        if L == 1:  # bank 15 left, reverse to 15 right, level; the string centred by the feet
+            want = -15.0 if s["t"] < 20 else 15.0 if s["t"] < 40 else 0.0
+            ail = max(-20, min(20, 2.0 * (want - s["bank"]) - 1.2 * p_rate))
+            keys = keys_to(-s["da"], ail, 2.0, "Right", "Left")
+            self.pint = max(-25, min(25, self.pint + 4.0 * s["beta"] * 0.12))
+            ped = max(-25, min(25, 2.0 * s["beta"] + self.pint))
+            return keys + keys_to(-s["dr"], ped, 2.5, "x", "z") + self.speed(s, 12.0, vdot)
+        if L in (2, 3):
             return self.heading(s, 0.0, 0.3, p_rate, True) + self.speed(s, 11.0, vdot)
-        if L == 3:
+        if L == 4:
             keys = ["z"] if -s["dr"] > -5.0 else []
             return keys + self.heading(s, 0.0, 0.5, p_rate, False)
-        if L == 4:
+        if L == 5:
             return self.speed(s, 10.0, vdot) + self.bank(s, 0.0, p_rate)
         de, da, dr = law_at(self.law, s["t"] + self.lead)  # the ghost's stick, a moment ahead
         keys = keys_to(s["trim"] - s["de"], s["trim"] - de, 0.5, "Down", "Up")
@@ -145,7 +153,7 @@ def fly(name, order):
             return None, "no lesson screen"
         time.sleep(0.2)
     law = None
-    if order >= 5:
+    if order >= 6:
         law = law_of(os.path.join(ROOT, "assets", "ghosts", "%s.csv" % name))
     pilot = Pilot(order, law)
     if MODE == "pilot" and law:
@@ -198,7 +206,7 @@ def main():
         out = subprocess.run([BIN, "lessons"], capture_output=True, text=True,
                              env=dict(os.environ, XDG_DATA_HOME=XDG)).stdout
         names = re.findall(r"^(\d+)\. (\S+)", out, re.M)
-        if len(names) < 6:
+        if len(names) < 7:
             print("FAIL: lessons lists %d lessons" % len(names))
             return 1
         for order, name in names:

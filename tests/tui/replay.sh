@@ -125,20 +125,20 @@ lessons)
   # does not read back is named with its line and left as it is
   export XDG_DATA_HOME="$work/xdg"
   run "$bin" lessons; expect_rc 0
-  for k in 1 2 3 4 5 6; do echo "$out" | grep -q "^$k\. lesson-$k-" || fail "lessons lacks lesson $k: $out"; done
-  [ "$(echo "$out" | grep -c 'not flown yet')" -eq 6 ] || fail "a result before any flight: $out"
+  for k in 1 2 3 4 5 6 7; do echo "$out" | grep -q "^$k\. lesson-$k-" || fail "lessons lacks lesson $k: $out"; done
+  [ "$(echo "$out" | grep -c 'not flown yet')" -eq 7 ] || fail "a result before any flight: $out"
   mkdir -p "$XDG_DATA_HOME/microlift"
-  printf '# microlift lesson results 1\nlesson-1-crossing 0.2 1 3\n' > "$XDG_DATA_HOME/microlift/lessons.txt"
+  printf '# microlift lesson results 1\nlesson-2-crossing 0.2 1 3\n' > "$XDG_DATA_HOME/microlift/lessons.txt"
   run "$bin" lessons; expect_rc 0
   echo "$out" | grep -q "best: +0.2 m/s in 3 flights: PASSED" || fail "the stored best is not shown: $out"
-  printf '# microlift lesson results 1\nlesson-1-crossing 0.2 1 3\ngarbage here\n' > "$XDG_DATA_HOME/microlift/lessons.txt"
+  printf '# microlift lesson results 1\nlesson-2-crossing 0.2 1 3\ngarbage here\n' > "$XDG_DATA_HOME/microlift/lessons.txt"
   cp "$XDG_DATA_HOME/microlift/lessons.txt" "$work/before"
   run "$bin" lessons; expect_rc 0; expect_err "lessons.txt:3: not a lesson results line"
   cmp -s "$work/before" "$XDG_DATA_HOME/microlift/lessons.txt" || fail "the corrupt file changed"
-  # a lesson's replay reports its measure and verdict; hands-off fails lesson 1
+  # a lesson's replay reports its measure and verdict; hands-off fails lesson 2
   printf '0 Enter\n' > "$work/k"
-  run "$bin" replay lesson-1-crossing --keys "$work/k"; expect_rc 0
-  expect_err "lesson 1 (Cross the lines): peak microlift vario"; expect_err "not passed"
+  run "$bin" replay lesson-2-crossing --keys "$work/k"; expect_rc 0
+  expect_err "lesson 2 (Cross the lines): peak microlift vario"; expect_err "not passed"
   ;;
 no_terminal)
   run "$bin" fly gust-practice < /dev/null; expect_rc 2; expect_err "replay"

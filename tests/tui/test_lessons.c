@@ -65,19 +65,44 @@ static void fly_law(tui_flight *f) {
   stick_to(f, f->stick.pedal, -c.dr, 2.5, "x", "z");
 }
 
+/* the pilot's feet: 0 for the aileron-only pilot of lesson 1's derivation */
+static int g_feet = 1;
+
+/* Lesson 1's turns: 15 deg left, then through level to 15 deg right, then level, at 12 m/s
+ * (the speed by elevator); the bank by aileron against the bank error and the roll rate,
+ * firmer than fly_bank (a slow glider steepens its bank on its own: opposite aileron holds
+ * it); the string centred by the feet, pedal with the slip and its sum over time (what the
+ * rudder assist does, pressed as keys; g_feet 0: the feet stay still) */
+static double g_pedal_int;
+static void fly_turns(tui_flight *f) {
+  double t = f->ss.s.t, want = t < 20 ? -15.0 : t < 40 ? 15.0 : 0.0;
+  double phi = f->ss.d.phi * R2D, p = f->ss.s.x.omega[0] * R2D;
+  stick_to(f, f->stick.right, fmax(-20, fmin(20, 2.0 * (want - phi) - 1.2 * p)), 2.0, "Right",
+           "Left");
+  fly_speed(f, 12.0);
+  if (!g_feet) return;
+  double beta = f->ss.d.beta * R2D, r = f->ss.s.x.omega[2] * R2D;
+  g_pedal_int = fmax(-25, fmin(25, g_pedal_int + 4.0 * beta * 0.1));
+  stick_to(f, f->stick.pedal, fmax(-25, fmin(25, 2.0 * beta + g_pedal_int - 0.3 * r)), 2.5, "x",
+           "z");
+}
+
 /* One lesson's technique, ten times a second. */
 static void pilot(tui_flight *f, int lesson) {
   switch (lesson) {
-  case 1: /* turn left onto north, cross the band */
-  case 2: /* turn onto north before the band: square on */
+  case 1: /* bank left, reverse to the right, string centred */
+    fly_turns(f);
+    break;
+  case 2: /* turn left onto north, cross the band */
+  case 3: /* turn onto north before the band: square on */
     fly_heading(f, 0.0, 1, 0.3);
     fly_speed(f, 11.0);
     break;
-  case 3: /* a steady slip to the right: left pedal held, wings level by aileron */
+  case 4: /* a steady slip to the right: left pedal held, wings level by aileron */
     if (f->stick.pedal > -5.0) press(f, "z", 1);
     fly_heading(f, 0.0, 0, 0.5); /* the nose held north: the slip carries it east */
     break;
-  case 4: /* slow to 10 m/s before the edge and hold it, wings level */
+  case 5: /* slow to 10 m/s before the edge and hold it, wings level */
     fly_speed(f, 10.0);
     fly_bank(f, 0.0);
     break;
@@ -95,6 +120,7 @@ static double fly(const char *name, int lesson, int *passed) {
   tui_flight_key(f, "Enter"); /* the task read: fly */
   g_last_v = f->ss.d.V;
   g_int = 0;
+  g_pedal_int = 0;
   while (!f->ss.ended) {
     if (lesson > 0 && f->ss.s.steps % 20 == 0) pilot(f, lesson);
     /* ML_LESSON_SCREEN=N:T:FILE: the 80x24 screen of lesson N's pilot at T s (the README's) */
@@ -149,6 +175,13 @@ TEST(lesson_thresholds_between_pilot_and_hands_off) {
   for (int i = 0; i < n; i++) {
     int p1, p0;
     double good = fly(names[i], i + 1, &p1), poor = fly(names[i], 0, &p0);
+    ml_lesson l0;
+    ml_error e0;
+    if (ml_lesson_load(&l0, names[i], &e0) == ML_OK && l0.measure == ML_LM_REVERSAL) {
+      g_feet = 0; /* hands-off flies no reversal: the mark lies above the aileron alone */
+      poor = fly(names[i], i + 1, &p0);
+      g_feet = 1;
+    }
     ml_lesson l;
     ml_error err;
     ENSURE(ml_lesson_load(&l, names[i], &err) == ML_OK);
@@ -166,12 +199,12 @@ TEST(lesson_thresholds_between_pilot_and_hands_off) {
  * with the value and the mark. Without this a lesson would start before its task is read,
  * or the key that closes it would also move the stick. */
 TEST(lesson_task_holds_the_start) {
-  tui_flight *f = open_flight("lesson-1-crossing", 0);
+  tui_flight *f = open_flight("lesson-2-crossing", 0);
   tui_screen *sc = calloc(1, sizeof *sc);
   ENSURE(f && sc);
   ENSURE(f->lesson_intro && !tui_flight_running(f));
   tui_draw(f, sc, 80, 24);
-  ENSURE(tui_screen_contains(sc, "LESSON 1: Cross the lines") &&
+  ENSURE(tui_screen_contains(sc, "LESSON 2: Cross the lines") &&
          tui_screen_contains(sc, "Pass: peak microlift vario at least"));
   double pull = f->stick.pull;
   ENSURE(tui_flight_key(f, "Down") & TUI_HANDLED);
@@ -182,7 +215,7 @@ TEST(lesson_task_holds_the_start) {
   tui_flight_key(f, "Right");
   ENSURE(f->help == 3);
   tui_draw(f, sc, 80, 24);
-  ENSURE(tui_screen_contains(sc, "HELP 3/3: LESSON 1"));
+  ENSURE(tui_screen_contains(sc, "HELP 3/3: LESSON 2"));
   tui_flight_key(f, "Right");
   ENSURE(f->help == 1);
   tui_flight_key(f, "Left");
@@ -230,7 +263,7 @@ TEST(hands_off_fails_every_lesson) {
   for (int i = 0; i < n; i++) {
     int passed = 1;
     fly(names[i], 0, &passed);
-    none &= passed == 0;
+    none &= passed != 1; /* -1: no value at all (lesson 1: no reversal flown) */
   }
   ENSURE(none);
 }
@@ -240,7 +273,7 @@ TEST(hands_off_fails_every_lesson) {
  * mark, but seconds outside the aerodynamic data fail the lesson: the model extrapolates
  * there, and a stall is not the technique. */
 TEST(a_stall_passes_no_lesson) {
-  tui_flight *f = open_flight("lesson-4-sharp-edge", 0);
+  tui_flight *f = open_flight("lesson-5-sharp-edge", 0);
   ENSURE(f);
   /* the flight was scripted on the damping constants: with the geometry's the same pull
    * leaves the data before the gust, and no clumsy pull found reaches it inside (a rule test,
@@ -316,7 +349,7 @@ TEST(still_air_never_scores_above_zero) {
  * work. */
 TEST(clumsy_and_hands_off_scores_hold_to_the_air) {
   ml_score sc;
-  ENSURE(score_of("lesson-3-slip", NULL, "0 Enter\n1 x x4\n", &sc) == 0);
+  ENSURE(score_of("lesson-4-slip", NULL, "0 Enter\n1 x x4\n", &sc) == 0);
   ENSURE(sc.score <= 0.0);
   const char *names[32];
   int n = ml_lesson_builtin(names, 32);

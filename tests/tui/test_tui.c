@@ -370,7 +370,8 @@ static int ck_slower(const tui_flight *f, const tui_flight *r) {
   return f->scale_exp == -2 && tui_flight_time_scale(f) == 0.25;
 }
 static int ck_restart(const tui_flight *f, const tui_flight *r) {
-  return f->flight_no == 2 && f->ss.s.t == r->ss.s.t && f->ss.s.steps == r->ss.s.steps &&
+  return f->flight_no == 2 && f->scale_exp == 0 && tui_flight_time_scale(f) == 1.0 &&
+         f->ss.s.t == r->ss.s.t && f->ss.s.steps == r->ss.s.steps &&
          ml_state_hash(&f->ss.s) == ml_state_hash(&r->ss.s);
 }
 static int ck_chooser(const tui_flight *f, const tui_flight *r) {
@@ -434,7 +435,16 @@ static int ck_audio(const tui_flight *f, const tui_flight *r) {
          f->audio_source == MLA_SRC_TE;
 }
 
+/* the rudder assist: with 10 deg of aileron the adverse yaw slips the reference; the assist
+ * moves the rudder (right, against the slip) and the slip is at most half of it */
+static int ck_assist(const tui_flight *f, const tui_flight *r) {
+  return f->stick.assist && f->stick.assist_flying && r->ss.s.ctl.dr == 0 &&
+         f->ss.s.ctl.dr * r->ss.d.beta < 0 && fabs(f->ss.d.beta) < 0.5 * fabs(r->ss.d.beta) &&
+         strstr(f->message, "rudder assist on");
+}
+
 static const key_case k_cases[] = {
+    {TUI_ACT_ASSIST, "0.2 %s\n0.5 Right x5\n", NULL, ck_assist},
     {TUI_ACT_PULL, "1.0 %s\n1.2 Space\n", NULL, ck_pull},
     {TUI_ACT_PUSH, "1.0 %s\n1.2 Space\n", NULL, ck_push},
     {TUI_ACT_ROLL_LEFT, "1.0 %s\n1.2 Space\n", NULL, ck_roll_left},
@@ -447,8 +457,8 @@ static const key_case k_cases[] = {
     {TUI_ACT_STEP, "1.0 Space\n1.0 %s x3\n", NULL, ck_step},
     {TUI_ACT_FASTER, "0.5 %s x9\n", NULL, ck_faster},
     {TUI_ACT_SLOWER, "0.5 %s x9\n", NULL, ck_slower},
-    /* after the restart the pull is gone: the new flight is a fresh one, bit for bit */
-    {TUI_ACT_RESTART, "0.4 Down x9\n1.0 %s\n", "", ck_restart},
+    /* after the restart the pull and the x4 time scale are gone: a fresh flight, bit for bit */
+    {TUI_ACT_RESTART, "0.3 + x2\n0.4 Down x9\n1.0 %s\n", "", ck_restart},
     {TUI_ACT_CHOOSER, "1.0 %s\n", NULL, ck_chooser},
     {TUI_ACT_RECORD, "1.0 %s\n", NULL, ck_record},
     {TUI_ACT_ZOOM_IN, "1.0 %s\n", NULL, ck_zoom_in},
@@ -1010,4 +1020,75 @@ TEST(audio_keys_mute_and_pick_source) {
   ENSURE(!f->audio_muted && f->audio_source == MLA_SRC_TE && strstr(f->message, "audio on"));
   close_flight(f);
   close_flight(r);
+}
+
+/* The README's first section after Quick start is for a pilot: "Your first flight" names the
+ * stick, pedal, centre, trim and assist keys as the keymap has them (a key renamed in the
+ * table would leave the newcomer pressing a dead key), the yaw string, the view key, and the
+ * first lesson of the course by its real name; the engineering sections come after it. */
+TEST(readme_first_flight_is_for_a_pilot) {
+  FILE *f = fopen("README.md", "r");
+  ENSURE(f);
+  static char text[1 << 17];
+  size_t n = fread(text, 1, sizeof text - 1, f);
+  fclose(f);
+  text[n] = '\0';
+  char *quick = strstr(text, "\n## Quick start"), *first = strstr(text, "\n## Your first flight");
+  ENSURE(quick && first);
+  char *between = strstr(quick + 3, "\n## ");
+  ENSURE(between == first); /* right after Quick start */
+  char *end = strstr(first + 3, "\n## ");
+  ENSURE(end);
+  *end = '\0';
+  static const tui_action need[] = {TUI_ACT_ROLL_LEFT, TUI_ACT_ROLL_RIGHT, TUI_ACT_PULL,
+                                    TUI_ACT_PUSH,      TUI_ACT_YAW_LEFT,   TUI_ACT_YAW_RIGHT,
+                                    TUI_ACT_CENTRE,    TUI_ACT_TRIM,       TUI_ACT_ASSIST,
+                                    TUI_ACT_VIEW,      TUI_ACT_HELP,       TUI_ACT_QUIT};
+  for (size_t i = 0; i < sizeof need / sizeof need[0]; i++) {
+    const tui_keybinding *b = tui_keymap();
+    while (b->key && b->action != need[i]) b++;
+    ENSURE(b->key);
+    char want[32];
+    snprintf(want, sizeof want, "`%s`", b->key);
+    if (!strstr(first, want)) fprintf(stderr, "Your first flight lacks %s\n", want);
+    ENSURE(strstr(first, want));
+  }
+  const char *names[32];
+  ENSURE(ml_lesson_builtin(names, 32) >= 2);
+  ENSURE(strstr(first, names[0]) && strstr(first, names[1]));
+  ENSURE(strstr(first, "yaw string") && strstr(first, "--assist rudder"));
+}
+
+/* The yaw string at the top of ATTITUDE: its head 'o' on the centre line, its tail on the
+ * row below blown one cell aside per 3 deg of sideslip, away from the side the air comes
+ * from: beta +9 deg (air from the right) puts the tail 3 cells left ("__/" under the head),
+ * beta -6 deg 2 cells right, none straight down ('|'). A sign slip here would tell the pilot
+ * to press the wrong pedal. */
+TEST(yaw_string_streams_with_the_air) {
+  tui_screen *sc;
+  tui_flight *f = open_with_screen("calm-glide", 1.0, &sc);
+  ENSURE(f);
+  static const struct {
+    double beta_deg;
+    int tail_cells; /* < 0: left */
+  } k[] = {{9.0, -3}, {-6.0, 2}, {0.0, 0}};
+  for (int i = 0; i < 3; i++) {
+    f->ss.d.beta = k[i].beta_deg / R2D;
+    tui_draw(f, sc, 80, 24);
+    int bx, by;
+    ENSURE(find_box(sc, "ATTITUDE", &bx, &by) == 0);
+    int hx = -1;
+    for (int x = bx + 1; x < bx + 26; x++)
+      if (sc->cell[by + 1][x].ch == 'o') hx = x;
+    ENSURE(hx > 0);
+    int n = k[i].tail_cells, dir = n < 0 ? -1 : 1;
+    if (n == 0) {
+      ENSURE(sc->cell[by + 2][hx].ch == '|');
+      continue;
+    }
+    ENSURE(sc->cell[by + 2][hx + dir].ch == (dir < 0 ? '/' : '\\'));
+    for (int c = 2; c <= abs(n); c++) ENSURE(sc->cell[by + 2][hx + dir * c].ch == '_');
+    ENSURE(sc->cell[by + 2][hx + dir * (abs(n) + 1)].ch != '_');
+  }
+  close_with_screen(f, sc);
 }

@@ -16,10 +16,15 @@ typedef enum ml_lesson_measure {
                       * lines, weighted by the gradient's size and time, deg */
   ML_LM_HT_GAIN_M,   /* ht_gain_m: h_t gained, m */
   ML_LM_CLM_MEAN,    /* clm_mean: mean C_Lm (a held sideslip's steady microlift) */
+  ML_LM_REVERSAL,    /* reversal_beta_deg: mean |beta| over the window, deg; a value only once
+                      * the bank has gone from beyond ML_REVERSAL_BANK_DEG on one side to
+                      * beyond it on the other (a roll reversal) inside the window */
   ML_LM_COUNT
 } ml_lesson_measure;
 
 enum { ML_LESSON_HINTS = 3 };
+/* the bank a turn must pass on each side for a roll reversal to count, deg */
+#define ML_REVERSAL_BANK_DEG 12.0
 
 typedef struct ml_lesson {
   int present; /* the file has a [lesson] section */
@@ -35,6 +40,8 @@ typedef struct ml_lesson {
   char reference[300]; /* where the threshold comes from, with the model's figures */
   char next[300];      /* what to try next after a fail */
   char ghost[160];     /* a control law for the ghost (built-in path or file), "" none */
+  int assist_allowed;  /* the rudder assist may fly (assist = allowed, the default) or not
+                        * (assist = off: the lesson is about the feet) */
 } ml_lesson;
 
 /* The [lesson] of a scenario (built-in name or .ini path). A scenario without one gives

@@ -289,9 +289,11 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
 
 typedef struct ml_initial {
   double x_m, y_m, h_m;
-  double V_mps;   /* airspeed */
-  double psi_deg; /* heading */
-  int trim_glide; /* 1: start in the trimmed wings-level calm glide at V (alpha, theta, de) */
+  double V_mps;     /* airspeed */
+  double V_over_VS; /* > 0: the airspeed is this many times the stall speed at h_m (V_mps is
+                     * set from it by ml_model_finish) */
+  double psi_deg;   /* heading */
+  int trim_glide;   /* 1: start in the trimmed wings-level calm glide at V (alpha, theta, de) */
   double alpha_deg, theta_deg, phi_deg, beta_deg; /* used when trim_glide = 0 */
   double p_dps, q_dps, r_dps;
   ml_controls ctl; /* used when trim_glide = 0 */
@@ -472,6 +474,9 @@ void ml_derive(const ml_model *m, const ml_state *s, ml_derived *d);
  * qbar only, so the polar is kept against equivalent airspeed and holds at any altitude.
  * NAN outside the trimmable range. */
 double ml_still_air_sink(const ml_model *m, double V_mps, double h_m);
+/* The 1 g stall speed (true airspeed, m/s) at altitude h: the speed at which the weight needs
+ * the largest lift coefficient of the aerodynamic data (beta = 0, no controls). */
+double ml_stall_speed(const ml_model *m, double h_m);
 /* The same polar's minimum sink rate (m/s) at altitude h, and the true airspeed it is flown
  * at (V_mps may be NULL). NAN when the model has no polar. */
 double ml_min_sink(const ml_model *m, double h_m, double *V_mps);

@@ -93,6 +93,10 @@ typedef struct ml_lesson_run {
   double value;      /* the measure so far (NAN before the window opens) */
   double ml0, ht0;   /* h_t from microlift and h_t when the window opened, m */
   double wsum, csum; /* weights and weighted sums of the means */
+  double outside_s;  /* time well outside the aerodynamic data inside the window, s: the
+                      * verdict's rule counts only what the lesson measures */
+  int side;          /* reversal_beta_deg: the side last banked beyond the mark (+1 right) */
+  int reversals;     /* and the reversals flown */
 } ml_lesson_run;
 
 /* A control law flown alongside, on the same model, as a shadow flight. */
