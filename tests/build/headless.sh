@@ -28,7 +28,7 @@ headless_list=$out
 run "$full" lessons; expect_rc 0
 [ "$out" = "$headless_list" ] || fail "lessons differ from the full build's"
 # a lesson flown headless has its verdict, the same to the digit in both builds
-for lesson in lesson-2-square lesson-5-ghost-case2; do
+for lesson in lesson-3-square lesson-6-ghost-case2; do
   run "$bin" sim "$lesson" --duration 30; expect_rc 0
   verdict=$(echo "$out" | grep -E '^  lesson [0-9]+ \(')
   [ -n "$verdict" ] || fail "$lesson: no lesson verdict: $out"
