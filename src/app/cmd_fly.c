@@ -126,10 +126,12 @@ int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *o
   if (f->ss.lesson.present) {
     const ml_lesson *l = &f->ss.lesson;
     int pass = ml_session_verdict(&f->ss);
-    fprintf(out, "lesson %d (%s): %s %+.4g %s, pass %s %g: %s (%.2f s outside the data)\n",
-            l->order, l->title, ml_lesson_measure_words(l->measure), f->ss.lr.value,
-            ml_lesson_measure_unit(l->measure), l->at_least ? ">=" : "<=", l->threshold,
-            pass == 1 ? "passed" : "not passed", f->ss.st.outside_s);
+    char val[32] = "none"; /* no value (a reversal not flown): no "nan" */
+    if (isfinite(f->ss.lr.value)) snprintf(val, sizeof val, "%+.4g", f->ss.lr.value);
+    fprintf(out, "lesson %d (%s): %s %s %s, pass %s %g: %s (%.2f s outside the data)\n", l->order,
+            l->title, ml_lesson_measure_words(l->measure), val, ml_lesson_measure_unit(l->measure),
+            l->at_least ? ">=" : "<=", l->threshold, pass == 1 ? "passed" : "not passed",
+            f->ss.st.outside_s);
   }
   fprintf(out, "state hash %016" PRIx64 " after %" PRId64 " steps\n", ml_state_hash(&f->ss.s),
           f->ss.s.steps);

@@ -15,10 +15,12 @@ typedef struct sim_opts {
 static void print_lesson(FILE *o, const ml_session *ss) {
   const ml_lesson *l = &ss->lesson;
   int pass = ml_session_verdict(ss);
-  fprintf(o, "  lesson %d (%s): %s %+.4g %s, pass %s %g: %s (%.2f s outside the data)\n", l->order,
-          l->title, ml_lesson_measure_words(l->measure), ss->lr.value,
-          ml_lesson_measure_unit(l->measure), l->at_least ? ">=" : "<=", l->threshold,
-          pass == 1 ? "passed" : "not passed", ss->st.outside_s);
+  char val[32] = "none"; /* no value (a reversal not flown): no "nan" */
+  if (isfinite(ss->lr.value)) snprintf(val, sizeof val, "%+.4g", ss->lr.value);
+  fprintf(o, "  lesson %d (%s): %s %s %s, pass %s %g: %s (%.2f s outside the data)\n", l->order,
+          l->title, ml_lesson_measure_words(l->measure), val, ml_lesson_measure_unit(l->measure),
+          l->at_least ? ">=" : "<=", l->threshold, pass == 1 ? "passed" : "not passed",
+          ss->st.outside_s);
 }
 
 static void print_summary(FILE *o, const ml_session *ss) {
