@@ -19,6 +19,17 @@ int app_opt_stick(const char *cmd, const app_opt *o, const char *text) {
   return 0;
 }
 
+int app_opt_assist(const char *cmd, const app_opt *o, const char *text) {
+  int *on = o->dst;
+  if (strcmp(text, "rudder") == 0)
+    *on = 1;
+  else if (strcmp(text, "none") == 0)
+    *on = 0;
+  else
+    return app_usage_error(cmd, "%s %s: expected rudder or none", o->name, text);
+  return 0;
+}
+
 /* The keymap, as the help overlay lists it: one line an action, its keys together. */
 static void print_keys(FILE *out) {
   fputs("keys in flight (also in the help overlay, h):\n", out);
@@ -57,6 +68,11 @@ int app_flight_setup(const char *cmd, const app_flight_opts *o, tui_flight *f, t
   if (st != ML_OK) return app_report(cmd, st, &err);
   if (o->duration > 0) f->ss.owned->duration_s = f->duration_s = o->duration;
   f->stick.par.mode = o->stick;
+  if (o->assist_rudder && !tui_flight_set_assist(f, 1))
+    fprintf(stderr,
+            "microlift %s: --assist rudder: %s does not allow it (its lesson is about the "
+            "pedals): flying without\n",
+            cmd, f->ss.model->name);
   f->view_output = o->view_output;
   long every_steps;
   int rc = app_every_steps(cmd, o->every, f->ss.model->step_s, &every_steps);
@@ -96,7 +112,7 @@ int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *o
   ml_score sc;
   ml_session_score(&f->ss, &sc);
   fprintf(out,
-          "score %+.2f m of h_t against a still-air glide (%s apparent-mass model): "
+          "score %+.2f m of h_t against the best still-air glide (%s apparent-mass model): "
           "air %+.2f, microlift %+.3f, flow %+.3f, drag %+.2f m\n",
           sc.score, ml_apparent_mass_model_name(f->ss.model->ac.apparent_mass_model), sc.air,
           sc.microlift, sc.flow, sc.drag);
@@ -110,10 +126,12 @@ int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *o
   if (f->ss.lesson.present) {
     const ml_lesson *l = &f->ss.lesson;
     int pass = ml_session_verdict(&f->ss);
-    fprintf(out, "lesson %d (%s): %s %+.4g %s, pass %s %g: %s (%.2f s outside the data)\n",
-            l->order, l->title, ml_lesson_measure_words(l->measure), f->ss.lr.value,
-            ml_lesson_measure_unit(l->measure), l->at_least ? ">=" : "<=", l->threshold,
-            pass == 1 ? "passed" : "not passed", f->ss.st.outside_s);
+    char val[32] = "none"; /* no value (a reversal not flown): no "nan" */
+    if (isfinite(f->ss.lr.value)) snprintf(val, sizeof val, "%+.4g", f->ss.lr.value);
+    fprintf(out, "lesson %d (%s): %s %s %s, pass %s %g: %s (%.2f s outside the data)\n", l->order,
+            l->title, ml_lesson_measure_words(l->measure), val, ml_lesson_measure_unit(l->measure),
+            l->at_least ? ">=" : "<=", l->threshold, pass == 1 ? "passed" : "not passed",
+            f->ss.st.outside_s);
   }
   fprintf(out, "state hash %016" PRIx64 " after %" PRId64 " steps\n", ml_state_hash(&f->ss.s),
           f->ss.s.steps);

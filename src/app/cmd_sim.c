@@ -15,10 +15,12 @@ typedef struct sim_opts {
 static void print_lesson(FILE *o, const ml_session *ss) {
   const ml_lesson *l = &ss->lesson;
   int pass = ml_session_verdict(ss);
-  fprintf(o, "  lesson %d (%s): %s %+.4g %s, pass %s %g: %s (%.2f s outside the data)\n", l->order,
-          l->title, ml_lesson_measure_words(l->measure), ss->lr.value,
-          ml_lesson_measure_unit(l->measure), l->at_least ? ">=" : "<=", l->threshold,
-          pass == 1 ? "passed" : "not passed", ss->st.outside_s);
+  char val[32] = "none"; /* no value (a reversal not flown): no "nan" */
+  if (isfinite(ss->lr.value)) snprintf(val, sizeof val, "%+.4g", ss->lr.value);
+  fprintf(o, "  lesson %d (%s): %s %s %s, pass %s %g: %s (%.2f s outside the data)\n", l->order,
+          l->title, ml_lesson_measure_words(l->measure), val, ml_lesson_measure_unit(l->measure),
+          l->at_least ? ">=" : "<=", l->threshold, pass == 1 ? "passed" : "not passed",
+          ss->st.outside_s);
 }
 
 static void print_summary(FILE *o, const ml_session *ss) {
@@ -44,10 +46,11 @@ static void print_summary(FILE *o, const ml_session *ss) {
           d->ht_gain[1], d->ht_gain[2], d->ht_gain[0]);
   ml_score sc;
   ml_session_score(ss, &sc);
-  fprintf(o,
-          "  score %+.3f m against a still-air glide: air %+.3f, microlift %+.3f, flow %+.3f, "
-          "drag %+.3f m\n",
-          sc.score, sc.air, sc.microlift, sc.flow, sc.drag);
+  fprintf(
+      o,
+      "  score %+.3f m against the best still-air glide: air %+.3f, microlift %+.3f, flow %+.3f, "
+      "drag %+.3f m\n",
+      sc.score, sc.air, sc.microlift, sc.flow, sc.drag);
   if (m->ac.apparent_mass_model == ML_AMM_PAPER)
     fprintf(o, "  model artefact %+.3f m (the paper model's omega x (M v_r)), not in the score\n",
             sc.artefact);

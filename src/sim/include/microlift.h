@@ -105,11 +105,25 @@ typedef struct ml_aero_table {
    * the six coefficients innermost so one set of weights serves all six */
   double patch[ML_AERO_NA - 1][ML_AERO_NB - 1][16][ML_NCOEF];
   double CL_alpha_per_rad; /* slope of C_L = -Cz cos a + Cx sin a at alpha = beta = 0 */
+  double d_alpha, d_beta;  /* grid steps, deg: the data's edges over 5 and 3 steps */
 } ml_aero_table;
 
-/* Parse the Table 1 CSV text (source names it in messages) and build the spline. */
+/* The data's edges, deg: |alpha| <= alpha_deg[NA - 1], |beta| <= beta_deg[NB - 1]. */
+static inline double ml_aero_alpha_max(const ml_aero_table *t) {
+  return t->alpha_deg[ML_AERO_NA - 1];
+}
+static inline double ml_aero_beta_max(const ml_aero_table *t) {
+  return t->beta_deg[ML_AERO_NB - 1];
+}
+
+/* Parse the Table 1 CSV text (source names it in messages) and build the spline, on the
+ * paper's grid (edges 25 and 15 deg). */
 ml_status ml_aero_table_build(ml_aero_table *t, const char *csv_text, const char *source,
                               ml_error *err);
+/* The same on a grid of the given edges: alpha = -alpha_max..alpha_max in 10 steps, beta =
+ * 0..beta_max in 3 (the aircraft file's aero_alpha_max_deg, aero_beta_max_deg). */
+ml_status ml_aero_table_build_grid(ml_aero_table *t, const char *csv_text, const char *source,
+                                   double alpha_max_deg, double beta_max_deg, ml_error *err);
 /* The table's spline at (alpha, beta) in degrees; outside the table the edge value is held
  * (the raw interpolant: the flight model uses ml_aero_coefficients, which extends the data to
  * the whole envelope) and *outside (if not NULL) is set to 1, else 0. */
@@ -120,6 +134,15 @@ void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_de
                         double coef[ML_NCOEF], double d_alpha[ML_NCOEF], double d_beta[ML_NCOEF]);
 
 /* ------------------------------------------------------------------ aircraft */
+
+/* The control increments of the paper's Eq. 30 (deflections in degrees), aircraft file
+ * section [controls]: dCx = Cx_de2 de^2 + Cx_dr2 dr^2 + Cx_da2 da^2, dCy = Cy_dr dr,
+ * dCz = Cz_de de + Cz_dr2 dr^2 + Cz_da2 da^2, dCl = Cl_da da + Cl_dr dr,
+ * dCm = Cm_de de + Cm_da2 da^2 + Cm_dr2 dr^2, dCn = Cn_da da + Cn_dr dr. */
+typedef struct ml_control_derivs {
+  double Cx_de2, Cx_dr2, Cx_da2, Cy_dr, Cz_de, Cz_dr2, Cz_da2;
+  double Cl_da, Cl_dr, Cm_de, Cm_da2, Cm_dr2, Cn_da, Cn_dr;
+} ml_control_derivs;
 
 typedef struct ml_controls {
   double de; /* elevator, deg, + trailing edge down (nose down) */
@@ -208,6 +231,7 @@ typedef struct ml_aircraft {
   ml_rotary rotary;                           /* built at load when the tail is given */
   double de_max_deg, da_max_deg, dr_max_deg;  /* |deflection| limits */
   ml_envelope envelope;                       /* aerodynamics outside the table */
+  ml_control_derivs control;                  /* Eq. 30's increments */
   ml_apparent_mass_model apparent_mass_model; /* the aircraft's default; a scenario may change it */
   char aero_source[256];                      /* where the table came from (for messages) */
   ml_aero_table aero;
@@ -289,9 +313,11 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
 
 typedef struct ml_initial {
   double x_m, y_m, h_m;
-  double V_mps;   /* airspeed */
-  double psi_deg; /* heading */
-  int trim_glide; /* 1: start in the trimmed wings-level calm glide at V (alpha, theta, de) */
+  double V_mps;     /* airspeed */
+  double V_over_VS; /* > 0: the airspeed is this many times the stall speed at h_m (V_mps is
+                     * set from it by ml_model_finish) */
+  double psi_deg;   /* heading */
+  int trim_glide;   /* 1: start in the trimmed wings-level calm glide at V (alpha, theta, de) */
   double alpha_deg, theta_deg, phi_deg, beta_deg; /* used when trim_glide = 0 */
   double p_dps, q_dps, r_dps;
   ml_controls ctl; /* used when trim_glide = 0 */
@@ -472,6 +498,9 @@ void ml_derive(const ml_model *m, const ml_state *s, ml_derived *d);
  * qbar only, so the polar is kept against equivalent airspeed and holds at any altitude.
  * NAN outside the trimmable range. */
 double ml_still_air_sink(const ml_model *m, double V_mps, double h_m);
+/* The 1 g stall speed (true airspeed, m/s) at altitude h: the speed at which the weight needs
+ * the largest lift coefficient of the aerodynamic data (beta = 0, no controls). */
+double ml_stall_speed(const ml_model *m, double h_m);
 /* The same polar's minimum sink rate (m/s) at altitude h, and the true airspeed it is flown
  * at (V_mps may be NULL). NAN when the model has no polar. */
 double ml_min_sink(const ml_model *m, double h_m, double *V_mps);
@@ -736,6 +765,54 @@ void ml_modes_deviation(const ml_modes *md, const ml_state *s, double y[ML_LIN_N
 /* The modal coordinate z = w . y of mode k (complex: re, im). */
 void ml_modes_coordinate(const ml_modes *md, int k, const double y[ML_LIN_N], double *z_re,
                          double *z_im);
+
+/* ------------------------------------------------------------------ handling (handling.c) */
+/* The flying qualities of the glide against MIL-F-8785C, Class I, flight phase category B. */
+
+/* The level (1, 2, 3; 4: worse than Level 3; 0: no such mode) of a spiral doubling in
+ * t_double_s (INFINITY: stable; Level 1 >= 20 s, 2 >= 8 s, 3 >= 4 s), a Dutch roll (Level 1:
+ * zeta >= 0.08, zeta omega_n >= 0.15 1/s, omega_n >= 0.4 rad/s; 2: 0.02, 0.05, 0.4; 3: 0,
+ * 0.4), a roll mode of time constant tau_s (<= 1.4, 3, 10 s), a phugoid (zeta >= 0.04; >= 0;
+ * else doubling in at least 55 s). */
+int ml_level_spiral(double t_double_s);
+int ml_level_dutch_roll(double zeta, double omega_n);
+int ml_level_roll(double tau_s);
+int ml_level_phugoid(double zeta, double t_double_s);
+
+enum { ML_HQ_SPIRAL, ML_HQ_DUTCH_ROLL, ML_HQ_ROLL, ML_HQ_PHUGOID, ML_HQ_N };
+
+typedef struct ml_handling_point {
+  char label[32]; /* "1.3 V_S", "minimum sink" */
+  double V, alpha;
+  double spiral_t_double_s;       /* INFINITY: stable; NAN: no spiral root */
+  double dutch_zeta, dutch_omega; /* damping ratio, natural frequency (rad/s) */
+  double roll_tau_s;              /* roll subsidence time constant */
+  double phugoid_zeta, phugoid_t_double_s;
+  int level[ML_HQ_N];
+  double Cl_beta, Cn_beta, Clr, Cnr; /* at the trim, per rad */
+  double spiral_margin;              /* Cl_beta Cnr - Cn_beta Clr: > 0 is a stable spiral */
+  double tail_Cnr, tail_Clr;         /* the tail's part of Cnr, Clr (geometry; else 0) */
+} ml_handling_point;
+
+typedef struct ml_handling {
+  double h;
+  double CL_max, alpha_CL_max_deg, V_S; /* the table's C_L max and the stall speed from it */
+  double V_min_sink;
+  ml_handling_point at[2]; /* 1.3 V_S, minimum sink */
+  double reversal_s;       /* roll reversal 30 => -30 deg at 1.4 V_S (NAN: not reached) */
+} ml_handling;
+
+/* The handling summary at altitude h, in still air (the scenario's winds left out);
+ * da_rate_dps > 0 limits the aileron's rate in the roll reversal (0: as fast as the law). */
+ml_status ml_handling_compute(const ml_model *m, double h, double da_rate_dps, ml_handling *out,
+                              ml_error *err);
+/* The roll reversal alone: from a steady 30 deg turn at V, the coordinated law (aileron on the
+ * bank error, rudder on the sideslip, elevator on the speed) commands -30 deg; *t_s is the
+ * time to reach it through ml_step (NAN if not within 30 s). */
+ml_status ml_roll_reversal(const ml_model *m, double V, double h, double da_rate_dps, double *t_s,
+                           ml_error *err);
+/* The summary in plain words (snprintf semantics: returns the length it needs). */
+size_t ml_handling_describe(const ml_model *m, const ml_handling *hd, char *out, size_t n);
 
 /* What the modes mean for a pilot, in plain words: a heading line and one short paragraph per
  * rigid-body mode (the slowest root of a kind where it has several), word-wrapped to
