@@ -36,9 +36,12 @@ int cmd_lessons(int argc, char **argv) {
     printf("   pass: %s %s %g%s%s\n", ml_lesson_measure_words(l.measure),
            l.at_least ? ">=" : "<=", l.threshold, unit[0] ? " " : "", unit);
     const app_lesson_result *r = app_lesson_store_find(&st, names[i]);
-    if (r)
+    if (r && isfinite(r->best))
       printf("   best: %+.4g%s%s in %d flight%s: %s\n", r->best, unit[0] ? " " : "", unit,
              r->flights, r->flights == 1 ? "" : "s", r->passed ? "PASSED" : "not passed yet");
+    else if (r)
+      printf("   best: none measured in %d flight%s: not passed yet\n", r->flights,
+             r->flights == 1 ? "" : "s");
     else
       printf("   best: not flown yet (microlift fly %s)\n", names[i]);
   }

@@ -1,6 +1,8 @@
 /* lesson_store.c: the best result of each lesson, kept between sessions in
  * $XDG_DATA_HOME/microlift/lessons.txt (~/.local/share when XDG_DATA_HOME is unset): one line
- * a lesson, `NAME BEST_VALUE PASSED FLIGHTS`, after a `# microlift lesson results 1` line.
+ * a lesson, `NAME BEST_VALUE PASSED FLIGHTS`, after a `# microlift lesson results 1` line;
+ * BEST_VALUE is `none` while no flight of the lesson has measured a value (a turns lesson
+ * flown without a reversal still counts as a flight).
  * Written under a temporary name and renamed, so a crash leaves the old file whole. A file
  * that does not read back is never overwritten: its name and line are reported and this
  * session's results are not saved. */
@@ -51,12 +53,13 @@ int app_lesson_store_load(app_lesson_store *st, ml_error *err) {
     if (!line[0]) continue;
     if (st->n == APP_LESSON_MAX) goto corrupt;
     app_lesson_result *r = &st->r[st->n];
-    char name[128];
-    double v;
+    char name[128], best[64];
+    double v = NAN;
     int passed, flights;
     char tail;
-    if (sscanf(line, "%127s %lf %d %d %c", name, &v, &passed, &flights, &tail) != 4 ||
-        !isfinite(v) || (passed != 0 && passed != 1) || flights < 1)
+    if (sscanf(line, "%127s %63s %d %d %c", name, best, &passed, &flights, &tail) != 4 ||
+        (strcmp(best, "none") != 0 && (ml_parse_number(best, &v) || !isfinite(v))) ||
+        (passed != 0 && passed != 1) || flights < 1 || (passed && !isfinite(v)))
       goto corrupt;
     snprintf(r->name, sizeof r->name, "%s", name);
     r->best = v;
@@ -87,19 +90,20 @@ const app_lesson_result *app_lesson_store_find(const app_lesson_store *st, const
 
 void app_lesson_store_add(app_lesson_store *st, const ml_lesson *l, const char *name, double value,
                           int passed) {
-  if (!isfinite(value)) return;
   app_lesson_result *r = (app_lesson_result *)app_lesson_store_find(st, name);
   if (!r) {
     if (st->n == APP_LESSON_MAX) return;
     r = &st->r[st->n++];
     memset(r, 0, sizeof *r);
     snprintf(r->name, sizeof r->name, "%s", name);
-    r->best = value;
+    r->best = NAN;
   }
   /* the best of the flights that count: one that left the aerodynamic data counts only
-   * while there is nothing better */
-  int better = r->flights == 0 || (passed && !r->passed) ||
-               ((passed || !r->passed) && (l->at_least ? value > r->best : value < r->best));
+   * while there is nothing better; a flight that measured nothing (NaN) is counted, never
+   * best */
+  int better = isfinite(value) &&
+               (!isfinite(r->best) || (passed && !r->passed) ||
+                ((passed || !r->passed) && (l->at_least ? value > r->best : value < r->best)));
   if (better) r->best = value;
   r->passed |= passed;
   r->flights++;
@@ -126,9 +130,11 @@ int app_lesson_store_save(app_lesson_store *st, ml_error *err) {
   app_outfile out;
   if (app_outfile_open(&out, st->path, err)) return ML_ERUNTIME;
   fprintf(out.f, "%s\n", k_magic);
-  for (int i = 0; i < st->n; i++)
-    fprintf(out.f, "%s %.17g %d %d\n", st->r[i].name, st->r[i].best, st->r[i].passed,
-            st->r[i].flights);
+  for (int i = 0; i < st->n; i++) {
+    char best[32] = "none";
+    if (isfinite(st->r[i].best)) snprintf(best, sizeof best, "%.17g", st->r[i].best);
+    fprintf(out.f, "%s %s %d %d\n", st->r[i].name, best, st->r[i].passed, st->r[i].flights);
+  }
   if (app_outfile_commit(&out, err)) return ML_ERUNTIME;
   st->dirty = 0;
   return 0;
