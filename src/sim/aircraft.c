@@ -88,11 +88,21 @@ static int read_mass_properties(mli_ini *ini, ml_aircraft *ac, const char *sourc
   static const char *const am_keys[3][3] = {{"M11_kg", "M12_kg", "M13_kg"},
                                             {"M12_kg", "M22_kg", "M23_kg"},
                                             {"M13_kg", "M23_kg", "M33_kg"}};
-  if (read_symmetric(ini, am_keys, -1e7, 1e7, "kg", ac->apparent_mass) < 0) return -1;
+  /* an apparent mass is the kinetic energy of the air the wing carries along: M is positive
+   * semi-definite (docs/model.md section 3), so no diagonal term is negative */
+  if (read_symmetric(ini, am_keys, 0, 1e7, "kg", ac->apparent_mass) < 0) return -1;
   double ratio;
-  int hr = mli_ini_num(ini, "aircraft", "M33_over_m", -0.99, 100, "(ratio)", &ratio);
+  int hr = mli_ini_num(ini, "aircraft", "M33_over_m", 0, 100, "(ratio)", &ratio);
   if (hr < 0) return -1;
   if (hr) ac->apparent_mass[2][2] = ratio * ac->mass_kg;
+  char why[128];
+  if (ml_apparent_mass_check(ac->apparent_mass, why, sizeof why)) {
+    ml_fail(err, ML_EINPUT,
+            "%s: [aircraft] %s: the apparent-mass tensor is not positive semi-definite (the air "
+            "would give energy for nothing)",
+            source, why);
+    return -1;
+  }
   return 0;
 }
 
@@ -203,6 +213,10 @@ ml_status ml_aircraft_default(ml_aircraft *ac, ml_error *err) {
   const char *text = mli_embedded(ML_BUILTIN_AIRCRAFT);
   if (!text) return ml_fail(err, ML_ERUNTIME, "built-in aircraft missing from the build");
   return parse_aircraft(ac, text, ML_BUILTIN_AIRCRAFT, 1, err);
+}
+
+ml_status ml_aircraft_parse(ml_aircraft *ac, const char *text, const char *source, ml_error *err) {
+  return parse_aircraft(ac, text, source, 0, err);
 }
 
 ml_status ml_aircraft_load(ml_aircraft *ac, const char *name_or_path, ml_error *err) {

@@ -175,6 +175,9 @@ ml_status ml_spline_law_parse(ml_spline_law *law, const char *text, const char *
     double v[4];
     ml_status st = mli_law_values(&hdr, f, v, source, line, err);
     if (st != ML_OK) return st;
+    if (!(v[0] >= 0 && v[0] <= ML_LAW_MAX_TIME_S))
+      return ml_fail(err, ML_EINPUT, "%s:%d: t_s = %g: expected a time from 0 to %g s", source,
+                     line, v[0], ML_LAW_MAX_TIME_S);
     if (law->n > 0 && !(v[0] > law->t[law->n - 1]))
       return ml_fail(err, ML_EINPUT, "%s:%d: t_s = %g: node times must increase", source, line,
                      v[0]);

@@ -46,7 +46,8 @@ static int push(ml_control_table *tab, int *cap, const double row[4]) {
 }
 
 /* The node form of a spline law (control_spline.c): evaluated as that spline; the rows hold
- * it sampled every 0.01 s for readers of the table. */
+ * it sampled every 0.01 s (sparser beyond ML_LAW_MAX_SAMPLES samples) for readers of the
+ * table. */
 static ml_status parse_spline_nodes(ml_control_table *tab, const char *text, const char *source,
                                     ml_error *err) {
   tab->spline = calloc(1, sizeof *tab->spline);
@@ -59,10 +60,11 @@ static ml_status parse_spline_nodes(ml_control_table *tab, const char *text, con
   }
   const ml_spline_law *law = tab->spline;
   double t0 = law->t[0], t1 = law->t[law->n - 1];
-  long n = lround((t1 - t0) / 0.01);
+  double dt = fmax(0.01, (t1 - t0) / ML_LAW_MAX_SAMPLES);
+  long n = lround((t1 - t0) / dt);
   int cap = 0;
   for (long i = 0; i <= n; i++) {
-    double t = i == n ? t1 : t0 + 0.01 * (double)i;
+    double t = i == n ? t1 : t0 + dt * (double)i;
     ml_controls c = ml_spline_law_at(law, t);
     double row[4] = {t, c.de, c.da, c.dr};
     if (!push(tab, &cap, row)) {
@@ -116,6 +118,10 @@ ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const 
       ml_control_table_free(tab);
       return ml_fail(err, ML_EINPUT, "%s:%d: t_s = %g: times must not decrease", source, line,
                      row[0]);
+    }
+    if (tab->n == ML_TABLE_MAX_ROWS) {
+      ml_control_table_free(tab);
+      return ml_fail(err, ML_EINPUT, "%s:%d: more than %d rows", source, line, ML_TABLE_MAX_ROWS);
     }
     if (!push(tab, &cap, row)) {
       ml_control_table_free(tab);

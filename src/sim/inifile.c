@@ -13,32 +13,123 @@
 
 #include "embedded.h"
 
+/* What the reader knows of the text: inih sees one line per call, so the line number is ours.
+ * Debian's libinih is built with its defaults (INI_MAX_LINE 200 on the stack, no realloc),
+ * fixed in the shared library whatever our headers say: a longer line would reach inih in
+ * pieces, the tail read as a line of its own. So the reader gives inih whole lines only:
+ * comments of any length as ";", a trailing inline comment cut off, and any other line that
+ * does not fit is refused as "line N too long". Repeated sections are found here too (inih
+ * calls us only for keys). */
+typedef struct section_seen {
+  char name[64];
+  int line;
+} section_seen;
+
 typedef struct reader_ctx {
   const char *p;
+  const char *source;
+  mli_ini *ini;
   int line;
+  int indented;  /* the current line is an indented continuation of the previous key */
+  int after_key; /* a key was read since the last section (inih's prev_name) */
+  section_seen *sections;
+  int n_sections, cap_sections;
 } reader_ctx;
 
-typedef struct parse_ctx {
-  mli_ini *ini;
-  reader_ctx *rd;
-  const char *source;
-} parse_ctx;
+static ml_status reader_fail(reader_ctx *r, ml_status code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static ml_status reader_fail(reader_ctx *r, ml_status code, const char *fmt, ...) {
+  char what[600];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(what, sizeof what, fmt, ap);
+  va_end(ap);
+  r->ini->status = code;
+  return ml_fail(r->ini->err, code, "%s:%d: %s", r->source, r->line, what);
+}
+
+/* A section header: refused if this text named it before. 0, or -1 after the error. */
+static int note_section(reader_ctx *r, const char *name, size_t len) {
+  if (len >= sizeof r->sections[0].name) return 0; /* too long: the entry says so */
+  for (int i = 0; i < r->n_sections; i++)
+    if (strlen(r->sections[i].name) == len && memcmp(r->sections[i].name, name, len) == 0) {
+      reader_fail(r, ML_EINPUT, "[%.*s] repeated (first at line %d): one section of a name",
+                  (int)len, name, r->sections[i].line);
+      return -1;
+    }
+  if (r->n_sections == r->cap_sections) {
+    int cap = r->cap_sections ? 2 * r->cap_sections : 16;
+    section_seen *s = realloc(r->sections, (size_t)cap * sizeof *s);
+    if (!s) {
+      reader_fail(r, ML_ERUNTIME, "out of memory");
+      return -1;
+    }
+    r->sections = s;
+    r->cap_sections = cap;
+  }
+  memcpy(r->sections[r->n_sections].name, name, len);
+  r->sections[r->n_sections].name[len] = '\0';
+  r->sections[r->n_sections++].line = r->line;
+  return 0;
+}
+
+/* The length of line (len bytes) without an inline comment (";" after a space, as inih
+ * reads it) and trailing white space. */
+static size_t meaningful_length(const char *line, size_t len) {
+  for (size_t i = 1; i < len; i++)
+    if (line[i] == ';' && (line[i - 1] == ' ' || line[i - 1] == '\t')) {
+      len = i;
+      break;
+    }
+  while (len > 0 && strchr(" \t\r", line[len - 1])) len--;
+  return len;
+}
+
+/* Classify the line at r->p (len bytes, no newline) and put what inih is to read into str.
+ * 0, or -1 after the error. */
+static int prepare_line(reader_ctx *r, const char *line, size_t len, char *str, int num) {
+  size_t skip = 0;
+  if (r->line == 1 && len >= 3 && memcmp(line, "\xEF\xBB\xBF", 3) == 0) skip = 3; /* BOM */
+  size_t lead = skip;
+  while (lead < len && (line[lead] == ' ' || line[lead] == '\t')) lead++;
+  size_t keep = meaningful_length(line, len);
+  r->indented = 0;
+  if (lead >= keep || line[lead] == ';' || line[lead] == '#') { /* blank or a comment */
+    snprintf(str, (size_t)num, "\n");
+    return 0;
+  }
+  int indented = lead > skip;
+  if (indented && r->after_key) {
+    r->indented = 1;
+  } else if (line[lead] == '[') {
+    const char *close = memchr(line + lead, ']', keep - lead);
+    if (close && note_section(r, line + lead + 1, (size_t)(close - line - lead - 1))) return -1;
+    r->after_key = 0;
+  } else {
+    r->after_key = 1;
+  }
+  if (keep + 2 > (size_t)num) {
+    reader_fail(r, ML_EINPUT, "line too long (%zu characters; at most %d outside comments)", keep,
+                num - 2);
+    return -1;
+  }
+  memcpy(str, line, keep);
+  str[keep] = '\n';
+  str[keep + 1] = '\0';
+  return 0;
+}
 
 static char *string_reader(char *str, int num, void *stream) {
   reader_ctx *r = stream;
-  if (*r->p == '\0') return NULL;
-  int i = 0;
-  while (i < num - 1 && r->p[i] != '\0') {
-    str[i] = r->p[i];
-    i++;
-    if (str[i - 1] == '\n') break;
-  }
-  str[i] = '\0';
-  r->p += i;
+  if (*r->p == '\0' || r->ini->status != ML_OK) return NULL;
+  size_t len = strcspn(r->p, "\n");
+  const char *line = r->p;
+  r->p += len + (r->p[len] == '\n');
   r->line++;
-  return str;
+  return prepare_line(r, line, len, str, num) ? NULL : str;
 }
 
+/* 1 added, 0 out of memory, -1 bad input (with the message, when err is not NULL) */
 static int add_entry(mli_ini *ini, const char *section, const char *key, const char *value,
                      const char *source, int line) {
   if (ini->n == ini->cap) {
@@ -53,7 +144,7 @@ static int add_entry(mli_ini *ini, const char *section, const char *key, const c
       strlen(value) >= sizeof e->value) {
     ml_fail(ini->err, ML_EINPUT, "%s:%d: [%s] %s: section, key or value too long", source, line,
             section, key);
-    return 0;
+    return -1;
   }
   memset(e, 0, sizeof *e);
   snprintf(e->section, sizeof e->section, "%s", section);
@@ -65,32 +156,38 @@ static int add_entry(mli_ini *ini, const char *section, const char *key, const c
   return 1;
 }
 
-static int handler(void *user, const char *section, const char *name, const char *value) {
-  parse_ctx *c = user;
-  if (c->ini->status != ML_OK) return 0;
-  /* a continuation line (indented, inih's multi-line values) extends the previous value */
-  if (c->ini->n > 0) {
-    mli_ini_entry *last = &c->ini->e[c->ini->n - 1];
-    if (last->line == c->rd->line - 1 && strcmp(last->section, section) == 0 &&
-        strcmp(last->key, name) == 0 && strcmp(last->source, c->source) == 0) {
-      size_t have = strlen(last->value);
-      if (have + 1 + strlen(value) < sizeof last->value) {
-        last->value[have] = ' ';
-        strcpy(last->value + have + 1, value);
-        last->line = c->rd->line;
-        return 1;
-      }
-    }
-  }
-  if (!add_entry(c->ini, section, name, value, c->source, c->rd->line)) {
-    /* add_entry says what was wrong with the input; without a message, memory ran out (a
-     * run-time failure, exit 1, not bad input) */
-    int no_memory = !c->ini->err || c->ini->err->msg[0] == '\0';
-    if (no_memory && c->ini->err) ml_fail(c->ini->err, ML_ERUNTIME, "%s: out of memory", c->source);
-    c->ini->status = no_memory ? ML_ERUNTIME : ML_EINPUT;
+/* An indented line after a key (inih's multi-line value) extends that key's value. */
+static int continue_value(reader_ctx *r, const char *value) {
+  mli_ini_entry *last = &r->ini->e[r->ini->n - 1];
+  size_t have = strlen(last->value);
+  if (have + 1 + strlen(value) >= sizeof last->value) {
+    reader_fail(r, ML_EINPUT, "[%s] %s: value too long (at most %zu characters)", last->section,
+                last->key, sizeof last->value - 1);
     return 0;
   }
+  last->value[have] = ' ';
+  strcpy(last->value + have + 1, value);
   return 1;
+}
+
+static int handler(void *user, const char *section, const char *name, const char *value) {
+  reader_ctx *r = user;
+  mli_ini *ini = r->ini;
+  if (ini->status != ML_OK) return 0;
+  if (r->indented && ini->n > 0) return continue_value(r, value);
+  for (int i = 0; i < ini->n; i++) {
+    const mli_ini_entry *e = &ini->e[i];
+    if (e->line > 0 && strcmp(e->source, r->source) == 0 && strcmp(e->section, section) == 0 &&
+        strcmp(e->key, name) == 0) {
+      reader_fail(r, ML_EINPUT, "[%s] %s repeated (first at line %d): one value a key", e->section,
+                  e->key, e->line);
+      return 0;
+    }
+  }
+  int added = add_entry(ini, section, name, value, r->source, r->line);
+  if (added <= 0) ini->status = added == 0 ? ML_ERUNTIME : ML_EINPUT;
+  if (added == 0) ml_fail(ini->err, ML_ERUNTIME, "%s: out of memory", r->source);
+  return added > 0;
 }
 
 ml_status mli_ini_parse(mli_ini *ini, const char *text, const char *source, ml_error *err) {
@@ -98,9 +195,9 @@ ml_status mli_ini_parse(mli_ini *ini, const char *text, const char *source, ml_e
   ini->status = ML_OK;
   if (err) err->msg[0] = '\0';
   snprintf(ini->source, sizeof ini->source, "%s", source);
-  reader_ctx rd = {text, 0};
-  parse_ctx c = {ini, &rd, source};
-  int r = ini_parse_stream(string_reader, &rd, handler, &c);
+  reader_ctx rd = {.p = text, .source = source, .ini = ini};
+  int r = ini_parse_stream(string_reader, &rd, handler, &rd);
+  free(rd.sections);
   if (ini->status != ML_OK) return ini->status;
   if (r > 0)
     return ml_fail(err, ML_EINPUT,
@@ -130,11 +227,9 @@ ml_status mli_ini_add_sets(mli_ini *ini, const char *const *sets, int n, ml_erro
     key[lk] = '\0';
     char src[300];
     snprintf(src, sizeof src, "--set %s", s);
-    if (err) err->msg[0] = '\0';
-    if (!add_entry(ini, section, key, eq + 1, src, 0)) { /* too long, or out of memory */
-      if (err && err->msg[0]) return ml_fail(err, ML_EINPUT, "--set %s: too long", s);
-      return ml_fail(err, ML_ERUNTIME, "--set %s: out of memory", s);
-    }
+    int added = add_entry(ini, section, key, eq + 1, src, 0);
+    if (added < 0) return ml_fail(err, ML_EINPUT, "--set %s: too long", s);
+    if (added == 0) return ml_fail(err, ML_ERUNTIME, "--set %s: out of memory", s);
   }
   return ML_OK;
 }

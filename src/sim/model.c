@@ -11,6 +11,39 @@ void ml_aircraft_set_M33(ml_aircraft *ac, double M33_kg) {
   ac->apparent_mass[2][2] = M33_kg;
 }
 
+const char ml_damping_off_note[] =
+    "rotary damping is off (aircraft.damping = off): the aero table's static moments do net "
+    "work in still air, so h_t is not conserved and the budget does not close";
+
+int ml_apparent_mass_check(const double M[3][3], char *why, size_t n) {
+  /* positive semi-definite: every principal minor >= 0 (the leading ones alone do not
+   * suffice for semi-definiteness); a rounding allowance of 1e-12 of the terms' scale */
+  double scale = 0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) scale = fmax(scale, fabs(M[i][j]));
+  double tol = 1e-12 * scale;
+  for (int i = 0; i < 3; i++)
+    if (M[i][i] < 0) {
+      snprintf(why, n, "M%d%d_kg = %g < 0", i + 1, i + 1, M[i][i]);
+      return 1;
+    }
+  for (int i = 0; i < 3; i++)
+    for (int j = i + 1; j < 3; j++)
+      if (M[i][i] * M[j][j] - M[i][j] * M[i][j] < -tol * scale) {
+        snprintf(why, n, "M%d%d_kg = %g: |M%d%d| > sqrt(M%d%d M%d%d)", i + 1, j + 1, M[i][j], i + 1,
+                 j + 1, i + 1, i + 1, j + 1, j + 1);
+        return 1;
+      }
+  double det = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+               M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+               M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+  if (det < -tol * scale * scale) {
+    snprintf(why, n, "M12_kg, M13_kg, M23_kg: det M = %g < 0", det);
+    return 1;
+  }
+  return 0;
+}
+
 void ml_model_defaults(ml_model *m) {
   /* keeps m->ac: callers load the aircraft first */
   snprintf(m->name, sizeof m->name, "unnamed");
@@ -47,6 +80,11 @@ ml_status ml_model_finish(ml_model *m, ml_error *err) {
       MT[i][j] = ac->apparent_mass[i][j] + (i == j ? ac->mass_kg : 0.0);
     }
   m->has_apparent_mass = any;
+  char why[128];
+  if (ml_apparent_mass_check(ac->apparent_mass, why, sizeof why))
+    return ml_fail(err, ML_EINPUT,
+                   "%s: aircraft: %s: the apparent-mass tensor is not positive semi-definite",
+                   m->source, why);
   m->apparent_mass_diagonal = ac->apparent_mass[0][1] == 0.0 && ac->apparent_mass[0][2] == 0.0 &&
                               ac->apparent_mass[1][2] == 0.0;
   m->inertia_diagonal =

@@ -249,8 +249,9 @@ static ml_status read_apparent_mass(ml_model *m, mli_ini *ini, const char *sourc
             strcmp(ini->e[i].key, am_keys[k]) == 0)
           snprintf(ini->e[i].section, sizeof ini->e[i].section, "aircraft-overridden");
   double M33 = 0, ratio = 0;
-  int h1 = mli_ini_num(ini, "aircraft", "M33_kg", -0.99 * ac->mass_kg, 1e6, "kg", &M33);
-  int h2 = mli_ini_num(ini, "aircraft", "M33_over_m", -0.99, 100, "(ratio)", &ratio);
+  /* M is positive semi-definite (ml_apparent_mass_check): no negative M33 */
+  int h1 = mli_ini_num(ini, "aircraft", "M33_kg", 0, 1e6, "kg", &M33);
+  int h2 = mli_ini_num(ini, "aircraft", "M33_over_m", 0, 100, "(ratio)", &ratio);
   static const char *const am_choices[] = {"estimate", "none", "aircraft", NULL};
   int am = -1;
   int h3 = mli_ini_choice(ini, "aircraft", "apparent_mass", am_choices, &am);

@@ -1,6 +1,8 @@
 /* test_parse.c: scenario, aircraft and control-table parsers: every error path names the
  * file, the line and the key, and returns ML_EINPUT (exit status 2 at the command line). */
 #include <stdarg.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #include "microlift.h"
 #include "test.h"
@@ -239,4 +241,176 @@ TEST(control_table_rejects_trailing_text) {
   ENSURE(ml_control_table_parse(&tab, "t_s,de_deg,da_deg,dr_deg\n0,0,0,0\n2,-5x,0,0\n", "l.csv",
                                 &err) == ML_EINPUT);
   ENSURE(strstr(err.msg, "l.csv:3: de_deg: expected a number") != NULL);
+}
+
+/* k_ok with extra inserted after its [initial] line */
+static void with_initial(char *out, size_t n, const char *extra) {
+  snprintf(out, n, "[scenario]\nname = ok\nduration_s = 10\n[initial]\n%sh_m = 1000\nV_mps = 10\n",
+           extra);
+}
+
+/* A comment is one line whatever its length: a comment of 207 characters whose tail past
+ * inih's 199-character buffer reads "h_m = 50", put after h_m = 1000, sets nothing (the start
+ * height stays 1000 m); a comment of 200, 1000 or 5000 characters is no syntax error. A key
+ * line too long for the reader is refused with its line number. A failure means a comment can
+ * set a key nobody sees, or a long comment breaks a file. */
+TEST(ini_long_lines) {
+  ml_error err;
+  static char comment[6000], text[7000];
+  memset(comment, 'x', 198);
+  snprintf(comment + 198, sizeof comment - 198, "h_m = 50");
+  comment[0] = ';';
+  snprintf(text, sizeof text, "%s%s\n", k_ok, comment);
+  ENSURE(parse(text, &err) == ML_OK);
+  ENSURE_NEAR(g_m.init.h_m, 1000, 0);
+  static const int lengths[] = {200, 1000, 5000};
+  for (int k = 0; k < 3; k++) {
+    memset(comment, 'y', (size_t)lengths[k]);
+    comment[0] = '#';
+    snprintf(comment + lengths[k], 3, "\n");
+    with_initial(text, sizeof text, comment);
+    ENSURE(parse(text, &err) == ML_OK);
+    ENSURE_NEAR(g_m.init.h_m, 1000, 0);
+  }
+  /* a long trailing comment after a value is the value's comment */
+  snprintf(text, sizeof text, "%s", k_ok);
+  size_t at = strlen(text) - 1; /* before the last newline */
+  text[at] = ' ';
+  memset(text + at + 1, ';', 300);
+  snprintf(text + at + 301, 3, "\n");
+  ENSURE(parse(text, &err) == ML_OK);
+  ENSURE_NEAR(g_m.init.V_mps, 10, 0);
+  /* a value line that does not fit: refused, not split */
+  memset(comment, '0', 300);
+  memcpy(comment, "h_m = 1", 7);
+  snprintf(comment + 300, 3, "\n");
+  with_initial(text, sizeof text, comment);
+  ENSURE(refused(text, "case.ini:5:", "line too long", NULL));
+}
+
+/* A key given twice in a section, on the next line or further away, and a section given
+ * twice are refused, naming both lines; an indented line still continues the key above. A
+ * failure means one of two values silently wins (or the two are glued into one). */
+TEST(ini_duplicates) {
+  char text[600];
+  snprintf(text, sizeof text, "%s",
+           "[scenario]\nname = ok\nduration_s = 5\nduration_s = 6\n"
+           "[initial]\nh_m = 1000\nV_mps = 10\n");
+  ENSURE(refused(text, "case.ini:4:", "duration_s repeated", "line 3", NULL));
+  snprintf(text, sizeof text, "%s",
+           "[scenario]\nname = ok\nduration_s = 5\n[initial]\nh_m = "
+           "1000\nV_mps = 10\n[scenario]\nduration_s = 6\n");
+  ENSURE(refused(text, "case.ini:7:", "[scenario] repeated", "line 1", NULL));
+  snprintf(text, sizeof text, "%s",
+           "[scenario]\nname = ok\n[initial]\nh_m = 1000\nV_mps = 10\n"
+           "h_m = 900\n");
+  ENSURE(refused(text, "case.ini:6:", "h_m repeated", "line 4", NULL));
+  snprintf(text, sizeof text, "%s",
+           "[scenario]\nname = ok\n[initial]\nh_m = 1000\nV_mps = 10\n"
+           "[wind a]\ntype = uniform\n[wind a]\ntype = uniform\n");
+  ENSURE(refused(text, "case.ini:8:", "[wind a] repeated", "line 6", NULL));
+  ml_error err;
+  snprintf(text, sizeof text, "%s",
+           "[scenario]\nname = ok\ndescription = one\n  two\n"
+           "[initial]\nh_m = 1000\nV_mps = 10\n");
+  ENSURE(parse(text, &err) == ML_OK);
+  ENSURE(strcmp(g_m.description, "one two") == 0);
+}
+
+/* A value too long for an entry is bad input even when the caller wants no message (err ==
+ * NULL): a failure means it is classed as memory running out (exit 1 instead of 2). */
+TEST(ini_too_long_without_message) {
+  static char text[2000];
+  char value[700];
+  memset(value, 'n', 600);
+  value[600] = '\0';
+  snprintf(text, sizeof text,
+           "[scenario]\nname = ok\ndescription = %s\n[initial]\nh_m = 1000\n"
+           "V_mps = 10\n",
+           value);
+  /* 600 characters do not fit one inih line: the line is too long either way */
+  ENSURE(ml_model_parse(&g_m, text, "case.ini", NULL, 0, NULL) == ML_EINPUT);
+  char set[700];
+  snprintf(set, sizeof set, "scenario.description=%s", value);
+  const char *sets[] = {set};
+  ENSURE(ml_model_parse(&g_m, k_ok, "case.ini", sets, 1, NULL) == ML_EINPUT);
+}
+
+/* Unprintable bytes of a file reach the message escaped: a failure means a scenario file can
+ * send escape sequences to the terminal through an error message. */
+TEST(ini_message_escapes_control_bytes) {
+  ml_error err;
+  ENSURE(parse("[scenario]\nname = ok\n[air\x1b[31mcraft\x07]\nmodel = x\n", &err) == ML_EINPUT);
+  for (const char *p = err.msg; *p; p++) ENSURE((unsigned char)*p >= 0x20 && *p != 0x7f);
+  ENSURE(strstr(err.msg, "\\x1B[31m") && strstr(err.msg, "\\x07"));
+}
+
+/* An apparent-mass tensor is positive semi-definite (the air's kinetic energy is never
+ * negative): a negative M33 from a scenario, --set or a command, and an aircraft file whose
+ * terms are each in range but whose tensor has a negative eigenvalue (M11 = M22 = 10 kg,
+ * M12 = 20 kg: eigenvalues 30 and -10) are refused naming the key; M12 = 10 kg (eigenvalue 0)
+ * is accepted. A failure means a tensor that gives energy from nowhere is flown (M33 = -118
+ * kg gave +6.8e24 m of h_t in the thermal scenario). */
+TEST(apparent_mass_positive_semidefinite) {
+  char t[800];
+  snprintf(t, sizeof t, "%s[aircraft]\nM33_kg = -118\n", k_ok);
+  ENSURE(refused(t, "case.ini:8:", "M33_kg", NULL));
+  snprintf(t, sizeof t, "%s[aircraft]\nM33_over_m = -0.5\n", k_ok);
+  ENSURE(refused(t, "case.ini:8:", "M33_over_m", NULL));
+  ENSURE(set_refused("aircraft.M33_kg=-1", "M33_kg", NULL));
+  ml_error err;
+  ENSURE(parse(k_ok, &err) == ML_OK);
+  ml_aircraft_set_M33(&g_m.ac, -1.0);
+  ENSURE(ml_model_finish(&g_m, &err) == ML_EINPUT && strstr(err.msg, "M33_kg"));
+  /* an aircraft file beside the tree's aero table */
+  char dir[] = "/tmp/ml-test-am-XXXXXX", path[400], cwd[300];
+  ENSURE(mkdtemp(dir) && getcwd(cwd, sizeof cwd));
+  snprintf(path, sizeof path, "%s/ac.ini", dir);
+  static const char *const m12[] = {"20", "10"};
+  for (int k = 0; k < 2; k++) {
+    FILE *f = fopen(path, "w");
+    ENSURE(f);
+    fprintf(f,
+            "[aircraft]\nspan_m = 18\narea_m2 = 11.7\nlength_m = 13.5\nmass_kg = 119\n"
+            "Ixx_kgm2 = 650\nIyy_kgm2 = 260\nIzz_kgm2 = 910\nM11_kg = 10\nM22_kg = 10\n"
+            "M12_kg = %s\naero_table = %s/assets/aero/ash26e_table1.csv\n",
+            m12[k], cwd);
+    fclose(f);
+    ml_aircraft ac;
+    ml_status st = ml_aircraft_load(&ac, path, &err);
+    if (k == 0) ENSURE(st == ML_EINPUT && strstr(err.msg, "M12_kg") && strstr(err.msg, "ac.ini"));
+    if (k == 1) ENSURE(st == ML_OK);
+  }
+  remove(path);
+  remove(dir);
+}
+
+/* A control-law file asks for bounded work: a spline law with a node at t = 1e9 s is refused
+ * naming its line (it was resampled every 0.01 s: 4.5 GB in 33 s); one spanning the longest
+ * flight (86400 s) keeps at most ML_LAW_MAX_SAMPLES + 1 rows for readers yet flies the spline
+ * itself (the value at a node is the node's); a table of more than ML_TABLE_MAX_ROWS rows is
+ * refused. A failure means a small file can ask for gigabytes. */
+TEST(control_law_bounds) {
+  ml_control_table tab;
+  ml_error err;
+  const char *far = "# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,0,0,0\n1,1,0,0\n"
+                    "1e9,0,0,0\n";
+  ENSURE(ml_control_table_parse(&tab, far, "law.csv", &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "law.csv:5:") && strstr(err.msg, "t_s"));
+  const char *day = "# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,0,0,0\n43200,-2,0,0\n"
+                    "86400,0,0,0\n";
+  ENSURE(ml_control_table_parse(&tab, day, "law.csv", &err) == ML_OK);
+  ENSURE(tab.n >= 2 && tab.n <= ML_LAW_MAX_SAMPLES + 1);
+  ENSURE_NEAR(ml_control_table_at(&tab, 43200).de, -2, 1e-9);
+  ml_control_table_free(&tab);
+  /* a table of ML_TABLE_MAX_ROWS + 1 rows, "0,0,0,0\n" each */
+  size_t row = 8, n = (size_t)ML_TABLE_MAX_ROWS + 1, head = strlen("t_s,de_deg,da_deg,dr_deg\n");
+  char *text = malloc(head + n * row + 1);
+  ENSURE(text);
+  memcpy(text, "t_s,de_deg,da_deg,dr_deg\n", head);
+  for (size_t i = 0; i < n; i++) memcpy(text + head + i * row, "0,0,0,0\n", row);
+  text[head + n * row] = '\0';
+  ml_status st = ml_control_table_parse(&tab, text, "big.csv", &err);
+  free(text);
+  ENSURE(st == ML_EINPUT && strstr(err.msg, "big.csv:") && strstr(err.msg, "rows"));
 }

@@ -55,9 +55,53 @@ typedef struct ml_error {
  * expects the handler off; it never changes it itself (process-wide state). */
 void ml_init(void);
 
-/* Fill err (if not NULL) with code and a printf-style message; returns code for chaining. */
+/* Fill err (if not NULL) with code and a printf-style message; returns code for chaining.
+ * Control bytes and broken UTF-8 in the message are escaped (as ml_escape does). */
 ml_status ml_fail(ml_error *err, ml_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
+
+/* The first len bytes of in (up to a NUL) into out as printable text: control bytes and
+ * bytes that are not valid UTF-8 become \xNN. Truncated to fit size. */
+void ml_escape(char *out, size_t size, const char *in, size_t len);
+
+/* ------------------------------------------------------------------ output files (ml_outfile) */
+
+/* Every file the program writes goes through one writer: a regular file (or a new one) is
+ * written under PATH.tmp.PID beside it and renamed over it when whole, so a failed or
+ * interrupted run never leaves a half-written file; a symbolic link is followed and its
+ * target replaced that way in its own folder; a device, FIFO or socket is written through; a
+ * folder is bad input. "-" is standard output. SIGINT, SIGTERM and SIGHUP remove the
+ * temporary files of the open outputs when they end the process; a later run removes the
+ * ones of processes that died, in the folders it writes to. See outfile.c. */
+typedef enum ml_out_kind {
+  ML_OUT_REPLACE, /* temporary file, renamed into place */
+  ML_OUT_THROUGH, /* a device or FIFO, written directly */
+  ML_OUT_SOCKET,  /* a Unix socket, connected to and written directly */
+  ML_OUT_STDOUT,
+} ml_out_kind;
+typedef struct ml_outfile {
+  FILE *f; /* write here (NULL for ml_outfile_open_named) */
+  ml_out_kind kind;
+  char path[1024];       /* as given, for messages */
+  char target[1024];     /* path with its symbolic links followed */
+  char tmp[1100];        /* the temporary file, or "" when written through */
+  int is_open, fd, slot; /* the library's own (a zeroed ml_outfile is not open) */
+} ml_outfile;
+/* Open path for writing into o->f. ML_OK; ML_EINPUT (a folder, a folder that does not exist
+ * or cannot be written) or ML_ERUNTIME with the message. */
+ml_status ml_outfile_open(ml_outfile *o, const char *path, ml_error *err);
+/* For another program that writes by name (PLplot, ffmpeg): o->tmp names the file it is to
+ * write (for a device or FIFO a staging file that commit copies through); o->f is NULL. */
+ml_status ml_outfile_open_named(ml_outfile *o, const char *path, ml_error *err);
+/* Close and put the file in place (rename, or copy through). ML_OK or ML_ERUNTIME (write or
+ * rename failed; the temporary file is removed). */
+ml_status ml_outfile_commit(ml_outfile *o, ml_error *err);
+/* Close and remove the temporary file (what went through to a device stays sent). Nothing
+ * for an ml_outfile not open (zeroed, failed to open, or committed). */
+void ml_outfile_abort(ml_outfile *o);
+/* Before a long run: could path be written? Refuses a folder or an unwritable folder (ML_EINPUT)
+ * without touching a FIFO or device. "-" and NULL pass. */
+ml_status ml_outfile_check(const char *path, ml_error *err);
 
 /* ------------------------------------------------------------------ small math (mlu_) */
 
@@ -179,6 +223,8 @@ typedef struct ml_aircraft {
 
 /* The built-in ASH-26E-like aircraft (assets/aircraft/ash26e.ini, compiled in). */
 ml_status ml_aircraft_default(ml_aircraft *ac, ml_error *err);
+/* The text of an aircraft file named source (its aero_table is read relative to source). */
+ml_status ml_aircraft_parse(ml_aircraft *ac, const char *text, const char *source, ml_error *err);
 /* An aircraft file (INI) or a built-in name ("ash26e"). */
 ml_status ml_aircraft_load(ml_aircraft *ac, const char *name_or_path, ml_error *err);
 /* Set the apparent mass to M = diag(0, 0, M33_kg): the one normal-to-the-wing term the
@@ -295,6 +341,15 @@ typedef struct ml_model {
   double polar_V0, polar_dV;
   double polar_sink_ratio[128];
 } ml_model;
+/* What to say when the aircraft's rotary damping is off (aircraft.damping = off): the aero
+ * table's static moments then do net work in still air (+65.8 m of h_t in 60 s with stalls and
+ * M33/m = 20), so the energy budget does not close. Commands print it at the start and
+ * beside the budget; the terminal shows NO DAMPING on its status line. */
+extern const char ml_damping_off_note[];
+
+/* 0 if the symmetric apparent-mass tensor M is positive semi-definite (every principal minor
+ * >= 0), else 1 with the offending terms in why (as "M33_kg = -118 < 0"). */
+int ml_apparent_mass_check(const double M[3][3], char *why, size_t n);
 
 /* Default options (step 5 ms, chi from the spline, Munk off, calm air) for an aircraft. */
 void ml_model_defaults(ml_model *m);
@@ -713,6 +768,12 @@ uint64_t ml_state_hash(const ml_state *s);
  * constraints. */
 
 enum { ML_LAW_MAX_NODES = 64 };
+/* What a control-law file may ask for: node times within the longest flight (a scenario's
+ * duration_s is at most a day), at most this many table rows, and a spline law's rows for
+ * readers (ml_control_table) at most this many samples (every 0.01 s, or sparser for a long
+ * law), so that a file of a few bytes cannot ask for gigabytes. */
+#define ML_LAW_MAX_TIME_S 86400.0
+enum { ML_TABLE_MAX_ROWS = 2000000, ML_LAW_MAX_SAMPLES = 100000 };
 
 /* Spline-node control law: for each control (de, da, dr) the values at n nodes t_0 < ... <
  * t_{n-1} (the optimizer uses n equally spaced nodes over [0, T], both ends included), joined
