@@ -25,33 +25,25 @@ int app_parse_num(const char *cmd, const char *opt, const char *text, double lo,
 /* The value after an option (argv[*i + 1]); advances *i. NULL (and a message) if missing. */
 const char *app_opt_value(const char *cmd, int argc, char **argv, int *i);
 
-/* A file written under a temporary name and renamed on success, so that a failed or
- * interrupted run never leaves a half-written file at the final path. "-" is stdout. */
-typedef struct app_outfile {
-  FILE *f;
-  char path[1024];
-  char tmp[1100];
-  int is_stdout;
-} app_outfile;
-ml_status app_outfile_open(app_outfile *o, const char *path, ml_error *err);
-/* Flush, close and rename; returns ML_OK or fills err (ML_ERUNTIME). */
-ml_status app_outfile_commit(app_outfile *o, ml_error *err);
-/* Close and remove the temporary file. */
-void app_outfile_abort(app_outfile *o);
-/* Before a long run: can path (of option opt) be written? 0, or 2 after the message. "-"
- * and NULL pass. */
+/* Before a long run: can path (of option opt) be written (ml_outfile_check)? 0, or the exit
+ * status after the message. "-" and NULL pass. */
 int app_check_output(const char *cmd, const char *opt, const char *path);
 
 /* Load a scenario (name or path) with --set overrides; prints the error and returns 2. */
 int app_load_model(const char *cmd, ml_model *m, const char *scenario, const char *const *sets,
                    int n_sets);
+/* Warnings about a loaded model a user must know before trusting a flight (damping off),
+ * on standard error. */
+void app_warn_model(const char *cmd, const ml_model *m);
 /* The steps in a CSV interval of every_s (a whole multiple of step_s); 0, or 2 after a
  * message naming --every. */
 int app_every_steps(const char *cmd, double every_s, double step_s, long *n);
 
 #if ML_WITH_PLOT
 #include "plot.h"
-/* Write fig to path; prints "microlift CMD: ..." and returns 1 on failure, else 0. */
+/* Write fig to path through ml_outfile; ML_OK or the status with the message. */
+ml_status app_plot_file(const mlp_figure *fig, const char *path, ml_error *err);
+/* Write fig to path; prints "microlift CMD: ..." and returns the exit status (0, 1, 2). */
 int app_write_plot(const char *cmd, const mlp_figure *fig, const char *path);
 /* The --plot OUT.png row of an option table (and its comma), writing into the const char
  * *p; nothing when the program is built without plots. */

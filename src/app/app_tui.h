@@ -64,6 +64,9 @@ typedef struct app_lesson_store {
 } app_lesson_store;
 /* The folder: $XDG_DATA_HOME/microlift, else ~/.local/share/microlift; -1 if neither. */
 int app_lesson_store_path(char *out, size_t n);
+/* Read the results file f (named path in messages) into st; 0, or ML_EINPUT with broken set
+ * and no result taken when a line does not read back. */
+int app_lesson_store_read(app_lesson_store *st, FILE *f, const char *path, ml_error *err);
 /* Load (a missing file is an empty store); a file that does not parse: error, broken set. */
 int app_lesson_store_load(app_lesson_store *st, ml_error *err);
 const app_lesson_result *app_lesson_store_find(const app_lesson_store *st, const char *name);

@@ -55,6 +55,7 @@ int app_flight_setup(const char *cmd, const app_flight_opts *o, tui_flight *f, t
   const char *scenario = o->scenario ? o->scenario : ML_DEFAULT_SCENARIO;
   ml_status st = tui_flight_open(f, scenario, o->sets, o->n_sets, &err);
   if (st != ML_OK) return app_report(cmd, st, &err);
+  app_warn_model(cmd, f->model);
   if (o->duration > 0) f->model->duration_s = f->duration_s = o->duration;
   f->stick.par.mode = o->stick;
   f->view_output = o->view_output;
@@ -64,11 +65,13 @@ int app_flight_setup(const char *cmd, const app_flight_opts *o, tui_flight *f, t
   if (o->ghost && (rc = app_report(cmd, tui_flight_load_ghost(f, o->ghost, &err), &err))) return rc;
   const char *law_for = f->ghost.law_for;
   if (o->ghost && law_for[0] && strcmp(law_for, f->model->name) != 0) {
+    char shown[128];
+    ml_escape(shown, sizeof shown, law_for, strlen(law_for)); /* from the file's comment */
     fprintf(stderr,
             "microlift %s: warning: %s was optimized for %s, not %s: the ghost flies it "
             "here all the same\n",
-            cmd, o->ghost, law_for, f->model->name);
-    tui_flight_say(f, "ghost law is for %.30s, not this scenario", law_for);
+            cmd, o->ghost, shown, f->model->name);
+    tui_flight_say(f, "ghost law is for %.30s, not this scenario", shown);
   }
   tui_recorder_init(rec, o->csv, ".", every_steps);
   tui_flight_observe(f, tui_recorder_observer(rec));
@@ -105,6 +108,7 @@ int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *o
             sc.artefact);
   if (sc.outside > 0.05)
     fprintf(out, "warning: %+.2f m of h_t gained outside the aerodynamic data\n", sc.outside);
+  if (!f->model->ac.damping) fprintf(out, "warning: %s\n", ml_damping_off_note);
   if (f->lesson.present) {
     const ml_lesson *l = &f->lesson;
     int pass = tui_lesson_passed(f);

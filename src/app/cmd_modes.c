@@ -71,9 +71,9 @@ static void print_modes(FILE *o, const ml_modes *md) {
 
 static int write_csv(const char *cmd, const ml_model *m, const ml_modes *md, int n,
                      const char *path) {
-  app_outfile out = {0};
+  ml_outfile out = {0};
   ml_error err;
-  if (app_outfile_open(&out, path, &err)) return app_usage_error(cmd, "%s", err.msg);
+  if (ml_outfile_open(&out, path, &err)) return app_usage_error(cmd, "%s", err.msg);
   FILE *f = out.f;
   fprintf(f, "# microlift modes: linear modes of the wings-level glide in still air\n");
   describe_model(f, "# ", m);
@@ -91,7 +91,7 @@ static int write_csv(const char *cmd, const ml_model *m, const ml_modes *md, int
       csv_num(f, mo->t_double_s);
       fputc('\n', f);
     }
-  if (app_outfile_commit(&out, &err)) {
+  if (ml_outfile_commit(&out, &err)) {
     fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
     return 1;
   }

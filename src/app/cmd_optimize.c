@@ -88,8 +88,8 @@ static ml_status write_outputs(const char *dir, const char *scenario, run *r, ml
   if (st != ML_OK) return st;
   /* controls */
   snprintf(path, sizeof path, "%s/controls_%s.csv", dir, r->name);
-  app_outfile out;
-  if ((st = app_outfile_open(&out, path, err)) != ML_OK) {
+  ml_outfile out;
+  if ((st = ml_outfile_open(&out, path, err)) != ML_OK) {
     ml_spline_law_free(&law);
     return st;
   }
@@ -101,17 +101,17 @@ static ml_status write_outputs(const char *dir, const char *scenario, run *r, ml
            scenario, r->name, r->M33_kg, r->res.message, r->res.gain_m, r->res.max_residual,
            r->res.converged, scenario, r->name, r->sets_note);
   if (ml_spline_law_write(out.f, &law, comment, 0.05) != 0) {
-    app_outfile_abort(&out);
+    ml_outfile_abort(&out);
     ml_spline_law_free(&law);
     return ml_fail(err, ML_ERUNTIME, "%s: write failed", path);
   }
-  if ((st = app_outfile_commit(&out, err)) != ML_OK) {
+  if ((st = ml_outfile_commit(&out, err)) != ML_OK) {
     ml_spline_law_free(&law);
     return st;
   }
   /* trajectory */
   snprintf(path, sizeof path, "%s/traj_%s.csv", dir, r->name);
-  if ((st = app_outfile_open(&out, path, err)) != ML_OK) {
+  if ((st = ml_outfile_open(&out, path, err)) != ML_OK) {
     ml_spline_law_free(&law);
     return st;
   }
@@ -121,7 +121,7 @@ static ml_status write_outputs(const char *dir, const char *scenario, run *r, ml
   if (every < 1) every = 1;
   int cap = (int)(n_steps / every) + 4;
   if (run_alloc_samples(r, cap)) {
-    app_outfile_abort(&out);
+    ml_outfile_abort(&out);
     ml_spline_law_free(&law);
     return ml_fail(err, ML_ERUNTIME, "out of memory");
   }
@@ -130,7 +130,7 @@ static ml_status write_outputs(const char *dir, const char *scenario, run *r, ml
   ml_state s;
   ml_fly(r->m, &src, &s, sample_row, &w, err);
   ml_spline_law_free(&law);
-  return app_outfile_commit(&out, err);
+  return ml_outfile_commit(&out, err);
 }
 
 #if ML_WITH_PLOT
@@ -209,7 +209,9 @@ static int write_plots(const char *dir, run *runs, const ml_model *m, char *msg,
   mlp_figure fig = {NULL, 4, 3, panels, NP, 1400, 1900};
   char path[1100];
   snprintf(path, sizeof path, "%s/plots.png", dir);
-  int rc = mlp_write_png(&fig, path, msg, msg_len);
+  ml_error err;
+  int rc = app_plot_file(&fig, path, &err) == ML_OK ? 0 : -1;
+  if (rc) snprintf(msg, msg_len, "%s", err.msg);
   free(z);
   return rc;
 }
@@ -343,8 +345,8 @@ static int write_summary(const char *cmd, const char *dir, const ml_model *base,
   int rc;
   char path[1100];
   snprintf(path, sizeof path, "%s/summary.csv", dir);
-  app_outfile out;
-  if ((rc = app_report(cmd, app_outfile_open(&out, path, &err), &err))) return rc;
+  ml_outfile out;
+  if ((rc = app_report(cmd, ml_outfile_open(&out, path, &err), &err))) return rc;
   fprintf(out.f, "run,M33_kg,h0_m,hT_m,gain_m,ht_gain_m,improvement_pct,max_residual,converged,"
                  "evaluations,wall_s,ht_aero_m,ht_microlift_m,ht_apparent_m,ht_moment_m,"
                  "apparent_mass_model,ht_artefact_m\n");
@@ -372,7 +374,7 @@ static int write_summary(const char *cmd, const char *dir, const ml_model *base,
            r->res.max_residual, r->res.converged, r->res.evaluations, r->res.wall_s);
     if (!r->res.converged) *all_converged = 0;
   }
-  if ((rc = app_report(cmd, app_outfile_commit(&out, &err), &err))) return rc;
+  if ((rc = app_report(cmd, ml_outfile_commit(&out, &err), &err))) return rc;
   printf("energy budget at T (docs/model.md section 10, metres of h_t):\n");
   for (int i = 0; i < RUN_N; i++)
     if (runs[i].active) print_budget(&runs[i]);

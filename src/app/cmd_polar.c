@@ -15,9 +15,9 @@ typedef struct polar_run {
 
 static int write_csv(const char *cmd, const ml_aircraft *ac, const polar_run *r, double W, double S,
                      double h, double step_deg, const char *path) {
-  app_outfile out = {0};
+  ml_outfile out = {0};
   ml_error err;
-  int rc = app_report(cmd, app_outfile_open(&out, path, &err), &err);
+  int rc = app_report(cmd, ml_outfile_open(&out, path, &err), &err);
   if (rc) return rc;
   fprintf(out.f, "AR,CLm,alpha_deg,CL,CD,efficiency,V_mps,sink_mps\n");
   int n = (int)floor(50.0 / step_deg + 1e-9);
@@ -32,7 +32,7 @@ static int write_csv(const char *cmd, const ml_aircraft *ac, const polar_run *r,
                 q.CL, q.CD, q.efficiency, q.V, q.sink);
       }
     }
-  return app_report(cmd, app_outfile_commit(&out, &err), &err);
+  return app_report(cmd, ml_outfile_commit(&out, &err), &err);
 }
 
 #if ML_WITH_PLOT

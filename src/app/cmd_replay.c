@@ -85,12 +85,12 @@ int cmd_replay(int argc, char **argv) {
   int rrc = app_flight_report(cmd, f, rec, stderr);
   if (!rc) rc = rrc;
   if (!rc && o.screen) {
-    app_outfile out;
+    ml_outfile out;
     tui_draw(f, sc, o.screen_w, o.screen_h);
-    if ((rc = app_report(cmd, app_outfile_open(&out, o.screen, &err) ? ML_EINPUT : ML_OK, &err)))
+    if ((rc = app_report(cmd, ml_outfile_open(&out, o.screen, &err) ? ML_EINPUT : ML_OK, &err)))
       goto done;
     tui_screen_dump(sc, out.f);
-    if (app_outfile_commit(&out, &err)) rc = app_report(cmd, ML_ERUNTIME, &err);
+    if (ml_outfile_commit(&out, &err)) rc = app_report(cmd, ML_ERUNTIME, &err);
   }
 done:
   if (rec) tui_recorder_close(rec);

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "app.h"
 
@@ -17,7 +18,8 @@ typedef struct sim_run {
   long every_steps, n_steps, k; /* k: steps done at the current call */
   ml_derived d0, d;
   double max_clm, max_nz, min_nz;
-  int row_written; /* the row of step k is in the CSV */
+  int row_written;     /* the row of step k is in the CSV */
+  long progress_every; /* > 0: a progress line on the terminal every this many steps */
 } sim_run;
 
 static void sim_each(const ml_model *m, const ml_state *s, void *ud) {
@@ -34,6 +36,22 @@ static void sim_each(const ml_model *m, const ml_state *s, void *ud) {
   r->row_written = r->csv && (r->k % r->every_steps == 0 || r->k == r->n_steps);
   if (r->row_written) ml_csv_row(r->csv, m, s, &r->d);
   r->k++;
+  if (r->progress_every > 0 && r->k % r->progress_every == 0)
+    fprintf(stderr, "\rmicrolift sim: t = %.1f of %.0f s (%ld%%) ", s->t, m->duration_s,
+            100 * r->k / r->n_steps);
+}
+
+/* A run of many steps shows its progress when standard error is a terminal: every 1 % of
+ * the steps (a count, not a clock, so what is printed does not depend on the machine). */
+enum { PROGRESS_MIN_STEPS = 200000 };
+
+static void progress_start(sim_run *r) {
+  if (r->n_steps >= PROGRESS_MIN_STEPS && isatty(STDERR_FILENO))
+    r->progress_every = r->n_steps / 100;
+}
+
+static void progress_end(const sim_run *r) {
+  if (r->progress_every > 0) fprintf(stderr, "\r\033[K");
 }
 
 static void print_summary(FILE *o, const ml_model *m, const ml_state *s, const sim_run *r,
@@ -65,6 +83,7 @@ static void print_summary(FILE *o, const ml_model *m, const ml_state *s, const s
             sc.artefact);
   if (sc.outside > 0.05)
     fprintf(o, "  warning: %+.3f m of h_t gained outside the aerodynamic data\n", sc.outside);
+  if (!m->ac.damping) fprintf(o, "  warning: %s\n", ml_damping_off_note);
 }
 
 int cmd_sim(int argc, char **argv) {
@@ -102,7 +121,7 @@ int cmd_sim(int argc, char **argv) {
 
   ml_model *m = malloc(sizeof *m);
   ml_control_table tab = {0};
-  app_outfile out = {0};
+  ml_outfile out = {0};
   sim_run run = {0};
   ml_error err;
   if (!m) return app_args_end(&args, 1);
@@ -113,17 +132,20 @@ int cmd_sim(int argc, char **argv) {
   if (so.controls && (rc = app_report(cmd, ml_control_table_load(&tab, so.controls, &err), &err)))
     goto done;
   if (so.csv) {
-    if ((rc = app_outfile_open(&out, so.csv, &err))) {
-      rc = app_report(cmd, ML_EINPUT, &err);
+    ml_status st = ml_outfile_open(&out, so.csv, &err);
+    if (st != ML_OK) {
+      rc = app_report(cmd, st, &err);
       goto done;
     }
     run.csv = out.f;
     ml_csv_header(out.f, m);
   }
   run.n_steps = lround(m->duration_s / m->step_s);
+  progress_start(&run);
   ml_control_source src = so.controls ? ml_control_table_source(&tab) : (ml_control_source){0};
   ml_state s;
   ml_step_result res = ml_fly(m, &src, &s, sim_each, &run, &err);
+  progress_end(&run);
   if (run.k == 0) { /* the start failed: no state was flown */
     rc = app_report(cmd, ML_EINPUT, &err);
     goto done;
@@ -141,7 +163,7 @@ int cmd_sim(int argc, char **argv) {
   if (run.csv && res == ML_STEP_GROUND && !run.row_written) ml_csv_row(run.csv, m, &s, &run.d);
   if (run.csv) {
     run.csv = NULL;
-    if ((rc = app_outfile_commit(&out, &err))) {
+    if ((rc = ml_outfile_commit(&out, &err))) {
       rc = app_report(cmd, ML_ERUNTIME, &err);
       goto done;
     }
@@ -149,7 +171,7 @@ int cmd_sim(int argc, char **argv) {
   print_summary(app_summary_stream(so.csv), m, &s, &run,
                 res == ML_STEP_GROUND ? "ground contact" : "end of scenario");
 done:
-  if (run.csv) app_outfile_abort(&out);
+  if (run.csv) ml_outfile_abort(&out);
   ml_control_table_free(&tab);
   free(m);
   return app_args_end(&args, rc);

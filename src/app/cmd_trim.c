@@ -172,9 +172,9 @@ static void point_values(const ml_trim *t, double v[N_COLS]) {
 }
 
 static int write_csv(const char *cmd, const sweep *s, const char *path) {
-  app_outfile out = {0};
+  ml_outfile out = {0};
   ml_error err;
-  int rc = app_report(cmd, app_outfile_open(&out, path, &err), &err);
+  int rc = app_report(cmd, ml_outfile_open(&out, path, &err), &err);
   if (rc) return rc;
   FILE *f = out.f;
   for (int k = 0; k < N_COLS; k++) fprintf(f, "%s%c", k_cols[k].csv, k + 1 < N_COLS ? ',' : '\n');
@@ -189,7 +189,7 @@ static int write_csv(const char *cmd, const sweep *s, const char *path) {
       else
         fprintf(f, "%.10g,", v[k]);
   }
-  return app_report(cmd, app_outfile_commit(&out, &err), &err);
+  return app_report(cmd, ml_outfile_commit(&out, &err), &err);
 }
 
 enum { N_PANELS = 4 };

@@ -7,7 +7,7 @@
 
 #include "app.h"
 
-static int write_csv(const ml_uvlm_fig2 *r, app_outfile *out) {
+static int write_csv(const ml_uvlm_fig2 *r, ml_outfile *out) {
   fprintf(out->f, "s_chords,t_s,CL_unsteady,CL_steady,CLm_uvlm,CLm_model\n");
   for (int k = 0; k < r->n; k++)
     fprintf(out->f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", r->s_chords[k], r->t_s[k], r->CL_a[k],
@@ -100,15 +100,15 @@ static int run(const char *cmd, ml_uvlm_fig2_spec *sp, double alpha_deg, const c
   if (s.step_chords <= 0.0) s.step_chords = 1.0 / s.nc;
 
   ml_error err;
-  app_outfile out = {0};
+  ml_outfile out = {0};
   if (plot && (rc = check_writable(cmd, "--plot", plot))) return rc;
-  if (csv && app_outfile_open(&out, csv, &err)) return app_usage_error(cmd, "%s", err.msg);
+  if (csv && ml_outfile_open(&out, csv, &err)) return app_usage_error(cmd, "%s", err.msg);
   FILE *o = app_summary_stream(csv);
 
   ml_uvlm_fig2 r;
   ml_status st = ml_uvlm_fig2_run(&s, &r, &err);
   if (st != ML_OK) {
-    if (csv) app_outfile_abort(&out);
+    if (csv) ml_outfile_abort(&out);
     fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
     return st == ML_EINPUT ? 2 : 1;
   }
@@ -144,7 +144,7 @@ static int run(const char *cmd, ml_uvlm_fig2_spec *sp, double alpha_deg, const c
 
   if (csv) {
     write_csv(&r, &out);
-    if (app_outfile_commit(&out, &err)) {
+    if (ml_outfile_commit(&out, &err)) {
       fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
       rc = 1;
     }

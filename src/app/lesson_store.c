@@ -25,58 +25,69 @@ int app_lesson_store_path(char *out, size_t n) {
   return 0;
 }
 
-int app_lesson_store_load(app_lesson_store *st, ml_error *err) {
-  memset(st, 0, sizeof *st);
-  char dir[900];
-  if (app_lesson_store_path(dir, sizeof dir)) {
-    st->broken = 1;
-    return ml_fail(err, ML_EINPUT, "no place for lesson results (set XDG_DATA_HOME or HOME)");
-  }
-  snprintf(st->path, sizeof st->path, "%s/lessons.txt", dir);
-  FILE *f = fopen(st->path, "r");
-  if (!f)
-    return errno == ENOENT
-               ? 0
-               : (st->broken = 1, ml_fail(err, ML_EINPUT, "%s: %s", st->path, strerror(errno)));
-  char line[512];
-  int ln = 0;
-  while (fgets(line, sizeof line, f)) {
-    ln++;
-    size_t len = strlen(line);
-    if (len && line[len - 1] == '\n') line[--len] = '\0';
-    if (ln == 1) {
-      if (strcmp(line, k_magic) != 0) goto corrupt;
-      continue;
-    }
-    if (!line[0]) continue;
-    if (st->n == APP_LESSON_MAX) goto corrupt;
-    app_lesson_result *r = &st->r[st->n];
-    char name[128];
-    double v;
-    int passed, flights;
-    char tail;
-    if (sscanf(line, "%127s %lf %d %d %c", name, &v, &passed, &flights, &tail) != 4 ||
-        !isfinite(v) || (passed != 0 && passed != 1) || flights < 1)
-      goto corrupt;
-    snprintf(r->name, sizeof r->name, "%s", name);
-    r->best = v;
-    r->passed = passed;
-    r->flights = flights;
-    st->n++;
-  }
-  fclose(f);
-  if (ln == 0) {
-    f = NULL;
-    goto corrupt;
-  }
+/* One line of the file into st; 0, or -1 if it is not a results line. */
+static int read_result(app_lesson_store *st, const char *line) {
+  if (st->n == APP_LESSON_MAX) return -1;
+  app_lesson_result *r = &st->r[st->n];
+  char name[128];
+  double v;
+  int passed, flights;
+  char tail;
+  if (sscanf(line, "%127s %lf %d %d %c", name, &v, &passed, &flights, &tail) != 4 || !isfinite(v) ||
+      (passed != 0 && passed != 1) || flights < 1)
+    return -1;
+  snprintf(r->name, sizeof r->name, "%s", name);
+  r->best = v;
+  r->passed = passed;
+  r->flights = flights;
+  st->n++;
   return 0;
-corrupt:
-  if (f) fclose(f);
+}
+
+int app_lesson_store_read(app_lesson_store *st, FILE *f, const char *path, ml_error *err) {
+  memset(st, 0, sizeof *st);
+  snprintf(st->path, sizeof st->path, "%s", path);
+  char *line = NULL; /* a whole line whatever its length (getline), so no tail reads as a line */
+  size_t cap = 0;
+  ssize_t got;
+  int ln = 0, bad = 0;
+  while (!bad && (got = getline(&line, &cap, f)) >= 0) {
+    ln++;
+    size_t len = (size_t)got;
+    if (len && line[len - 1] == '\n') line[--len] = '\0';
+    if (strlen(line) != len) /* a NUL byte */
+      bad = 1;
+    else if (ln == 1)
+      bad = strcmp(line, k_magic) != 0;
+    else if (line[0])
+      bad = read_result(st, line) != 0;
+  }
+  free(line);
+  if (!bad && ln > 0) return 0;
   st->broken = 1;
   return ml_fail(err, ML_EINPUT,
                  "%s:%d: not a lesson results line (the file is left as it "
                  "is; move it away to start afresh)",
                  st->path, ln);
+}
+
+int app_lesson_store_load(app_lesson_store *st, ml_error *err) {
+  memset(st, 0, sizeof *st);
+  char dir[900], path[1024];
+  if (app_lesson_store_path(dir, sizeof dir)) {
+    st->broken = 1;
+    return ml_fail(err, ML_EINPUT, "no place for lesson results (set XDG_DATA_HOME or HOME)");
+  }
+  snprintf(path, sizeof path, "%s/lessons.txt", dir);
+  snprintf(st->path, sizeof st->path, "%s", path);
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return errno == ENOENT
+               ? 0
+               : (st->broken = 1, ml_fail(err, ML_EINPUT, "%s: %s", st->path, strerror(errno)));
+  int rc = app_lesson_store_read(st, f, path, err);
+  fclose(f);
+  return rc;
 }
 
 const app_lesson_result *app_lesson_store_find(const app_lesson_store *st, const char *name) {
@@ -123,13 +134,13 @@ int app_lesson_store_save(app_lesson_store *st, ml_error *err) {
   }
   if (mkdir(dir, 0755) != 0 && errno != EEXIST)
     return ml_fail(err, ML_ERUNTIME, "%s: cannot make it: %s", dir, strerror(errno));
-  app_outfile out;
-  if (app_outfile_open(&out, st->path, err)) return ML_ERUNTIME;
+  ml_outfile out;
+  if (ml_outfile_open(&out, st->path, err)) return ML_ERUNTIME;
   fprintf(out.f, "%s\n", k_magic);
   for (int i = 0; i < st->n; i++)
     fprintf(out.f, "%s %.17g %d %d\n", st->r[i].name, st->r[i].best, st->r[i].passed,
             st->r[i].flights);
-  if (app_outfile_commit(&out, err)) return ML_ERUNTIME;
+  if (ml_outfile_commit(&out, err)) return ML_ERUNTIME;
   st->dirty = 0;
   return 0;
 }

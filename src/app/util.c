@@ -9,12 +9,13 @@
 #include "app.h"
 
 int app_usage_error(const char *cmd, const char *fmt, ...) {
+  char raw[1024], shown[1024];
   va_list ap;
   va_start(ap, fmt);
-  fprintf(stderr, "microlift %s: ", cmd);
-  vfprintf(stderr, fmt, ap);
-  fprintf(stderr, "\n");
+  vsnprintf(raw, sizeof raw, fmt, ap);
   va_end(ap);
+  ml_escape(shown, sizeof shown, raw, strlen(raw)); /* it quotes the command line */
+  fprintf(stderr, "microlift %s: %s\n", cmd, shown);
   return 2;
 }
 
@@ -37,51 +38,16 @@ const char *app_opt_value(const char *cmd, int argc, char **argv, int *i) {
   return argv[*i];
 }
 
-ml_status app_outfile_open(app_outfile *o, const char *path, ml_error *err) {
-  memset(o, 0, sizeof *o);
-  if (strcmp(path, "-") == 0) {
-    o->f = stdout;
-    o->is_stdout = 1;
-    return 0;
-  }
-  snprintf(o->path, sizeof o->path, "%s", path);
-  snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld", path, (long)getpid());
-  o->f = fopen(o->tmp, "w");
-  if (!o->f) {
-    return ml_fail(err, ML_EINPUT, "%s: cannot write: %s", path, strerror(errno));
-  }
-  return 0;
-}
-
-ml_status app_outfile_commit(app_outfile *o, ml_error *err) {
-  if (o->is_stdout)
-    return fflush(stdout) == 0 ? ML_OK : ml_fail(err, ML_ERUNTIME, "standard output: write failed");
-  int bad = ferror(o->f);
-  if (fclose(o->f) != 0) bad = 1;
-  o->f = NULL;
-  if (bad) {
-    remove(o->tmp);
-    return ml_fail(err, ML_ERUNTIME, "%s: write failed (disk full?)", o->path);
-  }
-  if (rename(o->tmp, o->path) != 0) {
-    int e = errno;
-    remove(o->tmp);
-    return ml_fail(err, ML_ERUNTIME, "%s: cannot rename into place: %s", o->path, strerror(e));
-  }
-  return 0;
-}
-
-void app_outfile_abort(app_outfile *o) {
-  if (o->is_stdout || !o->f) return;
-  fclose(o->f);
-  o->f = NULL;
-  remove(o->tmp);
-}
-
 int app_load_model(const char *cmd, ml_model *m, const char *scenario, const char *const *sets,
                    int n_sets) {
   ml_error err;
-  return app_report(cmd, ml_model_load(m, scenario, sets, n_sets, &err), &err);
+  int rc = app_report(cmd, ml_model_load(m, scenario, sets, n_sets, &err), &err);
+  if (!rc) app_warn_model(cmd, m);
+  return rc;
+}
+
+void app_warn_model(const char *cmd, const ml_model *m) {
+  if (!m->ac.damping) fprintf(stderr, "microlift %s: warning: %s\n", cmd, ml_damping_off_note);
 }
 
 int app_every_steps(const char *cmd, double every_s, double step_s, long *n) {
@@ -93,24 +59,32 @@ int app_every_steps(const char *cmd, double every_s, double step_s, long *n) {
 }
 
 #if ML_WITH_PLOT
-int app_write_plot(const char *cmd, const mlp_figure *fig, const char *path) {
-  char err[512];
-  if (mlp_write_png(fig, path, err, sizeof err) != 0) {
-    fprintf(stderr, "microlift %s: %s\n", cmd, err);
-    return 1;
+ml_status app_plot_file(const mlp_figure *fig, const char *path, ml_error *err) {
+  ml_outfile out;
+  ml_status st = ml_outfile_open_named(&out, path, err);
+  if (st != ML_OK) return st;
+  char msg[512];
+  if (mlp_write_png(fig, out.tmp, msg, sizeof msg) != 0) {
+    ml_outfile_abort(&out);
+    /* PLplot's message names the temporary file: name the output instead */
+    return ml_fail(err, ML_ERUNTIME, "%s: %s", path,
+                   strstr(msg, ": ") ? strstr(msg, ": ") + 2 : msg);
   }
-  return 0;
+  return ml_outfile_commit(&out, err);
+}
+
+int app_write_plot(const char *cmd, const mlp_figure *fig, const char *path) {
+  ml_error err;
+  ml_status st = app_plot_file(fig, path, &err);
+  if (st != ML_OK) fprintf(stderr, "microlift %s: %s\n", cmd, err.msg);
+  return (int)st;
 }
 #endif
 
 int app_check_output(const char *cmd, const char *opt, const char *path) {
-  if (!path || strcmp(path, "-") == 0) return 0;
-  /* the same temporary name app_outfile and the recorder write to, removed at once */
-  char tmp[1100];
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-  FILE *f = fopen(tmp, "w");
-  if (!f) return app_usage_error(cmd, "%s %s: cannot write: %s", opt, path, strerror(errno));
-  fclose(f);
-  remove(tmp);
-  return 0;
+  ml_error err;
+  ml_status st = ml_outfile_check(path, &err);
+  if (st == ML_OK) return 0;
+  fprintf(stderr, "microlift %s: %s %s\n", cmd, opt, err.msg);
+  return (int)st;
 }

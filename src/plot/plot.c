@@ -364,10 +364,8 @@ int mlp_write_png(const mlp_figure *fig, const char *path, char *err, size_t err
     set_err(err, err_len, "%s: plot: %dx%d pixels is too large", path, W, H);
     return -1;
   }
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp%ld.png", path, (long)getpid());
   /* PLplot exits the process when it cannot open its output: find out first */
-  FILE *probe = fopen(tmp, "wb");
+  FILE *probe = fopen(path, "wb");
   if (!probe) {
     set_err(err, err_len, "%s: cannot create the file (does its folder exist?)", path);
     return -1;
@@ -378,7 +376,7 @@ int mlp_write_png(const mlp_figure *fig, const char *path, char *err, size_t err
   char geometry[64];
   snprintf(geometry, sizeof geometry, "%dx%d", W, H);
   plsdev("pngcairo");
-  plsfnam(tmp);
+  plsfnam(path);
   plsetopt("geometry", geometry);
   plscolbg(255, 255, 255);
   plinit();
@@ -408,14 +406,8 @@ int mlp_write_png(const mlp_figure *fig, const char *path, char *err, size_t err
   pthread_mutex_unlock(&g_plot_lock);
 
   struct stat st;
-  if (stat(tmp, &st) != 0 || st.st_size == 0) {
-    remove(tmp);
+  if (stat(path, &st) != 0 || st.st_size == 0) {
     set_err(err, err_len, "%s: plot: the PNG device wrote nothing", path);
-    return -1;
-  }
-  if (rename(tmp, path) != 0) {
-    remove(tmp);
-    set_err(err, err_len, "%s: cannot rename the finished plot into place", path);
     return -1;
   }
   return 0;

@@ -8,8 +8,8 @@
  * is kept after the call.
  *
  * PLplot keeps global state, so mlp_write_png() serializes its calls with a mutex; plots are
- * not in any hot path. The PNG is written under a temporary name and renamed on success, so a
- * failure never leaves a half-written file at the final path.
+ * not in any hot path. The PNG is written to the path given: callers that must never leave a
+ * half-written file give a temporary name and rename it (the program's ml_outfile).
  */
 #ifndef MICROLIFT_PLOT_H
 #define MICROLIFT_PLOT_H

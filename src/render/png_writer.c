@@ -1,7 +1,6 @@
 /* png_writer.c: PNG encoding (libpng, zlib level 1, no filter) and the writer thread that
- * encodes one frame while the next is drawn. Every file is written under a temporary name in
- * the same folder and renamed into place, so a crash never leaves a broken PNG. */
-#include <errno.h>
+ * encodes one frame while the next is drawn. Every file goes through ml_outfile (a temporary
+ * name in the same folder, renamed into place), so a crash never leaves a broken PNG. */
 #include <png.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -66,36 +65,17 @@ static int encode(FILE *fp, const unsigned char *rgba, int w, int h, int bottom_
   return 0;
 }
 
-/* DIR/.NAME.tmp for DIR/NAME */
-static void tmp_name(const char *path, char *out, size_t n) {
-  const char *slash = strrchr(path, '/');
-  if (slash)
-    snprintf(out, n, "%.*s/.%s.tmp", (int)(slash - path), path, slash + 1);
-  else
-    snprintf(out, n, ".%s.tmp", path);
-}
-
 ml_status mlr_png_write(const char *path, const unsigned char *rgba, int w, int h, int bottom_up,
                         ml_error *err) {
-  char tmp[1200];
-  tmp_name(path, tmp, sizeof tmp);
-  FILE *fp = fopen(tmp, "wb");
-  if (!fp) return ml_fail(err, ML_ERUNTIME, "%s: cannot write: %s", path, strerror(errno));
+  ml_outfile out;
+  ml_status st = ml_outfile_open(&out, path, err);
+  if (st != ML_OK) return st;
   png_failure f = {""};
-  int bad = encode(fp, rgba, w, h, bottom_up, &f);
-  int e = errno;
-  if (ferror(fp)) bad = -1;
-  if (fclose(fp) != 0) bad = -1, e = errno;
-  if (bad) {
-    remove(tmp);
-    return ml_fail(err, ML_ERUNTIME, "%s: write failed: %s", path, f.msg[0] ? f.msg : strerror(e));
+  if (encode(out.f, rgba, w, h, bottom_up, &f) != 0) {
+    ml_outfile_abort(&out);
+    return ml_fail(err, ML_ERUNTIME, "%s: write failed: %s", path, f.msg);
   }
-  if (rename(tmp, path) != 0) {
-    e = errno;
-    remove(tmp);
-    return ml_fail(err, ML_ERUNTIME, "%s: cannot rename into place: %s", path, strerror(e));
-  }
-  return ML_OK;
+  return ml_outfile_commit(&out, err);
 }
 
 /* ------------------------------------------------------------------ the writer thread */

@@ -193,10 +193,21 @@ static mlv_vertex *push(mlv_scene *sc) {
   return v;
 }
 
+/* A coordinate the renderer can draw: within +-MLV_MAX_COORD_M (single-precision GL keeps
+ * 0.06 m there; OSMesa crashed on positions of 1e8 m), 0 for a non-finite one. Every vertex,
+ * the camera and the framed box pass through it, so any input gives a frame. */
+static double drawable(double x) {
+  return isfinite(x) ? fmax(-MLV_MAX_COORD_M, fmin(MLV_MAX_COORD_M, x)) : 0.0;
+}
+
+static void drawable3(const double r[3], double out[3]) {
+  for (int i = 0; i < 3; i++) out[i] = drawable(r[i]);
+}
+
 static void vert(mlv_scene *sc, double x, double y, double z, const float rgb[3], float a) {
   mlv_vertex *v = push(sc);
   if (!v) return;
-  v->p[0] = (float)x, v->p[1] = (float)y, v->p[2] = (float)z;
+  v->p[0] = (float)drawable(x), v->p[1] = (float)drawable(y), v->p[2] = (float)drawable(z);
   v->c[0] = rgb[0], v->c[1] = rgb[1], v->c[2] = rgb[2], v->c[3] = a;
 }
 
@@ -421,10 +432,10 @@ void mlv_scene_free(mlv_scene *sc) {
  * (with the state) for the overview image */
 static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *tr, double b[4],
                       double *h_top) {
-  *h_top = -s->x.r[2];
+  *h_top = -drawable(s->x.r[2]);
   if (sc->opt.fit_track) {
-    b[0] = b[1] = s->x.r[0];
-    b[2] = b[3] = s->x.r[1];
+    b[0] = b[1] = drawable(s->x.r[0]);
+    b[2] = b[3] = drawable(s->x.r[1]);
   } else {
     const double *vb = sc->opt.view_box;
     memcpy(b, (vb[1] > vb[0] && vb[3] > vb[2]) ? vb : sc->view_box, 4 * sizeof b[0]);
@@ -432,14 +443,16 @@ static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *t
   for (int k = 0; k < 2; k++) {
     const mlv_track *t = k ? sc->cmp_tr : tr;
     for (int i = 0; t && i < t->n; i++) {
-      const double *r = t->p[i].r;
+      double r[3];
+      drawable3(t->p[i].r, r);
       b[0] = fmin(b[0], r[0]), b[1] = fmax(b[1], r[0]);
       b[2] = fmin(b[2], r[1]), b[3] = fmax(b[3], r[1]);
       *h_top = fmax(*h_top, -r[2]);
     }
   }
   if (sc->cmp_s) {
-    const double *r = sc->cmp_s->x.r;
+    double r[3];
+    drawable3(sc->cmp_s->x.r, r);
     b[0] = fmin(b[0], r[0]), b[1] = fmax(b[1], r[0]);
     b[2] = fmin(b[2], r[1]), b[3] = fmax(b[3], r[1]);
     *h_top = fmax(*h_top, -r[2]);
@@ -452,7 +465,8 @@ static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *t
 
 static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr) {
   const double W = sc->opt.width, H = sc->opt.height, aspect = W / H;
-  const double *r = s->x.r;
+  double r[3];
+  drawable3(s->x.r, r);
   double eye[3], target[3], up[3] = {0, 0, -1};
   double fog0 = 80, fog1 = 2500, view_w = 0; /* view_w: metres across the frame at the target */
   if (sc->opt.camera == MLV_CAMERA_COCKPIT) {
@@ -479,7 +493,8 @@ static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
     if (sc->cmp_s) {
       /* two gliders: look at the point between them from far enough back that both (and a
        * span around each) stay in the 50 deg frame */
-      const double *r2 = sc->cmp_s->x.r;
+      double r2[3];
+      drawable3(sc->cmp_s->x.r, r2);
       double sep = 0;
       for (int i = 0; i < 3; i++) {
         mid[i] = 0.5 * (r[i] + r2[i]);
@@ -644,6 +659,8 @@ static void ground(mlv_scene *sc) {
   end(sc, b);
 }
 
+enum { MAX_GRID_LINES = 1000 };
+
 static void grid(mlv_scene *sc) {
   const double *R = sc->region;
   const double z = -sc->plane_h - 0.06;
@@ -654,14 +671,24 @@ static void grid(mlv_scene *sc) {
     b->line_width = major ? 1.6f : 1.0f;
     double step = major ? 50 : 10;
     float a = major ? 0.45f : 0.20f;
-    for (double x = ceil(R[0] / step) * step; x <= R[1]; x += step) {
-      if (!major && fmod(fabs(x), 50.0) < 1e-9) continue;
-      double p0[3] = {x, R[2], z}, p1[3] = {x, R[3], z};
+    /* lines counted, not stepped (x += 10 stands still at 1e18), over the drawable part of
+     * the region, and at most MAX_GRID_LINES of them a direction (else none: a grid that
+     * dense is a grey sheet) */
+    double x0 = drawable(R[0]), x1 = drawable(R[1]), y0 = drawable(R[2]), y1 = drawable(R[3]);
+    double kx0 = ceil(x0 / step), kx1 = floor(x1 / step);
+    double ky0 = ceil(y0 / step), ky1 = floor(y1 / step);
+    if (kx1 - kx0 > MAX_GRID_LINES || ky1 - ky0 > MAX_GRID_LINES) {
+      end(sc, b);
+      continue;
+    }
+    for (long k = (long)kx0; k <= (long)kx1; k++) {
+      if (!major && k % 5 == 0) continue; /* under a major line */
+      double p0[3] = {(double)k * step, y0, z}, p1[3] = {(double)k * step, y1, z};
       line(sc, p0, p1, dark, a);
     }
-    for (double y = ceil(R[2] / step) * step; y <= R[3]; y += step) {
-      if (!major && fmod(fabs(y), 50.0) < 1e-9) continue;
-      double p0[3] = {R[0], y, z}, p1[3] = {R[1], y, z};
+    for (long k = (long)ky0; k <= (long)ky1; k++) {
+      if (!major && k % 5 == 0) continue;
+      double p0[3] = {x0, (double)k * step, z}, p1[3] = {x1, (double)k * step, z};
       line(sc, p0, p1, dark, a);
     }
     end(sc, b);
@@ -768,7 +795,7 @@ static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
       mlv_vertex *v = push(sc);
       if (!v) return;
       for (int j = 0; j < 3; j++) {
-        v->p[j] = (float)(r[j] + pe[j]);
+        v->p[j] = (float)drawable(r[j] + pe[j]);
         v->n[j] = (float)n[j];
         v->c[j] = rgb[j];
       }
@@ -901,15 +928,19 @@ static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const m
 /* metre marks: labels of the 50 m lines through the 50 m crossing nearest the glider, each
  * kept clear of the one drawn before it */
 static void grid_labels(mlv_scene *sc, const ml_state *s, int scale) {
-  const double *R = sc->region, z = -sc->plane_h;
-  double gx = 50 * round(s->x.r[0] / 50), gy = 50 * round(s->x.r[1] / 50);
+  double R[4], z = -sc->plane_h, r[3];
+  for (int i = 0; i < 4; i++) R[i] = drawable(sc->region[i]);
+  drawable3(s->x.r, r);
+  double gx = 50 * round(r[0] / 50), gy = 50 * round(r[1] / 50);
   double reach = sc->opt.camera == MLV_CAMERA_CHASE ? 150 : 1e9;
   char buf[32];
   for (int axis = 0; axis < 2; axis++) {
     double last[2] = {-1e9, -1e9};
-    const double lo = R[2 * axis], hi = R[2 * axis + 1];
-    for (double v = ceil(lo / 50) * 50; v <= hi; v += 50) {
-      if (fabs(v - s->x.r[axis]) > reach) continue;
+    const double k0 = ceil(R[2 * axis] / 50), k1 = floor(R[2 * axis + 1] / 50);
+    if (k1 - k0 > MAX_GRID_LINES) continue; /* no grid drawn (grid()): no labels */
+    for (long k = (long)k0; k <= (long)k1; k++) {
+      double v = 50.0 * (double)k;
+      if (fabs(v - r[axis]) > reach) continue;
       if (axis == 1 && fabs(v - gy) < 1e-9) continue; /* the crossing has its x label */
       double p[3] = {axis ? fmin(fmax(gx, R[0]), R[1]) : v, axis ? v : fmin(fmax(gy, R[2]), R[3]),
                      z},

@@ -2,8 +2,9 @@
  *
  * ffmpeg is a separate program found at run time (PATH, or the path in ML_FFMPEG), so the
  * build needs none of its libraries and a machine without it runs everything else. The video
- * is written under a hidden temporary name in the same folder and renamed when ffmpeg has
- * exited cleanly: the final name only ever holds a whole file. The pipe is a socket pair so
+ * is written under a temporary name (ml_outfile_open_named: in the same folder, or staged for
+ * a device or FIFO) and put in place when ffmpeg has exited cleanly: the final name only ever
+ * holds a whole file. The pipe is a socket pair so
  * that a write to an ffmpeg that died fails with EPIPE (MSG_NOSIGNAL) instead of raising
  * SIGPIPE in the whole process. */
 #include <errno.h>
@@ -28,7 +29,8 @@ struct mlr_video {
   int log; /* ffmpeg's standard error (an unlinked temporary file) */
   int w, h;
   long frames;
-  char path[1024], tmp[1100];
+  char path[1024];
+  ml_outfile out; /* ffmpeg writes out.tmp */
 };
 
 /* the ffmpeg to run: ML_FFMPEG, else the first executable "ffmpeg" in PATH; 0 or -1 */
@@ -97,20 +99,11 @@ mlr_video *mlr_video_open(const char *path, int w, int h, double fps, ml_error *
   }
   v->w = w, v->h = h, v->fd = -1, v->log = -1, v->pid = -1;
   snprintf(v->path, sizeof v->path, "%s", path);
-  /* the temporary name: same folder, hidden, ".tmp" (never taken for a video) */
-  const char *slash = strrchr(path, '/');
-  if (slash)
-    snprintf(v->tmp, sizeof v->tmp, "%.*s/.%s.tmp", (int)(slash - path), path, slash + 1);
-  else
-    snprintf(v->tmp, sizeof v->tmp, ".%s.tmp", path);
   /* can the folder take it? (ffmpeg's own message would come only after the first frames) */
-  int probe = open(v->tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (probe < 0) {
-    ml_fail(err, ML_EINPUT, "%s: cannot write the video there: %s", path, strerror(errno));
+  if (ml_outfile_open_named(&v->out, path, err) != ML_OK) {
     free(v);
     return NULL;
   }
-  close(probe);
   int sv[2];
   char logname[] = "/tmp/microlift-ffmpeg-XXXXXX";
   v->log = mkstemp(logname);
@@ -118,7 +111,7 @@ mlr_video *mlr_video_open(const char *path, int w, int h, double fps, ml_error *
   if (v->log < 0 || socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
     ml_fail(err, ML_ERUNTIME, "cannot start ffmpeg: %s", strerror(errno));
     if (v->log >= 0) close(v->log);
-    remove(v->tmp);
+    ml_outfile_abort(&v->out);
     free(v);
     return NULL;
   }
@@ -136,7 +129,7 @@ mlr_video *mlr_video_open(const char *path, int w, int h, double fps, ml_error *
                   "veryfast",   "-crf",         "18",
                   "-pix_fmt",   "yuv420p",      "-r",
                   rate,         "-movflags",    "+faststart",
-                  "-f",         "mp4",          v->tmp,
+                  "-f",         "mp4",          v->out.tmp,
                   NULL};
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
@@ -150,7 +143,7 @@ mlr_video *mlr_video_open(const char *path, int w, int h, double fps, ml_error *
     ml_fail(err, ML_ERUNTIME, "cannot start %s: %s", exe, strerror(rc));
     close(sv[0]);
     close(v->log);
-    remove(v->tmp);
+    ml_outfile_abort(&v->out);
     free(v);
     return NULL;
   }
@@ -205,11 +198,9 @@ ml_status mlr_video_close(mlr_video *v, ml_error *err) {
                  v->frames == 0 ? "no frames to encode"
                  : why[0]       ? why
                                 : "ffmpeg failed");
-    remove(v->tmp);
-  } else if (rename(v->tmp, v->path) != 0) {
-    st = ml_fail(err, ML_ERUNTIME, "%s: cannot rename the finished video: %s", v->path,
-                 strerror(errno));
-    remove(v->tmp);
+    ml_outfile_abort(&v->out);
+  } else {
+    st = ml_outfile_commit(&v->out, err);
   }
   release(v);
   return st;
@@ -222,6 +213,6 @@ void mlr_video_abort(mlr_video *v) {
     while (waitpid(v->pid, NULL, 0) < 0 && errno == EINTR) {
     }
   }
-  remove(v->tmp);
+  ml_outfile_abort(&v->out);
   release(v);
 }

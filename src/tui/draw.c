@@ -852,13 +852,18 @@ static void draw_status(const tui_view *v, tui_screen *sc, tui_rect r) {
   if (f->paused) n += snprintf(buf + n, sizeof buf - (size_t)n, "  PAUSED");
   /* the apparent-mass model in use, where the line has room for it */
   const char *amm = ml_apparent_mass_model_name(f->model->ac.apparent_mass_model);
-  int room = r.w - n - 16 - (f->recording ? 7 : 0);
+  int no_damping = !f->model->ac.damping; /* the budget does not close: said where the eye is */
+  int room = r.w - n - 16 - (f->recording ? 7 : 0) - (no_damping ? 14 : 0);
   if (room >= (int)strlen(amm) + 5)
     snprintf(buf + n, sizeof buf - (size_t)n, "  M:%s", amm);
   else if (room >= 9) /* "M:trans", "M:paper", "M:kirch" */
     snprintf(buf + n, sizeof buf - (size_t)n, "  M:%.5s", amm);
   tui_screen_text(sc, r.x, r.y, r.w, TUI_R_HILITE | TUI_BOLD, buf);
   int x = (int)strlen(buf);
+  if (no_damping) {
+    tui_screen_text(sc, x + 2, r.y, r.w - x - 2, TUI_R_ALERT | TUI_BOLD, " NO DAMPING ");
+    x += 14;
+  }
   if (f->recording) tui_screen_text(sc, x + 2, r.y, r.w - x - 2, TUI_R_ALERT | TUI_BOLD, " REC ");
   const char *right = "h help  q quit ";
   tui_screen_text(sc, r.x + r.w - (int)strlen(right), r.y, -1, TUI_R_HILITE, right);
@@ -1182,6 +1187,9 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
     tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_ALERT | TUI_BOLD,
                       "%+.1f m of h_t gained outside the aerodynamic data: not trustworthy",
                       sco.outside);
+  if (!f->model->ac.damping)
+    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_ALERT | TUI_BOLD,
+                      "rotary damping off: the table's moments do work, h_t is not conserved");
   const tui_ghost *g = &f->ghost;
   if (g->loaded && strcmp(g->scenario, f->model->name) == 0) {
     double ght = g->d.ht - g->ht0;

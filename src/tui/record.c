@@ -1,6 +1,5 @@
 /* record.c: the CSV recorder, an observer of the flight. Rows go to a temporary file that is
  * renamed into place when the flight ends, so an interrupted run never leaves a half file. */
-#include <errno.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -33,34 +32,28 @@ static void target_name(const tui_recorder *r, const tui_flight *f, char *out, s
 }
 
 static int open_file(tui_recorder *r, const tui_flight *f) {
-  if (r->path && strcmp(r->path, "-") == 0) { /* standard output: every flight, one stream */
-    r->f = stdout;
-    r->is_stdout = 1;
-    ml_csv_header(r->f, f->model);
-    r->rows = 0;
-    return 0;
-  }
-  target_name(r, f, r->final, sizeof r->final);
-  snprintf(r->tmp, sizeof r->tmp, "%s.tmp.%ld", r->final, (long)getpid());
-  r->f = fopen(r->tmp, "w");
-  if (!r->f) {
-    ml_fail(&r->err, ML_EINPUT, "%s: cannot write: %s", r->final, strerror(errno));
+  if (r->path && strcmp(r->path, "-") == 0) /* standard output: every flight, one stream */
+    snprintf(r->final, sizeof r->final, "-");
+  else
+    target_name(r, f, r->final, sizeof r->final);
+  ml_status st = ml_outfile_open(&r->out, r->final, &r->err);
+  if (st != ML_OK) {
     r->failed = 1;
-    return 2;
+    return (int)st;
   }
-  ml_csv_header(r->f, f->model);
+  ml_csv_header(r->out.f, f->model);
   r->rows = 0;
   return 0;
 }
 
 static int write_row(tui_recorder *r, const tui_flight *f) {
-  if (!r->f) {
+  if (!r->out.is_open) {
     int rc = open_file(r, f);
     if (rc) return rc;
   }
-  ml_csv_row(r->f, f->model, &f->s, &f->d);
+  ml_csv_row(r->out.f, f->model, &f->s, &f->d);
   r->rows++;
-  if (ferror(r->f)) {
+  if (ferror(r->out.f)) {
     ml_fail(&r->err, ML_ERUNTIME, "%s: write failed (disk full?)", r->final);
     r->failed = 1;
     return 1;
@@ -69,27 +62,19 @@ static int write_row(tui_recorder *r, const tui_flight *f) {
 }
 
 int tui_recorder_close(tui_recorder *r) {
-  if (!r->f) return r->failed;
-  if (r->is_stdout) {
-    r->f = NULL;
-    r->is_stdout = 0;
-    if (fflush(stdout) != 0 && !r->failed) {
-      ml_fail(&r->err, ML_ERUNTIME, "standard output: write failed");
-      r->failed = 1;
-    }
-    return r->failed;
+  if (!r->out.is_open) return r->failed;
+  int to_stdout = r->out.kind == ML_OUT_STDOUT;
+  ml_error err;
+  if (r->failed) {
+    ml_outfile_abort(&r->out);
+    return 1;
   }
-  int bad = ferror(r->f) != 0;
-  if (fclose(r->f) != 0) bad = 1;
-  r->f = NULL;
-  if (bad || rename(r->tmp, r->final) != 0) {
-    if (!r->failed)
-      ml_fail(&r->err, ML_ERUNTIME, "%s: cannot write: %s", r->final, strerror(errno));
-    remove(r->tmp);
+  if (ml_outfile_commit(&r->out, &err) != ML_OK) {
+    r->err = err;
     r->failed = 1;
     return 1;
   }
-  snprintf(r->last_written, sizeof r->last_written, "%s", r->final);
+  if (!to_stdout) snprintf(r->last_written, sizeof r->last_written, "%s", r->final);
   return 0;
 }
 
@@ -113,7 +98,7 @@ static void rec_end(void *ctx, const tui_flight *f) {
 
 static const char *rec_target(void *ctx, const tui_flight *f) {
   tui_recorder *r = ctx;
-  if (r->f) return r->is_stdout ? "standard output" : r->final;
+  if (r->out.is_open) return r->out.kind == ML_OUT_STDOUT ? "standard output" : r->final;
   if (r->path && strcmp(r->path, "-") == 0) return "standard output";
   target_name(r, f, r->next, sizeof r->next);
   return r->next;

@@ -364,9 +364,8 @@ typedef struct tui_recorder {
   const char *path;
   const char *dir;
   long every_steps;
-  FILE *f;
-  int is_stdout; /* path "-": rows to standard output */
-  char tmp[1100], final[1024];
+  ml_outfile out; /* the open file ("-": standard output) */
+  char final[1024];
   long rows;
   int failed; /* a write failed: message in err */
   ml_error err;

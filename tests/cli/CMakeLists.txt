@@ -1,6 +1,8 @@
 # command-line tests: each case of cli.sh is a ctest test
 foreach(case help_and_version scenarios_and_show sim_csv_columns sim_bit_identical
-        sim_set_override bad_scenario_file bad_options unwritable_output controls_file
+        sim_set_override bad_scenario_file bad_options unwritable_output output_kinds
+        stale_and_killed_temporaries damping_off_is_said
+        progress_on_a_terminal controls_file
         ground_and_nonfinite default_runs)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh
            $<TARGET_FILE:microlift> ${case})

@@ -53,10 +53,12 @@ sim_bit_identical)
 sim_set_override)
   # --set changes the flight (M33 = 0 removes microlift), and is checked like the file
   run "$bin" sim paper-case2 --set aircraft.M33_kg=0 --csv "$work/m0.csv"; expect_rc 0
-  awk -F, 'NR > 2 && $23 != 0 { bad = 1 } END { exit bad }' "$work/m0.csv" \
-    || fail "F_m not zero with M33 = 0"
+  fm=$(csv_column "$work/m0.csv" Fm_N) || exit 1
+  [ "$(echo "$fm" | wc -l)" -eq 201 ] || fail "expected 201 rows (10 s every 0.05 s)"
+  echo "$fm" | awk '$1 != 0 { bad = 1 } END { exit bad }' || fail "F_m not zero with M33 = 0"
   run "$bin" sim paper-case2 --csv "$work/m1.csv"; expect_rc 0
-  awk -F, 'NR > 2 && $23 > 1 { seen = 1 } END { exit !seen }' "$work/m1.csv" \
+  fm=$(csv_column "$work/m1.csv" Fm_N) || exit 1
+  echo "$fm" | awk '$1 > 1 { seen = 1 } END { exit !seen }' \
     || fail "no microlift with M33/m = 1 in the gust"
   run "$bin" sim paper-case2 --set aircraft.M33_kg=abc; expect_rc 2
   expect_err "--set aircraft.M33_kg=abc.*expected a number"
@@ -98,12 +100,113 @@ unwritable_output)
   run "$bin" sim "$work/bad.ini" --csv "$work/existing.csv"; expect_rc 2
   [ "$(cat "$work/existing.csv")" = "keep" ] || fail "an existing file was damaged"
   ;;
+output_kinds)
+  # what is at an output path decides how it is written (one writer for every output): a
+  # symbolic link is followed and its target replaced, a FIFO or device is written through and
+  # stays what it is, a folder is bad input. A failure means an output replaced a link, a
+  # device or a FIFO with a file of its own, or left its reader with nothing.
+  csv_rows() { grep -c '^[0-9.-]*,' "$1"; }
+  mkdir "$work/real"
+  ln -s real/target.csv "$work/link.csv"
+  run "$bin" sim calm-glide --duration 1 --csv "$work/link.csv"; expect_rc 0
+  [ -L "$work/link.csv" ] || fail "the symbolic link was replaced by a file"
+  [ "$(csv_rows "$work/real/target.csv")" -eq 21 ] || fail "the link's target did not get the rows"
+  ls "$work/real" | grep -q tmp && fail "a temporary file was left beside the target"
+  mkfifo "$work/fifo"
+  cat "$work/fifo" > "$work/from_fifo" &
+  reader=$!
+  run "$bin" sim calm-glide --duration 1 --csv "$work/fifo"; expect_rc 0
+  wait "$reader"
+  [ -p "$work/fifo" ] || fail "the FIFO was replaced"
+  [ "$(csv_rows "$work/from_fifo")" -eq 21 ] || fail "the FIFO's reader got $(csv_rows "$work/from_fifo") rows, not 21"
+  if [ "$(id -u)" -eq 0 ]; then # device nodes of our own, never the system's
+    mknod "$work/null" c 1 3 && mknod "$work/full" c 1 7 || fail "mknod"
+    run "$bin" sim calm-glide --duration 1 --csv "$work/null"; expect_rc 0
+    [ -c "$work/null" ] || fail "the device node was replaced by a file"
+    run "$bin" sim calm-glide --duration 1 --csv "$work/full"; expect_rc 1
+    expect_err "full: write failed"
+    [ -c "$work/full" ] || fail "the full device was replaced by a file"
+  fi
+  run "$bin" sim calm-glide --duration 1 --csv "$work/real"; expect_rc 2; expect_err "is a folder"
+  echo keep > "$work/mine.csv"; chmod 640 "$work/mine.csv"
+  run "$bin" sim calm-glide --duration 1 --csv "$work/mine.csv"; expect_rc 0
+  [ "$(stat -c %a "$work/mine.csv")" = 640 ] || fail "a replaced file lost its permissions"
+  # the other writers: the screen dump through a FIFO, a plot through a link
+  printf '0 Enter\n' > "$work/k"
+  cat "$work/fifo" > "$work/screen_fifo" &
+  reader=$!
+  run "$bin" replay calm-glide --keys "$work/k" --duration 1 --screen "$work/fifo"; expect_rc 0
+  wait "$reader"
+  grep -q "calm-glide" "$work/screen_fifo" || fail "the screen dump did not reach the FIFO"
+  if "$bin" polar --help 2>&1 | grep -q -- "--plot"; then
+    ln -s real/polar.png "$work/plot.png"
+    run "$bin" polar --AR 10 --CLm 0 --plot "$work/plot.png"; expect_rc 0
+    [ -L "$work/plot.png" ] && [ -s "$work/real/polar.png" ] || fail "the plot replaced its link"
+  fi
+  ;;
+stale_and_killed_temporaries)
+  # a run killed by SIGTERM or SIGINT removes its temporary file; a later run removes the ones
+  # of processes that are gone. A failure means killed runs leave OUT.tmp.PID files behind.
+  dead=$(sh -c 'echo $$')
+  echo stale > "$work/o.csv.tmp.$dead"
+  echo other > "$work/notes.tmp.x"
+  run "$bin" sim calm-glide --duration 1 --csv "$work/o.csv"; expect_rc 0
+  [ -e "$work/o.csv.tmp.$dead" ] && fail "the stale temporary file of process $dead was left"
+  [ -e "$work/notes.tmp.x" ] || fail "a file that is no temporary of ours was removed"
+  for sig in TERM INT; do
+    # a background job of a script starts with SIGINT ignored: give it the default back
+    env --default-signal=INT "$bin" sim calm-glide --step 1e-5 --duration 600 \
+      --csv "$work/long.csv" 2>/dev/null &
+    pid=$!
+    while ! [ -s "$work/long.csv.tmp.$pid" ]; do
+      kill -0 "$pid" 2>/dev/null || fail "the long run ended before writing"
+      sleep 0.2
+    done
+    kill -s "$sig" "$pid"
+    wait "$pid"
+    [ -e "$work/long.csv.tmp.$pid" ] && fail "SIG$sig left long.csv.tmp.$pid"
+    [ -e "$work/long.csv" ] && fail "SIG$sig left a long.csv"
+  done
+  true
+  ;;
+damping_off_is_said)
+  # with rotary damping off the table's static moments do net work in still air: the run
+  # says so at the start, beside the budget, and on the terminal's status line. A failure
+  # means a budget that does not close is shown as if it did.
+  run "$bin" sim calm-glide --duration 2 --set aircraft.damping=off; expect_rc 0
+  expect_err "warning: rotary damping is off"
+  echo "$out" | grep -q "warning: rotary damping is off" || fail "the summary does not say it: $out"
+  run "$bin" sim calm-glide --duration 2; expect_rc 0
+  grep -q "damping" "$work/err" "$work/out" && fail "a damping warning with damping on: $out $err"
+  printf '0 Enter\n' > "$work/k"
+  run "$bin" replay calm-glide --keys "$work/k" --duration 1 --set aircraft.damping=off \
+    --screen "$work/s.txt"; expect_rc 0
+  head -1 "$work/s.txt" | grep -q "NO DAMPING" || fail "the status line does not say it: $(head -1 "$work/s.txt")"
+  [ "$(grep -c "warning: rotary damping is off" "$work/err")" -eq 2 ] \
+    || fail "the replay does not say it at the start and in its report: $err"
+  ;;
+progress_on_a_terminal)
+  # a long headless run (300000 steps) shows its progress when standard error is a terminal
+  # (script gives it one), and prints none into a file. A failure means a long run is silent
+  # for minutes on a terminal, or litters a log with carriage returns.
+  script -qec "$bin sim calm-glide --step 1e-4 --duration 30" "$work/typescript" >/dev/null \
+    || fail "the run under script failed"
+  grep -q "microlift sim: t = 15.0 of 30 s (50%)" "$work/typescript" \
+    || fail "no progress line on a terminal: $(tr '\r' '\n' < "$work/typescript" | head -5)"
+  run "$bin" sim calm-glide --step 1e-4 --duration 30; expect_rc 0
+  grep -q "%)" "$work/err" && fail "a progress line into a file: $err"
+  true
+  ;;
 controls_file)
   # a control law file drives the flight; a bad one names file:line
   printf 't_s,de_deg,da_deg,dr_deg\n0,0,0,0\n2,-5,0,0\n10,-5,0,0\n' > "$work/law.csv"
   run "$bin" sim calm-glide --duration 10 --controls "$work/law.csv" --csv "$work/c.csv"
   expect_rc 0
-  awk -F, 'NR > 1 && $1 == 10 { if ($14 != -5) exit 1 }' "$work/c.csv" || fail "law not applied"
+  # the row at t = 10 s has the law's de (a missing row is a failure too)
+  t=$(csv_column "$work/c.csv" t_s) || exit 1
+  de=$(csv_column "$work/c.csv" de_deg) || exit 1
+  paste -d' ' <(echo "$t") <(echo "$de") | awk '$1 == 10 { seen = 1; if ($2 != -5) exit 1 }
+    END { exit !seen }' || fail "law not applied at t = 10 s"
   printf 't_s,de_deg,da_deg,dr_deg\n0,0,0,0\n2,zz,0,0\n' > "$work/bad.csv"
   run "$bin" sim calm-glide --controls "$work/bad.csv"; expect_rc 2
   expect_err "bad.csv:3: de_deg: expected a number"
@@ -112,7 +215,8 @@ ground_and_nonfinite)
   # ground contact ends the run cleanly; a diverging integration is a runtime failure (1)
   run "$bin" sim calm-glide --set initial.h_m=3 --csv "$work/g.csv"; expect_rc 0
   echo "$out" | grep -q "ground contact" || fail "no ground-contact report: $out"
-  tail -1 "$work/g.csv" | awk -F, '{ exit !($4 <= 0) }' || fail "last row is not on the ground"
+  h=$(csv_column "$work/g.csv" h_m) || exit 1
+  echo "$h" | tail -1 | awk '{ exit !($1 <= 0) }' || fail "last row is not on the ground"
   run "$bin" sim sharp-gust --set aircraft.chi=100 --set scenario.step_s=0.05 \
       --set aircraft.M33_over_m=1 --csv "$work/nf.csv"
   expect_rc 1; expect_err "non-finite at t = "

@@ -115,7 +115,7 @@ plot)
   w=$(od -An -tu1 -j16 -N4 "$work/m.png" | awk '{print $1*16777216 + $2*65536 + $3*256 + $4}')
   [ "$w" -eq 1400 ] || fail "the plot is $w pixels wide, expected 1400"
   run "$bin" modes --V 10 --plot "$work/m.png"; expect_rc 0
-  run "$bin" modes --plot "$work/nodir/x.png"; expect_rc 1
+  run "$bin" modes --plot "$work/nodir/x.png"; expect_rc 2 # a bad output path is bad input
   ls "$work" | grep -q "tmp" && fail "a temporary file was left: $(ls "$work")"
   ;;
 *)

@@ -178,7 +178,7 @@ video)
   [ "$(probe "$work/r.mp4")" = "h264,160,90,yuv420p,51" ] || fail "replay video: $(probe "$work/r.mp4")"
   run "$bin" render "$work/c2.csv" --video "$work/v.avi"; expect_rc 2; expect_err "ending in .mp4"
   run "$bin" render "$work/c2.csv" --video "$work/none/v.mp4" --size 160x90
-  expect_rc 2; expect_err "none/v.mp4: cannot write the video"
+  expect_rc 2; expect_err "none/v.mp4: cannot write"
   ;;
 video_no_ffmpeg)
   # Without ffmpeg, --video says what to install, exits 1 and makes no file (render, replay
@@ -199,21 +199,25 @@ video_no_ffmpeg)
   ;;
 video_killed)
   # kill -9 in the middle of a video leaves no file under its name (ffmpeg writes to a
-  # hidden temporary name, renamed only when it has finished).
+  # temporary name, renamed only when it has finished); the next run into the folder removes
+  # the temporary file the killed one left.
   "$bin" render "$work/c2.csv" --scenario paper-case2 --video "$work/v.mp4" --fps 300 \
     --size 160x90 >/dev/null 2>&1 &
   pid=$!
   for _ in $(seq 1 600); do
-    [ -s "$work/.v.mp4.tmp" ] && break
+    [ -s "$work/v.mp4.tmp.$pid" ] && break
     sleep 0.05
   done
   kill -9 "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
-  [ -s "$work/.v.mp4.tmp" ] || fail "the run did not get going"
+  [ -s "$work/v.mp4.tmp.$pid" ] || fail "the run did not get going"
   [ -e "$work/v.mp4" ] && fail "a killed run left a video under its name"
   # ffmpeg sees the end of its input and exits by itself
-  for _ in $(seq 1 100); do pgrep -f "$work/.v.mp4.tmp" >/dev/null || break; sleep 0.1; done
-  pgrep -f "$work/.v.mp4.tmp" >/dev/null && fail "ffmpeg kept running after the kill"
+  for _ in $(seq 1 100); do pgrep -f "$work/v.mp4.tmp.$pid" >/dev/null || break; sleep 0.1; done
+  pgrep -f "$work/v.mp4.tmp.$pid" >/dev/null && fail "ffmpeg kept running after the kill"
+  run "$bin" sim paper-case2 --duration 1 --csv "$work/other.csv"; expect_rc 0
+  [ -e "$work/v.mp4.tmp.$pid" ] && fail "the killed run's temporary video was not cleaned up"
+  true
   ;;
 compare)
   # --compare draws a second flight alongside: frames as for one flight (the longer of the

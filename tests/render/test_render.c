@@ -507,3 +507,40 @@ TEST(force_arrow_along_the_microlift_force) {
   ENSURE(hits[0] >= 2);
   ENSURE(hits[1] == 0 && hits[2] == 0);
 }
+
+/* The scene builder draws a frame of any finite input: the glider (and its track) at 1e8 m
+ * crashed inside OSMesa, a field region out to 1e18 m never finished drawing the ground grid
+ * (x += 10 m stands still there). Every camera draws such states in finite time, and every
+ * vertex stays within MLV_MAX_COORD_M. A failure (a crash, a hang until the test's timeout,
+ * or a vertex out of range) means a hostile trajectory can take the renderer down. */
+TEST(scene_draws_far_positions) {
+  ml_model *m = load("paper-case2");
+  ENSURE(m);
+  static const double far[][3] = {{1e8, 0, 1000}, {1e18, -1e18, 1e8}, {-1e300, 5, -1e300}};
+  for (int k = 0; k < 3; k++)
+    for (int cam = 0; cam < 4; cam++) {
+      mlv_options o = mlv_default_options();
+      o.width = 160, o.height = 90;
+      o.camera = (mlv_camera_kind)cam;
+      if (k == 1) o.region[0] = -1e18, o.region[1] = 1e18, o.region[2] = 0, o.region[3] = 1e18;
+      ml_state s;
+      ml_derived d;
+      state_at(m, 0, 0, 1000, 0, &s, &d);
+      mlv_track tr = {0};
+      ENSURE(mlv_track_add(&tr, &s, &d) == 0);
+      for (int i = 0; i < 3; i++) s.x.r[i] = i == 2 ? -far[k][2] : far[k][i];
+      s.t = 1;
+      ENSURE(mlv_track_add(&tr, &s, &d) == 0);
+      s.t = 2;
+      frame f = {0};
+      int rc = draw(&f, m, &o, &s, &d, &tr);
+      float worst = 0;
+      for (int i = 0; f.sc && i < f.sc->n_vert; i++)
+        for (int j = 0; j < 3; j++) worst = fmaxf(worst, fabsf(f.sc->vert[i].p[j]));
+      frame_free(&f);
+      mlv_track_free(&tr);
+      ENSURE(rc == 0);
+      ENSURE(worst <= (float)MLV_MAX_COORD_M);
+    }
+  free(m);
+}

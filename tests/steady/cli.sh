@@ -69,11 +69,11 @@ speed_polar)
   ;;
 trim_plot)
   # --plot writes a PNG (written under a temporary name, renamed); a plot into a missing
-  # folder fails with exit 1 and leaves nothing behind
+  # folder is bad input (exit 2, as for every output path) and leaves nothing behind
   run "$bin" trim --V 10 --beta -15:15:3 --dUdy 0:0.5:0.25 --plot "$work/fig5.png"; expect_rc 0
   expect_png "$work/fig5.png" 1400
-  run "$bin" trim --V 8:20:2 --plot "$work/nodir/x.png"; expect_rc 1
-  expect_err "cannot create"
+  run "$bin" trim --V 8:20:2 --plot "$work/nodir/x.png"; expect_rc 2
+  expect_err "nodir/x.png: cannot write"
   # over an existing plot, a new one replaces it whole, and no temporary file stays
   run "$bin" trim --V 8:20:2 --plot "$work/fig5.png"; expect_rc 0
   expect_png "$work/fig5.png" 1400

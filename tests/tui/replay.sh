@@ -135,6 +135,12 @@ lessons)
   cp "$XDG_DATA_HOME/microlift/lessons.txt" "$work/before"
   run "$bin" lessons; expect_rc 0; expect_err "lessons.txt:3: not a lesson results line"
   cmp -s "$work/before" "$XDG_DATA_HOME/microlift/lessons.txt" || fail "the corrupt file changed"
+  # a line longer than any buffer is one line: padded past 512 bytes, its tail is no second
+  # result (a failure means the tail of one line is read as a line of its own)
+  { printf '# microlift lesson results 1\nlesson-1-crossing 0.2 1 3'
+    printf '%600s' ''; printf 'lesson-2-square 0.5 1 2\n'; } > "$XDG_DATA_HOME/microlift/lessons.txt"
+  run "$bin" lessons; expect_rc 0; expect_err "lessons.txt:2: not a lesson results line"
+  echo "$out" | grep -q "best: +0.5" && fail "the tail of a long line was read as a result: $out"
   # a lesson's replay reports its measure and verdict; hands-off fails lesson 1
   printf '0 Enter\n' > "$work/k"
   run "$bin" replay lesson-1-crossing --keys "$work/k"; expect_rc 0

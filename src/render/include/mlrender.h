@@ -114,6 +114,10 @@ typedef struct mlv_batch {
   float line_width; /* pixels */
 } mlv_batch;
 
+/* The largest coordinate the scene draws, m: a vertex, the camera and the framed box are
+ * clamped to +-this (non-finite ones to 0), so a frame of any input is drawn. */
+#define MLV_MAX_COORD_M 1e6
+
 typedef struct mlv_vertex {
   float p[3];
   float n[3];
