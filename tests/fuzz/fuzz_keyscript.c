@@ -11,7 +11,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 static void parse(const char *text) {
   ml_error err;
   tui_keyscript ks;
-  if (tui_keyscript_parse(&ks, text, "fuzz.keys", &err) == ML_OK) tui_keyscript_free(&ks);
+  fuzz_clear(&err);
+  ml_status st = tui_keyscript_parse(&ks, text, "fuzz.keys", &err);
+  fuzz_check(st, &err);
+  if (st == ML_OK) tui_keyscript_free(&ks);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) { return fuzz_run(data, size, parse); }

@@ -25,6 +25,18 @@ static inline char *fuzz_text(const uint8_t *data, size_t size) {
   text[size] = '\0';
   return text;
 }
+/* A parser's answer to any input is ML_OK, or ML_EINPUT or ML_ERUNTIME with a message of
+ * the same status: anything else (an unknown status, a failure without words) aborts, which
+ * fails the fuzz test as a crash would. err must have been cleared (fuzz_clear) before. */
+static inline void fuzz_check(ml_status st, const ml_error *err) {
+  if (st == ML_OK) return;
+  if ((st != ML_EINPUT && st != ML_ERUNTIME) || err->msg[0] == '\0' || err->code != st) abort();
+}
+static inline void fuzz_clear(ml_error *err) {
+  err->msg[0] = '\0';
+  err->code = ML_OK;
+}
+
 /* The body of a fuzz target: parse (the target's own) on the input as text. */
 typedef void (*fuzz_parse_fn)(const char *text);
 static inline int fuzz_run(const uint8_t *data, size_t size, fuzz_parse_fn parse) {

@@ -225,7 +225,7 @@ TEST(wind_gradients_match_differences) {
           double rp[3] = {x, y, -500}, rm[3] = {x, y, -500};
           rp[j] += h;
           rm[j] -= h;
-          double wp[3] = {0}, wm[3] = {0}, Gp[3][3], Gm[3][3];
+          double wp[3] = {0}, wm[3] = {0}, Gp[3][3] = {{0}}, Gm[3][3] = {{0}}; /* added into */
           ml_wind_field_add(&f[k], rp, wp, Gp);
           ml_wind_field_add(&f[k], rm, wm, Gm);
           for (int i = 0; i < 3; i++) ENSURE_NEAR(G[i][j], (wp[i] - wm[i]) / (2 * h), 1e-6);

@@ -230,7 +230,11 @@ TEST(stay_stick_keeps_its_deflection) {
   ENSURE_NEAR(f->s.ctl.de, de0 - 3.0, 1e-12);
   ENSURE_NEAR(f->s.ctl.da, 6.0, 1e-12);
   ENSURE_NEAR(f->s.ctl.dr, -5.0, 1e-12);
-  /* c centres all three */
+  /* c centres all three: no pull, aileron or pedal is left on the stick */
+  ENSURE(f->stick.pull != 0 && f->stick.right != 0 && f->stick.pedal != 0);
+  ENSURE(tui_flight_key(f, "c") & TUI_HANDLED);
+  ENSURE(f->stick.pull == 0 && f->stick.right == 0 && f->stick.pedal == 0);
+  /* and a restart (r) keeps the stay mode */
   ENSURE(tui_flight_key(f, "r") & TUI_NEW_FLIGHT);
   ENSURE(f->stick.par.mode == TUI_STICK_STAY);
   close_flight(f);
