@@ -23,18 +23,17 @@ ml_fuzz_target(fuzz_scenario SOURCES fuzz_scenario.c LIBS mlsim
 ml_fuzz_target(fuzz_tables SOURCES fuzz_tables.c LIBS mlsim
   SEEDS ${PROJECT_SOURCE_DIR}/assets/aero/ash26e_table1.csv
         ${CMAKE_CURRENT_SOURCE_DIR}/seeds/law.csv ${CMAKE_CURRENT_SOURCE_DIR}/seeds/nodes.csv)
+# the lesson results reader is the command line's own (src/app), built in with its header
+ml_fuzz_target(fuzz_lesson_store
+  SOURCES fuzz_lesson_store.c ${PROJECT_SOURCE_DIR}/src/app/lesson_store.c LIBS mlsim
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/lessons.txt)
+target_include_directories(fuzz_lesson_store PRIVATE ${PROJECT_SOURCE_DIR}/src/app)
+target_compile_definitions(fuzz_lesson_store PRIVATE ML_WITH_TUI=0 ML_WITH_RENDER=0 ML_WITH_PLOT=0)
 if(TARGET mlrender)
   ml_fuzz_target(fuzz_mesh SOURCES fuzz_mesh.c LIBS mlrender
     SEEDS ${PROJECT_SOURCE_DIR}/assets/mesh/ash26e.obj)
 endif()
 if(TARGET mltui)
-  # the lesson results reader is the command line's own (src/app), built in with its header
-  ml_fuzz_target(fuzz_lesson_store
-    SOURCES fuzz_lesson_store.c ${PROJECT_SOURCE_DIR}/src/app/lesson_store.c LIBS mltui mlsim
-    SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/lessons.txt)
-  target_include_directories(fuzz_lesson_store PRIVATE ${PROJECT_SOURCE_DIR}/src/app)
-  target_compile_definitions(fuzz_lesson_store PRIVATE ML_WITH_TUI=1 ML_WITH_RENDER=1
-                             ML_WITH_PLOT=0)
   file(GLOB ML_KEY_SEEDS ${PROJECT_SOURCE_DIR}/tests/tui/*.keys ${CMAKE_CURRENT_SOURCE_DIR}/seeds/*.keys)
   if(ML_KEY_SEEDS)
     ml_fuzz_target(fuzz_keyscript SOURCES fuzz_keyscript.c LIBS mltui mlsim SEEDS ${ML_KEY_SEEDS})
