@@ -3,7 +3,7 @@ foreach(case help_and_version scenarios_and_show sim_csv_columns sim_bit_identic
         sim_set_override bad_scenario_file bad_options unwritable_output output_kinds
         stale_and_killed_temporaries damping_off_is_said
         progress_on_a_terminal controls_file
-        ground_and_nonfinite default_runs)
+        ground_and_nonfinite default_runs derivatives)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh
            $<TARGET_FILE:microlift> ${case})
   set_tests_properties(cli.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300)
