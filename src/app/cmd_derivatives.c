@@ -67,9 +67,9 @@ static void print_tables(FILE *o, const ml_aircraft *ac) {
 
 static int write_csv(const char *cmd, const ml_aircraft *ac, const char *path) {
   const ml_rotary *rt = &ac->rotary;
-  app_outfile out = {0};
+  ml_outfile out = {0};
   ml_error err;
-  int rc = app_report(cmd, app_outfile_open(&out, path, &err), &err);
+  int rc = app_report(cmd, ml_outfile_open(&out, path, &err), &err);
   if (rc) return rc;
   fprintf(out.f, "alpha_deg,CL");
   static const char *const part[3] = {"", "wing_", "tail_"};
@@ -83,7 +83,7 @@ static int write_csv(const char *cmd, const ml_aircraft *ac, const char *path) {
       for (int k = 0; k < ML_NRD; k++) fprintf(out.f, ",%.10g", src[p][k][i]);
     fprintf(out.f, "\n");
   }
-  return app_report(cmd, app_outfile_commit(&out, &err), &err);
+  return app_report(cmd, ml_outfile_commit(&out, &err), &err);
 }
 
 #if ML_WITH_PLOT
