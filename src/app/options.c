@@ -107,20 +107,23 @@ int app_args_end(app_args *a, int rc) {
  * line starts at column *at (where the caller left off). */
 static void wrap(FILE *f, const char *text, int col, int at) {
   const char *p = text;
+  while (*p == ' ') p++;
+  if (at > col) { /* the rest of the caller's line, after a space, if a word fits there */
+    const char *next;
+    size_t room = HELP_WIDTH - at - 1 > 0 ? (size_t)(HELP_WIDTH - at - 1) : 0;
+    size_t len = room > 0 ? mlu_wrap_line(p, room, &next) : 0;
+    if (len > 0 && (p[len] == ' ' || p[len] == '\0')) {
+      fprintf(f, " %.*s", (int)len, p);
+      p = next;
+    }
+    if (*p) fprintf(f, "\n%*s", col, "");
+  }
   while (*p) {
-    while (*p == ' ') p++;
-    size_t len = strcspn(p, " ");
-    if (at > col && at + 1 + (int)len > HELP_WIDTH) {
-      fprintf(f, "\n%*s", col, "");
-      at = col;
-    }
-    if (at > col) {
-      fputc(' ', f);
-      at++;
-    }
-    fwrite(p, 1, len, f);
-    at += (int)len;
-    p += len;
+    const char *next;
+    size_t len = mlu_wrap_line(p, (size_t)(HELP_WIDTH - col), &next);
+    fprintf(f, "%.*s", (int)len, p);
+    p = next;
+    if (*p) fprintf(f, "\n%*s", col, "");
   }
   fputc('\n', f);
 }

@@ -1,5 +1,6 @@
 /* mathu.c: small 3-vector, 3x3 and attitude helpers (mlu_: pure math, no model). */
 #include <math.h>
+#include <string.h>
 
 #include "microlift.h"
 
@@ -32,6 +33,35 @@ void mlu_mat_t_vec(const double m[3][3], const double v[3], double out[3]) {
   mlu_mat_vec(mt, v, out);
 }
 
+size_t mlu_wrap_line(const char *s, size_t width, const char **next) {
+  size_t len = strlen(s), cut = len;
+  if (width == 0) width = 1;
+  if (cut > width) {
+    cut = width;
+    while (cut > 0 && s[cut] != ' ') cut--;
+    if (cut == 0) cut = width;
+  }
+  const char *rest = s + cut;
+  while (*rest == ' ') rest++;
+  *next = rest;
+  while (cut > 0 && s[cut - 1] == ' ') cut--;
+  return cut;
+}
+
+uint64_t mlu_fnv1a(uint64_t h, const void *p, size_t n) {
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++) {
+    h ^= b[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+/* Our own 3x3 Cholesky rather than gsl_linalg_cholesky_decomp1 (which would not allocate on a
+ * gsl_matrix_view of this array): M_T^-1 and J^-1 are solved from these factors once per
+ * model, and every step multiplies by them, so the pinned state hashes depend on their last
+ * bits; GSL's recursive factorization orders the operations its own way (and may change it
+ * between versions). Eight lines of arithmetic are a price worth the fixed bits. */
 int mlu_chol3(const double a[3][3], double l[3][3]) {
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) l[i][j] = 0.0;

@@ -622,7 +622,9 @@ static void pilot_seed(problem *P, const pilot_plan *plan, double *x) {
 }
 
 static uint64_t rng_next(uint64_t *s) {
-  /* splitmix64: deterministic from the seed on every platform */
+  /* splitmix64: deterministic from the seed on every platform. Kept over GSL's generators:
+   * the optimizer's random restarts (and so its pinned results) come from this sequence,
+   * and a gsl_rng would be an allocation per run for four lines of arithmetic */
   uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;

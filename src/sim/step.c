@@ -188,15 +188,8 @@ ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_
 
 uint64_t ml_state_hash(const ml_state *s) {
   /* FNV-1a over the bytes of the time, integrated vector, controls and heading */
-  uint64_t hsh = 1469598103934665603ull;
-  const unsigned char *parts[4] = {(const unsigned char *)&s->t, (const unsigned char *)&s->x,
-                                   (const unsigned char *)&s->ctl,
-                                   (const unsigned char *)&s->psi_cont};
-  size_t sizes[4] = {sizeof s->t, sizeof s->x, sizeof s->ctl, sizeof s->psi_cont};
-  for (int p = 0; p < 4; p++)
-    for (size_t i = 0; i < sizes[p]; i++) {
-      hsh ^= parts[p][i];
-      hsh *= 1099511628211ull;
-    }
-  return hsh;
+  uint64_t h = mlu_fnv1a(ML_FNV_START, &s->t, sizeof s->t);
+  h = mlu_fnv1a(h, &s->x, sizeof s->x);
+  h = mlu_fnv1a(h, &s->ctl, sizeof s->ctl);
+  return mlu_fnv1a(h, &s->psi_cont, sizeof s->psi_cont);
 }

@@ -515,18 +515,12 @@ static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
  * the rows used. */
 static int wrap_text(tui_screen *sc, int x, int y, int w, int max_rows, uint8_t attr,
                      const char *text) {
-  int len = (int)strlen(text), row = 0;
-  while (len > 0 && row < max_rows) {
-    int cut = len;
-    if (cut > w) {
-      cut = w;
-      while (cut > 0 && text[cut] != ' ') cut--;
-      if (cut == 0) cut = w;
-    }
+  int row = 0;
+  while (*text && row < max_rows && w > 0) {
+    const char *next;
+    int cut = (int)mlu_wrap_line(text, (size_t)w, &next);
     tui_screen_printf(sc, x, y + row, w, attr, "%.*s", cut, text);
-    while (cut < len && text[cut] == ' ') cut++;
-    text += cut;
-    len -= cut;
+    text = next;
     row++;
   }
   return row;

@@ -157,11 +157,7 @@ TEST(gust_colour_where_the_gust_is) {
   free(m);
 }
 
-static uint64_t fnv(const unsigned char *p, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; i++) h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
+static uint64_t fnv(const unsigned char *p, size_t n) { return mlu_fnv1a(ML_FNV_START, p, n); }
 
 /* If this fails, the same state does not give the same image (llvmpipe not bit-stable, or
  * the scene depends on something besides its inputs): recorded videos would not repeat. */

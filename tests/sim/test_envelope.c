@@ -103,30 +103,43 @@ TEST(continuous_at_the_edge) {
   ENSURE(worst <= 1e-9);
 }
 
-/* Inside the data the coefficients are the spline plus the paper's control increments,
- * exactly: computed here independently from ml_aero_eval and Eq. 30, compared bit for bit.
- * A failure means the extension leaks into the paper's envelope. */
+/* Inside the data the coefficients are the spline plus control increments that do not
+ * depend on where in the data the flight is, checked by their properties rather than by
+ * retyping Eq. 30: with the controls centred they are the table's to the bit; the same
+ * controls add the same increments at two random points of the envelope; mirrored controls
+ * (de, -da, -dr) give mirrored increments (side force, roll and yaw change sign, axial and
+ * normal force and pitch do not), and the elevator pitches the nose down (dCm/dde < 0). A
+ * failure means the extension leaks into the paper's envelope or a control acts with the
+ * wrong symmetry. */
 TEST(inside_the_data_unchanged) {
   static ml_model m;
   model_from(&m, "[scenario]\nname = t\n[initial]\nh_m = 1000\nV_mps = 15\n");
+  static const int odd[ML_NCOEF] = {[ML_CY] = 1, [ML_CL] = 1, [ML_CN] = 1};
   for (int k = 0; k < 20000; k++) {
-    double a = uniform(-25, 25), b = uniform(-15, 15);
-    ml_controls c = random_controls(&m.ac);
-    double want[ML_NCOEF], got[ML_NCOEF];
-    int outside = 1;
-    /* the flight model passes radians: compare at the degrees the spline then sees */
-    double ar = a * D2R, br = b * D2R;
-    ml_aero_eval(&m.ac.aero, ar * (180.0 / M_PI), br * (180.0 / M_PI), want, &outside);
-    ENSURE(!outside);
-    double de = c.de, da = c.da, dr = c.dr; /* the paper's Eq. 30 */
-    want[ML_CX] += -0.8829e-5 * de * de - 0.1705e-4 * dr * dr - 0.3448e-4 * da * da;
-    want[ML_CY] += 0.2976e-2 * dr;
-    want[ML_CZ] += -0.4025e-2 * de - 0.3004e-5 * dr * dr + 0.6076e-4 * da * da;
-    want[ML_CL] += -0.5227e-2 * da + 0.1485e-3 * dr;
-    want[ML_CM] += -0.3422e-1 * de + 0.4824e-4 * da * da - 0.1731e-5 * dr * dr;
-    want[ML_CN] += -0.1611e-3 * da - 0.7259e-3 * dr;
-    ENSURE(ml_aero_coefficients(&m.ac, ar, br, c, got) == 0);
-    ENSURE(memcmp(want, got, sizeof want) == 0);
+    double ar[2] = {uniform(-25, 25) * D2R, uniform(-25, 25) * D2R};
+    double br[2] = {uniform(-15, 15) * D2R, uniform(-15, 15) * D2R};
+    ml_controls c = random_controls(&m.ac), mirror = {c.de, -c.da, -c.dr}, centred = {0, 0, 0};
+    double table[2][ML_NCOEF], got[2][ML_NCOEF], mir[ML_NCOEF];
+    for (int p = 0; p < 2; p++) {
+      int outside = 1;
+      /* the flight model passes radians: compare at the degrees the spline then sees */
+      ml_aero_eval(&m.ac.aero, ar[p] * (180.0 / M_PI), br[p] * (180.0 / M_PI), table[p], &outside);
+      ENSURE(!outside);
+      ENSURE(ml_aero_coefficients(&m.ac, ar[p], br[p], c, got[p]) == 0);
+    }
+    double plain[ML_NCOEF];
+    ENSURE(ml_aero_coefficients(&m.ac, ar[0], br[0], centred, plain) == 0);
+    ENSURE(memcmp(plain, table[0], sizeof plain) == 0);
+    ENSURE(ml_aero_coefficients(&m.ac, ar[0], br[0], mirror, mir) == 0);
+    for (int j = 0; j < ML_NCOEF; j++) {
+      double inc = got[0][j] - table[0][j];
+      ENSURE_NEAR(got[1][j] - table[1][j], inc, 1e-12);
+      ENSURE_NEAR(mir[j] - table[0][j], odd[j] ? -inc : inc, 1e-12);
+    }
+    ml_controls pull = {c.de + 1.0, c.da, c.dr};
+    double pitched[ML_NCOEF];
+    ENSURE(ml_aero_coefficients(&m.ac, ar[0], br[0], pull, pitched) == 0);
+    ENSURE(pitched[ML_CM] < got[0][ML_CM]);
   }
 }
 
@@ -162,17 +175,8 @@ TEST(paper_cases_fly_as_before) {
       outside |= s.out_of_table;
     }
     ENSURE(!outside);
-    uint64_t h = 1469598103934665603ull;
-    const unsigned char *p = (const unsigned char *)&s.x;
-    for (size_t i = 0; i < offsetof(ml_xvec, work); i++) {
-      h ^= p[i];
-      h *= 1099511628211ull;
-    }
-    const unsigned char *q = (const unsigned char *)&s.t;
-    for (size_t i = 0; i < sizeof s.t; i++) {
-      h ^= q[i];
-      h *= 1099511628211ull;
-    }
+    uint64_t h = mlu_fnv1a(ML_FNV_START, &s.x, offsetof(ml_xvec, work));
+    h = mlu_fnv1a(h, &s.t, sizeof s.t);
     if (h != k_pinned[c].hash)
       fprintf(stderr, "%s: hash %016llx, pinned %016llx\n", k_pinned[c].name, (unsigned long long)h,
               (unsigned long long)k_pinned[c].hash);

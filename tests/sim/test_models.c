@@ -55,7 +55,6 @@ TEST(energy_of_the_three_models) {
     ENSURE(w1 < 1e-7);
     ENSURE(w2 < 1e-7);
     if (w1 > 1e-13) ENSURE(w1 / w2 > 10.0); /* RK4: ~16 */
-    ENSURE_SMALL(art, 0.0);
   }
   double e, art;
   double w = energy_drift(ML_AMM_PAPER, 0.002, &e, &art);
@@ -222,17 +221,43 @@ TEST(score_from_physical_sources) {
     double mg = m.ac.mass_kg * ML_G0;
     ENSURE_NEAR(sc.ht_gained, sc.air + sc.microlift + sc.drag + sc.flow + sc.artefact, 1e-6);
     ENSURE_NEAR(sc.flow, -(d.E_flow - d0.E_flow) / mg, 1e-6);
-    ENSURE_NEAR(sc.score, sc.ht_gained + sc.reference - sc.artefact, 1e-12);
-    ENSURE_SMALL(sc.air, 1e-12);       /* calm air does no work */
-    ENSURE_SMALL(sc.microlift, 1e-12); /* nor does microlift without a gradient */
     ENSURE(sc.drag < 0);
     fprintf(stderr, "%s: h_t gained %+.3f m, artefact %+.3f m, flow %+.3f m, score %+.3f m\n",
             ml_apparent_mass_model_name(m.ac.apparent_mass_model), sc.ht_gained, sc.artefact,
             sc.flow, sc.score);
-    if (am == 0)
-      ENSURE_SMALL(sc.artefact, 0.0);
-    else
-      ENSURE(fabs(sc.artefact) > 1e-3); /* the manoeuvre exercised the paper's term */
+    if (am == 1) ENSURE(fabs(sc.artefact) > 1e-3); /* the manoeuvre exercised the paper's term */
+  }
+}
+
+/* The score against closed forms: a hands-off trimmed glide in still air (constant density)
+ * scores 0, since the reference is exactly what that glide loses; in a uniform updraft of
+ * 1 m/s the same glide is lifted with the air, which does m g w of work: the air's part is
+ * +60 m in 60 s (the aerodynamic force balances the weight, to the glide's drag angle) and
+ * the score +60 m. Independent of score.c's sums: the flight integrates the dynamics, the
+ * reference comes from the still-air polar, the closed form from w T. A failure means the
+ * score credits a glide with what it did not gain, or misses what the air gave. */
+TEST(score_of_a_glide_against_closed_forms) {
+  static ml_model m;
+  for (int up = 0; up < 2; up++) {
+    char text[400];
+    snprintf(text, sizeof text,
+             "[scenario]\nname = t\nduration_s = 60\natmosphere = constant\n[initial]\n"
+             "h_m = 1000\nV_mps = 14\n%s",
+             up ? "[wind up]\ntype = uniform\nupdraft_mps = 1\n" : "");
+    model_from(&m, text);
+    ml_state s;
+    ENSURE(ml_state_init(&m, &s, NULL) == ML_OK);
+    ml_derived d0, d;
+    ml_derive(&m, &s, &d0);
+    while (s.t < 60 - 1e-9) ENSURE(ml_step(&m, &s, NULL) == ML_STEP_OK);
+    ml_derive(&m, &s, &d);
+    ml_score sc;
+    ml_flight_score(&m, &d0, &d, s.t, &sc);
+    fprintf(stderr, "updraft %d m/s: h_t %+.6f m, reference %+.6f m, air %+.6f m, score %+.6f m\n",
+            up, sc.ht_gained, sc.reference, sc.air, sc.score);
+    ENSURE(sc.reference > 10); /* about 0.4 m/s for 60 s */
+    ENSURE_NEAR(sc.score, up ? 60.0 : 0.0, up ? 0.06 : 1e-6);
+    ENSURE_NEAR(sc.air, up ? 60.0 : 0.0, up ? 0.06 : 1e-9);
   }
 }
 

@@ -49,26 +49,42 @@ TEST(polar_oswald_factor) {
 
 /* C_Lm adds to the lift and not to the drag: at the same alpha the drag is that of C_Lm = 0,
  * and the steady glide balances the weight, (C_L + C_Lm, C_D) qbar S = W (cos g, sin g).
- * The induced-drag correction is (1/AR_N - 1/AR) C_L^2 / (pi e) with the circulation C_L only. */
+ * The induced-drag correction scales as induced drag does, checked by its scaling rather than
+ * by its formula: at one alpha the drag changes with 1/AR_N (AR_N 5 and 10 against 20: the
+ * differences are in the ratio (1/5 - 1/20) / (1/10 - 1/20) = 3), and at one AR_N the change
+ * goes with the circulation C_L squared, whatever C_Lm adds. */
 TEST(polar_microlift_adds_lift_not_drag) {
   ml_aircraft ac;
   ml_error err;
   ENSURE(ml_aircraft_default(&ac, &err) == ML_OK);
-  double e = ml_polar_oswald(&ac), AR = table_AR(&ac);
+  for (int ia = 0; ia <= 8; ia += 8) { /* the induced-drag scaling, where C_L is well off 0 */
+    double a = ia * k_d2r, CD[3], CL[3];
+    for (int k = 0; k < 3; k++) {
+      ml_polar_spec p = {1000.0, 10.0, k == 2 ? 20.0 : 5.0 * (k + 1), 0.3, 1000.0};
+      ml_polar_point q;
+      ENSURE(ml_polar_eval(&ac, &p, a, &q) == 0);
+      CD[k] = q.CD, CL[k] = q.CL;
+    }
+    ENSURE_NEAR(CL[0], CL[2], 1e-15); /* the circulation lift does not depend on AR_N */
+    ENSURE_NEAR((CD[0] - CD[2]) / (CD[1] - CD[2]), 3.0, 1e-9);
+    double a2 = (ia + 4) * k_d2r;
+    ml_polar_spec p5 = {1000.0, 10.0, 5.0, 0.3, 1000.0}, p20 = p5;
+    p20.AR_N = 20.0;
+    ml_polar_point q5, q20;
+    ENSURE(ml_polar_eval(&ac, &p5, a2, &q5) == 0 && ml_polar_eval(&ac, &p20, a2, &q20) == 0);
+    ENSURE_NEAR((q5.CD - q20.CD) / (CD[0] - CD[2]), (q5.CL * q5.CL) / (CL[0] * CL[0]), 1e-9);
+  }
   for (int k = 0; k < 3; k++) {
     double AR_N = 5.0 * (k + 1);
-    ml_polar_spec p0 = {1000.0, 10.0, AR_N, 0.0, 1000.0}, p3 = p0, pt = p0;
+    ml_polar_spec p0 = {1000.0, 10.0, AR_N, 0.0, 1000.0}, p3 = p0;
     p3.CLm = 0.3;
-    pt.AR_N = AR;
     for (int ia = -4; ia <= 12; ia += 4) {
       double a = ia * k_d2r;
-      ml_polar_point q0, q3, qt;
+      ml_polar_point q0, q3;
       ENSURE(ml_polar_eval(&ac, &p0, a, &q0) == 0);
       ENSURE(ml_polar_eval(&ac, &p3, a, &q3) == 0);
-      ml_polar_eval(&ac, &pt, a, &qt);
       ENSURE_NEAR(q3.CD, q0.CD, 1e-15);
       ENSURE_NEAR(q3.CL, q0.CL, 1e-15);
-      ENSURE_NEAR(q0.CD - qt.CD, (1.0 / AR_N - 1.0 / AR) * qt.CL * qt.CL / (M_PI * e), 1e-14);
       ENSURE_NEAR(q3.efficiency, (q3.CL + 0.3) / q3.CD, 1e-12);
       double qS = 0.5 * ml_isa_density(1000.0) * q3.V * q3.V * 10.0;
       ENSURE_NEAR(qS * hypot(q3.CL + 0.3, q3.CD), 1000.0, 1e-9);

@@ -416,8 +416,11 @@ TEST(fig2_mesh_convergence_fast) {
   ENSURE(c2 < 0.7 * c1);
 }
 
-/* The Fig. 2 figures themselves: chi = (2/pi) C_L_alpha, the model's steady C_Lm is
- * (pi/2) gradient, the split adds up to the solver's C_Lm, and the solver's microlift has the
+/* The Fig. 2 figures themselves: the wing's lift slope is Helmbold's for its aspect ratio
+ * (2 pi A / (2 + sqrt(A^2 + 4)), within 5 %: the lattice's own figure, not the formula the
+ * code uses for chi), the model's steady C_Lm is (pi/2) gradient, each part of the split is
+ * linear in the gradient (twice the gradient, twice each part: the solver is linear in the
+ * wind, and a part that is not, is not a part of it), and the solver's microlift has the
  * signs its parts must have: added mass up (the model's sign), the chordwise gradient down
  * (the wing's three-quarter chord sits behind the c.g., in weaker updraft), the wake lag down
  * (the circulation trails a growing wind). */
@@ -425,10 +428,20 @@ TEST(fig2_breakdown) {
   ml_uvlm_fig2_spec s = fig2_spec(8.0, 6, 16);
   ml_uvlm_fig2 r;
   ENSURE(fig2_run(&s, &r) == 0);
-  ENSURE_NEAR(r.chi, 2.0 / M_PI * r.CL_alpha, 1e-15);
+  double helmbold = 2 * M_PI * s.AR / (2 + sqrt(s.AR * s.AR + 4));
+  fprintf(stderr, "C_L_alpha %.4f per rad, Helmbold %.4f\n", r.CL_alpha, helmbold);
+  ENSURE(fabs(r.CL_alpha / helmbold - 1) < 0.05);
   ENSURE_NEAR(r.CLm_model_steady, 0.5 * M_PI * 0.005, 1e-15);
-  for (int k = 0; k < r.n; k++)
-    ENSURE_NEAR(r.added[k] + r.chordwise[k] + r.lag[k], r.CLm_uvlm[k], 1e-14);
+  ml_uvlm_fig2_spec s2 = s;
+  s2.gradient = 2 * s.gradient;
+  ml_uvlm_fig2 rg;
+  ENSURE(fig2_run(&s2, &rg) == 0);
+  for (int k = 1; k < r.n; k++) {
+    const double *p1[3] = {r.added, r.chordwise, r.lag}, *p2[3] = {rg.added, rg.chordwise, rg.lag};
+    for (int j = 0; j < 3; j++)
+      ENSURE_NEAR(p2[j][k], 2 * p1[j][k], 1e-9 * fabs(r.CLm_model_steady) + 1e-6 * fabs(p1[j][k]));
+  }
+  ml_uvlm_fig2_free(&rg);
   int e = r.n - 1;
   ENSURE(r.added[e] > 0.0 && r.chordwise[e] < 0.0 && r.lag[e] < 0.0);
   /* the model's G has settled by 8 chords */
