@@ -12,16 +12,16 @@
 int study_write_results(const study_def *d, const char *dir, char *const *rows) {
   char path[1200];
   snprintf(path, sizeof path, "%s/results.csv", dir);
-  app_outfile out;
+  ml_outfile out;
   ml_error err;
-  if (app_outfile_open(&out, path, &err) != ML_OK) return app_report("study", ML_ERUNTIME, &err);
+  if (ml_outfile_open(&out, path, &err) != ML_OK) return app_report("study", ML_ERUNTIME, &err);
   fprintf(out.f, "# microlift study %s, definition hash %016llx, %ld points\npoint", d->name,
           (unsigned long long)d->hash, d->n_points);
   for (int i = 0; i < d->n_axes; i++) fprintf(out.f, ",%s", d->axes[i].name);
   fprintf(out.f, ",%s\n", study_figures_header(d->cmd));
   for (long p = 0; p < d->n_points; p++)
     if (rows[p]) fprintf(out.f, "%ld,%s\n", p, rows[p]);
-  return app_report("study", app_outfile_commit(&out, &err), &err);
+  return app_report("study", ml_outfile_commit(&out, &err), &err);
 }
 
 /* Field name of a row (the axes' values, then the figures) into buf; 0, or -1 if none. */
@@ -172,16 +172,16 @@ static void print_budget(const study_def *d, char *const *rows, FILE *f) {
 int study_write_table(const study_def *d, const char *dir, char *const *rows, int print) {
   char path[1200];
   snprintf(path, sizeof path, "%s/table.txt", dir);
-  app_outfile out;
+  ml_outfile out;
   ml_error err;
-  if (app_outfile_open(&out, path, &err) != ML_OK) return app_report("study", ML_ERUNTIME, &err);
+  if (ml_outfile_open(&out, path, &err) != ML_OK) return app_report("study", ML_ERUNTIME, &err);
   print_pivot(d, rows, out.f);
   if (d->cmd == STUDY_OPTIMIZE) print_budget(d, rows, out.f);
   if (print) {
     print_pivot(d, rows, stdout);
     if (d->cmd == STUDY_OPTIMIZE) print_budget(d, rows, stdout);
   }
-  return app_report("study", app_outfile_commit(&out, &err), &err);
+  return app_report("study", ml_outfile_commit(&out, &err), &err);
 }
 
 #if ML_WITH_PLOT

@@ -24,12 +24,12 @@ int study_write_point(const study_def *d, const char *dir, long p, const char *c
   char path[1200], key[1024];
   point_path(dir, p, path, sizeof path);
   study_point_key(d, p, key, sizeof key);
-  app_outfile out;
+  ml_outfile out;
   ml_error err;
-  if (app_outfile_open(&out, path, &err) != ML_OK) return app_report("study", ML_ERUNTIME, &err);
+  if (ml_outfile_open(&out, path, &err) != ML_OK) return app_report("study", ML_ERUNTIME, &err);
   fprintf(out.f, "# study %s %016llx\n# point %ld %s\n%s\n", d->name, (unsigned long long)d->hash,
           p, key, csv);
-  return app_report("study", app_outfile_commit(&out, &err), &err);
+  return app_report("study", ml_outfile_commit(&out, &err), &err);
 }
 
 /* the row of point p from its file, if the file is whole and of this study and point */
@@ -94,11 +94,11 @@ int study_dir_init(const study_def *d, const char *dir) {
   if ((mkdir(dir, 0777) != 0 && errno != EEXIST) || (mkdir(path, 0777) != 0 && errno != EEXIST))
     return app_usage_error("study", "--out %s: cannot create the folder: %s", dir, strerror(errno));
   snprintf(path, sizeof path, "%s/study.ini", dir);
-  app_outfile out;
+  ml_outfile out;
   ml_error err;
-  if (app_outfile_open(&out, path, &err) != ML_OK) return app_report("study", ML_EINPUT, &err);
+  if (ml_outfile_open(&out, path, &err) != ML_OK) return app_report("study", ML_EINPUT, &err);
   fputs(d->text, out.f);
-  return app_report("study", app_outfile_commit(&out, &err), &err) ? 2 : 0;
+  return app_report("study", ml_outfile_commit(&out, &err), &err) ? 2 : 0;
 }
 
 /* A DIR that holds another definition is refused unless restart; restart starts over. */
