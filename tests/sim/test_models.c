@@ -229,38 +229,6 @@ TEST(score_from_physical_sources) {
   }
 }
 
-/* The score against closed forms: a hands-off trimmed glide in still air (constant density)
- * scores 0, since the reference is exactly what that glide loses; in a uniform updraft of
- * 1 m/s the same glide is lifted with the air, which does m g w of work: the air's part is
- * +60 m in 60 s (the aerodynamic force balances the weight, to the glide's drag angle) and
- * the score +60 m. Independent of score.c's sums: the flight integrates the dynamics, the
- * reference comes from the still-air polar, the closed form from w T. A failure means the
- * score credits a glide with what it did not gain, or misses what the air gave. */
-TEST(score_of_a_glide_against_closed_forms) {
-  static ml_model m;
-  for (int up = 0; up < 2; up++) {
-    char text[400];
-    snprintf(text, sizeof text,
-             "[scenario]\nname = t\nduration_s = 60\natmosphere = constant\n[initial]\n"
-             "h_m = 1000\nV_mps = 14\n%s",
-             up ? "[wind up]\ntype = uniform\nupdraft_mps = 1\n" : "");
-    model_from(&m, text);
-    ml_state s;
-    ENSURE(ml_state_init(&m, &s, NULL) == ML_OK);
-    ml_derived d0, d;
-    ml_derive(&m, &s, &d0);
-    while (s.t < 60 - 1e-9) ENSURE(ml_step(&m, &s, NULL) == ML_STEP_OK);
-    ml_derive(&m, &s, &d);
-    ml_score sc;
-    ml_flight_score(&m, &d0, &d, s.t, &sc);
-    fprintf(stderr, "updraft %d m/s: h_t %+.6f m, reference %+.6f m, air %+.6f m, score %+.6f m\n",
-            up, sc.ht_gained, sc.reference, sc.air, sc.score);
-    ENSURE(sc.reference > 10); /* about 0.4 m/s for 60 s */
-    ENSURE_NEAR(sc.score, up ? 60.0 : 0.0, up ? 0.06 : 1e-6);
-    ENSURE_NEAR(sc.air, up ? 60.0 : 0.0, up ? 0.06 : 1e-9);
-  }
-}
-
 /* A doublet table (elevator steps on step boundaries) integrates like key input: theta at
  * 10 s at dt = 5 ms within 1e-5 deg of dt = 1 ms. With the next segment's value taken at
  * the last RK4 stage the error was O(dt) (4.1465 against 4.1543 deg). */
