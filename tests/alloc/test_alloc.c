@@ -208,7 +208,7 @@ TEST(random_wind_survives_a_failed_generator) {
 
 /* Opening a session parses the scenario once; every failure an error, nothing leaked. */
 TEST(session_survives_every_allocation_failure) {
-  ENSURE(sweep("session lesson-1-crossing", open_session, "lesson-1-crossing") > 0);
+  ENSURE(sweep("session lesson-2-crossing", open_session, "lesson-2-crossing") > 0);
   ENSURE(sweep("session scenarios/thermal.ini", open_session, "scenarios/thermal.ini") > 0);
 }
 
@@ -216,7 +216,7 @@ TEST(session_survives_every_allocation_failure) {
  * not the input's fault (exit 1, not 2); the lesson's ghost too. */
 TEST(flight_open_survives_every_allocation_failure) {
   ENSURE(sweep("flight calm-glide", open_flight, "calm-glide") > 0);
-  ENSURE(sweep("flight lesson-5-ghost-case2", open_flight, "lesson-5-ghost-case2") > 0);
+  ENSURE(sweep("flight lesson-6-ghost-case2", open_flight, "lesson-6-ghost-case2") > 0);
 }
 
 /* The chooser loads the next scenario: an allocation failure is said, not dropped. */

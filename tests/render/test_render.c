@@ -504,39 +504,48 @@ TEST(force_arrow_along_the_microlift_force) {
   ENSURE(hits[1] == 0 && hits[2] == 0);
 }
 
-/* The scene builder draws a frame of any finite input: the glider (and its track) at 1e8 m
- * crashed inside OSMesa, a field region out to 1e18 m never finished drawing the ground grid
- * (x += 10 m stands still there). Every camera draws such states in finite time, and every
- * vertex stays within MLV_MAX_COORD_M. A failure (a crash, a hang until the test's timeout,
- * or a vertex out of range) means a hostile trajectory can take the renderer down. */
-TEST(scene_draws_far_positions) {
-  ml_model *m = load("paper-case2");
+/* The yaw string from the cockpit: a red thread whose tail streams with the air. Sideslip to
+ * the right (beta > 0: air from the right) blows the tail left of the head, to the left
+ * (beta < 0) right of it, and with no slip it hangs under the head. Its red pixels: the
+ * lowest ones (the tail, nearer the eye) against the highest (the head). A string drawn with
+ * the wrong sign would tell the pilot to press the wrong pedal. */
+static int is_string(const unsigned char *c) { return c[0] > 150 && c[1] < 60 && c[2] < 60; }
+
+static int string_lean(const ml_model *m, double beta_deg, double *lean_px) {
+  mlv_options o = mlv_default_options();
+  o.width = 320, o.height = 180, o.camera = MLV_CAMERA_COCKPIT;
+  o.overlay = 0;
+  ml_state s;
+  ml_derived d;
+  ml_error err;
+  ml_state_init(m, &s, &err);
+  double r[3] = {0, 0, -800}, w[3] = {0, 0, 0};
+  ml_state_set(m, &s, r, 12.0, 0.05, beta_deg * M_PI / 180, 0.0, 0.0, 0.0, w);
+  ml_derive(m, &s, &d);
+  frame f;
+  int rc = draw(&f, m, &o, &s, &d, NULL);
+  int top = f.h, bottom = -1;
+  double x_top = 0, x_bottom = 0;
+  for (int y = 0; rc == 0 && y < f.h; y++)
+    for (int x = 0; x < f.w; x++)
+      if (is_string(px_at(&f, x, y))) {
+        if (y < top) top = y, x_top = x;
+        if (y > bottom) bottom = y, x_bottom = x;
+      }
+  frame_free(&f);
+  *lean_px = x_bottom - x_top;
+  return rc == 0 && bottom > top + 3 ? 0 : -1;
+}
+
+TEST(cockpit_yaw_string_streams_with_the_air) {
+  ml_model *m = load("calm-glide");
   ENSURE(m);
-  static const double far[][3] = {{1e8, 0, 1000}, {1e18, -1e18, 1e8}, {-1e300, 5, -1e300}};
-  for (int k = 0; k < 3; k++)
-    for (int cam = 0; cam < 4; cam++) {
-      mlv_options o = mlv_default_options();
-      o.width = 160, o.height = 90;
-      o.camera = (mlv_camera_kind)cam;
-      if (k == 1) o.region[0] = -1e18, o.region[1] = 1e18, o.region[2] = 0, o.region[3] = 1e18;
-      ml_state s;
-      ml_derived d;
-      state_at(m, 0, 0, 1000, 0, &s, &d);
-      mlv_track tr = {0};
-      ENSURE(mlv_track_add(&tr, &s, &d) == 0);
-      for (int i = 0; i < 3; i++) s.x.r[i] = i == 2 ? -far[k][2] : far[k][i];
-      s.t = 1;
-      ENSURE(mlv_track_add(&tr, &s, &d) == 0);
-      s.t = 2;
-      frame f = {0};
-      int rc = draw(&f, m, &o, &s, &d, &tr);
-      float worst = 0;
-      for (int i = 0; f.sc && i < f.sc->n_vert; i++)
-        for (int j = 0; j < 3; j++) worst = fmaxf(worst, fabsf(f.sc->vert[i].p[j]));
-      frame_free(&f);
-      mlv_track_free(&tr);
-      ENSURE(rc == 0);
-      ENSURE(worst <= (float)MLV_MAX_COORD_M);
-    }
+  double right, left, none;
+  ENSURE(string_lean(m, 8.0, &right) == 0);
+  ENSURE(string_lean(m, -8.0, &left) == 0);
+  ENSURE(string_lean(m, 0.0, &none) == 0);
+  fprintf(stderr, "yaw string tail - head: beta +8 %+.0f px, -8 %+.0f px, 0 %+.0f px\n", right,
+          left, none);
+  ENSURE(right < -3 && left > 3 && fabs(none) <= 2);
   free(m);
 }

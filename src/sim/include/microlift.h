@@ -344,9 +344,11 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
 
 typedef struct ml_initial {
   double x_m, y_m, h_m;
-  double V_mps;   /* airspeed */
-  double psi_deg; /* heading */
-  int trim_glide; /* 1: start in the trimmed wings-level calm glide at V (alpha, theta, de) */
+  double V_mps;     /* airspeed */
+  double V_over_VS; /* > 0: the airspeed is this many times the stall speed at h_m (V_mps is
+                     * set from it by ml_model_finish) */
+  double psi_deg;   /* heading */
+  int trim_glide;   /* 1: start in the trimmed wings-level calm glide at V (alpha, theta, de) */
   double alpha_deg, theta_deg, phi_deg, beta_deg; /* used when trim_glide = 0 */
   double p_dps, q_dps, r_dps;
   ml_controls ctl; /* used when trim_glide = 0 */
@@ -536,6 +538,9 @@ void ml_derive(const ml_model *m, const ml_state *s, ml_derived *d);
  * qbar only, so the polar is kept against equivalent airspeed and holds at any altitude.
  * NAN outside the trimmable range. */
 double ml_still_air_sink(const ml_model *m, double V_mps, double h_m);
+/* The 1 g stall speed (true airspeed, m/s) at altitude h: the speed at which the weight needs
+ * the largest lift coefficient of the aerodynamic data (beta = 0, no controls). */
+double ml_stall_speed(const ml_model *m, double h_m);
 /* The same polar's minimum sink rate (m/s) at altitude h, and the true airspeed it is flown
  * at (V_mps may be NULL). NAN when the model has no polar. */
 double ml_min_sink(const ml_model *m, double h_m, double *V_mps);
@@ -800,6 +805,54 @@ void ml_modes_deviation(const ml_modes *md, const ml_state *s, double y[ML_LIN_N
 /* The modal coordinate z = w . y of mode k (complex: re, im). */
 void ml_modes_coordinate(const ml_modes *md, int k, const double y[ML_LIN_N], double *z_re,
                          double *z_im);
+
+/* ------------------------------------------------------------------ handling (handling.c) */
+/* The flying qualities of the glide against MIL-F-8785C, Class I, flight phase category B. */
+
+/* The level (1, 2, 3; 4: worse than Level 3; 0: no such mode) of a spiral doubling in
+ * t_double_s (INFINITY: stable; Level 1 >= 20 s, 2 >= 8 s, 3 >= 4 s), a Dutch roll (Level 1:
+ * zeta >= 0.08, zeta omega_n >= 0.15 1/s, omega_n >= 0.4 rad/s; 2: 0.02, 0.05, 0.4; 3: 0,
+ * 0.4), a roll mode of time constant tau_s (<= 1.4, 3, 10 s), a phugoid (zeta >= 0.04; >= 0;
+ * else doubling in at least 55 s). */
+int ml_level_spiral(double t_double_s);
+int ml_level_dutch_roll(double zeta, double omega_n);
+int ml_level_roll(double tau_s);
+int ml_level_phugoid(double zeta, double t_double_s);
+
+enum { ML_HQ_SPIRAL, ML_HQ_DUTCH_ROLL, ML_HQ_ROLL, ML_HQ_PHUGOID, ML_HQ_N };
+
+typedef struct ml_handling_point {
+  char label[32]; /* "1.3 V_S", "minimum sink" */
+  double V, alpha;
+  double spiral_t_double_s;       /* INFINITY: stable; NAN: no spiral root */
+  double dutch_zeta, dutch_omega; /* damping ratio, natural frequency (rad/s) */
+  double roll_tau_s;              /* roll subsidence time constant */
+  double phugoid_zeta, phugoid_t_double_s;
+  int level[ML_HQ_N];
+  double Cl_beta, Cn_beta, Clr, Cnr; /* at the trim, per rad */
+  double spiral_margin;              /* Cl_beta Cnr - Cn_beta Clr: > 0 is a stable spiral */
+  double tail_Cnr, tail_Clr;         /* the tail's part of Cnr, Clr (geometry; else 0) */
+} ml_handling_point;
+
+typedef struct ml_handling {
+  double h;
+  double CL_max, alpha_CL_max_deg, V_S; /* the table's C_L max and the stall speed from it */
+  double V_min_sink;
+  ml_handling_point at[2]; /* 1.3 V_S, minimum sink */
+  double reversal_s;       /* roll reversal 30 => -30 deg at 1.4 V_S (NAN: not reached) */
+} ml_handling;
+
+/* The handling summary at altitude h, in still air (the scenario's winds left out);
+ * da_rate_dps > 0 limits the aileron's rate in the roll reversal (0: as fast as the law). */
+ml_status ml_handling_compute(const ml_model *m, double h, double da_rate_dps, ml_handling *out,
+                              ml_error *err);
+/* The roll reversal alone: from a steady 30 deg turn at V, the coordinated law (aileron on the
+ * bank error, rudder on the sideslip, elevator on the speed) commands -30 deg; *t_s is the
+ * time to reach it through ml_step (NAN if not within 30 s). */
+ml_status ml_roll_reversal(const ml_model *m, double V, double h, double da_rate_dps, double *t_s,
+                           ml_error *err);
+/* The summary in plain words (snprintf semantics: returns the length it needs). */
+size_t ml_handling_describe(const ml_model *m, const ml_handling *hd, char *out, size_t n);
 
 /* What the modes mean for a pilot, in plain words: a heading line and one short paragraph per
  * rigid-body mode (the slowest root of a kind where it has several), word-wrapped to
