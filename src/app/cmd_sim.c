@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "app.h"
 
@@ -56,19 +57,30 @@ static void print_summary(FILE *o, const ml_session *ss) {
             sc.artefact);
   if (sc.outside > 0.05)
     fprintf(o, "  warning: %+.3f m of h_t gained outside the aerodynamic data\n", sc.outside);
+  if (!m->ac.damping) fprintf(o, "  warning: %s\n", ml_damping_off_note);
   if (ss->lesson.present) print_lesson(o, ss);
 }
+
+/* A run of many steps shows its progress when standard error is a terminal: every 1 % of
+ * the steps (a count, not a clock, so what is printed does not depend on the machine). */
+enum { PROGRESS_MIN_STEPS = 200000 };
 
 /* Fly the session to its end, a CSV row every every_steps steps and at the end (the last
  * finite state). */
 static void sim_fly(ml_session *ss, FILE *csv, long every_steps) {
   if (csv) ml_csv_row(csv, ss->model, &ss->s, &ss->d);
+  long n_steps = lround(ss->model->duration_s / ss->model->step_s);
+  long progress_every = n_steps >= PROGRESS_MIN_STEPS && isatty(STDERR_FILENO) ? n_steps / 100 : 0;
   ml_end why = ML_END_NONE;
   while (why == ML_END_NONE) {
     why = ml_session_step(ss);
     if (csv && why != ML_END_NONFINITE && (ss->s.steps % every_steps == 0 || why != ML_END_NONE))
       ml_csv_row(csv, ss->model, &ss->s, &ss->d);
+    if (progress_every > 0 && ss->s.steps % progress_every == 0)
+      fprintf(stderr, "\rmicrolift sim: t = %.1f of %.0f s (%ld%%) ", ss->s.t,
+              ss->model->duration_s, (long)(100 * ss->s.steps / n_steps));
   }
+  if (progress_every > 0) fprintf(stderr, "\r\033[K");
 }
 
 int cmd_sim(int argc, char **argv) {
@@ -107,7 +119,7 @@ int cmd_sim(int argc, char **argv) {
 
   ml_session *ss = malloc(sizeof *ss);
   ml_control_table tab = {0};
-  app_outfile out = {0};
+  ml_outfile out = {0};
   FILE *csv = NULL;
   long every_steps = 1;
   ml_error err;
@@ -117,6 +129,7 @@ int cmd_sim(int argc, char **argv) {
     return app_args_end(&args, rc);
   }
   ml_model *m = ss->owned;
+  app_warn_model(cmd, m);
   if (so.step > 0) m->step_s = so.step;
   if (so.duration > 0) m->duration_s = so.duration;
   if ((rc = app_every_steps(cmd, so.every, m->step_s, &every_steps))) goto done;
@@ -127,8 +140,9 @@ int cmd_sim(int argc, char **argv) {
    * failure, as ml_state_init says */
   if ((rc = app_report(cmd, ml_session_start(ss, &err), &err))) goto done;
   if (so.csv) {
-    if ((rc = app_outfile_open(&out, so.csv, &err))) {
-      rc = app_report(cmd, ML_EINPUT, &err);
+    ml_status st = ml_outfile_open(&out, so.csv, &err);
+    if (st != ML_OK) {
+      rc = app_report(cmd, st, &err);
       goto done;
     }
     csv = out.f;
@@ -142,14 +156,14 @@ int cmd_sim(int argc, char **argv) {
   }
   if (csv) {
     csv = NULL;
-    if ((rc = app_outfile_commit(&out, &err))) {
-      rc = app_report(cmd, ML_ERUNTIME, &err);
+    if ((rc = ml_outfile_commit(&out, &err))) {
+      rc = app_report(cmd, (ml_status)rc, &err);
       goto done;
     }
   }
   print_summary(app_summary_stream(so.csv), ss);
 done:
-  if (csv) app_outfile_abort(&out);
+  if (csv) ml_outfile_abort(&out);
   ml_control_table_free(&tab);
   ml_session_close(ss);
   free(ss);

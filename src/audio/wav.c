@@ -1,6 +1,7 @@
-/* wav.c: mono 16-bit PCM WAV files. The samples go to PATH.tmp.PID; the header's sizes are
- * filled in at the end and the file renamed into place, so PATH only ever holds a whole file
- * (the project's pattern for every file it writes). */
+/* wav.c: mono 16-bit PCM WAV files. The samples go to the temporary file of ml_outfile (named:
+ * PATH.tmp.PID beside it, or a staging file for a FIFO or device, since the header is written
+ * last, at the start of the file); the header's sizes are filled in at the end and the file
+ * put in place, so PATH only ever holds a whole file. */
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,9 +45,14 @@ ml_status mla_wav_open(mla_wav *w, const char *path, int rate_hz, ml_error *err)
   memset(w, 0, sizeof *w);
   w->rate_hz = rate_hz;
   snprintf(w->path, sizeof w->path, "%s", path);
-  snprintf(w->tmp, sizeof w->tmp, "%s.tmp.%ld", path, (long)getpid());
-  w->f = fopen(w->tmp, "wb");
-  if (!w->f) return ml_fail(err, ML_EINPUT, "%s: cannot write: %s", path, strerror(errno));
+  ml_status st = ml_outfile_open_named(&w->out, path, err);
+  if (st != ML_OK) return st;
+  w->f = fopen(w->out.tmp, "wb");
+  if (!w->f) {
+    st = ml_fail(err, ML_EINPUT, "%s: cannot write: %s", path, strerror(errno));
+    ml_outfile_abort(&w->out);
+    return st;
+  }
   unsigned char h[44];
   header(h, rate_hz, 0);
   if (fwrite(h, 1, sizeof h, w->f) != sizeof h) {
@@ -86,19 +92,19 @@ ml_status mla_wav_close(mla_wav *w, ml_error *err) {
   bad |= ferror(w->f) != 0;
   bad |= fclose(w->f) != 0;
   w->f = NULL;
-  if (bad || rename(w->tmp, w->path) != 0) {
+  if (bad) {
     ml_status st = ml_fail(err, ML_ERUNTIME, "%s: cannot write: %s", w->path,
                            errno ? strerror(errno) : "write failed");
-    remove(w->tmp);
+    ml_outfile_abort(&w->out);
     return st;
   }
-  return ML_OK;
+  return ml_outfile_commit(&w->out, err);
 }
 
 void mla_wav_abort(mla_wav *w) {
   if (w->f) fclose(w->f);
   w->f = NULL;
-  remove(w->tmp);
+  ml_outfile_abort(&w->out);
 }
 
 ml_status mla_wav_read(const char *path, int16_t **x, size_t *n, int *rate_hz, ml_error *err) {

@@ -542,18 +542,12 @@ static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
  * the rows used. */
 static int wrap_text(tui_screen *sc, int x, int y, int w, int max_rows, uint8_t attr,
                      const char *text) {
-  int len = (int)strlen(text), row = 0;
-  while (len > 0 && row < max_rows) {
-    int cut = len;
-    if (cut > w) {
-      cut = w;
-      while (cut > 0 && text[cut] != ' ') cut--;
-      if (cut == 0) cut = w;
-    }
+  int row = 0;
+  while (*text && row < max_rows && w > 0) {
+    const char *next;
+    int cut = (int)mlu_wrap_line(text, (size_t)w, &next);
     tui_screen_printf(sc, x, y + row, w, attr, "%.*s", cut, text);
-    while (cut < len && text[cut] == ' ') cut++;
-    text += cut;
-    len -= cut;
+    text = next;
     row++;
   }
   return row;
@@ -900,13 +894,18 @@ static void draw_status(const tui_view *v, tui_screen *sc, tui_rect r) {
                   f->audio_muted ? "off" : mla_source_name(f->audio_source));
   /* the apparent-mass model in use, where the line has room for it */
   const char *amm = ml_apparent_mass_model_name(f->ss.model->ac.apparent_mass_model);
-  int room = r.w - n - 16 - (f->recording ? 7 : 0);
+  int no_damping = !f->ss.model->ac.damping; /* the budget does not close: said where the eye is */
+  int room = r.w - n - 16 - (f->recording ? 7 : 0) - (no_damping ? 14 : 0);
   if (room >= (int)strlen(amm) + 5)
     snprintf(buf + n, sizeof buf - (size_t)n, "  M:%s", amm);
   else if (room >= 9) /* "M:trans", "M:paper", "M:kirch" */
     snprintf(buf + n, sizeof buf - (size_t)n, "  M:%.5s", amm);
   tui_screen_text(sc, r.x, r.y, r.w, TUI_R_HILITE | TUI_BOLD, buf);
   int x = (int)strlen(buf);
+  if (no_damping) {
+    tui_screen_text(sc, x + 2, r.y, r.w - x - 2, TUI_R_ALERT | TUI_BOLD, " NO DAMPING ");
+    x += 14;
+  }
   if (f->recording) tui_screen_text(sc, x + 2, r.y, r.w - x - 2, TUI_R_ALERT | TUI_BOLD, " REC ");
   const char *right = "h help  q quit ";
   tui_screen_text(sc, r.x + r.w - (int)strlen(right), r.y, -1, TUI_R_HILITE, right);
@@ -1231,6 +1230,9 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
     tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_ALERT | TUI_BOLD,
                       "%+.1f m of h_t gained outside the aerodynamic data: not trustworthy",
                       sco.outside);
+  if (!f->ss.model->ac.damping)
+    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_ALERT | TUI_BOLD,
+                      "rotary damping off: the table's moments do work, h_t is not conserved");
   const ml_ghost *g = &f->ss.ghost;
   if (g->loaded && strcmp(g->scenario, f->ss.model->name) == 0) {
     double ght = g->d.ht - g->ht0;

@@ -120,7 +120,8 @@ typedef struct mla_wav {
   int rate_hz;
   int64_t samples;
   int failed;
-  char path[1024], tmp[1100];
+  char path[1024];
+  ml_outfile out; /* the samples go to out.tmp */
 } mla_wav;
 
 /* Start path (written as path.tmp.PID until mla_wav_close); ML_EINPUT if it cannot be made. */
