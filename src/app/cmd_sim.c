@@ -68,27 +68,26 @@ static void sim_fly(ml_session *ss, FILE *csv, long every_steps) {
   }
 }
 
-int cmd_sim(int argc, char **argv) {
-  const char *cmd = "sim";
-  sim_opts so = {NULL, NULL, 0.05, NAN, NAN};
+/* sim's options into so and args; what app_parse returns. */
+static int sim_args(int argc, char **argv, sim_opts *so, app_args *args) {
   // clang-format off
   const app_opt opts[] = {
-      {.name = "--controls", .kind = APP_STR, .dst = &so.controls, .meta = "FILE",
+      {.name = "--controls", .kind = APP_STR, .dst = &so->controls, .meta = "FILE",
        .help = "control law: CSV t_s,de_deg,da_deg,dr_deg (absolute deflections, deg), linear "
                "in time, or, after a line '# law = spline-nodes' (as optimize writes), the "
                "natural cubic spline through those nodes",
        .note = "hold the initial (trimmed) controls"},
-      APP_OPT_CSV(&so.csv, "write the trajectory CSV to OUT ('-' for standard output)"),
-      APP_OPT_EVERY(&so.every),
-      APP_OPT_DURATION(&so.duration),
-      {.name = "--step", .kind = APP_NUM, .dst = &so.step, .meta = "S", .unit = "s",
+      APP_OPT_CSV(&so->csv, "write the trajectory CSV to OUT ('-' for standard output)"),
+      APP_OPT_EVERY(&so->every),
+      APP_OPT_DURATION(&so->duration),
+      {.name = "--step", .kind = APP_NUM, .dst = &so->step, .meta = "S", .unit = "s",
        .help = "RK4 step", .lo = 1e-6, .hi = 0.05, .note = "the scenario's step_s, 0.005"},
       APP_OPT_SET,
       APP_OPT_END,
   };
   // clang-format on
   const app_cmd_spec spec = {
-      .name = cmd,
+      .name = "sim",
       .usage = "SCENARIO [options]",
       .about = "Run SCENARIO (a built-in name or an .ini path) on the fixed step, headless.\n",
       .opts = opts,
@@ -97,8 +96,14 @@ int cmd_sim(int argc, char **argv) {
                 "Ends at the duration, on ground contact (h <= 0), or, as a run-time failure\n"
                 "(exit 1, no CSV), on a non-finite state or above the airframe's 80 m/s.\n",
   };
+  return app_parse(&spec, argc, argv, args);
+}
+
+int cmd_sim(int argc, char **argv) {
+  const char *cmd = "sim";
+  sim_opts so = {NULL, NULL, 0.05, NAN, NAN};
   app_args args;
-  int rc = app_parse(&spec, argc, argv, &args);
+  int rc = sim_args(argc, argv, &so, &args);
   if (rc) return app_args_end(&args, rc);
   const char *scenario = args.positional ? args.positional : ML_DEFAULT_SCENARIO;
 

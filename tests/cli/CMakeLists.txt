@@ -1,7 +1,7 @@
 # command-line tests: each case of cli.sh is a ctest test
 foreach(case help_and_version scenarios_and_show sim_csv_columns sim_bit_identical
         sim_set_override bad_scenario_file bad_options unwritable_output controls_file
-        ground_and_nonfinite default_runs)
+        ground_and_nonfinite blow_up_caught default_runs)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh
            $<TARGET_FILE:microlift> ${case})
   set_tests_properties(cli.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300)

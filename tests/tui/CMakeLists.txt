@@ -21,7 +21,8 @@ function(tui_script_tests script prefix labels)
                          LABELS "${labels}" TIMEOUT 300)
   endforeach()
 endfunction()
-tui_script_tests(replay.sh tui.replay "" golden bad_scripts usage no_terminal lessons)
+tui_script_tests(replay.sh tui.replay "" golden bad_scripts usage no_terminal lessons
+                 stop_reasons)
 # In tmux: the real terminal. Labelled nosanitize: ncurses keeps its allocations to the end
 # of the process, which the leak checker reports, and the timing of a sanitized binary in a
 # pseudo-terminal is not what these tests are about. The replay tests above cover the same

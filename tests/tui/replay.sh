@@ -7,6 +7,7 @@
 #   bad_scripts   unknown keys, times out of order, bad counts: exit 2 naming file:line
 #   usage         missing --keys, a missing file, a bad --screen-size: exit 2
 #   no_terminal   fly without a terminal says how to fly headless and exits 2
+#   stop_reasons  the summary says why a flight stopped: paused, quit, its end, an overspeed
 set -u
 bin=$1
 case_name=$2
@@ -142,6 +143,21 @@ lessons)
   ;;
 no_terminal)
   run "$bin" fly gust-practice < /dev/null; expect_rc 2; expect_err "replay"
+  ;;
+stop_reasons)
+  # a replay that stops short says why: paused or quit when the script ended (it printed
+  # "t = 1.00 s:" with no reason); one flown to its end says that; a start above the
+  # airframe's 80 m/s breaks it at the first step: a run-time failure with its message (exit 1)
+  printf '1 Space\n' > "$work/pause"
+  run "$bin" replay calm-glide --keys "$work/pause"; expect_rc 0
+  expect_err "calm-glide: t = 1.00 s (paused when the key script ended)"
+  printf '1 q\n' > "$work/quit"
+  run "$bin" replay calm-glide --keys "$work/quit"; expect_rc 0
+  expect_err "calm-glide: t = 1.00 s (quit by the key script)"
+  run "$bin" replay calm-glide --keys /dev/null --duration 2; expect_rc 0
+  expect_err "calm-glide: t = 2.00 s (end of scenario)"
+  run "$bin" replay calm-glide --keys /dev/null --set initial.V_mps=90; expect_rc 1
+  expect_err "(airframe overspeed)"; expect_err "microlift replay: builtin:calm-glide: airframe overspeed at t = "
   ;;
 *)
   fail "unknown case $case_name"
