@@ -60,7 +60,9 @@ static double record(const ml_model *m, int w, int h, int aa, long n_frames, con
   s = s0;
   ml_derive(m, &s, &d);
   while (mlr_recorder_frames(rec) < n_frames) {
-    if (mlr_recorder_step(rec, &s, &d, &err) != ML_OK) {
+    mlv_pose p;
+    mlv_pose_of(&p, &s, &d);
+    if (mlr_recorder_step(rec, &p, &err) != ML_OK) {
       fprintf(stderr, "bench_render: %s\n", err.msg);
       exit(1);
     }
@@ -95,23 +97,25 @@ static void stages(const ml_model *m, int w, int h, int aa, int n, const char *d
   }
   ml_state s;
   ml_derived d;
+  mlv_pose p;
   ml_state_init(m, &s, &err);
   mlv_track tr = {0, 0, NULL, 0.049};
   for (int k = 0; k < 600; k++) { /* three seconds of track */
     ml_step(m, &s, NULL);
     ml_derive(m, &s, &d);
-    mlv_track_add(&tr, &s, &d);
+    mlv_pose_of(&p, &s, &d);
+    mlv_track_add(&tr, &p);
   }
   char path[1200];
   snprintf(path, sizeof path, "%s/stage.png", dir);
   double t_build = 0, t_draw = 0, t_png = 0;
   for (int k = 0; k < 5; k++) { /* warm-up: llvmpipe compiles its shaders on first use */
-    mlv_scene_build(sc, &s, &d, &tr);
+    mlv_scene_build(sc, &p, &tr);
     mlr_render(ctx, sc, buf, &err);
   }
   for (int k = 0; k < n; k++) {
     double a = now_s();
-    mlv_scene_build(sc, &s, &d, &tr);
+    mlv_scene_build(sc, &p, &tr);
     double b = now_s();
     mlr_render(ctx, sc, buf, &err);
     double c = now_s();

@@ -77,8 +77,10 @@ static int frames_step(void *ctx, const tui_flight *f) {
       return fr->always ? (fr->err.code == ML_EINPUT ? 2 : 1) : 0;
     }
   }
-  ml_status st = on ? mlr_recorder_step(fr->rec, &f->ss.s, &f->ss.d, &fr->err)
-                    : mlr_recorder_skip(fr->rec, &f->ss.s, &f->ss.d, &fr->err);
+  mlv_pose p;
+  mlv_pose_of(&p, &f->ss.s, &f->ss.d);
+  ml_status st =
+      on ? mlr_recorder_step(fr->rec, &p, &fr->err) : mlr_recorder_skip(fr->rec, &p, &fr->err);
   if (st != ML_OK) {
     mlr_recorder_abort(fr->rec);
     fr->rec = NULL;

@@ -51,100 +51,177 @@ mlr_recorder *app_recorder_open(const char *cmd, const ml_model *m, const mlr_re
 
 /* ------------------------------------------------------------------ the CSV */
 
-enum { C_T, C_X, C_Y, C_H, C_PHI, C_THETA, C_PSI, C_V, C_HT, C_CLM, C_U, C_NZ, C_FM, NCOL };
-static const char *const k_col[NCOL] = {"t_s",         "x_m",     "y_m",   "h_m",  "phi_deg",
-                                        "theta_deg",   "psi_deg", "V_mps", "ht_m", "CLm",
-                                        "updraft_mps", "nz",      "Fm_N"};
-enum { N_REQUIRED = C_PSI + 1 };
+/* The columns a picture needs (by header name; the first seven required) and how large a
+ * value of each may be: a file asking for more is refused at its line and column, so what a
+ * file can make render do (frames, memory, coordinates the scene can draw) is bounded. The
+ * positions reach twice a scenario's start range (1000 km): drawn there as near the origin
+ * (checked at 1900 km); 1e8 m crashed OSMesa and 1e18 m never finished the ground grid. */
+enum {
+  C_T,
+  C_X,
+  C_Y,
+  C_H,
+  C_PHI,
+  C_THETA,
+  C_PSI,
+  C_V,
+  C_HT,
+  C_CLM,
+  C_U,
+  C_NZ,
+  C_FM,
+  C_FMX,
+  C_FMY,
+  C_FMZ,
+  NCOL
+};
+static const struct {
+  const char *name;
+  double max_abs; /* |value| at most */
+  const char *unit;
+} k_col[NCOL] = {
+    {"t_s", 1e6, "s"},       {"x_m", 2e6, "m"},           {"y_m", 2e6, "m"},
+    {"h_m", 1e5, "m"},       {"phi_deg", 1e7, "deg"},     {"theta_deg", 1e7, "deg"},
+    {"psi_deg", 1e7, "deg"}, {"V_mps", 1e3, "m/s"},       {"ht_m", 1e6, "m"},
+    {"CLm", 1e3, ""},        {"updraft_mps", 1e3, "m/s"}, {"nz", 1e3, "g"},
+    {"Fm_N", 1e8, "N"},      {"Fm_x_N", 1e8, "N"},        {"Fm_y_N", 1e8, "N"},
+    {"Fm_z_N", 1e8, "N"},
+};
+enum {
+  N_REQUIRED = C_PSI + 1,
+  MAX_ROWS = 1000000,  /* 128 MB of rows: a 5000 s flight at every 5 ms step */
+  MAX_LINE = 65536,    /* bytes a line */
+  MAX_FRAMES = 360000, /* 3 h 20 min at 30 frames a second */
+};
 
 typedef struct traj {
-  int n;
+  int n, has_vector; /* rows; the F_m vector's columns are there */
   double (*row)[NCOL];
 } traj;
 
-static int read_csv(const char *cmd, const char *path, traj *tr) {
-  FILE *f = fopen(path, "r");
-  if (!f) return app_usage_error(cmd, "%s: cannot open: %s", path, strerror(errno));
-  char *line = NULL;
-  size_t cap = 0;
-  int idx[NCOL], n_fields = 0, lineno = 0, rc = 0, cap_rows = 0, header = 0;
-  for (int c = 0; c < NCOL; c++) idx[c] = -1;
-  double *vals = NULL;
-  char **field = NULL;
-  while (getline(&line, &cap, f) >= 0) {
-    lineno++;
+/* What reading a file keeps between its lines. */
+typedef struct csv_reader {
+  const char *cmd, *path;
+  double fps;
+  int idx[NCOL], n_fields, line, header;
+  char **field;
+  double *vals;
+} csv_reader;
+
+/* The header row: which field holds which column; 0, or 2 after the message. */
+static int read_header(csv_reader *c, char *line, traj *tr) {
+  c->header = c->line;
+  c->n_fields = 1;
+  for (const char *p = line; *p; p++) c->n_fields += *p == ',';
+  c->field = malloc(sizeof *c->field * (size_t)c->n_fields);
+  c->vals = malloc(sizeof(double) * (size_t)c->n_fields);
+  if (!c->field || !c->vals) {
+    fprintf(stderr, "microlift %s: out of memory\n", c->cmd);
+    return 1;
+  }
+  ml_csv_split(line, c->field, c->n_fields);
+  for (int k = 0; k < c->n_fields; k++)
+    for (int col = 0; col < NCOL; col++)
+      if (strcmp(c->field[k], k_col[col].name) == 0) c->idx[col] = k;
+  for (int col = 0; col < N_REQUIRED; col++)
+    if (c->idx[col] < 0)
+      return app_usage_error(c->cmd,
+                             "%s:%d: %s: column missing (expected a trajectory CSV as microlift "
+                             "sim --csv writes)",
+                             c->path, c->line, k_col[col].name);
+  tr->has_vector = c->idx[C_FMX] >= 0 && c->idx[C_FMY] >= 0 && c->idx[C_FMZ] >= 0;
+  return 0;
+}
+
+/* A data row into out[NCOL] (absent optional columns: 0, V: NAN); 0, or 2 after a message
+ * naming file:line:column. */
+static int read_row(csv_reader *c, char *line, const traj *tr, double out[NCOL]) {
+  int nf = ml_csv_split(line, c->field, c->n_fields);
+  if (nf != c->n_fields)
+    return app_usage_error(c->cmd, "%s:%d: %d fields, expected %d as in the header", c->path,
+                           c->line, nf, c->n_fields);
+  for (int k = 0; k < c->n_fields; k++)
+    if (ml_parse_number(c->field[k], &c->vals[k]))
+      return app_usage_error(c->cmd, "%s:%d:%d: expected a number, found '%.40s'", c->path, c->line,
+                             k + 1, c->field[k]);
+  for (int col = 0; col < NCOL; col++) {
+    int k = c->idx[col];
+    out[col] = k >= 0 ? c->vals[k] : col == C_V ? NAN : 0.0;
+    if (k >= 0 && !(fabs(out[col]) <= k_col[col].max_abs))
+      return app_usage_error(c->cmd, "%s:%d:%d: %s = %g: expected |%s| <= %g%s%s", c->path, c->line,
+                             k + 1, k_col[col].name, out[col], k_col[col].name, k_col[col].max_abs,
+                             k_col[col].unit[0] ? " " : "", k_col[col].unit);
+  }
+  if (tr->n > 0 && !(out[C_T] > tr->row[tr->n - 1][C_T]))
+    return app_usage_error(c->cmd, "%s:%d:%d: t_s %g: expected times increasing", c->path, c->line,
+                           c->idx[C_T] + 1, out[C_T]);
+  double frames = (out[C_T] - (tr->n ? tr->row[0][C_T] : out[C_T])) * c->fps;
+  if (frames > MAX_FRAMES)
+    return app_usage_error(c->cmd,
+                           "%s:%d:%d: t_s %g: the flight's time span asks for %.0f frames at %g "
+                           "a second (at most %d)",
+                           c->path, c->line, c->idx[C_T] + 1, out[C_T], frames, c->fps, MAX_FRAMES);
+  return 0;
+}
+
+/* One more row in tr; 0, or 1 (memory) or 2 (too many rows) after a message. */
+static int grow(csv_reader *c, traj *tr, int *cap) {
+  if (tr->n < *cap) return 0;
+  if (tr->n == MAX_ROWS)
+    return app_usage_error(c->cmd, "%s:%d: more than %d rows", c->path, c->line, MAX_ROWS);
+  int nc = *cap ? 2 * *cap : 1024;
+  if (nc > MAX_ROWS) nc = MAX_ROWS;
+  void *q = realloc(tr->row, sizeof *tr->row * (size_t)nc);
+  if (!q) {
+    fprintf(stderr, "microlift %s: out of memory\n", c->cmd);
+    return 1;
+  }
+  tr->row = q;
+  *cap = nc;
+  return 0;
+}
+
+static int read_lines(csv_reader *c, FILE *f, traj *tr) {
+  static char line[MAX_LINE + 2];
+  int rc = 0, cap = 0;
+  while (!rc && fgets(line, sizeof line, f)) {
+    c->line++;
+    size_t len = strlen(line);
+    if (len == MAX_LINE + 1 && line[len - 1] != '\n') /* no end of line in the buffer */
+      return app_usage_error(c->cmd, "%s:%d: line longer than %d bytes", c->path, c->line,
+                             MAX_LINE);
     line[strcspn(line, "\r\n")] = '\0';
     if (line[0] == '#') continue; /* comments: the writer's first line names the scenario */
-    if (!header) {
-      header = lineno;
-      n_fields = 1;
-      for (const char *c = line; *c; c++) n_fields += *c == ',';
-      field = malloc(sizeof *field * (size_t)n_fields);
-      vals = malloc(sizeof(double) * (size_t)n_fields);
-      if (!field || !vals) {
-        rc = 1;
-        goto done;
-      }
-      ml_csv_split(line, field, n_fields);
-      for (int k = 0; k < n_fields; k++)
-        for (int c = 0; c < NCOL; c++)
-          if (strcmp(field[k], k_col[c]) == 0) idx[c] = k;
-      for (int c = 0; c < N_REQUIRED; c++)
-        if (idx[c] < 0) {
-          rc = app_usage_error(cmd,
-                               "%s:%d: %s: column missing (expected a trajectory CSV as "
-                               "microlift sim --csv writes)",
-                               path, lineno, k_col[c]);
-          goto done;
-        }
-      continue;
+    if (!c->header) {
+      rc = read_header(c, line, tr);
+    } else if (line[0] != '\0' && !(rc = grow(c, tr, &cap)) &&
+               !(rc = read_row(c, line, tr, tr->row[tr->n]))) {
+      tr->n++;
     }
-    if (line[0] == '\0') continue;
-    int nf = ml_csv_split(line, field, n_fields);
-    for (int k = 0; k < n_fields; k++)
-      if (k >= nf || ml_parse_number(field[k], &vals[k])) {
-        rc = app_usage_error(cmd, "%s:%d: field %d: expected a number (%d fields a row)", path,
-                             lineno, k + 1, n_fields);
-        goto done;
-      }
-    if (nf > n_fields) {
-      rc = app_usage_error(cmd, "%s:%d: %d fields, expected %d as in the header", path, lineno, nf,
-                           n_fields);
-      goto done;
-    }
-    if (tr->n == cap_rows) {
-      cap_rows = cap_rows ? 2 * cap_rows : 1024;
-      void *q = realloc(tr->row, sizeof *tr->row * (size_t)cap_rows);
-      if (!q) {
-        rc = 1;
-        goto done;
-      }
-      tr->row = q;
-    }
-    for (int c = 0; c < NCOL; c++) tr->row[tr->n][c] = idx[c] >= 0 ? vals[idx[c]] : 0.0;
-    if (idx[C_V] < 0) tr->row[tr->n][C_V] = NAN;
-    if (tr->n > 0 && !(tr->row[tr->n][C_T] > tr->row[tr->n - 1][C_T])) {
-      rc = app_usage_error(cmd, "%s:%d: t_s %g: expected times increasing", path, lineno,
-                           tr->row[tr->n][C_T]);
-      goto done;
-    }
-    tr->n++;
   }
-  if (!header)
+  return rc;
+}
+
+static int read_csv(const char *cmd, const char *path, double fps, traj *tr) {
+  FILE *f = fopen(path, "r");
+  if (!f) return app_usage_error(cmd, "%s: cannot open: %s", path, strerror(errno));
+  csv_reader c = {.cmd = cmd, .path = path, .fps = fps};
+  for (int col = 0; col < NCOL; col++) c.idx[col] = -1;
+  int rc = read_lines(&c, f, tr);
+  if (!rc && ferror(f)) rc = app_usage_error(cmd, "%s: cannot read: %s", path, strerror(errno));
+  if (!rc && !c.header)
     rc = app_usage_error(cmd, "%s: empty (expected a header row)", path);
-  else if (tr->n == 0)
-    rc = app_usage_error(cmd, "%s:%d: expected data rows after the header", path, header + 1);
-done:
-  free(vals);
-  free(field);
-  free(line);
+  else if (!rc && tr->n == 0)
+    rc = app_usage_error(cmd, "%s:%d: expected data rows after the header", path, c.header + 1);
+  free(c.vals);
+  free(c.field);
   fclose(f);
   return rc;
 }
 
-/* the state of row k, or between rows k and k+1 at time t (angles along the short way) */
-static void state_at(const ml_model *m, const traj *tr, int k, double t, ml_state *s,
-                     ml_derived *d) {
+/* The pose of row k, or between rows k and k+1 at time t (angles along the short way): what
+ * the file says, with the attitude's rotation from its Euler angles. */
+static void pose_at(const ml_model *m, const traj *tr, int k, double t, mlv_pose *p) {
   const double *a = tr->row[k], *b = tr->row[k + 1 < tr->n ? k + 1 : k];
   double u = (b[C_T] > a[C_T]) ? (t - a[C_T]) / (b[C_T] - a[C_T]) : 0;
   u = fmin(fmax(u, 0), 1);
@@ -155,22 +232,19 @@ static void state_at(const ml_model *m, const traj *tr, int k, double t, ml_stat
     v[c] = a[c] + (bc - a[c]) * u;
   }
   const double d2r = M_PI / 180;
-  memset(s, 0, sizeof *s);
-  memset(d, 0, sizeof *d);
-  s->t = t;
-  s->x.r[0] = v[C_X], s->x.r[1] = v[C_Y], s->x.r[2] = -v[C_H];
-  d->phi = v[C_PHI] * d2r, d->theta = v[C_THETA] * d2r, d->psi = v[C_PSI] * d2r;
-  mlu_euler_to_dcm(d->phi, d->theta, d->psi, d->L);
-  d->h = v[C_H];
-  d->V = isfinite(v[C_V]) ? v[C_V] : m->init.V_mps;
-  d->ht = v[C_HT];
-  d->CLm = v[C_CLM];
-  d->updraft = v[C_U];
-  d->nz = v[C_NZ];
-  /* the CSV has |F_m| and the sign of C_Lm; with M = diag(0, 0, M33) (app_render_flights
-   * checks) F_m = M L G L^T v lies along z_B, against it for positive C_Lm */
-  d->Fm_N = v[C_FM];
-  d->F_m[2] = d->CLm > 0 ? -v[C_FM] : v[C_FM];
+  memset(p, 0, sizeof *p);
+  p->t = t;
+  p->r[0] = v[C_X], p->r[1] = v[C_Y], p->r[2] = -v[C_H];
+  p->psi = v[C_PSI] * d2r;
+  mlu_euler_to_dcm(v[C_PHI] * d2r, v[C_THETA] * d2r, p->psi, p->L);
+  p->h = v[C_H];
+  p->V = isfinite(v[C_V]) ? v[C_V] : m->init.V_mps; /* no V column: the scenario's start */
+  p->ht = v[C_HT];
+  p->CLm = v[C_CLM];
+  p->updraft = v[C_U];
+  p->nz = v[C_NZ];
+  for (int i = 0; i < 3; i++) p->F_m[i] = v[C_FMX + i];
+  p->Fm_N = tr->has_vector ? mlu_norm(p->F_m) : v[C_FM];
 }
 
 /* the frame times in time order with the rows of A (rows first on a tie); B is taken at the
@@ -178,8 +252,7 @@ static void state_at(const ml_model *m, const traj *tr, int k, double t, ml_stat
 static int feed(const char *cmd, const ml_model *m, const traj *ta, const traj *tb,
                 mlr_recorder *rec, double fps) {
   ml_error err;
-  ml_state s, s2;
-  ml_derived d, d2;
+  mlv_pose p, p2;
   double t0 = ta->row[0][C_T], t_end = ta->row[ta->n - 1][C_T];
   if (tb) {
     t0 = fmin(t0, tb->row[0][C_T]);
@@ -193,22 +266,22 @@ static int feed(const char *cmd, const ml_model *m, const traj *ta, const traj *
     if (!row_next && tf > t_end + 1e-9) break;
     if (row_next) {
       t = ta->row[k][C_T];
-      state_at(m, ta, k, t, &s, &d);
+      pose_at(m, ta, k, t, &p);
       k++;
     } else {
       t = tf;
       int j = k > 0 ? k - 1 : 0;
-      state_at(m, ta, j, tf, &s, &d);
+      pose_at(m, ta, j, tf, &p);
       frame++;
     }
     ml_status st;
     if (tb) {
       while (kb + 1 < tb->n && tb->row[kb + 1][C_T] <= t) kb++;
-      state_at(m, tb, kb, t, &s2, &d2);
-      s2.t = s.t = t;
-      st = mlr_recorder_step_pair(rec, &s, &d, &s2, &d2, &err);
+      pose_at(m, tb, kb, t, &p2);
+      p2.t = p.t = t;
+      st = mlr_recorder_step_pair(rec, &p, &p2, &err);
     } else {
-      st = mlr_recorder_step(rec, &s, &d, &err);
+      st = mlr_recorder_step(rec, &p, &err);
     }
     int rc = app_report(cmd, st, &err);
     if (rc) return rc;
@@ -249,26 +322,18 @@ static int parse_labels(const char *cmd, const char *labels, mlv_options *view) 
 
 int app_render_flights(const char *cmd, const ml_model *m, const char *csv, const char *csv2,
                        const char *labels, mlr_recorder_opts ro) {
-  traj tr = {0, NULL}, tr2 = {0, NULL};
+  traj tr = {0}, tr2 = {0};
   mlr_recorder *rec = NULL;
   int rc;
-  if (ro.view.force_arrow) {
-    /* the CSV holds |F_m| only: its direction follows when M acts along z_B alone */
-    const double(*M)[3] = m->ac.apparent_mass;
-    int z_only = 1;
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) z_only &= (i == 2 && j == 2) || M[i][j] == 0.0;
-    if (!z_only) {
-      rc = app_usage_error(cmd,
-                           "--force-arrow: %s's apparent mass is not diag(0, 0, M33), so "
-                           "the direction of F_m is not in the CSV (replay --force-arrow "
-                           "draws it from the flight itself)",
-                           m->name);
-      goto done;
-    }
+  if ((rc = read_csv(cmd, csv, ro.fps, &tr))) goto done;
+  if (csv2 && (rc = read_csv(cmd, csv2, ro.fps, &tr2))) goto done;
+  if (ro.view.force_arrow && (!tr.has_vector || (csv2 && !tr2.has_vector))) {
+    rc = app_usage_error(cmd,
+                         "--force-arrow: %s has no Fm_x_N, Fm_y_N, Fm_z_N columns (the microlift "
+                         "force in body axes, which sim --csv writes)",
+                         tr.has_vector ? csv2 : csv);
+    goto done;
   }
-  if ((rc = read_csv(cmd, csv, &tr))) goto done;
-  if (csv2 && (rc = read_csv(cmd, csv2, &tr2))) goto done;
   if (csv2) {
     default_label(csv, ro.view.labels[0], sizeof ro.view.labels[0]);
     default_label(csv2, ro.view.labels[1], sizeof ro.view.labels[1]);
@@ -339,8 +404,8 @@ int cmd_render(int argc, char **argv) {
       .name = cmd,
       .usage = "TRAJ.csv --frames DIR | --video OUT.mp4 [options]",
       .about = "Draw a recorded flight (trajectory CSV, columns by header name: t_s x_m y_m h_m\n"
-               "phi_deg theta_deg psi_deg needed; V_mps ht_m CLm updraft_mps nz used when "
-               "present)\n"
+               "phi_deg theta_deg psi_deg needed; V_mps ht_m CLm updraft_mps nz Fm_N and the\n"
+               "force's body-axes Fm_x_N Fm_y_N Fm_z_N used when present)\n"
                "off-screen as a PNG sequence and/or a video, interpolating the rows at the "
                "frame times.\n",
       .opts = opts,

@@ -28,8 +28,7 @@ struct mlr_recorder {
   double t0, t_next;
   int started, have_last;
   int gap; /* frames were skipped: restart the frame clock at the next step */
-  ml_state last_s, last_s2;
-  ml_derived last_d, last_d2;
+  mlv_pose last, last2;
 };
 
 mlr_recorder_opts mlr_recorder_default_opts(void) {
@@ -139,24 +138,22 @@ fail:
 
 long mlr_recorder_frames(const mlr_recorder *rec) { return rec->n_frames; }
 
-ml_status mlr_recorder_skip(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
-                            ml_error *err) {
-  if (mlv_track_add(&rec->track, s, d) != 0) return ml_fail(err, ML_ERUNTIME, "out of memory");
-  rec->last_s = *s;
-  rec->last_d = *d;
+ml_status mlr_recorder_skip(mlr_recorder *rec, const mlv_pose *pose, ml_error *err) {
+  if (mlv_track_add(&rec->track, pose) != 0) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  rec->last = *pose;
   rec->have_last = 1;
   rec->gap = 1;
   return ML_OK;
 }
 
 /* Draw a frame and hand it to the PNG writer (as DIR/name) and, if to_video, to the video. */
-static ml_status draw_frame(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
-                            const char *name, int to_video, ml_error *err) {
+static ml_status draw_frame(mlr_recorder *rec, const mlv_pose *pose, const char *name, int to_video,
+                            ml_error *err) {
   unsigned char *buf = rec->writer ? mlr_writer_acquire(rec->writer) : rec->own_buf;
   if (!buf) return mlr_writer_error(rec->writer, err);
   ml_status st = ML_OK;
-  if (mlv_scene_build_pair(rec->scene, s, d, &rec->track, rec->pair ? &rec->last_s2 : NULL,
-                           rec->pair ? &rec->last_d2 : NULL, &rec->track2) != 0)
+  if (mlv_scene_build_pair(rec->scene, pose, &rec->track, rec->pair ? &rec->last2 : NULL,
+                           &rec->track2) != 0)
     st = ml_fail(err, ML_ERUNTIME, "out of memory building the scene");
   else
     st = mlr_render(rec->ctx, rec->scene, buf, err);
@@ -165,38 +162,35 @@ static ml_status draw_frame(mlr_recorder *rec, const ml_state *s, const ml_deriv
   return st;
 }
 
-ml_status mlr_recorder_step(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
-                            ml_error *err) {
-  return mlr_recorder_step_pair(rec, s, d, NULL, NULL, err);
+ml_status mlr_recorder_step(mlr_recorder *rec, const mlv_pose *pose, ml_error *err) {
+  return mlr_recorder_step_pair(rec, pose, NULL, err);
 }
 
-ml_status mlr_recorder_step_pair(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
-                                 const ml_state *s2, const ml_derived *d2, ml_error *err) {
-  if (s2 && d2) {
-    if (mlv_track_add(&rec->track2, s2, d2) != 0) return ml_fail(err, ML_ERUNTIME, "out of memory");
-    rec->last_s2 = *s2;
-    rec->last_d2 = *d2;
+ml_status mlr_recorder_step_pair(mlr_recorder *rec, const mlv_pose *pose, const mlv_pose *pose2,
+                                 ml_error *err) {
+  if (pose2) {
+    if (mlv_track_add(&rec->track2, pose2) != 0) return ml_fail(err, ML_ERUNTIME, "out of memory");
+    rec->last2 = *pose2;
     rec->pair = 1;
   }
   if (!rec->started) {
     rec->started = 1;
-    rec->t0 = rec->t_next = s->t;
+    rec->t0 = rec->t_next = pose->t;
   }
-  if (mlv_track_add(&rec->track, s, d) != 0) return ml_fail(err, ML_ERUNTIME, "out of memory");
-  rec->last_s = *s;
-  rec->last_d = *d;
+  if (mlv_track_add(&rec->track, pose) != 0) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  rec->last = *pose;
   rec->have_last = 1;
   /* after a pause in recording (mlr_recorder_skip), frames go on from now, numbered on */
   if (rec->gap) {
     rec->gap = 0;
-    rec->t0 = s->t - (double)rec->n_frames / rec->opt.fps;
-    rec->t_next = s->t;
+    rec->t0 = pose->t - (double)rec->n_frames / rec->opt.fps;
+    rec->t_next = pose->t;
   }
   /* one frame for each frame time reached (a coarse caller repeats the frame) */
-  while (s->t + 1e-9 >= rec->t_next) {
+  while (pose->t + 1e-9 >= rec->t_next) {
     char name[32];
     snprintf(name, sizeof name, "frame_%06ld.png", rec->n_frames);
-    ml_status st = draw_frame(rec, s, d, name, 1, err);
+    ml_status st = draw_frame(rec, pose, name, 1, err);
     if (st != ML_OK) return st;
     rec->n_frames++;
     rec->t_next = rec->t0 + (double)rec->n_frames / rec->opt.fps;
@@ -219,7 +213,7 @@ ml_status mlr_recorder_close(mlr_recorder *rec, ml_error *err) {
     /* the whole flight over the field: fixed camera framing the track */
     rec->scene->opt.camera = MLV_CAMERA_OVERVIEW;
     rec->scene->opt.fit_track = 1;
-    st = draw_frame(rec, &rec->last_s, &rec->last_d, "overview.png", 0, err);
+    st = draw_frame(rec, &rec->last, "overview.png", 0, err);
   }
   ml_error werr;
   if (rec->writer) {

@@ -89,10 +89,25 @@ const char *mlv_camera_name(mlv_camera_kind k) {
   return (int)k >= 0 && (int)k < 4 ? k_camera_names[k] : "?";
 }
 
-/* ------------------------------------------------------------------ track */
+/* ------------------------------------------------------------------ pose and track */
 
-int mlv_track_add(mlv_track *tr, const ml_state *s, const ml_derived *d) {
-  if (tr->n > 0 && s->t - tr->p[tr->n - 1].t < tr->min_dt) return 0;
+void mlv_pose_of(mlv_pose *p, const ml_state *s, const ml_derived *d) {
+  p->t = s->t;
+  memcpy(p->r, s->x.r, sizeof p->r);
+  memcpy(p->L, d->L, sizeof p->L);
+  p->psi = d->psi;
+  p->V = d->V;
+  p->h = d->h;
+  p->ht = d->ht;
+  p->CLm = d->CLm;
+  memcpy(p->F_m, d->F_m, sizeof p->F_m);
+  p->Fm_N = d->Fm_N;
+  p->updraft = d->updraft;
+  p->nz = d->nz;
+}
+
+int mlv_track_add(mlv_track *tr, const mlv_pose *pose) {
+  if (tr->n > 0 && pose->t - tr->p[tr->n - 1].t < tr->min_dt) return 0;
   if (tr->n == tr->cap) {
     int nc = tr->cap ? tr->cap * 2 : 512;
     mlv_track_point *q = realloc(tr->p, (size_t)nc * sizeof *q);
@@ -101,12 +116,12 @@ int mlv_track_add(mlv_track *tr, const ml_state *s, const ml_derived *d) {
     tr->cap = nc;
   }
   mlv_track_point *p = &tr->p[tr->n++];
-  p->t = s->t;
+  p->t = pose->t;
   for (int i = 0; i < 3; i++) {
-    p->r[i] = s->x.r[i];
-    p->wing[i] = d->L[1][i]; /* body y axis in Earth axes: row 1 of L */
+    p->r[i] = pose->r[i];
+    p->wing[i] = pose->L[1][i]; /* body y axis in Earth axes: row 1 of L */
   }
-  p->CLm = d->CLm;
+  p->CLm = pose->CLm;
   return 0;
 }
 
@@ -419,12 +434,12 @@ void mlv_scene_free(mlv_scene *sc) {
 
 /* the box the fixed cameras frame: the view box (with the track so far), or the track alone
  * (with the state) for the overview image */
-static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *tr, double b[4],
+static void frame_box(const mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr, double b[4],
                       double *h_top) {
-  *h_top = -s->x.r[2];
+  *h_top = -pose->r[2];
   if (sc->opt.fit_track) {
-    b[0] = b[1] = s->x.r[0];
-    b[2] = b[3] = s->x.r[1];
+    b[0] = b[1] = pose->r[0];
+    b[2] = b[3] = pose->r[1];
   } else {
     const double *vb = sc->opt.view_box;
     memcpy(b, (vb[1] > vb[0] && vb[3] > vb[2]) ? vb : sc->view_box, 4 * sizeof b[0]);
@@ -438,8 +453,8 @@ static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *t
       *h_top = fmax(*h_top, -r[2]);
     }
   }
-  if (sc->cmp_s) {
-    const double *r = sc->cmp_s->x.r;
+  if (sc->cmp) {
+    const double *r = sc->cmp->r;
     b[0] = fmin(b[0], r[0]), b[1] = fmax(b[1], r[0]);
     b[2] = fmin(b[2], r[1]), b[3] = fmax(b[3], r[1]);
     *h_top = fmax(*h_top, -r[2]);
@@ -450,20 +465,20 @@ static void frame_box(const mlv_scene *sc, const ml_state *s, const mlv_track *t
   }
 }
 
-static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr) {
+static void camera(mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr) {
   const double W = sc->opt.width, H = sc->opt.height, aspect = W / H;
-  const double *r = s->x.r;
+  const double *r = pose->r;
   double eye[3], target[3], up[3] = {0, 0, -1};
   double fog0 = 80, fog1 = 2500, view_w = 0; /* view_w: metres across the frame at the target */
   if (sc->opt.camera == MLV_CAMERA_COCKPIT) {
     /* the pilot's eye: along the body x axis, head up along -z_B, so the horizon tilts and
      * pitches as the glider does; a 60 deg vertical field (about 90 deg across at 16:9) */
     double pe[3];
-    mlu_mat_t_vec(d->L, k_eye_body, pe);
+    mlu_mat_t_vec(pose->L, k_eye_body, pe);
     for (int i = 0; i < 3; i++) {
       eye[i] = r[i] + pe[i];
-      target[i] = eye[i] + 100 * d->L[0][i];
-      up[i] = -d->L[2][i];
+      target[i] = eye[i] + 100 * pose->L[0][i];
+      up[i] = -pose->L[2][i];
     }
     sc->znear = 0.1, sc->zfar = 6000;
     look_at(eye, target, up, sc->view);
@@ -473,13 +488,13 @@ static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
     sc->detail_box[2] = r[1] - 300, sc->detail_box[3] = r[1] + 300;
   } else if (sc->opt.camera == MLV_CAMERA_CHASE) {
     /* behind and above along the heading, looking a little ahead of the glider */
-    double c = cos(d->psi), sn = sin(d->psi);
-    double az = d->psi + M_PI + 35 * M_PI / 180; /* behind and to the left, 35 deg off */
+    double c = cos(pose->psi), sn = sin(pose->psi);
+    double az = pose->psi + M_PI + 35 * M_PI / 180; /* behind and to the left, 35 deg off */
     double back = 24, up_m = 9, mid[3] = {r[0], r[1], r[2]};
-    if (sc->cmp_s) {
+    if (sc->cmp) {
       /* two gliders: look at the point between them from far enough back that both (and a
        * span around each) stay in the 50 deg frame */
-      const double *r2 = sc->cmp_s->x.r;
+      const double *r2 = sc->cmp->r;
       double sep = 0;
       for (int i = 0; i < 3; i++) {
         mid[i] = 0.5 * (r[i] + r2[i]);
@@ -500,7 +515,7 @@ static void camera(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
     sc->detail_box[2] = mid[1] - 250, sc->detail_box[3] = mid[1] + 250;
   } else {
     double b[4], h_top;
-    frame_box(sc, s, tr, b, &h_top);
+    frame_box(sc, pose, tr, b, &h_top);
     double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
     double hx = 0.5 * (b[1] - b[0]), hy = 0.5 * (b[3] - b[2]);
     double m = 0.6 * fmax(hx, hy); /* columns and arrows: what is framed, and a margin */
@@ -746,25 +761,25 @@ static void columns(mlv_scene *sc, double h_top) {
 }
 
 /* the glider, its shadow, the line down to it */
-static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d, const float body[3]) {
+static void glider(mlv_scene *sc, const mlv_pose *pose, const float body[3]) {
   const mlv_mesh *me = &sc->mesh;
-  const double *r = s->x.r, k = sc->glider_scale;
+  const double *r = pose->r, k = sc->glider_scale;
   mlv_batch *b = begin(sc, MLV_TRIANGLES);
   b->lit = 1;
   /* from the cockpit only the nose ahead of the eye is seen (the rest is behind it, or the
    * inside of the canopy) */
-  const int cockpit = sc->opt.camera == MLV_CAMERA_COCKPIT && s == sc->cur_s;
+  const int cockpit = sc->opt.camera == MLV_CAMERA_COCKPIT && pose == sc->cur;
   for (int t = 0; t < me->n_tri; t++) {
     const double ahead = k_eye_body[0] + 0.3;
     if (cockpit &&
         (me->pos[t][0][0] < ahead || me->pos[t][1][0] < ahead || me->pos[t][2][0] < ahead))
       continue;
     double nb[3] = {me->normal[t][0], me->normal[t][1], me->normal[t][2]}, n[3];
-    mlu_mat_t_vec(d->L, nb, n); /* body to Earth: L^T */
+    mlu_mat_t_vec(pose->L, nb, n); /* body to Earth: L^T */
     const float *rgb = me->is_body[t] ? body : me->rgb[t];
     for (int c = 0; c < 3; c++) {
       double pb[3] = {k * me->pos[t][c][0], k * me->pos[t][c][1], k * me->pos[t][c][2]}, pe[3];
-      mlu_mat_t_vec(d->L, pb, pe);
+      mlu_mat_t_vec(pose->L, pb, pe);
       mlv_vertex *v = push(sc);
       if (!v) return;
       for (int j = 0; j < 3; j++) {
@@ -783,11 +798,11 @@ static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
   const double zs = -sc->plane_h - 0.15;
   for (int t = 0; t < me->n_tri; t++) {
     double nb[3] = {me->normal[t][0], me->normal[t][1], me->normal[t][2]}, n[3];
-    mlu_mat_t_vec(d->L, nb, n);
+    mlu_mat_t_vec(pose->L, nb, n);
     if (n[2] > -0.05) continue;
     for (int c = 0; c < 3; c++) {
       double pb[3] = {k * me->pos[t][c][0], k * me->pos[t][c][1], k * me->pos[t][c][2]}, pe[3];
-      mlu_mat_t_vec(d->L, pb, pe);
+      mlu_mat_t_vec(pose->L, pb, pe);
       vert(sc, r[0] + pe[0], r[1] + pe[1], zs, black, 0.42f);
     }
   }
@@ -805,15 +820,15 @@ static void glider(mlv_scene *sc, const ml_state *s, const ml_derived *d, const 
  * the chase camera's frame), in the ribbon's colour for the sign of C_Lm at full strength,
  * so that what the ribbon records is seen as it acts. From the cockpit it would start
  * behind the eye: not drawn there. */
-static void force_arrow(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
+static void force_arrow(mlv_scene *sc, const mlv_pose *pose) {
   if (!sc->opt.force_arrow || sc->opt.camera == MLV_CAMERA_COCKPIT) return;
   const double span = sc->glider_scale * (sc->mesh.bbox_max[1] - sc->mesh.bbox_min[1]);
   const double weight = sc->model->ac.mass_kg * ML_G0;
-  const double len = fmin(span * d->Fm_N / (0.25 * weight), 1.2 * span);
+  const double len = fmin(span * pose->Fm_N / (0.25 * weight), 1.2 * span);
   if (!(len > 0.05 * span)) return; /* too short to see */
   double fe[3], ye[3], yb[3] = {0, 1, 0};
-  mlu_mat_t_vec(d->L, d->F_m, fe);
-  mlu_mat_t_vec(d->L, yb, ye);
+  mlu_mat_t_vec(pose->L, pose->F_m, fe);
+  mlu_mat_t_vec(pose->L, yb, ye);
   double n = mlu_norm(fe), u[3], side[3];
   for (int j = 0; j < 3; j++) u[j] = fe[j] / n;
   /* the head's barbs in the plane of the arrow and the wing */
@@ -821,7 +836,7 @@ static void force_arrow(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
   for (int j = 0; j < 3; j++) side[j] = ye[j] - yu * u[j];
   double ns = mlu_norm(side);
   if (ns < 1e-9) side[0] = 1, side[1] = side[2] = 0, ns = 1;
-  const double *r = s->x.r;
+  const double *r = pose->r;
   double tip[3], barb[2][3];
   for (int j = 0; j < 3; j++) {
     tip[j] = r[j] + len * u[j];
@@ -829,7 +844,7 @@ static void force_arrow(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
       barb[k][j] = tip[j] - 0.3 * len * u[j] + (k ? 1 : -1) * 0.15 * len * side[j] / ns;
   }
   float rgb[3];
-  mlv_clm_color(d->CLm >= 0 ? sc->clm_range : -sc->clm_range, sc->clm_range, rgb);
+  mlv_clm_color(pose->CLm >= 0 ? sc->clm_range : -sc->clm_range, sc->clm_range, rgb);
   mlv_batch *b = begin(sc, MLV_LINES);
   b->line_width = 2.5f;
   line(sc, r, tip, rgb, 1.0f);
@@ -838,18 +853,17 @@ static void force_arrow(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
 }
 
 /* the track so far: ribbon along the wings coloured by C_Lm, shadow, drop lines each second */
-static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr,
-                  int family) {
+static void track(mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr, int family) {
   int n = tr ? tr->n : 0;
   if (n < 1) return;
   const double half = 0.9 * sc->glider_scale, zs = -sc->plane_h - 0.12;
   mlv_batch *b = begin(sc, MLV_TRIANGLES);
   for (int i = 0; i < n; i++) {
     const mlv_track_point *p = &tr->p[i];
-    const double *r1 = (i + 1 < n) ? tr->p[i + 1].r : s->x.r;
-    const double *w1 = (i + 1 < n) ? tr->p[i + 1].wing : d->L[1];
-    double c1 = (i + 1 < n) ? tr->p[i + 1].CLm : d->CLm;
-    if (i + 1 == n && s->t - p->t <= 0) break;
+    const double *r1 = (i + 1 < n) ? tr->p[i + 1].r : pose->r;
+    const double *w1 = (i + 1 < n) ? tr->p[i + 1].wing : pose->L[1];
+    double c1 = (i + 1 < n) ? tr->p[i + 1].CLm : pose->CLm;
+    if (i + 1 == n && pose->t - p->t <= 0) break;
     float ca[3], cb[3];
     mlv_clm_color_family(family, p->CLm, sc->clm_range, ca);
     mlv_clm_color_family(family, c1, sc->clm_range, cb);
@@ -872,7 +886,7 @@ static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const m
   static const float black[3] = {0, 0, 0};
   for (int i = 0; i + 1 <= n; i++) {
     const double *r0 = tr->p[i].r;
-    const double *r1 = (i + 1 < n) ? tr->p[i + 1].r : s->x.r;
+    const double *r1 = (i + 1 < n) ? tr->p[i + 1].r : pose->r;
     double dx = r1[0] - r0[0], dy = r1[1] - r0[1], l = hypot(dx, dy);
     if (l < 1e-6) continue;
     double nx = -dy / l * 0.7 * sc->glider_scale, ny = dx / l * 0.7 * sc->glider_scale;
@@ -900,16 +914,16 @@ static void track(mlv_scene *sc, const ml_state *s, const ml_derived *d, const m
 /* metre marks: labels of the 50 m lines near the glider (or the frame centre) */
 /* metre marks: labels of the 50 m lines through the 50 m crossing nearest the glider, each
  * kept clear of the one drawn before it */
-static void grid_labels(mlv_scene *sc, const ml_state *s, int scale) {
+static void grid_labels(mlv_scene *sc, const mlv_pose *pose, int scale) {
   const double *R = sc->region, z = -sc->plane_h;
-  double gx = 50 * round(s->x.r[0] / 50), gy = 50 * round(s->x.r[1] / 50);
+  double gx = 50 * round(pose->r[0] / 50), gy = 50 * round(pose->r[1] / 50);
   double reach = sc->opt.camera == MLV_CAMERA_CHASE ? 150 : 1e9;
   char buf[32];
   for (int axis = 0; axis < 2; axis++) {
     double last[2] = {-1e9, -1e9};
     const double lo = R[2 * axis], hi = R[2 * axis + 1];
     for (double v = ceil(lo / 50) * 50; v <= hi; v += 50) {
-      if (fabs(v - s->x.r[axis]) > reach) continue;
+      if (fabs(v - pose->r[axis]) > reach) continue;
       if (axis == 1 && fabs(v - gy) < 1e-9) continue; /* the crossing has its x label */
       double p[3] = {axis ? fmin(fmax(gx, R[0]), R[1]) : v, axis ? v : fmin(fmax(gy, R[2]), R[3]),
                      z},
@@ -922,7 +936,7 @@ static void grid_labels(mlv_scene *sc, const ml_state *s, int scale) {
       if (fabs(px[0] - last[0]) < w + 8 * scale && fabs(px[1] - last[1]) < 12 * scale) continue;
       /* not under the readout (top left) or the legend (bottom right) */
       if (px[0] < 200 * scale && px[1] < 72 * scale) continue;
-      int legend_h = sc->cmp_s ? 113 : 82; /* a comparison has a bar more */
+      int legend_h = sc->cmp ? 113 : 82; /* a comparison has a bar more */
       if (px[0] + w > sc->opt.width - 135 * scale &&
           px[1] + 12 * scale > sc->opt.height - legend_h * scale)
         continue;
@@ -957,7 +971,7 @@ static void color_bar(mlv_scene *sc, double x, double y, double w, double h, int
   }
 }
 
-static void overlay(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
+static void overlay(mlv_scene *sc, const mlv_pose *pose) {
   const int W = sc->opt.width, H = sc->opt.height;
   const int S = H >= 600 ? 2 : 1; /* text scale */
   const int lh = 11 * S;          /* line height */
@@ -968,7 +982,7 @@ static void overlay(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
   b->depth_test = 0;
   b->fog = 0;
   /* panel behind the readout, legend bars */
-  const int two = sc->cmp_s != NULL; /* a comparison: a readout line and a bar more */
+  const int two = sc->cmp != NULL; /* a comparison: a readout line and a bar more */
   int pw = (29 + 6 * two) * 6 * S + 12 * S, ph = (5 + two) * lh + 8 * S;
   rect(sc, 6 * S, 6 * S, 6 * S + pw, 6 * S + ph, panel, 0.55f);
   double bw = 110 * S, bh = 7 * S;
@@ -994,18 +1008,18 @@ static void overlay(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
   else
     snprintf(line1, sizeof line1, "%.40s", sc->opt.title);
   text_shadowed(sc, x, y, S, line1);
-  snprintf(line1, sizeof line1, "t    %7.2f s   cam %s", s->t, mlv_camera_name(sc->opt.camera));
+  snprintf(line1, sizeof line1, "t    %7.2f s   cam %s", pose->t, mlv_camera_name(sc->opt.camera));
   text_shadowed(sc, x, y + lh, S, line1);
-  snprintf(line1, sizeof line1, "V    %7.2f m/s h %8.2f m", d->V, d->h);
+  snprintf(line1, sizeof line1, "V    %7.2f m/s h %8.2f m", pose->V, pose->h);
   text_shadowed(sc, x, y + 2 * lh, S, line1);
-  snprintf(line1, sizeof line1, "h_t  %7.2f m   U %+6.2f m/s", d->ht, d->updraft);
+  snprintf(line1, sizeof line1, "h_t  %7.2f m   U %+6.2f m/s", pose->ht, pose->updraft);
   text_shadowed(sc, x, y + 3 * lh, S, line1);
-  snprintf(line1, sizeof line1, "C_Lm %+7.4f   n %6.2f g", d->CLm, d->nz);
+  snprintf(line1, sizeof line1, "C_Lm %+7.4f   n %6.2f g", pose->CLm, pose->nz);
   text_shadowed(sc, x, y + 4 * lh, S, line1);
   if (two) {
     /* the second flight, under its label: what differs at a glance */
-    snprintf(line1, sizeof line1, "%.12s: h %.1f C_Lm %+.4f", sc->opt.labels[1], sc->cmp_d->h,
-             sc->cmp_d->CLm);
+    snprintf(line1, sizeof line1, "%.12s: h %.1f C_Lm %+.4f", sc->opt.labels[1], sc->cmp->h,
+             sc->cmp->CLm);
     text_shadowed(sc, x, y + 5 * lh, S, line1);
   }
   /* legends */
@@ -1035,40 +1049,39 @@ static void overlay(mlv_scene *sc, const ml_state *s, const ml_derived *d) {
   else
     snprintf(note, sizeof note, "grid 10 m on plane h %.0f m", sc->plane_h);
   text_shadowed(sc, 8 * S, H - 12 * S, S, note);
-  grid_labels(sc, s, S);
+  grid_labels(sc, pose, S);
   end(sc, b);
 }
 
 /* ------------------------------------------------------------------ build */
 
-int mlv_scene_build(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr) {
-  return mlv_scene_build_pair(sc, s, d, tr, NULL, NULL, NULL);
+int mlv_scene_build(mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr) {
+  return mlv_scene_build_pair(sc, pose, tr, NULL, NULL);
 }
 
-int mlv_scene_build_pair(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr,
-                         const ml_state *s2, const ml_derived *d2, const mlv_track *tr2) {
-  sc->cur_s = s;
-  sc->cmp_s = s2 && d2 ? s2 : NULL;
-  sc->cmp_d = sc->cmp_s ? d2 : NULL;
-  sc->cmp_tr = sc->cmp_s ? tr2 : NULL;
+int mlv_scene_build_pair(mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr,
+                         const mlv_pose *pose2, const mlv_track *tr2) {
+  sc->cur = pose;
+  sc->cmp = pose2;
+  sc->cmp_tr = sc->cmp ? tr2 : NULL;
   sc->n_vert = 0;
   sc->n_batch = 0;
   sc->build_failed = 0;
   /* the C_Lm scale: given, or the next 'nice' value above what the flight reached */
   if (sc->opt.clm_range <= 0) {
-    double m = fabs(d->CLm);
+    double m = fabs(pose->CLm);
     for (int i = 0; tr && i < tr->n; i++) m = fmax(m, fabs(tr->p[i].CLm));
-    if (sc->cmp_d) m = fmax(m, fabs(sc->cmp_d->CLm));
+    if (sc->cmp) m = fmax(m, fabs(sc->cmp->CLm));
     for (int i = 0; sc->cmp_tr && i < sc->cmp_tr->n; i++) m = fmax(m, fabs(sc->cmp_tr->p[i].CLm));
     static const double nice[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5};
     int k = 0;
     while (k < 8 && nice[k] < m) k++;
     if (nice[k] > sc->clm_range) sc->clm_range = nice[k];
   }
-  camera(sc, s, d, tr);
-  double h_top = -s->x.r[2];
+  camera(sc, pose, tr);
+  double h_top = -pose->r[2];
   for (int i = 0; tr && i < tr->n; i++) h_top = fmax(h_top, -tr->p[i].r[2]);
-  if (sc->cmp_s) h_top = fmax(h_top, -sc->cmp_s->x.r[2]);
+  if (sc->cmp) h_top = fmax(h_top, -sc->cmp->r[2]);
   for (int i = 0; sc->cmp_tr && i < sc->cmp_tr->n; i++) h_top = fmax(h_top, -sc->cmp_tr->p[i].r[2]);
   h_top = fmax(h_top + 12, sc->model->init.h_m + 12);
   sky(sc);
@@ -1077,14 +1090,14 @@ int mlv_scene_build_pair(mlv_scene *sc, const ml_state *s, const ml_derived *d, 
     grid(sc);
     gradient_arrows(sc);
   }
-  track(sc, s, d, tr, 0);
-  glider(sc, s, d, sc->opt.glider_rgb);
-  force_arrow(sc, s, d);
-  if (sc->cmp_s) {
-    track(sc, sc->cmp_s, sc->cmp_d, sc->cmp_tr, 1);
-    glider(sc, sc->cmp_s, sc->cmp_d, k_glider2);
+  track(sc, pose, tr, 0);
+  glider(sc, pose, sc->opt.glider_rgb);
+  force_arrow(sc, pose);
+  if (sc->cmp) {
+    track(sc, sc->cmp, sc->cmp_tr, 1);
+    glider(sc, sc->cmp, k_glider2);
   }
   columns(sc, h_top);
-  if (sc->opt.overlay) overlay(sc, s, d);
+  if (sc->opt.overlay) overlay(sc, pose);
   return sc->build_failed ? -1 : 0;
 }

@@ -61,7 +61,7 @@ void ml_csv_header(FILE *f, const ml_model *m) {
         "r_dps,de_deg,da_deg,dr_deg,updraft_mps,dUdx_1ps,dUdy_1ps,CL,CD,CLm,Fm_N,nz,ht_m,"
         "sink_mps,out_of_table,P_aero_W,P_microlift_W,P_apparent_W,P_moment_W,E_flow_J,"
         "ht_aero_m,ht_microlift_m,ht_apparent_m,ht_moment_m,G31_1ps,G32_1ps,P_air_W,"
-        "P_artefact_W,ht_air_m,ht_artefact_m,ht_outside_m\n",
+        "P_artefact_W,ht_air_m,ht_artefact_m,ht_outside_m,Fm_x_N,Fm_y_N,Fm_z_N\n",
         f);
 }
 
@@ -73,7 +73,7 @@ void ml_csv_row(FILE *f, const ml_model *m, const ml_state *s, const ml_derived 
           "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
           "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,"
           "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
-          "%.10g,%.10g\n",
+          "%.10g,%.10g,%.10g,%.10g,%.10g\n",
           s->t, s->x.r[0], s->x.r[1], d->h, d->V, d->alpha * r2d, d->beta * r2d, d->phi * r2d,
           d->theta * r2d, d->psi * r2d, s->x.omega[0] * r2d, s->x.omega[1] * r2d,
           s->x.omega[2] * r2d, d->ctl.de, d->ctl.da, d->ctl.dr, d->updraft, d->dUdx, d->dUdy, d->CL,
@@ -81,5 +81,5 @@ void ml_csv_row(FILE *f, const ml_model *m, const ml_state *s, const ml_derived 
           d->P_aero, d->P_microlift, d->P_apparent, d->P_moment, d->E_flow, d->ht_gain[0],
           d->ht_gain[1], d->ht_gain[2], d->ht_gain[3], s->x.G[2][0], s->x.G[2][1], d->P_air,
           d->P_artefact, d->ht_gain[ML_WORK_AIR], d->ht_gain[ML_WORK_ARTEFACT],
-          d->ht_gain[ML_WORK_OUTSIDE]);
+          d->ht_gain[ML_WORK_OUTSIDE], d->F_m[0], d->F_m[1], d->F_m[2]);
 }

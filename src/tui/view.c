@@ -168,7 +168,9 @@ void tui_otw_follow(tui_otw *o, const tui_flight *f) {
     o->track_flight = f->flight_no;
     o->track_model = f->ss.model;
   }
-  mlv_track_add(&o->track, &f->ss.s, &f->ss.d);
+  mlv_pose p;
+  mlv_pose_of(&p, &f->ss.s, &f->ss.d);
+  mlv_track_add(&o->track, &p);
 }
 
 /* the cells for cols x rows, and the chafa canvas for them when chafa is used */
@@ -301,7 +303,9 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
   sc->opt.width = pw, sc->opt.height = ph;
   sc->opt.camera = f->view_camera ? MLV_CAMERA_CHASE : MLV_CAMERA_COCKPIT;
   tui_otw_follow(o, f);
-  if (mlv_scene_build(sc, &f->ss.s, &f->ss.d, &o->track) != 0)
+  mlv_pose p;
+  mlv_pose_of(&p, &f->ss.s, &f->ss.d);
+  if (mlv_scene_build(sc, &p, &o->track) != 0)
     return ml_fail(err, ML_ERUNTIME, "view: out of memory");
   if (mlr_render(o->ctx, sc, o->rgba, err) != ML_OK) return ML_ERUNTIME;
   if (canvas_for(o, cols, rows, cell_w, cell_h, graphics || o->chafa_symbols) != 0)

@@ -14,7 +14,7 @@ if(TARGET mlrender)
   target_link_libraries(render_pngcheck PRIVATE PkgConfig::PNG)
   foreach(case render_command same_frames_two_processes unwritable_folder full_disk
           killed_mid_run missing_osmesa bad_input replay_frames video video_no_ffmpeg
-          video_killed compare force_arrow optimize_video)
+          video_killed compare force_arrow hostile_csv optimize_video)
     add_test(NAME render.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render.sh
              $<TARGET_FILE:microlift> $<TARGET_FILE:render_pngcheck> ${case})
     set_tests_properties(render.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

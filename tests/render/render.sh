@@ -122,7 +122,7 @@ bad_input)
   sed 's/psi_deg/heading/' "$work/c2.csv" >"$work/nocol.csv"
   run "$bin" render "$work/nocol.csv" --frames "$work/f"; expect_rc 2; expect_err "nocol.csv:2: psi_deg: column missing"
   sed '3s/^[^,]*,/x,/' "$work/c2.csv" >"$work/nan.csv"
-  run "$bin" render "$work/nan.csv" --frames "$work/f"; expect_rc 2; expect_err "nan.csv:3: field 1"
+  run "$bin" render "$work/nan.csv" --frames "$work/f"; expect_rc 2; expect_err "nan.csv:3:1: expected a number"
   run "$bin" render "$work/c2.csv" --frames "$work/f" --size 100; expect_rc 2; expect_err "--size"
   run "$bin" render "$work/c2.csv" --frames "$work/f" --camera side; expect_rc 2; expect_err "chase, cockpit, overview or top"
   run "$bin" render "$work/c2.csv"; expect_rc 2; expect_err "--frames"
@@ -236,27 +236,71 @@ compare)
   [ -e "$work/g" ] && fail "a frames folder was made for bad input"
   ;;
 force_arrow)
-  # --force-arrow: render rebuilds F_m from the CSV's |F_m| and C_Lm's sign, which holds for
-  # M = diag(0, 0, M33) only: frames for gust-practice, a usage error (and no folder) when the
-  # scenario's M has another entry; replay draws it from the flight.
+  # --force-arrow: render draws F_m from the CSV's body-axes columns Fm_x_N, Fm_y_N, Fm_z_N
+  # (as the flight had it), whatever the apparent mass: frames for gust-practice and for a
+  # glider with M11 as well; a CSV without those columns is a usage error (and no folder);
+  # replay draws it from the flight. The arrow is there: the frames differ from the same
+  # paper-case2's CSV with the force zeroed (its gust gives it a force to draw).
   "$bin" sim gust-practice --duration 2 --csv "$work/g.csv" >/dev/null || fail "sim"
   run "$bin" render "$work/g.csv" --scenario gust-practice --force-arrow --frames "$work/f" \
     --fps 2 --size 160x90
   expect_rc 0
   [ "$(ls "$work/f" | grep -c '^frame_[0-9]\{6\}\.png$')" -eq 5 ] || fail "expected 5 frames"
-  # the same glider with an apparent mass along x as well (M11 = 3 kg)
+  cols=$(head -2 "$work/c2.csv" | tail -1 | tr ',' '\n' | grep -n '^Fm_[xyz]_N$' | cut -d: -f1 | tr '\n' ' ')
+  [ "$(echo $cols | wc -w)" -eq 3 ] || fail "the CSV lacks the force's columns: $cols"
+  awk -F, -v OFS=, -v c="$cols" 'BEGIN { n = split(c, k, " ") }
+    /^#/ || !seen++ { print; next } { for (i = 1; i <= n; i++) $k[i] = 0; print }' \
+    "$work/c2.csv" >"$work/c0.csv"
+  for v in c0 c2; do
+    run "$bin" render "$work/$v.csv" --scenario paper-case2 --force-arrow --frames "$work/f-$v" \
+      --fps 2 --size 320x180 --camera chase
+    expect_rc 0
+  done
+  differ=0
+  for f in "$work"/f-c2/frame_*.png; do
+    cmp -s "$f" "$work/f-c0/$(basename "$f")" || differ=$((differ + 1))
+  done
+  [ "$differ" -gt 0 ] || fail "the microlift force's arrow is not drawn from the CSV"
+  # the same glider with an apparent mass along x as well (M11 = 3 kg): its own CSV
   sed -e 's|^\[aircraft\]$|[aircraft]\nM11_kg = 3|' \
     -e "s|^aero_table = .*|aero_table = $PWD/assets/aero/ash26e_table1.csv|" \
     assets/aircraft/ash26e.ini >"$work/m11.ini"
   sed -e 's|^model = ash26e$|model = m11.ini|' -e 's|^name = gust-practice$|name = m11|' \
     scenarios/gust-practice.ini >"$work/m11-scenario.ini"
-  run "$bin" render "$work/g.csv" --scenario "$work/m11-scenario.ini" --force-arrow \
-    --frames "$work/g"
-  expect_rc 2; expect_err "--force-arrow: m11's apparent mass is not diag"
-  [ -e "$work/g" ] && fail "a frames folder was made for a refused --force-arrow"
+  "$bin" sim "$work/m11-scenario.ini" --duration 2 --csv "$work/m11.csv" >/dev/null || fail "sim m11"
+  run "$bin" render "$work/m11.csv" --scenario "$work/m11-scenario.ini" --force-arrow \
+    --frames "$work/g" --fps 2 --size 160x90
+  expect_rc 0
+  cut -d, -f1-43 "$work/g.csv" >"$work/old.csv"
+  run "$bin" render "$work/old.csv" --scenario gust-practice --force-arrow --frames "$work/o"
+  expect_rc 2; expect_err "--force-arrow: .*old.csv has no Fm_x_N, Fm_y_N, Fm_z_N columns"
+  [ -e "$work/o" ] && fail "a frames folder was made for a refused --force-arrow"
   run "$bin" replay gust-practice --keys /dev/null --duration 1 --force-arrow --frames "$work/h" \
     --fps 2 --size 160x90
   expect_rc 0
+  ;;
+hostile_csv)
+  # What a trajectory CSV can ask of render is bounded: coordinates the scene can draw (1e18 m
+  # never finished drawing its grid, 1e8 m crashed OSMesa), a time span's frames, huge or
+  # non-finite values, a line's length: each is exit 2 at file:line:column, before any frame.
+  # A failure here: render hangs, crashes or fills the disk on a hostile file.
+  row() { sed -n 3p "$work/c2.csv"; } # the first data row
+  hostile() { # NAME AWK-PROGRAM EXPECTED-MESSAGE
+    { head -2 "$work/c2.csv"; row | awk -F, -v OFS=, "$2"; } >"$work/$1.csv"
+    run "$bin" render "$work/$1.csv" --scenario paper-case2 --frames "$work/f-$1"
+    expect_rc 2; expect_err "$3"
+    [ -e "$work/f-$1" ] && fail "$1: a frames folder was made"
+    true
+  }
+  hostile far '{ print; $2 = 1e18; $1 += 1; print }' "far.csv:4:2: x_m = 1e\+18: expected \|x_m\| <= 2e\+06 m"
+  hostile crash '{ print; $3 = -1e8; $1 += 1; print }' "crash.csv:4:3: y_m = -1e\+08"
+  hostile huge '{ print; $22 = 1e308; $1 += 1; print }' "huge.csv:4:22: CLm = 1e\+308"
+  hostile early '{ $1 = -1e308; print }' "early.csv:3:1: t_s = -1e\+308"
+  hostile span '{ print; $1 = 900000; print }' "span.csv:4:1: t_s 900000: the flight's time span asks for 27000000 frames"
+  hostile inf '{ print; $4 = "inf"; $1 += 1; print }' "inf.csv:4:4: expected a number, found 'inf'"
+  { head -2 "$work/c2.csv"; printf '0%.0s' $(seq 70000); echo; } >"$work/long.csv"
+  run "$bin" render "$work/long.csv" --scenario paper-case2 --frames "$work/f-long"
+  expect_rc 2; expect_err "long.csv:3: line longer than 65536 bytes"
   ;;
 optimize_video)
   # optimize --video makes DIR/compare.mp4 of its two runs (ffprobe: the scenario's 10 s at

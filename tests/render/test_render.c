@@ -27,6 +27,19 @@ typedef struct frame {
   mlr_context *ctx;
 } frame;
 
+/* The renderer's input from a flight's state (as the live flight gives it). */
+static int track_add(mlv_track *tr, const ml_state *s, const ml_derived *d) {
+  mlv_pose p;
+  mlv_pose_of(&p, s, d);
+  return mlv_track_add(tr, &p);
+}
+static ml_status recorder_step(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
+                               ml_error *err) {
+  mlv_pose p;
+  mlv_pose_of(&p, s, d);
+  return mlr_recorder_step(rec, &p, err);
+}
+
 /* Draw one frame of model m in state (s, d) with the track tr (may be NULL). */
 static int draw(frame *f, const ml_model *m, const mlv_options *o, const ml_state *s,
                 const ml_derived *d, const mlv_track *tr) {
@@ -39,7 +52,9 @@ static int draw(frame *f, const ml_model *m, const mlv_options *o, const ml_stat
     fprintf(stderr, "draw: %s\n", err.msg);
     return -1;
   }
-  if (mlv_scene_build(f->sc, s, d, tr) != 0) return -1;
+  mlv_pose p;
+  mlv_pose_of(&p, s, d);
+  if (mlv_scene_build(f->sc, &p, tr) != 0) return -1;
   if (mlr_render(f->ctx, f->sc, f->rgba, &err) != ML_OK) {
     fprintf(stderr, "draw: %s\n", err.msg);
     return -1;
@@ -178,7 +193,7 @@ TEST(same_state_same_frame) {
   for (int k = 0; k < 600; k++) {
     ml_step(m, &s, NULL);
     ml_derive(m, &s, &d);
-    ENSURE(mlv_track_add(&tr, &s, &d) == 0);
+    ENSURE(track_add(&tr, &s, &d) == 0);
   }
   frame a = {0}, b = {0};
   ENSURE(draw(&a, m, &o, &s, &d, &tr) == 0);
@@ -237,11 +252,11 @@ TEST(recorder_writes_whole_frames_and_overview) {
   ml_derived d;
   ml_state_init(m, &s, &err);
   ml_derive(m, &s, &d);
-  ENSURE(mlr_recorder_step(rec, &s, &d, &err) == ML_OK);
+  ENSURE(recorder_step(rec, &s, &d, &err) == ML_OK);
   for (int k = 0; k < 400; k++) { /* 2 s at 5 ms: frames at 0, 0.1, ..., 2.0 s */
     ml_step(m, &s, NULL);
     ml_derive(m, &s, &d);
-    ENSURE(mlr_recorder_step(rec, &s, &d, &err) == ML_OK);
+    ENSURE(recorder_step(rec, &s, &d, &err) == ML_OK);
   }
   ENSURE(mlr_recorder_frames(rec) == 21);
   ENSURE(mlr_recorder_close(rec, &err) == ML_OK);
@@ -393,7 +408,7 @@ static void straight_track(const ml_model *m, double y, double clm, mlv_track *t
     state_at(m, -70 + k, y, 1000, 0, s, d);
     s->t = 0.05 * k;
     d->CLm = clm;
-    mlv_track_add(tr, s, d);
+    track_add(tr, s, d);
   }
 }
 
@@ -429,7 +444,10 @@ TEST(compare_draws_two_ribbon_families) {
   f.ctx = mlr_context_new(f.w, f.h, &err);
   f.rgba = malloc((size_t)f.w * (size_t)f.h * 4);
   ENSURE(f.sc && f.ctx && f.rgba);
-  ENSURE(mlv_scene_build_pair(f.sc, &sa, &da, &ta, &sb, &db, &tb) == 0);
+  mlv_pose pose_a, pose_b;
+  mlv_pose_of(&pose_a, &sa, &da);
+  mlv_pose_of(&pose_b, &sb, &db);
+  ENSURE(mlv_scene_build_pair(f.sc, &pose_a, &ta, &pose_b, &tb) == 0);
   ENSURE(mlr_render(f.ctx, f.sc, f.rgba, &err) == ML_OK);
   float a_own[3], a_other[3], b_own[3], b_other[3];
   mlv_clm_color_family(0, 0.03, 0.05, a_own);

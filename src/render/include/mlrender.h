@@ -43,6 +43,27 @@ void mlv_mesh_free(mlv_mesh *mesh);
 
 /* ------------------------------------------------------------------ track so far */
 
+/* What a picture of a flight needs at one time: the renderer's whole input. The live flight
+ * fills it from its state and derived values (mlv_pose_of); `render` from a trajectory CSV's
+ * columns. Nothing in the renderer reads a state or redoes the model's physics. */
+typedef struct mlv_pose {
+  double t;       /* simulated time, s */
+  double r[3];    /* position, NED, m */
+  double L[3][3]; /* attitude: Earth-to-body rotation */
+  double psi;     /* heading, rad (continuous) */
+  double V;       /* airspeed, m/s */
+  double h;       /* altitude, m */
+  double ht;      /* energy height, m */
+  double CLm;     /* signed microlift coefficient */
+  double F_m[3];  /* microlift force, body axes, N */
+  double Fm_N;    /* |F_m|, N */
+  double updraft; /* updraft at the c.g., m/s, positive up */
+  double nz;      /* load factor, g */
+} mlv_pose;
+
+/* The pose of a flight's state s with its derived values d. */
+void mlv_pose_of(mlv_pose *p, const ml_state *s, const ml_derived *d);
+
 typedef struct mlv_track_point {
   double t;       /* s */
   double r[3];    /* c.g., NED, m */
@@ -56,8 +77,8 @@ typedef struct mlv_track {
   double min_dt; /* a point is kept when at least this much time passed (s) */
 } mlv_track;
 
-/* Append the state (if min_dt has passed since the last point); returns 0 or -1 (memory). */
-int mlv_track_add(mlv_track *tr, const ml_state *s, const ml_derived *d);
+/* Append the pose (if min_dt has passed since the last point); returns 0 or -1 (memory). */
+int mlv_track_add(mlv_track *tr, const mlv_pose *pose);
 void mlv_track_free(mlv_track *tr);
 
 /* ------------------------------------------------------------------ the abstract scene */
@@ -162,9 +183,8 @@ typedef struct mlv_scene {
   mlv_mesh mesh;
   const ml_model *model;
   /* the second flight of a comparison (mlv_scene_build_pair), NULL when there is none */
-  const ml_state *cur_s; /* the first flight's state of the build */
-  const ml_state *cmp_s;
-  const ml_derived *cmp_d;
+  const mlv_pose *cur; /* the first flight's pose of the build */
+  const mlv_pose *cmp;
   const mlv_track *cmp_tr;
   int build_failed; /* the last build ran out of memory */
   mlv_batch scratch_batch;
@@ -174,14 +194,14 @@ typedef struct mlv_scene {
  * The model must outlive the scene. */
 mlv_scene *mlv_scene_new(const ml_model *m, const mlv_options *opt, ml_error *err);
 void mlv_scene_free(mlv_scene *sc);
-/* Rebuild the geometry for the state (s, d) and the track so far. Allocates only when the
- * track outgrows what earlier frames needed; returns 0 or -1 (memory). */
-int mlv_scene_build(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr);
-/* The same with a second flight drawn alongside (s2 NULL: none): its ribbon in the second
+/* Rebuild the geometry for the pose and the track so far. Allocates only when the track
+ * outgrows what earlier frames needed; returns 0 or -1 (memory). */
+int mlv_scene_build(mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr);
+/* The same with a second flight drawn alongside (pose2 NULL: none): its ribbon in the second
  * colour family, its glider pale yellow, both in the legend (opt.labels); the cameras frame
- * both. The states and tracks must live until the scene is rendered. */
-int mlv_scene_build_pair(mlv_scene *sc, const ml_state *s, const ml_derived *d, const mlv_track *tr,
-                         const ml_state *s2, const ml_derived *d2, const mlv_track *tr2);
+ * both. The poses and tracks must live until the scene is rendered. */
+int mlv_scene_build_pair(mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr,
+                         const mlv_pose *pose2, const mlv_track *tr2);
 /* Where a NED point lands on the frame (pixels, x right, y down from the top left); returns 1
  * if it is in front of the camera, else 0. Uses the camera of the last build. */
 int mlv_project(const mlv_scene *sc, const double r_ned[3], double px[2]);
@@ -267,17 +287,15 @@ typedef struct mlr_recorder mlr_recorder;
  * sequence there; and/or start the video. ML_EINPUT if DIR cannot be made or written,
  * ML_ERUNTIME without OSMesa (or without ffmpeg for a video). */
 mlr_recorder *mlr_recorder_open(const ml_model *m, const mlr_recorder_opts *opt, ml_error *err);
-/* Call after every simulation step (and once with the initial state): keeps the track and
+/* Call after every simulation step (and once with the initial pose): keeps the track and
  * renders a frame whenever simulated time reaches the next frame time. */
-ml_status mlr_recorder_step(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
-                            ml_error *err);
-/* The same for a comparison: the second flight's state (s2, d2) drawn alongside. */
-ml_status mlr_recorder_step_pair(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
-                                 const ml_state *s2, const ml_derived *d2, ml_error *err);
+ml_status mlr_recorder_step(mlr_recorder *rec, const mlv_pose *pose, ml_error *err);
+/* The same for a comparison: the second flight's pose drawn alongside. */
+ml_status mlr_recorder_step_pair(mlr_recorder *rec, const mlv_pose *pose, const mlv_pose *pose2,
+                                 ml_error *err);
 /* Follow a step without recording it (recording paused): the track goes on, no frame is
  * drawn; the next mlr_recorder_step draws a frame at once and numbering goes on. */
-ml_status mlr_recorder_skip(mlr_recorder *rec, const ml_state *s, const ml_derived *d,
-                            ml_error *err);
+ml_status mlr_recorder_skip(mlr_recorder *rec, const mlv_pose *pose, ml_error *err);
 /* Frames written so far (queued frames included). */
 long mlr_recorder_frames(const mlr_recorder *rec);
 /* Write the queued frames and DIR/overview.png (the whole flight over the field), finish the
