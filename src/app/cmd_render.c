@@ -49,6 +49,14 @@ mlr_recorder *app_recorder_open(const char *cmd, const ml_model *m, const mlr_re
   return rec;
 }
 
+/* --audio-source te|netto|ml into an int */
+static int app_opt_source(const char *cmd, const app_opt *o, const char *text) {
+  int k = mla_source_parse(text);
+  if (k < 0) return app_usage_error(cmd, "%s %s: expected te, netto or ml", o->name, text);
+  *(int *)o->dst = k;
+  return 0;
+}
+
 /* ------------------------------------------------------------------ the CSV */
 
 /* The columns a picture needs (by header name; the first seven required) and how large a
@@ -73,6 +81,9 @@ enum {
   C_FMX,
   C_FMY,
   C_FMZ,
+  C_TE,
+  C_NETTO,
+  C_ML, /* what the audio vario follows */
   NCOL
 };
 static const struct {
@@ -80,12 +91,25 @@ static const struct {
   double max_abs; /* |value| at most */
   const char *unit;
 } k_col[NCOL] = {
-    {"t_s", 1e6, "s"},       {"x_m", 2e6, "m"},           {"y_m", 2e6, "m"},
-    {"h_m", 1e5, "m"},       {"phi_deg", 1e7, "deg"},     {"theta_deg", 1e7, "deg"},
-    {"psi_deg", 1e7, "deg"}, {"V_mps", 1e3, "m/s"},       {"ht_m", 1e6, "m"},
-    {"CLm", 1e3, ""},        {"updraft_mps", 1e3, "m/s"}, {"nz", 1e3, "g"},
-    {"Fm_N", 1e8, "N"},      {"Fm_x_N", 1e8, "N"},        {"Fm_y_N", 1e8, "N"},
+    {"t_s", 1e6, "s"},
+    {"x_m", 2e6, "m"},
+    {"y_m", 2e6, "m"},
+    {"h_m", 1e5, "m"},
+    {"phi_deg", 1e7, "deg"},
+    {"theta_deg", 1e7, "deg"},
+    {"psi_deg", 1e7, "deg"},
+    {"V_mps", 1e3, "m/s"},
+    {"ht_m", 1e6, "m"},
+    {"CLm", 1e3, ""},
+    {"updraft_mps", 1e3, "m/s"},
+    {"nz", 1e3, "g"},
+    {"Fm_N", 1e8, "N"},
+    {"Fm_x_N", 1e8, "N"},
+    {"Fm_y_N", 1e8, "N"},
     {"Fm_z_N", 1e8, "N"},
+    {"te_vario_mps", 1e3, "m/s"},
+    {"netto_mps", 1e3, "m/s"},
+    {"ml_vario_mps", 1e3, "m/s"},
 };
 enum {
   N_REQUIRED = C_PSI + 1,
@@ -97,6 +121,7 @@ enum {
 typedef struct traj {
   int n, has_vector; /* rows; the F_m vector's columns are there */
   double (*row)[NCOL];
+  int has_tone; /* the audio vario's columns are there */
 } traj;
 
 /* What reading a file keeps between its lines. */
@@ -130,6 +155,7 @@ static int read_header(csv_reader *c, char *line, traj *tr) {
                              "sim --csv writes)",
                              c->path, c->line, k_col[col].name);
   tr->has_vector = c->idx[C_FMX] >= 0 && c->idx[C_FMY] >= 0 && c->idx[C_FMZ] >= 0;
+  tr->has_tone = c->idx[C_TE] >= 0 && c->idx[C_NETTO] >= 0 && c->idx[C_ML] >= 0;
   return 0;
 }
 
@@ -141,13 +167,15 @@ static int read_row(csv_reader *c, char *line, const traj *tr, double out[NCOL])
     return app_usage_error(c->cmd, "%s:%d: %d fields, expected %d as in the header", c->path,
                            c->line, nf, c->n_fields);
   for (int k = 0; k < c->n_fields; k++)
-    if (ml_parse_number(c->field[k], &c->vals[k]))
+    if (k == c->idx[C_NETTO] && strcasecmp(c->field[k], "nan") == 0)
+      c->vals[k] = NAN; /* netto is not known off the still-air polar */
+    else if (ml_parse_number(c->field[k], &c->vals[k]))
       return app_usage_error(c->cmd, "%s:%d:%d: expected a number, found '%.40s'", c->path, c->line,
                              k + 1, c->field[k]);
   for (int col = 0; col < NCOL; col++) {
     int k = c->idx[col];
     out[col] = k >= 0 ? c->vals[k] : col == C_V ? NAN : 0.0;
-    if (k >= 0 && !(fabs(out[col]) <= k_col[col].max_abs))
+    if (k >= 0 && !(fabs(out[col]) <= k_col[col].max_abs) && !(col == C_NETTO && isnan(out[col])))
       return app_usage_error(c->cmd, "%s:%d:%d: %s = %g: expected |%s| <= %g%s%s", c->path, c->line,
                              k + 1, k_col[col].name, out[col], k_col[col].name, k_col[col].max_abs,
                              k_col[col].unit[0] ? " " : "", k_col[col].unit);
@@ -289,6 +317,60 @@ static int feed(const char *cmd, const ml_model *m, const traj *ta, const traj *
   return 0;
 }
 
+/* The audio vario's tone of the rows (the readings held from one row to the next) into the
+ * WAV file wav; 0, or the exit status after a message. */
+static int traj_sound(const char *cmd, const traj *tr, mla_source src, int volume,
+                      const char *wav) {
+  mla_params p = mla_default_params();
+  mla_synth s;
+  mla_synth_init(&s, &p);
+  s.source = src;
+  s.volume = volume;
+  s.n = (int64_t)llround(tr->row[0][C_T] * p.rate_hz); /* the video starts at the first row */
+  mla_wav w;
+  ml_error err;
+  int rc = app_report(cmd, mla_wav_open(&w, wav, p.rate_hz, &err), &err);
+  int16_t buf[4096];
+  for (int k = 0; !rc && k < tr->n; k++) {
+    const double *r = tr->row[k];
+    mla_synth_set(&s, r[C_T], &(mla_reading){r[C_TE], r[C_NETTO], r[C_ML]});
+    size_t n;
+    while (!rc && (n = mla_synth_render(&s, r[C_T], buf, 4096)) > 0)
+      rc = app_report(cmd, mla_wav_write(&w, buf, n, &err), &err);
+  }
+  if (rc) {
+    mla_wav_abort(&w);
+    return rc;
+  }
+  return app_report(cmd, mla_wav_close(&w, &err), &err);
+}
+
+/* Before the video closes: its sound track from the rows, as .VIDEO.wav beside it (*wav,
+ * removed by the caller after the close); 0 or the exit status. */
+static int video_sound(const char *cmd, const traj *tr, const char *csv, mlr_recorder *rec,
+                       const mlr_recorder_opts *ro, char *wav, size_t size) {
+  wav[0] = '\0';
+  if (!ro->video || ro->no_audio) return 0;
+  if (!tr->has_tone) {
+    fprintf(stderr,
+            "microlift %s: note: %s has no te_vario_mps, netto_mps, ml_vario_mps columns (an "
+            "older file): the video has no sound track\n",
+            cmd, csv);
+    return 0;
+  }
+  const char *slash = strrchr(ro->video, '/');
+  if (slash)
+    snprintf(wav, size, "%.*s/.%s.wav", (int)(slash - ro->video), ro->video, slash + 1);
+  else
+    snprintf(wav, size, ".%s.wav", ro->video);
+  int rc = traj_sound(cmd, tr, ro->audio_source, ro->audio_volume, wav);
+  if (rc)
+    wav[0] = '\0';
+  else
+    mlr_recorder_set_audio(rec, wav);
+  return rc;
+}
+
 static void bounds(const traj *tr, double b[4], double *h_min, double *clm) {
   for (int k = 0; tr && k < tr->n; k++) {
     b[0] = fmin(b[0], tr->row[k][C_X]), b[1] = fmax(b[1], tr->row[k][C_X]);
@@ -359,10 +441,13 @@ int app_render_flights(const char *cmd, const ml_model *m, const char *csv, cons
   ro.view.clm_range = nice[kn];
   if (!(rec = app_recorder_open(cmd, m, &ro, &rc))) goto done;
   if ((rc = feed(cmd, m, &tr, csv2 ? &tr2 : NULL, rec, ro.fps))) goto done;
+  char wav[1200];
+  if ((rc = video_sound(cmd, &tr, csv, rec, &ro, wav, sizeof wav))) goto done;
   ml_error err;
   long n = mlr_recorder_frames(rec);
   ml_status st = mlr_recorder_close(rec, &err);
   rec = NULL;
+  if (wav[0]) remove(wav);
   if ((rc = app_report(cmd, st, &err))) goto done;
   char what[160] = "";
   if (csv2)
@@ -397,6 +482,12 @@ int cmd_render(int argc, char **argv) {
       {.name = "--labels", .kind = APP_STR, .dst = &labels, .meta = "A,B",
        .help = "their names in the legend (with --compare)", .note = "the file names"},
       APP_FRAMES_OPTS(&ro),
+      {.name = "--audio-source", .kind = APP_FN, .dst = &ro.audio_source, .meta = "S",
+       .def = "te", .fn = app_opt_source,
+       .help = "what the video's sound track follows: te, netto or ml (the CSV's te_vario_mps, "
+               "netto_mps, ml_vario_mps)"},
+      {.name = "--volume", .kind = APP_INT, .dst = &ro.audio_volume, .meta = "N", .lo = 0,
+       .hi = 5, .def = "5", .help = "its volume, 0 (silent) to 5, 6 dB a step"},
       APP_OPT_END,
   };
   // clang-format on

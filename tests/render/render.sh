@@ -271,7 +271,7 @@ force_arrow)
   run "$bin" render "$work/m11.csv" --scenario "$work/m11-scenario.ini" --force-arrow \
     --frames "$work/g" --fps 2 --size 160x90
   expect_rc 0
-  cut -d, -f1-43 "$work/g.csv" >"$work/old.csv"
+  cut -d, -f1-46 "$work/g.csv" >"$work/old.csv" # the columns before the force's
   run "$bin" render "$work/old.csv" --scenario gust-practice --force-arrow --frames "$work/o"
   expect_rc 2; expect_err "--force-arrow: .*old.csv has no Fm_x_N, Fm_y_N, Fm_z_N columns"
   [ -e "$work/o" ] && fail "a frames folder was made for a refused --force-arrow"
