@@ -124,16 +124,17 @@ ground_and_nonfinite)
 blow_up_caught)
   # the reported blow-up: M33 = 5000 kg with the paper model and square rudder inputs ran to
   # V = 2.7e107 m/s and exit 0; now it ends above the airframe's 80 m/s, a run-time failure
-  # (exit 1) with its message and no CSV, as fly and replay end it
+  # (exit 1) with its message and no CSV, as fly and replay end it. With the constant rotary
+  # derivatives the report flew (the geometry's damp this flight).
   { echo "t_s,de_deg,da_deg,dr_deg"; echo "0,0,0,20"
     for k in $(seq 1 60); do d=$(( k % 2 ? 20 : -20 )); echo "$k,0,0,$(( -d ))"; echo "$k,0,0,$d"; done
   } > "$work/square.csv"
   run "$bin" sim calm-glide --set aircraft.M33_kg=5000 --set aircraft.apparent_mass_model=paper \
-      --controls "$work/square.csv" --duration 60 --csv "$work/b.csv"
+      --set aircraft.damping=constants --controls "$work/square.csv" --duration 60 --csv "$work/b.csv"
   expect_rc 1; expect_err "airframe overspeed at t = [0-9.]+ s: V = 8[0-9.]+ m/s"
   [ -e "$work/b.csv" ] && fail "a CSV of a failed run was left"
   run "$bin" sim calm-glide --set aircraft.M33_kg=5000 --set aircraft.apparent_mass_model=paper \
-      --controls "$work/square.csv" --duration 60
+      --set aircraft.damping=constants --controls "$work/square.csv" --duration 60
   expect_rc 1; echo "$out" | grep -q "airframe overspeed at t = " || fail "summary: $out"
   true
   ;;

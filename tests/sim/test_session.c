@@ -27,9 +27,10 @@ static void square_rudder(ml_control_table *tab) {
 TEST(session_ends_a_blow_up_at_the_airframe_limit) {
   ml_session *ss = malloc(sizeof *ss);
   ml_error err;
+  /* the constant rotary derivatives the report flew (the geometry's damp this flight) */
   const char *sets[] = {"aircraft.M33_kg=5000", "aircraft.apparent_mass_model=paper",
-                        "scenario.duration_s=60"};
-  ENSURE(ml_session_open(ss, "calm-glide", sets, 3, &err) == ML_OK);
+                        "aircraft.damping=constants", "scenario.duration_s=60"};
+  ENSURE(ml_session_open(ss, "calm-glide", sets, 4, &err) == ML_OK);
   ml_control_table tab;
   square_rudder(&tab);
   ss->src = ml_control_table_source(&tab);
