@@ -124,8 +124,10 @@ static int frames_step(void *ctx, const tui_flight *f) {
       return fr->always ? (fr->err.code == ML_EINPUT ? 2 : 1) : 0;
     }
   }
-  ml_status st = on ? mlr_recorder_step(fr->rec, &f->ss.s, &f->ss.d, &fr->err)
-                    : mlr_recorder_skip(fr->rec, &f->ss.s, &f->ss.d, &fr->err);
+  mlv_pose p;
+  mlv_pose_of(&p, &f->ss.s, &f->ss.d);
+  ml_status st =
+      on ? mlr_recorder_step(fr->rec, &p, &fr->err) : mlr_recorder_skip(fr->rec, &p, &fr->err);
   if (st == ML_OK && fr->wav_open && tui_tone_step(fr->tone, f, on)) st = ML_ERUNTIME;
   if (st != ML_OK) {
     if (fr->wav_open) mla_wav_abort(&fr->wav);
