@@ -153,9 +153,14 @@ static ml_status open_session(void *ctx, ml_error *err) {
   ml_session *ss = malloc(sizeof *ss);
   if (!ss) return ml_fail(err, ML_ERUNTIME, "out of memory");
   ml_status st = ml_session_open(ss, ctx, NULL, 0, err);
-  if (st == ML_OK && (st = ml_session_start(ss, err)) == ML_OK)
+  if (st != ML_OK) { /* a failed open leaves nothing to close */
+    free(ss);
+    return st;
+  }
+  /* an open session is closed whatever its start does */
+  if ((st = ml_session_start(ss, err)) == ML_OK)
     for (int k = 0; k < 10; k++) ml_session_step(ss);
-  if (st == ML_OK) ml_session_close(ss);
+  ml_session_close(ss);
   free(ss);
   return st;
 }

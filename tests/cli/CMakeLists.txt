@@ -6,5 +6,8 @@ foreach(case help_and_version scenarios_and_show sim_csv_columns sim_bit_identic
         ground_and_nonfinite default_runs derivatives)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh
            $<TARGET_FILE:microlift> ${case})
-  set_tests_properties(cli.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300)
+  # output_kinds writes a plot: PLplot's driver loader and fontconfig keep their allocations
+  # to the exit (not ours), as ml_add_cli_tests tells LeakSanitizer
+  set_tests_properties(cli.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/src/plot/lsan.supp:print_suppressions=0")
 endforeach()
