@@ -126,10 +126,10 @@ TEST(session_reads_model_and_lesson_in_one_parse) {
     ml_session_close(ss);
   }
   const char *good[] = {"lesson.pass=>= 0.5"}, *bad[] = {"lesson.pass=banana"};
-  ENSURE(ml_session_open(ss, "lesson-2-square", good, 1, &err) == ML_OK);
+  ENSURE(ml_session_open(ss, "lesson-3-square", good, 1, &err) == ML_OK);
   ENSURE(ss->lesson.threshold == 0.5 && ss->lesson.at_least);
   ml_session_close(ss);
-  ENSURE(ml_session_open(ss, "lesson-2-square", bad, 1, &err) == ML_EINPUT);
+  ENSURE(ml_session_open(ss, "lesson-3-square", bad, 1, &err) == ML_EINPUT);
   fprintf(stderr, "%s\n", err.msg);
   ENSURE(strstr(err.msg, "pass") && strstr(err.msg, "banana"));
   ENSURE(ss->owned == NULL); /* a failed open holds nothing */
