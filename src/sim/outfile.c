@@ -24,6 +24,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include "inifile.h" /* mli_dirname */
 #include "microlift.h"
 
 /* ------------------------------------------------------------------ temporary files on signals */
@@ -128,16 +129,6 @@ static void remove_stale(const char *dir) {
 
 /* ------------------------------------------------------------------ the path */
 
-static void folder_of(const char *path, char *out, size_t n) {
-  const char *slash = strrchr(path, '/');
-  if (!slash)
-    snprintf(out, n, ".");
-  else if (slash == path)
-    snprintf(out, n, "/");
-  else
-    snprintf(out, n, "%.*s", (int)(slash - path), path);
-}
-
 /* Follow path's symbolic links to the file they end at (which may not exist: *exists = 0).
  * 0, or -1 with errno. */
 static int resolve(const char *path, char *out, size_t n, struct stat *st, int *exists) {
@@ -155,7 +146,7 @@ static int resolve(const char *path, char *out, size_t n, struct stat *st, int *
     ssize_t k = readlink(out, link, sizeof link - 1);
     if (k < 0) return -1;
     link[k] = '\0';
-    folder_of(out, dir, sizeof dir);
+    mli_dirname(out, dir, sizeof dir);
     if (link[0] == '/')
       snprintf(next, sizeof next, "%s", link);
     else
@@ -212,7 +203,7 @@ static void start(ml_outfile *o, const char *path) {
 /* The temporary file beside the target (kind REPLACE), opened for writing: o->fd. */
 static ml_status open_temporary(ml_outfile *o, int mode, ml_error *err) {
   char dir[1024];
-  folder_of(o->target, dir, sizeof dir);
+  mli_dirname(o->target, dir, sizeof dir);
   remove_stale(dir);
   if ((size_t)snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld", o->target, (long)getpid()) >=
       sizeof o->tmp)
