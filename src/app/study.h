@@ -2,7 +2,8 @@
  * parameters, each point's summary figures one row of DIR/results.csv (README "Studies").
  *
  * study_def.c reads a definition (INI, built-in or a file) and enumerates its points;
- * study_point.c runs one point in-process through the library; study_run.c runs the points
+ * study_point.c runs one point in-process through the library (study_cache.c sharing the M = 0
+ * optimum among the points of one M = 0 problem); study_run.c runs the points
  * of a shard on a pool of threads, writing each finished point atomically; study_out.c writes
  * results.csv, table.txt and study.png, and merges shard folders (cmd_study.c). */
 #ifndef MICROLIFT_APP_STUDY_H
@@ -10,6 +11,8 @@
 
 #include <stdint.h>
 #include <stdio.h>
+
+#include "microlift.h"
 
 enum { STUDY_MAX_AXES = 8, STUDY_MAX_CLAIMS = 16, STUDY_TEXT = 256 };
 
@@ -76,12 +79,37 @@ typedef struct study_row {
 
 /* The header of results.csv after the axes' columns (no newline). */
 const char *study_figures_header(study_cmd cmd);
-/* Check a point's command line before any point runs; 0 or 2 after a message. */
-int study_point_check(const study_def *d, long p);
-/* Run point p in-process (threads: finite-difference threads of optimize); the row's figures
- * into *csv (malloc'd, no newline, the axes' values first). Returns 0, or 1 on a failure of
- * the machine (out of memory): a point that does not converge or fails its input is a row. */
-int study_point_run(const study_def *d, long p, int threads, char **csv);
+/* The M = 0 optimum of an optimize point (study_cache.c), shared by the points whose M = 0
+ * problem is the same: a run of its own would give the same bytes. */
+typedef struct study_m0 {
+  ml_status st; /* of the run (err says why when not ML_OK) */
+  ml_opt_result r;
+  ml_derived dT; /* its flight, derived at T */
+  ml_error err;
+} study_m0;
+typedef struct study_m0_cache study_m0_cache;
+typedef void (*study_m0_fn)(void *ctx, const ml_model *m0, const ml_opt_options *o, study_m0 *out);
+study_m0_cache *study_m0_cache_new(void);
+void study_m0_cache_free(study_m0_cache *c);
+/* The key of an M = 0 problem (a hash of the model and the options that decide the result). */
+uint64_t study_m0_key(const ml_model *m0, const ml_opt_options *o);
+/* The optimum of (m0, o) into out: the cached one, or compute(ctx, m0, o, out) run here and
+ * kept (a second point of the same problem waits for the first); 0, or 1 out of memory. */
+int study_m0_get(study_m0_cache *c, const ml_model *m0, const ml_opt_options *o,
+                 study_m0_fn compute, void *ctx, study_m0 *out);
+/* Has the M = 0 problem of that key been computed (a point of it need not wait)? */
+int study_m0_done(study_m0_cache *c, uint64_t key);
+/* How many M = 0 runs were shared and how many computed. */
+void study_m0_cache_stats(study_m0_cache *c, long *hits, long *misses);
+
+/* Check a point's command line before any point runs; its M = 0 key into *m0_key (0: none, a
+ * command other than optimize). 0 or 2 after a message. */
+int study_point_check(const study_def *d, long p, uint64_t *m0_key);
+/* Run point p in-process (threads: finite-difference threads of optimize; cache: where the
+ * M = 0 optima are shared, or NULL); the row's figures into *csv (malloc'd, no newline, the
+ * axes' values first). Returns 0, or 1 on a failure of the machine (out of memory): a point
+ * that does not converge or fails its input is a row. */
+int study_point_run(const study_def *d, long p, int threads, study_m0_cache *cache, char **csv);
 
 /* results.csv, table.txt (also printed when print) and study.png in dir from the rows
  * (rows[i] for point i, NULL: missing); 0 or 1 after a message. */

@@ -98,21 +98,6 @@ static int point_model(const study_def *d, long p, ml_model *m, point_opts *c, m
   return rc;
 }
 
-int study_point_check(const study_def *d, long p) {
-  ml_model *m = malloc(sizeof *m);
-  if (!m) return 1;
-  point_opts c;
-  ml_error err = {0};
-  int rc = point_model(d, p, m, &c, &err);
-  free(m);
-  if (rc) {
-    char key[512];
-    study_point_key(d, p, key, sizeof key);
-    fprintf(stderr, "microlift study: %s: point %ld (%s): %s\n", d->source, p, key, err.msg);
-  }
-  return rc;
-}
-
 /* the axes' values, then the figures */
 static void row_start(const study_def *d, long p, char *buf, size_t len) {
   buf[0] = '\0';
@@ -156,23 +141,69 @@ typedef struct opt_runs {
   double M33_kg, ratio;
 } opt_runs;
 
-/* the two runs of optimize: M = 0, then M continued from its optimum */
-static ml_status optimize_runs(const ml_model *m, const ml_opt_options *o, opt_runs *R,
-                               ml_error *err) {
-  ml_model *m0 = malloc(sizeof *m0);
-  if (!m0) return ml_fail(err, ML_ERUNTIME, "out of memory");
+/* The M = 0 problem of model m into m0 (allocated by the caller): m with M = 0. With M = 0 the
+ * apparent-mass model is never consulted (has_apparent_mass guards each of its terms), so it
+ * is set to one value: the M = 0 problems of points that differ only in it are then the same
+ * bytes, and study_cache.c shares one run among them. */
+static ml_status m0_model(const ml_model *m, ml_model *m0, ml_error *err) {
   memcpy(m0, m, sizeof *m);
   ml_aircraft_set_M33(&m0->ac, 0.0);
-  ml_status st = ml_model_finish(m0, err);
-  const ml_model *mm[2] = {m0, m};
-  for (int i = 0; i < 2 && st == ML_OK; i++) {
-    st = ml_optimize(mm[i], o, i ? &R->r[0] : NULL, &R->r[i], err);
-    if (st == ML_OK) st = fly_law(mm[i], &R->r[i], &R->dT[i], err);
+  m0->ac.apparent_mass_model = ML_AMM_TRANSLATIONAL;
+  return ml_model_finish(m0, err);
+}
+
+/* the M = 0 run, for the cache: the optimum and its flight */
+static void m0_compute(void *ctx, const ml_model *m0, const ml_opt_options *o, study_m0 *out) {
+  (void)ctx;
+  memset(out, 0, sizeof *out);
+  out->st = ml_optimize(m0, o, NULL, &out->r, &out->err);
+  if (out->st == ML_OK) out->st = fly_law(m0, &out->r, &out->dT, &out->err);
+}
+
+/* the two runs of optimize: M = 0 (shared through the cache), then M continued from its
+ * optimum */
+static ml_status optimize_runs(const ml_model *m, const ml_opt_options *o, study_m0_cache *cache,
+                               opt_runs *R, ml_error *err) {
+  ml_model *m0 = calloc(1, sizeof *m0);
+  if (!m0) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  ml_status st = m0_model(m, m0, err);
+  study_m0 a;
+  if (st == ML_OK) {
+    if (cache && study_m0_get(cache, m0, o, m0_compute, NULL, &a))
+      st = ml_fail(err, ML_ERUNTIME, "out of memory");
+    else if (!cache)
+      m0_compute(NULL, m0, o, &a);
   }
+  if (st == ML_OK && (st = a.st) != ML_OK) *err = a.err;
+  if (st == ML_OK) {
+    R->r[0] = a.r;
+    R->dT[0] = a.dT;
+    st = ml_optimize(m, o, &R->r[0], &R->r[1], err);
+  }
+  if (st == ML_OK) st = fly_law(m, &R->r[1], &R->dT[1], err);
   free(m0);
   R->M33_kg = m->ac.apparent_mass[2][2];
   R->ratio = R->M33_kg / m->ac.mass_kg;
   return st;
+}
+
+int study_point_check(const study_def *d, long p, uint64_t *m0_key) {
+  ml_model *m = calloc(1, sizeof *m), *m0 = calloc(1, sizeof *m0);
+  if (!m || !m0) return free(m), free(m0), 1;
+  point_opts c;
+  ml_error err = {0};
+  int rc = point_model(d, p, m, &c, &err);
+  *m0_key = 0;
+  if (rc == 0 && d->cmd == STUDY_OPTIMIZE && m0_model(m, m0, &err) == ML_OK)
+    *m0_key = study_m0_key(m0, &c.o);
+  free(m);
+  free(m0);
+  if (rc) {
+    char key[512];
+    study_point_key(d, p, key, sizeof key);
+    fprintf(stderr, "microlift study: %s: point %ld (%s): %s\n", d->source, p, key, err.msg);
+  }
+  return rc;
 }
 
 static void optimize_row(const opt_runs *R, char *buf, size_t len) {
@@ -218,11 +249,11 @@ static void error_row(study_cmd cmd, const char *why, char *buf, size_t len) {
   snprintf(buf + n, len - n, "%s", msg);
 }
 
-int study_point_run(const study_def *d, long p, int threads, char **csv) {
+int study_point_run(const study_def *d, long p, int threads, study_m0_cache *cache, char **csv) {
   double t0 = now_s();
   size_t len = 4096;
   char *buf = malloc(len);
-  ml_model *m = malloc(sizeof *m);
+  ml_model *m = calloc(1, sizeof *m);
   if (!buf || !m) return free(buf), free(m), 1;
   row_start(d, p, buf, len);
   point_opts c;
@@ -233,7 +264,7 @@ int study_point_run(const study_def *d, long p, int threads, char **csv) {
     c.o.threads = threads;
     opt_runs R;
     memset(&R, 0, sizeof R);
-    if (optimize_runs(m, &c.o, &R, &err) == ML_OK)
+    if (optimize_runs(m, &c.o, cache, &R, &err) == ML_OK)
       optimize_row(&R, buf, len);
     else
       rc = 2;

@@ -132,8 +132,12 @@ typedef struct pool {
   const study_def *d;
   const study_run_opts *o;
   char **rows;
-  long *todo, n_todo, next, done, running, failed;
-  int threads; /* per point */
+  long *todo, n_todo, n_taken, first, done, running, failed;
+  char *taken;           /* n_todo: todo[i] given to a worker */
+  const uint64_t *key;   /* n_points: each point's M = 0 key (0: none) */
+  uint64_t *running_key; /* a slot per worker: the key of the point it runs (0: none) */
+  int threads, n_slots;  /* threads per point; slots handed out */
+  study_m0_cache *cache;
   pthread_mutex_t mu;
   pthread_cond_t cv;
 } pool;
@@ -145,22 +149,57 @@ static void on_signal(int sig) {
   g_stop = 1;
 }
 
+/* Would a point of this M = 0 key wait: another worker runs one and the optimum is not yet
+ * in the cache? (under P->mu) */
+static int key_busy(pool *P, uint64_t key) {
+  if (!key) return 0;
+  for (int i = 0; i < P->n_slots; i++)
+    if (P->running_key[i] == key) return !study_m0_done(P->cache, key);
+  return 0;
+}
+
+/* The next point: the first not taken whose M = 0 optimum no running point is computing (a
+ * point of that problem would only wait: one of another keeps the core busy meanwhile), else
+ * the first not taken; -1 when none is left. Under P->mu. */
+static long pick(pool *P) {
+  while (P->first < P->n_todo && P->taken[P->first]) P->first++;
+  if (P->first == P->n_todo) return -1;
+  long k = P->first;
+  for (long i = P->first, seen = 0; i < P->n_todo && seen < 256; i++) {
+    if (P->taken[i]) continue;
+    seen++;
+    if (!key_busy(P, P->key[P->todo[i]])) {
+      k = i;
+      break;
+    }
+  }
+  P->taken[k] = 1;
+  P->n_taken++;
+  return P->todo[k];
+}
+
 static void *worker(void *arg) {
   pool *P = arg;
+  pthread_mutex_lock(&P->mu);
+  int slot = P->n_slots++;
+  pthread_mutex_unlock(&P->mu);
   for (;;) {
     pthread_mutex_lock(&P->mu);
-    if (g_stop || P->next == P->n_todo) {
+    long p = g_stop ? -1 : pick(P);
+    if (p < 0) {
+      P->running_key[slot] = 0;
       pthread_mutex_unlock(&P->mu);
       return NULL;
     }
-    long p = P->todo[P->next++];
+    P->running_key[slot] = P->key[p];
     P->running++;
     pthread_mutex_unlock(&P->mu);
     char *csv = NULL;
-    int bad = study_point_run(P->d, p, P->threads, &csv);
+    int bad = study_point_run(P->d, p, P->threads, P->cache, &csv);
     if (!bad) bad = study_write_point(P->d, P->o->dir, p, csv);
     pthread_mutex_lock(&P->mu);
     P->running--;
+    P->running_key[slot] = 0;
     if (bad) {
       P->failed++;
       free(csv);
@@ -192,7 +231,7 @@ static int wait_pool(pool *P) {
   struct timespec t0, now;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   pthread_mutex_lock(&P->mu);
-  while (P->done + P->failed < P->n_todo && !(P->running == 0 && P->next == P->n_todo)) {
+  while (P->done + P->failed < P->n_todo && !(P->running == 0 && P->n_taken == P->n_todo)) {
     if (g_stop) return 1; /* the mutex stays held: no worker writes results.csv any more */
     struct timespec until;
     clock_gettime(CLOCK_REALTIME, &until);
@@ -223,7 +262,8 @@ static int run_pool(pool *P) {
   if (P->threads < 1) P->threads = 1;
   if (P->threads > 16) P->threads = 16;
   pthread_t *th = calloc((size_t)jobs + 1, sizeof *th);
-  if (!th) return 1;
+  P->running_key = calloc((size_t)jobs + 1, sizeof *P->running_key);
+  if (!th || !P->running_key) return free(th), free(P->running_key), 1;
   struct sigaction sa = {0}, old_int, old_term;
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, &old_int);
@@ -251,30 +291,71 @@ static int run_pool(pool *P) {
   sigaction(SIGINT, &old_int, NULL);
   sigaction(SIGTERM, &old_term, NULL);
   free(th);
+  free(P->running_key);
   return P->failed ? 1 : 0;
 }
 
-int study_run(const study_def *d, const study_run_opts *o) {
-  int rc;
-  if ((rc = check_dir(d, o->dir, o->restart))) return rc;
-  for (long p = 0; p < d->n_points; p++) /* every point's input, before anything runs */
-    if (p % o->shard_n == o->shard_k - 1 && (rc = study_point_check(d, p))) return rc;
-  if ((rc = study_dir_init(d, o->dir))) return rc;
-  remove_leftovers(o->dir, 0);
-  char **rows = calloc((size_t)d->n_points, sizeof *rows);
-  long *todo = calloc((size_t)d->n_points, sizeof *todo);
-  if (!rows || !todo) return free(rows), free(todo), 1;
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* every point's input checked, before anything runs, and its M = 0 key into key */
+static int check_points(const study_def *d, const study_run_opts *o, uint64_t *key) {
+  int rc = 0;
+  for (long p = 0; p < d->n_points && !rc; p++)
+    if (p % o->shard_n == o->shard_k - 1) rc = study_point_check(d, p, &key[p]);
+  return rc;
+}
+
+/* the shard's points on the pool; 0 or the exit status */
+static int run_points(const study_def *d, const study_run_opts *o, char **rows, long *todo,
+                      const uint64_t *key) {
   long found;
   study_read_points(d, o->dir, rows, &found);
-  pool P = {.d = d, .o = o, .rows = rows};
+  pool P = {.d = d, .o = o, .rows = rows, .key = key, .todo = todo};
   P.n_todo = shard_todo(d, o, rows, todo);
-  P.todo = todo;
+  P.taken = calloc((size_t)P.n_todo + 1, 1);
+  P.cache = study_m0_cache_new();
+  if (!P.taken || !P.cache) return free(P.taken), study_m0_cache_free(P.cache), 1;
   pthread_mutex_init(&P.mu, NULL);
   pthread_cond_init(&P.cv, NULL);
   if (!o->quiet)
     fprintf(stderr, "microlift study %s: %ld points%s, %ld to run (%ld already in %s)\n", d->name,
             d->n_points, o->shard_n > 1 ? " in all" : "", P.n_todo, found, o->dir);
-  rc = run_pool(&P);
+  double t0 = now_s();
+  int rc = run_pool(&P);
+  double wall = now_s() - t0;
+  long hits, misses;
+  study_m0_cache_stats(P.cache, &hits, &misses);
+  if (!o->quiet && P.done > 0) {
+    fprintf(stderr, "microlift study %s: %ld points in %.1f s (%.1f s a point)", d->name, P.done,
+            wall, wall / (double)P.done);
+    if (hits + misses > 0)
+      fprintf(stderr, "; M = 0 optima: %ld computed, %ld shared", misses, hits);
+    fputc('\n', stderr);
+  }
+  pthread_mutex_destroy(&P.mu);
+  pthread_cond_destroy(&P.cv);
+  study_m0_cache_free(P.cache);
+  free(P.taken);
+  return rc;
+}
+
+int study_run(const study_def *d, const study_run_opts *o) {
+  int rc;
+  if ((rc = check_dir(d, o->dir, o->restart))) return rc;
+  char **rows = calloc((size_t)d->n_points, sizeof *rows);
+  long *todo = calloc((size_t)d->n_points, sizeof *todo);
+  uint64_t *key = calloc((size_t)d->n_points, sizeof *key);
+  if (!rows || !todo || !key) rc = 1;
+  if (!rc) rc = check_points(d, o, key);
+  if (!rc) rc = study_dir_init(d, o->dir);
+  if (!rc) {
+    remove_leftovers(o->dir, 0);
+    rc = run_points(d, o, rows, todo, key);
+  }
   if (!rc) rc = study_write_results(d, o->dir, rows);
   if (!rc) rc = study_write_table(d, o->dir, rows, !o->quiet);
   if (!rc) rc = study_write_plot(d, o->dir, rows);
@@ -286,8 +367,9 @@ int study_run(const study_def *d, const study_run_opts *o) {
            " (no study.png: built without ML_WITH_PLOT)"
 #endif
     );
-  for (long p = 0; p < d->n_points; p++) free(rows[p]);
+  for (long p = 0; rows && p < d->n_points; p++) free(rows[p]);
   free(rows);
   free(todo);
+  free(key);
   return rc;
 }

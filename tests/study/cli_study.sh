@@ -36,19 +36,26 @@ definition)
   expect_err "point 0 \(a=2\)"
   run "$bin" study "$work/nothere.ini"; expect_rc 2
   expect_err "not a built-in study"
-  run "$bin" study "$small" --out "$work/s" --quiet --jobs 2; expect_rc 0
-  run "$bin" optimize paper-case2 --nodes 3 --no-search --max-evals 8 --M33-over-m 0.5 \
-      --set aircraft.apparent_mass_model=translational --out "$work/o" --quiet
-  python3 - "$work/s/results.csv" "$work/o/summary.csv" <<'PY' || fail "study row differs from optimize"
+  # the six points share one M = 0 problem: it is computed once, and the rows of two models
+  # (at most one of which computed it) are still those of `microlift optimize` run alone (a
+  # failure: the shared M = 0 optimum is not the one a point's own run finds)
+  run "$bin" study "$small" --out "$work/s" --jobs 2; expect_rc 0
+  expect_err "M = 0 optima: 1 computed, 5 shared"
+  for pt in translational,0.5 paper,1; do
+    run "$bin" optimize paper-case2 --nodes 3 --no-search --max-evals 8 --M33-over-m "${pt#*,}" \
+        --set aircraft.apparent_mass_model="${pt%,*}" --out "$work/o" --quiet
+    python3 - "$work/s/results.csv" "$work/o/summary.csv" "${pt%,*}" "${pt#*,}" <<'PY' || fail "study row $pt differs from optimize"
 import csv, sys
 rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith('#')))
-row = [r for r in rows if r["model"] == "translational" and r["M33"] == "0.5"][0]
+row = [r for r in rows if r["model"] == sys.argv[3] and r["M33"] == sys.argv[4]][0]
 runs = {r["run"]: r for r in csv.DictReader(open(sys.argv[2]))}
 for mine, theirs in (("gain_M0_m", runs["M0"]["gain_m"]), ("gain_M_m", runs["M"]["gain_m"]),
+                     ("ht_gain_M0_m", runs["M0"]["ht_gain_m"]), ("aero_M0_m", runs["M0"]["ht_aero_m"]),
                      ("microlift_m", runs["M"]["ht_microlift_m"])):
     if row[mine] != theirs:
         print(mine, row[mine], theirs); sys.exit(1)
 PY
+  done
   # a sim study: its row's final altitude is the last row of `microlift sim --csv`
   printf '[study]\nname = glide\ncommand = sim\nscenario = calm-glide\noptions = --duration 5\n[axis M33]\nparam = aircraft.M33_over_m\nvalues = 0, 1\n' >"$work/sim.ini"
   run "$bin" study "$work/sim.ini" --out "$work/g" --quiet; expect_rc 0
