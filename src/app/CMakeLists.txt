@@ -2,7 +2,7 @@
 # the commands of a front end are built with it (ML_WITH_TUI, ML_WITH_RENDER, ML_WITH_PLOT).
 add_executable(microlift main.c util.c options.c cmd_sim.c cmd_trim.c cmd_polar.c
                cmd_derivatives.c cmd_optimize.c cmd_modes.c cmd_uvlm.c cmd_lessons.c
-               lesson_store.c cmd_study.c study_def.c study_point.c study_cache.c study_run.c
+               lesson_store.c cmd_study.c study_def.c study_point.c study_cache.c study_steady.c study_run.c
                study_out.c)
 target_link_libraries(microlift PRIVATE mlsim)
 if(ML_WITH_RENDER)

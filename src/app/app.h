@@ -54,6 +54,48 @@ int app_write_plot(const char *cmd, const mlp_figure *fig, const char *path);
 #define APP_OPT_PLOT(p, text)
 #endif
 
+/* optimize's options (cmd_optimize.c), parsed from its one table: by the command, and by a
+ * study's point (point = 1: without the rows that write files, print, or choose the runs and
+ * the threads). */
+typedef struct app_optimize_opts {
+  const char *outdir;
+  int compare, quiet; /* compare: 1, 0, or -1 (when the scenario has an apparent mass) */
+  int video;          /* --video: DIR/compare.mp4 (or DIR/flight.mp4) */
+  double ratio, seed; /* ratio: NAN, the scenario's */
+  ml_opt_options o;   /* o.seed from seed */
+} app_optimize_opts;
+void app_optimize_defaults(app_optimize_opts *c);
+/* Returns what app_parse returns; always follow with app_args_end. */
+int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *args, int point);
+
+/* modes' options (cmd_modes.c), from its one table (point = 1: without --csv and --plot). */
+typedef struct app_modes_opts {
+  const char *v_text, *csv, *plot; /* NULL: not given */
+  double h, m33, da_rate;          /* h, m33: NAN, the scenario's */
+  int no_hq;
+} app_modes_opts;
+void app_modes_defaults(app_modes_opts *c);
+int app_modes_args(int argc, char **argv, app_modes_opts *c, app_args *args, int point);
+/* The model modes analyses: the scenario (NULL: the aircraft alone in still air) with the
+ * overrides, then --M33-over-m m33 (NAN: none), which wins over the file and --set. */
+ml_status app_modes_model(ml_model *m, const char *scenario, const char *const *sets, int n_sets,
+                          double m33, ml_error *err);
+
+/* trim's options (cmd_trim.c), from its one table (point = 1: without --csv and --plot). */
+enum { APP_TRIM_V, APP_TRIM_BETA, APP_TRIM_DUDX, APP_TRIM_DUDY, APP_TRIM_NVAR };
+typedef struct app_trim_opts {
+  const char *csv, *plot, *aircraft;
+  double h, m33_ratio, m33_kg;   /* m33_*: NAN, not given */
+  app_values val[APP_TRIM_NVAR]; /* V, beta (deg), dU/dx_B, dU/dy_B: owned by the app_args */
+} app_trim_opts;
+void app_trim_defaults(app_trim_opts *o);
+int app_trim_args(int argc, char **argv, app_trim_opts *o, app_args *args, int point);
+/* The aircraft alone with its apparent mass as the options say. */
+ml_status app_trim_model(ml_model *m, const app_trim_opts *o, ml_error *err);
+/* trim's CSV: the header and the row of a point (no newline), as --csv writes them. */
+void app_trim_header(char *buf, size_t len);
+void app_trim_row(const ml_trim *t, char *buf, size_t len);
+
 int cmd_sim(int argc, char **argv);
 int cmd_scenarios(int argc, char **argv);
 int cmd_show(int argc, char **argv);

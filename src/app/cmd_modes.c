@@ -318,21 +318,14 @@ static int compute_all(const char *cmd, FILE *o, const ml_model *m, const app_va
   return n_ok;
 }
 
-/* The scenario (or the aircraft alone) with the overrides, then --M33-over-m (NAN: none),
- * which wins over the file and --set. Returns the exit status. */
-static int load_model(const char *cmd, ml_model *m, const char *scenario, const char *const *sets,
-                      int n_sets, double m33) {
-  ml_error err;
-  int rc;
-  if (scenario) {
-    if ((rc = app_load_model(cmd, m, scenario, sets, n_sets))) return rc;
-  } else {
-    ml_status st = ml_model_parse(m, k_default_scenario, "builtin:ash26e", sets, n_sets, &err);
-    if ((rc = app_report(cmd, st, &err))) return rc;
-  }
-  if (!isfinite(m33)) return 0;
+ml_status app_modes_model(ml_model *m, const char *scenario, const char *const *sets, int n_sets,
+                          double m33, ml_error *err) {
+  ml_status st = scenario
+                     ? ml_model_load(m, scenario, sets, n_sets, err)
+                     : ml_model_parse(m, k_default_scenario, "builtin:ash26e", sets, n_sets, err);
+  if (st != ML_OK || !isfinite(m33)) return st;
   ml_aircraft_set_M33(&m->ac, m33 * m->ac.mass_kg);
-  return app_report(cmd, ml_model_finish(m, &err), &err);
+  return ml_model_finish(m, err);
 }
 
 static const char k_about[] =
@@ -370,41 +363,56 @@ static void print_handling(FILE *o, const ml_model *m, double h, double da_rate)
   fprintf(o, "\n%s", text);
 }
 
-int cmd_modes(int argc, char **argv) {
-  const char *cmd = "modes";
-  const char *v_text = NULL, *csv = NULL, *plot = NULL;
-  double h = NAN, m33 = NAN, da_rate = 0.0;
-  int no_hq = 0;
+void app_modes_defaults(app_modes_opts *c) {
+  memset(c, 0, sizeof *c);
+  c->h = c->m33 = NAN;
+}
+
+/* a study's point leaves out the rows that write files */
+static const char *const k_point_omit[] = {"--csv", "--plot", NULL};
+
+int app_modes_args(int argc, char **argv, app_modes_opts *c, app_args *args, int point) {
   // clang-format off
-  const app_opt opts[] = {
-      {.name = "--V", .kind = APP_STR, .dst = &v_text, .meta = "LIST", .unit = "m/s",
+  const app_opt all[] = {
+      {.name = "--V", .kind = APP_STR, .dst = &c->v_text, .meta = "LIST", .unit = "m/s",
        .help = "airspeed", .note = "the scenario's initial V_mps"},
-      APP_OPT_ALTITUDE(&h, NULL, "the scenario's initial h_m"),
-      APP_OPT_M33_RATIO(&m33, "; wins over the file and --set", "the scenario's"),
+      APP_OPT_ALTITUDE(&c->h, NULL, "the scenario's initial h_m"),
+      APP_OPT_M33_RATIO(&c->m33, "; wins over the file and --set", "the scenario's"),
       APP_OPT_SET,
-      APP_OPT_CSV(&csv, "V_mps,h_m,M33_kg,mode,re_1ps,im_1ps,period_s,damping_ratio,t_half_s,"
+      APP_OPT_CSV(&c->csv, "V_mps,h_m,M33_kg,mode,re_1ps,im_1ps,period_s,damping_ratio,t_half_s,"
                   "t_double_s: one row per real root or complex pair (im > 0), empty where a "
                   "field does not apply ('-': standard output)"),
-      {.name = "--no-handling", .kind = APP_FLAG, .dst = &no_hq, .flag = 1,
+      {.name = "--no-handling", .kind = APP_FLAG, .dst = &c->no_hq, .flag = 1,
        .help = "leave out the handling summary"},
-      {.name = "--aileron-rate", .kind = APP_NUM, .dst = &da_rate, .meta = "DEG_S",
+      {.name = "--aileron-rate", .kind = APP_NUM, .dst = &c->da_rate, .meta = "DEG_S",
        .unit = "deg/s", .help = "the aileron's rate in the roll reversal (0: as fast as the "
        "pilot's law asks)", .lo = 0, .hi = 1000, .def = "0"},
-      APP_OPT_PLOT(&plot, "the roots in the complex plane coloured by V, and the time to "
+      APP_OPT_PLOT(&c->plot, "the roots in the complex plane coloured by V, and the time to "
                    "double (or halve) of each mode against V") APP_OPT_END,
   };
   // clang-format on
+  app_opt opts[sizeof all / sizeof all[0]];
+  app_opts_without(all, point ? k_point_omit : NULL, opts, (int)(sizeof all / sizeof all[0]));
   const app_cmd_spec spec = {
-      .name = cmd,
+      .name = "modes",
       .usage = "[SCENARIO] [options]",
       .about = k_about,
       .opts = opts,
       .positional = "SCENARIO",
       .epilog = k_epilog,
   };
+  return app_parse(&spec, argc, argv, args);
+}
+
+int cmd_modes(int argc, char **argv) {
+  const char *cmd = "modes";
+  app_modes_opts c;
+  app_modes_defaults(&c);
   app_args args;
-  int rc = app_parse(&spec, argc, argv, &args);
+  int rc = app_modes_args(argc, argv, &c, &args, 0);
   if (rc) return app_args_end(&args, rc);
+  const char *v_text = c.v_text, *csv = c.csv, *plot = c.plot;
+  double h = c.h;
   const char *scenario = args.positional;
   const char *const *sets = args.sets;
   int n_sets = args.n_sets;
@@ -412,7 +420,10 @@ int cmd_modes(int argc, char **argv) {
   ml_modes *md = NULL;
   app_values vs = {0};
   if (!m) return app_args_end(&args, 1);
-  if ((rc = load_model(cmd, m, scenario, sets, n_sets, m33))) goto done;
+  ml_error err;
+  if ((rc = app_report(cmd, app_modes_model(m, scenario, sets, n_sets, c.m33, &err), &err)))
+    goto done;
+  if (scenario) app_warn_model(cmd, m);
   if (!isfinite(h)) h = m->init.h_m;
   char v_default[32];
   snprintf(v_default, sizeof v_default, "%.17g", m->init.V_mps);
@@ -433,7 +444,7 @@ int cmd_modes(int argc, char **argv) {
     rc = 1;
     goto done;
   }
-  if (!no_hq) print_handling(o, m, h, da_rate);
+  if (!c.no_hq) print_handling(o, m, h, c.da_rate);
   if (csv && (rc = write_csv(cmd, m, md, n_ok, csv))) goto done;
 #if ML_WITH_PLOT
   if (plot && (rc = write_plot(cmd, m, md, n_ok, plot))) goto done;

@@ -240,19 +240,22 @@ static void print_progress(void *ctx, const char *line) {
   fprintf(stderr, "  %s\n", line);
 }
 
-typedef struct optimize_opts {
-  const char *outdir;
-  int compare, quiet; /* compare: 1, 0, or -1 (when the scenario has an apparent mass) */
-  int video;          /* --video: DIR/compare.mp4 (or DIR/flight.mp4) */
-  double ratio, seed; /* ratio: NAN, the scenario's */
-  ml_opt_options o;
-} optimize_opts;
+/* The rows a study's point leaves out: those that write files, print, or set what the study
+ * decides itself (the runs, the threads). */
+static const char *const k_point_omit[] = {
+    "--out", "--compare", "--no-compare", "--threads", "--video", "--quiet", NULL};
 
-/* The options of optimize, from its table (and --help), into c; returns what app_parse
- * returns. */
-static int optimize_args(int argc, char **argv, optimize_opts *c, app_args *args) {
+void app_optimize_defaults(app_optimize_opts *c) {
+  memset(c, 0, sizeof *c);
+  c->compare = -1;
+  c->ratio = NAN;
+  c->seed = 1;
+  ml_opt_defaults(&c->o);
+}
+
+int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *args, int point) {
   // clang-format off
-  const app_opt opts[] = {
+  const app_opt all[] = {
       {.name = "--out", .kind = APP_STR, .dst = &c->outdir, .meta = "DIR",
        .help = "output folder: summary.csv, traj_RUN.csv, controls_RUN.csv, plots.png; RUN is "
                "M0 or M",
@@ -287,6 +290,8 @@ static int optimize_args(int argc, char **argv, optimize_opts *c, app_args *args
       APP_OPT_END,
   };
   // clang-format on
+  app_opt opts[sizeof all / sizeof all[0]];
+  app_opts_without(all, point ? k_point_omit : NULL, opts, (int)(sizeof all / sizeof all[0]));
   const app_cmd_spec spec = {
       .name = "optimize",
       .usage = "SCENARIO [options]",
@@ -304,15 +309,19 @@ static int optimize_args(int argc, char **argv, optimize_opts *c, app_args *args
                "optimum.\n",
       .opts = opts,
       .positional = "SCENARIO",
-      .epilog = "Prints the summary table. Exit status 0 if every run converged, 1 if one did "
-                "not (its\n"
-                "best attempt is still written), 2 for bad usage or input. A controls file "
-                "flies again\n"
-                "with: microlift sim SCENARIO --controls DIR/controls_RUN.csv (plus, for the M0 "
-                "run,\n"
-                "--set aircraft.M33_over_m=0 as its header says).\n",
+      .epilog =
+          point ? NULL
+                : "Prints the summary table. Exit status 0 if every run converged, 1 if one did "
+                  "not (its\n"
+                  "best attempt is still written), 2 for bad usage or input. A controls file "
+                  "flies again\n"
+                  "with: microlift sim SCENARIO --controls DIR/controls_RUN.csv (plus, for the M0 "
+                  "run,\n"
+                  "--set aircraft.M33_over_m=0 as its header says).\n",
   };
-  return app_parse(&spec, argc, argv, args);
+  int rc = app_parse(&spec, argc, argv, args);
+  c->o.seed = (uint64_t)c->seed;
+  return rc;
 }
 
 /* The runs M0 (M = 0) and M (the scenario's M, or ratio m) of base, as compare asks; 0 or
@@ -411,10 +420,10 @@ static int write_video(const char *cmd, const char *dir, const ml_model *base,
 
 int cmd_optimize(int argc, char **argv) {
   const char *cmd = "optimize";
-  optimize_opts c = {NULL, -1, 0, 0, NAN, 1, {0}};
-  ml_opt_defaults(&c.o);
+  app_optimize_opts c;
+  app_optimize_defaults(&c);
   app_args args;
-  int rc = optimize_args(argc, argv, &c, &args);
+  int rc = app_optimize_args(argc, argv, &c, &args, 0);
   if (rc) return app_args_end(&args, rc);
   const char *scenario = args.positional;
   if (!scenario)
@@ -427,7 +436,6 @@ int cmd_optimize(int argc, char **argv) {
     return app_args_end(&args, rc);
 #endif
   ml_opt_options o = c.o;
-  o.seed = (uint64_t)c.seed;
   if (!c.quiet) o.progress = print_progress;
 
   run runs[RUN_N];

@@ -111,11 +111,12 @@ int cmd_study(int argc, char **argv) {
   const app_cmd_spec spec = {
       .name = "study",
       .usage = "STUDY [options] | merge DIR... --out DIR",
-      .about = "Run a command (optimize or sim) over the product of a study's axes, one row of "
-               "DIR/results.csv\nper point. STUDY is a built-in study (paper-claims, m33-sweep) "
-               "or an INI file ([study]\nname, description, command, scenario, options, figure, "
-               "rows, columns; [axis NAME] param,\nvalues, aliases; [claims]: README "
-               "\"Studies\"). The same command again skips the points\nalready in DIR.\n",
+      .about = "Run a command (optimize, sim, modes or trim) over the product of a study's "
+               "axes, one row of\nDIR/results.csv per point. STUDY is a built-in study "
+               "(paper-claims, m33-sweep) or an INI\nfile ([study] name, description, command, "
+               "scenario, options, figure, rows, columns;\n[axis NAME] param, values, aliases; "
+               "[claims]: README \"Studies\"). The same command again\nskips the points "
+               "already in DIR.\n",
       .opts = opts,
       .positional = "STUDY",
       .epilog = "Exit status 0 when every point of the shard has its row (a point that did not "

@@ -6,7 +6,13 @@
 
 #include "app.h"
 
-enum { VAR_V, VAR_BETA, VAR_DUDX, VAR_DUDY, NVAR };
+enum {
+  VAR_V = APP_TRIM_V,
+  VAR_BETA = APP_TRIM_BETA,
+  VAR_DUDX = APP_TRIM_DUDX,
+  VAR_DUDY = APP_TRIM_DUDY,
+  NVAR = APP_TRIM_NVAR
+};
 static const char *const k_var_name[NVAR] = {"V", "beta", "dU/dx", "dU/dy"};
 static const char *const k_var_unit[NVAR] = {"m/s", "deg", "1/s", "1/s"};
 
@@ -171,23 +177,36 @@ static void point_values(const ml_trim *t, double v[N_COLS]) {
   memcpy(v, x, sizeof x);
 }
 
+void app_trim_header(char *buf, size_t len) {
+  size_t n = 0;
+  for (int k = 0; k < N_COLS && n < len; k++)
+    n += (size_t)snprintf(buf + n, len - n, "%s%s", k ? "," : "", k_cols[k].csv);
+}
+
+void app_trim_row(const ml_trim *t, char *buf, size_t len) {
+  double v[N_COLS];
+  point_values(t, v);
+  size_t n = 0;
+  for (int k = 0; k < N_COLS && n < len; k++)
+    if (k == COL_OK)
+      n += (size_t)snprintf(buf + n, len - n, "%d,", (int)v[k]);
+    else if (k == COL_RESIDUAL)
+      n += (size_t)snprintf(buf + n, len - n, "%.3e", v[k]);
+    else
+      n += (size_t)snprintf(buf + n, len - n, "%.10g,", v[k]);
+}
+
 static int write_csv(const char *cmd, const sweep *s, const char *path) {
   ml_outfile out = {0};
   ml_error err;
   int rc = app_report(cmd, ml_outfile_open(&out, path, &err), &err);
   if (rc) return rc;
-  FILE *f = out.f;
-  for (int k = 0; k < N_COLS; k++) fprintf(f, "%s%c", k_cols[k].csv, k + 1 < N_COLS ? ',' : '\n');
+  char line[1024];
+  app_trim_header(line, sizeof line);
+  fprintf(out.f, "%s\n", line);
   for (int i = 0; i < s->n_curves * s->nx; i++) {
-    double v[N_COLS];
-    point_values(&s->pts[i], v);
-    for (int k = 0; k < N_COLS; k++)
-      if (k == COL_OK)
-        fprintf(f, "%d,", (int)v[k]);
-      else if (k == COL_RESIDUAL)
-        fprintf(f, "%.3e\n", v[k]);
-      else
-        fprintf(f, "%.10g,", v[k]);
+    app_trim_row(&s->pts[i], line, sizeof line);
+    fprintf(out.f, "%s\n", line);
   }
   return app_report(cmd, ml_outfile_commit(&out, &err), &err);
 }
@@ -292,24 +311,25 @@ done:
 }
 #endif
 
-typedef struct trim_opts {
-  const char *csv, *plot, *aircraft;
-  double h, m33_ratio, m33_kg; /* NAN: not given */
-} trim_opts;
+void app_trim_defaults(app_trim_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->h = o->m33_ratio = o->m33_kg = NAN;
+}
 
-/* The options of trim, from its table (and --help), into o and the value lists of s; returns
- * what app_parse returns. */
-static int trim_args(int argc, char **argv, trim_opts *o, sweep *s, app_args *args) {
+/* a study's point leaves out the rows that write files */
+static const char *const k_point_omit[] = {"--csv", "--plot", NULL};
+
+int app_trim_args(int argc, char **argv, app_trim_opts *o, app_args *args, int point) {
   // clang-format off
-  const app_opt opts[] = {
-      {.name = "--V", .kind = APP_LIST, .dst = &s->val[VAR_V], .meta = "LIST", .unit = "m/s",
+  const app_opt all[] = {
+      {.name = "--V", .kind = APP_LIST, .dst = &o->val[VAR_V], .meta = "LIST", .unit = "m/s",
        .help = "airspeed", .lo = 0.5, .hi = 300, .def = "10"},
       APP_OPT_ALTITUDE(&o->h, "1000", NULL),
-      {.name = "--beta", .kind = APP_LIST, .dst = &s->val[VAR_BETA], .meta = "LIST", .unit = "deg",
+      {.name = "--beta", .kind = APP_LIST, .dst = &o->val[VAR_BETA], .meta = "LIST", .unit = "deg",
        .help = "sideslip", .lo = -89, .hi = 89, .def = "0"},
-      {.name = "--dUdy", .kind = APP_LIST, .dst = &s->val[VAR_DUDY], .meta = "LIST", .unit = "1/s",
+      {.name = "--dUdy", .kind = APP_LIST, .dst = &o->val[VAR_DUDY], .meta = "LIST", .unit = "1/s",
        .help = "updraft gradient along the span dU/dy_B", .lo = -100, .hi = 100, .def = "0"},
-      {.name = "--dUdx", .kind = APP_LIST, .dst = &s->val[VAR_DUDX], .meta = "LIST", .unit = "1/s",
+      {.name = "--dUdx", .kind = APP_LIST, .dst = &o->val[VAR_DUDX], .meta = "LIST", .unit = "1/s",
        .help = "updraft gradient along the body x axis dU/dx_B", .lo = -100, .hi = 100, .def = "0"},
       APP_OPT_M33_RATIO(&o->m33_ratio, "", "the aircraft's, 0.5"),
       {.name = "--M33", .kind = APP_NUM, .dst = &o->m33_kg, .meta = "KG", .unit = "kg",
@@ -321,6 +341,8 @@ static int trim_args(int argc, char **argv, trim_opts *o, sweep *s, app_args *ar
                    "others") APP_OPT_END,
   };
   // clang-format on
+  app_opt opts[sizeof all / sizeof all[0]];
+  app_opts_without(all, point ? k_point_omit : NULL, opts, (int)(sizeof all / sizeof all[0]));
   const app_cmd_spec spec = {
       .name = "trim",
       .usage = "[options]",
@@ -344,6 +366,19 @@ static int trim_args(int argc, char **argv, trim_opts *o, sweep *s, app_args *ar
           "  microlift trim --V 8:30:0.5 --beta 0      (the calm speed polar)\n",
   };
   return app_parse(&spec, argc, argv, args);
+}
+
+ml_status app_trim_model(ml_model *m, const app_trim_opts *o, ml_error *err) {
+  if (isfinite(o->m33_ratio) && isfinite(o->m33_kg))
+    return ml_fail(err, ML_EINPUT, "--M33-over-m and --M33: give one of them");
+  memset(m, 0, sizeof *m);
+  ml_status st = ml_aircraft_load(&m->ac, o->aircraft, err);
+  if (st != ML_OK) return st;
+  if (isfinite(o->m33_ratio) || isfinite(o->m33_kg))
+    ml_aircraft_set_M33(&m->ac, isfinite(o->m33_kg) ? o->m33_kg : o->m33_ratio * m->ac.mass_kg);
+  ml_model_defaults(m);
+  snprintf(m->source, sizeof m->source, "%s", o->aircraft);
+  return ml_model_finish(m, err);
 }
 
 /* The table of the points and the best point of each curve (one point: its full report). */
@@ -388,31 +423,23 @@ static void print_sweep(FILE *o, const ml_model *m, const sweep *s, int n_ok) {
 
 int cmd_trim(int argc, char **argv) {
   const char *cmd = "trim";
-  trim_opts opt = {NULL, NULL, NULL, NAN, NAN, NAN};
+  app_trim_opts opt;
+  app_trim_defaults(&opt);
   sweep s;
   memset(&s, 0, sizeof s);
   app_args args;
-  int rc = trim_args(argc, argv, &opt, &s, &args);
+  int rc = app_trim_args(argc, argv, &opt, &args, 0);
   if (rc) return app_args_end(&args, rc);
-  const char *csv = opt.csv, *aircraft = opt.aircraft;
-  double h = opt.h, m33_ratio = opt.m33_ratio, m33_kg = opt.m33_kg;
-  if (isfinite(m33_ratio) && isfinite(m33_kg))
-    return app_args_end(&args, app_usage_error(cmd, "--M33-over-m and --M33: give one of them"));
-
-  ml_model *m = NULL;
-  m = malloc(sizeof *m);
+  memcpy(s.val, opt.val, sizeof s.val); /* owned by args */
+  const char *csv = opt.csv;
+  double h = opt.h;
+  ml_model *m = malloc(sizeof *m);
   if (!m) {
     rc = 1;
     goto done;
   }
   ml_error err;
-  memset(m, 0, sizeof *m);
-  if ((rc = app_report(cmd, ml_aircraft_load(&m->ac, aircraft, &err), &err))) goto done;
-  if (isfinite(m33_ratio) || isfinite(m33_kg))
-    ml_aircraft_set_M33(&m->ac, isfinite(m33_kg) ? m33_kg : m33_ratio * m->ac.mass_kg);
-  ml_model_defaults(m);
-  snprintf(m->source, sizeof m->source, "%s", aircraft);
-  if ((rc = app_report(cmd, ml_model_finish(m, &err), &err))) goto done;
+  if ((rc = app_report(cmd, app_trim_model(m, &opt, &err), &err))) goto done;
 
   /* the variable along the curves: the one with the most values, beta first on ties */
   static const int pref[NVAR] = {VAR_BETA, VAR_V, VAR_DUDY, VAR_DUDX};

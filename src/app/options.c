@@ -46,6 +46,19 @@ static const app_opt *find(const app_opt *opts, const char *name, size_t len) {
   return NULL;
 }
 
+int app_opts_without(const app_opt *in, const char *const *omit, app_opt *out, int cap) {
+  int n = 0;
+  for (const app_opt *o = in;; o++) {
+    int skip = 0;
+    for (int k = 0; o->kind != APP_END && omit && omit[k] && !skip; k++)
+      skip = strcmp(o->name, omit[k]) == 0;
+    if (skip) continue;
+    if (n == cap) return -1;
+    out[n++] = *o;
+    if (o->kind == APP_END) return n;
+  }
+}
+
 int app_parse(const app_cmd_spec *spec, int argc, char **argv, app_args *a) {
   const char *cmd = spec->name;
   memset(a, 0, sizeof *a);

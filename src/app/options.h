@@ -83,6 +83,11 @@ int app_parse(const app_cmd_spec *spec, int argc, char **argv, app_args *a);
 int app_args_end(app_args *a, int rc);
 /* Print the command's help from its table. */
 void app_print_help(const app_cmd_spec *spec, FILE *f);
+/* The rows of in but those named in omit (NULL-terminated), the end row included, into out (cap
+ * rows): one table for a command and for a caller that parses its options without the rows
+ * that write files or print (a study's point). Returns the rows copied, or -1 if cap is too
+ * small. */
+int app_opts_without(const app_opt *in, const char *const *omit, app_opt *out, int cap);
 
 enum { APP_VALUES_MAX = 100000 };
 

@@ -1,5 +1,5 @@
-/* study.h: microlift study: a command (optimize or sim) run over the product of axes of
- * parameters, each point's summary figures one row of DIR/results.csv (README "Studies").
+/* study.h: microlift study: a command (optimize, sim, modes or trim) run over the product of axes
+ * of parameters, each point's summary figures one row of DIR/results.csv (README "Studies").
  *
  * study_def.c reads a definition (INI, built-in or a file) and enumerates its points;
  * study_point.c runs one point in-process through the library (study_cache.c sharing the M = 0
@@ -16,7 +16,17 @@
 
 enum { STUDY_MAX_AXES = 8, STUDY_MAX_CLAIMS = 16, STUDY_TEXT = 256 };
 
-typedef enum study_cmd { STUDY_OPTIMIZE = 0, STUDY_SIM } study_cmd;
+typedef enum study_cmd {
+  STUDY_OPTIMIZE = 0,
+  STUDY_SIM,
+  STUDY_MODES,
+  STUDY_TRIM,
+  STUDY_NCMD
+} study_cmd;
+/* The command's name ("optimize", "sim", "modes", "trim"). */
+const char *study_cmd_name(study_cmd cmd);
+/* The column table.txt pivots when the definition names none. */
+const char *study_default_figure(study_cmd cmd);
 
 /* An axis: what it varies (param) and its values. param is "scenario" (the positional
  * argument), "--OPTION" (a command option given the value) or "SEC.KEY" (an override
@@ -76,6 +86,18 @@ typedef struct study_row {
   long point;
   char *csv;
 } study_row;
+
+/* A message as one CSV field, unquoted: commas and line breaks become ';', quotes '\''. */
+void study_csv_text(char *dst, size_t len, const char *s);
+/* modes and trim points (study_steady.c): the header of their figures, and the figures of a
+ * point appended to buf (status first, the message last, no wall time). ML_OK, or ML_EINPUT
+ * for impossible conditions (err; an analysis that fails is a row that says why). */
+const char *study_modes_header(void);
+const char *study_trim_header(void);
+ml_status study_modes_row(const ml_model *m, double V, double h, double da_rate, int handling,
+                          char *buf, size_t len, ml_error *err);
+ml_status study_trim_row(const ml_model *m, const double v[4], double h, char *buf, size_t len,
+                         ml_error *err);
 
 /* The header of results.csv after the axes' columns (no newline). */
 const char *study_figures_header(study_cmd cmd);

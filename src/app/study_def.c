@@ -3,7 +3,7 @@
  *   [study]
  *   name = paper-claims
  *   description = ...
- *   command = optimize            ; or sim
+ *   command = optimize            ; or sim, modes, trim
  *   scenario = paper-case2        ; when no axis varies the scenario
  *   options = --nodes 10          ; the command's options (repeatable: joined)
  *   figure = improvement_pct      ; the column table.txt pivots and study.png plots
@@ -83,12 +83,12 @@ static int study_key(parse_ctx *c, const char *key, const char *value) {
   } else if (strcmp(key, "description") == 0) {
     append(d->description, sizeof d->description, " ", value);
   } else if (strcmp(key, "command") == 0) {
-    if (strcmp(value, "optimize") == 0)
-      d->cmd = STUDY_OPTIMIZE;
-    else if (strcmp(value, "sim") == 0)
-      d->cmd = STUDY_SIM;
-    else
-      return def_error(c, line, "[study] command = %s: expected optimize or sim%s", value, "");
+    int k = 0;
+    while (k < STUDY_NCMD && strcmp(value, study_cmd_name((study_cmd)k)) != 0) k++;
+    if (k == STUDY_NCMD)
+      return def_error(c, line, "[study] command = %s: expected optimize, sim, modes or trim%s",
+                       value, "");
+    d->cmd = (study_cmd)k;
   } else if (strcmp(key, "scenario") == 0) {
     snprintf(d->scenario, sizeof d->scenario, "%s", value);
   } else if (strcmp(key, "options") == 0) {
@@ -259,7 +259,7 @@ static uint64_t fnv(uint64_t h, const char *s) {
 
 static void def_hash(study_def *d) {
   uint64_t h = 14695981039346656037ull;
-  h = fnv(h, d->cmd == STUDY_OPTIMIZE ? "optimize" : "sim");
+  h = fnv(h, study_cmd_name(d->cmd));
   h = fnv(h, d->scenario);
   h = fnv(h, d->options);
   for (int i = 0; i < d->n_axes; i++) {
@@ -331,8 +331,7 @@ int study_def_parse(study_def *d, const char *text, const char *source) {
   if (!rc) rc = finish_axes(c);
   if (!rc) rc = table_axes(c);
   if (!rc && !d->main_fig[0])
-    snprintf(d->main_fig, sizeof d->main_fig, "%s",
-             d->cmd == STUDY_OPTIMIZE ? "improvement_pct" : "gain_m");
+    snprintf(d->main_fig, sizeof d->main_fig, "%s", study_default_figure(d->cmd));
   free(c);
   if (!rc) {
     d->text = strdup(text);
@@ -438,7 +437,7 @@ static int push_words(char ***v, int *n, int *cap, const char *prefix, const cha
 int study_point_argv(const study_def *d, long p, char ***argv_out) {
   char **v = NULL;
   int n = 0, cap = 0, bad = 0;
-  const char *cmd = d->cmd == STUDY_OPTIMIZE ? "optimize" : "sim";
+  const char *cmd = study_cmd_name(d->cmd);
   const char *scenario = d->scenario;
   bad |= push_arg(&v, &n, &cap, cmd, strlen(cmd));
   for (int i = 0; i < d->n_axes && !bad; i++) {

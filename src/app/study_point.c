@@ -1,6 +1,9 @@
 /* study_point.c: one point of a study, run in-process through the library as the command
  * runs it (optimize: the M = 0 run, then the M run continued from its optimum; sim: the
- * scenario flown with its trimmed controls held), and its summary figures as a CSV row.
+ * scenario flown with its trimmed controls held; modes and trim: study_steady.c), and its
+ * summary figures as a CSV row. A point's command line is parsed with the command's own
+ * option table (app_optimize_args, app_modes_args, app_trim_args) less the rows that write
+ * files or print, so a study takes exactly the options the command takes.
  *
  * Everything here is re-entrant: the model is loaded per point, the optimizer keeps its
  * state (and its NLopt objects) per call, so points run on threads side by side. */
@@ -20,52 +23,105 @@ static const char k_sim_header[] =
     "status,M33_kg,M33_over_m,h0_m,hT_m,gain_m,ht_gain_m,aero_m,microlift_m,flow_m,artefact_m,"
     "moment_m,air_m,message,wall_s";
 
+static const char *const k_cmd_names[STUDY_NCMD] = {"optimize", "sim", "modes", "trim"};
+static const char *const k_default_figures[STUDY_NCMD] = {"improvement_pct", "gain_m",
+                                                          "spiral_t_double_s", "sink_mps"};
+
+const char *study_cmd_name(study_cmd cmd) { return k_cmd_names[cmd]; }
+const char *study_default_figure(study_cmd cmd) { return k_default_figures[cmd]; }
+
 const char *study_figures_header(study_cmd cmd) {
-  return cmd == STUDY_OPTIMIZE ? k_opt_header : k_sim_header;
+  switch (cmd) {
+  case STUDY_OPTIMIZE:
+    return k_opt_header;
+  case STUDY_SIM:
+    return k_sim_header;
+  case STUDY_MODES:
+    return study_modes_header();
+  default:
+    return study_trim_header();
+  }
 }
 
 /* what a point's command line holds */
 typedef struct point_opts {
-  ml_opt_options o;
-  double ratio, seed, duration;
+  app_optimize_opts opt;  /* optimize */
+  double ratio, duration; /* sim */
+  app_modes_opts modes;
+  double V, h; /* modes: the one speed, the altitude */
+  app_trim_opts trim;
+  double tv[APP_TRIM_NVAR]; /* trim: the one V, beta, dU/dx_B, dU/dy_B */
 } point_opts;
 
-/* The options a point of optimize (or sim) takes: optimize's own (microlift optimize
- * --help), without those that write files or print. */
-static int point_parse(study_cmd cmd, int argc, char **argv, point_opts *c, app_args *args) {
-  // clang-format off
-  const app_opt opt_rows[] = {
-      {.name = "--nodes", .kind = APP_INT, .dst = &c->o.nodes, .meta = "N",
-       .help = "nodes per control", .lo = 3, .hi = ML_LAW_MAX_NODES, .def = "10"},
-      APP_OPT_M33_RATIO(&c->ratio, " for the M run", "the scenario's"),
-      {.name = "--restarts", .kind = APP_INT, .dst = &c->o.restarts, .meta = "K", .lo = 0,
-       .hi = 1000, .help = "extra searches from deterministic perturbations", .def = "0"},
-      {.name = "--seed", .kind = APP_NUM, .dst = &c->seed, .meta = "S", .lo = 0, .hi = 4e9,
-       .help = "seed of those perturbations", .def = "1"},
-      {.name = "--no-search", .kind = APP_FLAG, .dst = &c->o.search, .flag = 0,
-       .help = "start from the trimmed glide (and the continuation) only"},
-      {.name = "--max-evals", .kind = APP_INT, .dst = &c->o.max_evals, .meta = "N", .lo = 1,
-       .hi = 1e7, .help = "objective evaluations per local search", .def = "400"},
-      {.name = "--central", .kind = APP_FLAG, .dst = &c->o.central, .flag = 1,
-       .help = "central differences (default forward)"},
-      APP_OPT_SET,
-      APP_OPT_END,
-  };
-  const app_opt sim_rows[] = {
+/* sim's options a point takes (sim's own table has none but these that do not write files) */
+static int sim_args(int argc, char **argv, point_opts *c, app_args *args) {
+  const app_opt rows[] = {
       APP_OPT_DURATION(&c->duration),
       APP_OPT_M33_RATIO(&c->ratio, "", "the scenario's"),
       APP_OPT_SET,
       APP_OPT_END,
   };
-  // clang-format on
-  const app_cmd_spec spec = {
-      .name = cmd == STUDY_OPTIMIZE ? "optimize" : "sim",
-      .usage = "SCENARIO [options]",
-      .about = "A study's point.\n",
-      .opts = cmd == STUDY_OPTIMIZE ? opt_rows : sim_rows,
-      .positional = "SCENARIO",
-  };
+  const app_cmd_spec spec = {.name = "sim",
+                             .usage = "SCENARIO [options]",
+                             .about = "A study's point.\n",
+                             .opts = rows,
+                             .positional = "SCENARIO"};
   return app_parse(&spec, argc, argv, args);
+}
+
+static int point_args(study_cmd cmd, int argc, char **argv, point_opts *c, app_args *args) {
+  memset(c, 0, sizeof *c);
+  c->ratio = c->duration = NAN;
+  app_optimize_defaults(&c->opt);
+  app_modes_defaults(&c->modes);
+  app_trim_defaults(&c->trim);
+  switch (cmd) {
+  case STUDY_OPTIMIZE:
+    return app_optimize_args(argc, argv, &c->opt, args, 1);
+  case STUDY_SIM:
+    return sim_args(argc, argv, c, args);
+  case STUDY_MODES:
+    return app_modes_args(argc, argv, &c->modes, args, 1);
+  default:
+    return app_trim_args(argc, argv, &c->trim, args, 1);
+  }
+}
+
+/* a scenario's model with the sets and the M33/m ratio (NAN: none) */
+static ml_status scenario_model(ml_model *m, const app_args *a, double ratio, ml_error *err) {
+  if (!a->positional)
+    return ml_fail(err, ML_EINPUT, "no scenario: give [study] scenario or a scenario axis");
+  ml_status st = ml_model_load(m, a->positional, a->sets, a->n_sets, err);
+  if (st != ML_OK || !isfinite(ratio)) return st;
+  ml_aircraft_set_M33(&m->ac, ratio * m->ac.mass_kg);
+  return ml_model_finish(m, err);
+}
+
+/* modes at one speed: --V one number (the scenario's initial speed without it) */
+static ml_status modes_model(ml_model *m, const app_args *a, point_opts *c, ml_error *err) {
+  const app_modes_opts *o = &c->modes;
+  ml_status st = app_modes_model(m, a->positional, a->sets, a->n_sets, o->m33, err);
+  if (st != ML_OK) return st;
+  c->V = m->init.V_mps;
+  if (o->v_text && ml_parse_number(o->v_text, &c->V) != 0)
+    return ml_fail(err, ML_EINPUT, "--V %s: a point takes one speed (make the speeds an axis)",
+                   o->v_text);
+  c->h = isfinite(o->h) ? o->h : m->init.h_m;
+  return ML_OK;
+}
+
+/* trim at one point: each of --V, --beta, --dUdx, --dUdy one value */
+static ml_status trim_model(ml_model *m, const app_args *a, point_opts *c, ml_error *err) {
+  static const char *const names[APP_TRIM_NVAR] = {"--V", "--beta", "--dUdx", "--dUdy"};
+  if (a->positional) return ml_fail(err, ML_EINPUT, "trim takes no scenario (give --aircraft)");
+  for (int k = 0; k < APP_TRIM_NVAR; k++) {
+    if (c->trim.val[k].n != 1)
+      return ml_fail(err, ML_EINPUT, "%s: a point takes one value (make the values an axis)",
+                     names[k]);
+    c->tv[k] = c->trim.val[k].v[0];
+  }
+  c->h = c->trim.h;
+  return app_trim_model(m, &c->trim, err);
 }
 
 /* The point's model (with its --set overrides and --M33-over-m) into m, its options into c;
@@ -75,27 +131,23 @@ static int point_model(const study_def *d, long p, ml_model *m, point_opts *c, m
   if (study_point_argv(d, p, &argv)) return 1;
   int argc = 0;
   while (argv[argc]) argc++;
-  memset(c, 0, sizeof *c);
-  ml_opt_defaults(&c->o);
-  c->ratio = c->duration = NAN;
   app_args args;
-  int rc = point_parse(d->cmd, argc, argv, c, &args);
-  if (rc == 0 && !args.positional)
-    rc = (ml_fail(err, ML_EINPUT, "no scenario: give [study] scenario or a scenario axis"), 2);
-  else if (rc)
-    ml_fail(err, ML_EINPUT, "bad options (the message above)");
-  if (rc == 0 && ml_model_load(m, args.positional, args.sets, args.n_sets, err) != ML_OK) rc = 2;
-  if (rc == 0 && isfinite(c->duration)) m->duration_s = c->duration;
-  if (rc == 0 && isfinite(c->ratio)) {
-    ml_aircraft_set_M33(&m->ac, c->ratio * m->ac.mass_kg);
-    if (ml_model_finish(m, err) != ML_OK) rc = 2;
-  }
-  if (rc == 0 && d->cmd == STUDY_OPTIMIZE && !m->goal.present)
-    rc = (ml_fail(err, ML_EINPUT, "%s: no [goal] section: optimize needs one", m->source), 2);
-  c->o.seed = (uint64_t)c->seed;
+  int rc = point_args(d->cmd, argc, argv, c, &args);
+  ml_status st = ML_OK;
+  if (rc)
+    st = ml_fail(err, ML_EINPUT, "bad options (the message above)");
+  else if (d->cmd == STUDY_MODES)
+    st = modes_model(m, &args, c, err);
+  else if (d->cmd == STUDY_TRIM)
+    st = trim_model(m, &args, c, err);
+  else
+    st = scenario_model(m, &args, d->cmd == STUDY_SIM ? c->ratio : c->opt.ratio, err);
+  if (st == ML_OK && d->cmd == STUDY_SIM && isfinite(c->duration)) m->duration_s = c->duration;
+  if (st == ML_OK && d->cmd == STUDY_OPTIMIZE && !m->goal.present)
+    st = ml_fail(err, ML_EINPUT, "%s: no [goal] section: optimize needs one", m->source);
   app_args_end(&args, 0);
   study_argv_free(argv);
-  return rc;
+  return st == ML_OK ? 0 : st == ML_EINPUT ? 2 : 1;
 }
 
 /* the axes' values, then the figures */
@@ -107,8 +159,7 @@ static void row_start(const study_def *d, long p, char *buf, size_t len) {
   }
 }
 
-/* a message as one CSV field, unquoted: no commas, quotes or line breaks */
-static void csv_text(char *dst, size_t len, const char *s) {
+void study_csv_text(char *dst, size_t len, const char *s) {
   size_t n = 0;
   for (; *s && n + 1 < len; s++) dst[n++] = (*s == ',' || *s == '\n') ? ';' : *s == '"' ? '\'' : *s;
   dst[n] = '\0';
@@ -195,7 +246,7 @@ int study_point_check(const study_def *d, long p, uint64_t *m0_key) {
   int rc = point_model(d, p, m, &c, &err);
   *m0_key = 0;
   if (rc == 0 && d->cmd == STUDY_OPTIMIZE && m0_model(m, m0, &err) == ML_OK)
-    *m0_key = study_m0_key(m0, &c.o);
+    *m0_key = study_m0_key(m0, &c.opt.o);
   free(m);
   free(m0);
   if (rc) {
@@ -212,7 +263,7 @@ static void optimize_row(const opt_runs *R, char *buf, size_t len) {
   int conv = a->converged && b->converged;
   double imp = a->gain_m != 0.0 ? 100.0 * (b->gain_m - a->gain_m) / fabs(a->gain_m) : NAN;
   char msg[300];
-  csv_text(msg, sizeof msg, conv ? "" : !b->converged ? b->message : a->message);
+  study_csv_text(msg, sizeof msg, conv ? "" : !b->converged ? b->message : a->message);
   size_t n = strlen(buf);
   snprintf(buf + n, len - n,
            "%s,%.6g,%.6g,%.6f,%.6f,%.4f,%d,%d,%d,%.3e,%ld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
@@ -238,20 +289,46 @@ static void sim_row(const ml_model *m, const ml_state *s0, const ml_state *s, ch
            g[ML_WORK_AIR]);
 }
 
-/* a point that failed its input or the run: a row that says so, the figures empty */
+/* a point that failed its input or the run: a row that says so, the figures empty (all the
+ * header's but status, message and wall_s) */
 static void error_row(study_cmd cmd, const char *why, char *buf, size_t len) {
   char msg[300];
-  csv_text(msg, sizeof msg, why);
-  int n_empty = cmd == STUDY_OPTIMIZE ? 20 : 12;
+  study_csv_text(msg, sizeof msg, why);
+  int n_empty = -2;
+  for (const char *h = study_figures_header(cmd); *h; h++) n_empty += *h == ',';
   size_t n = strlen(buf);
   n += (size_t)snprintf(buf + n, len - n, "error,");
   for (int i = 0; i < n_empty && n < len; i++) n += (size_t)snprintf(buf + n, len - n, ",");
   snprintf(buf + n, len - n, "%s", msg);
 }
 
+/* the command's figures after the axes' values in buf; ML_OK, or the failure (err) that makes
+ * the point an error row */
+static ml_status point_figures(const study_def *d, ml_model *m, point_opts *c, int threads,
+                               study_m0_cache *cache, char *buf, size_t len, ml_error *err) {
+  ml_status st;
+  if (d->cmd == STUDY_OPTIMIZE) {
+    c->opt.o.threads = threads;
+    opt_runs R;
+    memset(&R, 0, sizeof R);
+    if ((st = optimize_runs(m, &c->opt.o, cache, &R, err)) == ML_OK) optimize_row(&R, buf, len);
+  } else if (d->cmd == STUDY_SIM) {
+    ml_state s0, s;
+    ml_control_source held = {0}; /* the trimmed controls, as sim without --controls */
+    if ((st = ml_state_init(m, &s0, err)) == ML_OK &&
+        (st = ml_fly(m, &held, &s, NULL, NULL, NULL, err)) == ML_OK)
+      sim_row(m, &s0, &s, buf, len);
+  } else if (d->cmd == STUDY_MODES) {
+    st = study_modes_row(m, c->V, c->h, c->modes.da_rate, !c->modes.no_hq, buf, len, err);
+  } else {
+    st = study_trim_row(m, c->tv, c->h, buf, len, err);
+  }
+  return st;
+}
+
 int study_point_run(const study_def *d, long p, int threads, study_m0_cache *cache, char **csv) {
   double t0 = now_s();
-  size_t len = 4096;
+  size_t len = 8192;
   char *buf = malloc(len);
   ml_model *m = calloc(1, sizeof *m);
   if (!buf || !m) return free(buf), free(m), 1;
@@ -260,23 +337,7 @@ int study_point_run(const study_def *d, long p, int threads, study_m0_cache *cac
   ml_error err = {0};
   int rc = point_model(d, p, m, &c, &err);
   if (rc == 1) return free(buf), free(m), 1;
-  if (rc == 0 && d->cmd == STUDY_OPTIMIZE) {
-    c.o.threads = threads;
-    opt_runs R;
-    memset(&R, 0, sizeof R);
-    if (optimize_runs(m, &c.o, cache, &R, &err) == ML_OK)
-      optimize_row(&R, buf, len);
-    else
-      rc = 2;
-  } else if (rc == 0) {
-    ml_state s0, s;
-    ml_control_source held = {0}; /* the trimmed controls, as sim without --controls */
-    if (ml_state_init(m, &s0, &err) == ML_OK &&
-        ml_fly(m, &held, &s, NULL, NULL, NULL, &err) == ML_OK)
-      sim_row(m, &s0, &s, buf, len);
-    else
-      rc = 2;
-  }
+  if (rc == 0 && point_figures(d, m, &c, threads, cache, buf, len, &err) != ML_OK) rc = 2;
   if (rc) error_row(d->cmd, err.msg, buf, len);
   size_t n = strlen(buf);
   snprintf(buf + n, len - n, ",%.3f", now_s() - t0);

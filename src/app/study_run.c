@@ -330,7 +330,7 @@ static int run_points(const study_def *d, const study_run_opts *o, char **rows, 
   long hits, misses;
   study_m0_cache_stats(P.cache, &hits, &misses);
   if (!o->quiet && P.done > 0) {
-    fprintf(stderr, "microlift study %s: %ld points in %.1f s (%.1f s a point)", d->name, P.done,
+    fprintf(stderr, "microlift study %s: %ld points in %.1f s (%.3g s a point)", d->name, P.done,
             wall, wall / (double)P.done);
     if (hits + misses > 0)
       fprintf(stderr, "; M = 0 optima: %ld computed, %ld shared", misses, hits);

@@ -578,8 +578,7 @@ static void para(text_buf *b, const char *lead, const char *fmt, ...) {
   }
 }
 
-/* The slowest root of a kind (largest time constant), or NULL. */
-static const ml_mode *slowest(const ml_modes *md, ml_mode_kind k) {
+const ml_mode *ml_modes_slowest(const ml_modes *md, ml_mode_kind k) {
   const ml_mode *best = NULL;
   for (int i = 0; i < md->n; i++)
     if (md->mode[i].kind == k && (!best || fabs(md->mode[i].re) < fabs(best->re)))
@@ -603,7 +602,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
   char tr[64];
   para(&b, "", "Flying qualities at %.3g m/s, h = %.0f m, hands off in still air:", md->V, md->h);
   const ml_mode *mo;
-  if ((mo = slowest(md, ML_MODE_PHUGOID))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_PHUGOID))) {
     trend(mo, tr, sizeof tr);
     if (mo->im > 0.0 && mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ",
@@ -621,7 +620,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
            "pitch attitude.",
            tr);
   }
-  if ((mo = slowest(md, ML_MODE_SPIRAL))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_SPIRAL))) {
     trend(mo, tr, sizeof tr);
     if (mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ",
@@ -631,7 +630,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
     else
       para(&b, "- ", "Spiral: a small bank levels itself slowly (%s).", tr);
   }
-  if ((mo = slowest(md, ML_MODE_SHORT_PERIOD))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_SHORT_PERIOD))) {
     trend(mo, tr, sizeof tr);
     if (mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ",
@@ -646,7 +645,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
     else
       para(&b, "- ", "Pitch (short period): the nose settles without overshoot (%s).", tr);
   }
-  if ((mo = slowest(md, ML_MODE_ROLL))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_ROLL))) {
     trend(mo, tr, sizeof tr);
     if (mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ", "Roll: unstable (%s).", tr);
@@ -654,7 +653,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
       para(&b, "- ", "Roll: the roll rate follows the stick, settling in %.1f~s (%s).",
            3.0 / -mo->re, tr); /* three time constants: 95 % */
   }
-  if ((mo = slowest(md, ML_MODE_DUTCH_ROLL))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_DUTCH_ROLL))) {
     trend(mo, tr, sizeof tr);
     if (mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ",
@@ -667,7 +666,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
            "coordinate turns with the rudder.",
            mo->period_s, tr);
   }
-  if ((mo = slowest(md, ML_MODE_LATERAL_REAL))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_LATERAL_REAL))) {
     trend(mo, tr, sizeof tr);
     para(&b, "- ", "Yaw: no wobble; sideslip %s (%s).",
          mo->re > ML_MODE_NEUTRAL ? "grows on its own" : "settles", tr);

@@ -1,7 +1,7 @@
 # microlift study: definitions, resuming after kill -9, shards merged, GNU parallel and a
 # real single-node Slurm (both skipped, never passed, where the tool is missing)
 ml_add_cli_tests(study_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli_study.sh definition list
-                 resume_after_kill changed_definition shards_merge parallel)
+                 resume_after_kill changed_definition shards_merge parallel modes trim)
 add_test(NAME study_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh
          $<TARGET_FILE:microlift> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # the study's plot (study.png) goes through PLplot and fontconfig, whose caches live to the

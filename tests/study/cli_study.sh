@@ -167,6 +167,90 @@ parallel)
   run "$bin" study merge "$work/p1" "$work/p2" "$work/p3" --out "$work/pm"; expect_rc 0
   same_results "$work/ref/results.csv" "$work/pm/results.csv"
   ;;
+modes)
+  # a modes study over two axes (apparent-mass model x airspeed): each row holds, for each
+  # rigid-body mode, the fields `microlift modes --csv` writes for the slowest root of that
+  # kind (the same bytes), and the handling levels and stall speed that command prints, run
+  # alone with the point's command line (a failure: the study's point is not the command)
+  printf '[study]\nname = modes-small\ncommand = modes\nscenario = paper-case2\nrows = model\ncolumns = V\n[axis model]\nparam = aircraft.apparent_mass_model\nvalues = paper, translational\n[axis V]\nparam = --V\nvalues = 10, 14\n' >"$work/modes.ini"
+  run "$bin" study "$work/modes.ini" --out "$work/ms" --quiet; expect_rc 0
+  [ "$(grep -c '^[0-9]' "$work/ms/results.csv")" -eq 4 ] || fail "expected 4 rows: $(cat "$work/ms/results.csv")"
+  for model in paper translational; do
+    for V in 10 14; do
+      run "$bin" modes paper-case2 --set aircraft.apparent_mass_model=$model --V $V --csv "$work/m.csv"
+      expect_rc 0
+      echo "$out" >"$work/m.txt"
+      python3 - "$work/ms/results.csv" "$work/m.csv" "$work/m.txt" $model $V <<'PY' || fail "modes point $model V=$V differs from microlift modes"
+import csv, re, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith('#')))
+row = [r for r in rows if r["model"] == sys.argv[4] and r["V"] == sys.argv[5]][0]
+assert row["status"] == "ok", row
+roots = list(csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith('#')))
+fields = {"re": "re_1ps", "im": "im_1ps", "period_s": "period_s", "damping": "damping_ratio",
+          "t_half_s": "t_half_s", "t_double_s": "t_double_s"}
+for kind in ("short_period", "phugoid", "roll", "spiral", "dutch_roll", "lateral_real"):
+    mine = [r for r in roots if r["mode"] == kind]
+    if not mine:
+        assert all(row[kind + "_" + f] == "" for f in fields), (kind, row)
+        continue
+    slow = min(mine, key=lambda r: abs(float(r["re_1ps"])))
+    for f, col in fields.items():
+        assert row[kind + "_" + f] == slow[col], (kind, f, row[kind + "_" + f], slow[col])
+text = open(sys.argv[3]).read()
+vs = float(re.search(r"V_S = ([0-9.]+) m/s", text).group(1))
+assert abs(float(row["V_S_mps"]) - vs) <= 0.006, (row["V_S_mps"], vs)
+names = {"spiral": "spiral", "dutch_roll": "Dutch roll", "roll": "roll", "phugoid": "phugoid"}
+blocks = {"13VS": text.split("At 1.3 V_S")[1].split("At minimum sink")[0],
+          "minsink": text.split("At minimum sink")[1].split("Roll reversal")[0]}
+for at, block in blocks.items():
+    for q, name in names.items():
+        line = [l for l in block.splitlines() if l.strip().startswith(name + ":")][0]
+        lv = re.search(r"(worse than Level 3|Level \d)", line).group(1)
+        lv = 4 if lv.startswith("worse") else int(lv[-1])
+        assert int(row["level_%s_%s" % (q, at)]) == lv, (q, at, row["level_%s_%s" % (q, at)], line)
+PY
+    done
+  done
+  grep -q "spiral_t_double_s by model and V" "$work/ms/table.txt" || fail "table.txt: $(cat "$work/ms/table.txt")"
+  ;;
+trim)
+  # a trim study over two axes (M33/m x airspeed) in an updraft gradient: each row's trim
+  # columns are the bytes `microlift trim --csv` writes for the same point run alone (a
+  # failure: the study's point is not the command); with the gradient the apparent mass
+  # changes the trim (Eq. 21), so the two M33 rows must differ
+  printf '[study]\nname = trim-small\ncommand = trim\noptions = --h 1000 --beta 5 --dUdy 0.3\nrows = M33\ncolumns = V\n[axis M33]\nparam = --M33-over-m\nvalues = 0, 0.5\n[axis V]\nparam = --V\nvalues = 9, 12\n' >"$work/trim.ini"
+  run "$bin" study "$work/trim.ini" --out "$work/ts" --quiet; expect_rc 0
+  [ "$(grep -c '^[0-9]' "$work/ts/results.csv")" -eq 4 ] || fail "expected 4 rows: $(cat "$work/ts/results.csv")"
+  for r in 0 0.5; do
+    for V in 9 12; do
+      run "$bin" trim --V $V --h 1000 --beta 5 --dUdy 0.3 --M33-over-m $r --csv "$work/t.csv"
+      expect_rc 0
+      python3 - "$work/ts/results.csv" "$work/t.csv" $r $V <<'PY' || fail "trim point M33=$r V=$V differs from microlift trim"
+import csv, sys
+lines = [l for l in open(sys.argv[1]) if not l.startswith('#')]
+head = lines[0].rstrip("\n").split(",")
+row = [l.rstrip("\n").split(",") for l in lines[1:]]
+row = [r for r in row if r[1] == sys.argv[3] and r[2] == sys.argv[4]][0]
+theirs = open(sys.argv[2]).read().splitlines()
+first = head.index("V_mps")
+mine = ",".join(row[first:first + len(theirs[0].split(","))])
+assert head[first:first + len(theirs[0].split(","))] == theirs[0].split(","), (head, theirs[0])
+assert mine == theirs[1], (mine, theirs[1])
+assert row[head.index("status")] == "converged", row
+PY
+    done
+  done
+  python3 - "$work/ts/results.csv" <<'PY' || fail "the apparent mass did not change the trim in the gradient"
+import csv, sys
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith('#')))
+by = {(r["M33"], r["V"]): r for r in rows}
+assert by[("0", "9")]["CLm"] != by[("0.5", "9")]["CLm"], (by[("0", "9")]["CLm"], by[("0.5", "9")]["CLm"])
+PY
+  # a point given a list where it takes one value is refused before anything runs
+  printf '[study]\nname = trim-bad\ncommand = trim\noptions = --V 9,10\n[axis M33]\nparam = --M33-over-m\nvalues = 0\n' >"$work/trimbad.ini"
+  run "$bin" study "$work/trimbad.ini" --out "$work/tb"; expect_rc 2
+  expect_err "--V: a point takes one value"
+  ;;
 *)
   fail "unknown case $case_name"
   ;;

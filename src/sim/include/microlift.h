@@ -821,6 +821,8 @@ typedef struct ml_modes {
  * be trimmed inside the data and limits or the eigensolver fails. */
 ml_status ml_modes_compute(const ml_model *m, double V_mps, double h_m, ml_modes *out,
                            ml_error *err);
+/* The slowest root of kind k (smallest |re|: the longest time to halve or double), or NULL. */
+const ml_mode *ml_modes_slowest(const ml_modes *md, ml_mode_kind k);
 /* The state at trim + y (Euler angles converted to the quaternion; the trim's controls), at
  * (0, 0, -h - y_h) in still air: with a wind there, v is taken as the air-relative velocity. */
 void ml_modes_state(const ml_modes *md, const double y[ML_LIN_N], ml_state *s);
