@@ -198,53 +198,174 @@ static double column_x(const study_def *d, long p, const char *row) {
   return ml_parse_number(a->value[k], &v) == 0 ? v : (double)k;
 }
 
+/* The figure's axis label: "improvement over M = 0 [%]" for improvement_pct (of h(T) - h(0)),
+ * else the column's name in words with its unit from the suffix ("sink_mps": "sink [m/s]") */
+static void figure_label(const char *name, char *buf, size_t len) {
+  static const char *const units[][2] = {{"_pct", "%"}, {"_mps", "m/s"}, {"_deg", "deg"},
+                                         {"_kg", "kg"}, {"_1ps", "1/s"}, {"_m", "m"},
+                                         {"_s", "s"}};
+  if (strcmp(name, "improvement_pct") == 0) {
+    snprintf(buf, len, "improvement over M = 0 [%%]");
+    return;
+  }
+  size_t n = strlen(name);
+  const char *unit = NULL;
+  for (size_t k = 0; k < sizeof units / sizeof units[0] && !unit; k++) {
+    size_t u = strlen(units[k][0]);
+    if (n > u && strcmp(name + n - u, units[k][0]) == 0) unit = units[k][1], n -= u;
+  }
+  snprintf(buf, len, "%.*s", (int)n, name);
+  for (char *c = buf; *c; c++)
+    if (*c == '_') *c = ' ';
+  if (unit) snprintf(buf + strlen(buf), len - strlen(buf), " [%s]", unit);
+}
+
+/* "+13 %" in a claim's text: its value (NAN: none) */
+static double claim_pct(const char *text) {
+  for (const char *s = text; *s; s++) {
+    if (!(*s == '+' || *s == '-' || (*s >= '0' && *s <= '9'))) continue;
+    char *e;
+    double v = strtod(s, &e);
+    while (*e == ' ') e++;
+    if (e != s && *e == '%') return v;
+  }
+  return NAN;
+}
+
+enum { PLOT_EXTRA = 1 + STUDY_MAX_CLAIMS }; /* a panel's lines besides its curves */
+
+/* What the plot is made of: the curves of each panel (the rows of the table), then its zero
+ * line and the claims' levels. */
+typedef struct study_plot {
+  int n_panels, nx, per_panel, stride; /* stride: curves a panel */
+  double *xs, *ys, *lines;             /* lines: 4 doubles (x0, x1, y, y) a line */
+  mlp_curve *curves;
+  mlp_panel *panels;
+  char (*labels)[160], (*titles)[128];
+  char ylabel[128];
+} study_plot;
+
+/* the data's extent in panel k; 0 when it holds no finite point */
+static int panel_extent(const study_plot *P, int k, double *x0, double *x1, double *y0,
+                        double *y1) {
+  *x0 = *y0 = INFINITY;
+  *x1 = *y1 = -INFINITY;
+  for (int c = 0; c < P->panels[k].n_curves; c++) {
+    const mlp_curve *cv = &P->panels[k].curves[c];
+    for (int i = 0; i < cv->n; i++)
+      if (isfinite(cv->x[i]) && isfinite(cv->y[i])) {
+        *x0 = fmin(*x0, cv->x[i]), *x1 = fmax(*x1, cv->x[i]);
+        *y0 = fmin(*y0, cv->y[i]), *y1 = fmax(*y1, cv->y[i]);
+      }
+  }
+  return *x0 <= *x1;
+}
+
+/* panel k's horizontal lines (the zero line where the data crosses it, and the level each
+ * claim of its points states when the figure is a percentage), and its y range, with room at
+ * the top for the legend so that the legend hides no point */
+static void panel_lines(const study_def *d, study_plot *P, int k, long first_point) {
+  mlp_panel *pn = &P->panels[k];
+  double x0, x1, y0, y1;
+  if (!panel_extent(P, k, &x0, &x1, &y0, &y1)) return;
+  int n = pn->n_curves;
+  double *ln = P->lines + (size_t)k * PLOT_EXTRA * 4;
+  mlp_curve *cv = (mlp_curve *)pn->curves;
+  if (y0 < 0.0 && y1 > 0.0) {
+    ln[0] = x0, ln[1] = x1, ln[2] = ln[3] = 0.0;
+    cv[n++] = (mlp_curve){NULL, ln, ln + 2, 2, 0x808080, MLP_DOTTED, 1.0};
+  }
+  for (int c = 0; c < d->n_claims && strstr(d->main_fig, "_pct"); c++) {
+    double v = claim_pct(d->claims[c].text);
+    char buf[512];
+    claims_of(d, first_point, buf, sizeof buf);
+    if (!isfinite(v) || !strstr(buf, d->claims[c].text)) continue;
+    double *l = ln + 4 * (1 + c);
+    l[0] = x0, l[1] = x1, l[2] = l[3] = v;
+    cv[n++] = (mlp_curve){d->claims[c].text, l, l + 2, 2, 0x000000, MLP_DASHED, 1.5};
+    y0 = fmin(y0, v), y1 = fmax(y1, v);
+  }
+  pn->n_curves = n;
+  int entries = 0;
+  for (int c = 0; c < n; c++) entries += cv[c].label && cv[c].label[0];
+  double span = y1 > y0 ? y1 - y0 : fmax(1.0, fabs(y1));
+  double room = 0.04 + 0.075 * entries; /* the legend's share of the height */
+  pn->y_fixed = 1;
+  pn->ymin = y0 - 0.05 * span;
+  pn->ymax = y1 + 0.05 * span + (room / (1.0 - room)) * 1.1 * span;
+}
+
+/* the curve of table row r: its label says how many of its points did not converge (those
+ * are not drawn: a search that failed is no answer) */
+static void row_curve(const study_def *d, char *const *rows, study_plot *P, long r, int split) {
+  int nx = P->nx, pan = (int)(r / P->per_panel), c = (int)(r % P->per_panel);
+  char label[256];
+  row_label(d, table_point(d, r, 0), label, sizeof label);
+  const char *sp = split ? strchr(label, ' ') : NULL;
+  int bad = 0;
+  for (int k = 0; k < nx; k++) {
+    long p = table_point(d, r, k);
+    P->xs[r * nx + k] = column_x(d, p, rows[p]);
+    int ok = row_ok(d, rows[p]);
+    bad += rows[p] && !ok;
+    P->ys[r * nx + k] = ok ? row_num(d, rows[p], d->main_fig) : NAN;
+  }
+  /* "model = paper" where one axis names the curves, as the panels' titles name theirs */
+  char *lab = P->labels[r];
+  int one = d->n_row_axes - split == 1;
+  snprintf(lab, sizeof P->labels[r], "%s%s%s", one ? d->axes[d->row_axes[split]].name : "",
+           one ? " = " : "", sp ? sp + 1 : label);
+  if (bad)
+    snprintf(lab + strlen(lab), sizeof P->labels[r] - strlen(lab), " (%d/%d not converged)", bad,
+             nx);
+  P->curves[(size_t)pan * P->stride + c] =
+      (mlp_curve){lab, P->xs + r * nx, P->ys + r * nx, nx, mlp_color(c), MLP_LINE_POINTS, 2.0};
+}
+
+static void plot_free(study_plot *P) {
+  free(P->xs), free(P->lines), free(P->curves), free(P->panels), free(P->labels), free(P->titles);
+}
+
 int study_write_plot(const study_def *d, const char *dir, char *const *rows) {
   /* panels: the first row axis when there are two or more; curves: the rest */
   int split = d->n_row_axes >= 2;
-  int n_panels = split ? d->axes[d->row_axes[0]].n : 1;
-  long n_rows = table_rows(d), per_panel = n_rows / n_panels;
-  int nx = d->axes[d->col_axis].n;
-  double *xs = calloc((size_t)(2 * n_rows * nx), sizeof *xs);
-  mlp_curve *curves = calloc((size_t)(2 * n_rows), sizeof *curves);
-  mlp_panel *panels = calloc((size_t)n_panels, sizeof *panels);
-  char(*labels)[128] = calloc((size_t)n_rows, sizeof *labels);
-  char(*titles)[128] = calloc((size_t)n_panels, sizeof *titles);
-  if (!xs || !curves || !panels || !labels || !titles)
-    return free(xs), free(curves), free(panels), free(labels), free(titles), 1;
-  double *ys = xs + n_rows * nx;
+  study_plot P = {.n_panels = split ? d->axes[d->row_axes[0]].n : 1, .nx = d->axes[d->col_axis].n};
+  long n_rows = table_rows(d);
+  P.per_panel = (int)(n_rows / P.n_panels);
+  P.stride = P.per_panel + PLOT_EXTRA;
+  P.xs = calloc((size_t)(2 * n_rows * P.nx), sizeof *P.xs);
+  P.lines = calloc((size_t)P.n_panels * PLOT_EXTRA * 4, sizeof *P.lines);
+  P.curves = calloc((size_t)P.n_panels * P.stride, sizeof *P.curves);
+  P.panels = calloc((size_t)P.n_panels, sizeof *P.panels);
+  P.labels = calloc((size_t)n_rows, sizeof *P.labels);
+  P.titles = calloc((size_t)P.n_panels, sizeof *P.titles);
+  if (!P.xs || !P.lines || !P.curves || !P.panels || !P.labels || !P.titles)
+    return plot_free(&P), 1;
+  P.ys = P.xs + n_rows * P.nx;
+  figure_label(d->main_fig, P.ylabel, sizeof P.ylabel);
   const char *xlabel = strstr(d->axes[d->col_axis].param, "M33") ? "M#d33#u/m (as flown)"
                                                                  : d->axes[d->col_axis].name;
-  for (long r = 0; r < n_rows; r++) {
-    int pan = (int)(r / per_panel), c = (int)(r % per_panel);
-    char label[256];
-    row_label(d, table_point(d, r, 0), label, sizeof label);
-    const char *sp = split ? strchr(label, ' ') : NULL;
-    snprintf(labels[r], sizeof labels[r], "%s", sp ? sp + 1 : label);
-    for (int k = 0; k < nx; k++) {
-      long p = table_point(d, r, k);
-      xs[r * nx + k] = column_x(d, p, rows[p]);
-      ys[r * nx + k] = row_ok(d, rows[p]) ? row_num(d, rows[p], d->main_fig) : NAN;
-    }
-    curves[r] =
-        (mlp_curve){labels[r], xs + r * nx, ys + r * nx, nx, mlp_color(c), MLP_LINE_POINTS, 2.0};
-    if (c == 0) {
-      int a0 = d->row_axes[0];
-      snprintf(titles[pan], sizeof titles[pan], "%s = %s", split ? d->axes[a0].name : d->name,
-               split ? d->axes[a0].value[study_point_value(d, table_point(d, r, 0), a0)] : "");
-      panels[pan] = (mlp_panel){.title = titles[pan],
-                                .xlabel = xlabel,
-                                .ylabel = d->main_fig,
-                                .curves = curves + r,
-                                .n_curves = (int)per_panel,
-                                .legend = MLP_LEGEND_TOP_LEFT};
-    }
+  for (long r = 0; r < n_rows; r++) row_curve(d, rows, &P, r, split);
+  for (int k = 0; k < P.n_panels; k++) {
+    long first = table_point(d, (long)k * P.per_panel, 0);
+    int a0 = d->row_axes[0];
+    snprintf(P.titles[k], sizeof P.titles[k], "%s = %s", split ? d->axes[a0].name : d->name,
+             split ? d->axes[a0].value[study_point_value(d, first, a0)] : "");
+    P.panels[k] = (mlp_panel){.title = P.titles[k],
+                              .xlabel = xlabel,
+                              .ylabel = P.ylabel,
+                              .curves = P.curves + (size_t)k * P.stride,
+                              .n_curves = P.per_panel,
+                              .legend = MLP_LEGEND_TOP_LEFT};
+    panel_lines(d, &P, k, first);
   }
-  int cols = n_panels < 3 ? n_panels : 3;
-  mlp_figure fig = {d->description, (n_panels + cols - 1) / cols, cols, panels, n_panels, 0, 0};
+  int cols = P.n_panels < 3 ? P.n_panels : 3;
+  mlp_figure fig = {
+      d->description, (P.n_panels + cols - 1) / cols, cols, P.panels, P.n_panels, 0, 0};
   char path[1200];
   snprintf(path, sizeof path, "%s/study.png", dir);
   int rc = app_write_plot("study", &fig, path);
-  free(xs), free(curves), free(panels), free(labels), free(titles);
+  plot_free(&P);
   return rc;
 }
 #else

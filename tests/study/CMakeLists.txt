@@ -6,6 +6,6 @@ add_test(NAME study_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh
          $<TARGET_FILE:microlift> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # the study's plot (study.png) goes through PLplot and fontconfig, whose caches live to the
 # exit by design: LeakSanitizer is told of them as in ml_add_cli_tests
-set_tests_properties(study_slurm PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT
+set_tests_properties(study_slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/src/plot/lsan.supp:print_suppressions=0")
 set_tests_properties(study_cli.parallel PROPERTIES SKIP_RETURN_CODE 77)

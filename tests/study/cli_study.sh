@@ -95,16 +95,18 @@ resume_after_kill)
   # equal an uninterrupted run (a failure: a point lost, half-written, run twice with a
   # different answer, or a finished one not skipped)
   reference
+  # (killed once the first point is in: the points after it share its M = 0 run and go
+  # fast, so waiting for more would leave a loaded machine's shell too little time to kill)
   "$bin" study "$small" --out "$work/k" --jobs 1 --quiet >/dev/null 2>&1 &
   pid=$!
   for _ in $(seq 1 1200); do
-    [ "$(ls "$work/k/points" 2>/dev/null | grep -c '^[0-9]*\.csv$')" -ge 2 ] && break
+    [ "$(ls "$work/k/points" 2>/dev/null | grep -c '^[0-9]*\.csv$')" -ge 1 ] && break
     sleep 0.05
   done
   kill -9 $pid
   wait $pid 2>/dev/null
   n=$(ls "$work/k/points" | grep -c '^[0-9]*\.csv$')
-  [ "$n" -ge 2 ] && [ "$n" -lt 6 ] || fail "killed with $n points of 6 finished"
+  [ "$n" -ge 1 ] && [ "$n" -lt 5 ] || fail "killed with $n points of 6 finished"
   # then Ctrl-C (SIGINT) after one more point: exit 130, the finished points kept
   "$bin" study "$small" --out "$work/k" --jobs 1 --quiet >/dev/null 2>"$work/int.err" &
   pid=$!
@@ -159,13 +161,20 @@ shards_merge)
   ;;
 parallel)
   # the shards through GNU parallel (here on this machine; over hosts with --sshlogin, see
-  # the README) merged equal the local run
-  command -v parallel >/dev/null || { echo "SKIPPED: GNU parallel not installed"; exit 77; }
+  # the README) merged equal the local run. It prints how long it took (a line "timing:
+  # study_cli.parallel ...", which .ci/run shows); each shard is bounded (--timeout), so a
+  # shard stuck on a loaded machine fails the test with its name instead of the ctest timeout
+  command -v parallel >/dev/null || { echo "timing: study_cli.parallel skipped in 0 s"; echo "SKIPPED: GNU parallel not installed"; exit 77; }
+  t0=$SECONDS
   reference
-  parallel --will-cite -j 3 "$bin" study "$small" --shard {}/3 --out "$work/p{}" --quiet --jobs 1 \
-    ::: 1 2 3 || fail "parallel failed"
+  t1=$SECONDS
+  parallel --will-cite --timeout 200 --joblog "$work/joblog" -j 3 \
+    "$bin" study "$small" --shard {}/3 --out "$work/p{}" --quiet --jobs 1 ::: 1 2 3 \
+    || fail "parallel failed: $(cat "$work/joblog")"
+  t2=$SECONDS
   run "$bin" study merge "$work/p1" "$work/p2" "$work/p3" --out "$work/pm"; expect_rc 0
   same_results "$work/ref/results.csv" "$work/pm/results.csv"
+  echo "timing: study_cli.parallel passed in $(( SECONDS - t0 )) s, local run $(( t1 - t0 )) s, 3 shards through GNU parallel $(( t2 - t1 )) s, merge $(( SECONDS - t2 )) s"
   ;;
 modes)
   # a modes study over two axes (apparent-mass model x airspeed): each row holds, for each

@@ -5,7 +5,10 @@
 # merged and compared with the local run. A failure means a study does not run the same on
 # Slurm (--shard slurm, the sbatch script, merge). Where Slurm cannot start (not root, the
 # packages missing, the daemons refusing) it exits 77, which ctest reports as skipped, never
-# as passed. Every daemon it started is stopped on every way out (trap).
+# as passed. Every daemon it started is stopped on every way out (trap). It prints how long
+# it took, and each stage, on every way out (a line "timing: study_slurm ...", which .ci/run
+# shows). On a loaded machine the waits are long (the daemons' start, the array), each
+# bounded so that the whole stays inside the ctest TIMEOUT (600 s).
 set -u
 bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -14,6 +17,11 @@ sbatch_script="$here/../../scripts/study.sbatch"
 work=$(mktemp -d)
 chmod 755 "$work"
 pids=()
+t_start=$SECONDS
+stages=""
+stage() { stages="$stages, $1 $(( SECONDS - t_mark )) s"; t_mark=$SECONDS; }
+t_mark=$SECONDS
+timing() { echo "timing: study_slurm $1 in $(( SECONDS - t_start )) s${stages}"; }
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
   for p in "${pids[@]}"; do
@@ -24,8 +32,8 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
-skip() { echo "SKIPPED: $*"; for f in "$work"/*.log; do [ -s "$f" ] && { echo "--- $f"; tail -5 "$f"; }; done; exit 77; }
-fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do [ -s "$f" ] && { echo "--- $f" >&2; tail -20 "$f" >&2; }; done; exit 1; }
+skip() { timing skipped; echo "SKIPPED: $*"; for f in "$work"/*.log; do [ -s "$f" ] && { echo "--- $f"; tail -5 "$f"; }; done; exit 77; }
+fail() { timing failed; echo "FAIL: $*" >&2; for f in "$work"/*.log; do [ -s "$f" ] && { echo "--- $f" >&2; tail -20 "$f" >&2; }; done; exit 1; }
 
 [ "$(id -u)" -eq 0 ] || skip "not root (the daemons run as root here)"
 for c in munged slurmctld slurmd sbatch sinfo python3; do
@@ -81,23 +89,27 @@ slurmctld -D -i -f "$SLURM_CONF" >"$work/slurmctld.out.log" 2>&1 &
 pids+=($!)
 slurmd -D -f "$SLURM_CONF" >"$work/slurmd.out.log" 2>&1 &
 pids+=($!)
+# the node comes up within 150 s (the daemons start slowly on a loaded machine; a daemon that
+# died meanwhile ends the wait at once)
 up=0
-for _ in $(seq 1 120); do
+for _ in $(seq 1 300); do
   state=$(sinfo -h -n "$node" -o %t 2>/dev/null)
   case "$state" in idle*) up=1; break ;; esac
+  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null || skip "a Slurm daemon exited (its log below)"; done
   sleep 0.5
 done
-[ $up -eq 1 ] || skip "the single-node cluster did not come up (node state '${state:-none}')"
+[ $up -eq 1 ] || skip "the single-node cluster did not come up in 150 s (node state '${state:-none}')"
+stage "cluster up"
 
 # the local run: the reference
 "$bin" study "$small" --out "$work/local" --quiet || fail "local run"
-# the array: 3 tasks, one CPU each, waited for
+stage "local run"
+# the array: 3 tasks, one CPU each, waited for (at most 300 s: a few seconds unloaded)
 cd "$work"
-t0=$(date +%s)
-MICROLIFT="$bin" timeout 240 sbatch --wait --array=0-2 --cpus-per-task=1 \
+MICROLIFT="$bin" timeout 300 sbatch --wait --array=0-2 --cpus-per-task=1 \
   --output="$work/task-%a.log" "$sbatch_script" "$small" "$work/slurm" >"$work/sbatch.log" 2>&1 \
   || fail "sbatch --wait: $(cat "$work/sbatch.log")"
-echo "the 3-task array ran in $(( $(date +%s) - t0 )) s"
+stage "3-task array"
 for k in 0 1 2; do
   [ -f "$work/slurm/shard-$k/results.csv" ] || fail "task $k wrote no results: $(cat "$work/task-$k.log" 2>/dev/null)"
 done
@@ -106,4 +118,6 @@ done
 strip() { awk 'NR <= 2 { print; next } { sub(/,[^,]*$/, ""); print }' "$1"; }
 diff <(strip "$work/local/results.csv") <(strip "$work/merged/results.csv") \
   || fail "the array's merged results differ from the local run"
+stage "merge"
+timing passed
 exit 0
