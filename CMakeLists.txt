@@ -31,7 +31,7 @@ if(ML_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# link-time optimisation: the small vector helpers of src/sim/mathu.c inline into the step
+# link-time optimisation: the small vector helpers of src/sim/core/mathu.c inline into the step
 # (ML_LTO=OFF for quicker development builds; the figures in the README are with it on)
 option(ML_LTO "Link-time optimisation" ON)
 include(CheckIPOSupported)

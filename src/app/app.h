@@ -6,7 +6,6 @@
 
 #include "microlift.h"
 #include "options.h"
-#include "session.h"
 
 /* A command: argv[0] is the command's name. Returns the exit status (0, 1 runtime, 2 usage
  * or input). */

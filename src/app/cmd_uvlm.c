@@ -1,5 +1,6 @@
 /* cmd_uvlm.c: microlift uvlm: the paper's validation of the microlift model (its Fig. 2) with
- * the library's unsteady vortex-lattice solver (src/sim/uvlm.h, docs/uvlm.md). */
+ * the library's unsteady vortex-lattice solver (src/sim/include/microlift/core/uvlm.h,
+ * docs/uvlm.md). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -11,15 +11,34 @@ set(ML_EMBEDDED
   studies/paper-claims.ini studies/m33-sweep.ini)
 ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 
-add_library(mlsim STATIC
-  error.c mathu.c atmosphere.c aero.c wind.c dynamics.c step.c batch.c session.c glide_trim.c trim.c
-  polar.c inifile.c outfile.c aircraft.c model.c scenario.c controls.c control_spline.c optimize.c csv.c score.c
-  modes.c uvlm.c uvlm_fig2.c rotary.c handling.c lesson.c
-  ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)
-# users see include/ (microlift.h) only; internal.h, inifile.h and embedded.h are the
-# library's own, so including them from another target fails to compile
-target_include_directories(mlsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The library in layers, each a folder, each seeing only itself and the layers below it:
+#   core      physics and stepping (model, dynamics, step, aero, wind, atmosphere, the vortex
+#             lattice the geometric derivatives come from): no files, no INI
+#   io        files: INI, scenarios, aircraft, control tables, trajectory CSV, lessons, outputs
+#   flight    a flight session (end policy, lesson verdict, score)
+#   analyses  trim, polars, modes, handling, optimization, the Fig. 2 comparison
+# Public headers: include/microlift/<layer>/*.h behind include/microlift.h; private ones live in
+# their layer's folder. tests/layers checks includes and symbol references layer by layer.
+set(ML_SIM_CORE core/error.c core/mathu.c core/text.c core/atmosphere.c core/aero.c core/wind.c
+  core/dynamics.c core/step.c core/batch.c core/glide_trim.c core/model.c core/control_spline.c
+  core/uvlm.c core/rotary.c)
+set(ML_SIM_IO io/inifile.c io/outfile.c io/aircraft.c io/scenario.c io/controls.c io/csv.c
+  io/lesson.c ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)
+set(ML_SIM_FLIGHT flight/session.c flight/score.c)
+set(ML_SIM_ANALYSES analyses/trim.c analyses/polar.c analyses/modes.c analyses/handling.c
+  analyses/optimize.c analyses/uvlm_fig2.c)
+add_library(mlsim STATIC ${ML_SIM_CORE} ${ML_SIM_IO} ${ML_SIM_FLIGHT} ${ML_SIM_ANALYSES})
+# users see include/ (microlift.h and its parts) only; the private headers of a layer are seen
+# by that layer and the ones above it, so a core file including an io header does not compile
+target_include_directories(mlsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set(ml_sim_dir ${CMAKE_CURRENT_SOURCE_DIR})
+set_source_files_properties(${ML_SIM_CORE} PROPERTIES INCLUDE_DIRECTORIES "${ml_sim_dir}/core")
+set_source_files_properties(${ML_SIM_IO} PROPERTIES INCLUDE_DIRECTORIES
+                            "${ml_sim_dir}/io;${ml_sim_dir}/core")
+set_source_files_properties(${ML_SIM_FLIGHT} PROPERTIES INCLUDE_DIRECTORIES
+                            "${ml_sim_dir}/flight;${ml_sim_dir}/io;${ml_sim_dir}/core")
+set_source_files_properties(${ML_SIM_ANALYSES} PROPERTIES INCLUDE_DIRECTORIES
+  "${ml_sim_dir}/analyses;${ml_sim_dir}/flight;${ml_sim_dir}/io;${ml_sim_dir}/core")
 # optimize.c: NLopt (SLSQP) and threads for the finite-difference gradients
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET GLOBAL nlopt)
 target_link_libraries(mlsim PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT Threads::Threads m)

@@ -28,10 +28,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "lesson.h"
 #include "microlift.h"
 #include "mlaudio.h"
-#include "session.h"
 
 #ifdef __cplusplus
 extern "C" {

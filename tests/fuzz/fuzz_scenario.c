@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "fuzz_text.h"
-#include "lesson.h"
 #include "microlift.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

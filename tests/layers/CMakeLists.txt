@@ -11,6 +11,8 @@ ml_layer_test(sim_public mlsim microlift.h ok)
 ml_layer_test(sim_internal_private mlsim internal.h unreachable)
 ml_layer_test(sim_inifile_private mlsim inifile.h unreachable)
 ml_layer_test(sim_embedded_private mlsim embedded.h unreachable)
+ml_layer_test(sim_core_private mlsim internal_core.h unreachable)
+ml_layer_test(sim_io_private mlsim internal_io.h unreachable)
 if(TARGET mlrender)
   ml_layer_test(render_public mlrender mlrender.h ok)
   ml_layer_test(render_internal_private mlrender render_internal.h unreachable)
@@ -22,3 +24,13 @@ if(TARGET mlaudio)
   # the simulation library knows nothing of the audio vario
   ml_layer_test(sim_has_no_audio mlsim mlaudio.h unreachable)
 endif()
+# the simulation library's four layers (core < io < flight < analyses): includes, the symbols
+# each object file takes from the others, and which layer defines what a part header declares
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layers.sim_folders
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_sim_layers.py
+                 ${PROJECT_SOURCE_DIR}/src/sim ${CMAKE_NM} $<TARGET_OBJECTS:mlsim>
+         COMMAND_EXPAND_LISTS)
+# the check itself reports a planted violation of each kind (it can fail)
+add_test(NAME layers.sim_folders_self_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_sim_layers.py --self-test)

@@ -2,7 +2,7 @@
 # (nosanitize), small variants run everywhere
 ml_add_test_binary(test_optimize SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize.c LIBS mlsim)
 # white-box: the solver on test functions (mli_opt_maximize, src/sim/internal.h)
-target_include_directories(test_optimize PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
+target_include_directories(test_optimize PRIVATE ${PROJECT_SOURCE_DIR}/src/sim ${PROJECT_SOURCE_DIR}/src/sim/core ${PROJECT_SOURCE_DIR}/src/sim/io ${PROJECT_SOURCE_DIR}/src/sim/analyses)
 ml_add_test_binary(test_optimize_slow SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize_slow.c
                    LIBS mlsim LABELS nosanitize)
 foreach(case round_trip infeasible_goal usage)

@@ -8,7 +8,6 @@
 #include <string.h>
 
 #include "microlift.h"
-#include "session.h"
 
 /* A scenario with sets (NULL or one "--set" override) and M33 = ratio * m (ratio < 0: as the
  * scenario says); NULL after a message on error. */

@@ -3,7 +3,6 @@
 #define MICROLIFT_SIM_TEST_H
 
 #include "microlift.h"
-#include "session.h"
 #include "test.h"
 
 static const double D2R = M_PI / 180.0;

@@ -1,7 +1,7 @@
 /* test_batch.c: flights stepped together (ml_step_batch) against the same flights stepped
  * alone (ml_step), bit for bit, over the built-in scenarios and every wind type, each
  * apparent-mass model, held controls and spline laws. A failure means the batched equations
- * of motion (src/sim/batch.c) no longer do the operations of dynamics.c and step.c in
+ * of motion (src/sim/core/batch.c) no longer do the operations of dynamics.c and step.c in
  * their order: a change made to one and not to the other. */
 #include <stdint.h>
 

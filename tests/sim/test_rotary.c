@@ -1,4 +1,4 @@
-/* test_rotary.c: the rotary derivatives of the geometry (src/sim/rotary.c, docs/model.md
+/* test_rotary.c: the rotary derivatives of the geometry (src/sim/core/rotary.c, docs/model.md
  * section 4.4) against lifting-line and strip theory, the tail's closed forms, and their
  * continuity and dissipation over the whole envelope. */
 #include "internal.h"

@@ -1,4 +1,4 @@
-# The unsteady vortex-lattice solver (src/sim/uvlm.h) and microlift uvlm. The convergence test
+# The unsteady vortex-lattice solver (src/sim/include/microlift/core/uvlm.h) and microlift uvlm. The convergence test
 # runs a 1024-panel case (several seconds optimised, minutes under the sanitizers): nosanitize,
 # with a fast variant.
 ml_add_test_binary(test_uvlm SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_uvlm.c LIBS mlsim)

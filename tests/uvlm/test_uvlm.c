@@ -1,5 +1,5 @@
-/* test_uvlm.c: the unsteady vortex-lattice solver (src/sim/uvlm.h) against closed forms,
- * symmetry, indicial functions and its own convergence, and the Fig. 2 experiment. */
+/* test_uvlm.c: the unsteady vortex-lattice solver (src/sim/include/microlift/core/uvlm.h) against
+ * closed forms, symmetry, indicial functions and its own convergence, and the Fig. 2 experiment. */
 #include <gsl/gsl_linalg.h>
 
 #include "microlift.h"

@@ -1,0 +1,18 @@
+/* internal_analyses.h: what the analyses share and the library's users do not need. */
+#ifndef MICROLIFT_INTERNAL_ANALYSES_H
+#define MICROLIFT_INTERNAL_ANALYSES_H
+
+#include "internal_core.h"
+#include "microlift/analyses/optimize.h"
+
+/* The optimizer's local search on any function (optimize.c), for tests and other problems:
+ * maximize out[0] over -1 <= x[i] <= 1 subject to out[1 .. n_eq] = 0 and
+ * out[1 + n_eq .. n_eq + n_ineq] <= 0, where fn(ctx, thread, x, out) fills out and returns 0
+ * (it is called from o->threads threads at once, thread = 0 .. threads - 1). Uses SLSQP with
+ * o's finite differences, tolerance and max_evals. x: start in, optimum out; out (if not
+ * NULL): the values there. Returns the nlopt_result code. */
+typedef int (*mli_opt_fn)(void *ctx, int thread, const double *x, double *out);
+int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
+                     const ml_opt_options *o, double *x, double *out, long *evaluations);
+
+#endif

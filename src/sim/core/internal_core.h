@@ -1,0 +1,74 @@
+/* internal_core.h: what the core files (physics and stepping) share and the library's users do
+ * not need. Reachable from src/sim/core and the layers above it only. */
+#ifndef MICROLIFT_INTERNAL_CORE_H
+#define MICROLIFT_INTERNAL_CORE_H
+
+#include "microlift/core/aero.h"
+#include "microlift/core/aircraft.h"
+#include "microlift/core/control_law.h"
+#include "microlift/core/derived.h"
+#include "microlift/core/model.h"
+#include "microlift/core/state.h"
+#include "microlift/core/status.h"
+#include "microlift/core/step.h"
+
+/* Derivatives of x with controls ctl. winds = 0 evaluates in calm air whatever the model's
+ * fields (for the glide trim). Returns 1 if the aerodynamic data was left. psi_ref (rad) is
+ * the continuous heading to unwrap the reported psi against. */
+int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
+              ml_xvec *dx, ml_derived *d);
+
+/* The body-axis coefficients at (alpha, beta) with controls ctl (clipped) and the rotary
+ * damping at rates om and airspeed V (the aerodynamic stage of mli_deriv); returns 1 outside
+ * the data. */
+int mli_coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha, double beta,
+                     ml_controls ctl, double coef[ML_NCOEF]);
+
+/* The controls a step of s takes at time t from src (step.c): the law's value (its right
+ * limit), or s->ctl held when there is no law; _left: the left limit at t (the last stage). */
+ml_controls mli_controls_at(const ml_state *s, const ml_control_source *src, double t);
+ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, double t);
+
+/* The end of a step (step.c): x1, the integrated vector at t + dt, made the state of s (the
+ * quaternion renormalized, time, held controls from src, continuous heading), and the
+ * step's verdict; outside: a stage of the step left the aerodynamic data. c_end (or NULL):
+ * the controls src gave the last stage at s->t + dt, which are the held controls there when
+ * src has no left limit (a law is a function of t: no second evaluation). */
+ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
+                               const ml_xvec *x1, int outside, const ml_controls *c_end);
+
+/* fmax(lo, fmin(hi, v)) to the bit for lo < hi (NaN gives hi, as there), without the two
+ * calls into libm: a tie returns a value equal to the bound, which is the bound's value. */
+static inline double mli_clamp(double v, double lo, double hi) {
+  return v > lo ? (v < hi ? v : hi) : (v != v ? hi : lo);
+}
+
+/* The flight angles of s as ml_derive reports them, to the bit, without the other readouts
+ * (for the optimizer's path samples and final values). */
+typedef struct mli_angles {
+  double V, alpha, beta, phi, theta, psi, h; /* m/s, rad (psi continuous), m */
+} mli_angles;
+void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a);
+
+/* Control laws as text (controls.c: tables; control_spline.c: spline nodes): a header row
+ * naming the columns t_s, de_deg, da_deg, dr_deg (in any order, among others), then rows.
+ * mli_law_header reads the header row's fields f[0 .. nf - 1] (the first max of them looked at)
+ * into h; a missing column is an error at source:line. mli_law_values: the four numbers of a
+ * row, t_s first, from the columns the header named. */
+typedef struct mli_law_header {
+  int seen;   /* the header row has been read */
+  int ncols;  /* the fields it has */
+  int col[4]; /* the field of t_s, de_deg, da_deg, dr_deg */
+} mli_law_header;
+ml_status mli_law_header_read(mli_law_header *h, char *const *f, int nf, int max,
+                              const char *source, int line, ml_error *err);
+ml_status mli_law_values(const mli_law_header *h, char *const *f, double v[4], const char *source,
+                         int line, ml_error *err);
+
+/* The wing's part of the rotary derivatives (rotary.c) of ac's planform (span, root and tip
+ * chords) at body alpha (rad) carrying CL, with profile drag coefficient cd0; the lattice's
+ * lift slope in *CL_alpha (if not NULL). For tests against closed forms. */
+ml_status mli_rotary_wing(const ml_aircraft *ac, double alpha, double CL, double cd0,
+                          double out[ML_NRD], double *CL_alpha, ml_error *err);
+
+#endif

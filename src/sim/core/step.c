@@ -1,0 +1,202 @@
+/* step.c: the one way a flight advances. Classic RK4 on a fixed step.
+ *
+ * Controls inside a step (docs/model.md section 3.6): a control law is evaluated at each stage
+ * time (t, t + dt/2, t + dt/2, t + dt), the last one as the left limit at t + dt where the
+ * law jumps there; without one, the held controls s->ctl apply to the whole step (keyboard
+ * input changes them only between steps).
+ *
+ * Sharp-edged gusts: the updraft is a step, its gradient a Dirac impulse. Integrated over the
+ * crossing, G' = (chi V / c)(grad w - G) makes G_3j jump by -(chi V / c) A n_j / |ds/dt|
+ * (n the front's normal, s the coordinate across it), which is -chi A / c when crossing
+ * straight at ground speed V (docs/model.md section 6). The step is split at the crossing, the jump
+ * applied there, and the rest of the step integrated, so RK4 never straddles the wind step. */
+#include <math.h>
+#include <string.h>
+
+#include "internal_core.h"
+#include "microlift/core/aircraft.h"
+#include "microlift/core/control_law.h"
+#include "microlift/core/mathu.h"
+#include "microlift/core/model.h"
+#include "microlift/core/state.h"
+#include "microlift/core/step.h"
+#include "microlift/core/wind.h"
+
+enum { ML_MAX_EVENTS_PER_STEP = 4 };
+
+/* rk4 and the hash treat ml_xvec as ML_NX doubles in a row */
+_Static_assert(sizeof(ml_xvec) == ML_NX * sizeof(double), "ml_xvec must be ML_NX doubles");
+
+static void axpy(double *out, const double *x, double a, const double *y) {
+  for (int i = 0; i < ML_NX; i++) out[i] = x[i] + a * y[i];
+}
+
+ml_controls mli_controls_at(const ml_state *s, const ml_control_source *src, double t) {
+  if (src && src->at) return src->at(src->law, t);
+  return s->ctl;
+}
+
+/* The law's left limit at t, for the last stage of a step that ends at t. */
+ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, double t) {
+  if (src && src->at && src->left) return src->left(src->law, t);
+  return mli_controls_at(s, src, t);
+}
+
+/* One RK4 step of length h from (t, x); returns 1 if any stage left the aero table.
+ * at_end: the step ends at the end of ml_step's interval, so its last stage takes the law's
+ * left limit there (a sub-step that ends inside the interval takes the right limit).
+ * c_end (if not NULL): the last stage's controls. */
+static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *src, double t,
+               const ml_xvec *x, double h, int at_end, ml_xvec *out, ml_controls *c_end) {
+  double y0[ML_NX], y[ML_NX], k1[ML_NX], k2[ML_NX], k3[ML_NX], k4[ML_NX];
+  ml_xvec xs, dx;
+  int outside = 0;
+  memcpy(y0, x, sizeof y0);
+
+  outside |= mli_deriv(m, x, mli_controls_at(s, src, t), 1, 0.0, &dx, NULL);
+  memcpy(k1, &dx, sizeof k1);
+  axpy(y, y0, 0.5 * h, k1);
+  memcpy(&xs, y, sizeof xs);
+  /* the two midpoint stages share one evaluation of the law (a law is a function of t) */
+  const ml_controls c_mid = mli_controls_at(s, src, t + 0.5 * h);
+  outside |= mli_deriv(m, &xs, c_mid, 1, 0.0, &dx, NULL);
+  memcpy(k2, &dx, sizeof k2);
+  axpy(y, y0, 0.5 * h, k2);
+  memcpy(&xs, y, sizeof xs);
+  outside |= mli_deriv(m, &xs, c_mid, 1, 0.0, &dx, NULL);
+  memcpy(k3, &dx, sizeof k3);
+  axpy(y, y0, h, k3);
+  memcpy(&xs, y, sizeof xs);
+  ml_controls c4 = at_end ? mli_controls_left(s, src, t + h) : mli_controls_at(s, src, t + h);
+  outside |= mli_deriv(m, &xs, c4, 1, 0.0, &dx, NULL);
+  if (c_end) *c_end = c4;
+  memcpy(k4, &dx, sizeof k4);
+  for (int i = 0; i < ML_NX; i++)
+    y[i] = y0[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  memcpy(out, y, sizeof *out);
+  return outside;
+}
+
+/* Signed distance of x past the front of sharp gust f (positive: inside the gust). */
+static double past_front(const ml_wind_field *f, const ml_xvec *x) {
+  return x->r[f->axis] - f->start_m;
+}
+
+/* The first sharp-gust front crossed between a and b, as a fraction of the step, or -1. */
+static int first_crossing(const ml_model *m, const ml_xvec *a, const ml_xvec *b, double *frac) {
+  int which = -1;
+  double best = 2.0;
+  for (int k = 0; k < m->n_wind; k++) {
+    const ml_wind_field *f = &m->wind[k];
+    if (f->kind != ML_WIND_SHARP) continue;
+    double da = past_front(f, a), db = past_front(f, b);
+    if ((da < 0.0) == (db < 0.0)) continue;
+    double fr = da / (da - db);
+    if (fr < best) {
+      best = fr;
+      which = k;
+    }
+  }
+  *frac = best;
+  return which;
+}
+
+static void apply_gust_jump(const ml_model *m, const ml_wind_field *f, ml_xvec *x) {
+  double L[3][3], v_earth[3];
+  mlu_quat_to_dcm(x->quat, L);
+  mlu_mat_t_vec(L, x->v, v_earth);
+  double w[3], grad[3][3], Lw[3], v_r[3];
+  ml_wind_at(m, x->r, w, grad);
+  mlu_mat_vec(L, w, Lw);
+  for (int i = 0; i < 3; i++) v_r[i] = x->v[i] - Lw[i];
+  double V = mlu_norm(v_r);
+  /* a grazing crossing (|ds/dt| -> 0) would ask for an unbounded impulse; the front is then
+   * crossed over a long stretch, so bound the speed across it below by 5% of V */
+  double sdot = fmax(fabs(v_earth[f->axis]), 0.05 * V);
+  if (sdot <= 0.0) return;
+  x->G[2][f->axis] += -(m->chi * V / m->ac.chord_m) * f->amplitude_mps / sdot;
+}
+
+ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src) {
+  const double dt = m->step_s;
+  double t = s->t, remaining = dt;
+  ml_xvec x = s->x, x1;
+  int outside = 0;
+  int events = 0;
+  ml_controls c_end;
+  for (;;) {
+    outside |= rk4(m, s, src, t, &x, remaining, 1, &x1, &c_end);
+    double frac;
+    int k = events < ML_MAX_EVENTS_PER_STEP ? first_crossing(m, &x, &x1, &frac) : -1;
+    if (k < 0) break;
+    /* locate the crossing: secant iterations on the sub-step length */
+    const ml_wind_field *f = &m->wind[k];
+    double d0 = past_front(f, &x);
+    double h_lo = 0.0, d_lo = d0, h_hi = remaining, d_hi = past_front(f, &x1);
+    double h = frac * remaining;
+    ml_xvec xc;
+    for (int it = 0; it < 3; it++) {
+      outside |= rk4(m, s, src, t, &x, h, 0, &xc, NULL);
+      double dc = past_front(f, &xc);
+      if ((dc < 0.0) == (d0 < 0.0)) {
+        h_lo = h;
+        d_lo = dc;
+      } else {
+        h_hi = h;
+        d_hi = dc;
+      }
+      if (d_hi == d_lo) break;
+      h = h_lo + (h_hi - h_lo) * d_lo / (d_lo - d_hi);
+    }
+    /* end the first part just past the front, so the event is not found again */
+    h = h_hi;
+    outside |= rk4(m, s, src, t, &x, h, 0, &xc, NULL);
+    apply_gust_jump(m, f, &xc);
+    x = xc;
+    t += h;
+    remaining -= h;
+    events++;
+    if (remaining <= 0.0) {
+      x1 = x;
+      break;
+    }
+  }
+  /* unsplit, the last stage's time t + dt is the step's end: its controls are the law there
+   * when the law has no separate left limit */
+  return mli_step_finish(m, s, src, &x1, outside, events == 0 ? &c_end : NULL);
+}
+
+ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
+                               const ml_xvec *x_end, int outside, const ml_controls *c_end) {
+  const double dt = m->step_s;
+  ml_xvec x1 = *x_end;
+  /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
+  double qn = sqrt(x1.quat[0] * x1.quat[0] + x1.quat[1] * x1.quat[1] + x1.quat[2] * x1.quat[2] +
+                   x1.quat[3] * x1.quat[3]);
+  if (qn > 0.0)
+    for (int i = 0; i < 4; i++) x1.quat[i] /= qn;
+  s->x = x1;
+  s->steps++;
+  s->t = s->t + dt;
+  if (src && src->at) s->ctl = c_end && !src->left ? *c_end : src->at(src->law, s->t);
+  s->out_of_table = outside;
+  /* continuous heading: psi = atan2(L_12, L_11) of the new attitude, unwrapped */
+  const double *q = s->x.quat;
+  double psi =
+      atan2(2 * (q[1] * q[2] + q[0] * q[3]), q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3]);
+  s->psi_cont = mlu_unwrap(psi, s->psi_cont);
+
+  const double *y = (const double *)&s->x;
+  for (int i = 0; i < ML_NX; i++)
+    if (!isfinite(y[i])) return ML_STEP_NONFINITE;
+  if (-s->x.r[2] <= 0.0) return ML_STEP_GROUND;
+  return ML_STEP_OK;
+}
+
+uint64_t ml_state_hash(const ml_state *s) {
+  /* FNV-1a over the bytes of the time, integrated vector, controls and heading */
+  uint64_t h = mlu_fnv1a(ML_FNV_START, &s->t, sizeof s->t);
+  h = mlu_fnv1a(h, &s->x, sizeof s->x);
+  h = mlu_fnv1a(h, &s->ctl, sizeof s->ctl);
+  return mlu_fnv1a(h, &s->psi_cont, sizeof s->psi_cont);
+}

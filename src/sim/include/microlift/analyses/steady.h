@@ -1,0 +1,96 @@
+/* microlift/analyses/steady.h: steady analyses: trim in a gradient, polars (part of microlift.h).
+ */
+#ifndef MICROLIFT_ANALYSES_STEADY_H
+#define MICROLIFT_ANALYSES_STEADY_H
+
+#include "microlift/core/aircraft.h"
+#include "microlift/core/model.h"
+#include "microlift/core/state.h"
+#include "microlift/core/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* docs/model.md section 8 (the paper's Figs. 4 and 5): trim in a constant updraft gradient, and
+ * drag polars and hodographs with a constant microlift coefficient. */
+
+/* A steady rectilinear glide at airspeed V, altitude h and sideslip beta in a constant
+ * updraft gradient given in body axes (dU/dx_B, dU/dy_B; y_B along the span), wind zero at
+ * the c.g., omega = 0: the reduced gradient is G_B with (G_B)_31 = -dU/dx_B,
+ * (G_B)_32 = -dU/dy_B (NED sign), so F^_m = M G_B v, then the projection of
+ * docs/model.md section 3. Unknowns alpha, theta, phi, de, da, dr (psi = 0); equations: the six
+ * force and moment balances of the model's own equations of motion with v' = omega' = 0. */
+typedef struct ml_trim {
+  double V, h, beta;        /* conditions: m/s, m, rad */
+  double dUdx_B, dUdy_B;    /* body-axes updraft gradient, 1/s */
+  double alpha, theta, phi; /* solution, rad (psi = 0) */
+  double gamma;             /* flight-path angle, rad (negative when descending) */
+  ml_controls ctl;          /* deg */
+  double sink;              /* -dh/dt, m/s */
+  double efficiency;        /* |(F_A + F_m) perpendicular to v_r| / D, D = -F_A . v^ */
+  double CL, CD, CLm;       /* circulation lift, drag and signed microlift coefficients */
+  double residual[6];       /* body-axes force x, y, z (N) and moment l, m, n (N m) */
+  double max_residual;      /* largest of |force| / W, |moment| / (W b) or / (W c) */
+  int converged;            /* the solver reached max_residual <= 1e-10 */
+  int within_limits;        /* alpha, beta inside the aerodynamic data, controls inside limits */
+  int iterations;           /* solver iterations of the last attempt */
+  char note[192];           /* why the point is not converged or not within limits */
+} ml_trim;
+
+/* Trim at (V, h, beta, dU/dx_B, dU/dy_B). guess (may be NULL) is a neighbouring solution to
+ * start from (continuation along a sweep); without one, or if it fails, the solver walks from
+ * the calm wings-level glide in small steps of beta and gradient. Returns ML_OK for a
+ * converged point within the limits; ML_ERUNTIME (message in err, out filled as far as it
+ * got) when it did not converge or needs alpha, beta or a control beyond the limits or the
+ * data; ML_EINPUT for impossible conditions (V <= 0, ...). */
+ml_status ml_trim_steady(const ml_model *m, double V_mps, double h_m, double beta_rad,
+                         double dUdx_B, double dUdy_B, const ml_trim *guess, ml_trim *out,
+                         ml_error *err);
+/* The Earth-axes reduced gradient G = L^T G_B L of a trimmed point (its attitude, psi = 0). */
+void ml_trim_gradient_earth(const ml_trim *t, double G[3][3]);
+/* A state at the trimmed point: position (0, 0, -h), heading 0, the trim's velocity, attitude,
+ * controls and reduced gradient G (in calm air G then decays at rate chi V / c; with chi = 0
+ * it holds, and the state is an equilibrium of ml_step). */
+void ml_trim_state(const ml_model *m, const ml_trim *t, ml_state *s);
+
+/* Polar of docs/model.md section 8 (Fig. 4): a vehicle of weight W and wing area S with the
+ * aircraft's table, its induced drag corrected to aspect ratio AR_N,
+ *   C_D(AR_N) = C_D(AR) + (1/AR_N - 1/AR) C_L^2 / (pi e),  e = dC_L^2/dC_D / (pi AR) at
+ * alpha = beta = 0, and a constant microlift coefficient C_Lm added to the lift (not to the
+ * drag, nor to the correction). Table coefficients at beta = 0 without control increments. */
+typedef struct ml_polar_spec {
+  double W_N, S_m2; /* weight and wing area */
+  double AR_N;      /* aspect ratio of the vehicle */
+  double CLm;       /* microlift coefficient */
+  double h_m;       /* altitude (density) */
+} ml_polar_spec;
+
+typedef struct ml_polar_point {
+  double alpha;      /* rad */
+  double CL, CD;     /* table C_L (without C_Lm) and corrected C_D */
+  double efficiency; /* (C_L + C_Lm) / C_D */
+  double V, sink;    /* steady glide: airspeed and sink rate, m/s */
+  double V_horiz;    /* horizontal speed, m/s */
+} ml_polar_point;
+
+typedef struct ml_polar_best {
+  ml_polar_point max_eff;  /* the point of maximum efficiency */
+  ml_polar_point min_sink; /* the point of minimum sink rate */
+} ml_polar_best;
+
+/* Oswald factor e of the aircraft's table (dC_L^2/dC_D / (pi AR) at alpha = beta = 0). */
+double ml_polar_oswald(const ml_aircraft *ac);
+/* The polar point at alpha; returns 0, or -1 when there is no steady glide there
+ * (C_L + C_Lm <= 0 or C_D <= 0; out then holds the coefficients and NAN speeds). */
+int ml_polar_eval(const ml_aircraft *ac, const ml_polar_spec *p, double alpha_rad,
+                  ml_polar_point *out);
+/* Maximum efficiency and minimum sink over the table's alpha range (-25..25 deg). */
+ml_status ml_polar_best_points(const ml_aircraft *ac, const ml_polar_spec *p, ml_polar_best *out,
+                               ml_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
