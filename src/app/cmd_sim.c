@@ -223,10 +223,13 @@ int cmd_show(int argc, char **argv) {
   if (rc) return app_args_end(&args, rc);
   const char *name = args.positional;
   if (!name) return app_args_end(&args, app_usage_error(cmd, "usage: microlift show SCENARIO"));
-  const char *text = ml_builtin_text(name);
-  if (text && !strchr(name, '/')) {
-    fputs(text, stdout);
-    return app_args_end(&args, 0);
+  if (ml_file_is_name(ML_FILE_SCENARIO, name)) {
+    ml_file_text f;
+    ml_error err;
+    rc = app_report(cmd, ml_file_read(&f, ML_FILE_SCENARIO, name, NULL, &err), &err);
+    if (!rc) fputs(f.text, stdout);
+    ml_file_text_free(&f);
+    return app_args_end(&args, rc);
   }
   ml_model *m = malloc(sizeof *m);
   if (!m) return app_args_end(&args, 1);

@@ -344,38 +344,15 @@ int study_def_parse(study_def *d, const char *text, const char *source) {
 }
 
 int study_def_load(study_def *d, const char *name_or_path) {
-  char path[300];
-  snprintf(path, sizeof path, "studies/%s.ini", name_or_path);
-  const char *text = strchr(name_or_path, '/') ? NULL : ml_builtin_file(path);
-  if (text) {
-    char src[300];
-    snprintf(src, sizeof src, "built-in %s", name_or_path);
-    return study_def_parse(d, text, src);
+  ml_file_text f;
+  ml_error err;
+  ml_status st = ml_file_read(&f, ML_FILE_STUDY, name_or_path, NULL, &err);
+  if (st != ML_OK) {
+    fprintf(stderr, "microlift study: %s\n", err.msg);
+    return st == ML_EINPUT ? 2 : 1;
   }
-  FILE *f = fopen(name_or_path, "rb");
-  if (!f) {
-    fprintf(stderr, "microlift study: %s: not a built-in study (", name_or_path);
-    for (int i = 0; k_builtins[i]; i++) fprintf(stderr, "%s%s", i ? ", " : "", k_builtins[i]);
-    fprintf(stderr, ") nor a readable file: %s\n", strerror(errno));
-    return 2;
-  }
-  char *buf = NULL;
-  size_t n = 0, cap = 0;
-  for (;;) {
-    if (n + 4096 + 1 > cap) {
-      cap = 2 * cap + 8192;
-      char *nb = realloc(buf, cap);
-      if (!nb) return free(buf), fclose(f), 1;
-      buf = nb;
-    }
-    size_t got = fread(buf + n, 1, 4096, f);
-    n += got;
-    if (got < 4096) break;
-  }
-  fclose(f);
-  buf[n] = '\0';
-  int rc = study_def_parse(d, buf, name_or_path);
-  free(buf);
+  int rc = study_def_parse(d, f.text, f.source);
+  ml_file_text_free(&f);
   return rc;
 }
 

@@ -4,8 +4,9 @@
 #include <string.h>
 
 #include "inifile.h"
+#include "internal.h"
 
-#define ML_BUILTIN_AIRCRAFT "assets/aircraft/ash26e.ini"
+#define ML_BUILTIN_AIRCRAFT "ash26e"
 
 double ml_apparent_mass_estimate(const ml_aircraft *ac, double rho) {
   /* paper Eq. 2 (after Jones): M_A = rho (pi/4) S c */
@@ -27,33 +28,17 @@ static int read_symmetric(mli_ini *ini, const char *const key[3][3], double lo_d
   return 0;
 }
 
-/* Read an aero table given in an aircraft file: relative to that file, or embedded. */
-static ml_status load_table(ml_aircraft *ac, const char *ac_source, int builtin, const char *rel,
+/* Read the aero table an aircraft file names: beside that file, or built in beside a
+ * built-in one. */
+static ml_status load_table(ml_aircraft *ac, const ml_file_text *ac_file, const char *rel,
                             double a_max, double b_max, ml_error *err) {
-  char dir[256], path[512];
-  mli_dirname(ac_source, dir, sizeof dir);
-  mli_join(dir, rel, path, sizeof path);
-  if (builtin) {
-    /* normalise "assets/aircraft/../aero/x.csv" to "assets/aero/x.csv" */
-    char norm[512];
-    const char *dd = strstr(path, "/../");
-    if (dd) {
-      const char *head_end = dd;
-      while (head_end > path && head_end[-1] != '/') head_end--;
-      snprintf(norm, sizeof norm, "%.*s%s", (int)(head_end - path), path, dd + 4);
-    } else {
-      snprintf(norm, sizeof norm, "%s", path);
-    }
-    const char *text = mli_embedded(norm);
-    if (!text) return ml_fail(err, ML_EINPUT, "%s: aero_table %s: not built in", ac_source, rel);
-    snprintf(ac->aero_source, sizeof ac->aero_source, "%s", norm);
-    return ml_aero_table_build_grid(&ac->aero, text, norm, a_max, b_max, err);
+  ml_file_text f;
+  ml_status st = ml_file_read(&f, ML_FILE_AERO_TABLE, rel, ac_file, err);
+  if (st == ML_OK) {
+    snprintf(ac->aero_source, sizeof ac->aero_source, "%s", f.path);
+    st = ml_aero_table_build_grid(&ac->aero, f.text, f.path, a_max, b_max, err);
   }
-  char *text = ml_read_file(path, err);
-  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
-  snprintf(ac->aero_source, sizeof ac->aero_source, "%s", path);
-  ml_status st = ml_aero_table_build_grid(&ac->aero, text, path, a_max, b_max, err);
-  free(text);
+  ml_file_text_free(&f);
   return st;
 }
 
@@ -266,11 +251,11 @@ static int read_planform_chi(mli_ini *ini, ml_aircraft *ac, const char *source, 
   return 0;
 }
 
-static ml_status parse_aircraft(ml_aircraft *ac, const char *text, const char *source, int builtin,
-                                ml_error *err) {
+static ml_status parse_aircraft(ml_aircraft *ac, const ml_file_text *file, ml_error *err) {
   memset(ac, 0, sizeof *ac);
+  const char *source = file->source;
   mli_ini ini = {0};
-  ml_status st = mli_ini_parse(&ini, text, source, err);
+  ml_status st = mli_ini_parse(&ini, file->text, source, err);
   if (st != ML_OK) goto done;
   st = ML_EINPUT;
   if (!mli_ini_has_section(&ini, "aircraft")) {
@@ -291,7 +276,7 @@ static ml_status parse_aircraft(ml_aircraft *ac, const char *text, const char *s
     goto done;
   if (mli_ini_check_unused(&ini) != ML_OK) goto done;
   ac->chord_m = ac->area_m2 / ac->span_m;
-  st = load_table(ac, source, builtin, table, a_max, b_max, err);
+  st = load_table(ac, file, table, a_max, b_max, err);
   /* the derivatives of the geometry need the table's C_L */
   if (st == ML_OK) st = build_rotary(ac, source, err);
 done:
@@ -300,21 +285,38 @@ done:
 }
 
 ml_status ml_aircraft_default(ml_aircraft *ac, ml_error *err) {
-  const char *text = mli_embedded(ML_BUILTIN_AIRCRAFT);
-  if (!text) return ml_fail(err, ML_ERUNTIME, "built-in aircraft missing from the build");
-  return parse_aircraft(ac, text, ML_BUILTIN_AIRCRAFT, 1, err);
+  return ml_aircraft_load(ac, ML_BUILTIN_AIRCRAFT, err);
 }
 
 ml_status ml_aircraft_parse(ml_aircraft *ac, const char *text, const char *source, ml_error *err) {
-  return parse_aircraft(ac, text, source, 0, err);
+  ml_file_text f = {.text = text};
+  snprintf(f.path, sizeof f.path, "%s", source);
+  snprintf(f.source, sizeof f.source, "%s", source);
+  return parse_aircraft(ac, &f, err);
+}
+
+/* A file read for another (beside it), or on its own (beside NULL). */
+static ml_status load_beside(ml_aircraft *ac, const char *name_or_path, const ml_file_text *beside,
+                             ml_error *err) {
+  ml_file_text f;
+  ml_status st = ml_file_read(&f, ML_FILE_AIRCRAFT, name_or_path, beside, err);
+  if (st == ML_OK) st = parse_aircraft(ac, &f, err);
+  ml_file_text_free(&f);
+  return st;
 }
 
 ml_status ml_aircraft_load(ml_aircraft *ac, const char *name_or_path, ml_error *err) {
-  if (strcmp(name_or_path, "ash26e") == 0 || strcmp(name_or_path, ML_BUILTIN_AIRCRAFT) == 0)
-    return ml_aircraft_default(ac, err);
-  char *text = ml_read_file(name_or_path, err);
-  if (!text) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
-  ml_status st = parse_aircraft(ac, text, name_or_path, 0, err);
-  free(text);
-  return st;
+  return load_beside(ac, name_or_path, NULL, err);
+}
+
+ml_status mli_aircraft_load_beside(ml_aircraft *ac, const char *name_or_path,
+                                   const char *scenario_source, ml_error *err) {
+  /* the scenario as ml_file_read gave it: a built-in's source is "builtin:NAME" */
+  ml_file_text sc = {.builtin = strncmp(scenario_source, "builtin:", 8) == 0};
+  if (sc.builtin)
+    snprintf(sc.path, sizeof sc.path, "scenarios/%s.ini", scenario_source + 8);
+  else
+    snprintf(sc.path, sizeof sc.path, "%s", scenario_source);
+  snprintf(sc.source, sizeof sc.source, "%s", scenario_source);
+  return load_beside(ac, name_or_path, &sc, err);
 }

@@ -139,13 +139,13 @@ ml_status ml_control_table_parse(ml_control_table *tab, const char *text, const 
 }
 
 ml_status ml_control_table_load(ml_control_table *tab, const char *path, ml_error *err) {
-  char *text = ml_read_file(path, err);
-  if (!text) {
+  ml_file_text f;
+  ml_status st = ml_file_read(&f, ML_FILE_CONTROLS, path, NULL, err);
+  if (st == ML_OK)
+    st = ml_control_table_parse(tab, f.text, f.source, err);
+  else
     memset(tab, 0, sizeof *tab);
-    return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
-  }
-  ml_status st = ml_control_table_parse(tab, text, path, err);
-  free(text);
+  ml_file_text_free(&f);
   return st;
 }
 

@@ -74,16 +74,17 @@ ml_status mli_law_values(const mli_law_header *h, char *const *f, double v[4], c
 ml_status mli_rotary_wing(const ml_aircraft *ac, double alpha, double CL, double cd0,
                           double out[ML_NRD], double *CL_alpha, ml_error *err);
 
-/* The scenario reader (scenario.c): the one test of "a built-in name or a path", giving the
- * text (built-in, or read into *owned, which the caller frees) and the source name for
- * messages; one INI parse of a text into the model and (l not NULL) its [lesson]; both. */
+/* The scenario reader (scenario.c): one INI parse of a text into the model and (l not NULL)
+ * its [lesson]; the same of a scenario read by ml_file_read. */
 struct mli_ini;
-ml_status mli_scenario_text(const char *name_or_path, const char **text, char **owned, char *source,
-                            size_t n, ml_error *err);
 ml_status mli_scenario_parse(ml_model *m, ml_lesson *l, const char *text, const char *source,
                              const char *const *sets, int n_sets, ml_error *err);
 ml_status mli_scenario_load(ml_model *m, ml_lesson *l, const char *name_or_path,
                             const char *const *sets, int n_sets, ml_error *err);
+/* The aircraft a scenario names (a built-in name, or a file beside the scenario whose
+ * source is scenario_source: "builtin:NAME" or its path) (aircraft.c). */
+ml_status mli_aircraft_load_beside(ml_aircraft *ac, const char *name_or_path,
+                                   const char *scenario_source, ml_error *err);
 /* Read the [lesson] entries of a parsed scenario into l (lesson.c). */
 ml_status mli_lesson_read(ml_lesson *l, struct mli_ini *ini);
 

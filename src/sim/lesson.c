@@ -96,11 +96,10 @@ ml_status ml_lesson_parse(ml_lesson *l, const char *text, const char *source, ml
 
 ml_status ml_lesson_load(ml_lesson *l, const char *name_or_path, ml_error *err) {
   memset(l, 0, sizeof *l);
-  const char *text;
-  char *owned, source[300];
-  ml_status st = mli_scenario_text(name_or_path, &text, &owned, source, sizeof source, err);
-  if (st == ML_OK) st = ml_lesson_parse(l, text, source, err);
-  free(owned);
+  ml_file_text f;
+  ml_status st = ml_file_read(&f, ML_FILE_SCENARIO, name_or_path, NULL, err);
+  if (st == ML_OK) st = ml_lesson_parse(l, f.text, f.source, err);
+  ml_file_text_free(&f);
   return st;
 }
 

@@ -27,15 +27,6 @@ const char *const *ml_builtin_scenario_names(void) { return k_builtin; }
 
 const char *ml_builtin_file(const char *path) { return mli_embedded(path); }
 
-const char *ml_builtin_text(const char *name) {
-  char path[300];
-  snprintf(path, sizeof path, "scenarios/%s.ini", name);
-  const char *t = mli_embedded(path);
-  if (t) return t;
-  if (strcmp(name, "aircraft/ash26e") == 0) return mli_embedded("assets/aircraft/ash26e.ini");
-  return mli_embedded(name);
-}
-
 #define TRY(x)                                                                                     \
   do {                                                                                             \
     if ((x) < 0) return ML_EINPUT;                                                                 \
@@ -186,22 +177,11 @@ static ml_status check_sections(mli_ini *ini, const char *source, ml_error *err)
 /* [aircraft] model: the built-in aircraft or a file beside the scenario; then the model's
  * defaults, which depend on its spline (chi). */
 static ml_status load_aircraft(ml_model *m, mli_ini *ini, const char *source, ml_error *err) {
-  char model_name[256] = "ash26e";
   mli_ini_entry *me = mli_ini_find(ini, "aircraft", "model");
   ml_status st;
   if (me) {
-    snprintf(model_name, sizeof model_name, "%s", me->value);
-    char path[512] = "";
-    if (strcmp(model_name, "ash26e") != 0) {
-      char dir[256];
-      mli_dirname(source, dir, sizeof dir);
-      if (strncmp(source, "builtin:", 8) == 0) snprintf(dir, sizeof dir, ".");
-      mli_join(dir, model_name, path, sizeof path);
-    } else {
-      snprintf(path, sizeof path, "ash26e");
-    }
     ml_error aerr;
-    st = ml_aircraft_load(&m->ac, path, &aerr);
+    st = mli_aircraft_load_beside(&m->ac, me->value, source, &aerr);
     if (st != ML_OK) {
       /* the aircraft file's message, placed at this line; memory running out stays a
        * run-time failure, not the scenario's fault */
@@ -216,7 +196,6 @@ static ml_status load_aircraft(ml_model *m, mli_ini *ini, const char *source, ml
   }
   ml_model_defaults(m);
   snprintf(m->source, sizeof m->source, "%s", source);
-
   return ML_OK;
 }
 
@@ -459,41 +438,12 @@ ml_status ml_model_parse(ml_model *m, const char *text, const char *source, cons
   return mli_scenario_parse(m, NULL, text, source, sets, n_sets, err);
 }
 
-/* The one test of "a built-in name or a path": a name has no '/' and no ".ini". */
-ml_status mli_scenario_text(const char *name_or_path, const char **text, char **owned, char *source,
-                            size_t n, ml_error *err) {
-  *owned = NULL;
-  if (!strchr(name_or_path, '/') && !strstr(name_or_path, ".ini")) {
-    char path[300];
-    snprintf(path, sizeof path, "scenarios/%s.ini", name_or_path);
-    *text = mli_embedded(path);
-    if (!*text) {
-      char list[600] = "";
-      for (int i = 0; k_builtin[i]; i++) {
-        if (i) strncat(list, ", ", sizeof list - strlen(list) - 1);
-        strncat(list, k_builtin[i], sizeof list - strlen(list) - 1);
-      }
-      return ml_fail(err, ML_EINPUT,
-                     "%s: unknown scenario (built-in: %s; or give a path to an .ini file)",
-                     name_or_path, list);
-    }
-    snprintf(source, n, "builtin:%s", name_or_path);
-    return ML_OK;
-  }
-  *owned = ml_read_file(name_or_path, err);
-  if (!*owned) return err ? err->code : ML_EINPUT; /* ML_ERUNTIME when memory ran out */
-  *text = *owned;
-  snprintf(source, n, "%s", name_or_path);
-  return ML_OK;
-}
-
 ml_status mli_scenario_load(ml_model *m, ml_lesson *l, const char *name_or_path,
                             const char *const *sets, int n_sets, ml_error *err) {
-  const char *text;
-  char *owned, source[300];
-  ml_status st = mli_scenario_text(name_or_path, &text, &owned, source, sizeof source, err);
-  if (st == ML_OK) st = mli_scenario_parse(m, l, text, source, sets, n_sets, err);
-  free(owned);
+  ml_file_text f;
+  ml_status st = ml_file_read(&f, ML_FILE_SCENARIO, name_or_path, NULL, err);
+  if (st == ML_OK) st = mli_scenario_parse(m, l, f.text, f.source, sets, n_sets, err);
+  ml_file_text_free(&f);
   return st;
 }
 

@@ -270,45 +270,38 @@ static void ghost_step(ml_session *ss) {
 
 /* The scenario a law file names in its first comment line, as microlift optimize writes it
  * ("# microlift optimize SCENARIO, run ..."); "" if it names none. */
-static void law_scenario(const char *path, char *out, size_t n) {
+static void law_scenario(const char *text, char *out, size_t n) {
   out[0] = '\0';
-  FILE *fp = fopen(path, "r");
-  if (!fp) return;
-  char line[512];
   static const char k_mark[] = "# microlift optimize ";
-  if (fgets(line, sizeof line, fp) && strncmp(line, k_mark, sizeof k_mark - 1) == 0) {
-    const char *s = line + sizeof k_mark - 1;
-    size_t len = strcspn(s, ", \r\n");
-    /* a path names its file: the scenario's name is its base name without .ini */
-    for (size_t k = len; k > 0; k--)
-      if (s[k - 1] == '/') {
-        s += k;
-        len -= k;
-        break;
-      }
-    if (len > 4 && strncmp(s + len - 4, ".ini", 4) == 0) len -= 4;
-    snprintf(out, n, "%.*s", (int)len, s);
-  }
-  fclose(fp);
+  if (strncmp(text, k_mark, sizeof k_mark - 1) != 0) return;
+  const char *s = text + sizeof k_mark - 1;
+  size_t len = strcspn(s, ", \r\n");
+  /* a path names its file: the scenario's name is its base name without .ini */
+  for (size_t k = len; k > 0; k--)
+    if (s[k - 1] == '/') {
+      s += k;
+      len -= k;
+      break;
+    }
+  if (len > 4 && strncmp(s + len - 4, ".ini", 4) == 0) len -= 4;
+  snprintf(out, n, "%.*s", (int)len, s);
 }
 
 ml_status ml_session_load_ghost(ml_session *ss, const char *path, ml_error *err) {
   ml_ghost *g = &ss->ghost;
   if (g->loaded) ml_control_table_free(&g->law);
   g->loaded = 0;
-  const char *builtin = ml_builtin_file(path);
-  ml_status st = builtin ? ml_control_table_parse(&g->law, builtin, path, err)
-                         : ml_control_table_load(&g->law, path, err);
+  ml_file_text file;
+  ml_status st = ml_file_read(&file, ML_FILE_CONTROLS, path, NULL, err);
+  if (st == ML_OK) st = ml_control_table_parse(&g->law, file.text, file.source, err);
+  if (st == ML_OK) law_scenario(file.text, g->law_for, sizeof g->law_for);
+  ml_file_text_free(&file);
   if (st != ML_OK) return st;
   if (g->law.n < 1) {
     ml_control_table_free(&g->law);
     return ml_fail(err, ML_EINPUT, "%s: no rows: expected t_s,de_deg,da_deg,dr_deg", path);
   }
   g->loaded = 1;
-  if (!builtin)
-    law_scenario(path, g->law_for, sizeof g->law_for);
-  else
-    g->law_for[0] = '\0';
   g->src = ml_control_table_source(&g->law);
   snprintf(g->scenario, sizeof g->scenario, "%s", ss->model->name);
   snprintf(g->path, sizeof g->path, "%s", path);

@@ -1133,7 +1133,10 @@ static void draw_chooser(const tui_flight *f, tui_screen *sc) {
                       names[i]);
   }
   /* the description line of the selected scenario's text (no parse: a frame is cheap) */
-  const char *text = ml_builtin_text(names[f->chooser_sel]);
+  ml_file_text file; /* a built-in name: no allocation */
+  const char *text =
+      ml_file_read(&file, ML_FILE_SCENARIO, names[f->chooser_sel], NULL, NULL) == ML_OK ? file.text
+                                                                                        : NULL;
   const char *desc = text ? strstr(text, "\ndescription") : NULL;
   if (desc) desc = strchr(desc, '=');
   if (desc) {

@@ -250,8 +250,8 @@ struct tui_flight {
 /* Make a flight of a scenario (built-in name or path) with --set overrides. */
 ml_status tui_flight_open(tui_flight *f, const char *scenario, const char *const *sets, int n_sets,
                           ml_error *err);
-/* Fly the control law in path as a ghost (a shadow state stepped alongside). A path that
- * names a built-in file (assets/ghosts/...) is read from the program. */
+/* Fly the control law in path as a ghost (a shadow state stepped alongside), read as
+ * ml_session_load_ghost reads it. */
 ml_status tui_flight_load_ghost(tui_flight *f, const char *path, ml_error *err);
 /* Add an observer (before the first tui_flight_begin). Returns 0, or -1 if full. */
 int tui_flight_observe(tui_flight *f, tui_observer obs);

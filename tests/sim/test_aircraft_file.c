@@ -34,7 +34,8 @@ static ml_status load_edited2(const char *anchor, const char *line, const char *
   snprintf(ac_path, sizeof ac_path, "%s/a.ini", dir);
   snprintf(tab_path, sizeof tab_path, "%s/t.csv", dir);
   write_file(tab_path, table_text ? table_text : ml_builtin_file("assets/aero/ash26e_table1.csv"));
-  char *t1 = edited(ml_builtin_text("aircraft/ash26e"), "aero_table =", "aero_table = t.csv");
+  char *t1 =
+      edited(ml_builtin_file("assets/aircraft/ash26e.ini"), "aero_table =", "aero_table = t.csv");
   char *t2 = edited(t1, anchor, line), *t3 = anchor2 ? edited(t2, anchor2, line2) : NULL;
   write_file(ac_path, t3 ? t3 : t2);
   ml_status st = ml_aircraft_load(ac, ac_path, err);

@@ -35,7 +35,7 @@ definition)
   run "$bin" study "$work/bad2.ini" --out "$work/bad"; expect_rc 2
   expect_err "point 0 \(a=2\)"
   run "$bin" study "$work/nothere.ini"; expect_rc 2
-  expect_err "not a built-in study"
+  expect_err "nothere.ini: cannot open: no such file \\(built-in study names: paper-claims, m33-sweep\\)"
   run "$bin" study "$small" --out "$work/s" --quiet --jobs 2; expect_rc 0
   run "$bin" optimize paper-case2 --nodes 3 --no-search --max-evals 8 --M33-over-m 0.5 \
       --set aircraft.apparent_mass_model=translational --out "$work/o" --quiet

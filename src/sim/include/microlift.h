@@ -449,10 +449,8 @@ ml_status ml_model_parse(ml_model *m, const char *text, const char *source, cons
                          int n_sets, ml_error *err);
 /* NULL-terminated list of built-in scenario names; the default is the first. */
 const char *const *ml_builtin_scenario_names(void);
-/* The text of a built-in scenario (or aircraft "aircraft/ash26e"), or NULL. */
-const char *ml_builtin_text(const char *name);
 /* The text of a compiled-in file by its path in the repository ("assets/ghosts/...",
- * "scenarios/..."), or NULL. */
+ * "scenarios/..."), or NULL. Loaders read through ml_file_read. */
 const char *ml_builtin_file(const char *path);
 #define ML_DEFAULT_SCENARIO "gust-practice"
 /* The wind of all the model's fields at r (NED, m): w (NED, m/s) and its gradient
@@ -463,6 +461,36 @@ void ml_wind_at(const ml_model *m, const double r[3], double w[3], double grad[3
  * NULL with err filled (ML_EINPUT: cannot open or read, larger than 64 MiB, a NUL byte;
  * ML_ERUNTIME: out of memory). */
 char *ml_read_file(const char *path, ml_error *err);
+
+/* The files a user names by a built-in name or by a path. A kind's built-ins are compiled in
+ * from its folder of the tree with its ending: "calm-glide" is scenarios/calm-glide.ini. */
+typedef enum ml_file_kind {
+  ML_FILE_SCENARIO,   /* scenarios/NAME.ini */
+  ML_FILE_AIRCRAFT,   /* assets/aircraft/NAME.ini */
+  ML_FILE_AERO_TABLE, /* assets/aero/NAME.csv */
+  ML_FILE_CONTROLS,   /* assets/ghosts/NAME.csv: control laws, flown or as ghosts */
+  ML_FILE_STUDY,      /* studies/NAME.ini */
+} ml_file_kind;
+#define ML_FILE_PATH 512
+/* A file's text: the program's copy or read from disk. */
+typedef struct ml_file_text {
+  const char *text;          /* NUL-terminated */
+  char *owned;               /* what ml_file_text_free frees; NULL for a built-in */
+  int builtin;               /* 1: the program's copy */
+  char path[ML_FILE_PATH];   /* its place: on disk, or in the tree for a built-in */
+  char source[ML_FILE_PATH]; /* for messages: "builtin:NAME" or the path given */
+} ml_file_text;
+/* 1 if name_or_path is a built-in's name (no '/', not the kind's ending), not a path. */
+int ml_file_is_name(ml_file_kind kind, const char *name_or_path);
+/* The text of name_or_path: a name is the built-in file of that name; a path is the file,
+ * or where no file is there and the path is a built-in's place in the tree
+ * ("assets/ghosts/x.csv", relative), the built-in copy. A relative path named by another
+ * file (beside, NULL: none) is taken from that file's folder, and a built-in file names
+ * built-in files only. ML_EINPUT with a message naming the file (and the kind's built-in
+ * names where nothing is there); ML_ERUNTIME when memory ran out. f is always safe to free. */
+ml_status ml_file_read(ml_file_text *f, ml_file_kind kind, const char *name_or_path,
+                       const ml_file_text *beside, ml_error *err);
+void ml_file_text_free(ml_file_text *f);
 
 /* ------------------------------------------------------------------ state */
 

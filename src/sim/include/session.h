@@ -143,8 +143,9 @@ ml_status ml_session_open(ml_session *ss, const char *scenario, const char *cons
 /* A session on the caller's model (kept, not copied, not freed) and lesson (copied; NULL for
  * none). */
 void ml_session_use(ml_session *ss, const ml_model *m, const ml_lesson *l);
-/* Fly the control law in path as the ghost (a path naming a built-in file, assets/ghosts/...,
- * is read from the program). It flies while the session's model has the name it was loaded
+/* Fly the control law in path as the ghost (read by ml_file_read: a built-in's name, such as
+ * lesson-6-ghost-case2, or a path; assets/ghosts/... is the built-in where no file is there).
+ * It flies while the session's model has the name it was loaded
  * under. */
 ml_status ml_session_load_ghost(ml_session *ss, const char *path, ml_error *err);
 /* The ghost is loaded and belongs to the model flown (so it flies). */
