@@ -22,7 +22,7 @@ ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 set(ML_SIM_CORE core/error.c core/mathu.c core/text.c core/atmosphere.c core/aero.c core/wind.c
   core/dynamics.c core/step.c core/batch.c core/glide_trim.c core/model.c core/control_spline.c
   core/uvlm.c core/rotary.c)
-set(ML_SIM_IO io/inifile.c io/outfile.c io/aircraft.c io/scenario.c io/controls.c io/csv.c
+set(ML_SIM_IO io/inifile.c io/files.c io/outfile.c io/aircraft.c io/scenario.c io/controls.c io/csv.c
   io/lesson.c ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)
 set(ML_SIM_FLIGHT flight/session.c flight/score.c)
 set(ML_SIM_ANALYSES analyses/trim.c analyses/polar.c analyses/modes.c analyses/handling.c

@@ -46,6 +46,7 @@
 #include "microlift/io/aircraft_file.h"
 #include "microlift/io/control_table.h"
 #include "microlift/io/csv.h"
+#include "microlift/io/files.h"
 #include "microlift/io/lesson.h"
 #include "microlift/io/outfile.h"
 #include "microlift/io/scenario.h"

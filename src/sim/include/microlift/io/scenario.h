@@ -22,11 +22,8 @@ ml_status ml_model_parse(ml_model *m, const char *text, const char *source, cons
 /* NULL-terminated list of built-in scenario names; the default is the first. */
 const char *const *ml_builtin_scenario_names(void);
 
-/* The text of a built-in scenario (or aircraft "aircraft/ash26e"), or NULL. */
-const char *ml_builtin_text(const char *name);
-
 /* The text of a compiled-in file by its path in the repository ("assets/ghosts/...",
- * "scenarios/..."), or NULL. */
+ * "scenarios/..."), or NULL. Loaders read through ml_file_read. */
 const char *ml_builtin_file(const char *path);
 
 /* Read a whole text file into a malloc'd, NUL-terminated string (the caller frees it);
