@@ -164,6 +164,39 @@ static void lesson_end(void *ctx, const tui_flight *f) {
                          ml_session_verdict(&f->ss) == 1);
 }
 
+/* The flight in the terminal, then its report, the lesson results (store_err: the store could
+ * not be read, and is not written), the frames and the sound closed. */
+static int fly_in_terminal(const char *cmd, tui_flight *f, tui_recorder *rec, double hz,
+                           app_lesson_store *store, const ml_error *store_err, app_frames *fr,
+                           app_audio *au) {
+  ml_error err;
+  tui_term *term = tui_term_open(&err);
+  if (!term) return app_report(cmd, ML_EINPUT, &err);
+  int rc = tui_run(f, term, hz);
+  tui_term_close(term); /* the terminal is back before anything is printed */
+  int rrc = app_flight_report(cmd, f, rec, stdout);
+  if (!rc) rc = rrc;
+  if (store_err)
+    fprintf(stderr, "microlift %s: warning: %s\n", cmd, store_err->msg);
+  else if (app_lesson_store_save(store, &err))
+    fprintf(stderr, "microlift %s: lesson results: %s\n", cmd, err.msg);
+  else if (f->ss.lesson.present)
+    printf("lesson results: %s\n", store->path);
+  rrc = app_frames_close(fr);
+  if (!rc) rc = rrc;
+  rrc = app_audio_close(au);
+  if (!rc) rc = rrc;
+  return rc;
+}
+
+/* the command's --help text */
+static const char k_about[] =
+    "Fly SCENARIO (a built-in name or an .ini path; default " ML_DEFAULT_SCENARIO
+    ") by keyboard in\n"
+    "the terminal (at least 80x24). Press h in flight for every key and symbol. A\n"
+    "lesson (microlift lessons lists them) shows its task first: any key flies;\n"
+    "its best result is kept in $XDG_DATA_HOME/microlift/lessons.txt.\n";
+
 int cmd_fly(int argc, char **argv) {
   const char *cmd = "fly";
   app_flight_opts o = {.duration = NAN};
@@ -195,11 +228,7 @@ int cmd_fly(int argc, char **argv) {
   const app_cmd_spec spec = {
       .name = cmd,
       .usage = "[SCENARIO] [options]",
-      .about = "Fly SCENARIO (a built-in name or an .ini path; default " ML_DEFAULT_SCENARIO
-               ") by keyboard in\n"
-               "the terminal (at least 80x24). Press h in flight for every key and symbol. A\n"
-               "lesson (microlift lessons lists them) shows its task first: any key flies;\n"
-               "its best result is kept in $XDG_DATA_HOME/microlift/lessons.txt.\n",
+      .about = k_about,
       .opts = opts,
       .positional = "SCENARIO",
       .epilog = "With --frames or --video, recording starts on, and R toggles the frames (and\n"
@@ -236,28 +265,8 @@ int cmd_fly(int argc, char **argv) {
     tui_flight_observe(f, app_frames_observer(&fr));
     f->recording = 1;
   }
-  if (!rc) {
-    ml_error err;
-    tui_term *term = tui_term_open(&err);
-    if (!term) {
-      rc = app_report(cmd, ML_EINPUT, &err);
-    } else {
-      rc = tui_run(f, term, o.hz);
-      tui_term_close(term); /* the terminal is back before anything is printed */
-      int rrc = app_flight_report(cmd, f, rec, stdout);
-      if (!rc) rc = rrc;
-      if (store_warn)
-        fprintf(stderr, "microlift %s: warning: %s\n", cmd, store_err.msg);
-      else if (app_lesson_store_save(&store, &store_err))
-        fprintf(stderr, "microlift %s: lesson results: %s\n", cmd, store_err.msg);
-      else if (f->ss.lesson.present)
-        printf("lesson results: %s\n", store.path);
-      rrc = app_frames_close(&fr);
-      if (!rc) rc = rrc;
-      rrc = app_audio_close(&au);
-      if (!rc) rc = rrc;
-    }
-  }
+  if (!rc)
+    rc = fly_in_terminal(cmd, f, rec, o.hz, &store, store_warn ? &store_err : NULL, &fr, &au);
   tui_recorder_close(rec);
   app_audio_close(&au);
   if (f->ss.model) tui_flight_close(f);

@@ -140,6 +140,27 @@ static ml_status write_outputs(const char *dir, const char *scenario, run *r, ml
 }
 
 #if ML_WITH_PLOT
+/* The box the runs' tracks fly in (x and y, m), with a margin. */
+static void track_box(const run *runs, double *xmin, double *xmax, double *ymin, double *ymax) {
+  *xmin = *ymin = INFINITY;
+  *xmax = *ymax = -INFINITY;
+  for (int i = 0; i < RUN_N; i++) {
+    const run *r = &runs[i];
+    if (!r->active || !r->t) continue;
+    for (int k = 0; k < r->ns; k++) {
+      *xmin = fmin(*xmin, r->x[k]);
+      *xmax = fmax(*xmax, r->x[k]);
+      *ymin = fmin(*ymin, r->y[k]);
+      *ymax = fmax(*ymax, r->y[k]);
+    }
+  }
+  double pad = fmax(10.0, 0.1 * fmax(*xmax - *xmin, *ymax - *ymin));
+  *xmin -= pad;
+  *xmax += pad;
+  *ymin -= pad;
+  *ymax += pad;
+}
+
 static int write_plots(const char *dir, run *runs, const ml_model *m, char *msg, size_t msg_len) {
   enum { NP = 12 };
   static const char *const titles[NP] = {
@@ -174,22 +195,8 @@ static int write_plots(const char *dir, run *runs, const ml_model *m, char *msg,
     panels[p].legend = p == 0 ? MLP_LEGEND_TOP_RIGHT : MLP_LEGEND_NONE;
   }
   /* the updraft under the track, over the range the runs flew */
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (int i = 0; i < RUN_N; i++) {
-    run *r = &runs[i];
-    if (!r->active || !r->t) continue;
-    for (int k = 0; k < r->ns; k++) {
-      xmin = fmin(xmin, r->x[k]);
-      xmax = fmax(xmax, r->x[k]);
-      ymin = fmin(ymin, r->y[k]);
-      ymax = fmax(ymax, r->y[k]);
-    }
-  }
-  double pad = fmax(10.0, 0.1 * fmax(xmax - xmin, ymax - ymin));
-  xmin -= pad;
-  xmax += pad;
-  ymin -= pad;
-  ymax += pad;
+  double xmin, xmax, ymin, ymax;
+  track_box(runs, &xmin, &xmax, &ymin, &ymax);
   enum { NG = 81 };
   double *z = malloc(sizeof(double) * NG * NG);
   mlp_field field = {0};
@@ -409,6 +416,28 @@ static int write_video(const char *cmd, const char *dir, const ml_model *base,
 }
 #endif
 
+/* Into the folder dir (made if need be): M = 0 first, then M != 0 continued from its
+ * optimum, each run's outputs written; 0 or the exit status. */
+static int optimize_runs(const char *cmd, const ml_model *base, const char *scenario,
+                         const char *dir, const ml_opt_options *o, int quiet, run runs[RUN_N]) {
+  if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+    return app_usage_error(cmd, "--out %s: cannot create the folder: %s", dir, strerror(errno));
+  const ml_opt_result *warm = NULL;
+  ml_error err;
+  int rc;
+  for (int i = 0; i < RUN_N; i++) {
+    run *r = &runs[i];
+    if (!r->active) continue;
+    if (!quiet)
+      fprintf(stderr, "microlift optimize: %s, run %s (M33 = %.4g kg)\n", base->name, r->name,
+              r->M33_kg);
+    if ((rc = app_report(cmd, ml_optimize(r->m, o, warm, &r->res, &err), &err))) return rc;
+    warm = &r->res;
+    if ((rc = app_report(cmd, write_outputs(dir, scenario, r, &err), &err))) return rc;
+  }
+  return 0;
+}
+
 int cmd_optimize(int argc, char **argv) {
   const char *cmd = "optimize";
   optimize_opts c = {NULL, -1, 0, 0, NAN, 1, {0}};
@@ -455,23 +484,7 @@ int cmd_optimize(int argc, char **argv) {
     snprintf(dir, sizeof dir, "%s", c.outdir);
   else
     snprintf(dir, sizeof dir, "optimize-%s", base->name);
-  if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-    rc = app_usage_error(cmd, "--out %s: cannot create the folder: %s", dir, strerror(errno));
-    goto done;
-  }
-
-  /* M = 0 first, then continue to M != 0 from its optimum */
-  const ml_opt_result *warm = NULL;
-  for (int i = 0; i < RUN_N; i++) {
-    run *r = &runs[i];
-    if (!r->active) continue;
-    if (!c.quiet)
-      fprintf(stderr, "microlift optimize: %s, run %s (M33 = %.4g kg)\n", base->name, r->name,
-              r->M33_kg);
-    if ((rc = app_report(cmd, ml_optimize(r->m, &o, warm, &r->res, &err), &err))) goto done;
-    warm = &r->res;
-    if ((rc = app_report(cmd, write_outputs(dir, scenario, r, &err), &err))) goto done;
-  }
+  if ((rc = optimize_runs(cmd, base, scenario, dir, &o, c.quiet, runs))) goto done;
 
   int all_converged;
   if ((rc = write_summary(cmd, dir, base, runs, &all_converged))) goto done;

@@ -66,6 +66,27 @@ static void set_panels(mlp_panel panels[2], mlp_curve *cv, int n, double cd_hi, 
   panels[1].legend = MLP_LEGEND_NONE;
 }
 
+/* The points of maximum efficiency (mark: CD, C_L total, V_horiz, -sink of each curve k), one
+ * marker set per AR in each panel, into mx (4 x n_curves) and the curves after each panel's
+ * polars in cv. */
+static void marker_curves(const polar_run *r, const double *mark, double *mx, mlp_curve *cv) {
+  int n_curves = r->ar.n * r->clm.n;
+  for (int a = 0; a < r->ar.n; a++) {
+    double *px = mx + 4 * (size_t)a * r->clm.n, *py = px + r->clm.n, *hx = py + r->clm.n,
+           *hy = hx + r->clm.n;
+    for (int c = 0; c < r->clm.n; c++) {
+      int k = a * r->clm.n + c;
+      px[c] = mark[4 * k + 0];
+      py[c] = mark[4 * k + 1];
+      hx[c] = mark[4 * k + 2];
+      hy[c] = mark[4 * k + 3];
+    }
+    unsigned rgb = mlp_color_family(a, 0, 2);
+    cv[n_curves + a] = (mlp_curve){NULL, px, py, r->clm.n, rgb, MLP_POINTS, 0};
+    cv[2 * n_curves + r->ar.n + a] = (mlp_curve){NULL, hx, hy, r->clm.n, rgb, MLP_POINTS, 0};
+  }
+}
+
 static int write_plot(const char *cmd, const ml_aircraft *ac, const polar_run *r, double W,
                       double S, double h, double step_deg, const char *path) {
   int n_curves = r->ar.n * r->clm.n;
@@ -122,20 +143,7 @@ static int write_plot(const char *cmd, const ml_aircraft *ac, const polar_run *r
   /* the points of maximum efficiency, one marker set per AR */
   double *mx = malloc(4 * (size_t)n_curves * sizeof *mx);
   if (!mx) goto done;
-  for (int a = 0; a < r->ar.n; a++) {
-    double *px = mx + 4 * (size_t)a * r->clm.n, *py = px + r->clm.n, *hx = py + r->clm.n,
-           *hy = hx + r->clm.n;
-    for (int c = 0; c < r->clm.n; c++) {
-      int k = a * r->clm.n + c;
-      px[c] = mark[4 * k + 0];
-      py[c] = mark[4 * k + 1];
-      hx[c] = mark[4 * k + 2];
-      hy[c] = mark[4 * k + 3];
-    }
-    unsigned rgb = mlp_color_family(a, 0, 2);
-    cv[n_curves + a] = (mlp_curve){NULL, px, py, r->clm.n, rgb, MLP_POINTS, 0};
-    cv[2 * n_curves + r->ar.n + a] = (mlp_curve){NULL, hx, hy, r->clm.n, rgb, MLP_POINTS, 0};
-  }
+  marker_curves(r, mark, mx, cv);
   /* the useful part of the polar: drag up to a few times that of the best glide */
   double cd_hi = 6.0 * cd_max, cl_hi = cl_max;
   for (size_t j = 0; j < np; j++)

@@ -15,6 +15,30 @@ static int opt_screen_size(const char *cmd, const app_opt *o, const char *text) 
   return 0;
 }
 
+/* the command's --help text */
+static const char k_about[] =
+    "Fly SCENARIO headless from a key script: one event a line, `TIME KEY [xCOUNT]`, TIME\n"
+    "in simulated seconds (non-decreasing), KEY as the keymap names it (microlift fly\n"
+    "--help lists them), xCOUNT presses at once (default 1), # comments. The mouse stick:\n"
+    "`TIME mouse press|drag|release COL ROW`, cells from the CONTROLS box's top-left\n"
+    "corner (0 0); a press grabs the stick, each drag moves it by the cells moved since\n"
+    "the press (right: stick right, 1 deg of aileron a column; down: pull, 1 deg of\n"
+    "elevator a row), a release leaves it there. Events at time T act before the step that\n"
+    "starts at T; while simulated time is stopped (pause, help, chooser, result screen)\n"
+    "the next event is taken at once. The same scenario and script give the same flight,\n"
+    "to the bit.\n";
+
+/* --screen OUT: the final screen as the terminal flight draws it, as text. */
+static int write_screen(const char *cmd, tui_flight *f, tui_screen *sc, const app_flight_opts *o) {
+  ml_outfile out;
+  ml_error err;
+  tui_draw(f, sc, o->screen_w, o->screen_h);
+  int rc = app_report(cmd, ml_outfile_open(&out, o->screen, &err) ? ML_EINPUT : ML_OK, &err);
+  if (rc) return rc;
+  tui_screen_dump(sc, out.f);
+  return ml_outfile_commit(&out, &err) ? app_report(cmd, ML_ERUNTIME, &err) : 0;
+}
+
 int cmd_replay(int argc, char **argv) {
   const char *cmd = "replay";
   app_flight_opts o = {.duration = NAN};
@@ -45,21 +69,7 @@ int cmd_replay(int argc, char **argv) {
       .usage = "SCENARIO --keys FILE [options]",
       .positional = "SCENARIO",
       .opts = opts,
-      .about =
-          "Fly SCENARIO headless from a key script: one event a line, `TIME KEY [xCOUNT]`, "
-          "TIME\n"
-          "in simulated seconds (non-decreasing), KEY as the keymap names it (microlift fly\n"
-          "--help lists them), xCOUNT presses at once (default 1), # comments. The mouse "
-          "stick:\n"
-          "`TIME mouse press|drag|release COL ROW`, cells from the CONTROLS box's top-left\n"
-          "corner (0 0); a press grabs the stick, each drag moves it by the cells moved since\n"
-          "the press (right: stick right, 1 deg of aileron a column; down: pull, 1 deg of\n"
-          "elevator a row), a release leaves it there. Events at time T act before the step "
-          "that\n"
-          "starts at T; while simulated time is stopped (pause, help, chooser, result screen)\n"
-          "the next event is taken at once. The same scenario and script give the same "
-          "flight,\n"
-          "to the bit.\n",
+      .about = k_about,
       .epilog = "With --frames or --video, every step of the flight is drawn, whatever R does to "
                 "the CSV.\n",
   };
@@ -94,14 +104,7 @@ int cmd_replay(int argc, char **argv) {
   if (!rc) rc = frc;
   int rrc = app_flight_report(cmd, f, rec, stderr);
   if (!rc) rc = rrc;
-  if (!rc && o.screen) {
-    ml_outfile out;
-    tui_draw(f, sc, o.screen_w, o.screen_h);
-    if ((rc = app_report(cmd, ml_outfile_open(&out, o.screen, &err) ? ML_EINPUT : ML_OK, &err)))
-      goto done;
-    tui_screen_dump(sc, out.f);
-    if (ml_outfile_commit(&out, &err)) rc = app_report(cmd, ML_ERUNTIME, &err);
-  }
+  if (!rc && o.screen) rc = write_screen(cmd, f, sc, &o);
 done:
   app_audio_close(&au);
   if (rec) tui_recorder_close(rec);

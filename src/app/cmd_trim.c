@@ -198,6 +198,45 @@ enum { N_PANELS = 4 };
 static const char *const k_var_axis[NVAR] = {"airspeed V [m/s]", "sideslip #gb [deg]",
                                              "dU/dx#dB#u [1/s]", "dU/dy#dB#u [1/s]"};
 
+/* The four panels of the sweep s (curves: N_PANELS x s->n_curves), axes and one legend. */
+static void set_panels(mlp_panel *panels, const sweep *s, mlp_curve *curves) {
+  static const char *const titles[N_PANELS] = {"Angle of attack", "Sink rate",
+                                               "Aerodynamic efficiency", "Elevator"};
+  static const char *const ylabels[N_PANELS] = {"#ga [deg]", "sink rate [m/s]",
+                                                "efficiency E = cot(glide angle)",
+                                                "#gd#de#u [deg] (+ trailing edge down)"};
+  memset(panels, 0, N_PANELS * sizeof *panels);
+  for (int p = 0; p < N_PANELS; p++) {
+    panels[p].title = titles[p];
+    panels[p].xlabel = k_var_axis[s->xvar];
+    panels[p].ylabel = ylabels[p];
+    panels[p].curves = curves + (size_t)p * s->n_curves;
+    panels[p].n_curves = s->n_curves;
+    panels[p].legend = s->n_curves > 1 ? MLP_LEGEND_TOP_RIGHT : MLP_LEGEND_NONE;
+    panels[p].legend_columns = s->n_curves > 8 ? 2 : 1;
+    /* the swept range, also where points failed (they are gaps, not a shorter axis) */
+    const app_values *xv = &s->val[s->xvar];
+    double xlo = xv->v[0], xhi = xv->v[0];
+    for (int i = 1; i < xv->n; i++) {
+      xlo = fmin(xlo, xv->v[i]);
+      xhi = fmax(xhi, xv->v[i]);
+    }
+    if (xhi > xlo) {
+      panels[p].x_fixed = 1;
+      panels[p].xmin = xlo - 0.02 * (xhi - xlo);
+      panels[p].xmax = xhi + 0.02 * (xhi - xlo);
+    }
+  }
+  /* one legend, where the curves leave room: alpha and sink rise towards the ends */
+  for (int p = 1; p < N_PANELS; p++) panels[p].legend = MLP_LEGEND_NONE;
+  if (s->xvar == VAR_BETA) panels[0].legend = MLP_LEGEND_TOP_CENTER;
+  if (s->xvar == VAR_V) {
+    panels[0].legend = MLP_LEGEND_NONE;
+    panels[2].legend = MLP_LEGEND_BOTTOM_CENTER;
+  }
+  if (s->n_curves < 2) panels[0].legend = panels[2].legend = MLP_LEGEND_NONE;
+}
+
 static int write_plot(const char *cmd, const ml_model *m, const sweep *s, double h,
                       const char *path) {
   if (s->n_curves > 64) {
@@ -236,42 +275,8 @@ static int write_plot(const char *cmd, const ml_model *m, const sweep *s, double
       cv->style = s->nx < 6 ? MLP_LINE_POINTS : MLP_SOLID;
     }
   }
-  static const char *const titles[N_PANELS] = {"Angle of attack", "Sink rate",
-                                               "Aerodynamic efficiency", "Elevator"};
-  static const char *const ylabels[N_PANELS] = {"#ga [deg]", "sink rate [m/s]",
-                                                "efficiency E = cot(glide angle)",
-                                                "#gd#de#u [deg] (+ trailing edge down)"};
   mlp_panel panels[N_PANELS];
-  memset(panels, 0, sizeof panels);
-  for (int p = 0; p < N_PANELS; p++) {
-    panels[p].title = titles[p];
-    panels[p].xlabel = k_var_axis[s->xvar];
-    panels[p].ylabel = ylabels[p];
-    panels[p].curves = curves + (size_t)p * s->n_curves;
-    panels[p].n_curves = s->n_curves;
-    panels[p].legend = s->n_curves > 1 ? MLP_LEGEND_TOP_RIGHT : MLP_LEGEND_NONE;
-    panels[p].legend_columns = s->n_curves > 8 ? 2 : 1;
-    /* the swept range, also where points failed (they are gaps, not a shorter axis) */
-    const app_values *xv = &s->val[s->xvar];
-    double xlo = xv->v[0], xhi = xv->v[0];
-    for (int i = 1; i < xv->n; i++) {
-      xlo = fmin(xlo, xv->v[i]);
-      xhi = fmax(xhi, xv->v[i]);
-    }
-    if (xhi > xlo) {
-      panels[p].x_fixed = 1;
-      panels[p].xmin = xlo - 0.02 * (xhi - xlo);
-      panels[p].xmax = xhi + 0.02 * (xhi - xlo);
-    }
-  }
-  /* one legend, where the curves leave room: alpha and sink rise towards the ends */
-  for (int p = 1; p < N_PANELS; p++) panels[p].legend = MLP_LEGEND_NONE;
-  if (s->xvar == VAR_BETA) panels[0].legend = MLP_LEGEND_TOP_CENTER;
-  if (s->xvar == VAR_V) {
-    panels[0].legend = MLP_LEGEND_NONE;
-    panels[2].legend = MLP_LEGEND_BOTTOM_CENTER;
-  }
-  if (s->n_curves < 2) panels[0].legend = panels[2].legend = MLP_LEGEND_NONE;
+  set_panels(panels, s, curves);
   char title[256];
   double M33 = m->ac.apparent_mass[2][2];
   size_t len = (size_t)snprintf(
@@ -386,6 +391,22 @@ static void print_sweep(FILE *o, const ml_model *m, const sweep *s, int n_ok) {
   }
 }
 
+/* The variable along the curves (the one with the most values, beta first on ties), and
+ * the curves: one for each combination of the others' values. */
+static void sweep_shape(sweep *s) {
+  static const int pref[NVAR] = {VAR_BETA, VAR_V, VAR_DUDY, VAR_DUDX};
+  s->xvar = pref[0];
+  for (int k = 1; k < NVAR; k++)
+    if (s->val[pref[k]].n > s->val[s->xvar].n) s->xvar = pref[k];
+  s->nx = s->val[s->xvar].n;
+  s->n_curves = 1;
+  for (int var = 0, k = 0; var < NVAR; var++)
+    if (var != s->xvar) {
+      s->curve_var[k++] = var;
+      s->n_curves *= s->val[var].n;
+    }
+}
+
 int cmd_trim(int argc, char **argv) {
   const char *cmd = "trim";
   trim_opts opt = {NULL, NULL, NULL, NAN, NAN, NAN};
@@ -414,18 +435,7 @@ int cmd_trim(int argc, char **argv) {
   snprintf(m->source, sizeof m->source, "%s", aircraft);
   if ((rc = app_report(cmd, ml_model_finish(m, &err), &err))) goto done;
 
-  /* the variable along the curves: the one with the most values, beta first on ties */
-  static const int pref[NVAR] = {VAR_BETA, VAR_V, VAR_DUDY, VAR_DUDX};
-  s.xvar = pref[0];
-  for (int k = 1; k < NVAR; k++)
-    if (s.val[pref[k]].n > s.val[s.xvar].n) s.xvar = pref[k];
-  s.nx = s.val[s.xvar].n;
-  s.n_curves = 1;
-  for (int var = 0, k = 0; var < NVAR; var++)
-    if (var != s.xvar) {
-      s.curve_var[k++] = var;
-      s.n_curves *= s.val[var].n;
-    }
+  sweep_shape(&s);
   if ((double)s.n_curves * s.nx > APP_VALUES_MAX) {
     rc = app_usage_error(cmd, "the sweep has more than %d points", APP_VALUES_MAX);
     goto done;

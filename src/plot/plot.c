@@ -258,6 +258,22 @@ static void draw_legend(const mlp_panel *p) {
   plschr(0.0, TEXT_SCALE);
 }
 
+/* Widen the x or the y range about its centre so that a metre is as long across as up on a
+ * viewport of wpx x hpx pixels. */
+static void equal_aspect(double wpx, double hpx, double *xlo, double *xhi, double *ylo,
+                         double *yhi) {
+  double sx = (*xhi - *xlo) / wpx, sy = (*yhi - *ylo) / hpx;
+  if (sx > sy) {
+    double c = 0.5 * (*ylo + *yhi), half = 0.5 * sx * hpx;
+    *ylo = c - half;
+    *yhi = c + half;
+  } else {
+    double c = 0.5 * (*xlo + *xhi), half = 0.5 * sy * wpx;
+    *xlo = c - half;
+    *xhi = c + half;
+  }
+}
+
 static void draw_panel(const mlp_panel *p, PLFLT cx0, PLFLT cx1, PLFLT cy0, PLFLT cy1, int width_px,
                        int height_px) {
   /* margins in character heights (the text's size grows with the page): room for tick
@@ -303,19 +319,8 @@ static void draw_panel(const mlp_panel *p, PLFLT cx0, PLFLT cx1, PLFLT cy0, PLFL
   } else if (!(ylo <= yhi)) {
     range_finish(&ylo, &yhi);
   }
-  if (p->equal_aspect) {
-    double wpx = (vx1 - vx0) * width_px, hpx = (vy1 - vy0) * height_px;
-    double sx = (xhi - xlo) / wpx, sy = (yhi - ylo) / hpx;
-    if (sx > sy) {
-      double c = 0.5 * (ylo + yhi), half = 0.5 * sx * hpx;
-      ylo = c - half;
-      yhi = c + half;
-    } else {
-      double c = 0.5 * (xlo + xhi), half = 0.5 * sy * wpx;
-      xlo = c - half;
-      xhi = c + half;
-    }
-  }
+  if (p->equal_aspect)
+    equal_aspect((vx1 - vx0) * width_px, (vy1 - vy0) * height_px, &xlo, &xhi, &ylo, &yhi);
 
   plvpor(vx0, vx1, vy0, vy1);
   plwind(xlo, xhi, ylo, yhi);

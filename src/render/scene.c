@@ -479,97 +479,117 @@ static void frame_box(const mlv_scene *sc, const mlv_pose *pose, const mlv_track
   }
 }
 
+/* The cameras: each sets the view, the projection, the clip planes and the box of detail,
+ * and gives the eye (NED, m) and the fog's start and end (m); r: the glider, drawable. */
+static void camera_cockpit(mlv_scene *sc, const mlv_pose *pose, const double r[3], double aspect,
+                           double eye[3], double fog[2]) {
+  double target[3], up[3];
+  /* the pilot's eye: along the body x axis, head up along -z_B, so the horizon tilts and
+   * pitches as the glider does; a 60 deg vertical field (about 90 deg across at 16:9) */
+  double pe[3];
+  mlu_mat_t_vec(pose->L, k_eye_body, pe);
+  for (int i = 0; i < 3; i++) {
+    eye[i] = r[i] + pe[i];
+    target[i] = eye[i] + 100 * pose->L[0][i];
+    up[i] = -pose->L[2][i];
+  }
+  sc->znear = 0.1, sc->zfar = 6000;
+  look_at(eye, target, up, sc->view);
+  perspective(60 * M_PI / 180, aspect, sc->znear, sc->zfar, sc->proj);
+  fog[0] = 200, fog[1] = 4000;
+  sc->detail_box[0] = r[0] - 300, sc->detail_box[1] = r[0] + 300;
+  sc->detail_box[2] = r[1] - 300, sc->detail_box[3] = r[1] + 300;
+}
+
+static void camera_chase(mlv_scene *sc, const mlv_pose *pose, const double r[3], double aspect,
+                         double eye[3], double fog[2]) {
+  double target[3], up[3] = {0, 0, -1};
+  /* behind and above along the heading, looking a little ahead of the glider */
+  double c = cos(pose->psi), sn = sin(pose->psi);
+  double az = pose->psi + M_PI + 35 * M_PI / 180; /* behind and to the left, 35 deg off */
+  double back = 24, up_m = 9, mid[3] = {r[0], r[1], r[2]};
+  if (sc->cmp) {
+    /* two gliders: look at the point between them from far enough back that both (and a
+     * span around each) stay in the 50 deg frame */
+    double r2[3];
+    drawable3(sc->cmp->r, r2);
+    double sep = 0;
+    for (int i = 0; i < 3; i++) {
+      mid[i] = 0.5 * (r[i] + r2[i]);
+      sep += (r2[i] - r[i]) * (r2[i] - r[i]);
+    }
+    sep = sqrt(sep);
+    double k = fmax(1.0, (0.5 * sep + 12) / (24 * tan(20 * M_PI / 180)));
+    back *= k, up_m *= k;
+  }
+  eye[0] = mid[0] + back * cos(az), eye[1] = mid[1] + back * sin(az), eye[2] = mid[2] - up_m;
+  target[0] = mid[0] + 3 * c, target[1] = mid[1] + 3 * sn, target[2] = mid[2] + 1.5;
+  fog[0] = 200, fog[1] = 4000;
+  sc->znear = 0.5, sc->zfar = 6000;
+  look_at(eye, target, up, sc->view);
+  perspective(50 * M_PI / 180, aspect, sc->znear, sc->zfar, sc->proj);
+  /* columns and arrows within 250 m: beyond, they are clutter in the haze */
+  sc->detail_box[0] = mid[0] - 250, sc->detail_box[1] = mid[0] + 250;
+  sc->detail_box[2] = mid[1] - 250, sc->detail_box[3] = mid[1] + 250;
+}
+
+/* The fixed cameras (top, or the oblique one), framing the track; *view_w: the metres across
+ * the frame at the target, where the glider may be drawn larger than true size. */
+static void camera_framed(mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr, double aspect,
+                          double eye[3], double fog[2], double *view_w) {
+  double target[3], up[3] = {0, 0, -1};
+  double b[4], h_top;
+  frame_box(sc, pose, tr, b, &h_top);
+  double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
+  double hx = 0.5 * (b[1] - b[0]), hy = 0.5 * (b[3] - b[2]);
+  double m = 0.6 * fmax(hx, hy); /* columns and arrows: what is framed, and a margin */
+  sc->detail_box[0] = b[0] - m, sc->detail_box[1] = b[1] + m;
+  sc->detail_box[2] = b[2] - m, sc->detail_box[3] = b[3] + m;
+  if (sc->opt.camera == MLV_CAMERA_TOP) {
+    /* straight down, north up, east right; orthographic so that the map is to scale */
+    double half_h = fmax(hx, hy / aspect) * 1.04;
+    eye[0] = cx, eye[1] = cy, eye[2] = -(h_top + 300);
+    target[0] = cx, target[1] = cy, target[2] = -sc->plane_h;
+    double north[3] = {1, 0, 0};
+    sc->znear = 1, sc->zfar = h_top - sc->plane_h + 600;
+    look_at(eye, target, north, sc->view);
+    ortho(-half_h * aspect, half_h * aspect, -half_h, half_h, sc->znear, sc->zfar, sc->proj);
+    fog[0] = 1e6, fog[1] = 2e6;
+    *view_w = 2 * half_h * aspect;
+  } else {
+    /* from behind and left of the initial heading, 30 deg down, fitting the box */
+    double az = (sc->model->init.psi_deg + 30) * M_PI / 180, el = 30 * M_PI / 180;
+    double look[3] = {cos(az) * cos(el), sin(az) * cos(el), sin(el)};
+    double rad = hypot(hx, hy), fovy = 40 * M_PI / 180;
+    double dist = rad / sin(0.5 * fovy * fmin(1.0, aspect)) * 0.85;
+    target[0] = cx, target[1] = cy, target[2] = -0.5 * (sc->plane_h + h_top);
+    for (int i = 0; i < 3; i++) eye[i] = target[i] - dist * look[i];
+    sc->znear = fmax(0.5, 0.02 * dist), sc->zfar = dist * 4 + 4000;
+    look_at(eye, target, up, sc->view);
+    perspective(fovy, aspect, sc->znear, sc->zfar, sc->proj);
+    fog[0] = 1.2 * dist, fog[1] = 4 * dist + 2500;
+    *view_w = 2 * dist * tan(0.5 * fovy) * aspect;
+  }
+}
+
 static void camera(mlv_scene *sc, const mlv_pose *pose, const mlv_track *tr) {
-  const double W = sc->opt.width, H = sc->opt.height, aspect = W / H;
+  const double aspect = (double)sc->opt.width / sc->opt.height;
   double r[3];
   drawable3(pose->r, r);
-  double eye[3], target[3], up[3] = {0, 0, -1};
-  double fog0 = 80, fog1 = 2500, view_w = 0; /* view_w: metres across the frame at the target */
-  if (sc->opt.camera == MLV_CAMERA_COCKPIT) {
-    /* the pilot's eye: along the body x axis, head up along -z_B, so the horizon tilts and
-     * pitches as the glider does; a 60 deg vertical field (about 90 deg across at 16:9) */
-    double pe[3];
-    mlu_mat_t_vec(pose->L, k_eye_body, pe);
-    for (int i = 0; i < 3; i++) {
-      eye[i] = r[i] + pe[i];
-      target[i] = eye[i] + 100 * pose->L[0][i];
-      up[i] = -pose->L[2][i];
-    }
-    sc->znear = 0.1, sc->zfar = 6000;
-    look_at(eye, target, up, sc->view);
-    perspective(60 * M_PI / 180, aspect, sc->znear, sc->zfar, sc->proj);
-    fog0 = 200, fog1 = 4000;
-    sc->detail_box[0] = r[0] - 300, sc->detail_box[1] = r[0] + 300;
-    sc->detail_box[2] = r[1] - 300, sc->detail_box[3] = r[1] + 300;
-  } else if (sc->opt.camera == MLV_CAMERA_CHASE) {
-    /* behind and above along the heading, looking a little ahead of the glider */
-    double c = cos(pose->psi), sn = sin(pose->psi);
-    double az = pose->psi + M_PI + 35 * M_PI / 180; /* behind and to the left, 35 deg off */
-    double back = 24, up_m = 9, mid[3] = {r[0], r[1], r[2]};
-    if (sc->cmp) {
-      /* two gliders: look at the point between them from far enough back that both (and a
-       * span around each) stay in the 50 deg frame */
-      double r2[3];
-      drawable3(sc->cmp->r, r2);
-      double sep = 0;
-      for (int i = 0; i < 3; i++) {
-        mid[i] = 0.5 * (r[i] + r2[i]);
-        sep += (r2[i] - r[i]) * (r2[i] - r[i]);
-      }
-      sep = sqrt(sep);
-      double k = fmax(1.0, (0.5 * sep + 12) / (24 * tan(20 * M_PI / 180)));
-      back *= k, up_m *= k;
-    }
-    eye[0] = mid[0] + back * cos(az), eye[1] = mid[1] + back * sin(az), eye[2] = mid[2] - up_m;
-    target[0] = mid[0] + 3 * c, target[1] = mid[1] + 3 * sn, target[2] = mid[2] + 1.5;
-    fog0 = 200, fog1 = 4000;
-    sc->znear = 0.5, sc->zfar = 6000;
-    look_at(eye, target, up, sc->view);
-    perspective(50 * M_PI / 180, aspect, sc->znear, sc->zfar, sc->proj);
-    /* columns and arrows within 250 m: beyond, they are clutter in the haze */
-    sc->detail_box[0] = mid[0] - 250, sc->detail_box[1] = mid[0] + 250;
-    sc->detail_box[2] = mid[1] - 250, sc->detail_box[3] = mid[1] + 250;
-  } else {
-    double b[4], h_top;
-    frame_box(sc, pose, tr, b, &h_top);
-    double cx = 0.5 * (b[0] + b[1]), cy = 0.5 * (b[2] + b[3]);
-    double hx = 0.5 * (b[1] - b[0]), hy = 0.5 * (b[3] - b[2]);
-    double m = 0.6 * fmax(hx, hy); /* columns and arrows: what is framed, and a margin */
-    sc->detail_box[0] = b[0] - m, sc->detail_box[1] = b[1] + m;
-    sc->detail_box[2] = b[2] - m, sc->detail_box[3] = b[3] + m;
-    if (sc->opt.camera == MLV_CAMERA_TOP) {
-      /* straight down, north up, east right; orthographic so that the map is to scale */
-      double half_h = fmax(hx, hy / aspect) * 1.04;
-      eye[0] = cx, eye[1] = cy, eye[2] = -(h_top + 300);
-      target[0] = cx, target[1] = cy, target[2] = -sc->plane_h;
-      double north[3] = {1, 0, 0};
-      sc->znear = 1, sc->zfar = h_top - sc->plane_h + 600;
-      look_at(eye, target, north, sc->view);
-      ortho(-half_h * aspect, half_h * aspect, -half_h, half_h, sc->znear, sc->zfar, sc->proj);
-      fog0 = 1e6f, fog1 = 2e6f;
-      view_w = 2 * half_h * aspect;
-    } else {
-      /* from behind and left of the initial heading, 30 deg down, fitting the box */
-      double az = (sc->model->init.psi_deg + 30) * M_PI / 180, el = 30 * M_PI / 180;
-      double look[3] = {cos(az) * cos(el), sin(az) * cos(el), sin(el)};
-      double rad = hypot(hx, hy), fovy = 40 * M_PI / 180;
-      double dist = rad / sin(0.5 * fovy * fmin(1.0, aspect)) * 0.85;
-      target[0] = cx, target[1] = cy, target[2] = -0.5 * (sc->plane_h + h_top);
-      for (int i = 0; i < 3; i++) eye[i] = target[i] - dist * look[i];
-      sc->znear = fmax(0.5, 0.02 * dist), sc->zfar = dist * 4 + 4000;
-      look_at(eye, target, up, sc->view);
-      perspective(fovy, aspect, sc->znear, sc->zfar, sc->proj);
-      fog0 = (float)(1.2 * dist), fog1 = (float)(4 * dist + 2500);
-      view_w = 2 * dist * tan(0.5 * fovy) * aspect;
-    }
-  }
+  double eye[3], fog[2] = {80, 2500}, view_w = 0;
+  if (sc->opt.camera == MLV_CAMERA_COCKPIT)
+    camera_cockpit(sc, pose, r, aspect, eye, fog);
+  else if (sc->opt.camera == MLV_CAMERA_CHASE)
+    camera_chase(sc, pose, r, aspect, eye, fog);
+  else
+    camera_framed(sc, pose, tr, aspect, eye, fog, &view_w);
   memcpy(sc->eye, eye, sizeof sc->eye);
   /* on the fixed cameras a true-size glider can be a few pixels: draw it (and the ribbon) at
    * least 1/10 of the frame across, and say so in the overlay */
   double span = sc->mesh.bbox_max[1] - sc->mesh.bbox_min[1];
   sc->glider_scale = view_w > 0 ? fmax(1.0, ceil(view_w / 10 / span)) : 1.0;
-  sc->fog_start = (float)fog0;
-  sc->fog_end = (float)fog1;
+  sc->fog_start = (float)fog[0];
+  sc->fog_end = (float)fog[1];
   memcpy(sc->fog_rgb, k_horizon, sizeof sc->fog_rgb);
   memcpy(sc->clear_rgb, k_horizon, sizeof sc->clear_rgb);
   /* sun high in the south-west, so the chase view sees the lit upper wing */
@@ -1032,6 +1052,34 @@ static void color_bar(mlv_scene *sc, double x, double y, double w, double h, int
   }
 }
 
+/* The readout of the flight (and of the second flight of a comparison) at the top left,
+ * text scale S, line height lh, into the font batch begun. */
+static void readout(mlv_scene *sc, const mlv_pose *pose, int S, int lh) {
+  const int two = sc->cmp != NULL;
+  char line1[96];
+  double x = 12 * S, y = 11 * S;
+  if (two)
+    snprintf(line1, sizeof line1, "%.12s: %.12s vs %.12s", sc->opt.title, sc->opt.labels[0],
+             sc->opt.labels[1]);
+  else
+    snprintf(line1, sizeof line1, "%.40s", sc->opt.title);
+  text_shadowed(sc, x, y, S, line1);
+  snprintf(line1, sizeof line1, "t    %7.2f s   cam %s", pose->t, mlv_camera_name(sc->opt.camera));
+  text_shadowed(sc, x, y + lh, S, line1);
+  snprintf(line1, sizeof line1, "V    %7.2f m/s h %8.2f m", pose->V, pose->h);
+  text_shadowed(sc, x, y + 2 * lh, S, line1);
+  snprintf(line1, sizeof line1, "h_t  %7.2f m   U %+6.2f m/s", pose->ht, pose->updraft);
+  text_shadowed(sc, x, y + 3 * lh, S, line1);
+  snprintf(line1, sizeof line1, "C_Lm %+7.4f   n %6.2f g", pose->CLm, pose->nz);
+  text_shadowed(sc, x, y + 4 * lh, S, line1);
+  if (two) {
+    /* the second flight, under its label: what differs at a glance */
+    snprintf(line1, sizeof line1, "%.12s: h %.1f C_Lm %+.4f", sc->opt.labels[1], sc->cmp->h,
+             sc->cmp->CLm);
+    text_shadowed(sc, x, y + 5 * lh, S, line1);
+  }
+}
+
 static void overlay(mlv_scene *sc, const mlv_pose *pose) {
   const int W = sc->opt.width, H = sc->opt.height;
   const int S = H >= 600 ? 2 : 1; /* text scale */
@@ -1061,28 +1109,7 @@ static void overlay(mlv_scene *sc, const mlv_pose *pose) {
   b->depth_test = 0;
   b->fog = 0;
   b->texture = MLV_TEX_FONT;
-  char line1[96];
-  double x = 12 * S, y = 11 * S;
-  if (two)
-    snprintf(line1, sizeof line1, "%.12s: %.12s vs %.12s", sc->opt.title, sc->opt.labels[0],
-             sc->opt.labels[1]);
-  else
-    snprintf(line1, sizeof line1, "%.40s", sc->opt.title);
-  text_shadowed(sc, x, y, S, line1);
-  snprintf(line1, sizeof line1, "t    %7.2f s   cam %s", pose->t, mlv_camera_name(sc->opt.camera));
-  text_shadowed(sc, x, y + lh, S, line1);
-  snprintf(line1, sizeof line1, "V    %7.2f m/s h %8.2f m", pose->V, pose->h);
-  text_shadowed(sc, x, y + 2 * lh, S, line1);
-  snprintf(line1, sizeof line1, "h_t  %7.2f m   U %+6.2f m/s", pose->ht, pose->updraft);
-  text_shadowed(sc, x, y + 3 * lh, S, line1);
-  snprintf(line1, sizeof line1, "C_Lm %+7.4f   n %6.2f g", pose->CLm, pose->nz);
-  text_shadowed(sc, x, y + 4 * lh, S, line1);
-  if (two) {
-    /* the second flight, under its label: what differs at a glance */
-    snprintf(line1, sizeof line1, "%.12s: h %.1f C_Lm %+.4f", sc->opt.labels[1], sc->cmp->h,
-             sc->cmp->CLm);
-    text_shadowed(sc, x, y + 5 * lh, S, line1);
-  }
+  readout(sc, pose, S, lh);
   /* legends */
   char lo[16], hi[16], cap[48];
   snprintf(lo, sizeof lo, "%+.3g", -sc->clm_range);

@@ -1159,6 +1159,36 @@ static void draw_chooser(const tui_flight *f, tui_screen *sc) {
   }
 }
 
+/* The lesson's verdict on the result screen from row cy, w cells wide: the value against
+ * the threshold, the reference and what next. Returns the row after it. */
+static int draw_verdict(const tui_flight *f, tui_screen *sc, int cx, int cy, int w) {
+  const ml_lesson *l = &f->ss.lesson;
+  int pass = ml_session_verdict(&f->ss);
+  char crit[128];
+  lesson_line(f, crit, sizeof crit, 1);
+  tui_screen_printf(sc, cx, cy++, w, (pass == 1 ? TUI_R_GOOD : TUI_R_BAD) | TUI_BOLD,
+                    "LESSON %s: %s", pass == 1 ? "PASSED" : "NOT PASSED", crit);
+  cy += wrap_text(sc, cx, cy, w, 2, TUI_R_UNIT, l->reference);
+  if (pass == 1) {
+    const char *names[32];
+    int n = ml_lesson_builtin(names, 32), k = 0;
+    while (k < n && strcmp(names[k], f->ss.model->name) != 0) k++;
+    if (k + 1 < n)
+      tui_screen_printf(sc, cx, cy++, w, TUI_R_TITLE, "Next: o, then %s.", names[k + 1]);
+    else
+      tui_screen_text(sc, cx, cy++, w, TUI_R_TITLE,
+                      "The last lesson: free practice in gust-practice.");
+  } else if (f->ss.st.left_data) { /* a stall or a slip beyond the data spoils any technique */
+    cy += wrap_text(sc, cx, cy, w, 2, TUI_R_TITLE,
+                    "You left the aerodynamic data (a stall, or a slip beyond 15 deg): "
+                    "gentler inputs, watch alpha and beta, and fly again (r).");
+  } else {
+    cy += wrap_text(sc, cx, cy, w, 2, TUI_R_TITLE,
+                    l->next[0] ? l->next : "Read the task again (h, arrows) and fly again (r).");
+  }
+  return cy + 1; /* a blank row after it */
+}
+
 static void draw_result(const tui_flight *f, tui_screen *sc) {
   const ml_derived *d = &f->ss.d, *d0 = &f->ss.d0;
   const ml_lesson *l = &f->ss.lesson;
@@ -1192,32 +1222,7 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
                     "max C_Lm %+.3f   max F_m %.0f N   distance %.0f m", f->ss.st.max_clm,
                     f->ss.st.max_fm, f->ss.track.dist);
   cy++;
-  if (l->present) { /* the lesson's verdict: value against threshold, and what next */
-    int pass = ml_session_verdict(&f->ss);
-    char crit[128];
-    lesson_line(f, crit, sizeof crit, 1);
-    tui_screen_printf(sc, cx, cy++, w - 4, (pass == 1 ? TUI_R_GOOD : TUI_R_BAD) | TUI_BOLD,
-                      "LESSON %s: %s", pass == 1 ? "PASSED" : "NOT PASSED", crit);
-    cy += wrap_text(sc, cx, cy, w - 4, 2, TUI_R_UNIT, l->reference);
-    if (pass == 1) {
-      const char *names[32];
-      int n = ml_lesson_builtin(names, 32), k = 0;
-      while (k < n && strcmp(names[k], f->ss.model->name) != 0) k++;
-      if (k + 1 < n)
-        tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_TITLE, "Next: o, then %s.", names[k + 1]);
-      else
-        tui_screen_text(sc, cx, cy++, w - 4, TUI_R_TITLE,
-                        "The last lesson: free practice in gust-practice.");
-    } else if (f->ss.st.left_data) { /* a stall or a slip beyond the data spoils any technique */
-      cy += wrap_text(sc, cx, cy, w - 4, 2, TUI_R_TITLE,
-                      "You left the aerodynamic data (a stall, or a slip beyond 15 deg): "
-                      "gentler inputs, watch alpha and beta, and fly again (r).");
-    } else {
-      cy += wrap_text(sc, cx, cy, w - 4, 2, TUI_R_TITLE,
-                      l->next[0] ? l->next : "Read the task again (h, arrows) and fly again (r).");
-    }
-    cy++;
-  }
+  if (l->present) cy = draw_verdict(f, sc, cx, cy, w - 4);
   if (isfinite(score))
     tui_screen_printf(sc, cx, cy++, w - 4, sign_role(score, 0.05) | TUI_BOLD,
                       "SCORE %+.1f m: h_t gained against the best still-air glide", score);

@@ -251,6 +251,26 @@ static void chafa_cells(tui_otw *o, int cols, int rows) {
     }
 }
 
+/* A GL context and pixel buffers of pw x ph, in place of the ones there were. */
+static ml_status context_for(tui_otw *o, int pw, int ph, ml_error *err) {
+  mlr_context_free(o->ctx);
+  free(o->rgba);
+  free(o->rows);
+  o->rgba = malloc((size_t)pw * (size_t)ph * 4);
+  o->rows = malloc((size_t)pw * (size_t)ph * 4);
+  o->ctx = NULL;
+  if (!o->rgba || !o->rows) return ml_fail(err, ML_ERUNTIME, "out of memory");
+  ml_error e2;
+  if (!(o->ctx = mlr_context_new(pw, ph, &e2))) {
+    /* say what to install in a line the status bar can hold */
+    if (strstr(e2.msg, "OSMesa"))
+      return ml_fail(err, ML_ERUNTIME, "the view needs OSMesa: install libosmesa6");
+    return ml_fail(err, ML_ERUNTIME, "view: %s", e2.msg);
+  }
+  o->px_w = pw, o->px_h = ph;
+  return ML_OK;
+}
+
 ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, int cell_w,
                          int cell_h, ml_error *err) {
   if (cols < 2 || rows < 2) return ml_fail(err, ML_EINPUT, "view: no room");
@@ -282,23 +302,8 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
     o->model = f->ss.model;
     o->flight_no = f->flight_no;
   }
-  if (!o->ctx || o->px_w != pw || o->px_h != ph) {
-    mlr_context_free(o->ctx);
-    free(o->rgba);
-    free(o->rows);
-    o->rgba = malloc((size_t)pw * (size_t)ph * 4);
-    o->rows = malloc((size_t)pw * (size_t)ph * 4);
-    o->ctx = NULL;
-    if (!o->rgba || !o->rows) return ml_fail(err, ML_ERUNTIME, "out of memory");
-    ml_error e2;
-    if (!(o->ctx = mlr_context_new(pw, ph, &e2))) {
-      /* say what to install in a line the status bar can hold */
-      if (strstr(e2.msg, "OSMesa"))
-        return ml_fail(err, ML_ERUNTIME, "the view needs OSMesa: install libosmesa6");
-      return ml_fail(err, ML_ERUNTIME, "view: %s", e2.msg);
-    }
-    o->px_w = pw, o->px_h = ph;
-  }
+  if ((!o->ctx || o->px_w != pw || o->px_h != ph) && context_for(o, pw, ph, err) != ML_OK)
+    return ML_ERUNTIME;
   mlv_scene *sc = o->scene;
   sc->opt.width = pw, sc->opt.height = ph;
   sc->opt.camera = f->view_camera ? MLV_CAMERA_CHASE : MLV_CAMERA_COCKPIT;
