@@ -35,7 +35,7 @@ definition)
   run "$bin" study "$work/bad2.ini" --out "$work/bad"; expect_rc 2
   expect_err "point 0 \(a=2\)"
   run "$bin" study "$work/nothere.ini"; expect_rc 2
-  expect_err "not a built-in study"
+  expect_err "nothere.ini: cannot open: no such file \\(built-in study names: paper-claims, m33-sweep\\)"
   # the six points share one M = 0 problem: it is computed once, and the rows of two models
   # (at most one of which computed it) are still those of `microlift optimize` run alone (a
   # failure: the shared M = 0 optimum is not the one a point's own run finds)
