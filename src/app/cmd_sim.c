@@ -96,7 +96,7 @@ static int sim_args(int argc, char **argv, sim_opts *so, app_args *args) {
       APP_OPT_EVERY(&so->every),
       APP_OPT_DURATION(&so->duration),
       {.name = "--step", .kind = APP_NUM, .dst = &so->step, .meta = "S", .unit = "s",
-       .help = "RK4 step", .lo = 1e-6, .hi = 0.05, .note = "the scenario's step_s, 0.005"},
+       .help = "RK4 step", .lo = ML_STEP_MIN_S, .hi = ML_STEP_MAX_S, .note = "the scenario's step_s, 0.005"},
       APP_OPT_SET,
       APP_OPT_END,
   };

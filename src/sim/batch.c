@@ -367,7 +367,7 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
     for (int k = 0; k < ML_NX; k++) ((vd *)&x)[k][l] = xs[k];
     sc.c1[l] = mli_controls_at(si, ci, si->t);
     sc.mid[l] = mli_controls_at(si, ci, si->t + 0.5 * h);
-    sc.c4[l] = mli_controls_left(si, ci, si->t + h);
+    sc.c4[l] = mli_controls_left(si, ci, ml_time_at(m, si->steps + 1));
   }
   int outside[W] = {0};
   b_rk4(m, &x, h, &sc, &x1, outside);

@@ -184,37 +184,14 @@ static ml_controls table_right(const ml_control_table *tab, double t) {
   return c;
 }
 
-/* Steps add dt to the time, so after many steps a step's end misses a jump at a round time
- * by rounding units; a jump within this of an evaluation time is taken as on it. Below any
- * stage spacing (the shortest step a scenario may take is 1e-5 s). */
-static const double k_jump_snap_s = 1e-6;
-
-/* The time of a jump (two rows at one time) in [lo, hi], or NAN. */
-static double jump_in(const ml_control_table *tab, double lo, double hi) {
-  for (int i = 0; i + 1 < tab->n; i++)
-    if (tab->t[i] == tab->t[i + 1] && tab->t[i] >= lo && tab->t[i] <= hi) return tab->t[i];
-  return NAN;
-}
-
-ml_controls ml_control_table_at(const void *law, double t) {
-  const ml_control_table *tab = law;
-  if (!tab->spline && tab->n > 1) {
-    /* a jump just after t is a jump at t: take its right value */
-    double tj = jump_in(tab, nextafter(t, INFINITY), t + k_jump_snap_s);
-    if (isfinite(tj)) t = tj;
-  }
-  return table_right(tab, t);
-}
+/* A step's end is the step count's time (ml_time_at), the decimal time of a whole number of
+ * steps to the bit: a jump at a step's end is at that time exactly, with no window. */
+ml_controls ml_control_table_at(const void *law, double t) { return table_right(law, t); }
 
 ml_controls ml_control_table_left(const void *law, double t) {
   const ml_control_table *tab = law;
   if (tab->spline) return ml_spline_law_at(tab->spline, t);
   int n = tab->n;
-  if (n > 1) {
-    /* a jump just before t is a jump at t: take its left value */
-    double tj = jump_in(tab, t - k_jump_snap_s, t);
-    if (isfinite(tj)) t = tj;
-  }
   if (n == 0 || t <= tab->t[0] || t > tab->t[n - 1]) return table_right(tab, t);
   /* first row with t_i >= t: the value approached from the left of a jump at t */
   int lo = 0, hi = n - 1;

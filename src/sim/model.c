@@ -105,9 +105,9 @@ ml_status ml_model_finish(ml_model *m, ml_error *err) {
     mlu_chol3_solve(m->inertia_chol, e, col);
     for (int i = 0; i < 3; i++) m->inertia_inv[i][j] = col[i];
   }
-  if (!(m->step_s > 0.0) || m->step_s > 0.05)
-    return ml_fail(err, ML_EINPUT, "%s: scenario.step_s = %g: expected 0 < step <= 0.05 s",
-                   m->source, m->step_s);
+  if (!(m->step_s >= ML_STEP_MIN_S && m->step_s <= ML_STEP_MAX_S))
+    return ml_fail(err, ML_EINPUT, "%s: scenario.step_s = %g: expected %g <= step <= %g s",
+                   m->source, m->step_s, ML_STEP_MIN_S, ML_STEP_MAX_S);
   if (!(m->duration_s > 0.0))
     return ml_fail(err, ML_EINPUT, "%s: scenario.duration_s = %g: expected a positive time",
                    m->source, m->duration_s);

@@ -204,7 +204,7 @@ static ml_status read_scenario(ml_model *m, mli_ini *ini, int *atmo) {
   TRY(mli_ini_str(ini, "scenario", "name", m->name, sizeof m->name));
   TRY(mli_ini_str(ini, "scenario", "description", m->description, sizeof m->description));
   TRY(mli_ini_num(ini, "scenario", "duration_s", 0.01, 86400, "s", &m->duration_s));
-  TRY(mli_ini_num(ini, "scenario", "step_s", 1e-5, 0.05, "s", &m->step_s));
+  TRY(mli_ini_num(ini, "scenario", "step_s", ML_STEP_MIN_S, ML_STEP_MAX_S, "s", &m->step_s));
   static const char *const atmospheres[] = {"isa", "constant", NULL};
   TRY(mli_ini_choice(ini, "scenario", "atmosphere", atmospheres, atmo));
 

@@ -76,7 +76,7 @@ static void track_add(ml_track *tr, const ml_state *s) {
   tr->dist += sqrt(dx * dx + dy * dy);
   tr->px = s->x.r[0];
   tr->py = s->x.r[1];
-  if (s->t + 1e-9 < tr->next_t) return;
+  if (s->t < tr->next_t) return; /* the step count's time: quarter seconds land exactly */
   if (tr->n == ML_TRACK_MAX) {
     int k = 0;
     for (int i = 0; i < tr->n; i += 2, k++) {
@@ -135,7 +135,7 @@ static void lesson_measure(ml_session *ss) {
   const ml_lesson *l = &ss->lesson;
   if (!l->present) return;
   double t = ss->s.t, dt = ss->model->step_s;
-  if (t < l->from_s - 1e-9 || (l->to_s > 0 && t > l->to_s + 1e-9)) return;
+  if (t < l->from_s || (l->to_s > 0 && t > l->to_s)) return; /* t: ml_time_at, exact */
   const ml_derived *d = &ss->d;
   ml_lesson_run *r = &ss->lr;
   int inside = !(d->out_of_table || ss->s.out_of_table);

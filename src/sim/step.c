@@ -36,11 +36,12 @@ ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, d
 }
 
 /* One RK4 step of length h from (t, x); returns 1 if any stage left the aero table.
- * at_end: the step ends at the end of ml_step's interval, so its last stage takes the law's
- * left limit there (a sub-step that ends inside the interval takes the right limit).
- * c_end (if not NULL): the last stage's controls. */
+ * t_end (not NULL): the step ends at the end of ml_step's interval, at that time (the step
+ * count's, not t + h), so its last stage takes the law's left limit there (a sub-step that
+ * ends inside the interval takes the right limit at t + h). c_end (if not NULL): the last
+ * stage's controls. */
 static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *src, double t,
-               const ml_xvec *x, double h, int at_end, ml_xvec *out, ml_controls *c_end) {
+               const ml_xvec *x, double h, const double *t_end, ml_xvec *out, ml_controls *c_end) {
   double y0[ML_NX], y[ML_NX], k1[ML_NX], k2[ML_NX], k3[ML_NX], k4[ML_NX];
   ml_xvec xs, dx;
   int outside = 0;
@@ -60,7 +61,7 @@ static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *sr
   memcpy(k3, &dx, sizeof k3);
   axpy(y, y0, h, k3);
   memcpy(&xs, y, sizeof xs);
-  ml_controls c4 = at_end ? mli_controls_left(s, src, t + h) : mli_controls_at(s, src, t + h);
+  ml_controls c4 = t_end ? mli_controls_left(s, src, *t_end) : mli_controls_at(s, src, t + h);
   outside |= mli_deriv(m, &xs, c4, 1, 0.0, &dx, NULL);
   if (c_end) *c_end = c4;
   memcpy(k4, &dx, sizeof k4);
@@ -113,12 +114,13 @@ static void apply_gust_jump(const ml_model *m, const ml_wind_field *f, ml_xvec *
 ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src) {
   const double dt = m->step_s;
   double t = s->t, remaining = dt;
+  const double t_end = ml_time_at(m, s->steps + 1);
   ml_xvec x = s->x, x1;
   int outside = 0;
   int events = 0;
   ml_controls c_end;
   for (;;) {
-    outside |= rk4(m, s, src, t, &x, remaining, 1, &x1, &c_end);
+    outside |= rk4(m, s, src, t, &x, remaining, &t_end, &x1, &c_end);
     double frac;
     int k = events < ML_MAX_EVENTS_PER_STEP ? first_crossing(m, &x, &x1, &frac) : -1;
     if (k < 0) break;
@@ -129,7 +131,7 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
     double h = frac * remaining;
     ml_xvec xc;
     for (int it = 0; it < 3; it++) {
-      outside |= rk4(m, s, src, t, &x, h, 0, &xc, NULL);
+      outside |= rk4(m, s, src, t, &x, h, NULL, &xc, NULL);
       double dc = past_front(f, &xc);
       if ((dc < 0.0) == (d0 < 0.0)) {
         h_lo = h;
@@ -143,7 +145,7 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
     }
     /* end the first part just past the front, so the event is not found again */
     h = h_hi;
-    outside |= rk4(m, s, src, t, &x, h, 0, &xc, NULL);
+    outside |= rk4(m, s, src, t, &x, h, NULL, &xc, NULL);
     apply_gust_jump(m, f, &xc);
     x = xc;
     t += h;
@@ -161,7 +163,6 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
 
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
                                const ml_xvec *x_end, int outside, const ml_controls *c_end) {
-  const double dt = m->step_s;
   ml_xvec x1 = *x_end;
   /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
   double qn = sqrt(x1.quat[0] * x1.quat[0] + x1.quat[1] * x1.quat[1] + x1.quat[2] * x1.quat[2] +
@@ -170,7 +171,7 @@ ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_
     for (int i = 0; i < 4; i++) x1.quat[i] /= qn;
   s->x = x1;
   s->steps++;
-  s->t = s->t + dt;
+  s->t = ml_time_at(m, s->steps);
   if (src && src->at) s->ctl = c_end && !src->left ? *c_end : src->at(src->law, s->t);
   s->out_of_table = outside;
   /* continuous heading: psi = atan2(L_12, L_11) of the new attitude, unwrapped */
@@ -184,6 +185,11 @@ ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_
     if (!isfinite(y[i])) return ML_STEP_NONFINITE;
   if (-s->x.r[2] <= 0.0) return ML_STEP_GROUND;
   return ML_STEP_OK;
+}
+
+double ml_time_at(const ml_model *m, int64_t k) {
+  const double n = 1.0 / m->step_s; /* steps a second */
+  return n == nearbyint(n) ? (double)k / n : (double)k * m->step_s;
 }
 
 uint64_t ml_state_hash(const ml_state *s) {

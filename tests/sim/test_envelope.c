@@ -146,8 +146,9 @@ TEST(inside_the_data_unchanged) {
 /* The paper's cases fly inside the data, so their flights are those of the model before the
  * extension, to the bit: each paper case flown 10 s under a fixed smooth law, the bits of
  * (t, v, omega, r, quat, G) hashed and pinned (values from the model before the extension and
- * before the apparent-mass models were separated). A failure means the paper's envelope or
- * the PAPER model's equations changed. */
+ * before the apparent-mass models were separated; pinned again when the time became the step
+ * count, which moves the law's stage times by rounding units). A failure means the paper's
+ * envelope or the PAPER model's equations changed. */
 static ml_controls pinned_law(const void *p, double t) {
   const double *de0 = p;
   ml_controls c = {*de0 - 1.0 * sin(0.9 * t), 3.0 * sin(0.63 * t + 0.3), 1.0 * sin(1.17 * t)};
@@ -158,9 +159,9 @@ TEST(paper_cases_fly_as_before) {
   static const struct {
     const char *name;
     uint64_t hash;
-  } k_pinned[] = {{"paper-case1", 0x8bc71c30679ca482ull},
-                  {"paper-case2", 0x228d71322fe42f21ull},
-                  {"paper-case3", 0x103ce96eda51a9c0ull}};
+  } k_pinned[] = {{"paper-case1", 0xb936a80cfffa5810ull},
+                  {"paper-case2", 0xa8e52c2fe5c8c679ull},
+                  {"paper-case3", 0x8b6bf8e3ce8581f4ull}};
   for (int c = 0; c < 3; c++) {
     ml_error err;
     ENSURE(ml_model_load(&m, k_pinned[c].name, NULL, 0, &err) == ML_OK);

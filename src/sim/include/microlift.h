@@ -403,7 +403,7 @@ typedef struct ml_model {
   char description[512];
   char source[256]; /* file path or "builtin:NAME" */
   double duration_s;
-  double step_s; /* fixed RK4 step */
+  double step_s; /* fixed RK4 step, s, in [ML_STEP_MIN_S, ML_STEP_MAX_S] */
   ml_aircraft ac;
   double chi;               /* reduced-gradient lag factor: G' = (chi V/c)(grad w - G) */
   double chi_uvlm_CL_alpha; /* > 0: chi = uvlm, (2/pi) times this vortex-lattice lift slope */
@@ -523,7 +523,7 @@ enum {
 };
 
 typedef struct ml_state {
-  double t; /* simulated time, s */
+  double t; /* simulated time, s: ml_time_at(m, steps), never a running sum */
   ml_xvec x;
   ml_controls ctl;  /* the controls being held (deg) */
   double psi_cont;  /* continuous (unwrapped) heading, rad */
@@ -665,6 +665,14 @@ typedef enum ml_step_result {
  * s->ctl held over the step. Sharp-edged gusts crossed during the step split it at the
  * crossing and apply their jump to G there. Never allocates. */
 ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src);
+/* The range of the fixed step (s): a scenario's step_s and sim --step are held to it. */
+#define ML_STEP_MIN_S 1e-6
+#define ML_STEP_MAX_S 0.05
+/* The time after k steps of m->step_s: k / n where the step is 1/n s for a whole n (the time
+ * of a whole number of steps is then the decimal time, to the bit: 3 steps of 0.1 s are
+ * 0.3 s, a law's jump at 0.3 s falls on a step's end), else k dt. No running sum: the time
+ * does not drift however long the flight. */
+double ml_time_at(const ml_model *m, int64_t k);
 
 /* Flights advanced together: ML_BATCH_LANES of them per group, in vector lanes (two: the
  * SSE2 registers every x86-64 has; four lanes, done in halves or with AVX2, measured slower
