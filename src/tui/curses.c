@@ -2,16 +2,20 @@
  * keymap names, renders the screen model, and gives the terminal back on every path: a
  * normal close, an exit() anywhere (atexit), the terminating signals (SIGINT, SIGTERM,
  * SIGHUP: the loop sees them and returns) and the fatal ones (SIGSEGV, SIGABRT, SIGFPE,
- * SIGBUS: the handler restores the terminal, then the signal takes its default course). */
+ * SIGBUS: the handler restores the terminal, then the signal takes its default course). A
+ * terminal that goes away without a SIGHUP reaching us (its input hung up) ends the flight
+ * as a SIGHUP would. */
 #include <curses.h>
 #include <langinfo.h>
 #include <locale.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "tui.h"
@@ -37,6 +41,11 @@ struct tui_term {
   tui_screen *last;   /* what the terminal shows now, to send only what changed */
   int vx, vy, vw, vh; /* where the view was drawn last (w 0: nowhere) */
   view_pairs *vp;
+  int hung_up; /* the terminal went away (its input reports a hang-up) */
+  /* the graphics picture on the terminal now: its number (0: none) and its cells */
+  unsigned long gfx_gen;
+  int gfx_x, gfx_y, gfx_w, gfx_h;
+  double gfx_sent_s; /* when it was sent (monotonic clock) */
 };
 
 /* A signal handler can reach nothing else: the one piece of process-wide state. */
@@ -197,8 +206,15 @@ void tui_term_size(tui_term *t, int *w, int *h) {
 }
 
 int tui_term_signal(const tui_term *t) {
-  (void)t;
-  return (int)g_signal;
+  if (g_signal) return (int)g_signal;
+  return t->hung_up ? SIGHUP : 0;
+}
+
+/* 1 when standard input reports a hang-up or an error: the terminal is gone (its window
+ * closed), and curses's reads end at once with nothing. */
+static int input_hung_up(void) {
+  struct pollfd p = {.fd = STDIN_FILENO, .events = POLLIN};
+  return poll(&p, 1, 0) == 1 && (p.revents & (POLLHUP | POLLERR | POLLNVAL));
 }
 
 /* The names (keymap.c's, as key scripts write them) of the keys that are not one printable
@@ -241,11 +257,15 @@ static void read_sgr_mouse(tui_term *t) {
 }
 
 int tui_term_key(tui_term *t, int timeout_ms, char name[16]) {
-  if (g_signal) return -1;
+  if (g_signal || t->hung_up) return -1;
   wtimeout(stdscr, timeout_ms < 0 ? 0 : timeout_ms);
   int c = wgetch(stdscr);
   if (g_signal) return -1;
-  if (c == ERR) return 0;
+  if (c == ERR) {
+    if (!input_hung_up()) return 0;
+    t->hung_up = 1;
+    return -1;
+  }
   name[0] = '\0';
   t->mouse_kind = 0;
   if (t->sgr_key && c == k_sgr_code) {
@@ -291,10 +311,17 @@ int tui_term_mouse(const tui_term *t, tui_mouse_kind *kind, int *x, int *y) {
   return 1;
 }
 
+static double mono_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static void put_screen(tui_term *t, const tui_screen *sc) {
   tui_screen *last = t->last;
   if (t->resized || last->w != sc->w || last->h != sc->h) {
     t->resized = 0;
+    t->gfx_gen = 0; /* the screen is cleared: a picture on it is sent again */
     clearok(curscr, TRUE);
     werase(stdscr);
     last->w = sc->w;
@@ -392,18 +419,33 @@ void tui_term_present_view(tui_term *t, const tui_screen *sc, const tui_otw *o) 
     put_view(t, sc, o);
     t->vx = sc->view_x, t->vy = sc->view_y, t->vw = sc->view_w, t->vh = sc->view_h;
   }
-  wnoutrefresh(stdscr);
-  doupdate();
   size_t len = 0;
   const char *g = on ? tui_otw_graphics(o, &len) : NULL;
-  if (g && len) {
-    /* graphics go past curses, over cells it keeps blank; the cursor is saved and restored
-     * so that curses's idea of it stays right */
-    printf("\0337\033[%d;%dH", sc->view_y + 1, sc->view_x + 1);
-    fwrite(g, 1, len, stdout);
-    printf("\0338");
-    fflush(stdout);
+  int gfx = g && len > 0;
+  /* a picture leaves the terminal only with the cells under it: where it goes away or
+   * moves, curses (which holds those cells blank) clears the screen and draws it all again */
+  if (t->gfx_gen && (!gfx || sc->view_x != t->gfx_x || sc->view_y != t->gfx_y ||
+                     sc->view_w != t->gfx_w || sc->view_h != t->gfx_h)) {
+    clearok(curscr, TRUE);
+    t->gfx_gen = 0;
   }
+  wnoutrefresh(stdscr);
+  doupdate();
+  if (!gfx) return;
+  /* a picture is sent when it is new, or the screen was cleared, and once a second besides (which
+   * mends anything the terminal drew over it): a paused flight does not send the same 100 kB again
+   * at every frame */
+  unsigned long gen = tui_otw_picture(o);
+  double now = mono_s();
+  if (gen == t->gfx_gen && now < t->gfx_sent_s + 1.0) return;
+  t->gfx_gen = gen, t->gfx_sent_s = now;
+  t->gfx_x = sc->view_x, t->gfx_y = sc->view_y, t->gfx_w = sc->view_w, t->gfx_h = sc->view_h;
+  /* graphics go past curses, over cells it keeps blank; the cursor is saved and restored
+   * so that curses's idea of it stays right */
+  printf("\0337\033[%d;%dH", sc->view_y + 1, sc->view_x + 1);
+  fwrite(g, 1, len, stdout);
+  printf("\0338");
+  fflush(stdout);
 }
 
 void tui_term_present(tui_term *t, const tui_screen *sc) { tui_term_present_view(t, sc, NULL); }

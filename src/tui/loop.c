@@ -2,6 +2,7 @@
  * does: wall time, scaled by the time scale, fills an accumulator that is emptied in whole
  * steps; a frame is drawn about frame_hz times a second; keys are taken between steps. */
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <time.h>
 
@@ -53,13 +54,16 @@ int tui_run(tui_flight *f, tui_term *term, double frame_hz) {
     tui_term_present_view(term, sc, sc->view_w > 0 ? view : NULL);
     next_frame += frame;
     for (;;) {
+      /* the keys that came are taken at every frame, also one late: a frame that costs more
+       * than the frame period (a large sixel picture) only skips the wait. (Taking keys only
+       * in the wait left a sixel view deaf to every key, and to the terminal going away.) */
       double wait = next_frame - now_s();
-      if (wait <= 0) break;
       char key[16];
-      int k = tui_term_key(term, (int)ceil(wait * 1000.0), key);
+      int k = tui_term_key(term, wait > 0 ? (int)ceil(wait * 1000.0) : 0, key);
       if (k < 0) {
-        rc = 128 + tui_term_signal(term);
-        f->stop_why = "a signal";
+        int sig = tui_term_signal(term);
+        rc = 128 + sig;
+        f->stop_why = sig == SIGHUP ? "the terminal went away" : "a signal";
         break;
       }
       if (k == 0) break;

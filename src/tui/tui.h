@@ -499,6 +499,10 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
 /* The result: cells (symbols), or the graphics bytes (sixel, kitty; else NULL). */
 const tui_otw_cell *tui_otw_cells(const tui_otw *o);
 const char *tui_otw_graphics(const tui_otw *o, size_t *len);
+/* The number of the picture the cells or graphics hold (it grows by one with each new
+ * picture; 0 before the first): the terminal sends a graphics picture again only when this
+ * changes (a sixel frame is some 100 kB). */
+unsigned long tui_otw_picture(const tui_otw *o);
 /* The output in use after tui_otw_new (auto resolved). */
 tui_view_output tui_otw_output(const tui_otw *o);
 /* Symbols through libchafa's symbol fitter (on) rather than view.c's half blocks (off, the
@@ -515,9 +519,10 @@ tui_term *tui_term_open(ml_error *err);
 /* Restore the terminal (idempotent: safe to call on every path). */
 void tui_term_close(tui_term *t);
 void tui_term_size(tui_term *t, int *w, int *h);
-/* Wait up to timeout_ms for a key; fills name (a keymap name, or "" for keys the keymap
- * does not know) and returns 1, or 0 on timeout. Returns -1 when a terminating signal
- * (SIGINT, SIGTERM, SIGHUP) arrived. */
+/* Wait up to timeout_ms for a key (0: only take one already there); fills name (a keymap
+ * name, or "" for keys the keymap does not know) and returns 1, or 0 on timeout. Returns
+ * -1 when a terminating signal (SIGINT, SIGTERM, SIGHUP) arrived or the terminal went away
+ * (its input hung up: tui_term_signal then says SIGHUP). */
 int tui_term_key(tui_term *t, int timeout_ms, char name[16]);
 void tui_term_present(tui_term *t, const tui_screen *sc);
 /* The same with the out-the-window view in sc->view_* (o NULL or sc->view_w 0: none): cells
@@ -530,7 +535,7 @@ void tui_term_view_caps(tui_term *t, int *colours, int *utf8, int *cell_w, int *
 /* After tui_term_key returned 1 with name "": 1 if that was a mouse event of the first
  * button (kind, screen cell x, y), else 0. */
 int tui_term_mouse(const tui_term *t, tui_mouse_kind *kind, int *x, int *y);
-/* The terminating signal that arrived (0 if none). */
+/* The terminating signal that arrived (0 if none; SIGHUP when the terminal went away). */
 int tui_term_signal(const tui_term *t);
 /* The body of an xterm SGR mouse report after its "ESC [ <": "B;X;YM" (press or drag) or
  * "B;X;Ym" (release), X and Y 1-based. For the first button (B's low bits 0, 32 added for

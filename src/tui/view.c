@@ -38,6 +38,7 @@ struct tui_otw {
   /* what the last picture was of (nothing is drawn again while it stays the same) */
   double drawn_t;
   int drawn_flight, drawn_cam, drawn_cols, drawn_rows, have_drawn;
+  unsigned long pictures; /* pictures drawn so far (tui_otw_picture) */
   /* chafa */
   ChafaSymbolMap *symbols;
   ChafaCanvasConfig *config;
@@ -313,10 +314,16 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
   if (!graphics && !o->chafa_symbols) {
     half_blocks(o, o->rgba, pw, ph, cols, rows);
   } else {
-    /* chafa takes the top row first */
+    /* chafa takes the top row first, and opaque: GL leaves alpha below 1 where translucent
+     * things were blended (the haze, the ribbon; some 40 % of a cockpit frame), which
+     * libchafa's graphics took for transparency: the terminal's background, or the last
+     * picture, showed through along the horizon */
     size_t stride = (size_t)pw * 4;
-    for (int y = 0; y < ph; y++)
-      memcpy(o->rows + (size_t)y * stride, o->rgba + (size_t)(ph - 1 - y) * stride, stride);
+    for (int y = 0; y < ph; y++) {
+      unsigned char *row = o->rows + (size_t)y * stride;
+      memcpy(row, o->rgba + (size_t)(ph - 1 - y) * stride, stride);
+      for (int x = 0; x < pw; x++) row[4 * x + 3] = 255;
+    }
     chafa_canvas_draw_all_pixels(o->canvas, CHAFA_PIXEL_RGBA8_UNASSOCIATED, o->rows, pw, ph,
                                  (gint)stride);
     if (graphics) {
@@ -328,6 +335,7 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
     }
   }
   o->have_drawn = 1;
+  o->pictures++;
   o->drawn_t = f->ss.s.t;
   o->drawn_flight = f->flight_no;
   o->drawn_cam = f->view_camera;
@@ -338,6 +346,8 @@ ml_status tui_otw_render(tui_otw *o, const tui_flight *f, int cols, int rows, in
 const tui_otw_cell *tui_otw_cells(const tui_otw *o) {
   return o && o->out == TUI_OUT_SYMBOLS && o->have_drawn ? o->cells : NULL;
 }
+
+unsigned long tui_otw_picture(const tui_otw *o) { return o ? o->pictures : 0; }
 
 const char *tui_otw_graphics(const tui_otw *o, size_t *len) {
   if (!o || o->out == TUI_OUT_SYMBOLS || !o->have_drawn) return NULL;
