@@ -185,6 +185,56 @@ static void sort_by_mag(const ml_mode *modes, int *idx, int n) {
  * heading is the heading root, the complex pair with most sideslip the Dutch roll, the real
  * roots beside it roll (larger |lambda|) and spiral; where no pair is left, the two real
  * roots with most sideslip are the split Dutch roll (lateral_real). */
+/* The lateral modes but heading (rest_lat, nrt of them): the complex pair with most sideslip
+ * is the Dutch roll, the real ones roll and spiral; with no pair, the two real ones with most
+ * sideslip are a split Dutch roll. */
+static void name_lateral(ml_mode *modes, const int *rest_lat, int nrt, const shares *sh) {
+  int dutch = -1;
+  for (int k = 0; k < nrt; k++) {
+    int i = rest_lat[k];
+    if (modes[i].im > 0.0 &&
+        (dutch < 0 || sh[i].c[ML_LIN_V] / sh[i].lat > sh[dutch].c[ML_LIN_V] / sh[dutch].lat))
+      dutch = i;
+  }
+  if (dutch >= 0) {
+    int first_real = 1;
+    for (int k = 0; k < nrt; k++) {
+      ml_mode *md = &modes[rest_lat[k]];
+      if (rest_lat[k] == dutch) {
+        md->kind = ML_MODE_DUTCH_ROLL;
+      } else if (md->im > 0.0) {
+        md->kind = ML_MODE_ROLL; /* a second lateral pair: roll and spiral coupled */
+      } else {
+        md->kind = first_real ? ML_MODE_ROLL : ML_MODE_SPIRAL;
+        first_real = 0;
+      }
+    }
+  } else {
+    /* all real: the two with most sideslip are the split Dutch roll */
+    int side[2] = {-1, -1};
+    for (int k = 0; k < nrt; k++) {
+      int i = rest_lat[k];
+      double b = sh[i].c[ML_LIN_V] / sh[i].lat;
+      if (side[0] < 0 || b > sh[side[0]].c[ML_LIN_V] / sh[side[0]].lat) {
+        side[1] = side[0];
+        side[0] = i;
+      } else if (side[1] < 0 || b > sh[side[1]].c[ML_LIN_V] / sh[side[1]].lat) {
+        side[1] = i;
+      }
+    }
+    int first_real = 1;
+    for (int k = 0; k < nrt; k++) {
+      int i = rest_lat[k];
+      if (nrt >= 4 && (i == side[0] || i == side[1])) {
+        modes[i].kind = ML_MODE_LATERAL_REAL;
+      } else {
+        modes[i].kind = first_real ? ML_MODE_ROLL : ML_MODE_SPIRAL;
+        first_real = 0;
+      }
+    }
+  }
+}
+
 static void name_modes(ml_mode *modes, int n, double V) {
   int lon[N], lat[N], nlon = 0, nlat = 0;
   shares sh[N];
@@ -240,50 +290,7 @@ static void name_modes(ml_mode *modes, int n, double V) {
     count += mult(md);
   }
 
-  int dutch = -1;
-  for (int k = 0; k < nrt; k++) {
-    int i = rest_lat[k];
-    if (modes[i].im > 0.0 &&
-        (dutch < 0 || sh[i].c[ML_LIN_V] / sh[i].lat > sh[dutch].c[ML_LIN_V] / sh[dutch].lat))
-      dutch = i;
-  }
-  if (dutch >= 0) {
-    int first_real = 1;
-    for (int k = 0; k < nrt; k++) {
-      ml_mode *md = &modes[rest_lat[k]];
-      if (rest_lat[k] == dutch) {
-        md->kind = ML_MODE_DUTCH_ROLL;
-      } else if (md->im > 0.0) {
-        md->kind = ML_MODE_ROLL; /* a second lateral pair: roll and spiral coupled */
-      } else {
-        md->kind = first_real ? ML_MODE_ROLL : ML_MODE_SPIRAL;
-        first_real = 0;
-      }
-    }
-  } else {
-    /* all real: the two with most sideslip are the split Dutch roll */
-    int side[2] = {-1, -1};
-    for (int k = 0; k < nrt; k++) {
-      int i = rest_lat[k];
-      double b = sh[i].c[ML_LIN_V] / sh[i].lat;
-      if (side[0] < 0 || b > sh[side[0]].c[ML_LIN_V] / sh[side[0]].lat) {
-        side[1] = side[0];
-        side[0] = i;
-      } else if (side[1] < 0 || b > sh[side[1]].c[ML_LIN_V] / sh[side[1]].lat) {
-        side[1] = i;
-      }
-    }
-    int first_real = 1;
-    for (int k = 0; k < nrt; k++) {
-      int i = rest_lat[k];
-      if (nrt >= 4 && (i == side[0] || i == side[1])) {
-        modes[i].kind = ML_MODE_LATERAL_REAL;
-      } else {
-        modes[i].kind = first_real ? ML_MODE_ROLL : ML_MODE_SPIRAL;
-        first_real = 0;
-      }
-    }
-  }
+  name_lateral(modes, rest_lat, nrt, sh);
 }
 
 /* Turn the eigenvector (and its left partner the other way) so that its largest component,
@@ -410,6 +417,36 @@ static void sort_modes(ml_mode *mode, int n) {
     }
 }
 
+/* The modes from the eigenvalues (one of each conjugate pair, im > 0), their right
+ * eigenvectors (evec's columns) and left ones (inv's rows); a neutral pair split in two.
+ * Returns how many; *roots: the eigenvalues they stand for. */
+static int collect_modes(const gsl_vector_complex *eval, const gsl_matrix_complex *evec,
+                         const gsl_matrix_complex *inv, ml_mode *mode, int *roots) {
+  int n = 0;
+  *roots = 0;
+  for (int i = 0; i < N; i++) {
+    gsl_complex l = gsl_vector_complex_get(eval, (size_t)i);
+    if (GSL_IMAG(l) < 0.0) continue; /* the conjugate of a pair kept with im > 0 */
+    ml_mode *md = &mode[n++];
+    md->re = GSL_REAL(l);
+    md->im = GSL_IMAG(l);
+    *roots += md->im > 0.0 ? 2 : 1;
+    for (int k = 0; k < N; k++) {
+      gsl_complex v = gsl_matrix_complex_get(evec, (size_t)k, (size_t)i);
+      gsl_complex wl = gsl_matrix_complex_get(inv, (size_t)i, (size_t)k);
+      md->vec_re[k] = GSL_REAL(v);
+      md->vec_im[k] = GSL_IMAG(v);
+      md->left_re[k] = GSL_REAL(wl);
+      md->left_im[k] = GSL_IMAG(wl);
+    }
+    if (md->im > 0.0 && hypot(md->re, md->im) < ML_MODE_NEUTRAL) {
+      split_neutral_pair(md, &mode[n]);
+      n++;
+    }
+  }
+  return n;
+}
+
 ml_status ml_modes_compute(const ml_model *m, double V, double h, ml_modes *out, ml_error *err) {
   memset(out, 0, sizeof *out);
   out->V = V;
@@ -460,27 +497,7 @@ ml_status ml_modes_compute(const ml_model *m, double V, double h, ml_modes *out,
     st = ml_fail(err, ML_ERUNTIME, "modes at V = %g m/s: the eigenvectors are not independent", V);
     goto done;
   }
-  int n = 0, roots = 0;
-  for (int i = 0; i < N; i++) {
-    gsl_complex l = gsl_vector_complex_get(eval, (size_t)i);
-    if (GSL_IMAG(l) < 0.0) continue; /* the conjugate of a pair kept with im > 0 */
-    ml_mode *md = &out->mode[n++];
-    md->re = GSL_REAL(l);
-    md->im = GSL_IMAG(l);
-    roots += md->im > 0.0 ? 2 : 1;
-    for (int k = 0; k < N; k++) {
-      gsl_complex v = gsl_matrix_complex_get(evec, (size_t)k, (size_t)i);
-      gsl_complex wl = gsl_matrix_complex_get(inv, (size_t)i, (size_t)k);
-      md->vec_re[k] = GSL_REAL(v);
-      md->vec_im[k] = GSL_IMAG(v);
-      md->left_re[k] = GSL_REAL(wl);
-      md->left_im[k] = GSL_IMAG(wl);
-    }
-    if (md->im > 0.0 && hypot(md->re, md->im) < ML_MODE_NEUTRAL) {
-      split_neutral_pair(md, &out->mode[n]);
-      n++;
-    }
-  }
+  int roots, n = collect_modes(eval, evec, inv, out->mode, &roots);
   if (roots != N) {
     st = ml_fail(err, ML_ERUNTIME,
                  "modes at V = %g m/s: the eigenvalues are not in conjugate "

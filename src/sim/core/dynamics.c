@@ -269,6 +269,24 @@ static void stage_powers(const ml_model *m, const ml_xvec *x, const mli_eval *e,
 }
 
 /* The readouts (ml_derived) of an evaluation: what no step needs, computed only on request. */
+/* (F_A, F_m, v_r; qS = qbar S) => C_L, C_D, C_Lm (signed along the lift), L/D: the
+ * coefficients in wind axes; zero where there is no airspeed. */
+static void wind_axis_coefficients(const mli_eval *e, double qS, ml_derived *d) {
+  const double V = e->V;
+  if (!(V > 0.0 && qS > 0.0)) return;
+  double vh[3] = {e->v_r[0] / V, e->v_r[1] / V, e->v_r[2] / V};
+  /* lift direction: perpendicular to v_r in the plane of v_r and z_B, away from +z_B */
+  double lh[3] = {vh[2] * vh[0], vh[2] * vh[1], vh[2] * vh[2] - 1.0};
+  double nl = mlu_norm(lh);
+  if (nl > 0.0)
+    for (int i = 0; i < 3; i++) lh[i] /= nl;
+  d->CL = mlu_dot(e->F_A, lh) / qS;
+  d->CD = -mlu_dot(e->F_A, vh) / qS;
+  double sg = mlu_dot(e->F_m, lh) > 0.0 ? 1.0 : -1.0;
+  d->CLm = d->Fm_N > 0.0 ? sg * d->Fm_N / qS : 0.0;
+  d->LD = d->CD != 0.0 ? d->CL / d->CD : 0.0;
+}
+
 static void fill_derived(const ml_model *m, const ml_xvec *x, ml_controls ctl, double psi_ref,
                          const mli_eval *e, const double P[ML_NWORK], ml_derived *d) {
   const ml_aircraft *ac = &m->ac;
@@ -301,20 +319,7 @@ static void fill_derived(const ml_model *m, const ml_xvec *x, ml_controls ctl, d
   memcpy(d->F_m_hat, e->F_hat, sizeof d->F_m_hat);
   memcpy(d->F_m, e->F_m, sizeof d->F_m);
   d->Fm_N = mlu_norm(e->F_m);
-  double qS = e->qbar * ac->area_m2;
-  if (V > 0.0 && qS > 0.0) {
-    double vh[3] = {e->v_r[0] / V, e->v_r[1] / V, e->v_r[2] / V};
-    /* lift direction: perpendicular to v_r in the plane of v_r and z_B, away from +z_B */
-    double lh[3] = {vh[2] * vh[0], vh[2] * vh[1], vh[2] * vh[2] - 1.0};
-    double nl = mlu_norm(lh);
-    if (nl > 0.0)
-      for (int i = 0; i < 3; i++) lh[i] /= nl;
-    d->CL = mlu_dot(e->F_A, lh) / qS;
-    d->CD = -mlu_dot(e->F_A, vh) / qS;
-    double sg = mlu_dot(e->F_m, lh) > 0.0 ? 1.0 : -1.0;
-    d->CLm = d->Fm_N > 0.0 ? sg * d->Fm_N / qS : 0.0;
-    d->LD = d->CD != 0.0 ? d->CL / d->CD : 0.0;
-  }
+  wind_axis_coefficients(e, e->qbar * ac->area_m2, d);
   double om_v[3];
   mlu_cross(om, v, om_v);
   d->nz = -((e->vdot[2] + om_v[2]) - ML_G0 * e->L[2][2]) / ML_G0;
