@@ -99,6 +99,10 @@ int tui_flight_step(tui_flight *f) {
     tui_flight_say(f, "the integration diverged at %.0f m/s (non-finite state)", f->ss.d.V);
   else if (why == ML_END_OUTSIDE)
     tui_flight_say(f, "ended: %s", ml_end_name(why));
+  else if (f->ss.st.outside_run_s == m->step_s && f->ss.policy.outside_max_s > 0)
+    /* the first step of a stretch well outside the data: what the pilot has to know */
+    tui_flight_say(f, "well outside the aero data: recover, or the flight ends in %.0f s",
+                   f->ss.policy.outside_max_s);
   for (int i = 0; i < f->n_obs; i++)
     if (f->obs[i].on_step) {
       int rc = f->obs[i].on_step(f->obs[i].ctx, f);

@@ -135,3 +135,69 @@ TEST(session_reads_model_and_lesson_in_one_parse) {
   ENSURE(ss->owned == NULL); /* a failed open holds nothing */
   free(ss);
 }
+
+/* Fly calm-glide through the session with its default end policy under the control table
+ * text law; *longest: the longest stretch of steps well outside the data, s, counted here
+ * from alpha and beta (not from the session's statistics); *total: all the time out, s. */
+static ml_end fly_default_policy(ml_session *ss, ml_model *m, const char *law, double *longest,
+                                 double *total) {
+  ml_error err;
+  ml_control_table tab;
+  *longest = *total = 0;
+  if (ml_model_load(m, "calm-glide", NULL, 0, &err) != ML_OK ||
+      ml_control_table_parse(&tab, law, "law.csv", &err) != ML_OK)
+    return ML_END_STOPPED;
+  ml_session_use(ss, m, NULL);
+  ss->src = ml_control_table_source(&tab);
+  ml_end why = ML_END_STOPPED;
+  double run = 0;
+  if (ml_session_start(ss, &err) == ML_OK)
+    for (;;) {
+      why = ml_session_step(ss);
+      int out = fabs(ss->d.alpha) * 180 / M_PI > ML_WELL_OUTSIDE_ALPHA_DEG ||
+                fabs(ss->d.beta) * 180 / M_PI > ML_WELL_OUTSIDE_BETA_DEG;
+      run = out ? run + m->step_s : 0;
+      *total += out ? m->step_s : 0;
+      *longest = fmax(*longest, run);
+      if (why != ML_END_NONE) break;
+    }
+  ml_control_table_free(&tab);
+  return why;
+}
+
+/* The default end outside the data: a pro-spin input held (full back stick and rudder) spins
+ * the glider far beyond the wind-tunnel data, where the model speaks for nothing; the flight
+ * ends once it has been there ML_OUTSIDE_MAX_S at a stretch, within a step, saying so. The
+ * same inputs given in bursts of 4 s with 8 s to recover leave the data as often, for longer
+ * in all, and fly to the scenario's end: an excursion the pilot recovers from is flown. A
+ * failure means a spin flies on in extrapolated aerodynamics (a score and a lesson from
+ * nowhere) or a recovered stall ends a flight. */
+TEST(default_policy_ends_a_held_spin_not_a_recovered_one) {
+  static ml_model m;
+  ml_session *ss = malloc(sizeof *ss);
+  ENSURE(ss);
+  double longest, total;
+  ml_end why = fly_default_policy(ss, &m, "t_s,de_deg,da_deg,dr_deg\n0,-30,0,30\n300,-30,0,30\n",
+                                  &longest, &total);
+  fprintf(stderr, "held: %s at t = %.2f s, longest stretch out %.3f s: %s\n", ml_end_name(why),
+          ss->s.t, longest, ss->end_msg);
+  ENSURE(ml_end_policy_default().outside_max_s == ML_OUTSIDE_MAX_S);
+  ENSURE(why == ML_END_OUTSIDE && ml_end_status(why) == ML_OK);
+  ENSURE(longest > ML_OUTSIDE_MAX_S && longest <= ML_OUTSIDE_MAX_S + m.step_s + 1e-9);
+  ENSURE(strstr(ss->end_msg, "well outside the aerodynamic data"));
+  ml_session_close(ss);
+
+  char law[4096] = "t_s,de_deg,da_deg,dr_deg\n";
+  for (int k = 0; k < 25; k++) {
+    size_t n = strlen(law);
+    snprintf(law + n, sizeof law - n, "%d,-30,0,30\n%d,-30,0,30\n%d,0,0,0\n%d,0,0,0\n", 12 * k,
+             12 * k + 4, 12 * k + 4, 12 * k + 12);
+  }
+  why = fly_default_policy(ss, &m, law, &longest, &total);
+  fprintf(stderr, "bursts: %s at t = %.2f s, longest stretch out %.3f s, in all %.3f s\n",
+          ml_end_name(why), ss->s.t, longest, total);
+  ENSURE(why == ML_END_DURATION || why == ML_END_GROUND);
+  ENSURE(total > ML_OUTSIDE_MAX_S && longest > 0.5 && longest <= ML_OUTSIDE_MAX_S);
+  ml_session_close(ss);
+  free(ss);
+}

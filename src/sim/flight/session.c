@@ -36,7 +36,7 @@ ml_status ml_end_status(ml_end e) {
 }
 
 ml_end_policy ml_end_policy_default(void) {
-  return (ml_end_policy){.v_max_mps = ML_V_BREAK_MPS, .outside_max_s = 0.0};
+  return (ml_end_policy){.v_max_mps = ML_V_BREAK_MPS, .outside_max_s = ML_OUTSIDE_MAX_S};
 }
 
 /* ------------------------------------------------------------------ set-up */
@@ -212,7 +212,7 @@ static void stats_reset(ml_session *ss) {
   st->ht_max = ss->d.ht;
   st->min_nz = st->max_nz = ss->d.nz;
   st->left_data = 0;
-  st->outside_s = 0;
+  st->outside_s = st->outside_run_s = 0;
   st->ml_vario = st->ml_vario_pk = ml_vario_of(ss);
   st->clm_pk = ss->d.CLm;
   st->ml_vario_pk_t = st->clm_pk_t = ss->s.t;
@@ -231,8 +231,12 @@ static void stats_add(ml_session *ss) {
   st->max_nz = fmax(st->max_nz, d->nz);
   st->left_data |= d->out_of_table || ss->s.out_of_table;
   if (fabs(d->alpha) > ML_WELL_OUTSIDE_ALPHA_DEG / R2D ||
-      fabs(d->beta) > ML_WELL_OUTSIDE_BETA_DEG / R2D)
+      fabs(d->beta) > ML_WELL_OUTSIDE_BETA_DEG / R2D) {
     st->outside_s += ss->model->step_s;
+    st->outside_run_s += ss->model->step_s;
+  } else {
+    st->outside_run_s = 0;
+  }
   st->ml_vario = ml_vario_of(ss);
   peak_hold(st->ml_vario, ss->s.t, &st->ml_vario_pk, &st->ml_vario_pk_t);
   peak_hold(d->CLm, ss->s.t, &st->clm_pk, &st->clm_pk_t);
@@ -379,8 +383,14 @@ static ml_end end_of(ml_session *ss, ml_step_result r, double V_before) {
             jump ? " (reached in one step: the integration diverged)" : "");
     return ML_END_OVERSPEED;
   }
-  if (ss->policy.outside_max_s > 0 && ss->st.outside_s > ss->policy.outside_max_s)
+  if (ss->policy.outside_max_s > 0 && ss->st.outside_run_s > ss->policy.outside_max_s) {
+    end_say(ss,
+            "%.1f s at a stretch well outside the aerodynamic data (alpha %+.0f, beta %+.0f deg; "
+            "the data end at %.0f and %.0f deg): the model cannot speak for this flight",
+            ss->st.outside_run_s, ss->d.alpha * R2D, ss->d.beta * R2D,
+            ml_aero_alpha_max(&ss->model->ac.aero), ml_aero_beta_max(&ss->model->ac.aero));
     return ML_END_OUTSIDE;
+  }
   if (r == ML_STEP_GROUND) return ML_END_GROUND;
   if (s->steps >= flight_steps(ss->model)) return ML_END_DURATION;
   return ML_END_NONE;

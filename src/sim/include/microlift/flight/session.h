@@ -56,6 +56,11 @@ ml_status ml_end_status(ml_end e);
 #define ML_WELL_OUTSIDE_BETA_DEG 20.0
 /* A lesson flight longer than this well outside the data does not pass, s. */
 #define ML_LESSON_OUTSIDE_S 1.0
+/* The default end of a flight that stays well outside the data this long at a stretch, s: a
+ * stall break or a flick through the edge is over in a second or two, a spin's turn takes
+ * three to six; ten seconds out is a spin, a tumble or a tail slide that the model (an
+ * extension beyond the wind-tunnel data) cannot speak for, so the flight ends and says so. */
+#define ML_OUTSIDE_MAX_S 10.0
 /* Peak hold of the microlift vario and the C_Lm peak, s (a 0.1 s gust pulse stays readable). */
 #define ML_PEAK_HOLD_S 2.0
 /* A horizontal updraft gradient below this (1/s, about 3 % of a practice band's steepest
@@ -64,7 +69,8 @@ ml_status ml_end_status(ml_end e);
 
 typedef struct ml_end_policy {
   double v_max_mps;     /* overspeed above this (default ML_V_BREAK_MPS) */
-  double outside_max_s; /* > 0: end after this long well outside the data; 0 (default): never */
+  double outside_max_s; /* > 0: end after this long at a stretch well outside the data
+                         * (default ML_OUTSIDE_MAX_S); 0: never */
 } ml_end_policy;
 
 /* The ground track, sampled for drawing: every every_s of simulated time, thinned by two
@@ -87,6 +93,7 @@ typedef struct ml_flight_stats {
   double min_nz, max_nz; /* load factor range, g */
   int left_data;         /* the flight went outside the aerodynamic data at some time */
   double outside_s;      /* time well outside it, s */
+  double outside_run_s;  /* the present stretch well outside it, s (0: inside) */
   /* peak holds over ML_PEAK_HOLD_S of simulated time */
   double ml_vario;                   /* P_microlift / (m g): microlift's share of the climb, m/s */
   double ml_vario_pk, ml_vario_pk_t; /* largest |.| in the hold, and when it was taken */
@@ -139,7 +146,8 @@ typedef struct ml_session {
   char end_msg[200]; /* why a failed flight failed, with its figures ("" for the others) */
 } ml_session;
 
-/* The default policy: overspeed at ML_V_BREAK_MPS, no limit outside the data. */
+/* The default policy: overspeed at ML_V_BREAK_MPS, ML_OUTSIDE_MAX_S at a stretch well outside
+ * the data. */
 ml_end_policy ml_end_policy_default(void);
 
 /* Load a scenario (built-in name or .ini path, with --set overrides that apply to the model
