@@ -12,20 +12,20 @@ set(ML_EMBEDDED
 ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 
 # The library in layers, each a folder, each seeing only itself and the layers below it:
-#   core      physics and stepping (model, dynamics, step, aero, wind, atmosphere, the vortex
+#   core      physics and stepping (model, dynamics, step, trim, aero, wind, atmosphere, the vortex
 #             lattice the geometric derivatives come from): no files, no INI
 #   io        files: INI, scenarios, aircraft, control tables, trajectory CSV, lessons, outputs
 #   flight    a flight session (end policy, lesson verdict, score)
-#   analyses  trim, polars, modes, handling, optimization, the Fig. 2 comparison
+#   analyses  polars, modes, handling, optimization, the Fig. 2 comparison
 # Public headers: include/microlift/<layer>/*.h behind include/microlift.h; private ones live in
 # their layer's folder. tests/layers checks includes and symbol references layer by layer.
 set(ML_SIM_CORE core/error.c core/mathu.c core/text.c core/atmosphere.c core/aero.c core/wind.c
-  core/dynamics.c core/step.c core/batch.c core/glide_trim.c core/model.c core/control_spline.c
+  core/dynamics.c core/step.c core/batch.c core/trim.c core/model.c core/control_spline.c
   core/uvlm.c core/rotary.c)
 set(ML_SIM_IO io/inifile.c io/files.c io/outfile.c io/aircraft.c io/scenario.c io/controls.c io/csv.c
   io/lesson.c ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)
 set(ML_SIM_FLIGHT flight/session.c flight/score.c)
-set(ML_SIM_ANALYSES analyses/trim.c analyses/polar.c analyses/modes.c analyses/handling.c
+set(ML_SIM_ANALYSES analyses/polar.c analyses/modes.c analyses/handling.c
   analyses/optimize.c analyses/uvlm_fig2.c)
 add_library(mlsim STATIC ${ML_SIM_CORE} ${ML_SIM_IO} ${ML_SIM_FLIGHT} ${ML_SIM_ANALYSES})
 # users see include/ (microlift.h and its parts) only; the private headers of a layer are seen

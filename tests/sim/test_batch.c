@@ -99,11 +99,21 @@ static long compare_flights(const ml_model *m, int *fronts, int *outside) {
   return differ;
 }
 
-/* Every model of the scenario: the three apparent-mass models (with its M, or M = 0). */
-static void check_scenario(ml_model *m, const char *name, int *fronts, int *outside) {
+/* Every model of the scenario: the three apparent-mass models (with its M, or M = 0). A
+ * kirchhoff model may have no trimmed glide to start from (its Munk moment beyond the
+ * elevator's range, docs/model.md 3.8): that model of that scenario is left out; every
+ * other failure to start is a failure. The kirchhoff flights flown are counted. */
+static void check_scenario(ml_model *m, const char *name, int *fronts, int *outside,
+                           int *kirchhoff_flown) {
   for (int a = ML_AMM_TRANSLATIONAL; a <= ML_AMM_KIRCHHOFF; a++) {
     m->ac.apparent_mass_model = (ml_apparent_mass_model)a;
     if (ml_model_finish(m, NULL) != ML_OK) abort();
+    ml_state s0;
+    if (ml_state_init(m, &s0, NULL) != ML_OK) {
+      ENSURE(a == ML_AMM_KIRCHHOFF);
+      continue;
+    }
+    if (a == ML_AMM_KIRCHHOFF) (*kirchhoff_flown)++;
     long k = compare_flights(m, fronts, outside);
     if (k >= 0)
       fprintf(stderr, "%s, %s model: batched flights differ at step %ld\n", name,
@@ -114,17 +124,22 @@ static void check_scenario(ml_model *m, const char *name, int *fronts, int *outs
 
 TEST(batch_matches_single_steps_bit_for_bit) {
   static ml_model m;
-  int fronts = 0, outside = 0;
+  int fronts = 0, outside = 0, kirchhoff = 0;
   for (const char *const *name = ml_builtin_scenario_names(); *name; name++) {
     if (ml_model_load(&m, *name, NULL, 0, NULL) != ML_OK) abort();
-    check_scenario(&m, *name, &fronts, &outside);
+    check_scenario(&m, *name, &fronts, &outside, &kirchhoff);
     if (ml_test_failures) return;
   }
   model_from(&m, k_all_winds);
   int fronts_here = 0;
-  check_scenario(&m, "all-winds", &fronts_here, &outside);
-  /* the test flew through the sharp fronts (the flights stepped alone there) */
+  int kirchhoff_here = 0;
+  check_scenario(&m, "all-winds", &fronts_here, &outside, &kirchhoff_here);
+  /* the test flew through the sharp fronts (the flights stepped alone there), and the
+   * kirchhoff model in every wind type (all-winds) and in some built-in scenarios */
   ENSURE(fronts_here > 0 && fronts > 0);
+  ENSURE(kirchhoff_here == 1 && kirchhoff > 0);
+  fprintf(stderr, "kirchhoff flown in %d built-in scenarios (the others have no glide trim)\n",
+          kirchhoff);
 }
 
 /* The batch of one flight, and a batch whose flights are at different times, are the

@@ -66,13 +66,14 @@ TEST(energy_of_the_three_models) {
 
 /* The largest difference in the air-relative history (V relative, angles in rad, rates in
  * rad/s, h over 1000 m) between a flight in calm air and the same flight in a uniform
- * horizontal wind, after 10 s at step dt, for apparent-mass model am. */
+ * horizontal wind, after 10 s at step dt, for apparent-mass model am. At 18 m/s: there every
+ * model has a trimmed glide with M33 = m (kirchhoff's Munk moment has none at 12 m/s). */
 static double galilean_diff(int am, double dt) {
   static ml_model a, b;
   char base[256], text[512];
   snprintf(base, sizeof base,
            "[scenario]\nname = t\nstep_s = %.17g\n[aircraft]\nM33_over_m = 1\n[initial]\n"
-           "h_m = 900\nV_mps = 12\n",
+           "h_m = 900\nV_mps = 18\n",
            dt);
   snprintf(text, sizeof text, "%s[wind u]\ntype = uniform\nnorth_mps = 6\neast_mps = -4\n", base);
   model_from(&a, base);

@@ -1,5 +1,6 @@
 /* Trim in a body-axes updraft gradient (docs/model.md section 8, Fig. 5). */
 #include <stdlib.h>
+#include <string.h>
 
 #include "microlift.h"
 #include "test.h"
@@ -78,6 +79,48 @@ TEST(zero_gradient_equals_glide_trim) {
     ENSURE_SMALL(t.ctl.da, 1e-7);
     ENSURE_SMALL(t.ctl.dr, 1e-7);
   }
+  free(m);
+}
+
+/* The glide every flight starts from is an equilibrium of the equations ml_step integrates,
+ * for every apparent-mass model: at the trimmed state in calm air v' and omega' vanish. With
+ * kirchhoff the Munk moment -v x M v is part of the pitch balance; a glide trim that left it
+ * out (as the simulator's did when it had a solver of its own) starts kirchhoff flights
+ * pitching, and omega_y' is then about M33 V^2 sin(alpha) cos(alpha) / J_yy, tens of
+ * deg/s^2. Where the elevator cannot hold that moment there is no glide, and the trim says
+ * so with the reason. */
+TEST(glide_trim_is_an_equilibrium_of_every_model) {
+  const struct { double ratio, V; } pt[3] = {{0.3, 12.0}, {1.0, 18.0}, {0.06, 10.0}};
+  for (int a = ML_AMM_TRANSLATIONAL; a <= ML_AMM_KIRCHHOFF; a++)
+    for (int k = 0; k < 3; k++) {
+      ml_model *m = steady_model(pt[k].ratio);
+      ENSURE(m);
+      m->ac.apparent_mass_model = (ml_apparent_mass_model)a;
+      ml_error err;
+      ENSURE(ml_model_finish(m, &err) == ML_OK);
+      ml_glide_trim g;
+      ENSURE(ml_trim_glide(m, pt[k].V, 1000.0, &g, &err) == ML_OK);
+      ml_state s;
+      double r[3] = {0.0, 0.0, -1000.0};
+      ml_state_set(m, &s, r, pt[k].V, g.alpha, 0.0, 0.0, g.theta, 0.0, NULL);
+      ml_controls ctl = {g.de, 0.0, 0.0};
+      ml_xvec dx;
+      ml_derivatives(m, &s, ctl, &dx, NULL);
+      for (int i = 0; i < 3; i++) {
+        ENSURE_SMALL(dx.v[i], 1e-9 * ML_G0);
+        ENSURE_SMALL(dx.omega[i], 1e-9);
+      }
+      free(m);
+    }
+  /* kirchhoff with M33 = m/2 at 12 m/s: the elevator's range is less than the Munk moment */
+  ml_model *m = steady_model(0.5);
+  ENSURE(m);
+  m->ac.apparent_mass_model = ML_AMM_KIRCHHOFF;
+  ml_error err;
+  ENSURE(ml_model_finish(m, &err) == ML_OK);
+  ml_glide_trim g;
+  ENSURE(ml_trim_glide(m, 12.0, 1000.0, &g, &err) == ML_EINPUT);
+  ENSURE(strstr(err.msg, "Munk moment") != NULL);
   free(m);
 }
 

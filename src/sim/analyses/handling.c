@@ -18,11 +18,11 @@
 #include "microlift/core/atmosphere.h"
 #include "microlift/core/control_law.h"
 #include "microlift/core/derived.h"
-#include "microlift/core/glide_trim.h"
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
 #include "microlift/core/step.h"
+#include "microlift/core/trim.h"
 
 int ml_level_spiral(double t_double_s) {
   if (!(t_double_s < INFINITY)) return t_double_s == INFINITY ? 1 : 0; /* stable or none */

@@ -28,7 +28,6 @@
 #include "internal_analyses.h"
 #include "microlift/analyses/handling.h"
 #include "microlift/analyses/modes.h"
-#include "microlift/analyses/steady.h"
 #include "microlift/core/aero.h"
 #include "microlift/core/aircraft.h"
 #include "microlift/core/atmosphere.h"
@@ -36,6 +35,7 @@
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
+#include "microlift/core/trim.h"
 
 enum { N = ML_LIN_N };
 

@@ -10,7 +10,7 @@
 #include <math.h>
 
 #include "internal_analyses.h"
-#include "microlift/analyses/steady.h"
+#include "microlift/analyses/polar.h"
 #include "microlift/core/aero.h"
 #include "microlift/core/aircraft.h"
 #include "microlift/core/atmosphere.h"

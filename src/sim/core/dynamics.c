@@ -29,11 +29,11 @@
 #include "microlift/core/atmosphere.h"
 #include "microlift/core/control_law.h"
 #include "microlift/core/derived.h"
-#include "microlift/core/glide_trim.h"
 #include "microlift/core/mathu.h"
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
+#include "microlift/core/trim.h"
 
 static inline double clip(double x, double lim) { return x > lim ? lim : x < -lim ? -lim : x; }
 

@@ -6,10 +6,10 @@
 
 #include "microlift/core/aircraft.h"
 #include "microlift/core/derived.h"
-#include "microlift/core/glide_trim.h"
 #include "microlift/core/mathu.h"
 #include "microlift/core/model.h"
 #include "microlift/core/status.h"
+#include "microlift/core/trim.h"
 
 void ml_aircraft_set_M33(ml_aircraft *ac, double M33_kg) {
   memset(ac->apparent_mass, 0, sizeof ac->apparent_mass);

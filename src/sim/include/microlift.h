@@ -31,7 +31,6 @@
 #include "microlift/core/atmosphere.h"
 #include "microlift/core/control_law.h"
 #include "microlift/core/derived.h"
-#include "microlift/core/glide_trim.h"
 #include "microlift/core/mathu.h"
 #include "microlift/core/model.h"
 #include "microlift/core/spline_law.h"
@@ -39,6 +38,7 @@
 #include "microlift/core/status.h"
 #include "microlift/core/step.h"
 #include "microlift/core/text.h"
+#include "microlift/core/trim.h"
 #include "microlift/core/uvlm.h"
 #include "microlift/core/wind.h"
 
@@ -59,7 +59,7 @@
 #include "microlift/analyses/handling.h"
 #include "microlift/analyses/modes.h"
 #include "microlift/analyses/optimize.h"
-#include "microlift/analyses/steady.h"
+#include "microlift/analyses/polar.h"
 #include "microlift/analyses/uvlm_fig2.h"
 
 #endif

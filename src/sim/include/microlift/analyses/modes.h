@@ -2,10 +2,10 @@
 #ifndef MICROLIFT_ANALYSES_MODES_H
 #define MICROLIFT_ANALYSES_MODES_H
 
-#include "microlift/analyses/steady.h"
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
+#include "microlift/core/trim.h"
 
 #ifdef __cplusplus
 extern "C" {

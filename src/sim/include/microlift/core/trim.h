@@ -1,7 +1,7 @@
-/* microlift/analyses/steady.h: steady analyses: trim in a gradient, polars (part of microlift.h).
- */
-#ifndef MICROLIFT_ANALYSES_STEADY_H
-#define MICROLIFT_ANALYSES_STEADY_H
+/* microlift/core/trim.h: the trim: the wings-level glide every flight starts from, and steady
+ * flight in a constant updraft gradient (part of microlift.h). */
+#ifndef MICROLIFT_CORE_TRIM_H
+#define MICROLIFT_CORE_TRIM_H
 
 #include "microlift/core/aircraft.h"
 #include "microlift/core/model.h"
@@ -12,8 +12,21 @@
 extern "C" {
 #endif
 
-/* docs/model.md section 8 (the paper's Figs. 4 and 5): trim in a constant updraft gradient, and
- * drag polars and hodographs with a constant microlift coefficient. */
+typedef struct ml_glide_trim {
+  double V, h;
+  double alpha, theta, gamma; /* rad; gamma = theta - alpha (negative in a glide) */
+  double de;                  /* deg */
+  double sink, LD;
+  double residual[3]; /* x force, z force (N) and pitching moment (N m) */
+  int iterations;
+} ml_glide_trim;
+
+/* Wings-level steady glide in calm air at airspeed V and altitude h, with the model's
+ * aircraft: ml_trim_steady's equations at beta = 0 without a gradient, solved for alpha,
+ * theta and de (the apparent mass enters only through the Munk moment of the kirchhoff
+ * model: no rotation, no gradient). */
+ml_status ml_trim_glide(const ml_model *m, double V_mps, double h_m, ml_glide_trim *out,
+                        ml_error *err);
 
 /* A steady rectilinear glide at airspeed V, altitude h and sideslip beta in a constant
  * updraft gradient given in body axes (dU/dx_B, dU/dy_B; y_B along the span), wind zero at
@@ -53,41 +66,6 @@ void ml_trim_gradient_earth(const ml_trim *t, double G[3][3]);
  * controls and reduced gradient G (in calm air G then decays at rate chi V / c; with chi = 0
  * it holds, and the state is an equilibrium of ml_step). */
 void ml_trim_state(const ml_model *m, const ml_trim *t, ml_state *s);
-
-/* Polar of docs/model.md section 8 (Fig. 4): a vehicle of weight W and wing area S with the
- * aircraft's table, its induced drag corrected to aspect ratio AR_N,
- *   C_D(AR_N) = C_D(AR) + (1/AR_N - 1/AR) C_L^2 / (pi e),  e = dC_L^2/dC_D / (pi AR) at
- * alpha = beta = 0, and a constant microlift coefficient C_Lm added to the lift (not to the
- * drag, nor to the correction). Table coefficients at beta = 0 without control increments. */
-typedef struct ml_polar_spec {
-  double W_N, S_m2; /* weight and wing area */
-  double AR_N;      /* aspect ratio of the vehicle */
-  double CLm;       /* microlift coefficient */
-  double h_m;       /* altitude (density) */
-} ml_polar_spec;
-
-typedef struct ml_polar_point {
-  double alpha;      /* rad */
-  double CL, CD;     /* table C_L (without C_Lm) and corrected C_D */
-  double efficiency; /* (C_L + C_Lm) / C_D */
-  double V, sink;    /* steady glide: airspeed and sink rate, m/s */
-  double V_horiz;    /* horizontal speed, m/s */
-} ml_polar_point;
-
-typedef struct ml_polar_best {
-  ml_polar_point max_eff;  /* the point of maximum efficiency */
-  ml_polar_point min_sink; /* the point of minimum sink rate */
-} ml_polar_best;
-
-/* Oswald factor e of the aircraft's table (dC_L^2/dC_D / (pi AR) at alpha = beta = 0). */
-double ml_polar_oswald(const ml_aircraft *ac);
-/* The polar point at alpha; returns 0, or -1 when there is no steady glide there
- * (C_L + C_Lm <= 0 or C_D <= 0; out then holds the coefficients and NAN speeds). */
-int ml_polar_eval(const ml_aircraft *ac, const ml_polar_spec *p, double alpha_rad,
-                  ml_polar_point *out);
-/* Maximum efficiency and minimum sink over the table's alpha range (-25..25 deg). */
-ml_status ml_polar_best_points(const ml_aircraft *ac, const ml_polar_spec *p, ml_polar_best *out,
-                               ml_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,6 @@
-/* trim.c: steady rectilinear glide in a constant body-axes updraft gradient (docs/model.md section
- * 8, the paper's Fig. 5).
+/* trim.c: the one trim solver: steady rectilinear flight in a constant body-axes updraft
+ * gradient (docs/model.md section 8, the paper's Fig. 5), and the wings-level glide in calm air
+ * that every flight starts from, which is the same problem at beta = 0 without a gradient.
  *
  * The residual is the model's own equations of motion (mli_deriv) at omega = 0 and zero wind
  * at the c.g.: the body-axes gradient enters through the state's reduced gradient
@@ -9,7 +10,12 @@
  * F_A + F_m + m L g_E = 0 and the rotation equation to Q (+ Munk moment) = 0.
  *
  * Solved with GSL's hybrid (Powell) multiroot solver; controls are not clipped while solving
- * (a trim that needs more than the limits is reported as such, not as a failure to converge). */
+ * a trim in a gradient (a trim that needs more than the limits is reported as such, not as a
+ * failure to converge). The glide solves the same residual for alpha, theta and de against
+ * the x and z forces and the pitching moment: with beta = phi = da = dr = 0 the lateral
+ * equations hold by symmetry, so a glide is a trim, and a trimmed state is an equilibrium of
+ * exactly the equations that ml_step integrates (with the Munk moment of the models that
+ * have one). */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multiroots.h>
 #include <math.h>
@@ -17,17 +23,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal_analyses.h"
-#include "microlift/analyses/steady.h"
+#include "internal_core.h"
 #include "microlift/core/aero.h"
 #include "microlift/core/aircraft.h"
+#include "microlift/core/atmosphere.h"
 #include "microlift/core/control_law.h"
 #include "microlift/core/derived.h"
-#include "microlift/core/glide_trim.h"
 #include "microlift/core/mathu.h"
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
+#include "microlift/core/trim.h"
 
 #define TRIM_N 6
 #define TRIM_TOL 1e-10 /* max scaled residual of a converged trim */
@@ -92,31 +98,54 @@ static void residual_scale(const ml_model *m, double scale[TRIM_N]) {
   scale[5] = W * ac->span_m;
 }
 
+/* The unknowns of u = (alpha, theta, phi, de, da, dr) a solve changes and the equations (x,
+ * y, z force, l, m, n moment) it zeroes: all six for a trim in a gradient; alpha, theta, de
+ * against the x and z forces and the pitching moment for the wings-level glide. */
+typedef struct trim_set {
+  int n;
+  int unknown[TRIM_N], equation[TRIM_N];
+} trim_set;
+static const trim_set TRIM_ALL = {TRIM_N, {0, 1, 2, 3, 4, 5}, {0, 1, 2, 3, 4, 5}};
+static const trim_set TRIM_GLIDE = {3, {0, 1, 3}, {0, 2, 4}};
+
+typedef struct solve_ctx {
+  const steady_ctx *c;
+  const trim_set *set;
+  double u[TRIM_N]; /* the unknowns outside the set keep these values */
+} solve_ctx;
+
 static int gsl_steady(const gsl_vector *uv, void *p, gsl_vector *f) {
-  const steady_ctx *c = p;
+  const solve_ctx *sc = p;
   double u[TRIM_N], res[TRIM_N], scale[TRIM_N];
-  for (int i = 0; i < TRIM_N; i++) u[i] = gsl_vector_get(uv, (size_t)i);
+  memcpy(u, sc->u, sizeof u);
+  for (int i = 0; i < sc->set->n; i++) u[sc->set->unknown[i]] = gsl_vector_get(uv, (size_t)i);
   ml_derived d;
-  steady_residual(c, u, res, &d);
-  residual_scale(c->m, scale);
-  for (int i = 0; i < TRIM_N; i++) {
-    if (!isfinite(res[i])) return GSL_EBADFUNC;
-    gsl_vector_set(f, (size_t)i, res[i] / scale[i]);
+  steady_residual(sc->c, u, res, &d);
+  residual_scale(sc->c->m, scale);
+  for (int i = 0; i < sc->set->n; i++) {
+    int e = sc->set->equation[i];
+    if (!isfinite(res[e])) return GSL_EBADFUNC;
+    gsl_vector_set(f, (size_t)i, res[e] / scale[e]);
   }
   return GSL_SUCCESS;
 }
 
-/* One solve from u (updated in place); returns the max scaled residual (INFINITY on failure). */
-static double solve_from(const steady_ctx *c, double u[TRIM_N], int *iterations) {
-  gsl_multiroot_fsolver *s = gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, TRIM_N);
-  gsl_vector *uv = gsl_vector_alloc(TRIM_N);
+/* One solve of set's unknowns from u (updated in place); returns the max scaled residual of
+ * set's equations (INFINITY when the solver diverged, NaN when memory ran out). */
+static double solve_set(const steady_ctx *c, const trim_set *set, double u[TRIM_N],
+                        int *iterations) {
+  size_t n = (size_t)set->n;
+  gsl_multiroot_fsolver *s = gsl_multiroot_fsolver_alloc(gsl_multiroot_fsolver_hybrids, n);
+  gsl_vector *uv = gsl_vector_alloc(n);
   if (!s || !uv) {
     if (s) gsl_multiroot_fsolver_free(s);
     if (uv) gsl_vector_free(uv);
-    return INFINITY;
+    return NAN;
   }
-  gsl_multiroot_function fn = {gsl_steady, TRIM_N, (void *)c};
-  for (int i = 0; i < TRIM_N; i++) gsl_vector_set(uv, (size_t)i, u[i]);
+  solve_ctx sc = {c, set, {0}};
+  memcpy(sc.u, u, sizeof sc.u);
+  gsl_multiroot_function fn = {gsl_steady, n, &sc};
+  for (size_t i = 0; i < n; i++) gsl_vector_set(uv, i, u[set->unknown[i]]);
   double worst = INFINITY;
   int iter = 0;
   if (gsl_multiroot_fsolver_set(s, &fn, uv) == GSL_SUCCESS) {
@@ -127,11 +156,11 @@ static double solve_from(const steady_ctx *c, double u[TRIM_N], int *iterations)
       status = gsl_multiroot_test_residual(s->f, 1e-14);
     }
     worst = 0.0;
-    for (int i = 0; i < TRIM_N; i++) {
-      double fi = gsl_vector_get(s->f, (size_t)i);
+    for (size_t i = 0; i < n; i++) {
+      double fi = gsl_vector_get(s->f, i);
       worst = isfinite(fi) ? fmax(worst, fabs(fi)) : INFINITY;
     }
-    for (int i = 0; i < TRIM_N; i++) u[i] = gsl_vector_get(s->x, (size_t)i);
+    for (size_t i = 0; i < n; i++) u[set->unknown[i]] = gsl_vector_get(s->x, i);
   }
   for (int i = 0; i < TRIM_N; i++)
     if (!isfinite(u[i])) worst = INFINITY;
@@ -139,6 +168,10 @@ static double solve_from(const steady_ctx *c, double u[TRIM_N], int *iterations)
   gsl_vector_free(uv);
   gsl_multiroot_fsolver_free(s);
   return worst;
+}
+
+static double solve_from(const steady_ctx *c, double u[TRIM_N], int *iterations) {
+  return solve_set(c, &TRIM_ALL, u, iterations);
 }
 
 void ml_trim_gradient_earth(const ml_trim *t, double G[3][3]) {
@@ -281,4 +314,66 @@ ml_status ml_trim_steady(const ml_model *m, double V, double h, double beta, dou
                  "trim at V = %g m/s, beta = %g deg, dU/dx_B = %g, "
                  "dU/dy_B = %g 1/s: %s",
                  V, beta * 180.0 / M_PI, dUdx_B, dUdy_B, out->note);
+}
+
+ml_status ml_trim_glide(const ml_model *m, double V, double h, ml_glide_trim *out, ml_error *err) {
+  memset(out, 0, sizeof *out);
+  if (!(V > 0.0) || !isfinite(V))
+    return ml_fail(err, ML_EINPUT, "glide trim: airspeed %g m/s: expected a positive speed", V);
+  const ml_aircraft *ac = &m->ac;
+  double rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(h);
+  double CL_req = 2.0 * ac->mass_kg * ML_G0 / (rho * V * V * ac->area_m2);
+  double coef[ML_NCOEF];
+  ml_aero_eval(&ac->aero, 0.0, 0.0, coef, NULL);
+  double a0 = (CL_req + coef[ML_CZ]) / ac->aero.CL_alpha_per_rad;
+  a0 = fmax(-20.0 * M_PI / 180, fmin(20.0 * M_PI / 180, a0));
+
+  /* the glide is flown with the model as it is (controls clipped as in flight) */
+  steady_ctx c = {m, V, h, 0.0, 0.0, 0.0};
+  double u[TRIM_N] = {a0, a0 - 0.06, 0.0, 0.0, 0.0, 0.0};
+  int iter = 0;
+  double fmaxabs = solve_set(&c, &TRIM_GLIDE, u, &iter);
+  if (isnan(fmaxabs)) return ml_fail(err, ML_ERUNTIME, "glide trim: out of memory");
+  double alpha = u[0], theta = u[1], de = u[3];
+  ml_derived d;
+  double res[TRIM_N];
+  steady_residual(&c, u, res, &d);
+
+  out->V = V;
+  out->h = h;
+  out->alpha = alpha;
+  out->theta = theta;
+  out->gamma = theta - alpha;
+  out->de = de;
+  out->sink = -V * sin(out->gamma);
+  out->LD = -1.0 / tan(out->gamma);
+  out->iterations = iter;
+  out->residual[0] = res[0];
+  out->residual[1] = res[2];
+  out->residual[2] = res[4];
+
+  if (!(fmaxabs < 1e-10) || !isfinite(alpha))
+    return ml_fail(err, ML_EINPUT,
+                   "glide trim at V = %g m/s, h = %g m: no equilibrium found (residual %.3g)%s", V,
+                   h, fmaxabs,
+                   ac->apparent_mass_model == ML_AMM_KIRCHHOFF
+                       ? ": the kirchhoff model's Munk moment -v x M v adds to the pitching "
+                         "moment, and at this speed and apparent mass the elevator cannot "
+                         "hold it (docs/model.md 3.8)"
+                       : "");
+  double a_deg = alpha * 180.0 / M_PI;
+  double a_max = ml_aero_alpha_max(&m->ac.aero);
+  if (fabs(a_deg) > a_max)
+    return ml_fail(err, ML_EINPUT,
+                   "glide trim at V = %g m/s: needs alpha = %.2f deg, outside the aerodynamic "
+                   "data (|alpha| <= %g deg)",
+                   V, a_deg, a_max);
+  if (fabs(de) > ac->de_max_deg)
+    return ml_fail(err, ML_EINPUT,
+                   "glide trim at V = %g m/s: needs elevator %.2f deg, beyond the limit of "
+                   "+-%g deg",
+                   V, de, ac->de_max_deg);
+  if (!(out->gamma < 0.0))
+    return ml_fail(err, ML_EINPUT, "glide trim at V = %g m/s: no descending glide", V);
+  return ML_OK;
 }
