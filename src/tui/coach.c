@@ -7,21 +7,13 @@
 
 #define R2D (180.0 / M_PI)
 
-/* an angle in degrees to (-180, 180] */
-static double wrap180(double a) {
-  a = fmod(a, 360.0);
-  if (a > 180.0) a -= 360.0;
-  if (a <= -180.0) a += 360.0;
-  return a;
-}
-
 void tui_coach_of(const tui_flight *f, tui_coach *c) {
   const ml_derived *d = &f->ss.d;
   c->grad_1ps = hypot(d->dUdx, d->dUdy);
   c->flat = !(c->grad_1ps >= TUI_COACH_FLAT_1PS);
   /* the gradient points where the updraft grows (Earth axes, x north, y east) */
   double grad_dir = atan2(d->dUdy, d->dUdx) * R2D;
-  c->grad_rel_deg = c->flat ? NAN : wrap180(grad_dir - d->psi * R2D);
+  c->grad_rel_deg = c->flat ? NAN : mlu_wrap180_deg(grad_dir - d->psi * R2D);
   /* the ground track against the gradient (the lesson's measure of it, session.c) */
   c->cross_deg = ml_crossing_deg(d, NULL);
   /* beta*: the sideslip within the data's range that gives most microlift. In level flight

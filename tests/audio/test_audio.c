@@ -343,12 +343,10 @@ TEST(readme_shows_the_tone_table) {
   mla_params p = mla_default_params();
   mla_params_table(mem, &p);
   fclose(mem);
-  FILE *f = fopen("README.md", "r");
-  ENSURE(f);
-  static char text[1 << 18];
-  size_t n = fread(text, 1, sizeof text - 1, f);
-  fclose(f);
-  text[n] = '\0';
+  static char *text; /* the whole README, kept to the end (no leak if a check fails) */
+  ml_error err;
+  free(text);
+  ENSURE((text = ml_read_file("README.md", &err)));
   if (!strstr(text, table)) fprintf(stderr, "README.md lacks the table:\n%s", table);
   ENSURE(strstr(text, table));
   free(table);

@@ -977,12 +977,10 @@ TEST(replay_is_deterministic) {
 /* The README's keymap table lists every key of the keymap (as `KEY` in a table row of the
  * "Flying in the terminal" section): a key added or renamed without the README fails here. */
 TEST(readme_lists_every_key) {
-  FILE *f = fopen("README.md", "r");
-  ENSURE(f);
-  static char text[1 << 17];
-  size_t n = fread(text, 1, sizeof text - 1, f);
-  fclose(f);
-  text[n] = '\0';
+  static char *text; /* the whole README, kept to the end (no leak if a check fails) */
+  ml_error err;
+  free(text);
+  ENSURE((text = ml_read_file("README.md", &err)));
   char *sec = strstr(text, "## Flying in the terminal");
   ENSURE(sec);
   char *end = strstr(sec + 3, "\n## ");
@@ -1031,12 +1029,10 @@ TEST(audio_keys_mute_and_pick_source) {
  * table would leave the newcomer pressing a dead key), the yaw string, the view key, and the
  * first lesson of the course by its real name; the engineering sections come after it. */
 TEST(readme_first_flight_is_for_a_pilot) {
-  FILE *f = fopen("README.md", "r");
-  ENSURE(f);
-  static char text[1 << 17];
-  size_t n = fread(text, 1, sizeof text - 1, f);
-  fclose(f);
-  text[n] = '\0';
+  static char *text; /* the whole README, kept to the end (no leak if a check fails) */
+  ml_error err;
+  free(text);
+  ENSURE((text = ml_read_file("README.md", &err)));
   char *quick = strstr(text, "\n## Quick start"), *first = strstr(text, "\n## Your first flight");
   ENSURE(quick && first);
   char *between = strstr(quick + 3, "\n## ");

@@ -142,3 +142,10 @@ double mlu_unwrap(double a, double ref) {
   const double two_pi = 2.0 * M_PI;
   return a + two_pi * floor((ref - a) / two_pi + 0.5);
 }
+
+double mlu_wrap180_deg(double a) {
+  a = fmod(a, 360.0);
+  if (a > 180.0) a -= 360.0;
+  if (a <= -180.0) a += 360.0;
+  return a;
+}

@@ -11,6 +11,7 @@
 #include "microlift/core/aircraft.h"
 #include "microlift/core/control_law.h"
 #include "microlift/core/derived.h"
+#include "microlift/core/mathu.h"
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
@@ -110,14 +111,6 @@ static void track_add(ml_track *tr, const ml_state *s) {
 
 /* ------------------------------------------------------------------ statistics, lesson */
 
-/* an angle in degrees to (-180, 180] */
-static double wrap180(double a) {
-  a = fmod(a, 360.0);
-  if (a > 180.0) a -= 360.0;
-  if (a <= -180.0) a += 360.0;
-  return a;
-}
-
 double ml_crossing_deg(const ml_derived *d, double *grad_1ps) {
   double g = hypot(d->dUdx, d->dUdy);
   if (grad_1ps) *grad_1ps = g;
@@ -126,7 +119,7 @@ double ml_crossing_deg(const ml_derived *d, double *grad_1ps) {
   double vn = d->v_earth[0], ve = d->v_earth[1];
   if (!(g >= ML_FLAT_GRADIENT_1PS) || hypot(vn, ve) < 0.1) return NAN;
   double grad_dir = atan2(d->dUdy, d->dUdx) * R2D;
-  double a = fabs(wrap180(atan2(ve, vn) * R2D - grad_dir)); /* 0..180 */
+  double a = fabs(mlu_wrap180_deg(atan2(ve, vn) * R2D - grad_dir)); /* 0..180 */
   return 90.0 - fmin(a, 180.0 - a);
 }
 

@@ -36,6 +36,8 @@ void mlu_quat_to_dcm(const double q[4], double L[3][3]);
 void mlu_dcm_to_euler(const double L[3][3], double *phi, double *theta, double *psi);
 /* The angle equal to a modulo 2 pi that is nearest to ref. */
 double mlu_unwrap(double a, double ref);
+/* An angle in degrees to (-180, 180]. */
+double mlu_wrap180_deg(double a);
 
 #ifdef __cplusplus
 }
