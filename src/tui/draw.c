@@ -2,6 +2,7 @@
  * meters): update reads the flight and computes what the instrument shows into the view;
  * draw puts the view into a rectangle of the screen model. Nothing here writes the flight. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -516,11 +517,11 @@ static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
     tui_screen_text(sc, x + 8, y++, w - 8, (pass == 1 ? TUI_R_GOOD : TUI_R_VALUE) | TUI_BOLD, b);
     double out = v->f->ss.lr.outside_s;
     if (out > 0.0 && y < r.y + r.h - 1) { /* the out-of-data rule, live: void past its limit */
-      snprintf(b, sizeof b, "%s %.1f s outside the data", out > ML_LESSON_OUTSIDE_S ? "VOID:" : "",
+      /* short enough for the column (25 characters): "VOID: 12.3 s off the data" */
+      snprintf(b, sizeof b, "%s%.1f s off the data", out > ML_LESSON_OUTSIDE_S ? "VOID: " : "",
                out);
       tui_screen_text(sc, x, y++, w,
-                      (out > ML_LESSON_OUTSIDE_S ? TUI_R_ALERT : TUI_R_WARN) | TUI_BOLD,
-                      b[0] == ' ' ? b + 1 : b);
+                      (out > ML_LESSON_OUTSIDE_S ? TUI_R_ALERT : TUI_R_WARN) | TUI_BOLD, b);
     }
   }
   fmt(b, 32, "%+6.1f", v->score);
@@ -538,12 +539,25 @@ static void draw_score(const tui_view *v, tui_screen *sc, tui_rect r) {
   }
 }
 
-/* Text word-wrapped into the rectangle (x, y, w) from row y, at most max_rows rows; returns
- * the rows used. */
+/* The rows text takes word-wrapped to w columns (mlu_wrap_line, the help's wrapper too). */
+static int wrap_rows(const char *text, int w) {
+  int rows = 0;
+  while (*text && w > 0) {
+    const char *next;
+    mlu_wrap_line(text, (size_t)w, &next);
+    text = next;
+    rows++;
+  }
+  return rows;
+}
+
+/* Text word-wrapped into the rectangle (x, y, w) from row y when it fits in max_rows rows,
+ * else nothing (a sentence is shown whole or not at all); returns the rows used. */
 static int wrap_text(tui_screen *sc, int x, int y, int w, int max_rows, uint8_t attr,
                      const char *text) {
+  if (w <= 0 || wrap_rows(text, w) > max_rows) return 0;
   int row = 0;
-  while (*text && row < max_rows && w > 0) {
+  while (*text) {
     const char *next;
     int cut = (int)mlu_wrap_line(text, (size_t)w, &next);
     tui_screen_printf(sc, x, y + row, w, attr, "%.*s", cut, text);
@@ -551,6 +565,62 @@ static int wrap_text(tui_screen *sc, int x, int y, int w, int max_rows, uint8_t 
     row++;
   }
   return row;
+}
+
+/* A box's text as paragraphs, word-wrapped when drawn; the box is sized to them, so no
+ * sentence is cut. An empty paragraph is a blank line, spared when the box would not fit. */
+enum { PARA_MAX = 24, PARA_LEN = 420 };
+typedef struct tui_paras {
+  int n;
+  struct {
+    uint8_t attr;
+    char text[PARA_LEN];
+  } p[PARA_MAX];
+} tui_paras;
+
+static void para_add(tui_paras *ps, uint8_t attr, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void para_add(tui_paras *ps, uint8_t attr, const char *fmt, ...) {
+  if (ps->n == PARA_MAX) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(ps->p[ps->n].text, PARA_LEN, fmt, ap);
+  va_end(ap);
+  ps->p[ps->n++].attr = attr;
+}
+
+/* Rows of ps at width w, with its blank lines or without. */
+static int paras_rows(const tui_paras *ps, int w, int blanks) {
+  int rows = 0;
+  for (int i = 0; i < ps->n; i++) rows += ps->p[i].text[0] ? wrap_rows(ps->p[i].text, w) : blanks;
+  return rows;
+}
+
+/* Draw ps from (x, y) at width w; returns the rows used. */
+static int paras_draw(const tui_paras *ps, tui_screen *sc, int x, int y, int w, int blanks) {
+  int rows = 0;
+  for (int i = 0; i < ps->n; i++)
+    if (ps->p[i].text[0])
+      rows += wrap_text(sc, x, y + rows, w, PARA_LEN, ps->p[i].attr, ps->p[i].text);
+    else
+      rows += blanks;
+  return rows;
+}
+
+/* A box of width w (at most the screen's less two columns) centred on the screen, titled,
+ * holding ps above a footer line: as tall as its text, its blank lines dropped when that is
+ * taller than the screen. */
+static void paras_box(tui_screen *sc, int w, const char *title, const tui_paras *ps,
+                      uint8_t footer_attr, const char *footer) {
+  if (w > sc->w - 2) w = sc->w - 2;
+  int blanks = paras_rows(ps, w - 4, 1) + 4 <= sc->h;
+  int h = paras_rows(ps, w - 4, blanks) + (blanks ? 4 : 3);
+  if (h > sc->h) h = sc->h;
+  int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
+  tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
+  tui_screen_box(sc, x, y, w, h, title);
+  paras_draw(ps, sc, x + 2, y + 1, w - 4, blanks);
+  tui_screen_text(sc, x + 2, y + h - 2, w - 4, footer_attr, footer);
 }
 
 /* The lesson's measure so far, "h_t from microlift +0.12 m (pass >= 0.20)", into buf. */
@@ -569,81 +639,73 @@ static void lesson_line(const tui_flight *f, char *buf, size_t n, int words) {
     snprintf(buf, n, "%s %s%g", val, l->at_least ? ">=" : "<=", l->threshold);
 }
 
-/* The lesson's page: title, task, hints, the criterion (the start overlay and help page 3) */
-static void draw_lesson_page(const tui_flight *f, tui_screen *sc, int x, int y, int w, int h) {
+/* The lesson's page: task, hints, the criterion, the window, the start (the start overlay
+ * and help page 3) */
+static void lesson_page_paras(const tui_flight *f, tui_paras *ps) {
   const ml_lesson *l = &f->ss.lesson;
-  int cy = y, end = y + h;
-  cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_VALUE | TUI_BOLD, l->task);
-  cy++;
-  for (int i = 0; i < l->n_hints && cy < end; i++) {
-    char b[220];
-    snprintf(b, sizeof b, "- %s", l->hint[i]);
-    cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_LABEL, b);
-  }
-  if (cy < end) cy++;
-  char b[160], crit[120];
-  lesson_line(f, crit, sizeof crit, 0);
+  para_add(ps, TUI_R_VALUE | TUI_BOLD, "%s", l->task);
+  para_add(ps, 0, "%s", "");
+  for (int i = 0; i < l->n_hints; i++) para_add(ps, TUI_R_LABEL, "- %s", l->hint[i]);
+  para_add(ps, 0, "%s", "");
   const char *unit = ml_lesson_measure_unit(l->measure);
-  snprintf(b, sizeof b, "Pass: %s %s %g%s%s%s.", ml_lesson_measure_words(l->measure),
+  para_add(ps, TUI_R_TITLE, "Pass: %s %s %g%s%s%s.", ml_lesson_measure_words(l->measure),
            l->at_least ? "at least" : "at most", l->threshold, unit[0] ? " " : "", unit,
            l->to_s > 0 ? " in the window" : "");
-  if (cy < end) cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_TITLE, b);
-  if (cy < end) { /* what is judged: the window, and the out-of-data rule inside it */
-    char to[32] = "the end";
-    if (l->to_s > 0) snprintf(to, sizeof to, "%g s", l->to_s);
-    snprintf(b, sizeof b,
-             "Measured from %g s to %s; more than %g s of it outside the aerodynamic data "
-             "(a stall, a slip past 20 deg) voids the flight.",
-             l->from_s, to, ML_LESSON_OUTSIDE_S);
-    cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_UNIT, b);
-  }
-  if (cy < end) { /* where the flight starts, in the pilot's reference speeds */
-    const ml_model *m = f->ss.model;
-    double h0 = m->init.h_m, VS = ml_stall_speed(m, h0), Vms = NAN;
-    double sink = ml_min_sink(m, h0, &Vms);
-    snprintf(b, sizeof b,
+  /* what is judged: the window, and the out-of-data rule inside it */
+  char to[32] = "the end";
+  if (l->to_s > 0) snprintf(to, sizeof to, "%g s", l->to_s);
+  para_add(ps, TUI_R_UNIT,
+           "Measured from %g s to %s; more than %g s of it outside the aerodynamic data "
+           "(a stall, a slip past 20 deg) voids the flight.",
+           l->from_s, to, ML_LESSON_OUTSIDE_S);
+  /* where the flight starts, in the pilot's reference speeds */
+  const ml_model *m = f->ss.model;
+  double h0 = m->init.h_m, VS = ml_stall_speed(m, h0), Vms = NAN;
+  double sink = ml_min_sink(m, h0, &Vms);
+  if (isfinite(VS) && isfinite(sink))
+    para_add(ps, TUI_R_UNIT,
              "Start: trimmed at %.1f m/s, %.1f times the stall speed (%.1f m/s); minimum sink "
              "%.2f m/s at %.1f m/s.",
              f->ss.d0.V, f->ss.d0.V / VS, VS, sink, Vms);
-    if (isfinite(VS) && isfinite(sink)) cy += wrap_text(sc, x, cy, w, end - cy, TUI_R_UNIT, b);
-  }
-  (void)crit;
 }
 
+/* The lesson's task before the flight: as wide as the screen allows up to 96 columns. */
 static void draw_lesson_intro(const tui_flight *f, tui_screen *sc) {
-  int w = 72, h = 18;
-  int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
   char title[128];
   snprintf(title, sizeof title, "LESSON %d: %s", f->ss.lesson.order, f->ss.lesson.title);
-  tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
-  tui_screen_box(sc, x, y, w, h, title);
-  draw_lesson_page(f, sc, x + 2, y + 1, w - 4, h - 3);
-  tui_screen_text(sc, x + 2, y + h - 2, w - 4, TUI_R_TITLE,
-                  "Any key flies; h then the arrows shows this again.");
+  tui_paras ps = {0};
+  lesson_page_paras(f, &ps);
+  paras_box(sc, 96, title, &ps, TUI_R_TITLE, "Any key flies; h then the arrows shows this again.");
 }
 
-/* The coach: the lesson and the cues in plain words (tall terminals). */
+/* The coach: the lesson and the cues in plain words (tall terminals). The lesson's title
+ * goes inside when the frame cannot hold it; its measure comes first (what the flight is
+ * judged on), the task where it fits whole (else where to read it); each text whole or not
+ * at all. */
 static void draw_coach(const tui_view *v, tui_screen *sc, tui_rect r) {
   const tui_flight *f = v->f;
-  char title[64];
-  if (f->ss.lesson.present)
-    snprintf(title, sizeof title, "LESSON %d: %s", f->ss.lesson.order, f->ss.lesson.title);
-  else
-    snprintf(title, sizeof title, "COACH");
+  const ml_lesson *l = &f->ss.lesson;
+  char title[128] = "COACH";
+  if (l->present) snprintf(title, sizeof title, "LESSON %d: %s", l->order, l->title);
+  int inside = l->present && (int)strlen(title) > r.w - 4;
+  if (inside) snprintf(title, sizeof title, "LESSON %d", l->order);
   tui_screen_box(sc, r.x, r.y, r.w, r.h, title);
   char adv[6][96];
   int n = tui_coach_advice(f, &v->coach, adv, 6);
-  int y = r.y + 1, end = r.y + r.h - 1;
-  if (f->ss.lesson.present) {
-    y += wrap_text(sc, r.x + 1, y, r.w - 2, end - y, TUI_R_VALUE, f->ss.lesson.task);
-    char b[128];
+  int x = r.x + 1, w = r.w - 2, y = r.y + 1, end = r.y + r.h - 1;
+  if (l->present) {
+    if (inside) y += wrap_text(sc, x, y, w, end - y, TUI_R_TITLE | TUI_BOLD, l->title);
+    char b[160];
     lesson_line(f, b, sizeof b, 1);
+    y += wrap_text(sc, x, y, w, end - y, TUI_R_TITLE | TUI_BOLD, b);
     if (y < end) y++;
-    if (y < end) y += wrap_text(sc, r.x + 1, y, r.w - 2, end - y, TUI_R_TITLE | TUI_BOLD, b);
+    int rows = wrap_text(sc, x, y, w, end - y, TUI_R_VALUE, l->task);
+    if (!rows) rows = wrap_text(sc, x, y, w, end - y, TUI_R_UNIT, "The task: h, then the arrows.");
+    y += rows;
     if (y < end) y++;
   }
   for (int i = 0; i < n && y < end; i++) {
-    y += wrap_text(sc, r.x + 1, y, r.w - 2, end - y, TUI_R_LABEL, adv[i]);
+    y += wrap_text(sc, x, y, w, end - y, TUI_R_LABEL, adv[i]);
     if (y < end && i + 1 < n) y++; /* a blank line between */
   }
 }
@@ -1057,7 +1119,6 @@ static void draw_help(const tui_flight *f, tui_screen *sc) {
   int w = 78, h = modes.n_lines ? 19 + modes.n_lines : 20;
   int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
   if (y < 0) y = 0;
-  tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
   int pages = f->ss.lesson.present ? 3 : 2;
   char title[128];
   if (f->help == 3)
@@ -1068,12 +1129,14 @@ static void draw_help(const tui_flight *f, tui_screen *sc) {
              f->help == 2 ? "HELP 2/%d: the symbols  (h or Esc closes)"
                           : "HELP 1/%d: keys  (h or Esc closes; time is held)",
              pages);
-  tui_screen_box(sc, x, y, w, h, title);
-  if (f->help == 3) {
-    draw_lesson_page(f, sc, x + 2, y + 1, w - 4, h - 3);
-    tui_screen_text(sc, x + 2, y + h - 2, w - 4, TUI_R_UNIT, "arrows: the keys, the symbols.");
+  if (f->help == 3) { /* the lesson's page, in a box sized to it */
+    tui_paras ps = {0};
+    lesson_page_paras(f, &ps);
+    paras_box(sc, 96, title, &ps, TUI_R_UNIT, "arrows: the keys, the symbols.");
     return;
   }
+  tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
+  tui_screen_box(sc, x, y, w, h, title);
   if (f->help == 2) {
     int n = (int)(sizeof k_glossary / sizeof k_glossary[0]);
     for (int i = 0; i < n && i < h - 3; i++) {
@@ -1156,12 +1219,81 @@ static void draw_chooser(const tui_flight *f, tui_screen *sc) {
   }
 }
 
-static void draw_result(const tui_flight *f, tui_screen *sc) {
+/* The result box's flight figures: height, energy, its sources, the peaks. */
+static void result_flight_paras(const tui_flight *f, const ml_score *sco, tui_paras *ps) {
   const ml_derived *d = &f->ss.d, *d0 = &f->ss.d0;
+  para_add(ps, TUI_R_VALUE, "altitude     %7.1f -> %7.1f m   gained %+7.1f m", d0->h, d->h,
+           d->h - d0->h);
+  para_add(ps, TUI_R_VALUE, "energy h_t   %7.1f -> %7.1f m   gained %+7.1f m", d0->ht, d->ht,
+           d->ht - d0->ht);
+  para_add(ps, TUI_R_LABEL, "h_t from: air %+.1f  microlift %+.2f  flow %+.2f  drag %+.1f m",
+           sco->air, sco->microlift, sco->flow, sco->drag);
+  para_add(ps, TUI_R_LABEL, "max C_Lm %+.3f   max F_m %.0f N   distance %.0f m", f->ss.st.max_clm,
+           f->ss.st.max_fm, f->ss.track.dist);
+  para_add(ps, 0, "%s", "");
+}
+
+/* The lesson's verdict: value against the mark, where the mark comes from, what next. */
+static void result_lesson_paras(const tui_flight *f, tui_paras *ps) {
   const ml_lesson *l = &f->ss.lesson;
-  int w = 70, h = l->present ? 22 : 16;
-  int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
-  tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
+  int pass = ml_session_verdict(&f->ss);
+  char crit[160];
+  lesson_line(f, crit, sizeof crit, 1);
+  para_add(ps, (pass == 1 ? TUI_R_GOOD : TUI_R_BAD) | TUI_BOLD, "LESSON %s: %s",
+           pass == 1 ? "PASSED" : "NOT PASSED", crit);
+  para_add(ps, TUI_R_UNIT, "%s", l->reference);
+  if (pass == 1) {
+    const char *names[32];
+    int n = ml_lesson_builtin(names, 32), k = 0;
+    while (k < n && strcmp(names[k], f->ss.model->name) != 0) k++;
+    if (k + 1 < n)
+      para_add(ps, TUI_R_TITLE, "Next: o, then %s.", names[k + 1]);
+    else
+      para_add(ps, TUI_R_TITLE, "%s", "The last lesson: free practice in gust-practice.");
+  } else if (f->ss.st.left_data) { /* a stall or a slip beyond the data spoils any technique */
+    para_add(ps, TUI_R_TITLE, "%s",
+             "You left the aerodynamic data (a stall, or a slip beyond 15 deg): gentler "
+             "inputs, watch alpha and beta, and fly again (r).");
+  } else {
+    para_add(ps, TUI_R_TITLE, "%s",
+             l->next[0] ? l->next : "Read the task again (h, arrows) and fly again (r).");
+  }
+  para_add(ps, 0, "%s", "");
+}
+
+/* The score against the best still-air glide, what it leaves out, the ghost. */
+static void result_score_paras(const tui_flight *f, const ml_score *sco, tui_paras *ps) {
+  const ml_derived *d = &f->ss.d, *d0 = &f->ss.d0;
+  double Vms = NAN, sink0 = ml_min_sink(f->ss.model, fmin(d0->h, d->h), &Vms);
+  if (isfinite(sco->score)) {
+    para_add(ps, sign_role(sco->score, 0.05) | TUI_BOLD,
+             "SCORE %+.1f m: h_t gained against the best still-air glide", sco->score);
+    para_add(ps, TUI_R_UNIT, "(best glide: minimum sink %.2f m/s at %.1f m/s, %.1f m in %.0f s)",
+             sink0, Vms, sink0 * f->ss.s.t, f->ss.s.t);
+  }
+  if (f->ss.model->ac.apparent_mass_model == ML_AMM_PAPER)
+    para_add(ps, TUI_R_UNIT, "model artefact %+.1f m h_t (the paper's omega x M v_r): not scored",
+             sco->artefact);
+  if (sco->outside > 0.05)
+    para_add(ps, TUI_R_ALERT | TUI_BOLD,
+             "%+.1f m of h_t gained outside the aerodynamic data: not trustworthy", sco->outside);
+  if (!f->ss.model->ac.damping)
+    para_add(ps, TUI_R_ALERT | TUI_BOLD, "%s",
+             "rotary damping off: the table's moments do work, h_t is not conserved");
+  const ml_ghost *g = &f->ss.ghost;
+  if (g->loaded && strcmp(g->scenario, f->ss.model->name) == 0) {
+    double ght = g->d.ht - g->ht0;
+    para_add(ps, TUI_R_GHOST, "ghost (control law): gained %+.1f m h_t, %+.1f m alt", ght,
+             g->d.h - g->h0);
+    para_add(ps, sign_role(d->ht - d0->ht - ght, 0.05) | TUI_BOLD,
+             "you against the ghost: %+.1f m of h_t", d->ht - d0->ht - ght);
+  } else {
+    para_add(ps, TUI_R_UNIT, "%s", "(fly --ghost FILE to compare with an optimal manoeuvre)");
+  }
+}
+
+/* The result box: every line word-wrapped, the box as tall as its text. */
+static void draw_result(const tui_flight *f, tui_screen *sc) {
   const char *why = f->ss.ended == ML_END_GROUND      ? "GROUND CONTACT"
                     : f->ss.ended == ML_END_NONFINITE ? "SIMULATION DIVERGED"
                     : f->ss.ended == ML_END_OVERSPEED ? "AIRFRAME OVERSPEED"
@@ -1169,82 +1301,15 @@ static void draw_result(const tui_flight *f, tui_screen *sc) {
                                                       : "END OF SCENARIO";
   char title[64];
   snprintf(title, sizeof title, "FLIGHT OVER: %s at t = %.1f s", why, f->ss.s.t);
-  tui_screen_box(sc, x, y, w, h, title);
-  int cx = x + 2, cy = y + 1;
-  double dh = d->h - d0->h, dht = d->ht - d0->ht;
-  tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_VALUE,
-                    "altitude     %7.1f -> %7.1f m   gained %+7.1f m", d0->h, d->h, dh);
-  tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_VALUE,
-                    "energy h_t   %7.1f -> %7.1f m   gained %+7.1f m", d0->ht, d->ht, dht);
-  /* the score counts physical sources only, against what a hands-off glide in still air
-   * would have lost over the same time */
+  /* the score counts physical sources only, against the best still-air glide over the same
+   * time */
   ml_score sco;
   ml_session_score(&f->ss, &sco);
-  double score = sco.score, Vms = NAN;
-  double sink0 = ml_min_sink(f->ss.model, fmin(d0->h, d->h), &Vms);
-  tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_LABEL,
-                    "h_t from: air %+.1f  microlift %+.2f  flow %+.2f  drag %+.1f m", sco.air,
-                    sco.microlift, sco.flow, sco.drag);
-  tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_LABEL,
-                    "max C_Lm %+.3f   max F_m %.0f N   distance %.0f m", f->ss.st.max_clm,
-                    f->ss.st.max_fm, f->ss.track.dist);
-  cy++;
-  if (l->present) { /* the lesson's verdict: value against threshold, and what next */
-    int pass = ml_session_verdict(&f->ss);
-    char crit[128];
-    lesson_line(f, crit, sizeof crit, 1);
-    tui_screen_printf(sc, cx, cy++, w - 4, (pass == 1 ? TUI_R_GOOD : TUI_R_BAD) | TUI_BOLD,
-                      "LESSON %s: %s", pass == 1 ? "PASSED" : "NOT PASSED", crit);
-    cy += wrap_text(sc, cx, cy, w - 4, 2, TUI_R_UNIT, l->reference);
-    if (pass == 1) {
-      const char *names[32];
-      int n = ml_lesson_builtin(names, 32), k = 0;
-      while (k < n && strcmp(names[k], f->ss.model->name) != 0) k++;
-      if (k + 1 < n)
-        tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_TITLE, "Next: o, then %s.", names[k + 1]);
-      else
-        tui_screen_text(sc, cx, cy++, w - 4, TUI_R_TITLE,
-                        "The last lesson: free practice in gust-practice.");
-    } else if (f->ss.st.left_data) { /* a stall or a slip beyond the data spoils any technique */
-      cy += wrap_text(sc, cx, cy, w - 4, 2, TUI_R_TITLE,
-                      "You left the aerodynamic data (a stall, or a slip beyond 15 deg): "
-                      "gentler inputs, watch alpha and beta, and fly again (r).");
-    } else {
-      cy += wrap_text(sc, cx, cy, w - 4, 2, TUI_R_TITLE,
-                      l->next[0] ? l->next : "Read the task again (h, arrows) and fly again (r).");
-    }
-    cy++;
-  }
-  if (isfinite(score))
-    tui_screen_printf(sc, cx, cy++, w - 4, sign_role(score, 0.05) | TUI_BOLD,
-                      "SCORE %+.1f m: h_t gained against the best still-air glide", score);
-  if (isfinite(score))
-    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_UNIT,
-                      "      (best glide: minimum sink %.2f m/s at %.1f m/s, %.1f m in %.0f s)",
-                      sink0, Vms, sink0 * f->ss.s.t, f->ss.s.t);
-  if (f->ss.model->ac.apparent_mass_model == ML_AMM_PAPER)
-    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_UNIT,
-                      "model artefact %+.1f m h_t (the paper's omega x M v_r): not scored",
-                      sco.artefact);
-  if (sco.outside > 0.05)
-    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_ALERT | TUI_BOLD,
-                      "%+.1f m of h_t gained outside the aerodynamic data: not trustworthy",
-                      sco.outside);
-  if (!f->ss.model->ac.damping)
-    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_ALERT | TUI_BOLD,
-                      "rotary damping off: the table's moments do work, h_t is not conserved");
-  const ml_ghost *g = &f->ss.ghost;
-  if (g->loaded && strcmp(g->scenario, f->ss.model->name) == 0) {
-    double ght = g->d.ht - g->ht0;
-    tui_screen_printf(sc, cx, cy++, w - 4, TUI_R_GHOST,
-                      "ghost (control law): gained %+.1f m h_t, %+.1f m alt", ght, g->d.h - g->h0);
-    tui_screen_printf(sc, cx, cy++, w - 4, sign_role(dht - ght, 0.05) | TUI_BOLD,
-                      "you against the ghost: %+.1f m of h_t", dht - ght);
-  } else {
-    tui_screen_text(sc, cx, cy++, w - 4, TUI_R_UNIT,
-                    "(fly --ghost FILE to compare with an optimal manoeuvre)");
-  }
-  tui_screen_text(sc, cx, y + h - 2, w - 4, TUI_R_TITLE, "r fly again   o other scenario   q quit");
+  tui_paras ps = {0};
+  result_flight_paras(f, &sco, &ps);
+  if (f->ss.lesson.present) result_lesson_paras(f, &ps);
+  result_score_paras(f, &sco, &ps);
+  paras_box(sc, 84, title, &ps, TUI_R_TITLE, "r fly again   o other scenario   q quit");
 }
 
 static void draw_too_small(tui_screen *sc, int w, int h) {

@@ -5,10 +5,19 @@
  * A lesson that a good technique fails or that hands-off passes (where hands-off is not
  * the point) has a threshold that does not tell technique apart. */
 #include <math.h>
+#include <regex.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "tui_test.h"
+
+/* ENSURE(ok), with the screen dumped to stderr first when it fails (ok is read twice: no
+ * side effects). */
+#define ENSURE_ON_SCREEN(sc, ok)                                                                   \
+  do {                                                                                             \
+    if (!(ok)) tui_screen_dump((sc), stderr);                                                      \
+    ENSURE(ok);                                                                                    \
+  } while (0)
 
 static void press(tui_flight *f, const char *key, int n) {
   for (int i = 0; i < n; i++) tui_flight_key(f, key);
@@ -112,10 +121,11 @@ static void pilot(tui_flight *f, int lesson) {
   }
 }
 
-/* Fly a lesson: the pilot (lesson > 0) or hands-off (0). Returns the lesson's value. */
-static double fly(const char *name, int lesson, int *passed) {
+/* Fly a lesson to its end: the pilot (lesson > 0) or hands-off (0). Returns the ended
+ * flight (close_flight it), or NULL after a message. */
+static tui_flight *fly_flight(const char *name, int lesson) {
   tui_flight *f = open_flight(name, 0);
-  if (!f) return NAN;
+  if (!f) return NULL;
   tui_flight_begin(f);
   tui_flight_key(f, "Enter"); /* the task read: fly */
   g_last_v = f->ss.d.V;
@@ -147,6 +157,13 @@ static double fly(const char *name, int lesson, int *passed) {
     tui_flight_step(f);
   }
   tui_flight_finish(f);
+  return f;
+}
+
+/* Fly a lesson: the pilot (lesson > 0) or hands-off (0). Returns the lesson's value. */
+static double fly(const char *name, int lesson, int *passed) {
+  tui_flight *f = fly_flight(name, lesson);
+  if (!f) return NAN;
   fprintf(stderr,
           "  end: x %.0f y %.0f h %.0f psi %.0f phi %.0f V %.1f t %.1f, %.2f s outside the data\n",
           f->ss.s.x.r[0], f->ss.s.x.r[1], f->ss.d.h, f->ss.d.psi * R2D, f->ss.d.phi * R2D,
@@ -227,6 +244,188 @@ TEST(lesson_task_holds_the_start) {
   ENSURE(tui_screen_contains(sc, "Turn earlier"));
   free(sc);
   close_flight(f);
+}
+
+/* ------------------------------------------------------------------ whole sentences */
+
+/* s with every run of blanks made one space, into out (n bytes). */
+static void one_space(const char *s, char *out, size_t n) {
+  size_t k = 0;
+  for (; *s && k + 1 < n; s++)
+    if (*s != ' ' || (k > 0 && out[k - 1] != ' ')) out[k++] = *s;
+  while (k > 0 && out[k - 1] == ' ') k--;
+  out[k] = '\0';
+}
+
+/* What a reader reads in the box whose frame's top starts "+ TITLE": its rows inside the
+ * frame joined with spaces, blanks made one (a word-wrapped sentence reads on across rows).
+ * 0, or -1 if there is no such box or its frame does not close on the screen. */
+static int box_text(const tui_screen *sc, const char *title, char *out, size_t n) {
+  size_t tl = strlen(title);
+  for (int by = 0; by < sc->h; by++)
+    for (int bx = 0; bx + 2 + (int)tl <= sc->w; bx++) {
+      int k = 0;
+      if (sc->cell[by][bx].ch != '+' || sc->cell[by][bx + 1].ch != ' ') continue;
+      while (k < (int)tl && sc->cell[by][bx + 2 + k].ch == title[k]) k++;
+      if (k < (int)tl) continue;
+      int ex = bx + 2 + k; /* the top right corner */
+      while (ex < sc->w && sc->cell[by][ex].ch != '+') ex++;
+      char *raw = malloc(TUI_MAX_W * TUI_MAX_H);
+      if (!raw || ex == sc->w) {
+        free(raw);
+        return -1;
+      }
+      size_t m = 0;
+      int y = by + 1;
+      for (; y < sc->h && sc->cell[y][bx].ch == '|'; y++) {
+        for (int x = bx + 1; x < ex; x++) raw[m++] = sc->cell[y][x].ch;
+        raw[m++] = ' ';
+      }
+      raw[m] = '\0';
+      int closed = y < sc->h && sc->cell[y][bx].ch == '+' && sc->cell[y][ex].ch == '+';
+      one_space(raw, out, n);
+      free(raw);
+      return closed ? 0 : -1;
+    }
+  return -1;
+}
+
+/* The sentence whole in text (blanks made one in both); says which is missing. */
+static int has_whole(const char *text, const char *sentence, const char *where) {
+  char want[1024];
+  one_space(sentence, want, sizeof want);
+  if (strstr(text, want)) return 1;
+  fprintf(stderr, "%s: missing whole: \"%s\"\n", where, want);
+  return 0;
+}
+
+/* A sentence matching the extended regular expression pattern in text. */
+static int has_match(const char *text, const char *pattern, const char *where) {
+  regex_t re;
+  if (regcomp(&re, pattern, REG_EXTENDED | REG_NOSUB) != 0) return 0;
+  int ok = regexec(&re, text, 0, NULL, 0) == 0;
+  regfree(&re);
+  if (!ok) fprintf(stderr, "%s: nothing matches /%s/\n", where, pattern);
+  return ok;
+}
+
+/* The lesson's page (the start box and help page 3): the task, each hint, the mark, the
+ * window and the start, each whole. */
+static int lesson_page_whole(const ml_lesson *l, const char *text, const char *where) {
+  int ok = has_whole(text, l->task, where);
+  for (int i = 0; i < l->n_hints; i++) {
+    char b[256];
+    snprintf(b, sizeof b, "- %s", l->hint[i]);
+    ok &= has_whole(text, b, where);
+  }
+  char pass[160];
+  snprintf(pass, sizeof pass, "Pass: %s %s %g", ml_lesson_measure_words(l->measure),
+           l->at_least ? "at least" : "at most", l->threshold);
+  ok &= has_whole(text, pass, where);
+  ok &= has_match(text,
+                  "Measured from [0-9.]+ s to [^;]+; more than [0-9.]+ s of it outside "
+                  "the aerodynamic data \\([^)]*\\) voids the flight\\.",
+                  where);
+  ok &= has_match(text,
+                  "Start: trimmed at [0-9.]+ m/s, [0-9.]+ times the stall speed \\([0-9.]+ "
+                  "m/s\\); minimum sink [0-9.]+ m/s at [0-9.]+ m/s\\.",
+                  where);
+  return ok;
+}
+
+/* The result box of an ended lesson flight: the verdict with the value and the mark, where
+ * the mark comes from, what next, the score and its reference glide, each whole. */
+static int result_whole(const tui_flight *f, const char *text, const char *where) {
+  const ml_lesson *l = &f->ss.lesson;
+  int pass = ml_session_verdict(&f->ss) == 1, ok = 1;
+  char b[320];
+  snprintf(b, sizeof b, "LESSON %s: %s", pass ? "PASSED" : "NOT PASSED",
+           ml_lesson_measure_words(l->measure));
+  ok &= has_whole(text, b, where);
+  snprintf(b, sizeof b, "(pass %s %g)", l->at_least ? ">=" : "<=", l->threshold);
+  ok &= has_whole(text, b, where);
+  ok &= has_whole(text, l->reference, where);
+  if (!pass)
+    ok &= has_whole(text, f->ss.st.left_data ? "You left the aerodynamic data" : l->next, where);
+  else
+    ok &= has_match(text, "(Next: o, then lesson-[^ ]+\\.|The last lesson: free practice)", where);
+  ok &= has_match(text, "SCORE [-+][0-9.]+ m: h_t gained against the best still-air glide", where);
+  ok &= has_match(text,
+                  "\\(best glide: minimum sink [0-9.]+ m/s at [0-9.]+ m/s, [0-9.]+ m in "
+                  "[0-9]+ s\\)",
+                  where);
+  ok &= has_whole(text, "r fly again o other scenario q quit", where);
+  return ok;
+}
+
+/* Every lesson's start box, help page and coach panel, and its result box after a pass (the
+ * scripted pilot) and after a fail (hands-off), drawn at 80x24 and at 120x40: each sentence
+ * whole on the screen. A box of fixed size cut its lines ("(pass >= 0.064", "not
+ * trustwort") and a panel's frame cut its title ("LESSON 6: Follow the gh"); a reader missed
+ * the end of what the mark was and why the flight did not count. */
+TEST(lesson_boxes_hold_every_sentence_whole) {
+  static const int sizes[2][2] = {{80, 24}, {120, 40}};
+  const char *names[32];
+  int n = ml_lesson_builtin(names, 32), ok = 1;
+  tui_screen *sc = calloc(1, sizeof *sc);
+  char *text = malloc(TUI_MAX_W * TUI_MAX_H);
+  ENSURE(sc && text && n >= 6);
+  for (int i = 0; i < n; i++) {
+    tui_flight *f = open_flight(names[i], 0);
+    ENSURE(f);
+    const ml_lesson *l = &f->ss.lesson;
+    char title[128], where[160];
+    snprintf(title, sizeof title, "LESSON %d: %s", l->order, l->title);
+    for (int k = 0; k < 2; k++) { /* the start box, then help page 3 over the flight */
+      snprintf(where, sizeof where, "%s start %dx%d", names[i], sizes[k][0], sizes[k][1]);
+      tui_draw(f, sc, sizes[k][0], sizes[k][1]);
+      ENSURE_ON_SCREEN(sc, box_text(sc, title, text, TUI_MAX_W * TUI_MAX_H) == 0);
+      ok &= lesson_page_whole(l, text, where);
+    }
+    tui_flight_key(f, "Enter");
+    const char *to_page3[] = {"h", "Right", "Right"};
+    for (int k = 0; k < 3; k++) tui_flight_key(f, to_page3[k]);
+    char help_title[160];
+    snprintf(help_title, sizeof help_title, "HELP 3/3: %s", title);
+    for (int k = 0; k < 2; k++) {
+      snprintf(where, sizeof where, "%s help %dx%d", names[i], sizes[k][0], sizes[k][1]);
+      tui_draw(f, sc, sizes[k][0], sizes[k][1]);
+      ENSURE_ON_SCREEN(sc, box_text(sc, help_title, text, TUI_MAX_W * TUI_MAX_H) == 0);
+      ok &= lesson_page_whole(l, text, where);
+    }
+    tui_flight_key(f, "Esc");
+    /* the coach (tall screens): the title whole, inside the panel if not in its frame, and
+     * the measure with its mark */
+    tui_flight_step(f);
+    tui_draw(f, sc, 120, 40);
+    char frame[32], mark[64];
+    snprintf(frame, sizeof frame, "LESSON %d", l->order);
+    snprintf(mark, sizeof mark, "(pass %s %g)", l->at_least ? ">=" : "<=", l->threshold);
+    snprintf(where, sizeof where, "%s coach 120x40", names[i]);
+    ENSURE_ON_SCREEN(sc, box_text(sc, frame, text, TUI_MAX_W * TUI_MAX_H) == 0);
+    int in_frame = box_text(sc, title, text, TUI_MAX_W * TUI_MAX_H) == 0;
+    ok &= (in_frame || has_whole(text, l->title, where)) && has_whole(text, mark, where);
+    close_flight(f);
+    for (int mode = 0; mode < 2; mode++) { /* the pass box (the pilot), the fail box */
+      f = fly_flight(names[i], mode == 0 ? i + 1 : 0);
+      ENSURE(f);
+      ENSURE(ml_session_verdict(&f->ss) == (mode == 0 ? 1 : 0) ||
+             (mode == 1 && ml_session_verdict(&f->ss) == -1));
+      for (int k = 0; k < 2; k++) {
+        snprintf(where, sizeof where, "%s %s %dx%d", names[i], mode ? "fail" : "pass", sizes[k][0],
+                 sizes[k][1]);
+        tui_draw(f, sc, sizes[k][0], sizes[k][1]);
+        ENSURE_ON_SCREEN(sc, box_text(sc, "FLIGHT OVER: ", text, TUI_MAX_W * TUI_MAX_H) == 0);
+        int whole = result_whole(f, text, where);
+        if (!whole) tui_screen_dump(sc, stderr);
+        ok &= whole;
+      }
+      close_flight(f);
+    }
+  }
+  free(text);
+  free(sc);
+  ENSURE(ok);
 }
 
 /* Every built-in lesson parses, in course order 1, 2, ..., with a task, a reference and a
