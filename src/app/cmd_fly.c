@@ -136,6 +136,8 @@ int app_flight_report(const char *cmd, tui_flight *f, tui_recorder *rec, FILE *o
             l->title, ml_lesson_measure_words(l->measure), val, ml_lesson_measure_unit(l->measure),
             l->at_least ? ">=" : "<=", l->threshold, pass == 1 ? "passed" : "not passed",
             f->ss.st.outside_s);
+    if (f->ss.practice)
+      fprintf(out, "a practice flight (%s): never recorded as a pass\n", f->ss.practice);
   }
   fprintf(out, "state hash %016" PRIx64 " after %" PRId64 " steps\n", ml_state_hash(&f->ss.s),
           f->ss.s.steps);
@@ -156,12 +158,30 @@ static int opt_view(const char *cmd, const app_opt *opt, const char *text) {
   return 0;
 }
 
-/* Each lesson flight that comes to its end counts in the lesson results. */
+/* The lesson results, saved as each lesson flight ends. */
+typedef struct lesson_keeper {
+  app_lesson_store store;
+  int load_failed, save_failed; /* the store did not read back; a save failed (err says) */
+  ml_error err;
+} lesson_keeper;
+
+/* Each lesson flight that comes to its end counts in the lesson results, and so does one a
+ * signal (SIGHUP, SIGTERM: the terminal gone) stopped, with no value; a quit or a restart
+ * in flight is the pilot's choice and counts not. The file is written at once (atomically):
+ * whatever ends the program next, the flight is kept. */
 static void lesson_end(void *ctx, const tui_flight *f) {
-  if (f->ss.lesson.present && f->ss.ended != ML_END_NONE && f->ss.ended != ML_END_STOPPED &&
-      f->ss.lr.open)
-    app_lesson_store_add(ctx, &f->ss.lesson, f->ss.model->name, f->ss.lr.value,
-                         ml_session_verdict(&f->ss) == 1);
+  lesson_keeper *k = ctx;
+  int ended = f->ss.ended != ML_END_NONE && f->ss.ended != ML_END_STOPPED;
+  int signalled = f->ss.ended == ML_END_NONE && f->stop_why && !strcmp(f->stop_why, "a signal");
+  if (!f->ss.lesson.present || !f->ss.lr.open || !(ended || signalled)) return;
+  app_lesson_flight fl = {.name = f->ss.model->name,
+                          .valid_value = ended ? ml_session_valid_value(&f->ss) : NAN,
+                          .passed = ended && ml_session_verdict(&f->ss) == 1,
+                          .practice = f->ss.practice != NULL,
+                          .text_hash = f->ss.text_hash};
+  app_lesson_store_add(&k->store, &f->ss.lesson, &fl);
+  if (!k->load_failed && !k->save_failed && app_lesson_store_save(&k->store, &k->err))
+    k->save_failed = 1;
 }
 
 int cmd_fly(int argc, char **argv) {
@@ -223,12 +243,11 @@ int cmd_fly(int argc, char **argv) {
   if (app_is_stdout(o.csv))
     rc = app_usage_error(cmd, "--csv -: the terminal is in use; give a file name");
   if (!rc) rc = app_flight_setup(cmd, &o, f, rec);
-  app_lesson_store store;
-  ml_error store_err;
-  int store_warn = 0;
+  lesson_keeper *keep = calloc(1, sizeof *keep);
+  if (!keep) rc = 1;
   if (!rc) {
-    store_warn = app_lesson_store_load(&store, &store_err) != 0;
-    tui_flight_observe(f, (tui_observer){.ctx = &store, .on_end = lesson_end});
+    keep->load_failed = app_lesson_store_load(&keep->store, &keep->err) != 0;
+    tui_flight_observe(f, (tui_observer){.ctx = keep, .on_end = lesson_end});
   }
   fr.volume = au.volume;
   if (!rc) rc = app_audio_setup(&au, f);
@@ -246,12 +265,12 @@ int cmd_fly(int argc, char **argv) {
       tui_term_close(term); /* the terminal is back before anything is printed */
       int rrc = app_flight_report(cmd, f, rec, stdout);
       if (!rc) rc = rrc;
-      if (store_warn)
-        fprintf(stderr, "microlift %s: warning: %s\n", cmd, store_err.msg);
-      else if (app_lesson_store_save(&store, &store_err))
-        fprintf(stderr, "microlift %s: lesson results: %s\n", cmd, store_err.msg);
+      if (keep->load_failed)
+        fprintf(stderr, "microlift %s: warning: %s\n", cmd, keep->err.msg);
+      else if (keep->save_failed)
+        fprintf(stderr, "microlift %s: lesson results: %s\n", cmd, keep->err.msg);
       else if (f->ss.lesson.present)
-        printf("lesson results: %s\n", store.path);
+        printf("lesson results: %s\n", keep->store.path);
       rrc = app_frames_close(&fr);
       if (!rc) rc = rrc;
       rrc = app_audio_close(&au);
@@ -261,6 +280,7 @@ int cmd_fly(int argc, char **argv) {
   tui_recorder_close(rec);
   app_audio_close(&au);
   if (f->ss.model) tui_flight_close(f);
+  free(keep);
   free(f);
   free(rec);
   return app_args_end(&args, rc);

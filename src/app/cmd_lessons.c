@@ -6,6 +6,30 @@
 #include "app_lessons.h"
 #include "options.h"
 
+/* "passed" only for a pass of the built-in lesson; the best is the best valid value (a flight
+ * voided outside the data is none); practice flights (--set, a changed copy) apart. */
+static void print_result(const app_lesson_result *r, const ml_lesson *l, const char *name) {
+  const char *unit = ml_lesson_measure_unit(l->measure);
+  if (!r) {
+    printf("   best: not flown yet (microlift fly %s)\n", name);
+    return;
+  }
+  const char *text = ml_builtin_text(name);
+  int older = r->text_hash && text && r->text_hash != mlu_fnv1a(ML_FNV_START, text, strlen(text));
+  if (isfinite(r->best))
+    printf("   best: %+.4g%s%s in %d flight%s: %s%s\n", r->best, unit[0] ? " " : "", unit,
+           r->flights, r->flights == 1 ? "" : "s", r->passed ? "PASSED" : "not passed yet",
+           older ? " (on an earlier version of the lesson)" : "");
+  else if (r->flights)
+    printf("   best: none valid in %d flight%s: %s\n", r->flights, r->flights == 1 ? "" : "s",
+           r->passed ? "PASSED" : "not passed yet");
+  else
+    printf("   best: no flight of the lesson as built in: not passed yet\n");
+  if (r->practice)
+    printf("   and %d practice flight%s (with --set or a changed copy: never a pass)\n",
+           r->practice, r->practice == 1 ? "" : "s");
+}
+
 int cmd_lessons(int argc, char **argv) {
   const app_opt opts[] = {APP_OPT_END};
   const app_cmd_spec spec = {
@@ -36,14 +60,7 @@ int cmd_lessons(int argc, char **argv) {
     printf("   pass: %s %s %g%s%s\n", ml_lesson_measure_words(l.measure),
            l.at_least ? ">=" : "<=", l.threshold, unit[0] ? " " : "", unit);
     const app_lesson_result *r = app_lesson_store_find(&st, names[i]);
-    if (r && isfinite(r->best))
-      printf("   best: %+.4g%s%s in %d flight%s: %s\n", r->best, unit[0] ? " " : "", unit,
-             r->flights, r->flights == 1 ? "" : "s", r->passed ? "PASSED" : "not passed yet");
-    else if (r)
-      printf("   best: none measured in %d flight%s: not passed yet\n", r->flights,
-             r->flights == 1 ? "" : "s");
-    else
-      printf("   best: not flown yet (microlift fly %s)\n", names[i]);
+    print_result(r, &l, names[i]);
   }
   if (warn) fprintf(stderr, "microlift lessons: warning: %s\n", store_err.msg);
   return 0;

@@ -282,7 +282,7 @@ int mli_ini_num(mli_ini *ini, const char *section, const char *key, double lo, d
   if (!e) return 0;
   double v;
   if (ml_parse_number(e->value, &v)) {
-    mli_ini_error(ini, e, "expected a number (%s)", unit);
+    mli_ini_error(ini, e, unit[0] ? "expected a number (%s)" : "expected a number%s", unit);
     return -1;
   }
   if (v < lo || v > hi) {

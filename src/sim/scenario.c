@@ -446,9 +446,20 @@ ml_status mli_scenario_parse(ml_model *m, ml_lesson *l, const char *text, const 
     ini.err = err;
     st = build(m, &ini, source, err);
   }
-  if (st == ML_OK && l && mli_ini_has_section(&ini, "lesson")) {
-    l->present = 1;
-    st = mli_lesson_read(l, &ini);
+  if (st == ML_OK && mli_ini_has_section(&ini, "lesson")) {
+    /* read whether or not the caller wants it, so that every command names a bad --set
+     * lesson.KEY; a [lesson] that only --set made is no lesson */
+    ml_lesson scratch;
+    ml_lesson *lp = l ? l : &scratch;
+    memset(lp, 0, sizeof *lp);
+    lp->present = 1;
+    int from_file = 0;
+    for (int i = 0; i < ini.n; i++)
+      from_file |= ini.e[i].line > 0 && !strcmp(ini.e[i].section, "lesson");
+    for (int i = 0; i < ini.n && !from_file; i++)
+      if (!strcmp(ini.e[i].section, "lesson"))
+        st = ml_fail(err, ML_EINPUT, "%s: %s has no [lesson] to change", ini.e[i].source, source);
+    if (st == ML_OK) st = mli_lesson_read(lp, &ini);
   }
   mli_ini_free(&ini);
   return st;

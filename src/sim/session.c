@@ -34,7 +34,14 @@ ml_status ml_session_open(ml_session *ss, const char *scenario, const char *cons
   memset(ss, 0, sizeof *ss);
   ss->owned = malloc(sizeof *ss->owned);
   if (!ss->owned) return ml_fail(err, ML_ERUNTIME, "out of memory");
-  ml_status st = mli_scenario_load(ss->owned, &ss->lesson, scenario, sets, n_sets, err);
+  const char *text;
+  char *owned, source[300];
+  ml_status st = mli_scenario_text(scenario, &text, &owned, source, sizeof source, err);
+  if (st == ML_OK) {
+    ss->text_hash = mlu_fnv1a(ML_FNV_START, text, strlen(text));
+    st = mli_scenario_parse(ss->owned, &ss->lesson, text, source, sets, n_sets, err);
+  }
+  free(owned);
   if (st != ML_OK) {
     ml_session_close(ss);
     return st;
@@ -42,6 +49,15 @@ ml_status ml_session_open(ml_session *ss, const char *scenario, const char *cons
   ss->model = ss->owned;
   ss->policy = ml_end_policy_default();
   snprintf(ss->scenario, sizeof ss->scenario, "%s", scenario);
+  /* a pass counts only for the built-in lesson as it is: a copy with its mark moved, or
+   * --set (the start, the air, the mark), flies as practice */
+  const char *builtin = ml_builtin_text(ss->model->name);
+  if (!ss->lesson.present)
+    ss->practice = NULL;
+  else if (n_sets > 0)
+    ss->practice = "--set changed the lesson";
+  else if (!builtin || mlu_fnv1a(ML_FNV_START, builtin, strlen(builtin)) != ss->text_hash)
+    ss->practice = "not the built-in lesson's text";
   return ML_OK;
 }
 
@@ -51,6 +67,7 @@ void ml_session_use(ml_session *ss, const ml_model *m, const ml_lesson *l) {
   if (l) ss->lesson = *l;
   ss->policy = ml_end_policy_default();
   snprintf(ss->scenario, sizeof ss->scenario, "%s", m->name);
+  if (l && l->present) ss->practice = "a model given by the caller"; /* its text is unknown */
 }
 
 void ml_session_close(ml_session *ss) {
@@ -414,21 +431,28 @@ void ml_session_score(const ml_session *ss, ml_score *out) {
   ml_flight_score(ss->model, &ss->d0, &ss->d, ss->s.t, out);
 }
 
-int ml_session_verdict(const ml_session *ss) {
+double ml_session_valid_value(const ml_session *ss) {
   const ml_lesson_run *r = &ss->lr;
-  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return -1;
+  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return NAN;
   /* beyond the aerodynamic data the model extrapolates: the peaks and means count only steps
    * inside it (lesson_measure); a flight that spends over ML_LESSON_OUTSIDE_S of the lesson's
-   * window well outside it (a stall, a slip past 20 deg) does not pass (what it does after
-   * the window is not judged), and an energy measure must pass without the
-   * energy gained outside the data (a follower of an optimum that rides the data's edge may
-   * stray over it, but not earn its pass there) */
+   * window well outside it (a stall, a slip past 20 deg) is void (what it does after the
+   * window is not judged), and an energy measure counts without the energy gained outside
+   * the data (a follower of an optimum that rides the data's edge may stray over it, but not
+   * earn its pass there) */
+  if (r->outside_s > ML_LESSON_OUTSIDE_S) return NAN;
   ml_score sc;
   ml_session_score(ss, &sc);
   double v = r->value;
   if (ss->lesson.measure == ML_LM_HT_GAIN_M || ss->lesson.measure == ML_LM_MICROLIFT_M)
     v -= fmax(0.0, sc.outside);
-  return r->outside_s <= ML_LESSON_OUTSIDE_S && ml_lesson_passed(&ss->lesson, v);
+  return v;
+}
+
+int ml_session_verdict(const ml_session *ss) {
+  const ml_lesson_run *r = &ss->lr;
+  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return -1;
+  return ml_lesson_passed(&ss->lesson, ml_session_valid_value(ss));
 }
 
 /* ------------------------------------------------------------------ a whole flight */

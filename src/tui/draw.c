@@ -1181,11 +1181,23 @@ static void draw_help(const tui_flight *f, tui_screen *sc) {
   tui_modes_help_draw(sc, &modes, x + 2, y + 18);
 }
 
+/* The chooser: the built-in scenarios, and the selected one's description line whole below
+ * them (the box as tall as it needs). */
 static void draw_chooser(const tui_flight *f, tui_screen *sc) {
   const char *const *names = ml_builtin_scenario_names();
   int n = 0;
   while (names[n]) n++;
-  int w = 66, h = n + 6;
+  /* the description line of the selected scenario's text (no parse: a frame is cheap) */
+  char desc[PARA_LEN] = "";
+  const char *text = ml_builtin_text(names[f->chooser_sel]);
+  const char *d = text ? strstr(text, "\ndescription") : NULL;
+  if (d) d = strchr(d, '=');
+  if (d) {
+    d += strspn(d + 1, " ") + 1;
+    snprintf(desc, sizeof desc, "%.*s", (int)strcspn(d, "\n"), d);
+  }
+  int w = 66, h = n + 3 + wrap_rows(desc, w - 4);
+  if (h > sc->h) h = sc->h;
   int x = (sc->w - w) / 2, y = (sc->h - h) / 2;
   tui_screen_fill(sc, x, y, w, h, ' ', TUI_R_NORMAL);
   tui_screen_box(sc, x, y, w, h, "SCENARIOS  (Up/Down, Enter flies, Esc)");
@@ -1195,28 +1207,7 @@ static void draw_chooser(const tui_flight *f, tui_screen *sc) {
     tui_screen_printf(sc, x + 2, y + 1 + i, w - 4, a, "%s %s", i == f->chooser_sel ? ">" : " ",
                       names[i]);
   }
-  /* the description line of the selected scenario's text (no parse: a frame is cheap) */
-  const char *text = ml_builtin_text(names[f->chooser_sel]);
-  const char *desc = text ? strstr(text, "\ndescription") : NULL;
-  if (desc) desc = strchr(desc, '=');
-  if (desc) {
-    desc++;
-    while (*desc == ' ') desc++;
-    int len = (int)strcspn(desc, "\n"), row = 0;
-    while (len > 0 && row < 3) { /* word-wrapped to the box */
-      int cut = len;
-      if (cut > w - 4) {
-        cut = w - 4;
-        while (cut > 0 && desc[cut] != ' ') cut--;
-        if (cut == 0) cut = w - 4;
-      }
-      tui_screen_printf(sc, x + 2, y + n + 2 + row, w - 4, TUI_R_LABEL, "%.*s", cut, desc);
-      while (cut < len && desc[cut] == ' ') cut++;
-      desc += cut;
-      len -= cut;
-      row++;
-    }
-  }
+  wrap_text(sc, x + 2, y + n + 2, w - 4, h - n - 3, TUI_R_LABEL, desc);
 }
 
 /* The result box's flight figures: height, energy, its sources, the peaks. */
@@ -1241,6 +1232,9 @@ static void result_lesson_paras(const tui_flight *f, tui_paras *ps) {
   lesson_line(f, crit, sizeof crit, 1);
   para_add(ps, (pass == 1 ? TUI_R_GOOD : TUI_R_BAD) | TUI_BOLD, "LESSON %s: %s",
            pass == 1 ? "PASSED" : "NOT PASSED", crit);
+  if (f->ss.practice) /* a changed lesson's pass would prove nothing of the built-in one */
+    para_add(ps, TUI_R_WARN | TUI_BOLD,
+             "A practice flight (%s): kept as practice, never recorded as a pass.", f->ss.practice);
   para_add(ps, TUI_R_UNIT, "%s", l->reference);
   if (pass == 1) {
     const char *names[32];

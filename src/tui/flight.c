@@ -63,6 +63,7 @@ int tui_flight_observe(tui_flight *f, tui_observer obs) {
 }
 
 int tui_flight_begin(tui_flight *f) {
+  f->finished = 0;
   for (int i = 0; i < f->n_obs; i++)
     if (f->obs[i].on_start) {
       int rc = f->obs[i].on_start(f->obs[i].ctx, f);
@@ -72,6 +73,8 @@ int tui_flight_begin(tui_flight *f) {
 }
 
 void tui_flight_finish(tui_flight *f) {
+  if (f->finished) return;
+  f->finished = 1;
   for (int i = 0; i < f->n_obs; i++)
     if (f->obs[i].on_end) f->obs[i].on_end(f->obs[i].ctx, f);
 }
@@ -104,6 +107,7 @@ int tui_flight_step(tui_flight *f) {
       int rc = f->obs[i].on_step(f->obs[i].ctx, f);
       if (rc && !f->obs_status) f->obs_status = rc;
     }
+  if (why != ML_END_NONE) tui_flight_finish(f); /* the flight's end: its results kept now */
   return f->obs_status;
 }
 

@@ -238,6 +238,7 @@ struct tui_flight {
   tui_observer obs[TUI_MAX_OBSERVERS];
   int n_obs;
   int obs_status;    /* first non-zero status an observer returned */
+  int finished;      /* the observers' on_end has been called for this flight */
   double duration_s; /* > 0: the simulated time of every scenario flown (--duration) */
   /* the lesson's task is shown at the start: lesson_intro holds the time until a key */
   int lesson_intro;
@@ -257,7 +258,8 @@ ml_status tui_flight_load_ghost(tui_flight *f, const char *path, ml_error *err);
 int tui_flight_observe(tui_flight *f, tui_observer obs);
 /* Start the flight: calls the observers' on_start. Returns 0 or an observer's status. */
 int tui_flight_begin(tui_flight *f);
-/* End it: calls on_end (once per flight). */
+/* End it: calls on_end, once per flight (the step that ends the flight calls it at once, so
+ * a lesson's result is kept whatever comes after). */
 void tui_flight_finish(tui_flight *f);
 void tui_flight_close(tui_flight *f);
 

@@ -11,6 +11,13 @@ foreach(name cockpit_view_sky_above_ground_and_bank_tilts_horizon view_without_o
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/src/render/lsan.supp:print_suppressions=0")
 endforeach()
 ml_add_test_binary(test_lessons SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_lessons.c LIBS mltui)
+# what counts as a lesson's result: the session's practice rule and the results file
+# (src/app/lesson_store.c, built in as the fuzz target builds it)
+ml_add_test_binary(test_lesson_results SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_lesson_results.c
+                   ${PROJECT_SOURCE_DIR}/src/app/lesson_store.c LIBS mlsim)
+target_include_directories(test_lesson_results PRIVATE ${PROJECT_SOURCE_DIR}/src/app)
+target_compile_definitions(test_lesson_results PRIVATE ML_WITH_TUI=0 ML_WITH_RENDER=0
+                           ML_WITH_PLOT=0)
 # tui_script_tests(script prefix labels case...): one ctest prefix.case a case of a shell
 # script here, run as `bash script BIN CASE` from the top of the repository ("" : no labels)
 function(tui_script_tests script prefix labels)
@@ -30,7 +37,8 @@ tui_script_tests(replay.sh tui.replay "" golden bad_scripts usage no_terminal le
 find_program(TMUX_EXECUTABLE tmux)
 if(TMUX_EXECUTABLE)
   tui_script_tests(tmux.sh tui.tmux nosanitize start_keys help quit too_small sigterm sigint mouse
-                    mouse_tmux_term)
+                    mouse_tmux_term lesson_kept_sighup lesson_kept_sigterm lesson_kept_pane_killed
+                    lesson_copy_is_practice)
   # the out-the-window view in the terminal, in the sanitized build too: view.sh collects
   # the sanitizers' reports from files (the pane closes with the program) and fails on any
   tui_script_tests(view.sh tui.view "" level bank modes resize no_osmesa)

@@ -69,15 +69,15 @@ class Pilot:
         s["t"] = num(p, r" t\s+([\d.]+) /", 0.0)
         m = re.search(r"bank\s+(\d+)([RL ]?)", p)
         s["bank"] = float(m.group(1)) * (-1 if m and m.group(2) == "L" else 1) if m else 0.0
-        s["pitch"] = num(p, r"pitch\s+([-+\d.]+)", 0.0)
+        s["pitch"] = num(p, r"pitch\s+([-+]?\d+(?:\.\d+)?)", 0.0)
         s["hdg"] = num(p, r"HDG (\d+)", 0.0)
-        s["beta"] = num(p, r"slip \(.{11}\)\s+([-+\d.]+)", 0.0)
-        s["turn"] = num(p, r"turn \[.{11}\]\s+([-+\d.]+)", 0.0)
+        s["beta"] = num(p, r"slip \(.{11}\)\s+([-+]?\d+(?:\.\d+)?)", 0.0)
+        s["turn"] = num(p, r"turn \[.{11}\]\s+([-+]?\d+(?:\.\d+)?)", 0.0)
         s["V"] = num(p, r"speed\s+([\d.]+)", 10.0)
-        s["de"] = num(p, r"elev\s+([-+\d.]+)", 0.0)
-        s["da"] = num(p, r"ail\s+([-+\d.]+)", 0.0)
-        s["dr"] = num(p, r"rudder\s+([-+\d.]+)", 0.0)
-        s["trim"] = num(p, r"trim ([-+\d.]+)", 0.0)
+        s["de"] = num(p, r"elev\s+([-+]?\d+(?:\.\d+)?)", 0.0)
+        s["da"] = num(p, r"ail\s+([-+]?\d+(?:\.\d+)?)", 0.0)
+        s["dr"] = num(p, r"rudder\s+([-+]?\d+(?:\.\d+)?)", 0.0)
+        s["trim"] = num(p, r"trim ([-+]?\d+(?:\.\d+)?)", 0.0)
         return s
 
     def bank(self, s, phi_want, p_rate):

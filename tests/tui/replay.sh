@@ -142,6 +142,20 @@ lessons)
     printf '%600s' ''; printf 'lesson-2-square 0.5 1 2\n'; } > "$XDG_DATA_HOME/microlift/lessons.txt"
   run "$bin" lessons; expect_rc 0; expect_err "lessons.txt:2: not a lesson results line"
   echo "$out" | grep -q "best: +0.5" && fail "the tail of a long line was read as a result: $out"
+  # a version 2 file: a best with its practice flights; a void-free fail is "not passed yet"
+  printf '# microlift lesson results 2\nlesson-2-crossing 0.05 0 2 3 0123456789abcdef\n' > "$XDG_DATA_HOME/microlift/lessons.txt"
+  run "$bin" lessons; expect_rc 0
+  echo "$out" | grep -q "best: +0.05 m/s in 2 flights: not passed yet" || fail "a fail shown otherwise: $out"
+  echo "$out" | grep -q "and 3 practice flights" || fail "the practice flights are not shown: $out"
+  # --set lesson.KEY is checked by every command that reads the scenario, like every key:
+  # a failure means a typo flew a lesson nobody asked for, or its mark silently unchanged
+  for set in lesson.pass=banana lesson.banana=1 lesson.from_s=-3 lesson.measure=foo lesson.order=x; do
+    for c in "replay lesson-2-crossing --keys /dev/null" "sim lesson-2-crossing" "modes lesson-2-crossing"; do
+      run "$bin" $c --set "$set"; expect_rc 2; expect_err "--set $set:"
+    done
+  done
+  run "$bin" sim calm-glide --set "lesson.pass=>= 1"; expect_rc 2
+  expect_err "--set lesson.pass=>= 1: builtin:calm-glide has no [lesson] to change"
   # a lesson's replay reports its measure and verdict; hands-off fails lesson 2
   printf '0 Enter\n' > "$work/k"
   run "$bin" replay lesson-2-crossing --keys "$work/k"; expect_rc 0
@@ -164,6 +178,7 @@ stop_reasons)
   expect_err "calm-glide: t = 2.00 s (end of scenario)"
   run "$bin" replay calm-glide --keys /dev/null --set initial.V_mps=90; expect_rc 1
   expect_err "(airframe overspeed)"; expect_err "microlift replay: builtin:calm-glide: airframe overspeed at t = "
+  echo "$err" | grep -qiE "nan|inf" && fail "a start above the polar printed a non-number: $err"
   ;;
 *)
   fail "unknown case $case_name"

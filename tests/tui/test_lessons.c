@@ -531,11 +531,14 @@ TEST(still_air_never_scores_above_zero) {
   ENSURE(sc.score <= 0.0);
   ENSURE(score_of("calm-glide", "initial.V_mps=79", "0 Down x20\n", &sc) == 0);
   ENSURE(sc.score <= 0.0);
-  static const char *const v0[] = {"initial.V_mps=8",  "initial.V_mps=12", "initial.V_mps=16",
-                                   "initial.V_mps=22", "initial.V_mps=35", "initial.V_mps=60"};
-  for (int i = 0; i < 6; i++) {
+  /* and above the polar's speeds, up to a start that breaks the airframe at once (90 m/s):
+   * the score printed +nan there once (its reference was the sink at the start's speed) */
+  static const char *const v0[] = {"initial.V_mps=8",    "initial.V_mps=12", "initial.V_mps=16",
+                                   "initial.V_mps=22",   "initial.V_mps=35", "initial.V_mps=60",
+                                   "initial.V_mps=79.9", "initial.V_mps=90"};
+  for (int i = 0; i < 8; i++) {
     ENSURE(score_of("calm-glide", v0[i], "0 Enter\n", &sc) == 0);
-    ENSURE(sc.score <= 0.0);
+    ENSURE(isfinite(sc.score) && isfinite(sc.reference) && sc.score <= 0.0);
   }
 }
 

@@ -12,6 +12,13 @@
 #                in the CONTROLS box and a drag move elevator and ailerons, which stay
 #                after the release; a press outside the box does nothing
 #   mouse_tmux_term  the same under TERM=tmux-256color (tmux's default)
+#   lesson_kept_sighup, lesson_kept_sigterm, lesson_kept_pane_killed
+#                a lesson flown to its end is in the results file at once (the result box
+#                on the screen); a second flight stopped by SIGHUP, SIGTERM or the pane's
+#                death (tmux kill-pane: the terminal hangs up) is kept too, as a flight
+#   lesson_copy_is_practice  a copy of a lesson with its mark moved to pass anything passes
+#                on the screen, which says it is practice, and the results keep it as a
+#                practice flight, not a pass; so does a flight with --set
 set -u
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 case_name=$2
@@ -22,11 +29,12 @@ trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -f "$pidfile" "${TMUX_TMPDIR:-
 # a field of the screen: the first number after LABEL
 field() { pane | grep -oE -- "$1 +[-+]?[0-9.]+" | head -1 | grep -oE -- "[-+]?[0-9.]+$"; }
 term=xterm-256color
+scenario=gust-practice
 start() { # start W H: a shell in a WxH terminal ($term) running the flight, then its exit status
   tmux -L "$sock" -f /dev/null new-session -d -x "$1" -y "$2" "env PS1='$ ' TERM=$term bash --norc --noprofile" \
     || fail "tmux did not start"
   # sh writes its PID, then becomes the flight (exec keeps the PID): no pgrep needed
-  tmux -L "$sock" send-keys "sh -c 'echo \$\$ > \"\$1\"; exec \"\$0\" fly gust-practice' '$bin' '$pidfile'; echo EXIT=\$?" Enter
+  tmux -L "$sock" send-keys "sh -c 'echo \$\$ > \"\$1\"; exec \"\$0\" fly $scenario' '$bin' '$pidfile'; echo EXIT=\$?" Enter
 }
 start_flying() { # start 100 30, and wait for the instruments
   start 100 30
@@ -103,6 +111,55 @@ sigint)
   start_flying
   press C-c "^EXIT=130" "Ctrl-C did not end the flight with status 130"
   tty_sane
+  ;;
+lesson_kept_sighup | lesson_kept_sigterm | lesson_kept_pane_killed)
+  # a failure means a lesson's result waited for a clean quit: a closed terminal lost it
+  export XDG_DATA_HOME=$(mktemp -d)
+  trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -rf "$pidfile" "$XDG_DATA_HOME" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
+  store="$XDG_DATA_HOME/microlift/lessons.txt"
+  scenario=lesson-6-ghost-case2 # 10 s of flight
+  start 100 30
+  wait_for "LESSON 6" || fail "no lesson task"
+  press Enter "ATTITUDE" "the task did not close"
+  wait_for "FLIGHT OVER" 60 || fail "the flight did not end"
+  # kept as it ended, the program still running: one flight of the lesson as built in
+  grep -qE "^lesson-6-ghost-case2 [-+0-9.e]+ [01] 1 0 [0-9a-f]{16}$" "$store" 2>/dev/null \
+    || fail "the ended flight is not in the results: $(cat "$store" 2>&1)"
+  press r "LESSON 6" "r did not fly again"
+  press Enter "ATTITUDE" "the task did not close"
+  wait_for " t +[1-9][0-9.]* /" || fail "the second flight does not fly"
+  pid=$(cat "$pidfile")
+  [ -n "$pid" ] || fail "no PID of the flight"
+  case $case_name in
+  lesson_kept_sighup) kill -HUP "$pid" ;;
+  lesson_kept_sigterm) kill -TERM "$pid" ;;
+  *) tmux -L "$sock" kill-pane ;;
+  esac
+  deadline=$((SECONDS + 30))
+  while [ $SECONDS -lt $deadline ] && kill -0 "$pid" 2>/dev/null; do sleep 0.2; done
+  kill -0 "$pid" 2>/dev/null && fail "the flight outlived the signal"
+  grep -qE "^lesson-6-ghost-case2 [-+0-9.e]+ [01] 2 0 [0-9a-f]{16}$" "$store" \
+    || fail "the stopped flight is not in the results: $(cat "$store")"
+  ;;
+lesson_copy_is_practice)
+  # a failure means a moved mark or --set could record a lesson as passed
+  export XDG_DATA_HOME=$(mktemp -d)
+  trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -rf "$pidfile" "$XDG_DATA_HOME" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
+  store="$XDG_DATA_HOME/microlift/lessons.txt"
+  sed 's/^pass = .*/pass = >= -1000/' scenarios/lesson-6-ghost-case2.ini > "$XDG_DATA_HOME/copy.ini"
+  for scenario in "$XDG_DATA_HOME/copy.ini" "lesson-6-ghost-case2 --set initial.V_mps=12"; do
+    start 100 30
+    wait_for "LESSON 6" || fail "no lesson task ($scenario)"
+    press Enter "ATTITUDE" "the task did not close"
+    wait_for "FLIGHT OVER" 60 || fail "the flight did not end"
+    wait_for "A practice flight" || fail "the result box does not say practice ($scenario)"
+    case $scenario in *copy.ini) pane | grep -q "LESSON PASSED" || fail "the copy did not pass" ;; esac
+    press q "^EXIT=0" "q did not quit"
+    tmux -L "$sock" kill-server 2>/dev/null
+  done
+  grep -qx "lesson-6-ghost-case2 none 0 0 2 -" "$store" \
+    || fail "not two practice flights and no pass: $(cat "$store")"
+  "$bin" lessons | grep -q "and 2 practice flights" || fail "lessons does not list the practice"
   ;;
 mouse | mouse_tmux_term)
   # tmux's own default TERM: its terminfo names the X10 mouse format (kmous=\E[M), so

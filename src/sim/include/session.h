@@ -130,7 +130,11 @@ typedef struct ml_session {
   ml_track track;
   ml_ghost ghost;
   ml_end ended;
-  char end_msg[200]; /* why a failed flight failed, with its figures ("" for the others) */
+  char end_msg[200];    /* why a failed flight failed, with its figures ("" for the others) */
+  uint64_t text_hash;   /* FNV-1a (mlu_fnv1a) of the scenario's text as read, before --set */
+  const char *practice; /* a lesson flown as practice, why (its verdict is shown, never
+                         * recorded as a pass): --set, or a text other than the built-in
+                         * lesson of its name; NULL for the built-in lesson as it is */
 } ml_session;
 
 /* The default policy: overspeed at ML_V_BREAK_MPS, no limit outside the data. */
@@ -168,6 +172,10 @@ void ml_session_score(const ml_session *ss, ml_score *out);
  * ML_LESSON_OUTSIDE_S well outside the aerodynamic data, or an energy measure passes only with
  * the energy gained outside it), -1 no lesson or no value yet. */
 int ml_session_verdict(const ml_session *ss);
+/* The lesson's value as judged: NAN without one or when the flight is void (over
+ * ML_LESSON_OUTSIDE_S of the window well outside the data); an energy measure less the energy
+ * gained outside the data. The verdict passes this value. */
+double ml_session_valid_value(const ml_session *ss);
 /* Free what the session owns (the model it loaded, the ghost's law) and zero it. */
 void ml_session_close(ml_session *ss);
 
