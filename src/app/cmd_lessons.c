@@ -14,8 +14,8 @@ static void print_result(const app_lesson_result *r, const ml_lesson *l, const c
     printf("   best: not flown yet (microlift fly %s)\n", name);
     return;
   }
-  const char *text = ml_builtin_text(name);
-  int older = r->text_hash && text && r->text_hash != mlu_fnv1a(ML_FNV_START, text, strlen(text));
+  uint64_t now;
+  int older = r->text_hash && ml_builtin_scenario_hash(name, &now) == 0 && r->text_hash != now;
   if (isfinite(r->best))
     printf("   best: %+.4g%s%s in %d flight%s: %s%s\n", r->best, unit[0] ? " " : "", unit,
            r->flights, r->flights == 1 ? "" : "s", r->passed ? "PASSED" : "not passed yet",

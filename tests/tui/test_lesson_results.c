@@ -10,15 +10,25 @@
 #include "app_lessons.h"
 #include "test.h"
 
-/* name's built-in text with its pass line replaced by pass, written to path; 0 if written. */
+/* name's built-in text with its pass line replaced by pass (NULL: as it is), written to
+ * path; 0 if written. */
 static int write_copy(const char *name, const char *pass, const char *path) {
-  const char *text = ml_builtin_text(name);
+  ml_file_text file;
+  const char *text =
+      ml_file_read(&file, ML_FILE_SCENARIO, name, NULL, NULL) == ML_OK ? file.text : NULL;
   const char *at = text ? strstr(text, "\npass = ") : NULL;
   FILE *f = at ? fopen(path, "w") : NULL;
-  if (!f) return -1;
-  const char *eol = strchr(at + 1, '\n');
-  fprintf(f, "%.*s\n%s%s", (int)(at - text), text, pass, eol ? eol : "\n");
-  return fclose(f);
+  int rc = -1;
+  if (f) {
+    const char *eol = strchr(at + 1, '\n');
+    if (pass)
+      fprintf(f, "%.*s\n%s%s", (int)(at - text), text, pass, eol ? eol : "\n");
+    else
+      fputs(text, f);
+    rc = fclose(f);
+  }
+  ml_file_text_free(&file);
+  return rc;
 }
 
 /* Whether scenario (with set, NULL: none) opens as practice. -1 if it does not open. */
@@ -48,9 +58,7 @@ TEST(a_changed_lesson_flies_as_practice) {
   close(fd1);
   close(fd2);
   ENSURE(write_copy("lesson-2-crossing", "pass = >= -1", moved) == 0);
-  const char *text = ml_builtin_text("lesson-2-crossing");
-  FILE *f = fopen(same, "w");
-  ENSURE(f && fputs(text, f) >= 0 && fclose(f) == 0);
+  ENSURE(write_copy("lesson-2-crossing", NULL, same) == 0);
   int p_builtin = practice_of("lesson-2-crossing", NULL);
   int p_moved = practice_of(moved, NULL), p_same = practice_of(same, NULL);
   int p_set = practice_of("lesson-2-crossing", "lesson.pass=>= -1");
