@@ -172,7 +172,7 @@ typedef struct lesson_keeper {
 static void lesson_end(void *ctx, const tui_flight *f) {
   lesson_keeper *k = ctx;
   int ended = f->ss.ended != ML_END_NONE && f->ss.ended != ML_END_STOPPED;
-  int signalled = f->ss.ended == ML_END_NONE && f->stop_why && !strcmp(f->stop_why, "a signal");
+  int signalled = f->ss.ended == ML_END_NONE && f->signalled;
   if (!f->ss.lesson.present || !f->ss.lr.open || !(ended || signalled)) return;
   app_lesson_flight fl = {.name = f->ss.model->name,
                           .valid_value = ended ? ml_session_valid_value(&f->ss) : NAN,
