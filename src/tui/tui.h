@@ -231,11 +231,13 @@ struct tui_flight {
   int flight_no;   /* 1, 2, ... (restarts and new scenarios) */
   int ghost_visible;
   const char *stop_why; /* ss.ended == ML_END_STOPPED: what stopped it ("quit", ...) */
+  int signalled;        /* the signal (SIGHUP, SIGTERM, SIGINT) that stopped the run, or 0 */
   char message[96];     /* last message (status line) */
   double message_t;     /* simulated time it was set */
   tui_observer obs[TUI_MAX_OBSERVERS];
   int n_obs;
   int obs_status;    /* first non-zero status an observer returned */
+  int finished;      /* the observers' on_end has been called for this flight */
   double duration_s; /* > 0: the simulated time of every scenario flown (--duration) */
   /* the lesson's task is shown at the start: lesson_intro holds the time until a key */
   int lesson_intro;
@@ -255,7 +257,8 @@ ml_status tui_flight_load_ghost(tui_flight *f, const char *path, ml_error *err);
 int tui_flight_observe(tui_flight *f, tui_observer obs);
 /* Start the flight: calls the observers' on_start. Returns 0 or an observer's status. */
 int tui_flight_begin(tui_flight *f);
-/* End it: calls on_end (once per flight). */
+/* End it: calls on_end, once per flight (the step that ends the flight calls it at once, so
+ * a lesson's result is kept whatever comes after). */
 void tui_flight_finish(tui_flight *f);
 void tui_flight_close(tui_flight *f);
 
