@@ -380,6 +380,10 @@ static int write_summary(const char *cmd, const char *dir, const ml_model *base,
            r->res.max_residual, r->res.converged, r->res.evaluations, r->res.wall_s);
     if (!r->res.converged) *all_converged = 0;
   }
+  for (int i = 0; i < RUN_N; i++)
+    if (runs[i].active)
+      printf("%-3s gradients: %s; %ld Jacobians, %ld tangent flights\n", runs[i].name,
+             runs[i].res.gradient_method, runs[i].res.gradients, runs[i].res.tangent_flights);
   if ((rc = app_report(cmd, ml_outfile_commit(&out, &err), &err))) return rc;
   printf("energy budget at T (docs/model.md section 10, metres of h_t):\n");
   for (int i = 0; i < RUN_N; i++)

@@ -12,7 +12,7 @@ set(ML_EMBEDDED
 ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 
 add_library(mlsim STATIC
-  error.c mathu.c atmosphere.c aero.c wind.c dynamics.c step.c batch.c session.c glide_trim.c trim.c
+  error.c mathu.c atmosphere.c aero.c wind.c dynamics.c step.c batch.c tangent.c session.c glide_trim.c trim.c
   polar.c inifile.c outfile.c aircraft.c model.c scenario.c controls.c control_spline.c optimize.c csv.c score.c
   modes.c uvlm.c uvlm_fig2.c rotary.c handling.c lesson.c
   ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)

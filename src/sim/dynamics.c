@@ -51,26 +51,6 @@ static inline void sym_vec(const double a[3][3], int diagonal, const double x[3]
   }
 }
 
-/* What the stages of one evaluation hand on to each other. */
-typedef struct mli_eval {
-  /* kinematics and wind */
-  double L[3][3];          /* Earth-to-body rotation */
-  double w[3], grad[3][3]; /* wind at the c.g. (NED) and its gradient */
-  double Lw[3], v_r[3], v_earth[3];
-  double V, h, rho, qbar, alpha, beta;
-  /* aerodynamics */
-  double coef[ML_NCOEF];
-  int outside;
-  double F_A[3], Q[3];
-  /* apparent mass and microlift */
-  double F_wind[3]; /* the wind terms of the apparent mass on the right-hand side */
-  int gyro_M;       /* omega x (M v) is in the inertial term (PAPER, KIRCHHOFF) */
-  double F_hat[3], F_m[3], Mv[3], munk[3];
-  double P_artefact;
-  /* accelerations */
-  double MTv[3], vdot[3], omdot[3], Jom[3];
-} mli_eval;
-
 /* Stage 1: (quat, r, v; winds) => L, wind, v_r, V, h, alpha, beta. */
 static void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds, mli_eval *e) {
   /* L from the quaternion, divided by |q|^2 so a stage's unnormalised q is fine */
@@ -343,36 +323,47 @@ static void fill_derived(const ml_model *m, const ml_xvec *x, ml_controls ctl, d
   d->ctl = ctl;
 }
 
+/* The stages of one evaluation into e, the powers into P and (if dx) the derivatives. */
+static void deriv_stages(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds,
+                         mli_eval *e, double P[ML_NWORK], ml_xvec *dx) {
+  stage_kinematics(m, x, winds, e);
+  stage_air(m, e);
+  stage_aerodynamics(m, x, ctl, e);
+  stage_apparent_mass(m, x, e);
+  stage_accelerations(m, x, e);
+  stage_powers(m, x, e, P);
+  if (!dx) return;
+  const double *om = x->omega;
+  for (int i = 0; i < 3; i++) {
+    dx->v[i] = e->vdot[i];
+    dx->omega[i] = e->omdot[i];
+    dx->r[i] = e->v_earth[i];
+  }
+  const double *q = x->quat;
+  dx->quat[0] = 0.5 * (-q[1] * om[0] - q[2] * om[1] - q[3] * om[2]);
+  dx->quat[1] = 0.5 * (q[0] * om[0] + q[2] * om[2] - q[3] * om[1]);
+  dx->quat[2] = 0.5 * (q[0] * om[1] + q[3] * om[0] - q[1] * om[2]);
+  dx->quat[3] = 0.5 * (q[0] * om[2] + q[1] * om[1] - q[2] * om[0]);
+  double rate = m->chi * e->V / m->ac.chord_m;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) dx->G[i][j] = rate * (e->grad[i][j] - x->G[i][j]);
+  for (int k = 0; k < ML_NWORK; k++) dx->work[k] = P[k];
+}
+
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d) {
   ctl = ml_controls_clip(&m->ac, ctl);
   mli_eval e;
-  stage_kinematics(m, x, winds, &e);
-  stage_air(m, &e);
-  stage_aerodynamics(m, x, ctl, &e);
-  stage_apparent_mass(m, x, &e);
-  stage_accelerations(m, x, &e);
   double P[ML_NWORK];
-  stage_powers(m, x, &e, P);
-  if (dx) {
-    const double *om = x->omega;
-    for (int i = 0; i < 3; i++) {
-      dx->v[i] = e.vdot[i];
-      dx->omega[i] = e.omdot[i];
-      dx->r[i] = e.v_earth[i];
-    }
-    const double *q = x->quat;
-    dx->quat[0] = 0.5 * (-q[1] * om[0] - q[2] * om[1] - q[3] * om[2]);
-    dx->quat[1] = 0.5 * (q[0] * om[0] + q[2] * om[2] - q[3] * om[1]);
-    dx->quat[2] = 0.5 * (q[0] * om[1] + q[3] * om[0] - q[1] * om[2]);
-    dx->quat[3] = 0.5 * (q[0] * om[2] + q[1] * om[1] - q[2] * om[0]);
-    double rate = m->chi * e.V / m->ac.chord_m;
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) dx->G[i][j] = rate * (e.grad[i][j] - x->G[i][j]);
-    for (int k = 0; k < ML_NWORK; k++) dx->work[k] = P[k];
-  }
+  deriv_stages(m, x, ctl, winds, &e, P, dx);
   if (d) fill_derived(m, x, ctl, psi_ref, &e, P, d);
   return e.outside;
+}
+
+int mli_deriv_eval(const ml_model *m, const ml_xvec *x, ml_controls ctl, mli_eval *e, ml_xvec *dx) {
+  double P[ML_NWORK];
+  deriv_stages(m, x, ml_controls_clip(&m->ac, ctl), 1, e, P, dx);
+  return e->outside;
 }
 
 void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a) {

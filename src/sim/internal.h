@@ -11,6 +11,30 @@
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d);
 
+/* What the stages of one evaluation of the derivatives (dynamics.c) hand on to each other. */
+typedef struct mli_eval {
+  /* kinematics and wind */
+  double L[3][3];          /* Earth-to-body rotation */
+  double w[3], grad[3][3]; /* wind at the c.g. (NED) and its gradient */
+  double Lw[3], v_r[3], v_earth[3];
+  double V, h, rho, qbar, alpha, beta;
+  /* aerodynamics */
+  double coef[ML_NCOEF];
+  int outside;
+  double F_A[3], Q[3];
+  /* apparent mass and microlift */
+  double F_wind[3]; /* the wind terms of the apparent mass on the right-hand side */
+  int gyro_M;       /* omega x (M v) is in the inertial term (PAPER, KIRCHHOFF) */
+  double F_hat[3], F_m[3], Mv[3], munk[3];
+  double P_artefact;
+  /* accelerations */
+  double MTv[3], vdot[3], omdot[3], Jom[3];
+} mli_eval;
+
+/* mli_deriv in the air of the model's winds, without readouts, keeping what its stages found
+ * in e (for the tangent-linear flights of tangent.c): the same bits as mli_deriv. */
+int mli_deriv_eval(const ml_model *m, const ml_xvec *x, ml_controls ctl, mli_eval *e, ml_xvec *dx);
+
 /* The body-axis coefficients at (alpha, beta) with controls ctl (clipped) and the rotary
  * damping at rates om and airspeed V (the aerodynamic stage of mli_deriv); returns 1 outside
  * the data. */
@@ -43,6 +67,38 @@ typedef struct mli_angles {
 } mli_angles;
 void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a);
 
+/* Tangent-linear flights (tangent.c): a flight flown as ml_step flies it (the same bits) that
+ * carries the derivatives of its state with respect to MLT_W directions in the node values
+ * of its spline-node law, lane by lane, for the optimizer's exact gradients. */
+enum { MLT_W = 16 };
+typedef double mlt_v __attribute__((vector_size(MLT_W * sizeof(double))));
+typedef struct mlt_x { /* the tangent of an ml_xvec without its work integrals */
+  mlt_v v[3], omega[3], r[3], quat[4], G[3][3];
+} mlt_x;
+/* The directions: lane j moves node node[j] of control ctl[j] (0 de, 1 da, 2 dr; -1: an
+ * unused lane) by scale[j] deg per unit; and the law's spline basis: the node values'
+ * weights c[i][k] in GSL's cspline coefficient c_i (half the second derivative at t_i). */
+typedef struct mlt_dirs {
+  int ctl[MLT_W], node[MLT_W];
+  double scale[MLT_W];
+  int n;
+  double t[ML_LAW_MAX_NODES], c[ML_LAW_MAX_NODES][ML_LAW_MAX_NODES];
+} mlt_dirs;
+/* The basis of law's node times into D (ctl, node, scale untouched); 0 or -1 (memory). */
+int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law);
+/* Why m's flights have no tangent here (NULL: they have): the configurations whose
+ * derivative is not written out fall back to finite differences. */
+const char *mlt_unsupported(const ml_model *m);
+/* One step of s under law (ml_step's step, to the bit) and of its tangent ds. */
+ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law, const mlt_dirs *D,
+                        mlt_x *ds);
+/* The flight angles of s (mli_flight_angles' bits) and their tangents, rad, m/s, m. */
+typedef struct mlt_angles {
+  mlt_v V, alpha, beta, phi, theta, psi, h;
+} mlt_angles;
+void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
+                       mlt_angles *da);
+
 /* The optimizer's local search on any function (optimize.c), for tests and other problems:
  * maximize out[0] over -1 <= x[i] <= 1 subject to out[1 .. n_eq] = 0 and
  * out[1 + n_eq .. n_eq + n_ineq] <= 0, where fn(ctx, thread, x, out) fills out and returns 0
@@ -52,6 +108,13 @@ void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a);
 typedef int (*mli_opt_fn)(void *ctx, int thread, const double *x, double *out);
 int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
                      const ml_opt_options *o, double *x, double *out, long *evaluations);
+
+/* The optimizer's problem on m (its step as it is) at unknowns x: the values val[n_out]
+ * (gain, final conditions, path maxima) and the Jacobian jac[n_out * nv] (row by row), by its
+ * tangent flights (exact) or o's finite differences; with val or jac NULL only *nv and *n_out.
+ * For tests. Returns 0, or -1 (options, memory, or exact asked where it is not written). */
+int mli_opt_jacobian(const ml_model *m, const ml_opt_options *o, const double *x, int exact,
+                     double *val, double *jac, int *nv, int *n_out);
 
 /* Control laws as text (controls.c: tables; control_spline.c: spline nodes): a header row
  * naming the columns t_s, de_deg, da_deg, dr_deg (in any order, among others), then rows.

@@ -10,9 +10,14 @@
  * One flight gives the objective and all constraints; NLopt asks for them one after the
  * other at the same point, so the values (and the Jacobian) are cached per point.
  *
- * Gradients: forward (or central) finite differences of the whole flight, one flight per
- * unknown, shared among threads. The model is const and shared; each thread has its own law
- * and state. The result does not depend on the number of threads.
+ * Gradients: exact, by tangent-linear flights (tangent.c): one flight carries the derivatives
+ * of its state with respect to MLT_W node values, so a Jacobian costs its value flight and
+ * ceil(unknowns / MLT_W) tangent flights, shared among threads. Where the tangent is not
+ * written (mlt_unsupported: a sharp-edged gust, the geometry's rotary derivatives), or when
+ * asked (fd_only), they are forward (or central) finite
+ * differences of the whole flight, one flight per unknown. The result says which
+ * (gradient_method). The model is const and shared; each thread has its own law and state.
+ * The result does not depend on the number of threads.
  *
  * Poor local optima: with search on, the solver starts from several seeds (the trimmed
  * glide, and turns or S-turns flown by a simple heading-hold pilot), screens them with a
@@ -93,6 +98,14 @@ typedef struct problem {
   double *xc, *val, *jac, *scratch;
   int have, have_jac;
   long flights;
+  /* exact gradients: fd_why NULL, the directions of each block of MLT_W unknowns, and per
+   * thread the path maxima of a tangent flight and their tangents (n_ineq each) */
+  const char *fd_why;
+  mlt_dirs *dirs;
+  int n_blocks;
+  double *tan_max;
+  mlt_v *tan_dmax;
+  long tangent_flights, gradients;
   int failed; /* a trial flight reached the ground or diverged */
   int oom;    /* an allocation failed: the result is an error, not an attempt */
 } problem;
@@ -222,6 +235,103 @@ static int fly_eval(void *ctx, int tid, const double *x, double *out) {
   return fly_values(P, &P->law[tid], x, out);
 }
 
+/* ------------------------------------------------------------------ exact gradients */
+
+/* The path sample of a tangent flight after step k: the window maxima and their tangents. */
+static void tangent_sample(const problem *P, long k, const ml_state *s, const mlt_x *ds, double *mx,
+                           mlt_v *dmx, mli_angles *a, mlt_angles *da) {
+  if (k % P->sample_every != 0 && k != P->n_steps) return;
+  mlt_flight_angles(P->m, s, ds, a, da);
+  int w = (int)floor(s->t / P->o->window_s);
+  if (w >= P->n_win) w = P->n_win - 1;
+  if (w < 0) w = 0;
+  double q[PATH_N] = {a->alpha * k_r2d, a->beta * k_r2d, a->theta * k_r2d, a->phi * k_r2d};
+  const mlt_v dq[PATH_N] = {da->alpha, da->beta, da->theta, da->phi};
+  for (int j = 0; j < P->n_path; j++) {
+    double e = fabs(q[P->path_kind[j]]) - P->path_lim[j];
+    int slot = w * P->n_path + j;
+    if (e > mx[slot]) {
+      mx[slot] = e;
+      dmx[slot] = (q[P->path_kind[j]] < 0.0 ? -k_r2d : k_r2d) * dq[P->path_kind[j]];
+    }
+  }
+}
+
+/* Block b's columns of the Jacobian at x from one tangent flight on thread tid's law.
+ * Returns 0, or -1 if the flight failed (its columns 0, as the failed flight's values are
+ * constant). */
+static int fly_tangent(problem *P, int tid, int b, const double *x) {
+  ml_spline_law *law = &P->law[tid];
+  const mlt_dirs *D = &P->dirs[b];
+  set_law(P, law, x);
+  ml_state s = P->s0;
+  s.ctl = ml_spline_law_at(law, s.t);
+  mlt_x ds;
+  memset(&ds, 0, sizeof ds);
+  double *mx = P->tan_max + (size_t)tid * P->n_ineq;
+  mlt_v *dmx = P->tan_dmax + (size_t)tid * P->n_ineq;
+  for (int i = 0; i < P->n_ineq; i++) {
+    mx[i] = -INFINITY;
+    dmx[i] = (mlt_v){0};
+  }
+  mli_angles a;
+  mlt_angles da;
+  int rc = 0;
+  for (long k = 0; k <= P->n_steps && rc == 0; k++) {
+    if (k > 0 && mlt_step(P->m, &s, law, D, &ds) != ML_STEP_OK) rc = -1;
+    if (rc == 0) tangent_sample(P, k, &s, &ds, mx, dmx, &a, &da);
+  }
+  const mlt_v fin[ML_GOAL_N] = {[ML_GOAL_V] = da.V,
+                                [ML_GOAL_BETA] = k_r2d * da.beta,
+                                [ML_GOAL_PHI] = k_r2d * da.phi,
+                                [ML_GOAL_PSI] = k_r2d * da.psi,
+                                [ML_GOAL_THETA] = k_r2d * da.theta,
+                                [ML_GOAL_P] = k_r2d * ds.omega[0],
+                                [ML_GOAL_Q] = k_r2d * ds.omega[1],
+                                [ML_GOAL_R] = k_r2d * ds.omega[2]};
+  for (int l = 0; l < MLT_W; l++) {
+    int j = b * MLT_W + l;
+    if (j >= P->nv) break;
+    P->jac[j] = rc ? 0.0 : da.h[l];
+    for (int i = 0; i < P->n_eq; i++)
+      P->jac[(1 + i) * P->nv + j] = rc ? 0.0 : fin[P->eq_kind[i]][l];
+    for (int i = 0; i < P->n_ineq; i++)
+      P->jac[(1 + P->n_eq + i) * P->nv + j] = rc ? 0.0 : dmx[i][l];
+  }
+  return rc;
+}
+
+typedef struct tan_job {
+  problem *P;
+  int tid;
+} tan_job;
+
+static void *tan_worker(void *arg) {
+  tan_job *J = arg;
+  for (int b = J->tid; b < J->P->n_blocks; b += J->P->threads)
+    fly_tangent(J->P, J->tid, b, J->P->xc);
+  return NULL;
+}
+
+/* The Jacobian at P->xc by tangent flights, the threads taking blocks in turn. */
+static void exact_jacobian(problem *P) {
+  tan_job jobs[MAX_THREADS];
+  pthread_t th[MAX_THREADS];
+  int started[MAX_THREADS] = {0};
+  for (int t = 0; t < P->threads; t++) jobs[t] = (tan_job){P, t};
+  for (int t = 1; t < P->threads; t++)
+    started[t] = pthread_create(&th[t], NULL, tan_worker, &jobs[t]) == 0;
+  tan_worker(&jobs[0]);
+  for (int t = 1; t < P->threads; t++) {
+    if (started[t])
+      pthread_join(th[t], NULL);
+    else
+      tan_worker(&jobs[t]);
+  }
+  P->flights += P->n_blocks;
+  P->tangent_flights += P->n_blocks;
+}
+
 typedef struct fd_job {
   problem *P;
   int tid;
@@ -304,6 +414,12 @@ static void evaluate(problem *P, const double *x, int want_jac) {
     P->flights++;
   }
   if (!want_jac || P->have_jac) return;
+  P->gradients++;
+  if (!P->fd_why) {
+    exact_jacobian(P);
+    P->have_jac = 1;
+    return;
+  }
   fd_job jobs[MAX_THREADS];
   pthread_t th[MAX_THREADS];
   int started[MAX_THREADS] = {0};
@@ -370,6 +486,9 @@ static void problem_free(problem *P) {
   free(P->val);
   free(P->jac);
   free(P->scratch);
+  free(P->dirs);
+  free(P->tan_max);
+  free(P->tan_dmax);
 }
 
 /* The solver's buffers for nv unknowns and n_out values; returns 0 or -1. */
@@ -380,6 +499,30 @@ static int solver_alloc(problem *P) {
   P->scratch =
       calloc((size_t)P->threads * ((size_t)P->nv + 2 * (size_t)P->n_out), sizeof *P->scratch);
   return P->xc && P->val && P->jac && P->scratch ? 0 : -1;
+}
+
+/* The exact gradients' directions and buffers, or fd_why; returns 0 or -1 (memory). */
+static int exact_init(problem *P) {
+  P->fd_why = P->o->fd_only ? "asked for" : mlt_unsupported(P->m);
+  if (P->fd_why) return 0;
+  P->n_blocks = (P->nv + MLT_W - 1) / MLT_W;
+  P->dirs = malloc((size_t)P->n_blocks * sizeof *P->dirs);
+  size_t nm = (size_t)P->threads * (size_t)(P->n_ineq > 0 ? P->n_ineq : 1);
+  size_t bytes = (nm * sizeof(mlt_v) + _Alignof(mlt_v) - 1) / _Alignof(mlt_v) * _Alignof(mlt_v);
+  P->tan_max = malloc(nm * sizeof *P->tan_max);
+  P->tan_dmax = aligned_alloc(_Alignof(mlt_v), bytes);
+  if (!P->dirs || !P->tan_max || !P->tan_dmax || mlt_dirs_basis(&P->dirs[0], &P->law[0])) return -1;
+  for (int b = 0; b < P->n_blocks; b++) {
+    mlt_dirs *D = &P->dirs[b];
+    if (b > 0) memcpy(D, &P->dirs[0], sizeof *D);
+    for (int l = 0; l < MLT_W; l++) {
+      int j = b * MLT_W + l;
+      D->ctl[l] = j < P->nv ? j / P->n : -1;
+      D->node[l] = j < P->nv ? j % P->n : 0;
+      D->scale[l] = j < P->nv ? P->lim[j / P->n] : 0.0;
+    }
+  }
+  return 0;
 }
 
 static ml_status problem_init(problem *P, const ml_model *m, const ml_opt_options *o,
@@ -446,7 +589,7 @@ static ml_status problem_init(problem *P, const ml_model *m, const ml_opt_option
     problem_free(P);
     return st;
   }
-  if (!P->fd_law || !P->fd_x || !P->fd_out || solver_alloc(P)) {
+  if (!P->fd_law || !P->fd_x || !P->fd_out || solver_alloc(P) || exact_init(P)) {
     problem_free(P);
     return ml_fail(err, ML_ERUNTIME, "optimize: out of memory");
   }
@@ -561,6 +704,7 @@ int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
     P->threads = o->threads;
     P->fn = fn;
     P->ctx = ctx;
+    P->fd_why = "the caller's function"; /* no flight to carry tangents */
     if (solver_alloc(P) == 0) {
       memcpy(c->x, x, (size_t)nv * sizeof *x);
       local_search(P, c, o->max_evals);
@@ -575,6 +719,30 @@ int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
   free(P);
   free(c);
   return code;
+}
+
+int mli_opt_jacobian(const ml_model *m, const ml_opt_options *o, const double *x, int exact,
+                     double *val, double *jac, int *nv, int *n_out) {
+  ml_opt_options oo = *o;
+  oo.fd_only = !exact;
+  problem *P = calloc(1, sizeof *P);
+  if (!P) return -1;
+  ml_error err;
+  if (problem_init(P, m, &oo, &err) != ML_OK) {
+    free(P);
+    return -1;
+  }
+  int rc = exact && P->fd_why ? -1 : 0;
+  *nv = P->nv;
+  *n_out = P->n_out;
+  if (rc == 0 && val && jac) {
+    evaluate(P, x, 1);
+    memcpy(val, P->val, (size_t)P->n_out * sizeof *val);
+    memcpy(jac, P->jac, (size_t)P->n_out * (size_t)P->nv * sizeof *jac);
+  }
+  problem_free(P);
+  free(P);
+  return rc;
 }
 
 /* ------------------------------------------------------------------ seeds */
@@ -931,6 +1099,16 @@ static ml_status fly_result(const problem *P, const candidate *best, int failed,
   return ML_OK;
 }
 
+/* What gave the gradients, for the result. */
+static void describe_gradients(const problem *P, ml_opt_result *res) {
+  if (P->fd_why)
+    snprintf(res->gradient_method, sizeof res->gradient_method, "finite differences (%s)",
+             P->fd_why);
+  else
+    snprintf(res->gradient_method, sizeof res->gradient_method,
+             "exact (tangent-linear flights, %d per Jacobian)", P->n_blocks);
+}
+
 ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_result *warm,
                       ml_opt_result *res, ml_error *err) {
   double t0 = now_s();
@@ -964,6 +1142,9 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
     if (mc) resume_stalled(&P, best, trial, o->max_evals, t0);
     st = fly_result(&P, best, P.failed || (mc && Pc.failed), res, err);
     res->evaluations = P.flights + (mc ? Pc.flights : 0);
+    res->tangent_flights = P.tangent_flights + (mc ? Pc.tangent_flights : 0);
+    res->gradients = P.gradients + (mc ? Pc.gradients : 0);
+    describe_gradients(&P, res);
   }
   /* an allocation that failed on the way would leave a search that did not search */
   if (!seeds || !best || !trial || P.oom || (mc && Pc.oom))

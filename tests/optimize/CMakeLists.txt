@@ -11,3 +11,6 @@ foreach(case round_trip infeasible_goal usage)
   set_tests_properties(optimize_cli.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        TIMEOUT 600)
 endforeach()
+# white-box: the exact gradients (tangent.c, src/sim/internal.h) against central differences
+ml_add_test_binary(test_tangent SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_tangent.c LIBS mlsim)
+target_include_directories(test_tangent PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)

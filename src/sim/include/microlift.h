@@ -970,6 +970,7 @@ typedef struct ml_opt_options {
   uint64_t seed;   /* of the restarts' perturbations (deterministic) */
   int max_evals;   /* objective evaluations per local search (default 400) */
   int central;     /* central differences (default forward) */
+  int fd_only;     /* 1: finite differences even where exact gradients are written (0) */
   int search;      /* 1: seed with turns and S-turns and keep the best (default); 0: start
                       from the warm start or the trimmed controls only */
   double fd_step;  /* finite-difference step on node values scaled by their limit (1e-6) */
@@ -999,7 +1000,10 @@ typedef struct ml_opt_result {
   double path_excess;               /* worst excess over a path limit, deg (<= 0: inside) */
   int converged;                    /* solver stopped at a tolerance, feasible within accept */
   int nlopt_code;                   /* the last local search's nlopt_result */
-  long evaluations;                 /* simulated flights */
+  long evaluations;                 /* simulated flights (a tangent flight counts as one) */
+  long tangent_flights;             /* of which tangent-linear flights (exact gradients) */
+  long gradients;                   /* Jacobians evaluated (values and constraints) */
+  char gradient_method[128];        /* "exact (...)" or "finite differences (why)" */
   double wall_s;
   char message[256];
 } ml_opt_result;

@@ -1,0 +1,552 @@
+/* tangent.c: tangent-linear flights, the optimizer's exact gradients (docs/model.md section 9).
+ *
+ * A tangent flight is the flight ml_step flies (the primal stages are dynamics.c's own, so
+ * the bits are the same) together with the derivatives of its state with respect to MLT_W
+ * directions in the law's node values, one direction per lane of a GCC vector: RK4's stages
+ * differentiated as they are computed (forward mode, by hand), through the spline law and its
+ * clipping, the kinematics, the wind fields' gradients and second derivatives, the air
+ * density, the table spline, the control increments, the rotary damping constants, the
+ * apparent-mass terms of each model, the microlift,
+ * the envelope beyond the data and its blend, and the quaternion's renormalization. What is
+ * not written out (sharp-gust steps, the geometry's rotary derivatives: mlt_unsupported) is
+ * left to finite differences.
+ * tests/optimize/test_tangent.c checks the tangents against central differences. */
+#include <gsl/gsl_spline.h>
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+typedef mlt_v tv3[3];
+
+/* ------------------------------------------------------------------ the law */
+
+int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law) {
+  /* node k's basis spline (1 at t_k, 0 at the other nodes): its second derivatives at the
+   * nodes from GSL itself, so the weights are those of the law GSL evaluates */
+  int n = law->n;
+  D->n = n;
+  memcpy(D->t, law->t, sizeof D->t);
+  gsl_spline *sp = gsl_spline_alloc(gsl_interp_cspline, (size_t)n);
+  if (!sp) return -1;
+  double y[ML_LAW_MAX_NODES];
+  for (int k = 0; k < n; k++) {
+    for (int i = 0; i < n; i++) y[i] = i == k;
+    gsl_spline_init(sp, law->t, y, (size_t)n);
+    for (int i = 0; i < n; i++)
+      D->c[i][k] = i == 0 || i == n - 1 ? 0.0 : 0.5 * gsl_spline_eval_deriv2(sp, law->t[i], NULL);
+  }
+  gsl_spline_free(sp);
+  return 0;
+}
+
+/* The tangents du of the controls u the law gave at t: its value is sum_k b_k(t) node_k
+ * (GSL's y_i + d (b + d (c + d dd)) written per node), held beyond the ends; a clipped
+ * control does not move. */
+static void controls_tangent(const ml_model *m, const mlt_dirs *D, const ml_spline_law *law,
+                             double t, ml_controls u, mlt_v du[3]) {
+  const int n = D->n;
+  double tc = t > D->t[0] ? (t < D->t[n - 1] ? t : D->t[n - 1]) : D->t[0];
+  int i = 0;
+  while (i < n - 2 && tc >= D->t[i + 1]) i++;
+  const double h = D->t[i + 1] - D->t[i], d = tc - D->t[i];
+  const double uc[3] = {u.de, u.da, u.dr};
+  const double lim[3] = {fmin(law->limit[0], m->ac.de_max_deg),
+                         fmin(law->limit[1], m->ac.da_max_deg),
+                         fmin(law->limit[2], m->ac.dr_max_deg)};
+  for (int c = 0; c < 3; c++) du[c] = (mlt_v){0};
+  for (int j = 0; j < MLT_W; j++) {
+    int c = D->ctl[j], k = D->node[j];
+    if (c < 0 || fabs(uc[c]) >= lim[c]) continue;
+    double ci = D->c[i][k], ci1 = D->c[i + 1][k];
+    double dy = (k == i + 1) - (k == i);
+    double b = dy / h - h * (ci1 + 2.0 * ci) / 3.0, dd = (ci1 - ci) / (3.0 * h);
+    du[c][j] = D->scale[j] * ((k == i) + d * (b + d * (ci + d * dd)));
+  }
+}
+
+/* ------------------------------------------------------------------ small algebra */
+
+static inline mlt_v tdot(const double a[3], const mlt_v b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* d(a x b) = da x b + a x db */
+static void tcross(const double a[3], const mlt_v da[3], const double b[3], const mlt_v db[3],
+                   mlt_v out[3]) {
+  out[0] = da[1] * b[2] - da[2] * b[1] + a[1] * db[2] - a[2] * db[1];
+  out[1] = da[2] * b[0] - da[0] * b[2] + a[2] * db[0] - a[0] * db[2];
+  out[2] = da[0] * b[1] - da[1] * b[0] + a[0] * db[1] - a[1] * db[0];
+}
+
+static void tmat_vec(const double a[3][3], const mlt_v x[3], mlt_v out[3]) {
+  for (int i = 0; i < 3; i++) out[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2];
+}
+
+/* d(A x) with A and x both moving: dA x + A dx (trans: A^T) */
+static void tmat_vec2(const double a[3][3], const mlt_v da[3][3], const double x[3],
+                      const mlt_v dx[3], int trans, mlt_v out[3]) {
+  for (int i = 0; i < 3; i++) {
+    out[i] = (mlt_v){0};
+    for (int j = 0; j < 3; j++)
+      out[i] += trans ? da[j][i] * x[j] + a[j][i] * dx[j] : da[i][j] * x[j] + a[i][j] * dx[j];
+  }
+}
+
+/* ------------------------------------------------------------------ the wind */
+
+/* Second derivatives H[i][j][l] = d grad[i][j] / d r_l of field f at r (ml_wind_field_add's
+ * fields; the sharp gust's step is not here). */
+static void field_hessian(const ml_wind_field *f, const double r[3], double H[3][3][3]) {
+  switch (f->kind) {
+  case ML_WIND_GRADIENT: {
+    double gh = hypot(f->grad[2][0], f->grad[2][1]);
+    if (!(f->extent_m > 0.0 && gh > 0.0)) break; /* linear: no curvature */
+    double lin[3] = {0, 0, 0}, n[3] = {-f->grad[2][0] / gh, -f->grad[2][1] / gh, 0.0};
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) lin[i] += f->grad[i][j] * (r[j] - f->point[j]);
+    double s = n[0] * (r[0] - f->point[0]) + n[1] * (r[1] - f->point[1]);
+    double W2 = f->extent_m * f->extent_m, win = exp(-0.5 * s * s / W2), dwin = -s / W2 * win;
+    double d2win = -win / W2 - s / W2 * dwin;
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++)
+        for (int l = 0; l < 3; l++)
+          H[i][j][l] += f->grad[i][j] * dwin * n[l] + f->grad[i][l] * dwin * n[j] +
+                        lin[i] * d2win * n[j] * n[l];
+    break;
+  }
+  case ML_WIND_SIN2: {
+    double s = r[f->axis] - f->start_m, H_ = f->width_m;
+    if (s >= 0.0 && s <= H_) {
+      double k = M_PI / H_;
+      H[2][f->axis][f->axis] -= f->amplitude_mps * k * k * 2.0 * cos(2.0 * k * s);
+    }
+    break;
+  }
+  case ML_WIND_THERMAL: {
+    double d[2] = {r[0] - f->center_m[0], r[1] - f->center_m[1]};
+    double R2 = f->radius_m * f->radius_m, d2 = d[0] * d[0] + d[1] * d[1];
+    if (d2 > 36.0 * R2) break;
+    double U = f->core_mps * exp(-d2 / R2);
+    for (int j = 0; j < 2; j++)
+      for (int l = 0; l < 2; l++)
+        H[2][j][l] += -U * 2.0 * d[l] / R2 * 2.0 * d[j] / R2 + (j == l ? U * 2.0 / R2 : 0.0);
+    break;
+  }
+  case ML_WIND_RANDOM:
+    for (int k = 0; k < f->n_modes; k++) {
+      double arg = f->mode_k[k][0] * r[0] + f->mode_k[k][1] * r[1] + f->mode_phase[k];
+      double a = f->mode_amp[k] * cos(arg);
+      for (int j = 0; j < 2; j++)
+        for (int l = 0; l < 2; l++) H[2][j][l] += a * f->mode_k[k][j] * f->mode_k[k][l];
+    }
+    break;
+  default: /* calm, uniform: no gradient; sharp: not supported */
+    break;
+  }
+}
+
+/* dw = grad dr (grad is the exact gradient of w), dgrad = H dr. */
+static void wind_tangent(const ml_model *m, const double r[3], const double grad[3][3],
+                         const mlt_v dr[3], mlt_v dw[3], mlt_v dgrad[3][3]) {
+  double H[3][3][3] = {{{0}}};
+  for (int k = 0; k < m->n_wind; k++) field_hessian(&m->wind[k], r, H);
+  tmat_vec(grad, dr, dw);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      dgrad[i][j] = H[i][j][0] * dr[0] + H[i][j][1] * dr[1] + H[i][j][2] * dr[2];
+}
+
+/* d rho / dh of the ISA (atmosphere.c): rho ~ T^(g / (lapse R) - 1) below the tropopause,
+ * exp(-g h / (R T)) above it. */
+static double isa_drho_dh(double h, double rho) {
+  const double T0 = 288.15, lapse = 0.0065, R = 287.05287, h_top = 11000.0;
+  if (!(h > h_top)) return -rho * (ML_G0 / (lapse * R) - 1.0) * lapse / (T0 - lapse * h);
+  return -rho * ML_G0 / (R * (T0 - lapse * h_top));
+}
+
+/* ------------------------------------------------------------------ the derivative */
+
+/* The tangents of what the stages of mli_eval found. */
+typedef struct mlt_eval {
+  mlt_v L[3][3], w[3], grad[3][3], Lw[3], v_r[3], v_earth[3];
+  mlt_v V, h, alpha, beta, rho, qbar;
+  mlt_v coef[ML_NCOEF], F_A[3], Q[3];
+  mlt_v F_wind[3], F_m[3], Mv[3], munk[3];
+  mlt_v vdot[3], omdot[3];
+} mlt_eval;
+
+static void tan_kinematics(const ml_model *m, const ml_xvec *x, const mli_eval *e, const mlt_x *dx,
+                           mlt_eval *t) {
+  const double a = x->quat[0], b = x->quat[1], c = x->quat[2], d = x->quat[3];
+  const mlt_v da = dx->quat[0], db = dx->quat[1], dc = dx->quat[2], dd = dx->quat[3];
+  mlt_v R[3][3]; /* of mlu_quat_to_dcm's entries */
+  R[0][0] = 2.0 * (a * da + b * db - c * dc - d * dd);
+  R[0][1] = 2.0 * (b * dc + c * db + a * dd + d * da);
+  R[0][2] = 2.0 * (b * dd + d * db - a * dc - c * da);
+  R[1][0] = 2.0 * (b * dc + c * db - a * dd - d * da);
+  R[1][1] = 2.0 * (a * da - b * db + c * dc - d * dd);
+  R[1][2] = 2.0 * (c * dd + d * dc + a * db + b * da);
+  R[2][0] = 2.0 * (b * dd + d * db + a * dc + c * da);
+  R[2][1] = 2.0 * (c * dd + d * dc - a * db - b * da);
+  R[2][2] = 2.0 * (a * da - b * db - c * dc + d * dd);
+  /* L = R(q) / |q|^2 */
+  const double qn = a * a + b * b + c * c + d * d;
+  const mlt_v dqn = 2.0 * (a * da + b * db + c * dc + d * dd);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) t->L[i][j] = (R[i][j] - e->L[i][j] * dqn) / qn;
+  wind_tangent(m, x->r, e->grad, dx->r, t->w, t->grad);
+  tmat_vec2(e->L, t->L, e->w, t->w, 0, t->Lw);
+  for (int i = 0; i < 3; i++) t->v_r[i] = dx->v[i] - t->Lw[i];
+  tmat_vec2(e->L, t->L, x->v, dx->v, 1, t->v_earth);
+  const double V = e->V, *vr = e->v_r;
+  t->V = V > 0.0 ? tdot(vr, t->v_r) / V : (mlt_v){0};
+  t->h = -dx->r[2];
+  t->alpha = (vr[0] * t->v_r[2] - vr[2] * t->v_r[0]) / (vr[0] * vr[0] + vr[2] * vr[2]);
+  t->beta = (mlt_v){0};
+  if (V > 0.0) {
+    double s = vr[1] / V;
+    if (fabs(s) < 1.0) t->beta = (t->v_r[1] - s * t->V) / (V * sqrt(1.0 - s * s));
+  }
+}
+
+static void tan_air(const ml_model *m, const mli_eval *e, mlt_eval *t) {
+  t->rho = m->rho_fixed > 0.0 ? (mlt_v){0} : isa_drho_dh(e->h, e->rho) * t->h;
+  t->qbar = 0.5 * e->V * e->V * t->rho + e->rho * e->V * t->V;
+}
+
+/* The data's coefficients at (alpha, beta) (rad) moving by (dal, dbe): the table spline and
+ * the control increments (aero.c's Eq. 30); their values in c. */
+static void tan_data(const ml_aircraft *ac, double alpha, double beta, const mlt_v dal,
+                     const mlt_v dbe, ml_controls ctl, const mlt_v du[3], double c[ML_NCOEF],
+                     mlt_v dc[ML_NCOEF]) {
+  double ca[ML_NCOEF], cb[ML_NCOEF];
+  ml_aero_eval_deriv(&ac->aero, alpha * (180.0 / M_PI), beta * (180.0 / M_PI), c, ca, cb);
+  for (int k = 0; k < ML_NCOEF; k++)
+    dc[k] = ca[k] * (180.0 / M_PI) * dal + cb[k] * (180.0 / M_PI) * dbe;
+  const ml_control_derivs *K = &ac->control;
+  const double de = ctl.de, da = ctl.da, dr = ctl.dr;
+  const mlt_v dde = du[0], dda = du[1], ddr = du[2];
+  dc[ML_CX] += 2.0 * (K->Cx_de2 * de * dde + K->Cx_dr2 * dr * ddr + K->Cx_da2 * da * dda);
+  dc[ML_CY] += K->Cy_dr * ddr;
+  dc[ML_CZ] += K->Cz_de * dde + 2.0 * (K->Cz_dr2 * dr * ddr + K->Cz_da2 * da * dda);
+  dc[ML_CL] += K->Cl_da * dda + K->Cl_dr * ddr;
+  dc[ML_CM] += K->Cm_de * dde + 2.0 * (K->Cm_da2 * da * dda + K->Cm_dr2 * dr * ddr);
+  dc[ML_CN] += K->Cn_da * dda + K->Cn_dr * ddr;
+  c[ML_CX] += K->Cx_de2 * de * de + K->Cx_dr2 * dr * dr + K->Cx_da2 * da * da;
+  c[ML_CY] += K->Cy_dr * dr;
+  c[ML_CZ] += K->Cz_de * de + K->Cz_dr2 * dr * dr + K->Cz_da2 * da * da;
+  c[ML_CL] += K->Cl_da * da + K->Cl_dr * dr;
+  c[ML_CM] += K->Cm_de * de + K->Cm_da2 * da * da + K->Cm_dr2 * dr * dr;
+  c[ML_CN] += K->Cn_da * da + K->Cn_dr * dr;
+}
+
+/* aero.c's wind axes v^, y_w, l^ of (alpha, beta) and their tangents */
+static void tan_wind_axes(double al, double be, const mlt_v dal, const mlt_v dbe, double v[3],
+                          double y[3], double l[3], mlt_v dv[3], mlt_v dy[3], mlt_v dl[3]) {
+  double ca = cos(al), sa = sin(al), cb = cos(be), sb = sin(be);
+  v[0] = ca * cb, v[1] = sb, v[2] = sa * cb;
+  y[0] = -ca * sb, y[1] = cb, y[2] = -sa * sb;
+  l[0] = sa, l[1] = 0.0, l[2] = -ca;
+  dv[0] = -sa * cb * dal - ca * sb * dbe, dv[1] = cb * dbe, dv[2] = ca * cb * dal - sa * sb * dbe;
+  dy[0] = sa * sb * dal - ca * cb * dbe, dy[1] = -sb * dbe, dy[2] = -ca * sb * dal - sa * cb * dbe;
+  dl[0] = ca * dal, dl[1] = (mlt_v){0}, dl[2] = sa * dal;
+}
+
+/* The tangent of aero.c's envelope_extension (beyond the data): the data at the clamped
+ * point rebuilt in the actual wind axes, blended into the plate by a smoothstep. */
+static void tan_envelope(const ml_aircraft *ac, double alpha, double beta, const mlt_v dal,
+                         const mlt_v dbe, ml_controls ctl, const mlt_v du[3], mlt_v dcoef[6]) {
+  const ml_envelope *en = &ac->envelope;
+  const double a_lim = ml_aero_alpha_max(&ac->aero) * (M_PI / 180.0),
+               b_lim = ml_aero_beta_max(&ac->aero) * (M_PI / 180.0);
+  const mlt_v z = {0};
+  double ac_ = fmax(-a_lim, fmin(a_lim, alpha)), bc = fmax(-b_lim, fmin(b_lim, beta));
+  mlt_v dac = fabs(alpha) < a_lim ? dal : z, dbc = fabs(beta) < b_lim ? dbe : z;
+  double cc[ML_NCOEF];
+  mlt_v dcc[ML_NCOEF];
+  tan_data(ac, ac_, bc, dac, dbc, ctl, du, cc, dcc);
+  double ea = fabs(alpha) - a_lim, eb = fabs(beta) - b_lim;
+  double dist = fmax(ea, eb) * (180.0 / M_PI);
+  mlt_v ddist = (180.0 / M_PI) * (ea >= eb ? (alpha < 0 ? -dal : dal) : (beta < 0 ? -dbe : dbe));
+  double u = en->blend_deg > 0.0 ? fmin(1.0, fmax(0.0, dist / en->blend_deg)) : 1.0;
+  mlt_v du_ = en->blend_deg > 0.0 && u > 0.0 && u < 1.0 ? ddist / en->blend_deg : z;
+  double s = u * u * (3.0 - 2.0 * u);
+  mlt_v ds = 6.0 * u * (1.0 - u) * du_;
+  double vc[3], yc[3], lc[3], vh[3], yw[3], lw[3];
+  mlt_v dvc[3], dyc[3], dlc[3], dvh[3], dyw[3], dlw[3];
+  tan_wind_axes(ac_, bc, dac, dbc, vc, yc, lc, dvc, dyc, dlc);
+  tan_wind_axes(alpha, beta, dal, dbe, vh, yw, lw, dvh, dyw, dlw);
+  const double F[3] = {cc[ML_CX], cc[ML_CY], cc[ML_CZ]};
+  const mlt_v dF[3] = {dcc[ML_CX], dcc[ML_CY], dcc[ML_CZ]};
+  double D = -mlu_dot(F, vc), Y = mlu_dot(F, yc), Lf = mlu_dot(F, lc);
+  mlt_v dD = -(tdot(vc, dF) + tdot(F, dvc)), dY = tdot(yc, dF) + tdot(F, dyc),
+        dLf = tdot(lc, dF) + tdot(F, dlc);
+  if (!(D >= s * en->CD0)) {
+    D = s * en->CD0;
+    dD = en->CD0 * ds;
+  }
+  double ext[3], plate[3];
+  mlt_v dext[3], dplate[3];
+  for (int i = 0; i < 3; i++) {
+    ext[i] = -D * vh[i] + Y * yw[i] + Lf * lw[i];
+    dext[i] = -vh[i] * dD - D * dvh[i] + yw[i] * dY + Y * dyw[i] + lw[i] * dLf + Lf * dlw[i];
+    plate[i] = -en->CD0 * vh[i];
+    dplate[i] = -en->CD0 * dvh[i];
+  }
+  const double vy = vh[1], vz = vh[2];
+  plate[1] -= en->CY90 * vy * fabs(vy);
+  plate[2] -= en->CN90 * vz * fabs(vz);
+  dplate[1] -= en->CY90 * 2.0 * fabs(vy) * dvh[1];
+  dplate[2] -= en->CN90 * 2.0 * fabs(vz) * dvh[2];
+  for (int i = 0; i < 3; i++)
+    dcoef[i] = (plate[i] - ext[i]) * ds + (1.0 - s) * dext[i] + s * dplate[i];
+  dcoef[ML_CL] = -cc[ML_CL] * ds + (1.0 - s) * dcc[ML_CL];
+  dcoef[ML_CM] = (-en->Cm90 * vz - cc[ML_CM]) * ds + (1.0 - s) * dcc[ML_CM] - s * en->Cm90 * dvh[2];
+  dcoef[ML_CN] = (en->Cn90 * vy - cc[ML_CN]) * ds + (1.0 - s) * dcc[ML_CN] + s * en->Cn90 * dvh[1];
+}
+
+/* The coefficients' tangents: the data (or beyond it the envelope) and the damping
+ * constants. */
+static void tan_coefficients(const ml_aircraft *ac, const ml_xvec *x, const mlt_x *dx,
+                             ml_controls ctl, const mlt_v du[3], const mli_eval *e, mlt_eval *t) {
+  double c[ML_NCOEF];
+  if (e->outside)
+    tan_envelope(ac, e->alpha, e->beta, t->alpha, t->beta, ctl, du, t->coef);
+  else
+    tan_data(ac, e->alpha, e->beta, t->alpha, t->beta, ctl, du, c, t->coef);
+  const double V = e->V, *om = x->omega;
+  if (!(ac->damping && V > 1e-3)) return;
+  /* p^ = p b / (2 V) and its kin */
+  const double len[3] = {ac->span_m, ac->chord_m, ac->span_m};
+  mlt_v dh[3];
+  for (int i = 0; i < 3; i++) dh[i] = len[i] / 2.0 * (dx->omega[i] / V - om[i] / (V * V) * t->V);
+  t->coef[ML_CL] += ac->Clp * dh[0] + ac->Clr * dh[2];
+  t->coef[ML_CM] += ac->Cmq * dh[1];
+  t->coef[ML_CN] += ac->Cnp * dh[0] + ac->Cnr * dh[2];
+}
+
+static void tan_forces(const ml_model *m, const mli_eval *e, mlt_eval *t) {
+  const ml_aircraft *ac = &m->ac;
+  for (int i = 0; i < 3; i++) t->F_A[i] = t->Q[i] = (mlt_v){0};
+  if (!m->aero_forces) return;
+  const double qS = e->qbar * ac->area_m2;
+  const mlt_v dqS = t->qbar * ac->area_m2;
+  const int fk[3] = {ML_CX, ML_CY, ML_CZ}, mk[3] = {ML_CL, ML_CM, ML_CN};
+  const double len[3] = {ac->span_m, ac->chord_m, ac->span_m};
+  for (int i = 0; i < 3; i++) {
+    t->F_A[i] = dqS * e->coef[fk[i]] + qS * t->coef[fk[i]];
+    t->Q[i] = len[i] * (dqS * e->coef[mk[i]] + qS * t->coef[mk[i]]);
+  }
+}
+
+/* F_m = |F^| unit(F^ - (F^ . v^) v^), F^ = M L G L^T v */
+static void tan_microlift(const ml_model *m, const ml_xvec *x, const mlt_x *dx, const mli_eval *e,
+                          mlt_eval *t) {
+  const double(*M)[3] = m->ac.apparent_mass;
+  for (int i = 0; i < 3; i++) t->F_m[i] = (mlt_v){0};
+  double Gve[3], LGve[3];
+  mlu_mat_vec(x->G, e->v_earth, Gve);
+  mlu_mat_vec(e->L, Gve, LGve);
+  mlt_v dGve[3], dLGve[3], dF[3];
+  tmat_vec2(x->G, dx->G, e->v_earth, t->v_earth, 0, dGve);
+  tmat_vec2(e->L, t->L, Gve, dGve, 0, dLGve);
+  tmat_vec(M, dLGve, dF);
+  const double *F = e->F_hat, V = e->V, n_hat = mlu_norm(F);
+  if (!(V > 0.0 && n_hat > 0.0)) return;
+  double vh[3] = {e->v_r[0] / V, e->v_r[1] / V, e->v_r[2] / V};
+  double along = mlu_dot(F, vh), perp[3];
+  for (int i = 0; i < 3; i++) perp[i] = F[i] - along * vh[i];
+  double np = mlu_norm(perp);
+  if (!(np > 1e-14 * n_hat)) return;
+  mlt_v dvh[3], dperp[3];
+  for (int i = 0; i < 3; i++) dvh[i] = (t->v_r[i] - vh[i] * t->V) / V;
+  mlt_v dn_hat = tdot(F, dF) / n_hat, dalong = tdot(vh, dF) + tdot(F, dvh);
+  for (int i = 0; i < 3; i++) dperp[i] = dF[i] - vh[i] * dalong - along * dvh[i];
+  mlt_v dnp = tdot(perp, dperp) / np;
+  for (int i = 0; i < 3; i++)
+    t->F_m[i] = (perp[i] * dn_hat + n_hat * dperp[i] - n_hat * perp[i] / np * dnp) / np;
+}
+
+/* F_wind, M v, the Munk moment (stage_apparent_mass) and the microlift */
+static void tan_apparent_mass(const ml_model *m, const ml_xvec *x, const mlt_x *dx,
+                              const mli_eval *e, mlt_eval *t) {
+  for (int i = 0; i < 3; i++) t->F_wind[i] = t->Mv[i] = t->munk[i] = t->F_m[i] = (mlt_v){0};
+  if (!m->has_apparent_mass) return;
+  const double(*M)[3] = m->ac.apparent_mass;
+  const double *om = x->omega;
+  double om_Lw[3];
+  mlu_cross(om, e->Lw, om_Lw);
+  mlt_v d_om_Lw[3], d_M_om_Lw[3];
+  tcross(om, dx->omega, e->Lw, t->Lw, d_om_Lw);
+  tmat_vec(M, d_om_Lw, d_M_om_Lw);
+  tmat_vec(M, dx->v, t->Mv);
+  const ml_apparent_mass_model amm = m->ac.apparent_mass_model;
+  if (amm == ML_AMM_TRANSLATIONAL) {
+    for (int i = 0; i < 3; i++) t->F_wind[i] = -d_M_om_Lw[i];
+  } else {
+    double MLw[3];
+    mlu_mat_vec(M, e->Lw, MLw);
+    mlt_v dMLw[3], d_om_MLw[3];
+    tmat_vec(M, t->Lw, dMLw);
+    tcross(om, dx->omega, MLw, dMLw, d_om_MLw);
+    for (int i = 0; i < 3; i++) t->F_wind[i] = d_om_MLw[i] - d_M_om_Lw[i];
+    if (amm == ML_AMM_KIRCHHOFF) {
+      double Mvr[3];
+      mlu_mat_vec(M, e->v_r, Mvr);
+      mlt_v dMvr[3];
+      tmat_vec(M, t->v_r, dMvr);
+      tcross(e->v_r, t->v_r, Mvr, dMvr, t->munk);
+      for (int i = 0; i < 3; i++) t->munk[i] = -t->munk[i];
+    }
+  }
+  tan_microlift(m, x, dx, e, t);
+}
+
+/* stage_accelerations: M_T v' = rhs, J omega' = Q + Munk - omega x (J omega) */
+static void tan_accelerations(const ml_model *m, const ml_xvec *x, const mlt_x *dx,
+                              const mli_eval *e, mlt_eval *t) {
+  const ml_aircraft *ac = &m->ac;
+  const double mass = ac->mass_kg, *om = x->omega, *v = x->v;
+  double gyro[3];
+  mlt_v dgyro[3], d_om_gyro[3], rhs[3];
+  for (int i = 0; i < 3; i++) {
+    gyro[i] = e->gyro_M ? e->MTv[i] : mass * v[i];
+    dgyro[i] = mass * dx->v[i] + (e->gyro_M ? t->Mv[i] : (mlt_v){0});
+  }
+  tcross(om, dx->omega, gyro, dgyro, d_om_gyro);
+  for (int i = 0; i < 3; i++) {
+    mlt_v F0 = m->has_apparent_mass ? t->F_A[i] + t->F_wind[i] : t->F_A[i];
+    rhs[i] = F0 + t->F_m[i] + mass * ML_G0 * t->L[i][2] - d_om_gyro[i];
+  }
+  tmat_vec(m->mass_total_inv, rhs, t->vdot);
+  mlt_v dJom[3], d_om_Jom[3], mrhs[3];
+  tmat_vec(ac->inertia, dx->omega, dJom);
+  tcross(om, dx->omega, e->Jom, dJom, d_om_Jom);
+  for (int i = 0; i < 3; i++) mrhs[i] = t->Q[i] + t->munk[i] - d_om_Jom[i];
+  tmat_vec(m->inertia_inv, mrhs, t->omdot);
+}
+
+/* The tangent df of mli_deriv's derivatives at x (e: its stages there, inside the data) for
+ * the state's tangent dx and the controls' du; ctl: the clipped controls. */
+static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, const mli_eval *e,
+                          const mlt_x *dx, const mlt_v du[3], mlt_x *df) {
+  mlt_eval t;
+  tan_kinematics(m, x, e, dx, &t);
+  tan_air(m, e, &t);
+  tan_coefficients(&m->ac, x, dx, ctl, du, e, &t);
+  tan_forces(m, e, &t);
+  tan_apparent_mass(m, x, dx, e, &t);
+  tan_accelerations(m, x, dx, e, &t);
+  const double *q = x->quat, *om = x->omega;
+  const mlt_v *dq = dx->quat, *dom = dx->omega;
+  for (int i = 0; i < 3; i++) {
+    df->v[i] = t.vdot[i];
+    df->omega[i] = t.omdot[i];
+    df->r[i] = t.v_earth[i];
+  }
+  df->quat[0] = 0.5 * (-(dq[1] * om[0] + q[1] * dom[0]) - (dq[2] * om[1] + q[2] * dom[1]) -
+                       (dq[3] * om[2] + q[3] * dom[2]));
+  df->quat[1] = 0.5 * ((dq[0] * om[0] + q[0] * dom[0]) + (dq[2] * om[2] + q[2] * dom[2]) -
+                       (dq[3] * om[1] + q[3] * dom[1]));
+  df->quat[2] = 0.5 * ((dq[0] * om[1] + q[0] * dom[1]) + (dq[3] * om[0] + q[3] * dom[0]) -
+                       (dq[1] * om[2] + q[1] * dom[2]));
+  df->quat[3] = 0.5 * ((dq[0] * om[2] + q[0] * dom[2]) + (dq[1] * om[1] + q[1] * dom[1]) -
+                       (dq[2] * om[0] + q[2] * dom[0]));
+  const double rate = m->chi * e->V / m->ac.chord_m;
+  const mlt_v drate = m->chi / m->ac.chord_m * t.V;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      df->G[i][j] = drate * (e->grad[i][j] - x->G[i][j]) + rate * (t.grad[i][j] - dx->G[i][j]);
+}
+
+/* ------------------------------------------------------------------ the step */
+
+const char *mlt_unsupported(const ml_model *m) {
+  for (int k = 0; k < m->n_wind; k++)
+    if (m->wind[k].kind == ML_WIND_SHARP) return "a sharp-edged gust (its step splitting)";
+  if (m->ac.damping && m->ac.damping_source != ML_DAMPING_CONSTANTS)
+    return "rotary damping from the geometry";
+  return NULL;
+}
+
+/* y = x + a k and its tangent (step.c's axpy over the integrated vector) */
+static void stage_point(const ml_xvec *x, double a, const ml_xvec *k, const mlt_x *dx,
+                        const mlt_x *dk, ml_xvec *y, mlt_x *dy) {
+  const double *xp = (const double *)x, *kp = (const double *)k;
+  double *yp = (double *)y;
+  for (int i = 0; i < ML_NX; i++) yp[i] = xp[i] + a * kp[i];
+  const mlt_v *dxp = (const mlt_v *)dx, *dkp = (const mlt_v *)dk;
+  mlt_v *dyp = (mlt_v *)dy;
+  for (int i = 0; i < (int)(sizeof *dx / sizeof(mlt_v)); i++) dyp[i] = dxp[i] + a * dkp[i];
+}
+
+/* One stage: the derivatives k at y (controls c at time t) and their tangent dk. */
+static int stage(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D, double t,
+                 ml_controls c, const ml_xvec *y, const mlt_x *dy, ml_xvec *k, mlt_x *dk) {
+  mli_eval e;
+  int outside = mli_deriv_eval(m, y, c, &e, k);
+  ml_controls cc = ml_controls_clip(&m->ac, c);
+  mlt_v du[3];
+  controls_tangent(m, D, law, t, cc, du);
+  deriv_tangent(m, y, cc, &e, dy, du, dk);
+  return outside;
+}
+
+ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law, const mlt_dirs *D,
+                        mlt_x *ds) {
+  /* step.c's rk4 over the whole step (no sharp gust splits it) */
+  const double h = m->step_s, t = s->t;
+  const ml_xvec x0 = s->x;
+  ml_xvec y, k[4];
+  mlt_x dy, dk[4];
+  const ml_controls c1 = ml_spline_law_at(law, t), cm = ml_spline_law_at(law, t + 0.5 * h);
+  const ml_controls c4 = ml_spline_law_at(law, t + h);
+  int out = stage(m, law, D, t, c1, &x0, ds, &k[0], &dk[0]);
+  stage_point(&x0, 0.5 * h, &k[0], ds, &dk[0], &y, &dy);
+  out |= stage(m, law, D, t + 0.5 * h, cm, &y, &dy, &k[1], &dk[1]);
+  stage_point(&x0, 0.5 * h, &k[1], ds, &dk[1], &y, &dy);
+  out |= stage(m, law, D, t + 0.5 * h, cm, &y, &dy, &k[2], &dk[2]);
+  stage_point(&x0, h, &k[2], ds, &dk[2], &y, &dy);
+  out |= stage(m, law, D, t + h, c4, &y, &dy, &k[3], &dk[3]);
+  const double *y0 = (const double *)&x0, *k1 = (const double *)&k[0], *k2 = (const double *)&k[1],
+               *k3 = (const double *)&k[2], *k4 = (const double *)&k[3];
+  double *yp = (double *)&y;
+  for (int i = 0; i < ML_NX; i++)
+    yp[i] = y0[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  mlt_v *d = (mlt_v *)ds;
+  const mlt_v *d1 = (const mlt_v *)&dk[0], *d2 = (const mlt_v *)&dk[1], *d3 = (const mlt_v *)&dk[2],
+              *d4 = (const mlt_v *)&dk[3];
+  for (int i = 0; i < (int)(sizeof *ds / sizeof(mlt_v)); i++)
+    d[i] = d[i] + (h / 6.0) * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
+  /* mli_step_finish divides the quaternion by its norm */
+  const double *q = y.quat;
+  double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (qn > 0.0) {
+    double u[4] = {q[0] / qn, q[1] / qn, q[2] / qn, q[3] / qn};
+    mlt_v along = u[0] * ds->quat[0] + u[1] * ds->quat[1] + u[2] * ds->quat[2] + u[3] * ds->quat[3];
+    for (int i = 0; i < 4; i++) ds->quat[i] = (ds->quat[i] - u[i] * along) / qn;
+  }
+  ml_control_source src = {.at = ml_spline_law_at, .law = law};
+  return mli_step_finish(m, s, &src, &y, out, &c4);
+}
+
+void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
+                       mlt_angles *da) {
+  mli_flight_angles(m, s, a);
+  mli_eval e;
+  ml_xvec dx;
+  mli_deriv_eval(m, &s->x, s->ctl, &e, &dx);
+  mlt_eval t;
+  tan_kinematics(m, &s->x, &e, ds, &t);
+  da->V = t.V;
+  da->alpha = t.alpha;
+  da->beta = t.beta;
+  da->h = t.h;
+  const double(*L)[3] = e.L;
+  /* theta = asin(-L_02), phi = atan2(L_12, L_22), psi = atan2(L_01, L_00) (mlu_dcm_to_euler) */
+  double s02 = L[0][2];
+  da->theta = fabs(s02) < 1.0 ? -t.L[0][2] / sqrt(1.0 - s02 * s02) : (mlt_v){0};
+  da->phi = (L[2][2] * t.L[1][2] - L[1][2] * t.L[2][2]) / (L[1][2] * L[1][2] + L[2][2] * L[2][2]);
+  da->psi = (L[0][0] * t.L[0][1] - L[0][1] * t.L[0][0]) / (L[0][1] * L[0][1] + L[0][0] * L[0][0]);
+}
