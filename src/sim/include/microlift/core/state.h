@@ -39,7 +39,7 @@ enum {
 };
 
 typedef struct ml_state {
-  double t; /* simulated time, s */
+  double t; /* simulated time, s: ml_time_at(m, steps), never a running sum */
   ml_xvec x;
   ml_controls ctl;  /* the controls being held (deg) */
   double psi_cont;  /* continuous (unwrapped) heading, rad */

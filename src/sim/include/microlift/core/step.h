@@ -22,6 +22,11 @@ typedef enum ml_step_result {
  * s->ctl held over the step. Sharp-edged gusts crossed during the step split it at the
  * crossing and apply their jump to G there. Never allocates. */
 ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src);
+/* The time after k steps of m->step_s: k / n where the step is 1/n s for a whole n (the time
+ * of a whole number of steps is then the decimal time, to the bit: 3 steps of 0.1 s are
+ * 0.3 s, a law's jump at 0.3 s falls on a step's end), else k dt. No running sum: the time
+ * does not drift however long the flight. */
+double ml_time_at(const ml_model *m, int64_t k);
 
 /* Flights advanced together: ML_BATCH_LANES of them per group, in vector lanes (two: the
  * SSE2 registers every x86-64 has; four lanes, done in halves or with AVX2, measured slower
