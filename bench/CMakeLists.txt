@@ -22,3 +22,9 @@ if(TARGET mltui)
   add_executable(bench_audio bench_audio.c)
   target_link_libraries(bench_audio PRIVATE mltui)
 endif()
+# white-box: the tangent flights (src/sim/core/tangent.c) against ml_step
+add_executable(bench_tangent bench_tangent.c)
+target_link_libraries(bench_tangent PRIVATE mlsim)
+target_include_directories(bench_tangent PRIVATE ${PROJECT_SOURCE_DIR}/src/sim
+  ${PROJECT_SOURCE_DIR}/src/sim/core ${PROJECT_SOURCE_DIR}/src/sim/io
+  ${PROJECT_SOURCE_DIR}/src/sim/analyses)

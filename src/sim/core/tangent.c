@@ -87,6 +87,16 @@ static void tcross(const double a[3], const mlt_v da[3], const double b[3], cons
   out[2] = da[0] * b[1] - da[1] * b[0] + a[0] * db[1] - a[1] * db[0];
 }
 
+/* Is every lane of a zero? (a tangent that nothing moved: its terms are skipped) */
+static inline int vzero(const mlt_v a) {
+  long long any = 0;
+  for (int l = 0; l < MLT_W; l++) any |= a[l] != 0.0;
+  return !any;
+}
+
+/* A x for a constant A, skipping its zero entries (the diagonal mass and inertia matrices,
+ * the apparent mass of M33 alone, the wind gradient's few entries): the tangents' products
+ * are the same but for the sign of zeros. */
 static void tmat_vec(const double a[3][3], const mlt_v x[3], mlt_v out[3]) {
   for (int i = 0; i < 3; i++) out[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2];
 }
@@ -161,8 +171,11 @@ static void wind_tangent(const ml_model *m, const double r[3], const double grad
   for (int k = 0; k < m->n_wind; k++) field_hessian(&m->wind[k], r, H);
   tmat_vec(grad, dr, dw);
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      dgrad[i][j] = H[i][j][0] * dr[0] + H[i][j][1] * dr[1] + H[i][j][2] * dr[2];
+    for (int j = 0; j < 3; j++) {
+      dgrad[i][j] = (mlt_v){0};
+      for (int l = 0; l < 3; l++)
+        if (H[i][j][l] != 0.0) dgrad[i][j] += H[i][j][l] * dr[l];
+    }
 }
 
 /* d rho / dh of the ISA (atmosphere.c): rho ~ T^(g / (lapse R) - 1) below the tropopause,
@@ -186,23 +199,33 @@ typedef struct mlt_eval {
 
 static void tan_kinematics(const ml_model *m, const ml_xvec *x, const mli_eval *e, const mlt_x *dx,
                            mlt_eval *t) {
-  const double a = x->quat[0], b = x->quat[1], c = x->quat[2], d = x->quat[3];
-  const mlt_v da = dx->quat[0], db = dx->quat[1], dc = dx->quat[2], dd = dx->quat[3];
-  mlt_v R[3][3]; /* of mlu_quat_to_dcm's entries */
-  R[0][0] = 2.0 * (a * da + b * db - c * dc - d * dd);
-  R[0][1] = 2.0 * (b * dc + c * db + a * dd + d * da);
-  R[0][2] = 2.0 * (b * dd + d * db - a * dc - c * da);
-  R[1][0] = 2.0 * (b * dc + c * db - a * dd - d * da);
-  R[1][1] = 2.0 * (a * da - b * db + c * dc - d * dd);
-  R[1][2] = 2.0 * (c * dd + d * dc + a * db + b * da);
-  R[2][0] = 2.0 * (b * dd + d * db + a * dc + c * da);
-  R[2][1] = 2.0 * (c * dd + d * dc - a * db - b * da);
-  R[2][2] = 2.0 * (a * da - b * db - c * dc + d * dd);
-  /* L = R(q) / |q|^2 */
+  /* L = R(q) / |q|^2 (mlu_quat_to_dcm's R): dL_ij = sum_k (dR_ij/dq_k - L_ij 2 q_k) dq_k / |q|^2,
+   * the coefficients in scalars first */
+  const double *q = x->quat;
+  const double a = q[0], b = q[1], c = q[2], d = q[3];
+  static const int k_sign[9][4] = {{1, 1, -1, -1}, {0, 0, 0, 0},   {0, 0, 0, 0},
+                                   {0, 0, 0, 0},   {1, -1, 1, -1}, {0, 0, 0, 0},
+                                   {0, 0, 0, 0},   {0, 0, 0, 0},   {1, -1, -1, 1}};
+  /* dR_ij/dq_k: the diagonal 2 sign q_k; the rest from 2 (b c + a d) and its kin */
+  const double off[9][4] = {{0},
+                            {2 * d, 2 * c, 2 * b, 2 * a},
+                            {-2 * c, 2 * d, -2 * a, 2 * b},
+                            {-2 * d, 2 * c, 2 * b, -2 * a},
+                            {0},
+                            {2 * b, 2 * a, 2 * d, 2 * c},
+                            {2 * c, 2 * d, 2 * a, 2 * b},
+                            {-2 * b, -2 * a, 2 * d, 2 * c},
+                            {0}};
   const double qn = a * a + b * b + c * c + d * d;
-  const mlt_v dqn = 2.0 * (a * da + b * db + c * dc + d * dd);
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) t->L[i][j] = (R[i][j] - e->L[i][j] * dqn) / qn;
+  for (int ij = 0; ij < 9; ij++) {
+    int i = ij / 3, j = ij % 3;
+    mlt_v sum = (mlt_v){0};
+    for (int k = 0; k < 4; k++) {
+      double dR = i == j ? 2.0 * k_sign[ij][k] * q[k] : off[ij][k];
+      sum += ((dR - e->L[i][j] * 2.0 * q[k]) / qn) * dx->quat[k];
+    }
+    t->L[i][j] = sum;
+  }
   wind_tangent(m, x->r, e->grad, dx->r, t->w, t->grad);
   tmat_vec2(e->L, t->L, e->w, t->w, 0, t->Lw);
   for (int i = 0; i < 3; i++) t->v_r[i] = dx->v[i] - t->Lw[i];
@@ -353,6 +376,9 @@ static void tan_microlift(const ml_model *m, const ml_xvec *x, const mlt_x *dx, 
                           mlt_eval *t) {
   const double(*M)[3] = m->ac.apparent_mass;
   for (int i = 0; i < 3; i++) t->F_m[i] = (mlt_v){0};
+  /* no force (G = 0: calm air, or before the gust): none moves, as the primal's test says */
+  const double *F = e->F_hat, V = e->V, n_hat = mlu_norm(F);
+  if (!(V > 0.0 && n_hat > 0.0)) return;
   double Gve[3], LGve[3];
   mlu_mat_vec(x->G, e->v_earth, Gve);
   mlu_mat_vec(e->L, Gve, LGve);
@@ -360,8 +386,6 @@ static void tan_microlift(const ml_model *m, const ml_xvec *x, const mlt_x *dx, 
   tmat_vec2(x->G, dx->G, e->v_earth, t->v_earth, 0, dGve);
   tmat_vec2(e->L, t->L, Gve, dGve, 0, dLGve);
   tmat_vec(M, dLGve, dF);
-  const double *F = e->F_hat, V = e->V, n_hat = mlu_norm(F);
-  if (!(V > 0.0 && n_hat > 0.0)) return;
   double vh[3] = {e->v_r[0] / V, e->v_r[1] / V, e->v_r[2] / V};
   double along = mlu_dot(F, vh), perp[3];
   for (int i = 0; i < 3; i++) perp[i] = F[i] - along * vh[i];
@@ -464,8 +488,12 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
   const double rate = m->chi * e->V / m->ac.chord_m;
   const mlt_v drate = m->chi / m->ac.chord_m * t.V;
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      df->G[i][j] = drate * (e->grad[i][j] - x->G[i][j]) + rate * (t.grad[i][j] - dx->G[i][j]);
+    for (int j = 0; j < 3; j++) {
+      /* most entries of G stay 0 (a field's gradient has few): skip what cannot move */
+      double gap = e->grad[i][j] - x->G[i][j];
+      mlt_v d = t.grad[i][j] - dx->G[i][j];
+      df->G[i][j] = gap != 0.0 ? drate * gap + rate * d : rate * d;
+    }
 }
 
 /* ------------------------------------------------------------------ the step */
@@ -509,14 +537,15 @@ ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law
   ml_xvec y, k[4];
   mlt_x dy, dk[4];
   const ml_controls c1 = ml_spline_law_at(law, t), cm = ml_spline_law_at(law, t + 0.5 * h);
-  const ml_controls c4 = ml_spline_law_at(law, t + h);
+  const double t_end = ml_time_at(m, s->steps + 1); /* ml_step's last stage's time */
+  const ml_controls c4 = ml_spline_law_at(law, t_end);
   int out = stage(m, law, D, t, c1, &x0, ds, &k[0], &dk[0]);
   stage_point(&x0, 0.5 * h, &k[0], ds, &dk[0], &y, &dy);
   out |= stage(m, law, D, t + 0.5 * h, cm, &y, &dy, &k[1], &dk[1]);
   stage_point(&x0, 0.5 * h, &k[1], ds, &dk[1], &y, &dy);
   out |= stage(m, law, D, t + 0.5 * h, cm, &y, &dy, &k[2], &dk[2]);
   stage_point(&x0, h, &k[2], ds, &dk[2], &y, &dy);
-  out |= stage(m, law, D, t + h, c4, &y, &dy, &k[3], &dk[3]);
+  out |= stage(m, law, D, t_end, c4, &y, &dy, &k[3], &dk[3]);
   const double *y0 = (const double *)&x0, *k1 = (const double *)&k[0], *k2 = (const double *)&k[1],
                *k3 = (const double *)&k[2], *k4 = (const double *)&k[3];
   double *yp = (double *)&y;
