@@ -28,7 +28,6 @@
 #include "internal_analyses.h"
 #include "microlift/analyses/handling.h"
 #include "microlift/analyses/modes.h"
-#include "microlift/analyses/steady.h"
 #include "microlift/core/aero.h"
 #include "microlift/core/aircraft.h"
 #include "microlift/core/atmosphere.h"
@@ -36,6 +35,7 @@
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
+#include "microlift/core/trim.h"
 
 enum { N = ML_LIN_N };
 
@@ -605,8 +605,7 @@ static void para(text_buf *b, const char *lead, const char *fmt, ...) {
   }
 }
 
-/* The slowest root of a kind (largest time constant), or NULL. */
-static const ml_mode *slowest(const ml_modes *md, ml_mode_kind k) {
+const ml_mode *ml_modes_slowest(const ml_modes *md, ml_mode_kind k) {
   const ml_mode *best = NULL;
   for (int i = 0; i < md->n; i++)
     if (md->mode[i].kind == k && (!best || fabs(md->mode[i].re) < fabs(best->re)))
@@ -630,7 +629,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
   char tr[64];
   para(&b, "", "Flying qualities at %.3g m/s, h = %.0f m, hands off in still air:", md->V, md->h);
   const ml_mode *mo;
-  if ((mo = slowest(md, ML_MODE_PHUGOID))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_PHUGOID))) {
     trend(mo, tr, sizeof tr);
     if (mo->im > 0.0 && mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ",
@@ -648,7 +647,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
            "pitch attitude.",
            tr);
   }
-  if ((mo = slowest(md, ML_MODE_SPIRAL))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_SPIRAL))) {
     trend(mo, tr, sizeof tr);
     if (mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ",
@@ -658,7 +657,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
     else
       para(&b, "- ", "Spiral: a small bank levels itself slowly (%s).", tr);
   }
-  if ((mo = slowest(md, ML_MODE_SHORT_PERIOD))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_SHORT_PERIOD))) {
     trend(mo, tr, sizeof tr);
     if (mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ",
@@ -673,7 +672,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
     else
       para(&b, "- ", "Pitch (short period): the nose settles without overshoot (%s).", tr);
   }
-  if ((mo = slowest(md, ML_MODE_ROLL))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_ROLL))) {
     trend(mo, tr, sizeof tr);
     if (mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ", "Roll: unstable (%s).", tr);
@@ -681,7 +680,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
       para(&b, "- ", "Roll: the roll rate follows the stick, settling in %.1f~s (%s).",
            3.0 / -mo->re, tr); /* three time constants: 95 % */
   }
-  if ((mo = slowest(md, ML_MODE_DUTCH_ROLL))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_DUTCH_ROLL))) {
     trend(mo, tr, sizeof tr);
     if (mo->re > ML_MODE_NEUTRAL)
       para(&b, "- ",
@@ -694,7 +693,7 @@ size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
            "coordinate turns with the rudder.",
            mo->period_s, tr);
   }
-  if ((mo = slowest(md, ML_MODE_LATERAL_REAL))) {
+  if ((mo = ml_modes_slowest(md, ML_MODE_LATERAL_REAL))) {
     trend(mo, tr, sizeof tr);
     para(&b, "- ", "Yaw: no wobble; sideslip %s (%s).",
          mo->re > ML_MODE_NEUTRAL ? "grows on its own" : "settles", tr);
