@@ -91,8 +91,8 @@ static double worst_row_error(const ml_model *m, uint64_t *rng, double amp, int 
 /* A failure means the optimizer's gradients are not the derivatives of the flights it flies
  * (a term of the equations, the spline law, its clipping or the envelope's blend
  * differentiated wrongly): SLSQP would then converge slowly, or stop short of the optimum.
- * Each paper case, M = 0 and M (M33 = m) under each apparent-mass model, at random node
- * vectors, one of them wild enough to leave the data (the envelope's blend). */
+ * Each paper case, M = 0 and M (M33 = m; Kirchhoff: m / 10) under each apparent-mass model, at
+ * random node vectors, one of them wild enough to leave the data (the envelope's blend). */
 TEST(tangent_matches_central_differences) {
   static const char *const cases[] = {"paper-case1", "paper-case2", "paper-case3"};
   static const char *const models[] = {"aircraft.apparent_mass_model=translational",
@@ -103,13 +103,16 @@ TEST(tangent_matches_central_differences) {
   for (int c = 0; c < 3; c++)
     for (int k = 0; k < 4; k++) {
       const char *set[1] = {models[k == 0 ? 1 : k - 1]};
-      ml_model *m = opt_load_set(cases[c], k == 0 ? 0.0 : 1.0, set);
+      /* the Kirchhoff model's Munk moment leaves no glide trim at M33 = m (the elevator
+       * cannot hold it, docs/model.md 3.8): its flights start from one at M33 = m / 10 */
+      double ratio = k == 0 ? 0.0 : k == 3 ? 0.1 : 1.0;
+      ml_model *m = opt_load_set(cases[c], ratio, set);
       ENSURE(m != NULL);
       for (int trial = 0; trial < 2; trial++) {
         int outside = 0;
         double amp = trial == 0 ? 0.1 : 0.2;
         double e = worst_row_error(m, &rng, amp, &outside);
-        printf("%s %s M33/m %d amplitude %.1f: worst row error %.2e%s\n", cases[c], set[0], k > 0,
+        printf("%s %s M33/m %.1f amplitude %.1f: worst row error %.2e%s\n", cases[c], set[0], ratio,
                amp, e, outside ? " (left the data)" : "");
         ENSURE(e >= 0 && e <= 1e-6);
         went_outside |= outside;
