@@ -11,6 +11,7 @@
 #include "microlift/core/aircraft.h"
 #include "microlift/core/control_law.h"
 #include "microlift/core/derived.h"
+#include "microlift/core/mathu.h"
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
@@ -46,7 +47,13 @@ ml_status ml_session_open(ml_session *ss, const char *scenario, const char *cons
   memset(ss, 0, sizeof *ss);
   ss->owned = malloc(sizeof *ss->owned);
   if (!ss->owned) return ml_fail(err, ML_ERUNTIME, "out of memory");
-  ml_status st = mli_scenario_load(ss->owned, &ss->lesson, scenario, sets, n_sets, err);
+  ml_file_text file;
+  ml_status st = ml_file_read(&file, ML_FILE_SCENARIO, scenario, NULL, err);
+  if (st == ML_OK) {
+    ss->text_hash = mlu_fnv1a(ML_FNV_START, file.text, strlen(file.text));
+    st = mli_scenario_parse(ss->owned, &ss->lesson, file.text, file.source, sets, n_sets, err);
+  }
+  ml_file_text_free(&file);
   if (st != ML_OK) {
     ml_session_close(ss);
     return st;
@@ -54,7 +61,28 @@ ml_status ml_session_open(ml_session *ss, const char *scenario, const char *cons
   ss->model = ss->owned;
   ss->policy = ml_end_policy_default();
   snprintf(ss->scenario, sizeof ss->scenario, "%s", scenario);
+  /* a pass counts only for the built-in lesson as it is: a copy with its mark moved, or
+   * --set (the start, the air, the mark), flies as practice */
+  uint64_t builtin;
+  if (!ss->lesson.present)
+    ss->practice = NULL;
+  else if (n_sets > 0)
+    ss->practice = "--set changed the lesson";
+  else if (ml_builtin_scenario_hash(ss->model->name, &builtin) != 0 || builtin != ss->text_hash)
+    ss->practice = "not the built-in lesson's text";
   return ML_OK;
+}
+
+int ml_builtin_scenario_hash(const char *name, uint64_t *hash) {
+  ml_file_text file;
+  if (!ml_file_is_name(ML_FILE_SCENARIO, name) ||
+      ml_file_read(&file, ML_FILE_SCENARIO, name, NULL, NULL) != ML_OK) {
+    ml_file_text_free(&file);
+    return -1;
+  }
+  *hash = mlu_fnv1a(ML_FNV_START, file.text, strlen(file.text));
+  ml_file_text_free(&file);
+  return 0;
 }
 
 void ml_session_use(ml_session *ss, const ml_model *m, const ml_lesson *l) {
@@ -63,6 +91,7 @@ void ml_session_use(ml_session *ss, const ml_model *m, const ml_lesson *l) {
   if (l) ss->lesson = *l;
   ss->policy = ml_end_policy_default();
   snprintf(ss->scenario, sizeof ss->scenario, "%s", m->name);
+  if (l && l->present) ss->practice = "a model given by the caller"; /* its text is unknown */
 }
 
 void ml_session_close(ml_session *ss) {
@@ -110,14 +139,6 @@ static void track_add(ml_track *tr, const ml_state *s) {
 
 /* ------------------------------------------------------------------ statistics, lesson */
 
-/* an angle in degrees to (-180, 180] */
-static double wrap180(double a) {
-  a = fmod(a, 360.0);
-  if (a > 180.0) a -= 360.0;
-  if (a <= -180.0) a += 360.0;
-  return a;
-}
-
 double ml_crossing_deg(const ml_derived *d, double *grad_1ps) {
   double g = hypot(d->dUdx, d->dUdy);
   if (grad_1ps) *grad_1ps = g;
@@ -126,7 +147,7 @@ double ml_crossing_deg(const ml_derived *d, double *grad_1ps) {
   double vn = d->v_earth[0], ve = d->v_earth[1];
   if (!(g >= ML_FLAT_GRADIENT_1PS) || hypot(vn, ve) < 0.1) return NAN;
   double grad_dir = atan2(d->dUdy, d->dUdx) * R2D;
-  double a = fabs(wrap180(atan2(ve, vn) * R2D - grad_dir)); /* 0..180 */
+  double a = fabs(mlu_wrap180_deg(atan2(ve, vn) * R2D - grad_dir)); /* 0..180 */
   return 90.0 - fmin(a, 180.0 - a);
 }
 
@@ -429,21 +450,28 @@ void ml_session_score(const ml_session *ss, ml_score *out) {
   ml_flight_score(ss->model, &ss->d0, &ss->d, ss->s.t, out);
 }
 
-int ml_session_verdict(const ml_session *ss) {
+double ml_session_valid_value(const ml_session *ss) {
   const ml_lesson_run *r = &ss->lr;
-  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return -1;
+  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return NAN;
   /* beyond the aerodynamic data the model extrapolates: the peaks and means count only steps
    * inside it (lesson_measure); a flight that spends over ML_LESSON_OUTSIDE_S of the lesson's
-   * window well outside it (a stall, a slip past 20 deg) does not pass (what it does after
-   * the window is not judged), and an energy measure must pass without the
-   * energy gained outside the data (a follower of an optimum that rides the data's edge may
-   * stray over it, but not earn its pass there) */
+   * window well outside it (a stall, a slip past 20 deg) is void (what it does after the
+   * window is not judged), and an energy measure counts without the energy gained outside
+   * the data (a follower of an optimum that rides the data's edge may stray over it, but not
+   * earn its pass there) */
+  if (r->outside_s > ML_LESSON_OUTSIDE_S) return NAN;
   ml_score sc;
   ml_session_score(ss, &sc);
   double v = r->value;
   if (ss->lesson.measure == ML_LM_HT_GAIN_M || ss->lesson.measure == ML_LM_MICROLIFT_M)
     v -= fmax(0.0, sc.outside);
-  return r->outside_s <= ML_LESSON_OUTSIDE_S && ml_lesson_passed(&ss->lesson, v);
+  return v;
+}
+
+int ml_session_verdict(const ml_session *ss) {
+  const ml_lesson_run *r = &ss->lr;
+  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return -1;
+  return ml_lesson_passed(&ss->lesson, ml_session_valid_value(ss));
 }
 
 /* ------------------------------------------------------------------ a whole flight */
