@@ -27,6 +27,12 @@ set(ML_SIM_IO io/inifile.c io/files.c io/outfile.c io/aircraft.c io/scenario.c i
 set(ML_SIM_FLIGHT flight/session.c flight/score.c)
 set(ML_SIM_ANALYSES analyses/polar.c analyses/modes.c analyses/handling.c
   analyses/optimize.c analyses/uvlm_fig2.c)
+# the tangent flights' lanes a second time for AVX-512 (tangent.c says why; the same bits)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  list(APPEND ML_SIM_CORE core/tangent_avx512.c)
+  set_source_files_properties(core/tangent_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(core/tangent.c PROPERTIES COMPILE_DEFINITIONS ML_TANGENT_AVX512=1)
+endif()
 add_library(mlsim STATIC ${ML_SIM_CORE} ${ML_SIM_IO} ${ML_SIM_FLIGHT} ${ML_SIM_ANALYSES})
 # users see include/ (microlift.h and its parts) only; the private headers of a layer are seen
 # by that layer and the ones above it, so a core file including an io header does not compile

@@ -10,7 +10,13 @@
  * the envelope beyond the data and its blend, and the quaternion's renormalization. What is
  * not written out (sharp-gust steps, the geometry's rotary derivatives: mlt_unsupported) is
  * left to finite differences.
- * tests/optimize/test_tangent.c checks the tangents against central differences. */
+ * tests/optimize/test_tangent.c checks the tangents against central differences.
+ *
+ * The lanes' arithmetic is most of a tangent flight's time, and a vector of 16 doubles fits
+ * two AVX-512 registers but eight SSE2 ones: on x86-64 the file is compiled a second time for
+ * AVX-512 (tangent_avx512.c defines MLT_WIDE), and mlt_step and mlt_flight_angles take that
+ * copy where the processor has it. The operations are the same, each in its order (no
+ * contraction into FMA, -ffp-contract=off), so both copies give the same bits. */
 #include <gsl/gsl_spline.h>
 #include <math.h>
 #include <string.h>
@@ -25,10 +31,26 @@
 #include "microlift/core/step.h"
 #include "microlift/core/wind.h"
 
+/* this copy's names of the entry points: _wide (AVX-512) or _base */
+#ifdef MLT_WIDE
+#define MLT_FN(name) name##_wide
+#else
+#define MLT_FN(name) name##_base
+#endif
+ml_step_result mlt_step_wide(const ml_model *m, ml_state *s, const ml_spline_law *law,
+                             const mlt_dirs *D, mlt_x *ds);
+void mlt_flight_angles_wide(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
+                            mlt_angles *da);
+ml_step_result mlt_step_base(const ml_model *m, ml_state *s, const ml_spline_law *law,
+                             const mlt_dirs *D, mlt_x *ds);
+void mlt_flight_angles_base(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
+                            mlt_angles *da);
+
 typedef mlt_v tv3[3];
 
 /* ------------------------------------------------------------------ the law */
 
+#ifndef MLT_WIDE /* compiled once */
 int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law) {
   /* node k's basis spline (1 at t_k, 0 at the other nodes): its second derivatives at the
    * nodes from GSL itself, so the weights are those of the law GSL evaluates */
@@ -47,6 +69,7 @@ int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law) {
   gsl_spline_free(sp);
   return 0;
 }
+#endif
 
 /* The tangents du of the controls u the law gave at t: its value is sum_k b_k(t) node_k
  * (GSL's y_i + d (b + d (c + d dd)) written per node), held beyond the ends; a clipped
@@ -85,13 +108,6 @@ static void tcross(const double a[3], const mlt_v da[3], const double b[3], cons
   out[0] = da[1] * b[2] - da[2] * b[1] + a[1] * db[2] - a[2] * db[1];
   out[1] = da[2] * b[0] - da[0] * b[2] + a[2] * db[0] - a[0] * db[2];
   out[2] = da[0] * b[1] - da[1] * b[0] + a[0] * db[1] - a[1] * db[0];
-}
-
-/* Is every lane of a zero? (a tangent that nothing moved: its terms are skipped) */
-static inline int vzero(const mlt_v a) {
-  long long any = 0;
-  for (int l = 0; l < MLT_W; l++) any |= a[l] != 0.0;
-  return !any;
 }
 
 /* A x for a constant A, skipping its zero entries (the diagonal mass and inertia matrices,
@@ -498,6 +514,7 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
 
 /* ------------------------------------------------------------------ the step */
 
+#ifndef MLT_WIDE
 const char *mlt_unsupported(const ml_model *m) {
   for (int k = 0; k < m->n_wind; k++)
     if (m->wind[k].kind == ML_WIND_SHARP) return "a sharp-edged gust (its step splitting)";
@@ -505,6 +522,31 @@ const char *mlt_unsupported(const ml_model *m) {
     return "rotary damping from the geometry";
   return NULL;
 }
+
+#if ML_TANGENT_AVX512
+/* the AVX-512 copy where it was built and the processor runs it */
+static int wide(void) { return __builtin_cpu_supports("avx512f"); }
+#endif
+
+ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law, const mlt_dirs *D,
+                        mlt_x *ds) {
+#if ML_TANGENT_AVX512
+  if (wide()) return mlt_step_wide(m, s, law, D, ds);
+#endif
+  return mlt_step_base(m, s, law, D, ds);
+}
+
+void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
+                       mlt_angles *da) {
+#if ML_TANGENT_AVX512
+  if (wide()) {
+    mlt_flight_angles_wide(m, s, ds, a, da);
+    return;
+  }
+#endif
+  mlt_flight_angles_base(m, s, ds, a, da);
+}
+#endif
 
 /* y = x + a k and its tangent (step.c's axpy over the integrated vector) */
 static void stage_point(const ml_xvec *x, double a, const ml_xvec *k, const mlt_x *dx,
@@ -529,8 +571,8 @@ static int stage(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D,
   return outside;
 }
 
-ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law, const mlt_dirs *D,
-                        mlt_x *ds) {
+ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_law *law,
+                                const mlt_dirs *D, mlt_x *ds) {
   /* step.c's rk4 over the whole step (no sharp gust splits it) */
   const double h = m->step_s, t = s->t;
   const ml_xvec x0 = s->x;
@@ -568,8 +610,8 @@ ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law
   return mli_step_finish(m, s, &src, &y, out, &c4);
 }
 
-void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
-                       mlt_angles *da) {
+void MLT_FN(mlt_flight_angles)(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
+                               mlt_angles *da) {
   mli_flight_angles(m, s, a);
   mli_eval e;
   ml_xvec dx;
