@@ -120,8 +120,8 @@ static void print_pivot(const study_def *d, char *const *rows, FILE *f) {
     size_t n = strlen(head);
     snprintf(head + n, sizeof head - n, "%s%s", j ? " " : "", d->axes[d->row_axes[j]].name);
   }
-  fprintf(f, "%s: %s\n%s by %s and %s (* not converged, - not run)\n\n", d->name, d->description,
-          d->main_fig, head, ca->name);
+  fprintf(f, "%s: %s\n%s by %s and %s (* not converged, - not run, error: see the row)\n\n",
+          d->name, d->description, d->main_fig, head, ca->name);
   fprintf(f, "%-28s", head);
   for (int k = 0; k < ca->n; k++) fprintf(f, " %12s", ca->value[k]);
   fprintf(f, "%s\n", d->n_claims ? "   claims and notes" : "");
@@ -132,8 +132,12 @@ static void print_pivot(const study_def *d, char *const *rows, FILE *f) {
     for (int k = 0; k < ca->n; k++) {
       long p = table_point(d, r, k);
       double v = row_num(d, rows[p], d->main_fig);
-      char cell[40] = "-";
-      if (rows[p]) snprintf(cell, sizeof cell, "%.3g%s", v, row_ok(d, rows[p]) ? "" : "*");
+      char cell[40] = "-", st[32] = "";
+      if (rows[p]) row_field(d, rows[p], "status", st, sizeof st);
+      if (strcmp(st, "error") == 0) /* no figure: the reason is in the row's message */
+        snprintf(cell, sizeof cell, "error");
+      else if (rows[p])
+        snprintf(cell, sizeof cell, "%.3g%s", v, row_ok(d, rows[p]) ? "" : "*");
       fprintf(f, " %12s", cell);
     }
     claims_of(d, table_point(d, r, 0), claims, sizeof claims);
