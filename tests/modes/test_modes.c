@@ -570,6 +570,36 @@ TEST(handling_summary_present) {
   free(m);
 }
 
+/* The phugoid's trace in the summary: its real part split over the wind-axes terms sums to
+ * the real part (w A v = lambda with w v = 1: a failure means the left and right vectors or
+ * the change of axes are wrong, and the shares printed explain nothing); with M = 0 the
+ * speed damping X_V at constant alpha is the drag's -2 D / (m V) (the table has no speed
+ * dependence of its own: a failure means the trace's axes or the drag's figure are wrong);
+ * Lanchester's zeta C_D / (sqrt 2 C_L) is positive and the short period is the faster. */
+TEST(phugoid_trace_sums_to_its_growth) {
+  for (int k = 0; k < 2; k++) {
+    ml_model *m = modes_model(k == 0 ? 0.0 : 0.5, NULL);
+    ENSURE(m);
+    ml_handling hd;
+    ml_error err;
+    ENSURE(ml_handling_compute(m, 1000.0, 0.0, &hd, &err) == ML_OK);
+    for (int p = 0; p < 2; p++) {
+      const ml_handling_point *h = &hd.at[p];
+      double sum = 0;
+      for (int i = 0; i < 5; i++)
+        for (int j = 0; j < 5; j++) sum += h->phugoid_share[i][j];
+      double re = -h->phugoid_zeta * h->phugoid_omega;
+      fprintf(stderr, "M33/m %.1f %s: re %+.5f, shares %+.5f; X_V %+.4f, drag %+.4f\n", k * 0.5,
+              h->label, re, sum, h->phugoid_X_V, h->phugoid_drag_X_V);
+      ENSURE_NEAR(sum, re, 1e-6 + 1e-6 * fabs(re));
+      if (k == 0)
+        ENSURE_NEAR(h->phugoid_X_V, h->phugoid_drag_X_V, 2e-3 * fabs(h->phugoid_drag_X_V));
+      ENSURE(h->lanchester_zeta > 0 && h->short_period_omega > h->phugoid_omega);
+    }
+    free(m);
+  }
+}
+
 /* The roll reversal through ml_step: at 20 m/s a finite time, longer with an aileron that
  * moves at only 5 deg/s (it needs 8 s to go from stop to stop) and at least the time a steady
  * full-aileron roll needs for the 60 deg (p b/2V = |Cl_da da_max / Clp|: the roll cannot be

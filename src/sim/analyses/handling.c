@@ -123,6 +123,41 @@ static void mode_figures(const ml_modes *md, ml_handling_point *p) {
   p->level[ML_HQ_PHUGOID] = ml_level_phugoid(p->phugoid_zeta, p->phugoid_t_double_s);
 }
 
+/* Why the phugoid damps as it does: its eigenvalue's real part split over the longitudinal
+ * terms in wind axes (V, alpha, q, theta), Re(w_i A_ij v_j) with the mode's right vector v
+ * and left row w (they sum to the real part: w A v = lambda, w v = 1), and Lanchester's
+ * phugoid (alpha held) beside it: omega = sqrt(2) g / V, zeta = C_D / (sqrt(2) C_L). */
+static void phugoid_why(const ml_modes *md, ml_handling_point *p) {
+  const ml_mode *ph = find_mode(md, ML_MODE_PHUGOID, 0);
+  const ml_mode *sp = find_mode(md, ML_MODE_SHORT_PERIOD, 0);
+  if (!ph || ph->im <= 0.0) return;
+  enum { N = 5 }; /* V, alpha, q, theta, h: the longitudinal states of still air */
+  static const int ix[N] = {ML_LIN_U, ML_LIN_W, ML_LIN_Q, ML_LIN_THETA, ML_LIN_H};
+  double a = md->trim.alpha, V = md->V, ca = cos(a), sa = sin(a);
+  /* body (u, w) = T (V, alpha): T = [ca, -V sa; sa, V ca], its inverse Ti */
+  double T[N][N] = {{ca, -V * sa}, {sa, V * ca}, {0, 0, 1}, {0, 0, 0, 1}, {0, 0, 0, 0, 1}};
+  double Ti[N][N] = {{ca, sa}, {-sa / V, ca / V}, {0, 0, 1}, {0, 0, 0, 1}, {0, 0, 0, 0, 1}};
+  double vr[N] = {0}, vi[N] = {0}, wr[N] = {0}, wi[N] = {0}, Aw[N][N] = {{0}};
+  for (int i = 0; i < N; i++)
+    for (int k = 0; k < N; k++) {
+      vr[i] += Ti[i][k] * ph->vec_re[ix[k]];
+      vi[i] += Ti[i][k] * ph->vec_im[ix[k]];
+      wr[i] += ph->left_re[ix[k]] * T[k][i];
+      wi[i] += ph->left_im[ix[k]] * T[k][i];
+      for (int l = 0; l < N; l++)
+        for (int j = 0; j < N; j++) Aw[i][j] += Ti[i][k] * md->A[ix[k]][ix[l]] * T[l][j];
+    }
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) /* Re(w_i A_ij v_j) */
+      p->phugoid_share[i][j] = Aw[i][j] * (wr[i] * vr[j] - wi[i] * vi[j]);
+  p->phugoid_X_V = Aw[0][0];
+  p->phugoid_drag_X_V = 2.0 * ML_G0 * sin(md->trim.gamma) / V; /* -2 D / (m V), D = -m g sin */
+  p->phugoid_omega = hypot(ph->re, ph->im);
+  p->short_period_omega = sp ? hypot(sp->re, sp->im) : NAN;
+  p->lanchester_omega = sqrt(2.0) * ML_G0 / V;
+  p->lanchester_zeta = md->trim.CD / (sqrt(2.0) * md->trim.CL);
+}
+
 /* The spiral's stability margin at the trim: Cl_beta Cnr - Cn_beta Clr (per rad; > 0 is a
  * stable spiral), from the table's static slopes and the rotary derivatives flown. */
 static void spiral_margin(const ml_model *m, double alpha, ml_handling_point *p) {
@@ -149,6 +184,7 @@ static ml_status handling_point(const ml_model *m, double V, double h, const cha
   if (st == ML_OK) {
     p->alpha = md->trim.alpha;
     mode_figures(md, p);
+    phugoid_why(md, p);
     spiral_margin(m, md->trim.alpha, p);
   }
   free(md);
@@ -298,6 +334,28 @@ static roll_power roll_figures(const ml_model *m, double alpha, double V) {
   return rp;
 }
 
+/* Why the phugoid misses Level 1, from phugoid_why's figures. */
+static void describe_phugoid(text_out *o, const ml_handling_point *p) {
+  const double(*c)[5] = p->phugoid_share; /* [V alpha q theta h] x [V alpha q theta h] */
+  double rest = 0.0; /* the terms not named below (the h row and column among them) */
+  for (int i = 0; i < 5; i++)
+    for (int j = 0; j < 5; j++) rest += c[i][j];
+  rest -= c[2][2] + c[2][1] + c[2][0] + c[0][0] + c[0][1] + c[1][0] + c[1][1] + c[0][3] + c[3][2];
+  say(o,
+      "  why the phugoid grows: with alpha held (Lanchester) it would swing at sqrt(2) g/V = "
+      "%.2f rad/s, damped by the drag's rise with speed (zeta = C_D/(sqrt 2 C_L) = %.3f); "
+      "but the pitch motion is only %.1f times faster (short period %.2f rad/s), so alpha "
+      "moves with the swing, which slows to %.2f rad/s. Its growth rate %+.4f 1/s is the sum "
+      "of: pitch damping (Cmq) %+.4f, pitch stiffness (Cm_alpha) %+.4f, the drag's rise with "
+      "speed %+.4f (X_V %+.4f 1/s; the drag alone gives %+.4f), the drag's and gravity's "
+      "change with alpha along the path %+.4f, the lift's change with speed and alpha "
+      "%+.4f, gravity's pull along the path and theta' = q %+.4f, the rest %+.4f\n",
+      p->lanchester_omega, p->lanchester_zeta, p->short_period_omega / p->lanchester_omega,
+      p->short_period_omega, p->phugoid_omega, -p->phugoid_zeta * p->phugoid_omega, c[2][2],
+      c[2][1] + c[2][0], c[0][0], p->phugoid_X_V, p->phugoid_drag_X_V, c[0][1], c[1][0] + c[1][1],
+      c[0][3] + c[3][2], rest);
+}
+
 static void describe_point(text_out *o, const ml_handling_point *p) {
   /* (its figures, then why a figure short of Level 1 is, where the model says) */
   say(o, "At %s = %.2f m/s (alpha %.1f deg):\n", p->label, p->V, p->alpha * (180.0 / M_PI));
@@ -319,6 +377,7 @@ static void describe_point(text_out *o, const ml_handling_point *p) {
   say(o, "  phugoid: damping ratio %.3f%s: %s%s\n", p->phugoid_zeta, grows,
       level_name(p->level[ML_HQ_PHUGOID]),
       p->level[ML_HQ_PHUGOID] > 1 ? " (Level 1: at least 0.04; Level 2: at least 0)" : "");
+  if (p->level[ML_HQ_PHUGOID] > 1) describe_phugoid(o, p);
   if (p->level[ML_HQ_SPIRAL] > 1)
     say(o,
         "  why the spiral diverges: Cl_beta Cnr - Cn_beta Clr = %.4f per rad, below 0 (the "

@@ -37,6 +37,14 @@ typedef struct ml_handling_point {
   double Cl_beta, Cn_beta, Clr, Cnr; /* at the trim, per rad */
   double spiral_margin;              /* Cl_beta Cnr - Cn_beta Clr: > 0 is a stable spiral */
   double tail_Cnr, tail_Clr;         /* the tail's part of Cnr, Clr (geometry; else 0) */
+  /* why the phugoid damps as it does: its real part (1/s) split over the wind-axes terms
+   * (rows and columns V, alpha, q, theta, h: share[i][j] = Re(w_i A_ij v_j)); the speed damping
+   * X_V (dV'/dV, 1/s) against the drag's -2 D / (m V); the frequencies (rad/s) of the
+   * phugoid, the short period and Lanchester's phugoid sqrt(2) g / V, and Lanchester's
+   * zeta = C_D / (sqrt(2) C_L) (alpha held) */
+  double phugoid_share[5][5];
+  double phugoid_X_V, phugoid_drag_X_V;
+  double phugoid_omega, short_period_omega, lanchester_omega, lanchester_zeta;
 } ml_handling_point;
 
 typedef struct ml_handling {
