@@ -15,4 +15,11 @@ typedef int (*mli_opt_fn)(void *ctx, int thread, const double *x, double *out);
 int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
                      const ml_opt_options *o, double *x, double *out, long *evaluations);
 
+/* The optimizer's problem on m (its step as it is) at unknowns x: the values val[n_out]
+ * (gain, final conditions, path maxima) and the Jacobian jac[n_out * nv] (row by row), by its
+ * tangent flights (exact) or o's finite differences; with val or jac NULL only *nv and *n_out.
+ * For tests. Returns 0, or -1 (options, memory, or exact asked where it is not written). */
+int mli_opt_jacobian(const ml_model *m, const ml_opt_options *o, const double *x, int exact,
+                     double *val, double *jac, int *nv, int *n_out);
+
 #endif
