@@ -5,7 +5,7 @@ add_executable(microlift main.c util.c options.c cmd_sim.c cmd_trim.c cmd_polar.
                lesson_store.c cmd_study.c study_def.c study_point.c study_run.c study_out.c)
 target_link_libraries(microlift PRIVATE mlsim)
 if(ML_WITH_RENDER)
-  target_sources(microlift PRIVATE cmd_render.c)
+  target_sources(microlift PRIVATE cmd_render.c traj_csv.c)
   target_link_libraries(microlift PRIVATE mlrender mlaudio)
 endif()
 if(ML_WITH_TUI)

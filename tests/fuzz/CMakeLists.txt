@@ -32,6 +32,14 @@ target_compile_definitions(fuzz_lesson_store PRIVATE ML_WITH_TUI=0 ML_WITH_RENDE
 if(TARGET mlrender)
   ml_fuzz_target(fuzz_mesh SOURCES fuzz_mesh.c LIBS mlrender
     SEEDS ${PROJECT_SOURCE_DIR}/assets/mesh/ash26e.obj)
+  # render's trajectory CSV reader (src/app, built in with its header); seeds: sim --csv of
+  # paper-case2 and gust-practice, and a file of the required columns only
+  ml_fuzz_target(fuzz_traj_csv
+    SOURCES fuzz_traj_csv.c ${PROJECT_SOURCE_DIR}/src/app/traj_csv.c LIBS mlrender mlsim
+    SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/seeds/traj_case2.csv
+          ${CMAKE_CURRENT_SOURCE_DIR}/seeds/traj_gust.csv
+          ${CMAKE_CURRENT_SOURCE_DIR}/seeds/traj_old.csv)
+  target_include_directories(fuzz_traj_csv PRIVATE ${PROJECT_SOURCE_DIR}/src/app)
 endif()
 if(TARGET mltui)
   file(GLOB ML_KEY_SEEDS ${PROJECT_SOURCE_DIR}/tests/tui/*.keys ${CMAKE_CURRENT_SOURCE_DIR}/seeds/*.keys)

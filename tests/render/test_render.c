@@ -40,10 +40,10 @@ static ml_status recorder_step(mlr_recorder *rec, const ml_state *s, const ml_de
   return mlr_recorder_step(rec, &p, err);
 }
 
-/* Draw one frame of model m in state (s, d) with the track tr (may be NULL). */
-static int draw(frame *f, const ml_model *m, const mlv_options *o, const ml_state *s,
-                const ml_derived *d, const mlv_track *tr) {
-  ml_error err;
+/* Draw one frame of model m at pose p with the track tr (may be NULL). */
+static int draw_pose(frame *f, const ml_model *m, const mlv_options *o, const mlv_pose *p,
+                     const mlv_track *tr) {
+  ml_error err = {"", ML_OK};
   f->w = o->width, f->h = o->height;
   f->sc = mlv_scene_new(m, o, &err);
   f->ctx = f->sc ? mlr_context_new(f->w, f->h, &err) : NULL;
@@ -52,14 +52,20 @@ static int draw(frame *f, const ml_model *m, const mlv_options *o, const ml_stat
     fprintf(stderr, "draw: %s\n", err.msg);
     return -1;
   }
-  mlv_pose p;
-  mlv_pose_of(&p, s, d);
-  if (mlv_scene_build(f->sc, &p, tr) != 0) return -1;
+  if (mlv_scene_build(f->sc, p, tr) != 0) return -1;
   if (mlr_render(f->ctx, f->sc, f->rgba, &err) != ML_OK) {
     fprintf(stderr, "draw: %s\n", err.msg);
     return -1;
   }
   return 0;
+}
+
+/* The same in state (s, d), through the pose the live flight makes of it. */
+static int draw(frame *f, const ml_model *m, const mlv_options *o, const ml_state *s,
+                const ml_derived *d, const mlv_track *tr) {
+  mlv_pose p;
+  mlv_pose_of(&p, s, d);
+  return draw_pose(f, m, o, &p, tr);
 }
 
 static void frame_free(frame *f) {
@@ -565,5 +571,68 @@ TEST(cockpit_yaw_string_streams_with_the_air) {
   fprintf(stderr, "yaw string tail - head: beta +8 %+.0f px, -8 %+.0f px, 0 %+.0f px\n", right,
           left, none);
   ENSURE(right < -3 && left > 3 && fabs(none) <= 2);
+  free(m);
+}
+
+/* The scene draws a frame of any pose (the renderer's explicit input, as render's CSV reader
+ * fills it): a glider at 1e8 m crashed inside OSMesa, a field region out to 1e18 m never
+ * finished its ground grid (x += 10 m stands still there). At 1e5 and 9e5 m, inside the
+ * scene's +-1e6 m, the chase camera shows the glider where the pose puts it; at 1e6 m and
+ * beyond (1e8, 1e18, -1e300 m, and a region of 1e18 m) every camera draws a frame whose
+ * vertices stay within MLV_MAX_COORD_M and are no more than at the origin plus the densest
+ * grid the scene draws (1000 lines a direction, minor and major, two vertices a line): the
+ * work does not grow with the distance. A failure (a crash, a hang until the test's timeout,
+ * a vertex out of range, a vertex count growing) means a hostile trajectory can take the
+ * renderer down, or a far flight is drawn somewhere else. */
+TEST(scene_draws_far_positions) {
+  ml_model *m = load("paper-case2");
+  ENSURE(m);
+  static const double far[][3] = {{1e5, -1e5, 1000}, {9e5, 9e5, 1000},   {1e6, -1e6, 1000},
+                                  {1e8, 0, 1000},    {1e18, -1e18, 1e8}, {-1e300, 5, -1e300}};
+  enum { N_FAR = sizeof far / sizeof far[0], GRID_VERTICES = 2 * 2 * 2 * 1001 };
+  ml_state s;
+  ml_derived d;
+  state_at(m, 0, 0, 1000, 0, &s, &d);
+  mlv_pose home;
+  mlv_pose_of(&home, &s, &d);
+  for (int cam = 0; cam < 4; cam++) {
+    mlv_options o = mlv_default_options();
+    o.width = 160, o.height = 90;
+    o.camera = (mlv_camera_kind)cam;
+    o.overlay = 0;
+    o.glider_rgb[0] = 0, o.glider_rgb[1] = 1, o.glider_rgb[2] = 0;
+    frame f0 = {0};
+    ENSURE(draw_pose(&f0, m, &o, &home, NULL) == 0);
+    int n_home = f0.sc->n_vert;
+    frame_free(&f0);
+    for (int k = 0; k < N_FAR; k++) {
+      mlv_options ok = o;
+      if (k == 4) ok.region[0] = -1e18, ok.region[1] = 1e18, ok.region[2] = 0, ok.region[3] = 1e18;
+      mlv_pose p = home;
+      p.r[0] = far[k][0], p.r[1] = far[k][1], p.r[2] = -far[k][2], p.h = far[k][2];
+      mlv_track tr = {0, 0, NULL, 0};
+      ENSURE(mlv_track_add(&tr, &home) == 0);
+      p.t = 1;
+      ENSURE(mlv_track_add(&tr, &p) == 0);
+      p.t = 2;
+      frame f = {0};
+      int rc = draw_pose(&f, m, &ok, &p, &tr);
+      float worst = 0;
+      int n_vert = f.sc ? f.sc->n_vert : 0, seen = 9, total = 9;
+      for (int i = 0; i < n_vert; i++)
+        for (int j = 0; j < 3; j++) worst = fmaxf(worst, fabsf(f.sc->vert[i].p[j]));
+      if (rc == 0 && k < 2 && cam == MLV_CAMERA_CHASE)
+        seen = count_patch(&f, p.r, 1, is_glider, &total);
+      frame_free(&f);
+      mlv_track_free(&tr);
+      fprintf(stderr,
+              "camera %d at (%g, %g, %g) m: %d vertices (%d at the origin), %d of %d glider\n", cam,
+              far[k][0], far[k][1], far[k][2], n_vert, n_home, seen, total);
+      ENSURE(rc == 0);
+      ENSURE(worst <= (float)MLV_MAX_COORD_M);
+      ENSURE(n_vert <= n_home + GRID_VERTICES);
+      ENSURE(total == 9 && seen >= 5);
+    }
+  }
   free(m);
 }
