@@ -43,12 +43,16 @@ typedef struct ml_goal {
   int vertical_plane;      /* optimize de only (da = dr = 0) */
 } ml_goal;
 
+/* The range of the fixed step (s): a scenario's step_s and sim --step are held to it. */
+#define ML_STEP_MIN_S 1e-6
+#define ML_STEP_MAX_S 0.05
+
 typedef struct ml_model {
   char name[64];
   char description[512];
   char source[256]; /* file path or "builtin:NAME" */
   double duration_s;
-  double step_s; /* fixed RK4 step */
+  double step_s; /* fixed RK4 step, s, in [ML_STEP_MIN_S, ML_STEP_MAX_S] */
   ml_aircraft ac;
   double chi;               /* reduced-gradient lag factor: G' = (chi V/c)(grad w - G) */
   double chi_uvlm_CL_alpha; /* > 0: chi = uvlm, (2/pi) times this vortex-lattice lift slope */
