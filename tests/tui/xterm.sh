@@ -134,8 +134,9 @@ view_off() { ! ge "$(fracs sky s 1 2 119 38)" 0.02; }
 # differ A B [Y0 Y1]: the fraction of pixels that differ between shots A and B (the whole
 # window, or rows Y0..Y1-1)
 differ() { python3 "$here/xwd.py" diff "$work/$1.xwd" "$work/$2.xwd" $COLS $ROWS 0 "${3:-0}" $COLS "${4:-$ROWS}"; }
-# moves: two shots a second apart differ (the flight runs); holds: they are the same
-moves() { shot m1 && sleep 1 && shot m2 && ge "$(differ m1 m2)" 0.0005; }
+# moves: a shot within 30 s differs from this one (the flight runs: a sanitized build on a
+# loaded machine may take seconds a frame); holds: two shots a second apart are the same
+moves() { shot m1 && until_shot 30 m2 eval 'ge "$(differ m1 m2)" 0.0005'; }
 holds() { shot h1 && sleep 1 && shot h2 && ! ge "$(differ h1 h2)" 0.0005; }
 # ends SECONDS: the flight's process is gone within SECONDS
 ends() {
@@ -173,7 +174,7 @@ sixel_keys)
   until_shot 30 s eval '! ge "$(differ cockpit s 1 39)" 0.002' ||
     fail "V again: not the cockpit's picture again ($(differ cockpit s 1 39) of the pixels differ)"
   key space
-  until_shot 30 s moves || fail "Space again: the flight does not run on"
+  moves || fail "Space again: the flight does not run on"
   key v
   until_shot 30 s view_off || fail "v a third time: the view is not off"
   key q
