@@ -20,7 +20,7 @@ ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 # Public headers: include/microlift/<layer>/*.h behind include/microlift.h; private ones live in
 # their layer's folder. tests/layers checks includes and symbol references layer by layer.
 set(ML_SIM_CORE core/error.c core/mathu.c core/text.c core/atmosphere.c core/aero.c core/wind.c
-  core/dynamics.c core/step.c core/batch.c core/trim.c core/model.c core/control_spline.c
+  core/dynamics.c core/step.c core/batch.c core/tangent.c core/trim.c core/model.c core/control_spline.c
   core/uvlm.c core/rotary.c)
 set(ML_SIM_IO io/inifile.c io/files.c io/outfile.c io/aircraft.c io/scenario.c io/controls.c io/csv.c
   io/lesson.c ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)

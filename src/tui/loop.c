@@ -64,6 +64,7 @@ int tui_run(tui_flight *f, tui_term *term, double frame_hz) {
         int sig = tui_term_signal(term);
         rc = 128 + sig;
         f->stop_why = sig == SIGHUP ? "the terminal went away" : "a signal";
+        f->signalled = sig;
         break;
       }
       if (k == 0) break;

@@ -11,6 +11,7 @@
 #include "microlift/core/aircraft.h"
 #include "microlift/core/control_law.h"
 #include "microlift/core/derived.h"
+#include "microlift/core/mathu.h"
 #include "microlift/core/model.h"
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
@@ -36,7 +37,7 @@ ml_status ml_end_status(ml_end e) {
 }
 
 ml_end_policy ml_end_policy_default(void) {
-  return (ml_end_policy){.v_max_mps = ML_V_BREAK_MPS, .outside_max_s = 0.0};
+  return (ml_end_policy){.v_max_mps = ML_V_BREAK_MPS, .outside_max_s = ML_OUTSIDE_MAX_S};
 }
 
 /* ------------------------------------------------------------------ set-up */
@@ -46,7 +47,13 @@ ml_status ml_session_open(ml_session *ss, const char *scenario, const char *cons
   memset(ss, 0, sizeof *ss);
   ss->owned = malloc(sizeof *ss->owned);
   if (!ss->owned) return ml_fail(err, ML_ERUNTIME, "out of memory");
-  ml_status st = mli_scenario_load(ss->owned, &ss->lesson, scenario, sets, n_sets, err);
+  ml_file_text file;
+  ml_status st = ml_file_read(&file, ML_FILE_SCENARIO, scenario, NULL, err);
+  if (st == ML_OK) {
+    ss->text_hash = mlu_fnv1a(ML_FNV_START, file.text, strlen(file.text));
+    st = mli_scenario_parse(ss->owned, &ss->lesson, file.text, file.source, sets, n_sets, err);
+  }
+  ml_file_text_free(&file);
   if (st != ML_OK) {
     ml_session_close(ss);
     return st;
@@ -54,7 +61,28 @@ ml_status ml_session_open(ml_session *ss, const char *scenario, const char *cons
   ss->model = ss->owned;
   ss->policy = ml_end_policy_default();
   snprintf(ss->scenario, sizeof ss->scenario, "%s", scenario);
+  /* a pass counts only for the built-in lesson as it is: a copy with its mark moved, or
+   * --set (the start, the air, the mark), flies as practice */
+  uint64_t builtin;
+  if (!ss->lesson.present)
+    ss->practice = NULL;
+  else if (n_sets > 0)
+    ss->practice = "--set changed the lesson";
+  else if (ml_builtin_scenario_hash(ss->model->name, &builtin) != 0 || builtin != ss->text_hash)
+    ss->practice = "not the built-in lesson's text";
   return ML_OK;
+}
+
+int ml_builtin_scenario_hash(const char *name, uint64_t *hash) {
+  ml_file_text file;
+  if (!ml_file_is_name(ML_FILE_SCENARIO, name) ||
+      ml_file_read(&file, ML_FILE_SCENARIO, name, NULL, NULL) != ML_OK) {
+    ml_file_text_free(&file);
+    return -1;
+  }
+  *hash = mlu_fnv1a(ML_FNV_START, file.text, strlen(file.text));
+  ml_file_text_free(&file);
+  return 0;
 }
 
 void ml_session_use(ml_session *ss, const ml_model *m, const ml_lesson *l) {
@@ -63,6 +91,7 @@ void ml_session_use(ml_session *ss, const ml_model *m, const ml_lesson *l) {
   if (l) ss->lesson = *l;
   ss->policy = ml_end_policy_default();
   snprintf(ss->scenario, sizeof ss->scenario, "%s", m->name);
+  if (l && l->present) ss->practice = "a model given by the caller"; /* its text is unknown */
 }
 
 void ml_session_close(ml_session *ss) {
@@ -110,14 +139,6 @@ static void track_add(ml_track *tr, const ml_state *s) {
 
 /* ------------------------------------------------------------------ statistics, lesson */
 
-/* an angle in degrees to (-180, 180] */
-static double wrap180(double a) {
-  a = fmod(a, 360.0);
-  if (a > 180.0) a -= 360.0;
-  if (a <= -180.0) a += 360.0;
-  return a;
-}
-
 double ml_crossing_deg(const ml_derived *d, double *grad_1ps) {
   double g = hypot(d->dUdx, d->dUdy);
   if (grad_1ps) *grad_1ps = g;
@@ -126,7 +147,7 @@ double ml_crossing_deg(const ml_derived *d, double *grad_1ps) {
   double vn = d->v_earth[0], ve = d->v_earth[1];
   if (!(g >= ML_FLAT_GRADIENT_1PS) || hypot(vn, ve) < 0.1) return NAN;
   double grad_dir = atan2(d->dUdy, d->dUdx) * R2D;
-  double a = fabs(wrap180(atan2(ve, vn) * R2D - grad_dir)); /* 0..180 */
+  double a = fabs(mlu_wrap180_deg(atan2(ve, vn) * R2D - grad_dir)); /* 0..180 */
   return 90.0 - fmin(a, 180.0 - a);
 }
 
@@ -212,7 +233,7 @@ static void stats_reset(ml_session *ss) {
   st->ht_max = ss->d.ht;
   st->min_nz = st->max_nz = ss->d.nz;
   st->left_data = 0;
-  st->outside_s = 0;
+  st->outside_s = st->outside_run_s = 0;
   st->ml_vario = st->ml_vario_pk = ml_vario_of(ss);
   st->clm_pk = ss->d.CLm;
   st->ml_vario_pk_t = st->clm_pk_t = ss->s.t;
@@ -231,8 +252,12 @@ static void stats_add(ml_session *ss) {
   st->max_nz = fmax(st->max_nz, d->nz);
   st->left_data |= d->out_of_table || ss->s.out_of_table;
   if (fabs(d->alpha) > ML_WELL_OUTSIDE_ALPHA_DEG / R2D ||
-      fabs(d->beta) > ML_WELL_OUTSIDE_BETA_DEG / R2D)
+      fabs(d->beta) > ML_WELL_OUTSIDE_BETA_DEG / R2D) {
     st->outside_s += ss->model->step_s;
+    st->outside_run_s += ss->model->step_s;
+  } else {
+    st->outside_run_s = 0;
+  }
   st->ml_vario = ml_vario_of(ss);
   peak_hold(st->ml_vario, ss->s.t, &st->ml_vario_pk, &st->ml_vario_pk_t);
   peak_hold(d->CLm, ss->s.t, &st->clm_pk, &st->clm_pk_t);
@@ -379,8 +404,14 @@ static ml_end end_of(ml_session *ss, ml_step_result r, double V_before) {
             jump ? " (reached in one step: the integration diverged)" : "");
     return ML_END_OVERSPEED;
   }
-  if (ss->policy.outside_max_s > 0 && ss->st.outside_s > ss->policy.outside_max_s)
+  if (ss->policy.outside_max_s > 0 && ss->st.outside_run_s > ss->policy.outside_max_s) {
+    end_say(ss,
+            "%.1f s at a stretch well outside the aerodynamic data (alpha %+.0f, beta %+.0f deg; "
+            "the data end at %.0f and %.0f deg): the model cannot speak for this flight",
+            ss->st.outside_run_s, ss->d.alpha * R2D, ss->d.beta * R2D,
+            ml_aero_alpha_max(&ss->model->ac.aero), ml_aero_beta_max(&ss->model->ac.aero));
     return ML_END_OUTSIDE;
+  }
   if (r == ML_STEP_GROUND) return ML_END_GROUND;
   if (s->steps >= flight_steps(ss->model)) return ML_END_DURATION;
   return ML_END_NONE;
@@ -419,21 +450,28 @@ void ml_session_score(const ml_session *ss, ml_score *out) {
   ml_flight_score(ss->model, &ss->d0, &ss->d, ss->s.t, out);
 }
 
-int ml_session_verdict(const ml_session *ss) {
+double ml_session_valid_value(const ml_session *ss) {
   const ml_lesson_run *r = &ss->lr;
-  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return -1;
+  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return NAN;
   /* beyond the aerodynamic data the model extrapolates: the peaks and means count only steps
    * inside it (lesson_measure); a flight that spends over ML_LESSON_OUTSIDE_S of the lesson's
-   * window well outside it (a stall, a slip past 20 deg) does not pass (what it does after
-   * the window is not judged), and an energy measure must pass without the
-   * energy gained outside the data (a follower of an optimum that rides the data's edge may
-   * stray over it, but not earn its pass there) */
+   * window well outside it (a stall, a slip past 20 deg) is void (what it does after the
+   * window is not judged), and an energy measure counts without the energy gained outside
+   * the data (a follower of an optimum that rides the data's edge may stray over it, but not
+   * earn its pass there) */
+  if (r->outside_s > ML_LESSON_OUTSIDE_S) return NAN;
   ml_score sc;
   ml_session_score(ss, &sc);
   double v = r->value;
   if (ss->lesson.measure == ML_LM_HT_GAIN_M || ss->lesson.measure == ML_LM_MICROLIFT_M)
     v -= fmax(0.0, sc.outside);
-  return r->outside_s <= ML_LESSON_OUTSIDE_S && ml_lesson_passed(&ss->lesson, v);
+  return v;
+}
+
+int ml_session_verdict(const ml_session *ss) {
+  const ml_lesson_run *r = &ss->lr;
+  if (!ss->lesson.present || !r->open || !isfinite(r->value)) return -1;
+  return ml_lesson_passed(&ss->lesson, ml_session_valid_value(ss));
 }
 
 /* ------------------------------------------------------------------ a whole flight */
