@@ -6,7 +6,7 @@ add_executable(microlift main.c util.c options.c cmd_sim.c cmd_trim.c cmd_polar.
                study_out.c)
 target_link_libraries(microlift PRIVATE mlsim)
 if(ML_WITH_RENDER)
-  target_sources(microlift PRIVATE cmd_render.c)
+  target_sources(microlift PRIVATE cmd_render.c traj_csv.c)
   target_link_libraries(microlift PRIVATE mlrender mlaudio)
 endif()
 if(ML_WITH_TUI)
