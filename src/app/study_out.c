@@ -165,11 +165,21 @@ static void print_budget(const study_def *d, char *const *rows, FILE *f) {
       row_field(d, rows[p], "message", msg, sizeof msg);
     }
     const char *r = rows[p];
-    fprintf(f, "%-*s %+9.3f %+9.3f %+9.3f %+9.3f %+9.3f %+9.3f  %s\n", w, key,
-            row_num(d, r, "ht_gain_M_m") - row_num(d, r, "ht_gain_M0_m"),
-            row_num(d, r, "aero_M_m") - row_num(d, r, "aero_M0_m"), row_num(d, r, "microlift_m"),
-            row_num(d, r, "flow_m"), row_num(d, r, "artefact_m"), row_num(d, r, "moment_M_m"),
-            msg[0] ? msg : st);
+    double v[6] = {row_num(d, r, "ht_gain_M_m") - row_num(d, r, "ht_gain_M0_m"),
+                   row_num(d, r, "aero_M_m") - row_num(d, r, "aero_M0_m"),
+                   row_num(d, r, "microlift_m"),
+                   row_num(d, r, "flow_m"),
+                   row_num(d, r, "artefact_m"),
+                   row_num(d, r, "moment_M_m")};
+    fprintf(f, "%-*s", w, key);
+    /* a point that did not run (an error row) has no budget: a dash, never "nan" */
+    for (int i = 0; i < 6; i++) {
+      if (isfinite(v[i]))
+        fprintf(f, " %+9.3f", v[i]);
+      else
+        fprintf(f, " %9s", "-");
+    }
+    fprintf(f, "  %s\n", msg[0] ? msg : st);
   }
 }
 
