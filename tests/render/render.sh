@@ -79,7 +79,9 @@ full_disk)
   ;;
 killed_mid_run)
   # kill -9 in the middle of a sequence leaves only whole frames under the frame names (the
-  # frame being written has a hidden temporary name); a new run in the folder clears it.
+  # frame being written has a temporary name beside it, frame_N.png.tmp.PID, as every output
+  # file has); a new run in the folder clears it. Whether a temporary is there depends on when
+  # the kill lands, so both ways pass; what must not be there is anything else.
   mkdir "$work/f"
   "$bin" render "$work/c2.csv" --scenario paper-case2 --frames "$work/f" --fps 300 \
     --size 160x90 >/dev/null 2>&1 &
@@ -95,7 +97,8 @@ killed_mid_run)
   [ "$n" -ge 40 ] || fail "the run did not get going ($n frames)"
   [ "$n" -lt 3001 ] || fail "the run ended before the kill; nothing was tested"
   "$pngcheck" "$work"/f/frame_*.png >/dev/null || fail "a partial frame under a frame name"
-  ls -A "$work/f" | grep -v '^frame_[0-9]\{6\}\.png$' | grep -v '^\.frame_[0-9]\{6\}\.png\.tmp$' \
+  ls -A "$work/f" | grep -v '^frame_[0-9]\{6\}\.png$' \
+    | grep -v "^frame_[0-9]\{6\}\.png\.tmp\.$pid\$" \
     | grep -q . && fail "unexpected files: $(ls -A "$work/f")"
   run "$bin" render "$work/c2.csv" --scenario paper-case2 --frames "$work/f" --fps 1 --size 160x90
   expect_rc 0

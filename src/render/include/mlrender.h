@@ -258,8 +258,8 @@ void mlr_writer_abort(mlr_writer *wr);
 /* ------------------------------------------------------------------ video (ffmpeg) */
 
 /* An MP4 (H.264, yuv420p) made by piping raw frames to ffmpeg, found at run time (PATH, or
- * the path in the environment variable ML_FFMPEG). Written to a hidden temporary name in the
- * same folder (.NAME.tmp) and renamed when ffmpeg has finished. */
+ * the path in the environment variable ML_FFMPEG). Written to a temporary name in the
+ * same folder (NAME.tmp.PID, as ml_outfile names it) and renamed when ffmpeg has finished. */
 typedef struct mlr_video mlr_video;
 /* NULL and a message if ffmpeg is missing (ML_ERUNTIME: "--video needs ffmpeg ...") or the
  * folder cannot take the file (ML_EINPUT). */
