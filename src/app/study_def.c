@@ -253,8 +253,8 @@ static int table_axes(parse_ctx *c) {
 /* FNV-1a, 64 bits: a change of the definition's results-deciding text changes the hash
  * (a checksum against accidents, not an adversary) */
 static uint64_t fnv(uint64_t h, const char *s) {
-  for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211ull;
-  return (h ^ 0xff) * 1099511628211ull; /* a separator: "ab","c" differs from "a","bc" */
+  h = mlu_fnv1a(h, s, strlen(s));
+  return mlu_fnv1a(h, "\xff", 1); /* a separator: "ab","c" differs from "a","bc" */
 }
 
 static void def_hash(study_def *d) {
