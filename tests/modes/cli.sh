@@ -67,7 +67,7 @@ csv_header)
   ;;
 table)
   # without arguments: the aircraft at 10 m/s and 1000 m, a table and the plain-words
-  # summary; a scenario gives its own speed and altitude (gust-practice: 12 m/s, 600 m)
+  # summary; a scenario gives its own speed and altitude (gust-practice: 1.3 V_S, 600 m)
   run "$bin" modes; expect_rc 0
   echo "$out" | grep -q "^V = 10 m/s, h = 1000 m" || fail "default is not 10 m/s at 1000 m: $out"
   for k in short_period phugoid roll spiral "lag (x9)" "For the pilot" "Spiral: a bank"; do
@@ -81,7 +81,11 @@ table)
   run "$bin" modes --no-handling; expect_rc 0
   echo "$out" | grep -q "Handling" && fail "--no-handling printed the summary"
   run "$bin" modes gust-practice; expect_rc 0
-  echo "$out" | grep -q "^V = 12 m/s, h = 600 m" || fail "gust-practice: not its 12 m/s at 600 m: $out"
+  # its start, 1.3 times the stall speed the handling summary gives (V_S to 0.01 m/s)
+  echo "$out" | awk '/^V = [0-9.]+ m\/s, h = 600 m/ { v = $3 }
+                     !vs && match($0, /V_S = [0-9.]+ m\/s/) { vs = substr($0, RSTART + 6, RLENGTH - 10) }
+                     END { d = v - 1.3 * vs; exit !(v > 0 && vs > 0 && d < 0.007 && d > -0.007) }' \
+    || fail "gust-practice: not its 1.3 V_S at 600 m: $out"
   echo "$out" | grep -q "scenario gust-practice" || fail "the scenario is not named: $out"
   # --set reaches the model: without rotary damping the roll subsidence is far slower (the
   # fastest roll root; the model notes say a neutral roll root then appears too)

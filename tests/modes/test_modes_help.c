@@ -16,7 +16,7 @@ TEST(help_overlay_modes_text) {
   tui_modes_help_text(m, ML_DEFAULT_SCENARIO, TUI_MODES_MAX_LINES, &t);
   ENSURE(t.n_lines >= 6);
   char head[96];
-  snprintf(head, sizeof head, "at %g m/s, h = %g m", m->init.V_mps, m->init.h_m);
+  snprintf(head, sizeof head, "at %.3g m/s, h = %.0f m", m->init.V_mps, m->init.h_m);
   ENSURE(strstr(t.line[0], head));
   int phugoid = 0, spiral = 0;
   for (int i = 0; i < t.n_lines; i++) {

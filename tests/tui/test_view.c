@@ -215,9 +215,10 @@ static int cells_of_colour(const tui_otw_cell *c, int n, const float rgb[3], int
 }
 
 /* If this fails, the chase view does not show the microlift force as it acts: flown
- * hands-off into gust-practice's band at 57.4 s (|F_m| about a fifth of the weight, C_Lm
- * negative) the arrow must appear in the full-strength colour of negative C_Lm, and not at
- * 5 s in calm air (F_m = 0) nor from the cockpit, where it is not drawn. */
+ * hands-off into gust-practice's bands, at the first moment |F_m| exceeds a tenth of the
+ * weight with C_Lm negative (leaving a band: the updraft falls along the track) the arrow
+ * must appear in the full-strength colour of negative C_Lm, and not at 5 s in calm air
+ * (F_m = 0) nor from the cockpit, where it is not drawn. */
 TEST(chase_view_shows_the_microlift_force) {
   tui_otw *o = NULL;
   tui_flight *f = view_flight(1, 1, &o);
@@ -227,7 +228,8 @@ TEST(chase_view_shows_the_microlift_force) {
   mlv_clm_color(-1, 1, neg);
   ml_error err;
   int calm = -1, gust = -1, cockpit = -1;
-  while (!f->ss.ended && f->ss.s.t < 57.4) {
+  double weight = f->ss.model->ac.mass_kg * ML_G0;
+  while (!f->ss.ended && !(f->ss.d.Fm_N > 0.1 * weight && f->ss.d.CLm < 0)) {
     tui_flight_step(f);
     tui_otw_follow(o, f);
     if (calm < 0 && f->ss.s.t >= 5.0) {
@@ -237,8 +239,8 @@ TEST(chase_view_shows_the_microlift_force) {
     }
   }
   fprintf(stderr, "t = %.2f s: |F_m| = %.1f N (weight %.0f N), C_Lm %+.4f\n", f->ss.s.t,
-          f->ss.d.Fm_N, f->ss.model->ac.mass_kg * ML_G0, f->ss.d.CLm);
-  ENSURE(f->ss.d.Fm_N > 0.1 * f->ss.model->ac.mass_kg * ML_G0 && f->ss.d.CLm < 0);
+          f->ss.d.Fm_N, weight, f->ss.d.CLm);
+  ENSURE(f->ss.d.Fm_N > 0.1 * weight && f->ss.d.CLm < 0);
   ENSURE(tui_otw_render(o, f, cols, rows, 0, 0, &err) == ML_OK);
   gust = cells_of_colour(tui_otw_cells(o), cols * rows, neg, 12);
   f->view_camera = 0;
