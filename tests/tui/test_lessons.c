@@ -151,9 +151,10 @@ static tui_flight *fly_flight(const char *name, int lesson) {
     }
     if (getenv("ML_PILOT_LOG") && f->ss.s.steps % 100 == 0)
       fprintf(stderr,
-              "t %5.1f psi %6.1f phi %6.1f p %6.1f right %5.1f da %5.1f beta %5.1f V %5.1f\n",
+              "t %5.1f psi %6.1f phi %6.1f p %6.1f right %5.1f da %5.1f pedal %5.1f beta %5.1f V "
+              "%5.1f\n",
               f->ss.s.t, f->ss.d.psi * R2D, f->ss.d.phi * R2D, f->ss.s.x.omega[0] * R2D,
-              f->stick.right, f->ss.s.ctl.da, f->ss.d.beta * R2D, f->ss.d.V);
+              f->stick.right, f->ss.s.ctl.da, f->stick.pedal, f->ss.d.beta * R2D, f->ss.d.V);
     tui_flight_step(f);
   }
   tui_flight_finish(f);
