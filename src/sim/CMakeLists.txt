@@ -30,7 +30,16 @@ set(ML_SIM_ANALYSES analyses/polar.c analyses/modes.c analyses/handling.c
 # the tangent flights' lanes a second time for AVX-512 (tangent.c says why; the same bits)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   list(APPEND ML_SIM_CORE core/tangent_avx512.c)
-  set_source_files_properties(core/tangent_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  # GCC's redundancy elimination (tree PRE, FRE) keeps a scalar's 16-lane splat, which it
+  # merged from several products, in a temporary it writes lane by lane to memory and reads
+  # back as two vectors (1200 scalar stores in deriv_tangent, each splat a failed store
+  # forwarding); without them each product broadcasts in a register: a tangent flight costs
+  # 3.8 flights instead of 5.3 (bench_tangent). Same operations, same bits.
+  set(ml_tangent_wide_options -mavx512f)
+  if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    list(APPEND ml_tangent_wide_options -fno-tree-pre -fno-tree-fre)
+  endif()
+  set_source_files_properties(core/tangent_avx512.c PROPERTIES COMPILE_OPTIONS "${ml_tangent_wide_options}")
   set_source_files_properties(core/tangent.c PROPERTIES COMPILE_DEFINITIONS ML_TANGENT_AVX512=1)
 endif()
 add_library(mlsim STATIC ${ML_SIM_CORE} ${ML_SIM_IO} ${ML_SIM_FLIGHT} ${ML_SIM_ANALYSES})
