@@ -114,7 +114,11 @@ static void tcross(const double a[3], const mlt_v da[3], const double b[3], cons
  * the apparent mass of M33 alone, the wind gradient's few entries): the tangents' products
  * are the same but for the sign of zeros. */
 static void tmat_vec(const double a[3][3], const mlt_v x[3], mlt_v out[3]) {
-  for (int i = 0; i < 3; i++) out[i] = a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2];
+  for (int i = 0; i < 3; i++) {
+    out[i] = (mlt_v){0};
+    for (int j = 0; j < 3; j++)
+      if (a[i][j] != 0.0) out[i] += a[i][j] * x[j];
+  }
 }
 
 /* d(A x) with A and x both moving: dA x + A dx (trans: A^T) */
