@@ -6,9 +6,9 @@
 
 /* Each run must converge and meet its final conditions and path limits: a failure means
  * `microlift optimize paper-caseN` reports a manoeuvre that does not do what the goal asks. */
-static void check_case(const char *name, opt_case c[2]) {
+static void check_case(const char *name, int nodes, opt_case c[2]) {
   for (int i = 0; i < 2; i++) {
-    ENSURE(opt_run_case(&c[i], name, (double)i, 10, 0, NULL) == 0);
+    ENSURE(opt_run_case(&c[i], name, (double)i, nodes, 0, NULL) == 0);
     ENSURE(c[i].res.converged);
     ENSURE(c[i].res.max_residual < 1e-4);
     ENSURE(c[i].res.path_excess <= 1e-4);
@@ -21,7 +21,7 @@ static void check_case(const char *name, opt_case c[2]) {
  * higher. */
 TEST(paper_case1) {
   opt_case c[2];
-  check_case("paper-case1", c);
+  check_case("paper-case1", 10, c);
   if (ml_test_failures) return;
   ENSURE(c[0].max_ht_rise <= 1e-9);
   ENSURE(c[1].max_ht_rise > 1e-3);
@@ -30,9 +30,9 @@ TEST(paper_case1) {
 
 /* Cases 2 and 3 on both models: the optimum meets an updraft stronger than min_updraft_mps
  * and gains more than 5 m; with min_y_m not NaN, its track also reaches beyond y = min_y_m. */
-static void check_gust_case(const char *name, double min_updraft_mps, double min_y_m) {
+static void check_gust_case(const char *name, int nodes, double min_updraft_mps, double min_y_m) {
   opt_case c[2];
-  check_case(name, c);
+  check_case(name, nodes, c);
   if (ml_test_failures) return;
   for (int i = 0; i < 2; i++) {
     if (!isnan(min_y_m)) ENSURE(c[i].max_y > min_y_m);
@@ -43,11 +43,20 @@ static void check_gust_case(const char *name, double min_updraft_mps, double min
 
 /* Case 2: the optimum turns onto the gust crest: it meets more than 4 of the 5 m/s and gains
  * altitude, which a glide that misses the gust (about -4 m) never does. */
-TEST(paper_case2) { check_gust_case("paper-case2", 4.0, NAN); }
+TEST(paper_case2) { check_gust_case("paper-case2", 10, 4.0, NAN); }
 
 /* Case 3: the local search from the trimmed glide stays outside the band (y < 0); the
  * seeded search must sidestep into it and gain altitude there. */
-TEST(paper_case3) { check_gust_case("paper-case3", 2.0, 10.0); }
+TEST(paper_case3) { check_gust_case("paper-case3", 10, 2.0, 10.0); }
+
+/* Case 3 with 5 and with 8 nodes per control: the seeds that turn are fitted to the pilot's
+ * controls over the whole flight, so a coarser or finer law starts from a turn it can fly.
+ * A failure means the seeding again depends on the node count: with the pilot's controls
+ * sampled at the nodes, both ended on the glide beside the band (about -4 m). */
+TEST(paper_case3_5_and_8_nodes) {
+  check_gust_case("paper-case3", 5, 2.0, 10.0);
+  check_gust_case("paper-case3", 8, 2.0, 10.0);
+}
 
 /* Case 2 in the translational model with M33 = m/2, continued from the M = 0 optimum as
  * `optimize` continues it: that single search met the conditions to 2e-6 and ran out of its

@@ -20,7 +20,8 @@
  * The result does not depend on the number of threads.
  *
  * Poor local optima: with search on, the solver starts from several seeds (the trimmed
- * glide, and turns or S-turns flown by a simple heading-hold pilot), screens them with a
+ * glide, and turns or S-turns flown by a simple heading-hold pilot, its controls fitted
+ * by the law's spline in least squares whatever the node count), screens them with a
  * short budget and polishes the most promising; a warm start (continuation from a related
  * optimum) replaces the seeds; restarts add searches from deterministic perturbations of
  * the best. Only a feasible optimum counts as one.
@@ -30,6 +31,7 @@
  * final conditions, and the result is always the flight on the scenario's step, as `sim`
  * flies it. */
 #include <gsl/gsl_linalg.h>
+#include <gsl/gsl_spline.h>
 #include <math.h>
 #include <nlopt.h>
 #include <pthread.h>
@@ -767,38 +769,90 @@ typedef struct pilot_plan {
   double psi[4]; /* heading ordered on each leg, deg */
 } pilot_plan;
 
-static void pilot_seed(problem *P, const pilot_plan *plan, double *x) {
-  const ml_model *m = P->m;
-  ml_state s = P->s0;
-  double de0 = s.ctl.de;
-  int k_node = 0;
-  ml_derived d;
-  for (long k = 0; k <= P->n_steps && k_node < P->n; k++) {
-    ml_derive(m, &s, &d);
-    double psi_cmd = 0;
-    for (int i = 0; i < plan->n; i++)
-      if (s.t >= plan->t[i]) psi_cmd = plan->psi[i];
-    /* bank ordered from the heading error (1.5 deg per deg, at most 45 deg) */
-    double phi_cmd = fmax(-45.0, fmin(45.0, 1.5 * (psi_cmd - d.psi * k_r2d)));
-    double p_dps = s.x.omega[0] * k_r2d, q_dps = s.x.omega[1] * k_r2d;
-    ml_controls c;
-    /* +da rolls left: rolling right toward phi_cmd needs -da; roll damping on p */
-    c.da = -((phi_cmd - d.phi * k_r2d) - 0.8 * p_dps);
-    /* +dr yaws left: cancel sideslip (beta > 0 is wind from the right: yaw right, -dr) */
-    c.dr = -2.0 * d.beta * k_r2d;
-    /* +de pitches nose down: damp the pitch rate, pull a little more in a bank */
-    c.de = de0 + 0.3 * q_dps - 0.6 * fabs(d.phi * k_r2d) / 45.0;
-    c = ml_controls_clip(&m->ac, c);
-    while (k_node < P->n && P->law[0].t[k_node] <= s.t + 0.5 * m->step_s) {
-      double u[3] = {c.de, c.da, c.dr};
-      for (int j = 0; j < P->nctl; j++) x[j * P->n + k_node] = u[j] / P->lim[j];
-      k_node++;
-    }
-    s.ctl = c;
-    if (ml_step(m, &s, NULL) != ML_STEP_OK) break;
+/* The node values (scaled, clipped to the bounds) of the spline nearest, in least squares
+ * over the samples u[k] at times t[k] (k < ns), to those controls: node j's natural-spline
+ * basis b_j (GSL's, as the law) at the samples, then (B^T B) x = B^T u. Returns 0, or -1
+ * (no memory: P->oom; a singular system). */
+static int fit_nodes(problem *P, const double *t, const double (*u)[3], long ns, double *x) {
+  const int n = P->n;
+  double y[ML_LAW_MAX_NODES], BtB[ML_LAW_MAX_NODES * ML_LAW_MAX_NODES] = {0};
+  double Btu[3][ML_LAW_MAX_NODES] = {{0}};
+  double *b = malloc(sizeof(double) * (size_t)ns * (size_t)n);
+  gsl_spline *sp = gsl_spline_alloc(gsl_interp_cspline, (size_t)n);
+  int rc = -1;
+  if (!b || !sp) {
+    P->oom = 1;
+    goto out;
   }
-  for (; k_node < P->n; k_node++)
-    for (int j = 0; j < P->nctl; j++) x[j * P->n + k_node] = x[j * P->n + k_node - 1];
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < n; i++) y[i] = i == j;
+    gsl_spline_init(sp, P->law[0].t, y, (size_t)n);
+    for (long k = 0; k < ns; k++) b[k * n + j] = gsl_spline_eval(sp, t[k], NULL);
+  }
+  for (long k = 0; k < ns; k++)
+    for (int i = 0; i < n; i++) {
+      for (int j = 0; j < n; j++) BtB[i * n + j] += b[k * n + i] * b[k * n + j];
+      for (int c = 0; c < P->nctl; c++) Btu[c][i] += b[k * n + i] * u[k][c];
+    }
+  gsl_matrix_view mv = gsl_matrix_view_array(BtB, (size_t)n, (size_t)n);
+  if (gsl_linalg_cholesky_decomp1(&mv.matrix)) goto out;
+  for (int c = 0; c < P->nctl; c++) {
+    gsl_vector_view bv = gsl_vector_view_array(Btu[c], (size_t)n);
+    if (gsl_linalg_cholesky_svx(&mv.matrix, &bv.vector)) goto out;
+    for (int i = 0; i < n; i++) x[c * n + i] = fmin(1.0, fmax(-1.0, Btu[c][i] / P->lim[c]));
+  }
+  rc = 0;
+out:
+  free(b);
+  if (sp) gsl_spline_free(sp);
+  return rc;
+}
+
+/* The pilot's controls in state s (trimmed elevator de0) following plan. */
+static ml_controls pilot_controls(const problem *P, const pilot_plan *plan, double de0,
+                                  const ml_state *s) {
+  ml_derived d;
+  ml_derive(P->m, s, &d);
+  double psi_cmd = 0;
+  for (int i = 0; i < plan->n; i++)
+    if (s->t >= plan->t[i]) psi_cmd = plan->psi[i];
+  /* bank ordered from the heading error (1.5 deg per deg, at most 45 deg) */
+  double phi_cmd = fmax(-45.0, fmin(45.0, 1.5 * (psi_cmd - d.psi * k_r2d)));
+  double p_dps = s->x.omega[0] * k_r2d, q_dps = s->x.omega[1] * k_r2d;
+  ml_controls c;
+  /* +da rolls left: rolling right toward phi_cmd needs -da; roll damping on p */
+  c.da = -((phi_cmd - d.phi * k_r2d) - 0.8 * p_dps);
+  /* +dr yaws left: cancel sideslip (beta > 0 is wind from the right: yaw right, -dr) */
+  c.dr = -2.0 * d.beta * k_r2d;
+  /* +de pitches nose down: damp the pitch rate, pull a little more in a bank */
+  c.de = de0 + 0.3 * q_dps - 0.6 * fabs(d.phi * k_r2d) / 45.0;
+  return ml_controls_clip(&P->m->ac, c);
+}
+
+/* A seed that turns: the heading-hold pilot flies plan, and the seed is the spline nearest
+ * to its controls over the whole flight (fit_nodes). Sampling them at the nodes instead
+ * takes whatever the pilot held at those instants (a roll-in, or none of it): with 5 or 8
+ * nodes paper Case 3's S-turn seeds then ended 45 to 60 deg off the goal heading, SLSQP
+ * stalled there, and the optimum was the glide beside the gust band. A flight that ends
+ * early holds its last controls. */
+static void pilot_seed(problem *P, const pilot_plan *plan, double *x) {
+  ml_state s = P->s0;
+  const double de0 = s.ctl.de;
+  const long n = P->n_steps + 1;
+  double *t = malloc(sizeof(double) * (size_t)n);
+  double(*u)[3] = malloc(sizeof(double[3]) * (size_t)n);
+  int flying = 1;
+  if (!t || !u) P->oom = 1;
+  for (long k = 0; k < n && t && u; k++) {
+    if (flying) s.ctl = pilot_controls(P, plan, de0, &s);
+    t[k] = P->s0.t + (double)k * P->m->step_s;
+    u[k][0] = s.ctl.de, u[k][1] = s.ctl.da, u[k][2] = s.ctl.dr;
+    if (flying && ml_step(P->m, &s, NULL) != ML_STEP_OK) flying = 0;
+  }
+  if (!t || !u || fit_nodes(P, t, (const double(*)[3])u, n, x))
+    for (int j = 0; j < P->nv; j++) x[j] = j < P->n ? de0 / P->lim[0] : 0.0; /* the glide */
+  free(t);
+  free(u);
 }
 
 static uint64_t rng_next(uint64_t *s) {
