@@ -214,7 +214,9 @@ static void upd_score(tui_view *v, const tui_flight *f) {
 /* The yaw string, a thread taped to the canopy on the centre line: its head at (x, y), its
  * tail on the row below streaming with the air, one cell aside per 3 deg of sideslip (up to
  * half_w cells). Air from the right (beta > 0) blows the tail left; the cure is the pedal on
- * the head's side ("step on the head"): here right pedal, or less left stick. */
+ * the head's side ("step on the head"): here right pedal, or less left stick. Once the tail
+ * is blown, that pedal's key is named beside the head, on the side away from the tail
+ * ("step x" right of it, "step z" left of it), so no first-timer has to work the sense out. */
 static void draw_yaw_string(tui_screen *sc, int x, int y, int half_w, double beta_deg) {
   double cells = clampd(-beta_deg / 3.0, -half_w, half_w);
   int k = iround(cells);
@@ -224,6 +226,8 @@ static void draw_yaw_string(tui_screen *sc, int x, int y, int half_w, double bet
     tui_screen_put(sc, x, y + 1, '|', a);
     return;
   }
+  if (half_w >= 8) /* tail right (k > 0): the left pedal, z; tail left: x */
+    tui_screen_text(sc, k > 0 ? x - 7 : x + 2, y, 6, a, k > 0 ? "step z" : "step x");
   int dir = k > 0 ? 1 : -1;
   tui_screen_put(sc, x + dir, y + 1, dir > 0 ? '\\' : '/', a);
   for (int i = 2; i <= abs(k); i++) tui_screen_put(sc, x + dir * i, y + 1, '_', a);
@@ -348,21 +352,27 @@ static void draw_heading(const tui_view *v, tui_screen *sc, tui_rect r) {
   tui_screen_text(sc, r.x + c + 2, r.y + 1, r.w - c - 2, TUI_R_VALUE | TUI_BOLD, buf);
 }
 
-/* Slip (beta) and turn rate on scales of +-10 deg and +-10 deg/s. */
+/* Slip (beta) and turn rate on scales of +-8 deg (2 deg a cell) and +-10 deg/s. The slip
+ * ball's tube ends in the pedals' keys, z left and x right: the ball rolls towards the pedal
+ * that centres it ("step on the ball"; beta > 0, air from the right: the ball right, x), and
+ * that key lights up once the ball is outside the marks. */
 static void draw_slip_turn(const tui_view *v, tui_screen *sc, tui_rect r) {
   char buf[32];
   int bw = 11;
   tui_screen_text(sc, r.x, r.y, 6, TUI_R_LABEL, "slip");
-  int c = bw / 2;
+  int c = bw / 2 - 1; /* the ball's 9 cells inside the tube, the keys outside it */
   int b = iround(clampd(v->beta_deg / 2.0, -c, c));
-  tui_screen_put(sc, r.x + 5, r.y, '(', TUI_R_FRAME);
-  for (int i = 0; i < bw; i++)
-    tui_screen_put(sc, r.x + 6 + i, r.y,
-                   i - c == b                    ? 'o'
-                   : (i - c == -1 || i - c == 1) ? '|'
-                                                 : ' ',
-                   i - c == b ? TUI_R_VALUE | TUI_BOLD : TUI_R_FRAME);
-  tui_screen_put(sc, r.x + 6 + bw, r.y, ')', TUI_R_FRAME);
+  uint8_t lit = TUI_R_WARN | TUI_BOLD;
+  tui_screen_put(sc, r.x + 5, r.y, 'z', b <= -2 ? lit : TUI_R_LABEL);
+  tui_screen_put(sc, r.x + 6, r.y, '(', TUI_R_FRAME);
+  for (int i = -c; i <= c; i++)
+    tui_screen_put(sc, r.x + 6 + bw / 2 + i, r.y,
+                   i == b                ? 'o'
+                   : (i == -1 || i == 1) ? '|'
+                                         : ' ',
+                   i == b ? TUI_R_VALUE | TUI_BOLD : TUI_R_FRAME);
+  tui_screen_put(sc, r.x + 6 + bw - 1, r.y, ')', TUI_R_FRAME);
+  tui_screen_put(sc, r.x + 6 + bw, r.y, 'x', b >= 2 ? lit : TUI_R_LABEL);
   fmt(buf, sizeof buf, "%+5.1f", v->beta_deg);
   tui_screen_text(sc, r.x + 8 + bw, r.y, r.w - 8 - bw, TUI_R_VALUE, buf);
   tui_screen_text(sc, r.x, r.y + 1, 6, TUI_R_LABEL, "turn");
@@ -1102,7 +1112,7 @@ static const char *const k_glossary[] = {
     "C_Lm     microlift as a lift coefficient: + is good; * its 2 s peak.",
     "ML vario microlift's share of the climb, m/s, its 2 s peak: + good.",
     "beta*    the sideslip that gives most microlift (Eq. 22), to 15 deg.",
-    "slip     slip right: air from the right (right stick, left pedal).",
+    "slip     beta, + air from the right; the ball rolls to the pedal: z, x.",
     "ML gain  energy height from microlift so far, m: the technique's part.",
     "air work energy height the moving air gave (mostly the updraft), m.",
     "drag     energy height lost to drag so far, m (always negative).",

@@ -1092,3 +1092,68 @@ TEST(yaw_string_streams_with_the_air) {
   }
   close_with_screen(f, sc);
 }
+
+/* The pedal the instruments name, from the screen as a pilot reads it: 'z' or 'x' after
+ * "step " at the top of ATTITUDE (the yaw string), and the lit key of the slip ball's tube
+ * ("slip z(...)x"); 0 where none is named, '?' where the two disagree. */
+static char named_pedal(const tui_screen *sc) {
+  int bx, by;
+  if (find_box(sc, "ATTITUDE", &bx, &by) != 0) return '?';
+  char string = 0, ball = 0;
+  for (int x = bx + 1; x + 5 < sc->w; x++)
+    if (memcmp((const char[]){sc->cell[by + 1][x].ch, sc->cell[by + 1][x + 1].ch,
+                              sc->cell[by + 1][x + 2].ch, sc->cell[by + 1][x + 3].ch},
+               "step", 4) == 0)
+      string = (char)sc->cell[by + 1][x + 5].ch;
+  for (int y = 0; y < sc->h; y++)
+    for (int x = 0; x + 5 < sc->w; x++)
+      if (sc->cell[y][x].ch == 's' && sc->cell[y][x + 1].ch == 'l' && sc->cell[y][x + 5].ch == 'z')
+        for (int i = x + 5; i < x + 19 && i < sc->w; i++)
+          if ((sc->cell[y][i].ch == 'z' || sc->cell[y][i].ch == 'x') &&
+              (sc->cell[y][i].attr & TUI_BOLD))
+            ball = (char)sc->cell[y][i].ch;
+  return string == ball ? string : '?';
+}
+
+/* A first-timer read the yaw string and the slip readout with opposite senses and pressed
+ * the wrong pedal. Both instruments now name the pedal: with the slip set to +-6 deg on the
+ * screen, the string and the ball name the same key, x for air from the right (beta > 0);
+ * and in flight (calm-glide, three presses of Left: adverse yaw blows the string out) the
+ * key they name, pressed three times, leaves less slip 1.5 s later than the same flight
+ * with the feet still, and the other key more. A failure means an instrument sends the
+ * pilot to the wrong pedal. */
+TEST(instruments_name_the_pedal_that_centres_the_string) {
+  tui_screen *sc;
+  tui_flight *f = open_with_screen("calm-glide", 1.0, &sc);
+  ENSURE(f);
+  static const struct {
+    double beta_deg;
+    char key;
+  } k[] = {{6.0, 'x'}, {-6.0, 'z'}, {0.0, 0}};
+  for (int i = 0; i < 3; i++) {
+    f->ss.d.beta = k[i].beta_deg / R2D;
+    tui_draw(f, sc, 80, 24);
+    ENSURE_ON_SCREEN(sc, named_pedal(sc) == k[i].key);
+  }
+  close_with_screen(f, sc);
+  double beta[3]; /* the feet: still, the named pedal, the other */
+  char named = 0;
+  for (int run = 0; run < 3; run++) {
+    f = open_with_screen("calm-glide", 6.0, &sc);
+    ENSURE(f);
+    tui_flight_begin(f);
+    for (int n = 0; n < 3; n++) tui_flight_key(f, "Left");
+    while (f->ss.s.t < 2.0) tui_flight_step(f);
+    tui_draw(f, sc, 80, 24);
+    if (run == 0) named = named_pedal(sc);
+    ENSURE_ON_SCREEN(sc, named == 'z' || named == 'x');
+    const char *key = run == 1 ? (named == 'z' ? "z" : "x") : (named == 'z' ? "x" : "z");
+    for (int n = 0; run > 0 && n < 3; n++) tui_flight_key(f, key);
+    while (f->ss.s.t < 3.5) tui_flight_step(f);
+    beta[run] = fabs(f->ss.d.beta * R2D);
+    close_with_screen(f, sc);
+  }
+  fprintf(stderr, "named %c: |beta| at 3.5 s: feet still %.2f, named pedal %.2f, other %.2f\n",
+          named, beta[0], beta[1], beta[2]);
+  ENSURE(beta[1] < beta[0] && beta[0] < beta[2]);
+}
