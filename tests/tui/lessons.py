@@ -6,6 +6,8 @@ MODE pilot: the technique of each lesson, the same rules as tests/tui/test_lesso
 and heading by aileron, the slip ball by rudder, speed by elevator, or the ghost's stick),
 from the readouts on the screen, about eight times a second; every lesson must end PASSED.
 MODE hands-off: start each lesson, touch nothing (time x8), every lesson must end NOT PASSED.
+MODE newcomer: lessons 1-3 flown by the Newcomer's rules below (a careful first-timer: late,
+coarse, one press at a time, as an instructor teaches), each must end PASSED.
 Then `microlift lessons` must show the results (kept under XDG_DATA_HOME, a scratch folder).
 Exit status 0 when all is as it must be. Wall time: about the lessons' simulated time.
 """
@@ -16,6 +18,11 @@ MODE = sys.argv[2]
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SOCK = "mltui-lessons-%s-%d" % (MODE, os.getpid())
 XDG = tempfile.mkdtemp(prefix="mltui-xdg-")
+# trying the newcomer's rules out: ML_NEWCOMER_FAST=N flies at time x2^N, ML_NEWCOMER_LESSONS
+# the lessons flown (default 1,2,3)
+FAST = int(os.environ.get("ML_NEWCOMER_FAST", "0"))
+LOG = os.environ.get("ML_NEWCOMER_LOG")
+LESSONS = [int(x) for x in os.environ.get("ML_NEWCOMER_LESSONS", "1,2,3").split(",")]
 
 
 def tmux(*args):
@@ -71,7 +78,7 @@ class Pilot:
         s["bank"] = float(m.group(1)) * (-1 if m and m.group(2) == "L" else 1) if m else 0.0
         s["pitch"] = num(p, r"pitch\s+([-+]?\d+(?:\.\d+)?)", 0.0)
         s["hdg"] = num(p, r"HDG (\d+)", 0.0)
-        s["beta"] = num(p, r"slip \(.{11}\)\s+([-+]?\d+(?:\.\d+)?)", 0.0)
+        s["beta"] = num(p, r"slip z\(.{9}\)x\s+([-+]?\d+(?:\.\d+)?)", 0.0)
         s["turn"] = num(p, r"turn \[.{11}\]\s+([-+]?\d+(?:\.\d+)?)", 0.0)
         s["V"] = num(p, r"speed\s+([\d.]+)", 10.0)
         s["de"] = num(p, r"elev\s+([-+]?\d+(?:\.\d+)?)", 0.0)
@@ -127,6 +134,134 @@ class Pilot:
         return keys
 
 
+class Newcomer:
+    """A careful newcomer, as a glider instructor teaches one (lessons 1-3): a bank target of
+    at most 16 deg (never past 20), the roll stopped early with opposite aileron, the yaw
+    string kept centred with the pedal on its head's side, the speed held by pitch, a control
+    taken back towards neutral once it has done its work. Late and coarse: each decision
+    reads the screen as it was DELAY simulated seconds before, one decision every EVERY s,
+    one key press for the stick hand (an arrow) and one for the feet (z or x) at most. No sums
+    over time: the stick stays where it was put, and the next press follows what the screen
+    shows then. The clock is the screen's simulated time, so the pilot's reactions keep their
+    timing when a loaded machine slows the terminal down (they then only come later)."""
+
+    DELAY, EVERY = 0.4, 0.25
+
+    def __init__(self, lesson, look):
+        self.lesson, self.look = lesson, look
+        self.seen = []  # (t, state), in simulated time order
+        self.next_t = self.next_pitch = 0.0
+        self.pitch0 = self.elev0 = None  # the start's pitch attitude and elevator
+        self.presses = 0
+        self.worst_bank = 0.0
+
+    def at(self, t):
+        """the state the screen showed at simulated time t (the latest not after it)"""
+        best = None
+        for tt, s in self.seen:
+            if tt <= t + 1e-9:
+                best = s
+            else:
+                break
+        return best
+
+    def bank_target(self, s):
+        t = s["t"]
+        if self.lesson == 1:  # 16 left, reverse to 16 right, level
+            return -16.0 if t < 20 else 16.0 if t < 40 else 0.0
+        # heading 000: bank with the heading error, rolled out early (the heading the turn
+        # will reach while the bank comes off), 15 deg at most
+        hdg = s["hdg"] + s["turn"] * 5.0  # the roll-out takes some 5 s at this roll rate
+        e = (0.0 - hdg + 540.0) % 360.0 - 180.0
+        return max(-10.0, min(10.0, 0.2 * e))
+
+    def step(self, p):
+        s = self.look(p)
+        if not self.seen or s["t"] > self.seen[-1][0]:
+            self.seen.append((s["t"], s))
+        now = s["t"]
+        self.worst_bank = max(self.worst_bank, abs(s["bank"]))
+        if now + 1e-9 < self.next_t:
+            return []
+        self.next_t = now + self.EVERY
+        d = self.at(now - self.DELAY)  # what the pilot takes in now
+        b = self.at(now - self.DELAY - 0.6)  # and what it was a moment before that
+        if d is None or b is None or d["t"] - b["t"] < 0.3:
+            return []
+        dt = d["t"] - b["t"]
+        p_rate = (d["bank"] - b["bank"]) / dt
+        beta_rate = (d["beta"] - b["beta"]) / dt
+        v_rate = (d["V"] - b["V"]) / dt
+        pitch_rate = (d["pitch"] - b["pitch"]) / dt
+        keys = []
+        # the stick hand: the bank first. The stick wanted: towards the bank target, off
+        # again while the roll still goes on (the roll stopped early), and in a turn a little
+        # off-bank aileron for each degree of bank (a slow turn steepens by itself)
+        target = self.bank_target(d)
+        # where the hands and feet are the pilot knows now (the CONTROLS box of the last look)
+        stick, pedal = -s["da"], -s["dr"]  # deg, right stick and right pedal positive
+        want = 1.5 * (target - d["bank"]) - 1.5 * p_rate - 0.6 * d["bank"]
+        # rolling in gently (at most 10 deg of stick towards the bank: adverse yaw grows with
+        # it), out as firmly as it takes (full stick, 20 deg); a heading change (lessons 2, 3)
+        # gently both ways: the feet keep up
+        if self.lesson != 1:
+            err = target - d["bank"]  # and if the bank will not come off: more, up to full
+            stuck = abs(err) > 5.0 and p_rate * err < 1.0 * abs(err)
+            lim_r = 20.0 if stuck and err > 0 else 12.0
+            lim_l = 20.0 if stuck and err < 0 else 12.0
+            want = max(-lim_l, min(lim_r, want))
+        elif d["bank"] < -2.0:
+            want = max(-10.0, min(20.0, want))
+        elif d["bank"] > 2.0:
+            want = max(-20.0, min(10.0, want))
+        else:
+            want = max(-10.0, min(10.0, want))
+        if abs(d["bank"]) > 18.0 and d["bank"] * p_rate >= 0:  # too steep: off-bank now
+            want = -20.0 if d["bank"] > 0 else 20.0
+        hand = None
+        if want > stick + 1.5:
+            hand = "Right"
+        elif want < stick - 1.5:
+            hand = "Left"
+        if hand:
+            keys.append(hand)
+            stick += {"Right": 2.0, "Left": -2.0}.get(hand, 0.0)
+            hand = None
+        if now >= self.next_pitch:  # the pitch: the start's attitude held, the elevator
+            # a little from its trimmed place for each degree off and for the nose's motion,
+            # and back when the nose is back (chasing the airspeed feeds the phugoid); a
+            # press every half second at most (a stick moves both ways at once: the arrows
+            # for the bank and the pitch are two presses)
+            if self.pitch0 is None:
+                self.pitch0, self.elev0 = d["pitch"], d["de"]
+            push = self.elev0 + 0.15 * (d["pitch"] - self.pitch0) + 0.15 * pitch_rate
+            if push > s["de"] + 0.4:
+                hand = "Up"
+            elif push < s["de"] - 0.4:
+                hand = "Down"
+            if hand:
+                self.next_pitch = now + 0.5
+        if hand:
+            keys.append(hand)
+        # the feet: with the stick (adverse yaw: each degree of aileron wants about one of
+        # rudder on its side), into the turn (a slow turn needs inside rudder held, about a
+        # degree for each of bank), and on the string's head (beta > 0: air from the right,
+        # its tail blown left: right pedal)
+        beta_ahead = d["beta"] + beta_rate * 0.4
+        want_pedal = max(-25.0, min(25.0, stick + d["bank"] + 1.5 * beta_ahead))
+        if want_pedal > pedal + 2.0:
+            keys.append("x")
+        elif want_pedal < pedal - 2.0:
+            keys.append("z")
+        self.presses += len(keys)
+        if LOG:
+            print("   t %5.1f seen %5.1f bank %4.0f->%4.0f p %+5.1f beta %+5.1f V %4.1f pitch %+4.1f "
+                  "hdg %3.0f ail %+5.1f rud %+5.1f elev %+4.1f %s" %
+                  (now, d["t"], d["bank"], target, p_rate, d["beta"], d["V"], d["pitch"], d["hdg"],
+                   d["da"], d["dr"], d["de"], " ".join(keys)))
+        return keys
+
+
 def fly_stepped(pilot, steps=10):
     pilot.lead = 0.5 * steps * 0.005  # the stick set now holds over the next steps
     while True:
@@ -156,6 +291,8 @@ def fly(name, order):
     if order >= 6:
         law = law_of(os.path.join(ROOT, "assets", "ghosts", "%s.csv" % name))
     pilot = Pilot(order, law)
+    if MODE == "newcomer":
+        pilot = Newcomer(order, pilot.look)
     if MODE == "pilot" and law:
         # the ghost starts at full deflections: pause at once, set the stick, fly on
         tmux("send-keys", "Enter", "Space")
@@ -174,16 +311,22 @@ def fly(name, order):
         tmux("send-keys", "Enter")  # the task read: fly
     if MODE == "hands-off":
         tmux("send-keys", "+", "+", "+")
-    deadline = time.time() + 200
+    if MODE == "newcomer" and FAST:
+        tmux("send-keys", *["+"] * FAST)  # trying rules out: time x2 each (the pilot's clock
+        # is the screen's simulated time)
+    deadline = time.time() + 400
     while time.time() < deadline:
         p = tmux("capture-pane", "-p")
         if "FLIGHT OVER" in p:
             break
-        if MODE == "pilot":
+        if MODE in ("pilot", "newcomer"):
             keys = pilot.step(p)
             if keys:
                 tmux("send-keys", *keys)
-        time.sleep(0.12)
+        time.sleep(0.04 if MODE == "newcomer" else 0.12)
+    if MODE == "newcomer":
+        print("  newcomer: %d presses, steepest bank seen %.0f deg" %
+              (pilot.presses, pilot.worst_bank))
     p = tmux("capture-pane", "-p")
     m = re.search(r"LESSON (PASSED|NOT PASSED): (.*?\))", p)
     tmux("send-keys", "q")
@@ -193,7 +336,7 @@ def fly(name, order):
     # the summary fly prints (the score's parts, time and energy outside the data)
     summary = " ".join(l.strip() for l in tmux("capture-pane", "-p").splitlines()
                        if l.startswith(("lesson ", "score ", "warning", " ")) or "outside" in l)
-    if m and m.group(1) != ("PASSED" if MODE == "pilot" else "NOT PASSED"):
+    if m and m.group(1) != ("NOT PASSED" if MODE == "hands-off" else "PASSED"):
         print("  " + summary[:400])
     return (m.group(1), m.group(2).strip()) if m else (None, p)
 
@@ -209,9 +352,11 @@ def main():
         if len(names) < 7:
             print("FAIL: lessons lists %d lessons" % len(names))
             return 1
+        if MODE == "newcomer":  # the first three lessons: turns, crossing, square on
+            names = [(o, n) for o, n in names if int(o) in LESSONS]
         for order, name in names:
             verdict, detail = fly(name, int(order))
-            want = "PASSED" if MODE == "pilot" else "NOT PASSED"
+            want = "NOT PASSED" if MODE == "hands-off" else "PASSED"
             print("%-22s %-9s %s: %s" % (name, MODE, verdict, detail[:70] if verdict else "?"))
             if verdict != want:
                 ok = False
@@ -219,7 +364,8 @@ def main():
                     print(detail)
         out = subprocess.run([BIN, "lessons"], capture_output=True, text=True,
                              env=dict(os.environ, XDG_DATA_HOME=XDG)).stdout
-        shown = len(re.findall(r"best: .* in 1 flight: %s" % ("PASSED" if MODE == "pilot" else "not passed yet"), out))
+        shown = len(re.findall(r"best: .* in 1 flight: %s" %
+                               ("not passed yet" if MODE == "hands-off" else "PASSED"), out))
         if shown != len(names):
             print("FAIL: microlift lessons shows %d results of %d:\n%s" % (shown, len(names), out))
             ok = False
