@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "internal_core.h"
 #include "microlift/core/aero.h"
 #include "microlift/core/aircraft.h"
 #include "microlift/core/control_law.h"
@@ -186,7 +187,6 @@ static void weights(const double a0[2], const double a1[2], const double b0[2], 
  * vectors (GCC/clang vector extensions): the same multiplies and adds, in the same order per
  * coefficient, so the bits are those of the scalar loop; the compiler did not vectorize that
  * loop by itself, and this is a third of every evaluation of the equations of motion. */
-typedef double mli_v2d __attribute__((vector_size(16)));
 static void combine(const double (*p)[ML_NCOEF], const double wt[16], double out[ML_NCOEF]) {
   mli_v2d o0 = {0, 0}, o1 = {0, 0}, o2 = {0, 0};
   for (int w = 0; w < 16; w++) {

@@ -5,10 +5,11 @@
  * the equations of motion is done for the whole group at once, in the order and association
  * of dynamics.c and step.c. These operations are correctly rounded whether a lane or a lone
  * double does them (and -ffp-contract=off keeps them unfused), so each flight gets the bits
- * ml_step gives it alone. What is a library call or a table lookup stays per flight: the wind
- * fields, atan2, asin and the density's pow, the coefficients (mli_coefficients, the function
- * the single step calls), the control laws, and the end of the step (mli_step_finish, the
- * single step's own). A flight that crosses a sharp-edged gust front during the step is
+ * ml_step gives it alone. The angles of attack and sideslip come from vmath.h's atan2, the
+ * single step's, lane by lane. What is a library call or a table lookup stays per flight: the
+ * wind fields, the density's pow, the coefficients (mli_coefficients, the function the single
+ * step calls), the control laws, and the end of the step (mli_step_finish, the single step's
+ * own). A flight that crosses a sharp-edged gust front during the step is
  * stepped again alone by ml_step, which splits the step at the front.
  *
  * tests/sim/test_batch.c checks the bits against ml_step over the scenarios, with and
@@ -66,8 +67,10 @@ static inline vd splat(double a) {
   return load_v(r);
 }
 
-/* lane by lane: mask ? a : b */
-static inline vd select_v(vm mask, vd a, vd b) { return (vd)(((vm)a & mask) | ((vm)b & ~mask)); }
+/* the elementary functions lane by lane, those of the single step (vmath.h) */
+#define VM_D vd
+#define VM_I vm
+#include "vmath.h"
 
 static inline vd sqrt_v(vd a) {
   double r[W];
@@ -159,15 +162,12 @@ static void b_kinematics(const ml_model *m, const bvec *x, beval *e) {
   for (int i = 0; i < 3; i++) e->v_r[i] = x->v[i] - e->Lw[i];
   mat_t_vec_v(e->L, x->v, e->v_earth);
   e->V = sqrt_v(dot_v(e->v_r, e->v_r));
-  double alpha[W], beta[W], rho[W];
-  for (int l = 0; l < W; l++) {
-    double V = e->V[l], h = -x->r[2][l];
-    alpha[l] = atan2(e->v_r[2][l], e->v_r[0][l]);
-    beta[l] = V > 0.0 ? asin(mli_clamp(e->v_r[1][l] / V, -1.0, 1.0)) : 0.0;
-    rho[l] = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(h);
-  }
-  e->alpha = load_v(alpha);
-  e->beta = load_v(beta);
+  const vd *vr = e->v_r;
+  e->alpha = mlv_atan2(vr[2], vr[0]);
+  e->beta = mlv_atan2(vr[1], sqrt_v(vr[0] * vr[0] + vr[2] * vr[2]));
+  double rho[W];
+  for (int l = 0; l < W; l++)
+    rho[l] = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(-x->r[2][l]);
   e->rho = load_v(rho);
   e->qbar = 0.5 * e->rho * e->V * e->V;
 }
@@ -207,7 +207,7 @@ static void b_microlift(const ml_model *m, const bvec *x, beval *e) {
   for (int i = 0; i < 3; i++) perp[i] = e->F_hat[i] - along * vh[i];
   vd np = sqrt_v(dot_v(perp, perp));
   vm has = (vm)(V > 0.0) & (vm)(n_hat > 0.0) & (vm)(np > 1e-14 * n_hat);
-  for (int i = 0; i < 3; i++) e->F_m[i] = select_v(has, n_hat * perp[i] / np, splat(0.0));
+  for (int i = 0; i < 3; i++) e->F_m[i] = mlv_select(has, n_hat * perp[i] / np, splat(0.0));
 }
 
 /* stage_apparent_mass */

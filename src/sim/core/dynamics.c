@@ -35,6 +35,11 @@
 #include "microlift/core/status.h"
 #include "microlift/core/trim.h"
 
+/* the elementary functions of the step on two lanes (vmath.h: the batch's, lane for lane) */
+#define VM_D mli_v2d
+#define VM_I mli_v2i
+#include "vmath.h"
+
 static inline double clip(double x, double lim) { return x > lim ? lim : x < -lim ? -lim : x; }
 
 ml_controls ml_controls_clip(const ml_aircraft *ac, ml_controls c) {
@@ -82,8 +87,13 @@ static void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds, mli
   mlu_mat_t_vec(e->L, x->v, e->v_earth);
   e->V = mlu_norm(e->v_r);
   e->h = -x->r[2];
-  e->alpha = atan2(e->v_r[2], e->v_r[0]);
-  e->beta = e->V > 0.0 ? asin(mli_clamp(e->v_r[1] / e->V, -1.0, 1.0)) : 0.0;
+  /* alpha = atan2(w, u) and beta = asin(v / V) = atan2(v, (u^2 + w^2)^1/2) (no clamp, 0 at
+   * V = 0), the two in the lanes of one call (vmath.h: the batch's bits) */
+  const double *vr = e->v_r;
+  mli_v2d ab =
+      mlv_atan2((mli_v2d){vr[2], vr[1]}, (mli_v2d){vr[0], sqrt(vr[0] * vr[0] + vr[2] * vr[2])});
+  e->alpha = ab[0];
+  e->beta = ab[1];
 }
 
 /* Stage 1b: (h, V) => rho, qbar. */

@@ -12,6 +12,12 @@
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
 #include "microlift/core/step.h"
+#include <stdint.h>
+
+/* Two doubles in a vector (the SSE2 register every x86-64 has): the single step's lanes for
+ * vmath.h's functions and for the table spline's sums. */
+typedef double mli_v2d __attribute__((vector_size(16)));
+typedef int64_t mli_v2i __attribute__((vector_size(16)));
 
 /* Derivatives of x with controls ctl. winds = 0 evaluates in calm air whatever the model's
  * fields (for the glide trim). Returns 1 if the aerodynamic data was left. psi_ref (rad) is

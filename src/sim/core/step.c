@@ -22,6 +22,10 @@
 #include "microlift/core/step.h"
 #include "microlift/core/wind.h"
 
+#define VM_D mli_v2d
+#define VM_I mli_v2i
+#include "vmath.h"
+
 enum { ML_MAX_EVENTS_PER_STEP = 4 };
 
 /* rk4 and the hash treat ml_xvec as ML_NX doubles in a row */
@@ -183,8 +187,8 @@ ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_
   s->out_of_table = outside;
   /* continuous heading: psi = atan2(L_12, L_11) of the new attitude, unwrapped */
   const double *q = s->x.quat;
-  double psi =
-      atan2(2 * (q[1] * q[2] + q[0] * q[3]), q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3]);
+  double psi = mlv_atan2(mlv_splat(2 * (q[1] * q[2] + q[0] * q[3])),
+                         mlv_splat(q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3]))[0];
   s->psi_cont = mlu_unwrap(psi, s->psi_cont);
 
   const double *y = (const double *)&s->x;

@@ -1,0 +1,66 @@
+/* vmath.h: the elementary functions of the equations of motion on GCC vectors, lane by lane
+ * (atan2: the flight's angles of attack and sideslip, its heading).
+ *
+ * Why our own rather than libm's: a flight stepped alone and the same flight stepped in a
+ * batch lane (batch.c) must get the same bits, so both must do the same operations. libm is
+ * scalar, and the vector variants of glibc's libmvec differ from it, and from each other
+ * between SSE2, AVX2 and AVX-512, in their last bits. Here each function is one sequence of
+ * IEEE additions, products, quotients and exact bit operations, without branches (a select
+ * per lane), so it gives the same bits in any lane of any vector width, compiled for any
+ * x86-64 level (-ffp-contract=off: no fused multiply-adds). The single step calls the same
+ * code on two-lane vectors (dynamics.c, step.c).
+ *
+ * The method and coefficients are fdlibm's (Sun Microsystems, freely redistributable; the
+ * same in FreeBSD's msun and musl): atan's polynomial (s_atan.c) with atan2's quadrants
+ * (e_atan2.c). The error stays within two units in the last place of libm's value
+ * (tests/sim/test_vmath.c measures it against libm).
+ *
+ * Include with VM_D defined as a GCC vector of doubles and VM_I as the int64_t vector of
+ * the same size; the functions are static, named mlv_. */
+#ifndef VM_D
+#error "define VM_D (a vector of doubles) and VM_I (int64_t lanes of its size) first"
+#endif
+#include <stdint.h>
+
+/* a in every lane (a - 0 keeps the sign of a zero, as 0 + a would not) */
+static inline VM_D mlv_splat(double a) { return a - (VM_D){0}; }
+
+static inline VM_D mlv_select(VM_I mask, VM_D a, VM_D b) {
+  return (VM_D)(((VM_I)a & mask) | ((VM_I)b & ~mask));
+}
+
+static inline VM_D mlv_abs(VM_D a) { return (VM_D)((VM_I)a & INT64_MAX); }
+
+/* |a| with the sign bit of s */
+static inline VM_D mlv_copysign(VM_D a, VM_D s) {
+  return (VM_D)(((VM_I)a & INT64_MAX) | ((VM_I)s & INT64_MIN));
+}
+
+/* atan2(y, x): t = min/max of |x|, |y| in [0, 1]; above tan(pi/8), atan(t) = pi/4 +
+ * atan((t - 1) / (t + 1)), one quotient either way; fdlibm's odd polynomial on |u| <= 7/16;
+ * then pi/2 - r where |y| > |x|, pi - r where x is negative (its sign bit), and y's sign. */
+static inline VM_D mlv_atan2(VM_D y, VM_D x) {
+  static const double aT[11] = {
+      3.33333333333329318027e-01,  -1.99999999998764832476e-01, 1.42857142725034663711e-01,
+      -1.11111104054623557880e-01, 9.09088713343650656196e-02,  -7.69187620504482999495e-02,
+      6.66107313738753120669e-02,  -5.83357013379057348645e-02, 4.97687799461593236017e-02,
+      -3.65315727442169155270e-02, 1.62858201153657823623e-02};
+  const double pio4_hi = 7.85398163397448278999e-01, pio4_lo = 3.06161699786838301793e-17;
+  const double pio2_hi = 1.57079632679489655800e+00, pio2_lo = 6.12323399573676603587e-17;
+  const double pi_hi = 3.14159265358979311600e+00, pi_lo = 1.22464679914735317720e-16;
+  const VM_D ax = mlv_abs(x), ay = mlv_abs(y);
+  const VM_I swap = (VM_I)(ay > ax);
+  const VM_D num = mlv_select(swap, ax, ay), den = mlv_select(swap, ay, ax);
+  const VM_I big = (VM_I)(num > 0.41421356237309503 * den);
+  VM_D u = mlv_select(big, num - den, num) / mlv_select(big, num + den, den);
+  u = mlv_select((VM_I)(den == 0.0), mlv_splat(0.0), u); /* atan2(+-0, +-0) */
+  const VM_D z = u * u, w = z * z;
+  const VM_D s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
+  const VM_D s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
+  const VM_D off_hi = mlv_select(big, mlv_splat(pio4_hi), mlv_splat(0.0));
+  const VM_D off_lo = mlv_select(big, mlv_splat(pio4_lo), mlv_splat(0.0));
+  VM_D r = off_hi - ((u * (s1 + s2) - off_lo) - u);
+  r = mlv_select(swap, pio2_hi - (r - pio2_lo), r);
+  r = mlv_select((VM_I)x < 0, pi_hi - (r - pi_lo), r);
+  return mlv_copysign(r, y);
+}

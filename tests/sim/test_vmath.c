@@ -1,0 +1,87 @@
+/* test_vmath.c: the step's own elementary functions (src/sim/core/vmath.h) against libm's,
+ * in units in the last place; and the same bits in
+ * a two-lane and an eight-lane vector (the single step's and the batch's widths). A failure
+ * means a wrong coefficient or reduction (an error of many units), a special value mishandled
+ * (zeros, signs, NaN), or lanes that do not compute alike. */
+#include <stdint.h>
+
+#include "microlift.h"
+#include "test.h"
+
+/* the functions twice: for eight lanes under other names, then for two */
+typedef double v2d __attribute__((vector_size(16)));
+typedef int64_t v2i __attribute__((vector_size(16)));
+typedef double v8d __attribute__((vector_size(64)));
+typedef int64_t v8i __attribute__((vector_size(64)));
+/* static functions on eight-lane vectors without AVX-512: their ABI concerns no caller
+ * outside this file */
+#pragma GCC diagnostic ignored "-Wpsabi"
+#define VM_D v8d
+#define VM_I v8i
+#define mlv_splat w8_splat
+#define mlv_select w8_select
+#define mlv_abs w8_abs
+#define mlv_copysign w8_copysign
+#define mlv_atan2 w8_atan2
+#include "vmath.h"
+#undef mlv_splat
+#undef mlv_select
+#undef mlv_abs
+#undef mlv_copysign
+#undef mlv_atan2
+#undef VM_D
+#undef VM_I
+#define VM_D v2d
+#define VM_I v2i
+#include "vmath.h"
+
+/* |a - b| in units in the last place of b (b finite, nonzero; 0 if both are equal) */
+static double ulps(double a, double b) {
+  if (a == b) return 0.0;
+  double u = nextafter(fabs(b), INFINITY) - fabs(b);
+  return fabs(a - b) / u;
+}
+
+static uint64_t g_rng = 0x9e3779b97f4a7c15ull;
+static double uniform(double lo, double hi) { /* xorshift64*, [lo, hi) */
+  g_rng ^= g_rng >> 12, g_rng ^= g_rng << 25, g_rng ^= g_rng >> 27;
+  return lo + (hi - lo) * (double)((g_rng * 2685821657736338717ull) >> 11) * 0x1p-53;
+}
+
+static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
+
+/* atan2 over the four quadrants, both near-axis regions and the reduction's threshold
+ * (|y| / |x| = tan(pi/8)): within 2 units of libm (fdlibm's 1, plus the rounding of pi/2 - r
+ * where |y| > |x|), and libm's special values */
+TEST(vmath_atan2_against_libm) {
+  double worst = 0.0;
+  for (int i = 0; i < 200000; i++) {
+    double y = uniform(-10, 10), x = uniform(-10, 10);
+    if (i % 4 == 1) y *= 1e-6;
+    if (i % 4 == 2) y = x * (0.41421356237309503 + uniform(-1e-6, 1e-6));
+    double r = mlv_atan2(mlv_splat(y), mlv_splat(x))[0];
+    worst = fmax(worst, ulps(r, atan2(y, x)));
+  }
+  printf("atan2: worst %.2f ulp\n", worst);
+  ENSURE(worst <= 2.0);
+  const double sp[][2] = {{0.0, 1.0},  {-0.0, 1.0}, {0.0, -1.0}, {-0.0, -1.0}, {1.0, 0.0},
+                          {-1.0, 0.0}, {0.0, 0.0},  {-0.0, 0.0}, {0.0, -0.0},  {1.0, -1.0}};
+  for (size_t k = 0; k < sizeof sp / sizeof sp[0]; k++) {
+    double y = sp[k][0], x = sp[k][1], r = mlv_atan2(mlv_splat(y), mlv_splat(x))[0];
+    ENSURE(ulps(r, atan2(y, x)) <= 1.0 && signbit(r) == signbit(atan2(y, x)));
+  }
+  ENSURE(isnan(mlv_atan2(mlv_splat(NAN), mlv_splat(1.0))[0]));
+}
+
+/* Eight lanes give each lane the bits two lanes give it: the batch's flights are the single
+ * step's (the functions must not depend on the vector's width or a lane's neighbours). */
+TEST(vmath_lanes_agree) {
+  for (int i = 0; i < 20000; i++) {
+    v8d a, b;
+    for (int l = 0; l < 8; l++) a[l] = uniform(-50, 50), b[l] = uniform(-50, 50);
+    a[i % 8] = i % 3 ? a[i % 8] : 0.0;
+    v8d at = w8_atan2(a, b);
+    for (int l = 0; l < 8; l++)
+      ENSURE(same_bits(at[l], mlv_atan2(mlv_splat(a[l]), mlv_splat(b[l]))[0]));
+  }
+}
