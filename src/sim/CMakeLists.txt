@@ -20,20 +20,29 @@ ml_embed_files(${CMAKE_CURRENT_BINARY_DIR}/embedded.c ${ML_EMBEDDED})
 # Public headers: include/microlift/<layer>/*.h behind include/microlift.h; private ones live in
 # their layer's folder. tests/layers checks includes and symbol references layer by layer.
 set(ML_SIM_CORE core/error.c core/mathu.c core/text.c core/atmosphere.c core/aero.c core/wind.c
-  core/dynamics.c core/step.c core/batch.c core/tangent.c core/trim.c core/model.c core/control_spline.c
+  core/dynamics.c core/step.c core/batch.c core/batch_pair.c core/tangent.c core/trim.c core/model.c core/control_spline.c
   core/uvlm.c core/rotary.c)
 set(ML_SIM_IO io/inifile.c io/files.c io/outfile.c io/aircraft.c io/scenario.c io/controls.c io/csv.c
   io/lesson.c ${CMAKE_CURRENT_BINARY_DIR}/embedded.c)
 set(ML_SIM_FLIGHT flight/session.c flight/score.c)
 set(ML_SIM_ANALYSES analyses/polar.c analyses/modes.c analyses/handling.c
   analyses/optimize.c analyses/uvlm_fig2.c)
-# the tangent flights' lanes a second time for AVX-512 (tangent.c says why; the same bits)
+# the tangent flights' and the batch's lanes a second time for AVX-512 (tangent.c and
+# batch.c say why; the same bits)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  list(APPEND ML_SIM_CORE core/tangent_avx512.c)
-  set_source_files_properties(core/tangent_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  list(APPEND ML_SIM_CORE core/tangent_avx512.c core/batch_avx512.c)
+  set_source_files_properties(core/tangent_avx512.c core/batch_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
   set_source_files_properties(core/tangent.c PROPERTIES COMPILE_DEFINITIONS ML_TANGENT_AVX512=1)
+  set_source_files_properties(core/batch.c core/batch_avx512.c PROPERTIES COMPILE_DEFINITIONS ML_BATCH_AVX512=1)
+  set(ml_wide_lanes ON)
 endif()
 add_library(mlsim STATIC ${ML_SIM_CORE} ${ML_SIM_IO} ${ML_SIM_FLIGHT} ${ML_SIM_ANALYSES})
+if(ml_wide_lanes)
+  # batch.c's eight-lane functions are static (their ABI concerns no other file; the file's
+  # pragma says so), but link-time optimisation compiles them again at the link, where only
+  # the link's options count
+  target_link_options(mlsim INTERFACE -Wno-psabi)
+endif()
 # users see include/ (microlift.h and its parts) only; the private headers of a layer are seen
 # by that layer and the ones above it, so a core file including an io header does not compile
 target_include_directories(mlsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -5,10 +5,12 @@
  * their order: a change made to one and not to the other. */
 #include <stdint.h>
 
+#include "internal_core.h"
 #include "microlift.h"
 #include "sim_test.h"
 
-enum { N_FLIGHTS = 7, N_STEPS = 700 }; /* two groups, the second one short */
+/* eight lanes: a group and a short one; two lanes: five pairs and a single flight */
+enum { N_FLIGHTS = 11, N_STEPS = 700 };
 
 /* Fields the built-in scenarios do not have (uniform, random), with the others of
  * their kinds, the sharp front where the flights cross it. */
@@ -59,7 +61,8 @@ static int crossed_front(const ml_model *m, const ml_state *a, const ml_state *b
 /* Fly N_FLIGHTS flights of m batched (those still flying each step) and alone; returns the
  * first step where they differ (or -1); *fronts counts the steps that crossed a sharp front,
  * *outside those that left the aerodynamic data. */
-static long compare_flights(const ml_model *m, int *fronts, int *outside) {
+static long compare_flights(const ml_model *m, mli_step_batch_fn *batch, int *fronts,
+                            int *outside) {
   ml_state alone[N_FLIGHTS], together[N_FLIGHTS];
   ml_spline_law law[N_FLIGHTS];
   ml_control_source src[N_FLIGHTS];
@@ -82,7 +85,7 @@ static long compare_flights(const ml_model *m, int *fronts, int *outside) {
       }
     if (n == 0) break;
     ml_step_result rb[N_FLIGHTS];
-    ml_step_batch(m, n, ps, pc, rb);
+    batch(m, n, ps, pc, rb);
     for (int j = 0; j < n; j++) {
       int i = live[j];
       ml_state before = alone[i];
@@ -103,8 +106,8 @@ static long compare_flights(const ml_model *m, int *fronts, int *outside) {
  * kirchhoff model may have no trimmed glide to start from (its Munk moment beyond the
  * elevator's range, docs/model.md 3.8): that model of that scenario is left out; every
  * other failure to start is a failure. The kirchhoff flights flown are counted. */
-static void check_scenario(ml_model *m, const char *name, int *fronts, int *outside,
-                           int *kirchhoff_flown) {
+static void check_scenario(ml_model *m, const char *name, mli_step_batch_fn *batch, int *fronts,
+                           int *outside, int *kirchhoff_flown) {
   for (int a = ML_AMM_TRANSLATIONAL; a <= ML_AMM_KIRCHHOFF; a++) {
     m->ac.apparent_mass_model = (ml_apparent_mass_model)a;
     if (ml_model_finish(m, NULL) != ML_OK) abort();
@@ -114,7 +117,7 @@ static void check_scenario(ml_model *m, const char *name, int *fronts, int *outs
       continue;
     }
     if (a == ML_AMM_KIRCHHOFF) (*kirchhoff_flown)++;
-    long k = compare_flights(m, fronts, outside);
+    long k = compare_flights(m, batch, fronts, outside);
     if (k >= 0)
       fprintf(stderr, "%s, %s model: batched flights differ at step %ld\n", name,
               ml_apparent_mass_model_name(m->ac.apparent_mass_model), k);
@@ -122,24 +125,38 @@ static void check_scenario(ml_model *m, const char *name, int *fronts, int *outs
   }
 }
 
-TEST(batch_matches_single_steps_bit_for_bit) {
+/* All scenarios and every wind type through one copy of the batch. */
+static void check_copy(mli_step_batch_fn *batch, const char *copy) {
   static ml_model m;
   int fronts = 0, outside = 0, kirchhoff = 0;
   for (const char *const *name = ml_builtin_scenario_names(); *name; name++) {
     if (ml_model_load(&m, *name, NULL, 0, NULL) != ML_OK) abort();
-    check_scenario(&m, *name, &fronts, &outside, &kirchhoff);
+    check_scenario(&m, *name, batch, &fronts, &outside, &kirchhoff);
     if (ml_test_failures) return;
   }
   model_from(&m, k_all_winds);
   int fronts_here = 0;
   int kirchhoff_here = 0;
-  check_scenario(&m, "all-winds", &fronts_here, &outside, &kirchhoff_here);
-  /* the test flew through the sharp fronts (the flights stepped alone there), and the
-   * kirchhoff model in every wind type (all-winds) and in some built-in scenarios */
-  ENSURE(fronts_here > 0 && fronts > 0);
+  check_scenario(&m, "all-winds", batch, &fronts_here, &outside, &kirchhoff_here);
+  /* the test flew through the sharp fronts (the flights stepped alone there), beyond the
+   * data (the envelope's lanes), and the kirchhoff model in every wind type (all-winds) and
+   * in some built-in scenarios */
+  ENSURE(fronts_here > 0 && fronts > 0 && outside > 0);
   ENSURE(kirchhoff_here == 1 && kirchhoff > 0);
-  fprintf(stderr, "kirchhoff flown in %d built-in scenarios (the others have no glide trim)\n",
-          kirchhoff);
+  fprintf(stderr, "%s: kirchhoff flown in %d built-in scenarios (the others have no glide trim)\n",
+          copy, kirchhoff);
+}
+
+/* ml_step_batch as users call it (eight lanes, or two for one or two flights), and each of
+ * its copies on its own: the compiler's baseline, the pairs, AVX-512 where this processor
+ * has it. */
+TEST(batch_matches_single_steps_bit_for_bit) {
+  check_copy(ml_step_batch, "ml_step_batch");
+  check_copy(ml_step_batch_base, "baseline, eight lanes");
+  check_copy(ml_step_batch_pair, "two lanes");
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx512f")) check_copy(ml_step_batch_wide, "AVX-512, eight lanes");
+#endif
 }
 
 /* The batch of one flight, and a batch whose flights are at different times, are the

@@ -201,3 +201,37 @@ TEST(default_policy_ends_a_held_spin_not_a_recovered_one) {
   ml_session_close(ss);
   free(ss);
 }
+
+/* The pilot's flight and the ghost's are stepped together (ml_step_batch): each must be, step
+ * by step, the flight ml_step gives it alone, the pilot under its law and the ghost under its
+ * own, until the ghost ends. A failure: the batch changed a flight, or the session stepped
+ * the ghost when it should not (or missed a step). */
+TEST(session_pilot_and_ghost_as_flown_alone) {
+  ml_session *ss = malloc(sizeof *ss);
+  ml_error err;
+  ENSURE(ml_session_open(ss, "gust-practice", NULL, 0, &err) == ML_OK);
+  ml_control_table tab;
+  square_rudder(&tab);
+  ss->src = ml_control_table_source(&tab);
+  ENSURE(ml_session_start(ss, &err) == ML_OK);
+  ENSURE(ml_session_load_ghost(ss, "tests/tui/golden/ghost-law.csv", &err) == ML_OK);
+  ENSURE(ml_session_ghost_flies(ss));
+  ml_state pilot = ss->s, ghost = ss->ghost.s;
+  const ml_control_source ghost_src = ml_control_table_source(&ss->ghost.law);
+  long ghost_steps = 0;
+  while (ss->s.steps < 4000 && ml_session_step(ss) == ML_END_NONE) {
+    ml_step(ss->model, &pilot, &ss->src);
+    ENSURE(ml_state_hash(&pilot) == ml_state_hash(&ss->s));
+    if (ghost.steps < ss->ghost.s.steps) {
+      ml_step(ss->model, &ghost, &ghost_src);
+      ghost_steps++;
+    }
+    ENSURE(ml_state_hash(&ghost) == ml_state_hash(&ss->ghost.s));
+  }
+  fprintf(stderr, "%lld pilot steps, %ld ghost steps compared\n", (long long)ss->s.steps,
+          ghost_steps);
+  ENSURE(ghost_steps > 1000);
+  ml_control_table_free(&tab);
+  ml_session_close(ss);
+  free(ss);
+}

@@ -3,18 +3,21 @@
  * The flights of a group (ML_BATCH_LANES of them) are laid out as a structure of arrays in
  * GCC vector types, one lane per flight, and every product, sum, quotient and square root of
  * the equations of motion is done for the whole group at once, in the order and association
- * of dynamics.c and step.c. These operations are correctly rounded whether a lane or a lone
- * double does them (and -ffp-contract=off keeps them unfused), so each flight gets the bits
- * ml_step gives it alone. The angles of attack and sideslip come from vmath.h's atan2, the
- * single step's, lane by lane. What is a library call or a table lookup stays per flight: the
- * wind fields, the density's pow, the coefficients (mli_coefficients, the function the single
- * step calls), the control laws, and the end of the step (mli_step_finish, the single step's
- * own). A flight that crosses a sharp-edged gust front during the step is
- * stepped again alone by ml_step, which splits the step at the front.
+ * of dynamics.c, aero.c, rotary.c and step.c. These operations are correctly rounded whether a
+ * lane or a lone double does them (and -ffp-contract=off keeps them unfused), so each flight
+ * gets the bits ml_step gives it alone. Lane by lane too: the angles of attack and sideslip
+ * and the heading (vmath.h's atan2, the single step's), the table spline's cell lookup, its
+ * Hermite weights and sums (the patch entries gathered per lane, or loaded once when all lanes
+ * are in one cell), the control increments, the rotary damping and the geometry's rotary
+ * derivatives, and the end of the step (the quaternion's renormalization, the heading, the
+ * finiteness test). What stays per flight: the wind fields and the density's pow (libm), the
+ * control laws, the envelope's extension beyond the data (mli_coefficients, for a lane that
+ * leaves it), and a step that crosses a sharp-edged gust front, which ml_step flies again
+ * alone (it splits the step at the front).
  *
  * tests/sim/test_batch.c checks the bits against ml_step over the scenarios, with and
- * without control laws. A change to the equations in dynamics.c must be made here too: that
- * test fails until it is. */
+ * without control laws, in each copy of this file. A change to the equations in dynamics.c,
+ * aero.c, rotary.c or step.c must be made here too: that test fails until it is. */
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
@@ -30,7 +33,27 @@
 #include "microlift/core/step.h"
 #include "microlift/core/wind.h"
 
-enum { W = ML_BATCH_LANES };
+/* The file is compiled three times, each copy with its entry point: ml_step_batch_base here
+ * (eight lanes, the compiler's x86-64 baseline: four SSE2 registers a vector),
+ * ml_step_batch_wide (batch_avx512.c: eight lanes in one AVX-512 register) and
+ * ml_step_batch_pair (batch_pair.c: two lanes, one SSE2 register, for groups of one or two
+ * flights, where eight lanes would mostly fly copies). ml_step_batch chooses among them. */
+#ifdef MLB_WIDE
+#define MLB_FN(name) name##_wide
+#elif defined(MLB_PAIR)
+#define MLB_FN(name) name##_pair
+#else
+#define MLB_FN(name) name##_base
+#endif
+#ifndef MLB_LANES
+#define MLB_LANES ML_BATCH_LANES
+#endif
+
+/* the lanes' functions are this file's own: their vector arguments' ABI (which AVX-512
+ * changes) concerns no caller outside it */
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+enum { W = MLB_LANES };
 typedef double vd __attribute__((vector_size(W * sizeof(double))));
 typedef int64_t vm __attribute__((vector_size(W * sizeof(double))));
 
@@ -172,16 +195,159 @@ static void b_kinematics(const ml_model *m, const bvec *x, beval *e) {
   e->qbar = 0.5 * e->rho * e->V * e->V;
 }
 
-/* stage_aerodynamics: the coefficients flight by flight, the loads lane-wise */
+/* ------------------------------------------------------------------ the coefficients */
+
+/* locate of aero.c, lane-wise: the cell index (as a double) and local coordinate in [0, 1]
+ * of x on the uniform grid x0 + h k (n nodes), clamped; out: x was beyond an edge */
+static inline vd locate_v(vd x, double x0, double h, int n, vd *t, vm *out) {
+  const double tol = 1e-9, lo = x0, hi = x0 + h * (n - 1);
+  const vm below = ~(vm)(x >= lo), above = ~below & (vm)(x > hi);
+  *out |= (below & ~(vm)(x >= lo - tol)) | (above & (vm)(x > hi + tol));
+  x = mlv_select(below, splat(lo), mlv_select(above, splat(hi), x));
+  const vd u = (x - x0) / h; /* >= 0: the integer part is u rounded down */
+  vd i = (u + 0x1.8p52) - 0x1.8p52;
+  i = mlv_select((vm)(i > u), i - 1.0, i);
+  i = mlv_select((vm)(i > n - 2), splat(n - 2), i);
+  *t = u - i;
+  return i;
+}
+
+/* the lanes of p[off[l] + k] */
+static inline vd gather(const double *p, const int off[W], int k) {
+  double r[W];
+  for (int l = 0; l < W; l++) r[l] = p[off[l] + k];
+  return load_v(r);
+}
+
+/* ml_aero_eval of aero.c for each lane: the cell's Hermite weights, then for each
+ * coefficient the sum over the 16 patch entries in aero.c's order (from 0) */
+static void b_aero_eval(const ml_aero_table *t, vd alpha_deg, vd beta_deg, vd coef[ML_NCOEF],
+                        vm *outside) {
+  vd ta, tb;
+  vd i = locate_v(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, outside);
+  vd j = locate_v(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, outside);
+  vd a0[2], a1[2], b0[2], b1[2], w[16];
+  const vd ta2 = ta * ta, ta3 = ta2 * ta, tb2 = tb * tb, tb3 = tb2 * tb;
+  a0[0] = 2 * ta3 - 3 * ta2 + 1, a0[1] = -2 * ta3 + 3 * ta2;
+  a1[0] = ta3 - 2 * ta2 + ta, a1[1] = ta3 - ta2;
+  b0[0] = 2 * tb3 - 3 * tb2 + 1, b0[1] = -2 * tb3 + 3 * tb2;
+  b1[0] = tb3 - 2 * tb2 + tb, b1[1] = tb3 - tb2;
+  for (int c = 0; c < 4; c++) {
+    int mm = c & 1, nn = c >> 1;
+    w[c] = a0[mm] * b0[nn];
+    w[4 + c] = a1[mm] * b0[nn];
+    w[8 + c] = a0[mm] * b1[nn];
+    w[12 + c] = a1[mm] * b1[nn];
+  }
+  const double *base = &t->patch[0][0][0][0];
+  int off[W], same = 1;
+  for (int l = 0; l < W; l++) {
+    off[l] = ((int)i[l] * (ML_AERO_NB - 1) + (int)j[l]) * 16 * ML_NCOEF;
+    same &= off[l] == off[0];
+  }
+  for (int k = 0; k < ML_NCOEF; k++) coef[k] = splat(0.0);
+  if (same) { /* one cell for all lanes (flights near each other): no gathers */
+    const double(*p)[ML_NCOEF] = t->patch[0][0] + off[0] / ML_NCOEF;
+    for (int q = 0; q < 16; q++)
+      for (int k = 0; k < ML_NCOEF; k++) coef[k] += p[q][k] * w[q];
+    return;
+  }
+  for (int q = 0; q < 16; q++)
+    for (int k = 0; k < ML_NCOEF; k++) coef[k] += gather(base, off, q * ML_NCOEF + k) * w[q];
+}
+
+/* spline_at and ml_rotary_eval of rotary.c lane-wise (the geometry's derivatives), d[k] */
+static void b_rotary_eval(const ml_aircraft *ac, vd alpha, vd d[ML_NRD]) {
+  const ml_rotary *rt = &ac->rotary;
+  const double lo = rt->alpha_deg[0], hi = rt->alpha_deg[ML_RD_NA - 1];
+  const vd a = alpha * (180.0 / M_PI);
+  const vm inside = (vm)(a >= lo) & (vm)(a <= hi);
+  const vd edge = mlv_select((vm)(a > hi), splat(hi), splat(lo));
+  const vd at = mlv_select(inside, a, edge);
+  const double h = rt->alpha_deg[1] - rt->alpha_deg[0];
+  const vd u = (at - lo) / h; /* in [0, NA - 1] */
+  vd i = (u + 0x1.8p52) - 0x1.8p52;
+  i = mlv_select((vm)(i > u), i - 1.0, i);
+  i = mlv_select((vm)(i > ML_RD_NA - 2), splat(ML_RD_NA - 2), i);
+  const vd t = u - i, t2 = t * t, t3 = t2 * t;
+  const vd h00 = 2 * t3 - 3 * t2 + 1, h01 = -2 * t3 + 3 * t2, h10 = t3 - 2 * t2 + t, h11 = t3 - t2;
+  int off[W];
+  for (int l = 0; l < W; l++) off[l] = (int)i[l];
+  /* beyond the data the edge's values fade into the zero-lift ones */
+  const double bw = ac->envelope.blend_deg;
+  const vd dist = mlv_abs(a - edge);
+  vd f = bw > 0.0 ? dist / bw : splat(1.0);
+  f = mlv_select((vm)(f < 1.0), f, splat(1.0)); /* fmin(1, f), NaN too */
+  const vd sm = f * f * (3.0 - 2.0 * f);
+  for (int k = 0; k < ML_NRD; k++) {
+    const vd y0 = gather(rt->total[k], off, 0), y1 = gather(rt->total[k], off, 1);
+    const vd s0 = gather(rt->slope[k], off, 0), s1 = gather(rt->slope[k], off, 1);
+    const vd dk = h00 * y0 + h01 * y1 + h * (h10 * s0 + h11 * s1);
+    d[k] = mlv_select(inside, dk, (1.0 - sm) * dk + sm * rt->zero_lift[k]);
+  }
+}
+
+/* add_rotary_damping of dynamics.c where V > 1e-3 (mask) */
+static void b_rotary_damping(const ml_aircraft *ac, const vd om[3], vd V, vd alpha, vm mask,
+                             vd coef[ML_NCOEF]) {
+  const vd ph = om[0] * ac->span_m / (2 * V), qh = om[1] * ac->chord_m / (2 * V),
+           rh = om[2] * ac->span_m / (2 * V);
+  if (ac->damping_source == ML_DAMPING_CONSTANTS) {
+    coef[ML_CL] = mlv_select(mask, coef[ML_CL] + (ac->Clp * ph + ac->Clr * rh), coef[ML_CL]);
+    coef[ML_CM] = mlv_select(mask, coef[ML_CM] + ac->Cmq * qh, coef[ML_CM]);
+    coef[ML_CN] = mlv_select(mask, coef[ML_CN] + (ac->Cnp * ph + ac->Cnr * rh), coef[ML_CN]);
+    return;
+  }
+  vd d[ML_NRD];
+  if (ac->rotary.built) {
+    b_rotary_eval(ac, alpha, d);
+  } else { /* ml_rotary_eval's constants */
+    const double c[ML_NRD] = {ac->Clp, ac->Clr, ac->Cnp, ac->Cnr, ac->Cmq, 0.0, 0.0};
+    for (int k = 0; k < ML_NRD; k++) d[k] = splat(c[k]);
+  }
+  const vd cl = coef[ML_CL] + (d[ML_RD_CLP] * ph + d[ML_RD_CLR] * rh);
+  const vd cm = coef[ML_CM] + d[ML_RD_CMQ] * qh;
+  const vd cn = coef[ML_CN] + (d[ML_RD_CNP] * ph + d[ML_RD_CNR] * rh);
+  const vd cy = coef[ML_CY] + (d[ML_RD_CYP] * ph + d[ML_RD_CYR] * rh);
+  coef[ML_CL] = mlv_select(mask, cl, coef[ML_CL]);
+  coef[ML_CM] = mlv_select(mask, cm, coef[ML_CM]);
+  coef[ML_CN] = mlv_select(mask, cn, coef[ML_CN]);
+  coef[ML_CY] = mlv_select(mask, cy, coef[ML_CY]);
+}
+
+/* mli_coefficients of dynamics.c lane-wise: the table spline and the control increments of
+ * aero.c, the rotary damping; a lane beyond the data takes mli_coefficients itself (the
+ * envelope's extension, rare and per flight) */
+static void b_coefficients(const ml_model *m, const bvec *x, const ml_controls ctl[W], beval *e) {
+  const ml_aircraft *ac = &m->ac;
+  vm out = {0};
+  b_aero_eval(&ac->aero, e->alpha * (180.0 / M_PI), e->beta * (180.0 / M_PI), e->coef, &out);
+  double de[W], da[W], dr[W];
+  for (int l = 0; l < W; l++) de[l] = ctl[l].de, da[l] = ctl[l].da, dr[l] = ctl[l].dr;
+  const vd vde = load_v(de), vda = load_v(da), vdr = load_v(dr);
+  const ml_control_derivs *k = &ac->control;
+  vd dC[ML_NCOEF];
+  dC[ML_CX] = k->Cx_de2 * vde * vde + k->Cx_dr2 * vdr * vdr + k->Cx_da2 * vda * vda;
+  dC[ML_CY] = k->Cy_dr * vdr;
+  dC[ML_CZ] = k->Cz_de * vde + k->Cz_dr2 * vdr * vdr + k->Cz_da2 * vda * vda;
+  dC[ML_CL] = k->Cl_da * vda + k->Cl_dr * vdr;
+  dC[ML_CM] = k->Cm_de * vde + k->Cm_da2 * vda * vda + k->Cm_dr2 * vdr * vdr;
+  dC[ML_CN] = k->Cn_da * vda + k->Cn_dr * vdr;
+  for (int c = 0; c < ML_NCOEF; c++) e->coef[c] += dC[c];
+  if (ac->damping) b_rotary_damping(ac, x->om, e->V, e->alpha, (vm)(e->V > 1e-3), e->coef);
+  for (int l = 0; l < W; l++) {
+    e->outside[l] = out[l] != 0;
+    if (!e->outside[l]) continue;
+    double om[3] = {x->om[0][l], x->om[1][l], x->om[2][l]}, cl[ML_NCOEF];
+    mli_coefficients(ac, om, e->V[l], e->alpha[l], e->beta[l], ctl[l], cl);
+    for (int c = 0; c < ML_NCOEF; c++) e->coef[c][l] = cl[c];
+  }
+}
+
+/* stage_aerodynamics: the coefficients, then the loads */
 static void b_aerodynamics(const ml_model *m, const bvec *x, const ml_controls ctl[W], beval *e) {
   const ml_aircraft *ac = &m->ac;
-  double coef[ML_NCOEF][W];
-  for (int l = 0; l < W; l++) {
-    double om[3] = {x->om[0][l], x->om[1][l], x->om[2][l]}, cl[ML_NCOEF];
-    e->outside[l] = mli_coefficients(ac, om, e->V[l], e->alpha[l], e->beta[l], ctl[l], cl);
-    for (int k = 0; k < ML_NCOEF; k++) coef[k][l] = cl[k];
-  }
-  for (int k = 0; k < ML_NCOEF; k++) e->coef[k] = load_v(coef[k]);
+  b_coefficients(m, x, ctl, e);
   zero3(e->F_A);
   zero3(e->Q);
   if (m->aero_forces) {
@@ -351,12 +517,55 @@ static void b_rk4(const ml_model *m, const bvec *x, double h, const stage_contro
     o[i] = y0[i] + (h / 6.0) * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]);
 }
 
-/* Does the straight step from a to b cross a sharp-gust front (first_crossing of step.c)? */
-static int crosses_front(const ml_model *m, const ml_xvec *a, const ml_xvec *b) {
+/* floor(x) lane-wise, exact (x itself where |x| >= 2^52, where every double is whole) */
+static inline vd floor_v(vd x) {
+  vd r = (x + 0x1.8p52) - 0x1.8p52;
+  r = mlv_select((vm)(r > x), r - 1.0, r);
+  return mlv_select((vm)(mlv_abs(x) < 0x1p52), r, x);
+}
+
+/* What mli_step_finish of step.c computes from the integrated vector, lane-wise: the
+ * renormalized quaternion (into x1), the continuous heading (psi_ref: the flights' headings
+ * before the step) and whether the new vector is finite. */
+static void b_finish(bvec *x1, const double psi_ref[W], double psi[W], int finite[W]) {
+  vd *q = x1->q;
+  const vd qn = sqrt_v(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  const vm pos = (vm)(qn > 0.0);
+  for (int i = 0; i < 4; i++) q[i] = mlv_select(pos, q[i] / qn, q[i]);
+  const vd p = mlv_atan2(2 * (q[1] * q[2] + q[0] * q[3]),
+                         q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3]);
+  const double two_pi = 2.0 * M_PI;
+  const vd ref = load_v(psi_ref), cont = p + two_pi * floor_v((ref - p) / two_pi + 0.5);
+  vm bad = {0};
+  for (int k = 0; k < ML_NX; k++) {
+    const vd y = ((const vd *)x1)[k];
+    bad |= ~(vm)(mlv_abs(y) < __builtin_inf()); /* inf or NaN */
+  }
+  for (int l = 0; l < W; l++) psi[l] = cont[l], finite[l] = !bad[l];
+}
+
+/* The end of the step for flight s of lane l (mli_step_finish's, with b_finish's parts). */
+static ml_step_result finish_flight(const ml_model *m, ml_state *s, const ml_control_source *src,
+                                    const bvec *x1, int l, double psi, int finite, int outside,
+                                    const ml_controls *c_end) {
+  double *xs = (double *)&s->x;
+  for (int k = 0; k < ML_NX; k++) xs[k] = ((const vd *)x1)[k][l];
+  s->steps++;
+  s->t = ml_time_at(m, s->steps);
+  if (src && src->at) s->ctl = !src->left ? *c_end : src->at(src->law, s->t);
+  s->out_of_table = outside;
+  s->psi_cont = psi;
+  if (!finite) return ML_STEP_NONFINITE;
+  if (-s->x.r[2] <= 0.0) return ML_STEP_GROUND;
+  return ML_STEP_OK;
+}
+
+/* Does lane l's step from x to x1 cross a sharp-gust front (first_crossing of step.c)? */
+static int lane_crosses_front(const ml_model *m, const bvec *x, const bvec *x1, int l) {
   for (int k = 0; k < m->n_wind; k++) {
     const ml_wind_field *f = &m->wind[k];
     if (f->kind != ML_WIND_SHARP) continue;
-    double da = a->r[f->axis] - f->start_m, db = b->r[f->axis] - f->start_m;
+    double da = x->r[f->axis][l] - f->start_m, db = x1->r[f->axis][l] - f->start_m;
     if ((da < 0.0) != (db < 0.0)) return 1;
   }
   return 0;
@@ -368,6 +577,7 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   const double h = m->step_s;
   bvec x, x1;
   stage_controls sc;
+  double psi_ref[W];
   for (int l = 0; l < W; l++) {
     int i = l < n ? l : 0;
     const ml_state *si = s[i];
@@ -377,25 +587,45 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
     sc.c1[l] = mli_controls_at(si, ci, si->t);
     sc.mid[l] = mli_controls_at(si, ci, si->t + 0.5 * h);
     sc.c4[l] = mli_controls_left(si, ci, ml_time_at(m, si->steps + 1));
+    psi_ref[l] = si->psi_cont;
   }
   int outside[W] = {0};
   b_rk4(m, &x, h, &sc, &x1, outside);
+  /* the crossings before b_finish renormalizes x1 (first_crossing looks at RK4's end) */
+  int cross[W];
+  for (int l = 0; l < n; l++) cross[l] = lane_crosses_front(m, &x, &x1, l);
+  double psi[W];
+  int finite[W];
+  b_finish(&x1, psi_ref, psi, finite);
   for (int l = 0; l < n; l++) {
-    ml_xvec a, b;
-    for (int k = 0; k < ML_NX; k++) {
-      ((double *)&a)[k] = ((const vd *)&x)[k][l];
-      ((double *)&b)[k] = ((const vd *)&x1)[k][l];
-    }
     const ml_control_source *cl = src ? src[l] : NULL;
-    if (crosses_front(m, &a, &b))
+    if (cross[l])
       res[l] = ml_step(m, s[l], cl); /* alone: ml_step splits the step at the front */
     else
-      res[l] = mli_step_finish(m, s[l], cl, &b, outside[l], &sc.c4[l]);
+      res[l] = finish_flight(m, s[l], cl, &x1, l, psi[l], finite[l], outside[l], &sc.c4[l]);
   }
 }
 
-void ml_step_batch(const ml_model *m, int n, ml_state *const s[],
-                   const ml_control_source *const src[], ml_step_result res[]) {
+void MLB_FN(ml_step_batch)(const ml_model *m, int n, ml_state *const s[],
+                           const ml_control_source *const src[], ml_step_result res[]) {
   for (int i = 0; i < n; i += W)
     step_group(m, n - i < W ? n - i : W, s + i, src ? src + i : NULL, res + i);
 }
+
+#if !defined(MLB_WIDE) && !defined(MLB_PAIR)
+void ml_step_batch(const ml_model *m, int n, ml_state *const s[],
+                   const ml_control_source *const src[], ml_step_result res[]) {
+  if (n <= 2) {
+    ml_step_batch_pair(m, n, s, src, res);
+    return;
+  }
+#if ML_BATCH_AVX512
+  /* the AVX-512 copy where it was built and the processor runs it */
+  if (__builtin_cpu_supports("avx512f")) {
+    ml_step_batch_wide(m, n, s, src, res);
+    return;
+  }
+#endif
+  ml_step_batch_base(m, n, s, src, res);
+}
+#endif

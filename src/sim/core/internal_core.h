@@ -68,6 +68,13 @@ ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, d
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
                                const ml_xvec *x1, int outside, const ml_controls *c_end);
 
+/* The copies of ml_step_batch (batch.c), which it chooses among: eight lanes for the
+ * compiler's baseline (_base) and for AVX-512 (_wide, built on x86-64 only, run where the
+ * processor has it), two lanes (_pair). For the tests of each. */
+typedef void mli_step_batch_fn(const ml_model *m, int n, ml_state *const s[],
+                               const ml_control_source *const src[], ml_step_result res[]);
+mli_step_batch_fn ml_step_batch_base, ml_step_batch_wide, ml_step_batch_pair;
+
 /* fmax(lo, fmin(hi, v)) to the bit for lo < hi (NaN gives hi, as there), without the two
  * calls into libm: a tie returns a value equal to the bound, which is the bound's value. */
 static inline double mli_clamp(double v, double lo, double hi) {

@@ -22,24 +22,30 @@
 #endif
 #include <stdint.h>
 
-/* a in every lane (a - 0 keeps the sign of a zero, as 0 + a would not) */
-static inline VM_D mlv_splat(double a) { return a - (VM_D){0}; }
+/* inlined always: a call would pass vectors in registers its caller's target may lack (an
+ * eight-lane copy compiled for SSE2 beside one for AVX-512, whose ABIs differ) */
+#ifndef MLV_INLINE
+#define MLV_INLINE static inline __attribute__((always_inline))
+#endif
 
-static inline VM_D mlv_select(VM_I mask, VM_D a, VM_D b) {
+/* a in every lane (a - 0 keeps the sign of a zero, as 0 + a would not) */
+MLV_INLINE VM_D mlv_splat(double a) { return a - (VM_D){0}; }
+
+MLV_INLINE VM_D mlv_select(VM_I mask, VM_D a, VM_D b) {
   return (VM_D)(((VM_I)a & mask) | ((VM_I)b & ~mask));
 }
 
-static inline VM_D mlv_abs(VM_D a) { return (VM_D)((VM_I)a & INT64_MAX); }
+MLV_INLINE VM_D mlv_abs(VM_D a) { return (VM_D)((VM_I)a & INT64_MAX); }
 
 /* |a| with the sign bit of s */
-static inline VM_D mlv_copysign(VM_D a, VM_D s) {
+MLV_INLINE VM_D mlv_copysign(VM_D a, VM_D s) {
   return (VM_D)(((VM_I)a & INT64_MAX) | ((VM_I)s & INT64_MIN));
 }
 
 /* atan2(y, x): t = min/max of |x|, |y| in [0, 1]; above tan(pi/8), atan(t) = pi/4 +
  * atan((t - 1) / (t + 1)), one quotient either way; fdlibm's odd polynomial on |u| <= 7/16;
  * then pi/2 - r where |y| > |x|, pi - r where x is negative (its sign bit), and y's sign. */
-static inline VM_D mlv_atan2(VM_D y, VM_D x) {
+MLV_INLINE VM_D mlv_atan2(VM_D y, VM_D x) {
   static const double aT[11] = {
       3.33333333333329318027e-01,  -1.99999999998764832476e-01, 1.42857142725034663711e-01,
       -1.11111104054623557880e-01, 9.09088713343650656196e-02,  -7.69187620504482999495e-02,

@@ -292,10 +292,15 @@ static ml_status ghost_reset(ml_session *ss, ml_error *err) {
   return ML_OK;
 }
 
-static void ghost_step(ml_session *ss) {
+/* Does the ghost take a step now (it flies, and has neither ended nor flown its duration)? */
+static int ghost_due(const ml_session *ss) {
+  const ml_ghost *g = &ss->ghost;
+  return ml_session_ghost_flies(ss) && !g->done && g->s.steps < flight_steps(ss->model);
+}
+
+/* After the ghost's step r: its readouts and track, or its end. */
+static void ghost_stepped(ml_session *ss, ml_step_result r) {
   ml_ghost *g = &ss->ghost;
-  if (!ml_session_ghost_flies(ss) || g->done || g->s.steps >= flight_steps(ss->model)) return;
-  ml_step_result r = ml_step(ss->model, &g->s, &g->src);
   if (r == ML_STEP_NONFINITE) {
     g->done = 1;
     return;
@@ -303,6 +308,10 @@ static void ghost_step(ml_session *ss) {
   ml_derive(ss->model, &g->s, &g->d);
   track_add(&g->track, &g->s);
   if (r == ML_STEP_GROUND) g->done = 1;
+}
+
+static void ghost_step(ml_session *ss) {
+  if (ghost_due(ss)) ghost_stepped(ss, ml_step(ss->model, &ss->ghost.s, &ss->ghost.src));
 }
 
 /* The scenario a law file names in its first comment line, as microlift optimize writes it
@@ -430,11 +439,22 @@ ml_end ml_session_step(ml_session *ss) {
   const ml_model *m = ss->model;
   ml_state before = ss->s;
   double V_before = ss->d.V;
-  ml_step_result r = ml_step(m, &ss->s, &ss->src);
+  /* the pilot's flight and the ghost's, where it flies, in one batch (each the bits of
+   * ml_step alone) */
+  ml_step_result r, rr[2];
+  const int ghost = ghost_due(ss);
+  if (ghost) {
+    ml_state *const fl[2] = {&ss->s, &ss->ghost.s};
+    const ml_control_source *const src[2] = {&ss->src, &ss->ghost.src};
+    ml_step_batch(m, 2, fl, src, rr);
+    r = rr[0];
+  } else {
+    r = ml_step(m, &ss->s, &ss->src);
+  }
   if (r == ML_STEP_NONFINITE) ss->s = before; /* keep the last finite state, not NaN */
   ml_derive(m, &ss->s, &ss->d);
   if (r != ML_STEP_NONFINITE) stats_add(ss);
-  ghost_step(ss);
+  if (ghost) ghost_stepped(ss, rr[1]);
   ml_end why = end_of(ss, r, V_before);
   if (why != ML_END_NONE) session_ended(ss, why);
   return why;

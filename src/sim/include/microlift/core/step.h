@@ -28,10 +28,9 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
  * does not drift however long the flight. */
 double ml_time_at(const ml_model *m, int64_t k);
 
-/* Flights advanced together: ML_BATCH_LANES of them per group, in vector lanes (two: the
- * SSE2 registers every x86-64 has; four lanes, done in halves or with AVX2, measured slower
- * on these equations, whose table lookups and libm calls are per flight anyway). */
-enum { ML_BATCH_LANES = 2 };
+/* Flights advanced together: ML_BATCH_LANES of them per group, in vector lanes (eight: one
+ * AVX-512 register where the processor has it, four SSE2 registers elsewhere). */
+enum { ML_BATCH_LANES = 8 };
 /* Advance n independent flights of m by one step each: s[i] with control source src[i]
  * (src NULL, or src[i] NULL: s[i]'s held controls), res[i] what ml_step returns for it.
  * Each flight's new state is, to the bit, the one ml_step gives it alone; the flights may
