@@ -98,8 +98,24 @@ static void controls_tangent(const ml_model *m, const mlt_dirs *D, const ml_spli
 
 /* ------------------------------------------------------------------ small algebra */
 
+/* a v, lane by lane: GCC broadcasts a in a register for each use, where a * v with a splat
+ * that several uses share (or that a loop hoists) is written to memory lane by lane and read
+ * back as two vectors, a stall each time (tangent_avx512.c's options say more) */
+static inline mlt_v tscale(double a, mlt_v v) {
+  mlt_v r;
+  for (int l = 0; l < MLT_W; l++) r[l] = a * v[l];
+  return r;
+}
+
+/* v / a, lane by lane (tscale says why) */
+static inline mlt_v tdivs(mlt_v v, double a) {
+  mlt_v r;
+  for (int l = 0; l < MLT_W; l++) r[l] = v[l] / a;
+  return r;
+}
+
 static inline mlt_v tdot(const double a[3], const mlt_v b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  return tscale(a[0], b[0]) + tscale(a[1], b[1]) + tscale(a[2], b[2]);
 }
 
 /* d(a x b) = da x b + a x db */
@@ -343,7 +359,7 @@ static void tan_envelope(const ml_aircraft *ac, double alpha, double beta, const
     ext[i] = -D * vh[i] + Y * yw[i] + Lf * lw[i];
     dext[i] = -vh[i] * dD - D * dvh[i] + yw[i] * dY + Y * dyw[i] + lw[i] * dLf + Lf * dlw[i];
     plate[i] = -en->CD0 * vh[i];
-    dplate[i] = -en->CD0 * dvh[i];
+    dplate[i] = tscale(-en->CD0, dvh[i]);
   }
   const double vy = vh[1], vz = vh[2];
   plate[1] -= en->CY90 * vy * fabs(vy);
@@ -351,7 +367,7 @@ static void tan_envelope(const ml_aircraft *ac, double alpha, double beta, const
   dplate[1] -= en->CY90 * 2.0 * fabs(vy) * dvh[1];
   dplate[2] -= en->CN90 * 2.0 * fabs(vz) * dvh[2];
   for (int i = 0; i < 3; i++)
-    dcoef[i] = (plate[i] - ext[i]) * ds + (1.0 - s) * dext[i] + s * dplate[i];
+    dcoef[i] = tscale(plate[i] - ext[i], ds) + tscale(1.0 - s, dext[i]) + tscale(s, dplate[i]);
   dcoef[ML_CL] = -cc[ML_CL] * ds + (1.0 - s) * dcc[ML_CL];
   dcoef[ML_CM] = (-en->Cm90 * vz - cc[ML_CM]) * ds + (1.0 - s) * dcc[ML_CM] - s * en->Cm90 * dvh[2];
   dcoef[ML_CN] = (en->Cn90 * vy - cc[ML_CN]) * ds + (1.0 - s) * dcc[ML_CN] + s * en->Cn90 * dvh[1];
@@ -386,7 +402,7 @@ static void tan_forces(const ml_model *m, const mli_eval *e, mlt_eval *t) {
   const int fk[3] = {ML_CX, ML_CY, ML_CZ}, mk[3] = {ML_CL, ML_CM, ML_CN};
   const double len[3] = {ac->span_m, ac->chord_m, ac->span_m};
   for (int i = 0; i < 3; i++) {
-    t->F_A[i] = dqS * e->coef[fk[i]] + qS * t->coef[fk[i]];
+    t->F_A[i] = tscale(e->coef[fk[i]], dqS) + tscale(qS, t->coef[fk[i]]);
     t->Q[i] = len[i] * (dqS * e->coef[mk[i]] + qS * t->coef[mk[i]]);
   }
 }
@@ -413,9 +429,9 @@ static void tan_microlift(const ml_model *m, const ml_xvec *x, const mlt_x *dx, 
   if (!(np > 1e-14 * n_hat)) return;
   mlt_v dvh[3], dperp[3];
   for (int i = 0; i < 3; i++) dvh[i] = (t->v_r[i] - vh[i] * t->V) / V;
-  mlt_v dn_hat = tdot(F, dF) / n_hat, dalong = tdot(vh, dF) + tdot(F, dvh);
+  mlt_v dn_hat = tdivs(tdot(F, dF), n_hat), dalong = tdot(vh, dF) + tdot(F, dvh);
   for (int i = 0; i < 3; i++) dperp[i] = dF[i] - vh[i] * dalong - along * dvh[i];
-  mlt_v dnp = tdot(perp, dperp) / np;
+  mlt_v dnp = tdivs(tdot(perp, dperp), np);
   for (int i = 0; i < 3; i++)
     t->F_m[i] = (perp[i] * dn_hat + n_hat * dperp[i] - n_hat * perp[i] / np * dnp) / np;
 }
@@ -469,7 +485,7 @@ static void tan_accelerations(const ml_model *m, const ml_xvec *x, const mlt_x *
   tcross(om, dx->omega, gyro, dgyro, d_om_gyro);
   for (int i = 0; i < 3; i++) {
     mlt_v F0 = m->has_apparent_mass ? t->F_A[i] + t->F_wind[i] : t->F_A[i];
-    rhs[i] = F0 + t->F_m[i] + mass * ML_G0 * t->L[i][2] - d_om_gyro[i];
+    rhs[i] = F0 + t->F_m[i] + tscale(mass * ML_G0, t->L[i][2]) - d_om_gyro[i];
   }
   tmat_vec(m->mass_total_inv, rhs, t->vdot);
   mlt_v dJom[3], d_om_Jom[3], mrhs[3];
@@ -512,7 +528,7 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
       /* most entries of G stay 0 (a field's gradient has few): skip what cannot move */
       double gap = e->grad[i][j] - x->G[i][j];
       mlt_v d = t.grad[i][j] - dx->G[i][j];
-      df->G[i][j] = gap != 0.0 ? drate * gap + rate * d : rate * d;
+      df->G[i][j] = gap != 0.0 ? tscale(gap, drate) + tscale(rate, d) : tscale(rate, d);
     }
 }
 
@@ -558,9 +574,11 @@ static void stage_point(const ml_xvec *x, double a, const ml_xvec *k, const mlt_
   const double *xp = (const double *)x, *kp = (const double *)k;
   double *yp = (double *)y;
   for (int i = 0; i < ML_NX; i++) yp[i] = xp[i] + a * kp[i];
-  const mlt_v *dxp = (const mlt_v *)dx, *dkp = (const mlt_v *)dk;
-  mlt_v *dyp = (mlt_v *)dy;
-  for (int i = 0; i < (int)(sizeof *dx / sizeof(mlt_v)); i++) dyp[i] = dxp[i] + a * dkp[i];
+  /* lane by lane as doubles: a splat of a across 16 lanes, hoisted out of a loop over mlt_v,
+   * would be written to memory lane by lane and read back (tangent_avx512.c's options) */
+  const double *dxp = (const double *)dx, *dkp = (const double *)dk;
+  double *dyp = (double *)dy;
+  for (int i = 0; i < (int)(sizeof *dx / sizeof(double)); i++) dyp[i] = dxp[i] + a * dkp[i];
 }
 
 /* One stage: the derivatives k at y (controls c at time t) and their tangent dk. */
@@ -597,10 +615,10 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
   double *yp = (double *)&y;
   for (int i = 0; i < ML_NX; i++)
     yp[i] = y0[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-  mlt_v *d = (mlt_v *)ds;
-  const mlt_v *d1 = (const mlt_v *)&dk[0], *d2 = (const mlt_v *)&dk[1], *d3 = (const mlt_v *)&dk[2],
-              *d4 = (const mlt_v *)&dk[3];
-  for (int i = 0; i < (int)(sizeof *ds / sizeof(mlt_v)); i++)
+  double *d = (double *)ds; /* as doubles, as in stage_point */
+  const double *d1 = (const double *)&dk[0], *d2 = (const double *)&dk[1],
+               *d3 = (const double *)&dk[2], *d4 = (const double *)&dk[3];
+  for (int i = 0; i < (int)(sizeof *ds / sizeof(double)); i++)
     d[i] = d[i] + (h / 6.0) * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
   /* mli_step_finish divides the quaternion by its norm */
   const double *q = y.quat;
