@@ -1,7 +1,8 @@
 /* bench_optimize.c: wall time of the optimal manoeuvres of the paper (docs/model.md section 9), as
  * `microlift optimize paper-caseN` computes them: the M = 0 run with the seeded search, then
  * the M33 = m run continued from its optimum; 10 nodes per control, 2 threads.
- * Target: Case 2 (both runs) under 5 s on a 2-core machine, final residuals below 1e-4.
+ * Target: Case 2 (both runs) at most 1.5 s of CPU, Cases 1-3 together at most 4 s, on a 2-core
+ * machine; final residuals below 1e-4.
  * usage: bench_optimize [CASE...]   (default: paper-case1 paper-case2 paper-case3) */
 #include <math.h>
 #include <stdio.h>

@@ -281,7 +281,7 @@ int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *arg
       {.name = "--no-search", .kind = APP_FLAG, .dst = &c->o.search, .flag = 0,
        .help = "start from the trimmed glide (and the continuation) only"},
       {.name = "--threads", .kind = APP_INT, .dst = &c->o.threads, .meta = "N", .lo = 1, .hi = 16,
-       .help = "finite-difference threads", .def = "2"},
+       .help = "threads of the gradients' flights", .def = "2"},
       {.name = "--max-evals", .kind = APP_INT, .dst = &c->o.max_evals, .meta = "N", .lo = 1,
        .hi = 1e7, .help = "objective evaluations per local search", .def = "400"},
       {.name = "--central", .kind = APP_FLAG, .dst = &c->o.central, .flag = 1,
@@ -310,10 +310,12 @@ int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *arg
                "of the\n"
                "scenario's [goal] and to the path constraints |alpha| <= 25, |beta| <= 15, "
                "|theta| <= 60,\n"
-               "|phi| <= 60 deg (sampled every 0.05 s). Solver: NLopt SLSQP, finite-difference "
-               "gradients\n"
-               "in parallel; seeds (trim, turns, S-turns) and continuation from the M = 0 "
-               "optimum.\n",
+               "|phi| <= 60 deg (sampled every 0.05 s). Solver: NLopt SLSQP, exact gradients by\n"
+               "tangent-linear flights (finite differences in parallel for a sharp-edged gust or "
+               "the\n"
+               "geometry's rotary damping); seeds (trim, turns, S-turns) and continuation from "
+               "the\n"
+               "M = 0 optimum.\n",
       .opts = opts,
       .positional = "SCENARIO",
       .epilog =
