@@ -52,10 +52,11 @@ if(TMUX_EXECUTABLE)
   endforeach()
   # the lessons in a real terminal: a scripted pilot passes every one (about 150 s of wall
   # time, the lessons' own), hands-off fails every one (at x8); test_lessons flies the same
-  # rules headless, fast, under the sanitizers too
+  # rules headless, fast, under the sanitizers too. The newcomer (a careful first-timer's
+  # late and coarse rules, one press at a time) passes lessons 1-3 (130 s of wall time)
   find_program(PYTHON3_EXECUTABLE python3)
   if(PYTHON3_EXECUTABLE)
-    foreach(mode pilot hands-off)
+    foreach(mode pilot hands-off newcomer)
       add_test(NAME tui.tmux.lessons_${mode}
                COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lessons.py
                        $<TARGET_FILE:microlift> ${mode})

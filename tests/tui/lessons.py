@@ -136,13 +136,16 @@ class Pilot:
 
 class Newcomer:
     """A careful newcomer, as a glider instructor teaches one (lessons 1-3): a bank target of
-    at most 16 deg (never past 20), the roll stopped early with opposite aileron, the yaw
-    string kept centred with the pedal on its head's side, the speed held by pitch, a control
-    taken back towards neutral once it has done its work. Late and coarse: each decision
+    15 deg in lesson 1's turns, at most 10 for a heading (lessons 2, 3), past 18 the stick
+    full off-bank; the roll stopped early with opposite aileron, off-bank aileron held in a
+    turn (a slow turn steepens by itself), gentle stick (12 deg) unless the bank will not
+    come; the feet with the stick, into the turn, and on the string's head; the start's pitch
+    attitude held (not the airspeed chased); each control put back as its cause goes away
+    (the wanted stick, pedal and elevator are positions, not sums). Late and coarse: each decision
     reads the screen as it was DELAY simulated seconds before, one decision every EVERY s,
     one key press for the stick hand (an arrow) and one for the feet (z or x) at most. No sums
     over time: the stick stays where it was put, and the next press follows what the screen
-    shows then. The clock is the screen's simulated time, so the pilot's reactions keep their
+    shows then. Lessons 2 and 3 cross the band at the start's speed, 1.3 V_S. The clock is the screen's simulated time, so the pilot's reactions keep their
     timing when a loaded machine slows the terminal down (they then only come later)."""
 
     DELAY, EVERY = 0.4, 0.25
@@ -168,7 +171,7 @@ class Newcomer:
     def bank_target(self, s):
         t = s["t"]
         if self.lesson == 1:  # 16 left, reverse to 16 right, level
-            return -16.0 if t < 20 else 16.0 if t < 40 else 0.0
+            return -15.0 if t < 20 else 15.0 if t < 40 else 0.0
         # heading 000: bank with the heading error, rolled out early (the heading the turn
         # will reach while the bank comes off), 15 deg at most
         hdg = s["hdg"] + s["turn"] * 5.0  # the roll-out takes some 5 s at this roll rate
@@ -201,21 +204,13 @@ class Newcomer:
         # where the hands and feet are the pilot knows now (the CONTROLS box of the last look)
         stick, pedal = -s["da"], -s["dr"]  # deg, right stick and right pedal positive
         want = 1.5 * (target - d["bank"]) - 1.5 * p_rate - 0.6 * d["bank"]
-        # rolling in gently (at most 10 deg of stick towards the bank: adverse yaw grows with
-        # it), out as firmly as it takes (full stick, 20 deg); a heading change (lessons 2, 3)
-        # gently both ways: the feet keep up
-        if self.lesson != 1:
-            err = target - d["bank"]  # and if the bank will not come off: more, up to full
-            stuck = abs(err) > 5.0 and p_rate * err < 1.0 * abs(err)
-            lim_r = 20.0 if stuck and err > 0 else 12.0
-            lim_l = 20.0 if stuck and err < 0 else 12.0
-            want = max(-lim_l, min(lim_r, want))
-        elif d["bank"] < -2.0:
-            want = max(-10.0, min(20.0, want))
-        elif d["bank"] > 2.0:
-            want = max(-20.0, min(10.0, want))
-        else:
-            want = max(-10.0, min(10.0, want))
+        # gently (12 deg of stick: adverse yaw grows with it, and the feet keep up); if the
+        # bank will not come (5 deg or more to go, under 1 deg/s towards it): up to full
+        err = target - d["bank"]
+        stuck = abs(err) > 5.0 and p_rate * err < 1.0 * abs(err)
+        lim_r = 20.0 if stuck and err > 0 else 12.0
+        lim_l = 20.0 if stuck and err < 0 else 12.0
+        want = max(-lim_l, min(lim_r, want))
         if abs(d["bank"]) > 18.0 and d["bank"] * p_rate >= 0:  # too steep: off-bank now
             want = -20.0 if d["bank"] > 0 else 20.0
         hand = None
@@ -327,8 +322,18 @@ def fly(name, order):
     if MODE == "newcomer":
         print("  newcomer: %d presses, steepest bank seen %.0f deg" %
               (pilot.presses, pilot.worst_bank))
+    time.sleep(1.0)  # the result box drawn whole (a loaded machine draws it slowly)
     p = tmux("capture-pane", "-p")
-    m = re.search(r"LESSON (PASSED|NOT PASSED): (.*?\))", p)
+    # the verdict and its value, the box's rows joined (at 80 columns the line wraps)
+    box = p
+    rows = p.splitlines()
+    for i, row in enumerate(rows):
+        left = row.find("+ FLIGHT OVER")
+        right = row.find("+", left + 1) if left >= 0 else -1
+        if right > left >= 0:
+            box = " ".join(r[left + 1:right].strip() for r in rows[i + 1:])
+            break
+    m = re.search(r"LESSON (PASSED|NOT PASSED): (.*?\))", box)
     tmux("send-keys", "q")
     deadline = time.time() + 20
     while not re.search(r"^EXIT=", tmux("capture-pane", "-p"), re.M) and time.time() < deadline:
