@@ -421,14 +421,29 @@ int tui_flight_key(tui_flight *f, const char *key) {
 
 /* ------------------------------------------------------------------ replay */
 
+/* The step the script's event i is due at (tui_key_step), converted once an event: again only
+ * where a scenario of the chooser flies with another step. */
+typedef struct due_step {
+  int i;
+  double step_s;
+  int64_t k;
+} due_step;
+
+static int64_t due_at(due_step *d, const tui_keyscript *ks, int i, double step_s) {
+  if (d->i != i || d->step_s != step_s)
+    *d = (due_step){i, step_s, tui_key_step(ks->ev[i].t, step_s)};
+  return d->k;
+}
+
 int tui_replay(tui_flight *f, const tui_keyscript *ks) {
   int rc = tui_flight_begin(f);
   int i = 0, quit = 0;
+  due_step due = {-1, 0, 0};
   while (!rc && !quit) {
-    /* events due before this step (the step starting within half a step of their time),
-     * or the next event at once while simulated time is stopped */
+    /* the events due at this step (taken before it is flown), or the next event at once while
+     * simulated time is stopped */
     while (i < ks->n && !quit &&
-           (!tui_flight_running(f) || ks->ev[i].t <= f->ss.s.t + 0.5 * f->ss.model->step_s)) {
+           (!tui_flight_running(f) || f->ss.s.steps >= due_at(&due, ks, i, f->ss.model->step_s))) {
       const tui_key_event *e = &ks->ev[i];
       if (e->mouse) tui_flight_mouse(f, e->mouse, e->col, e->row);
       for (int c = 0; !e->mouse && c < e->count && !quit; c++)

@@ -155,6 +155,16 @@ ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *s
   return ML_OK;
 }
 
+int64_t tui_key_step(double t, double step_s) {
+  /* in steps as ml_time_at counts them: t times the steps a second where that is whole, so a
+   * decimal time halfway between two steps (1.0025 s at 200 steps a second) is 200.5 to the
+   * bit, whose earlier step is 200 */
+  const double n = 1.0 / step_s;
+  const double x = (n == nearbyint(n) ? t * n : t / step_s) - 0.5;
+  if (!(x < 0x1p62)) return INT64_MAX; /* (and NaN) due never within a flight */
+  return x <= 0 ? 0 : (int64_t)ceil(x);
+}
+
 ml_status tui_keyscript_load(tui_keyscript *ks, const char *path, ml_error *err) {
   ks->n = 0;
   ks->ev = NULL;

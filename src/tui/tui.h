@@ -182,6 +182,12 @@ ml_status tui_keyscript_parse(tui_keyscript *ks, const char *text, const char *s
                               ml_error *err);
 ml_status tui_keyscript_load(tui_keyscript *ks, const char *path, ml_error *err);
 void tui_keyscript_free(tui_keyscript *ks);
+/* The step an event at t seconds is taken at with steps of step_s seconds: the index k of the
+ * step time nearest to t (the replay takes the event before the step from k to k + 1), a time
+ * halfway between two step times going to the earlier one ((k + 1/2) dt gives k): the rule of
+ * the half-step window t_event <= t_k + dt/2 it replaces, whose rounded sum took one decimal
+ * halfway time in six a step late. INT64_MAX past 2^62 steps. */
+int64_t tui_key_step(double t, double step_s);
 /* s (at most max_chars bytes of it) for a message: printable ASCII as it is, other bytes as
  * \xHH, so an invisible byte (a byte-order mark, a control character) shows. */
 void tui_printable(char *out, size_t n, const char *s, size_t max_chars);

@@ -127,6 +127,38 @@ TEST(keyscript_accepts_every_keymap_name) {
   }
 }
 
+/* A script event's time is a step index, the nearest step time's, a time halfway between two
+ * going to the earlier (tui.h): at 200 steps a second, 1.0025 s (halfway between steps 200 and
+ * 201) is step 200, a nanosecond later 201, and times a nanosecond either side of a step's own
+ * time are that step. Checked on the conversion and on a replay, where a pause (Space) stops
+ * the flight at the step its key was taken before. A failure means events land a step early or
+ * late: a recorded script would replay another flight. */
+TEST(keyscript_events_land_on_their_step) {
+  static const struct {
+    double t;
+    int64_t step;
+  } cases[] = {{0, 0},        {0.0025, 0},          {0.0025 + 1e-9, 1},
+               {1.0, 200},    {1.0 - 1e-9, 200},    {1.0 + 1e-9, 200},
+               {1.0025, 200}, {1.0025 - 1e-9, 200}, {1.0025 + 1e-9, 201},
+               {1.0075, 201}, {1.3375, 267},        {1.3375 + 1e-9, 268}};
+  for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+    ENSURE(tui_key_step(cases[c].t, 0.005) == cases[c].step);
+    tui_flight *f = open_flight("gust-practice", 2.0);
+    ENSURE(f && f->ss.model->step_s == 0.005);
+    char script[64];
+    snprintf(script, sizeof script, "%.10f Space\n", cases[c].t);
+    ENSURE(replay_text(f, script) == 0);
+    if (!f->paused || f->ss.s.steps != cases[c].step)
+      fprintf(stderr, "Space at %.10f s: paused %d at step %lld, expected step %lld\n", cases[c].t,
+              f->paused, (long long)f->ss.s.steps, (long long)cases[c].step);
+    ENSURE(f->paused && f->ss.s.steps == cases[c].step);
+    close_flight(f);
+  }
+  /* where a second is no whole number of steps (0.375 s): t / dt, 1.5 steps exactly is step 1 */
+  ENSURE(tui_key_step(0.5625, 0.375) == 1 && tui_key_step(0.5625 + 1e-9, 0.375) == 2);
+  ENSURE(tui_key_step(1e300, 0.005) == INT64_MAX);
+}
+
 /* ------------------------------------------------------------------ stick and signs */
 
 /* Pulling back for 2 s must raise the nose and slow the glider (pull = nose up, docs/model.md
