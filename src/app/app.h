@@ -22,6 +22,13 @@ int app_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format
 /* Parse a number for option opt within [lo, hi]; returns 0 or 2 (after the message). */
 int app_parse_num(const char *cmd, const char *opt, const char *text, double lo, double hi,
                   double *out);
+/* text, the value of option o, as one of the n words: its index into *pick; 0, or 2 after
+ * "OPT TEXT: expected W1, W2 or W3". */
+int app_opt_word(const char *cmd, const app_opt *o, const char *text, const char *const *words,
+                 int n, int *pick);
+/* text, the value of option o, as a file name ending in ending (".wav"), into the const char *
+ * o->dst; 0, or 2 after a message. */
+int app_opt_file_ending(const char *cmd, const app_opt *o, const char *text, const char *ending);
 /* The value after an option (argv[*i + 1]); advances *i. NULL (and a message) if missing. */
 const char *app_opt_value(const char *cmd, int argc, char **argv, int *i);
 

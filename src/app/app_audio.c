@@ -8,12 +8,7 @@
 
 int app_opt_audio_live(const char *cmd, const app_opt *o, const char *text) {
   static const char *const words[] = {"off", "on", "auto"};
-  for (int i = 0; i < 3; i++)
-    if (strcmp(text, words[i]) == 0) {
-      *(int *)o->dst = i;
-      return 0;
-    }
-  return app_usage_error(cmd, "%s %s: expected on, off or auto", o->name, text);
+  return app_opt_word(cmd, o, text, words, 3, o->dst);
 }
 
 int app_opt_audio_source(const char *cmd, const app_opt *o, const char *text) {
@@ -24,11 +19,7 @@ int app_opt_audio_source(const char *cmd, const app_opt *o, const char *text) {
 }
 
 int app_opt_wav(const char *cmd, const app_opt *o, const char *text) {
-  size_t n = strlen(text);
-  if (n < 5 || strcasecmp(text + n - 4, ".wav") != 0)
-    return app_usage_error(cmd, "%s %s: expected a file name ending in .wav", o->name, text);
-  *(const char **)o->dst = text;
-  return 0;
+  return app_opt_file_ending(cmd, o, text, ".wav");
 }
 
 /* the WAV of flight n: OUT.wav, then OUT-2.wav, ... */

@@ -9,25 +9,15 @@
 #include "app_tui.h"
 
 int app_opt_stick(const char *cmd, const app_opt *o, const char *text) {
-  tui_stick_mode *m = o->dst;
-  if (strcmp(text, "stay") == 0)
-    *m = TUI_STICK_STAY;
-  else if (strcmp(text, "spring") == 0)
-    *m = TUI_STICK_SPRING;
-  else
-    return app_usage_error(cmd, "%s %s: expected stay or spring", o->name, text);
-  return 0;
+  static const char *const words[] = {[TUI_STICK_STAY] = "stay", [TUI_STICK_SPRING] = "spring"};
+  int k = 0, rc = app_opt_word(cmd, o, text, words, 2, &k);
+  if (!rc) *(tui_stick_mode *)o->dst = (tui_stick_mode)k;
+  return rc;
 }
 
 int app_opt_assist(const char *cmd, const app_opt *o, const char *text) {
-  int *on = o->dst;
-  if (strcmp(text, "rudder") == 0)
-    *on = 1;
-  else if (strcmp(text, "none") == 0)
-    *on = 0;
-  else
-    return app_usage_error(cmd, "%s %s: expected rudder or none", o->name, text);
-  return 0;
+  static const char *const words[] = {"none", "rudder"}; /* the index: assist on */
+  return app_opt_word(cmd, o, text, words, 2, o->dst);
 }
 
 /* The keymap, as the help overlay lists it: one line an action, its keys together. */

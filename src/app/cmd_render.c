@@ -28,11 +28,7 @@ int app_opt_camera(const char *cmd, const app_opt *o, const char *text) {
 }
 
 int app_opt_video(const char *cmd, const app_opt *o, const char *text) {
-  size_t n = strlen(text);
-  if (n < 5 || strcasecmp(text + n - 4, ".mp4") != 0)
-    return app_usage_error(cmd, "%s %s: expected a file name ending in .mp4", o->name, text);
-  *(const char **)o->dst = text;
-  return 0;
+  return app_opt_file_ending(cmd, o, text, ".mp4");
 }
 
 int app_frames_check(const char *cmd, const mlr_recorder_opts *ro) {

@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 #include "app.h"
@@ -26,6 +27,32 @@ int app_parse_num(const char *cmd, const char *opt, const char *text, double lo,
   if (v < lo || v > hi)
     return app_usage_error(cmd, "%s %s: expected a number from %g to %g", opt, text, lo, hi);
   *out = v;
+  return 0;
+}
+
+int app_opt_word(const char *cmd, const app_opt *o, const char *text, const char *const *words,
+                 int n, int *pick) {
+  char list[256] = "";
+  for (int i = 0; i < n; i++) {
+    if (strcmp(text, words[i]) == 0) {
+      *pick = i;
+      return 0;
+    }
+    size_t at = strlen(list);
+    snprintf(list + at, sizeof list - at, "%s%s",
+             i == 0      ? ""
+             : i + 1 < n ? ", "
+                         : " or ",
+             words[i]);
+  }
+  return app_usage_error(cmd, "%s %s: expected %s", o->name, text, list);
+}
+
+int app_opt_file_ending(const char *cmd, const app_opt *o, const char *text, const char *ending) {
+  size_t n = strlen(text), k = strlen(ending);
+  if (n <= k || strcasecmp(text + n - k, ending) != 0)
+    return app_usage_error(cmd, "%s %s: expected a file name ending in %s", o->name, text, ending);
+  *(const char **)o->dst = text;
   return 0;
 }
 

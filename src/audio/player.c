@@ -54,31 +54,23 @@ struct mla_player {
 };
 
 static ml_status load_api(pulse_api *a, ml_error *err) {
-  const char *name = getenv("ML_PULSE_LIBRARY");
-  if (!name || !*name) name = MLA_PULSE_DEFAULT;
+  static const ml_library lib = {"ML_PULSE_LIBRARY", MLA_PULSE_DEFAULT,
+                                 "the audio vario needs PulseAudio's client library", "libpulse0",
+                                 "PulseAudio's simple API"};
+  static const char *const syms[] = {"pa_simple_new",
+                                     "pa_simple_write",
+                                     "pa_simple_drain",
+                                     "pa_simple_free",
+                                     "pa_simple_get_latency",
+                                     "pa_strerror",
+                                     NULL}; /* pa_strerror: libpulse's, a dependency */
   memset(a, 0, sizeof *a);
-  a->lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
-  if (!a->lib) {
-    const char *why = dlerror();
-    return ml_fail(err, ML_ERUNTIME,
-                   "the audio vario needs PulseAudio's client library, which could not be "
-                   "loaded (%s); on Debian install the package libpulse0",
-                   why ? why : name);
-  }
-  *(void **)&a->simple_new = dlsym(a->lib, "pa_simple_new");
-  *(void **)&a->simple_write = dlsym(a->lib, "pa_simple_write");
-  *(void **)&a->simple_drain = dlsym(a->lib, "pa_simple_drain");
-  *(void **)&a->simple_free = dlsym(a->lib, "pa_simple_free");
-  *(void **)&a->simple_get_latency = dlsym(a->lib, "pa_simple_get_latency");
-  *(void **)&a->strerror = dlsym(a->lib, "pa_strerror"); /* libpulse, a dependency */
-  if (!a->simple_new || !a->simple_write || !a->simple_drain || !a->simple_free ||
-      !a->simple_get_latency || !a->strerror) {
-    dlclose(a->lib);
-    a->lib = NULL;
-    return ml_fail(err, ML_ERUNTIME, "%s: not PulseAudio's simple API (entry points missing)",
-                   name);
-  }
-  return ML_OK;
+  void **const dst[] = {(void **)&a->simple_new,         (void **)&a->simple_write,
+                        (void **)&a->simple_drain,       (void **)&a->simple_free,
+                        (void **)&a->simple_get_latency, (void **)&a->strerror};
+  const char *name;
+  a->lib = ml_library_open(&lib, syms, dst, &name, err);
+  return a->lib ? ML_OK : ML_ERUNTIME;
 }
 
 static void *writer(void *arg) {

@@ -10,31 +10,19 @@
 static void *sym(void *lib, const char *name) { return dlsym(lib, name); }
 
 static ml_status load_gl(mlr_gl *gl, ml_error *err) {
-  /* ML_OSMESA_LIBRARY names another library (a test points it at a missing one) */
-  const char *name = getenv("ML_OSMESA_LIBRARY");
-  if (!name || !*name) name = MLR_OSMESA_DEFAULT;
+  static const ml_library lib = {"ML_OSMESA_LIBRARY", MLR_OSMESA_DEFAULT,
+                                 "off-screen rendering needs OSMesa", "libosmesa6",
+                                 "a usable OSMesa library"};
+  static const char *const syms[] = {"OSMesaCreateContextExt", "OSMesaMakeCurrent",
+                                     "OSMesaDestroyContext",   "OSMesaPixelStore",
+                                     "OSMesaGetProcAddress",   NULL};
   memset(gl, 0, sizeof *gl);
-  gl->lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
-  if (!gl->lib) {
-    const char *why = dlerror();
-    return ml_fail(err, ML_ERUNTIME,
-                   "off-screen rendering needs OSMesa, which could not be loaded (%s); on "
-                   "Debian install the package libosmesa6",
-                   why ? why : name);
-  }
-  *(void **)&gl->OSMesaCreateContextExt = sym(gl->lib, "OSMesaCreateContextExt");
-  *(void **)&gl->OSMesaMakeCurrent = sym(gl->lib, "OSMesaMakeCurrent");
-  *(void **)&gl->OSMesaDestroyContext = sym(gl->lib, "OSMesaDestroyContext");
-  *(void **)&gl->OSMesaPixelStore = sym(gl->lib, "OSMesaPixelStore");
-  *(void **)&gl->OSMesaGetProcAddress = sym(gl->lib, "OSMesaGetProcAddress");
-  if (!gl->OSMesaCreateContextExt || !gl->OSMesaMakeCurrent || !gl->OSMesaDestroyContext ||
-      !gl->OSMesaPixelStore || !gl->OSMesaGetProcAddress) {
-    dlclose(gl->lib);
-    gl->lib = NULL;
-    return ml_fail(err, ML_ERUNTIME,
-                   "%s: not a usable OSMesa library (OSMesa entry points missing)", name);
-  }
-  /* GL entry points through OSMesaGetProcAddress, as OSMesa documents; dlsym as fallback */
+  void **const dst[] = {(void **)&gl->OSMesaCreateContextExt, (void **)&gl->OSMesaMakeCurrent,
+                        (void **)&gl->OSMesaDestroyContext, (void **)&gl->OSMesaPixelStore,
+                        (void **)&gl->OSMesaGetProcAddress};
+  const char *name;
+  if (!(gl->lib = ml_library_open(&lib, syms, dst, &name, err))) return ML_ERUNTIME;
+    /* GL entry points through OSMesaGetProcAddress, as OSMesa documents; dlsym as fallback */
 #define MLR_GL_LOAD(ret, fn, args)                                                                 \
   *(void **)&gl->fn = (void *)gl->OSMesaGetProcAddress(#fn);                                       \
   if (!gl->fn) *(void **)&gl->fn = sym(gl->lib, #fn);                                              \

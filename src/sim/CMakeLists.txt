@@ -47,7 +47,7 @@ set_source_files_properties(${ML_SIM_ANALYSES} PROPERTIES INCLUDE_DIRECTORIES
   "${ml_sim_dir}/analyses;${ml_sim_dir}/flight;${ml_sim_dir}/io;${ml_sim_dir}/core")
 # optimize.c: NLopt (SLSQP) and threads for the finite-difference gradients
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET GLOBAL nlopt)
-target_link_libraries(mlsim PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT Threads::Threads m)
+target_link_libraries(mlsim PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS} m)
 # the step is the hot path of every command: -O3 (bits do not change with the level:
 # -ffp-contract=off and no -ffast-math keep every floating-point operation in order)
 target_compile_options(mlsim PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)

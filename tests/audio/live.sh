@@ -46,6 +46,24 @@ start_server() {
   done
 }
 
+# fly_tmux SERVER STATUS ARGS...: fly ARGS in tmux (with PULSE_SERVER=SERVER unless SERVER
+# is empty), its stderr in $work/fly.err; STATUS (a regex; empty: none) must show on the
+# screen, the flight fly to its end and q quit it with exit status 0
+fly_tmux() {
+  local server=$1 status=$2
+  shift 2
+  command -v tmux >/dev/null || skip "no tmux"
+  tmux -L "$sock" -f /dev/null new-session -d -x 100 -y 30 \
+    "env TERM=xterm-256color ${server:+PULSE_SERVER=$server} bash --norc --noprofile" ||
+    fail "tmux did not start"
+  tmux -L "$sock" send-keys "'$bin' fly $* 2>'$work/fly.err'; echo EXIT=\$?" Enter
+  [ -z "$status" ] || wait_for "$status" 30 || fail "the status line does not show /$status/"
+  wait_for "FLIGHT OVER" 120 || fail "the flight did not end"
+  tmux -L "$sock" send-keys q
+  wait_for "^EXIT=" 60 || fail "q did not quit"
+  pane | grep -q "^EXIT=0" || fail "fly failed: $(cat "$work/fly.err")"
+}
+
 # fly_recorded ARGS...: fly in tmux with ARGS and --audio on, the sink's monitor recorded
 # to $work/rec.raw from before the start to after the end
 fly_recorded() {
@@ -53,15 +71,7 @@ fly_recorded() {
   parec --device=vario.monitor --raw --format=s16le --rate=48000 --channels=1 \
     --latency-msec=20 >"$work/rec.raw" 2>"$work/parec.log" &
   local rec_pid=$!
-  tmux -L "$sock" -f /dev/null new-session -d -x 100 -y 30 \
-    "env TERM=xterm-256color PULSE_SERVER=$PULSE_SERVER bash --norc --noprofile" ||
-    fail "tmux did not start"
-  tmux -L "$sock" send-keys "'$bin' fly $* --audio on --csv '$work/f.csv' 2>'$work/fly.err'; echo EXIT=\$?" Enter
-  wait_for "audio (te|netto|ml)" 30 || fail "the status line does not show the audio vario"
-  wait_for "FLIGHT OVER" 120 || fail "the flight did not end"
-  tmux -L "$sock" send-keys q
-  wait_for "^EXIT=" 30 || fail "q did not quit"
-  pane | grep -q "^EXIT=0" || fail "fly failed: $(cat "$work/fly.err")"
+  fly_tmux "$PULSE_SERVER" "audio (te|netto|ml)" "$* --audio on --csv '$work/f.csv'"
   kill "$rec_pid"
   wait "$rec_pid" 2>/dev/null
 }
@@ -124,28 +134,12 @@ climb_beeps)
   ;;
 no_server)
   # no server at this address: a note on standard error, the flight flies to its end
-  command -v tmux >/dev/null || skip "no tmux"
-  tmux -L "$sock" -f /dev/null new-session -d -x 100 -y 30 \
-    "env TERM=xterm-256color PULSE_SERVER=unix:$work/none bash --norc --noprofile" ||
-    fail "tmux did not start"
-  tmux -L "$sock" send-keys "'$bin' fly sharp-gust --duration 2 --audio on 2>'$work/fly.err'; echo EXIT=\$?" Enter
-  wait_for "no sound server answers" 30 || fail "the status line does not say there is no tone"
-  wait_for "FLIGHT OVER" 60 || fail "the flight did not end"
-  tmux -L "$sock" send-keys q
-  wait_for "^EXIT=" 30 || fail "q did not quit"
-  pane | grep -q "^EXIT=0" || fail "fly failed without a sound server: $(cat "$work/fly.err")"
+  fly_tmux "unix:$work/none" "no sound server answers" "sharp-gust --duration 2 --audio on"
   grep -q "audio: no sound server answers.*flew without the tone" "$work/fly.err" ||
     fail "no clear note: $(cat "$work/fly.err")"
   ;;
 fly_video)
-  command -v tmux >/dev/null || skip "no tmux"
-  tmux -L "$sock" -f /dev/null new-session -d -x 100 -y 30 \
-    "env TERM=xterm-256color bash --norc --noprofile" || fail "tmux did not start"
-  tmux -L "$sock" send-keys "'$bin' fly $(steady -3 | sed 's/--duration 8/--duration 4/') --video '$work/v.mp4' --csv '$work/v.csv' --size 160x90 --fps 10 2>'$work/fly.err'; echo EXIT=\$?" Enter
-  wait_for "FLIGHT OVER" 120 || fail "the flight did not end"
-  tmux -L "$sock" send-keys q
-  wait_for "^EXIT=" 60 || fail "q did not quit"
-  pane | grep -q "^EXIT=0" || fail "fly failed: $(cat "$work/fly.err")"
+  fly_tmux "" "" "$(steady -3 | sed 's/--duration 8/--duration 4/') --video '$work/v.mp4' --csv '$work/v.csv' --size 160x90 --fps 10"
   a=$(ffprobe -v error -select_streams a -show_entries stream=codec_name,duration -of csv=p=0 "$work/v.mp4")
   echo "$a" | grep -q "^aac," || fail "no AAC sound track: '$a'"
   python3 -c "import sys; sys.exit(abs(float('${a#aac,}') - 4.0) > 0.05)" ||

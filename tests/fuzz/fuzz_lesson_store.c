@@ -9,19 +9,15 @@
 #include "app_lessons.h"
 #include "fuzz_text.h"
 
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-static void parse(const char *text) {
+static void parse(const char *text, ml_error *err) {
   static app_lesson_store st;
-  ml_error err;
-  fuzz_clear(&err);
   FILE *f = fmemopen((void *)text, strlen(text), "r");
   if (!f) return;
-  int rc = app_lesson_store_read(&st, f, "fuzz.txt", &err);
+  int rc = app_lesson_store_read(&st, f, "fuzz.txt", err);
   fclose(f);
-  fuzz_check(rc ? ML_EINPUT : ML_OK, &err);
+  fuzz_check(rc ? ML_EINPUT : ML_OK, err);
   if (rc == 0 && (st.n < 0 || st.n > APP_LESSON_MAX || st.broken)) abort();
   if (rc != 0 && !st.broken) abort();
 }
 
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) { return fuzz_run(data, size, parse); }
+FUZZ_TARGET(parse)

@@ -37,13 +37,31 @@ static inline void fuzz_clear(ml_error *err) {
   err->code = ML_OK;
 }
 
-/* The body of a fuzz target: parse (the target's own) on the input as text. */
-typedef void (*fuzz_parse_fn)(const char *text);
+/* fuzz_check for the answer st of a parser, then err cleared for the next parser: whether st
+ * is ML_OK (what was parsed is the caller's to free). */
+static inline int fuzz_ok(ml_status st, ml_error *err) {
+  fuzz_check(st, err);
+  fuzz_clear(err);
+  return st == ML_OK;
+}
+
+/* The body of a fuzz target: parse (the target's own) on the input as text, with err
+ * cleared. */
+typedef void (*fuzz_parse_fn)(const char *text, ml_error *err);
 static inline int fuzz_run(const uint8_t *data, size_t size, fuzz_parse_fn parse) {
   char *text = fuzz_text(data, size);
   if (!text) return 0;
-  parse(text);
+  ml_error err;
+  fuzz_clear(&err);
+  parse(text, &err);
   free(text);
   return 0;
 }
+
+/* The target's entry point for libFuzzer (and fuzz_driver.c): fuzz_run with parse. */
+#define FUZZ_TARGET(parse)                                                                         \
+  int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);                                    \
+  int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {                                   \
+    return fuzz_run(data, size, parse);                                                            \
+  }
 #endif

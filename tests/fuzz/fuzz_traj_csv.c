@@ -13,8 +13,6 @@
 #include "app_traj.h"
 #include "fuzz_text.h"
 
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
 static const double k_fps = 30;
 
 static int pose_finite(const mlv_pose *p) {
@@ -48,17 +46,14 @@ static void check_accepted(const app_traj *tr) {
   }
 }
 
-static void parse(const char *text) {
-  ml_error err;
-  fuzz_clear(&err);
+static void parse(const char *text, ml_error *err) {
   FILE *f = fmemopen((void *)text, strlen(text), "r");
   if (!f) return;
   app_traj tr = {0};
-  ml_status st = app_traj_read(&tr, f, "fuzz.csv", k_fps, &err);
+  ml_status st = app_traj_read(&tr, f, "fuzz.csv", k_fps, err);
   fclose(f);
-  fuzz_check(st, &err);
-  if (st == ML_OK) check_accepted(&tr);
+  if (fuzz_ok(st, err)) check_accepted(&tr);
   app_traj_free(&tr);
 }
 
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) { return fuzz_run(data, size, parse); }
+FUZZ_TARGET(parse)

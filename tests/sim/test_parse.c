@@ -292,28 +292,26 @@ TEST(ini_long_lines) {
  * twice are refused, naming both lines; an indented line still continues the key above. A
  * failure means one of two values silently wins (or the two are glued into one). */
 TEST(ini_duplicates) {
-  char text[600];
-  snprintf(text, sizeof text, "%s",
-           "[scenario]\nname = ok\nduration_s = 5\nduration_s = 6\n"
-           "[initial]\nh_m = 1000\nV_mps = 10\n");
-  ENSURE(refused(text, "case.ini:4:", "duration_s repeated", "line 3", NULL));
-  snprintf(text, sizeof text, "%s",
-           "[scenario]\nname = ok\nduration_s = 5\n[initial]\nh_m = "
-           "1000\nV_mps = 10\n[scenario]\nduration_s = 6\n");
-  ENSURE(refused(text, "case.ini:7:", "[scenario] repeated", "line 1", NULL));
-  snprintf(text, sizeof text, "%s",
-           "[scenario]\nname = ok\n[initial]\nh_m = 1000\nV_mps = 10\n"
-           "h_m = 900\n");
-  ENSURE(refused(text, "case.ini:6:", "h_m repeated", "line 4", NULL));
-  snprintf(text, sizeof text, "%s",
-           "[scenario]\nname = ok\n[initial]\nh_m = 1000\nV_mps = 10\n"
-           "[wind a]\ntype = uniform\n[wind a]\ntype = uniform\n");
-  ENSURE(refused(text, "case.ini:8:", "[wind a] repeated", "line 6", NULL));
+  static const struct {
+    const char *text, *where, *what, *first;
+  } cases[] = {
+      {"[scenario]\nname = ok\nduration_s = 5\nduration_s = 6\n[initial]\nh_m = 1000\nV_mps = 10\n",
+       "case.ini:4:", "duration_s repeated", "line 3"},
+      {"[scenario]\nname = ok\nduration_s = 5\n[initial]\nh_m = 1000\nV_mps = 10\n[scenario]\n"
+       "duration_s = 6\n",
+       "case.ini:7:", "[scenario] repeated", "line 1"},
+      {"[scenario]\nname = ok\n[initial]\nh_m = 1000\nV_mps = 10\nh_m = 900\n",
+       "case.ini:6:", "h_m repeated", "line 4"},
+      {"[scenario]\nname = ok\n[initial]\nh_m = 1000\nV_mps = 10\n[wind a]\ntype = uniform\n"
+       "[wind a]\ntype = uniform\n",
+       "case.ini:8:", "[wind a] repeated", "line 6"},
+  };
+  for (size_t c = 0; c < sizeof cases / sizeof *cases; c++)
+    ENSURE(refused(cases[c].text, cases[c].where, cases[c].what, cases[c].first, NULL));
   ml_error err;
-  snprintf(text, sizeof text, "%s",
-           "[scenario]\nname = ok\ndescription = one\n  two\n"
-           "[initial]\nh_m = 1000\nV_mps = 10\n");
-  ENSURE(parse(text, &err) == ML_OK);
+  ENSURE(
+      parse("[scenario]\nname = ok\ndescription = one\n  two\n[initial]\nh_m = 1000\nV_mps = 10\n",
+            &err) == ML_OK);
   ENSURE(strcmp(g_m.description, "one two") == 0);
 }
 

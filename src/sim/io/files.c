@@ -1,6 +1,7 @@
 /* files.c: the one reader of "a file or its built-in copy". Scenarios, the aircraft, its aero
  * table, the ghosts' control laws and the studies are compiled into the program
  * (cmake/embed.cmake) and can be read from a path as well; every loader asks here. */
+#include <dlfcn.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -131,4 +132,26 @@ void ml_file_text_free(ml_file_text *f) {
   free(f->owned);
   f->owned = NULL;
   f->text = NULL;
+}
+
+void *ml_library_open(const ml_library *lib, const char *const *syms, void **const *dst,
+                      const char **name, ml_error *err) {
+  const char *file = getenv(lib->env);
+  if (!file || !*file) file = lib->dflt;
+  *name = file;
+  void *h = dlopen(file, RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    const char *why = dlerror();
+    ml_fail(err, ML_ERUNTIME,
+            "%s, which could not be loaded (%s); on Debian install the package %s", lib->needs,
+            why ? why : file, lib->package);
+    return NULL;
+  }
+  for (int i = 0; syms[i]; i++)
+    if (!(*dst[i] = dlsym(h, syms[i]))) {
+      dlclose(h);
+      ml_fail(err, ML_ERUNTIME, "%s: not %s (entry points missing)", file, lib->api);
+      return NULL;
+    }
+  return h;
 }

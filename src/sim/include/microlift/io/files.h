@@ -38,6 +38,22 @@ ml_status ml_file_read(ml_file_text *f, ml_file_kind kind, const char *name_or_p
                        const ml_file_text *beside, ml_error *err);
 void ml_file_text_free(ml_file_text *f);
 
+/* A shared library opened at run time (dlopen), so that the program runs without it: the one
+ * the environment variable env names (where set and not empty; a test names a missing one),
+ * else dflt. */
+typedef struct ml_library {
+  const char *env, *dflt;
+  const char *needs;   /* "the audio vario needs PulseAudio's client library" */
+  const char *package; /* the Debian package that has it: "libpulse0" */
+  const char *api; /* what a library without the entry points is not: "PulseAudio's simple API" */
+} ml_library;
+/* Open lib and look up each entry point of syms (names, NULL-terminated) into *dst[i]; *name:
+ * the file tried. The handle (dlclose it), or NULL after "NEEDS, which could not be loaded
+ * (WHY); on Debian install the package PACKAGE" or "NAME: not API (entry points missing)", both
+ * ML_ERUNTIME. */
+void *ml_library_open(const ml_library *lib, const char *const *syms, void **const *dst,
+                      const char **name, ml_error *err);
+
 #ifdef __cplusplus
 }
 #endif
