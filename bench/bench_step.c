@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "bench_clock.h"
+#include "bench_model.h"
 #include "microlift.h"
 
 /* Run for sim_s simulated seconds, restarting the flight on ground contact; returns wall s
@@ -100,11 +101,7 @@ int main(int argc, char **argv) {
   const char *name = argc > 1 ? argv[1] : "gust-practice";
   double sim_s = argc > 2 ? atof(argv[2]) : 2000.0;
   static ml_model m;
-  ml_error err;
-  if (ml_model_load(&m, name, NULL, 0, &err) != ML_OK) {
-    fprintf(stderr, "%s\n", err.msg);
-    return 2;
-  }
+  bench_model(&m, name);
   long n;
   run(&m, 50.0, NULL, &n, NULL); /* warm up */
   double best = 1e30, best_cpu = 1e30;

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "bench_clock.h"
+#include "bench_model.h"
 #include "internal.h"
 
 /* The flight of law from the model's initial state, by ml_step (D NULL) or as a tangent
@@ -41,16 +42,13 @@ int main(int argc, char **argv) {
   const char *name = argc > 1 ? argv[1] : "paper-case2";
   int flights = argc > 2 ? atoi(argv[2]) : 20;
   static ml_model m;
-  ml_error err;
-  if (ml_model_load(&m, name, NULL, 0, &err) != ML_OK) {
-    fprintf(stderr, "%s\n", err.msg);
-    return 2;
-  }
+  bench_model(&m, name);
   const char *why = mlt_unsupported(&m);
   if (why) {
     printf("%s: no tangent flights (%s): finite differences\n", name, why);
     return 0;
   }
+  ml_error err;
   ml_spline_law law;
   double lim[3] = {m.ac.de_max_deg, m.ac.da_max_deg, m.ac.dr_max_deg};
   if (ml_spline_law_init(&law, 10, m.duration_s, lim, &err) != ML_OK) return 1;

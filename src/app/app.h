@@ -71,7 +71,8 @@ typedef struct app_optimize_opts {
   ml_opt_options o;   /* o.seed from seed */
 } app_optimize_opts;
 void app_optimize_defaults(app_optimize_opts *c);
-/* Returns what app_parse returns; always follow with app_args_end. */
+/* The defaults (app_optimize_defaults) into *c, then app_parse; always follow with
+ * app_args_end. */
 int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *args, int point);
 
 /* modes' options (cmd_modes.c), from its one table (point = 1: without --csv and --plot). */

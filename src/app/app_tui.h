@@ -86,6 +86,17 @@ typedef struct app_audio {
   char last[1024]; /* the last WAV file committed */
 } app_audio;
 
+/* What fly and replay hold alike: the options, the frames and the audio vario of the flight,
+ * and what app_parse found. */
+typedef struct app_flight_cmd {
+  app_flight_opts o;
+  app_frames fr;
+  app_audio au;
+  app_args args;
+} app_flight_cmd;
+/* c for the command cmd, no option given yet (app_frames_init, app_audio_init); returns cmd. */
+const char *app_flight_cmd_init(app_flight_cmd *c, const char *cmd);
+
 void app_audio_init(app_audio *au, const char *cmd);
 /* Before the flight begins: check the WAV's name, connect the player, attach the tone as an
  * observer of f (f->audio set when there is a tone); 0 or the exit status. */

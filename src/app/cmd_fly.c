@@ -39,6 +39,14 @@ static void print_keys(FILE *out) {
   fputs("  mouse             press and drag in the CONTROLS box: a continuous stick\n", out);
 }
 
+const char *app_flight_cmd_init(app_flight_cmd *c, const char *cmd) {
+  memset(c, 0, sizeof *c);
+  c->o.duration = NAN;
+  app_frames_init(&c->fr, cmd);
+  app_audio_init(&c->au, cmd);
+  return cmd;
+}
+
 int app_flight_args(const app_cmd_spec *spec, int argc, char **argv, app_flight_opts *o,
                     app_args *a) {
   int rc = app_parse(spec, argc, argv, a);
@@ -207,32 +215,27 @@ static const char k_about[] =
     "its best result is kept in $XDG_DATA_HOME/microlift/lessons.txt.\n";
 
 int cmd_fly(int argc, char **argv) {
-  const char *cmd = "fly";
-  app_flight_opts o = {.duration = NAN};
-  app_frames fr;
-  app_frames_init(&fr, cmd);
-  app_audio au;
-  app_audio_init(&au, cmd);
-  app_args args;
+  app_flight_cmd c;
+  const char *cmd = app_flight_cmd_init(&c, "fly");
   // clang-format off
   const app_opt opts[] = {
-      {.name = "--hz", .kind = APP_NUM, .dst = &o.hz, .meta = "N", .lo = 1, .hi = 240,
+      {.name = "--hz", .kind = APP_NUM, .dst = &c.o.hz, .meta = "N", .lo = 1, .hi = 240,
        .help = "screen frames per second", .def = "30"},
-      {.name = "--view", .kind = APP_FN, .dst = &o, .meta = "OUT",
+      {.name = "--view", .kind = APP_FN, .dst = &c.o, .meta = "OUT",
        .help = "the out-the-window view (key v) as symbols (character cells), sixel or kitty "
                "graphics, or auto (symbols inside tmux or screen, else what the terminal offers)",
        .def = "auto", .fn = opt_view},
-      {.name = "--audio", .kind = APP_FN, .dst = &au.live, .meta = "on|off|auto", .def = "off",
+      {.name = "--audio", .kind = APP_FN, .dst = &c.au.live, .meta = "on|off|auto", .def = "off",
        .fn = app_opt_audio_live,
        .help = "the audio vario through the sound server (PulseAudio or PipeWire's pulse "
                "server; auto: where one answers, quietly; on: a note when none does); key a "
                "mutes it"},
-      APP_OPT_AUDIO(&au.source, &au.volume),
-      APP_OPT_CSV(&o.csv,
+      APP_OPT_AUDIO(&c.au.source, &c.au.volume),
+      APP_OPT_CSV(&c.o.csv,
                   "record the flight to OUT (recording starts on; R toggles it; after a restart "
                   "the next flight goes to OUT-2.csv, ...). Without --csv, R records to "
                   "microlift-SCENARIO-N.csv in the current directory"),
-      APP_FLIGHT_OPTS(&o, &fr.opt)};
+      APP_FLIGHT_OPTS(&c.o, &c.fr.opt)};
   // clang-format on
   const app_cmd_spec spec = {
       .name = cmd,
@@ -245,40 +248,40 @@ int cmd_fly(int argc, char **argv) {
                 "a restart records to DIR-2 (OUT-2.mp4), ...; drawing takes real time: --size\n"
                 "640x360 keeps the flight smooth on a small machine.\n",
   };
-  int rc = app_flight_args(&spec, argc, argv, &o, &args);
+  int rc = app_flight_args(&spec, argc, argv, &c.o, &c.args);
   if (rc == APP_HELP) print_keys(stdout);
-  if (!rc) rc = app_frames_check(cmd, &fr.opt);
-  if (rc) return app_args_end(&args, rc);
+  if (!rc) rc = app_frames_check(cmd, &c.fr.opt);
+  if (rc) return app_args_end(&c.args, rc);
   tui_flight *f = malloc(sizeof *f);
   tui_recorder *rec = malloc(sizeof *rec);
   if (!f || !rec) {
     free(f);
     free(rec);
-    return app_args_end(&args, 1);
+    return app_args_end(&c.args, 1);
   }
   memset(f, 0, sizeof *f);
   memset(rec, 0, sizeof *rec);
-  if (app_is_stdout(o.csv))
+  if (app_is_stdout(c.o.csv))
     rc = app_usage_error(cmd, "--csv -: the terminal is in use; give a file name");
-  if (!rc) rc = app_flight_setup(cmd, &o, f, rec);
+  if (!rc) rc = app_flight_setup(cmd, &c.o, f, rec);
   lesson_keeper *keep = calloc(1, sizeof *keep);
   if (!keep) rc = 1;
   if (!rc) {
     keep->load_failed = app_lesson_store_load(&keep->store, &keep->err) != 0;
     tui_flight_observe(f, (tui_observer){.ctx = keep, .on_end = lesson_end});
   }
-  fr.volume = au.volume;
-  if (!rc) rc = app_audio_setup(&au, f);
-  if (!rc && (fr.opt.dir || fr.opt.video)) { /* frames while recording (key R) */
-    tui_flight_observe(f, app_frames_observer(&fr));
+  c.fr.volume = c.au.volume;
+  if (!rc) rc = app_audio_setup(&c.au, f);
+  if (!rc && (c.fr.opt.dir || c.fr.opt.video)) { /* frames while recording (key R) */
+    tui_flight_observe(f, app_frames_observer(&c.fr));
     f->recording = 1;
   }
-  if (!rc) rc = fly_in_terminal(cmd, f, rec, o.hz, keep, &fr, &au);
+  if (!rc) rc = fly_in_terminal(cmd, f, rec, c.o.hz, keep, &c.fr, &c.au);
   tui_recorder_close(rec);
-  app_audio_close(&au);
+  app_audio_close(&c.au);
   if (f->ss.model) tui_flight_close(f);
   free(keep);
   free(f);
   free(rec);
-  return app_args_end(&args, rc);
+  return app_args_end(&c.args, rc);
 }

@@ -372,6 +372,7 @@ void app_modes_defaults(app_modes_opts *c) {
 static const char *const k_point_omit[] = {"--csv", "--plot", NULL};
 
 int app_modes_args(int argc, char **argv, app_modes_opts *c, app_args *args, int point) {
+  app_modes_defaults(c);
   // clang-format off
   const app_opt all[] = {
       {.name = "--V", .kind = APP_STR, .dst = &c->v_text, .meta = "LIST", .unit = "m/s",
@@ -391,13 +392,12 @@ int app_modes_args(int argc, char **argv, app_modes_opts *c, app_args *args, int
                    "double (or halve) of each mode against V") APP_OPT_END,
   };
   // clang-format on
-  app_opt opts[sizeof all / sizeof all[0]];
-  app_opts_without(all, point ? k_point_omit : NULL, opts, (int)(sizeof all / sizeof all[0]));
   const app_cmd_spec spec = {
       .name = "modes",
       .usage = "[SCENARIO] [options]",
       .about = k_about,
-      .opts = opts,
+      .opts = all,
+      .omit = point ? k_point_omit : NULL,
       .positional = "SCENARIO",
       .epilog = k_epilog,
   };
@@ -407,7 +407,6 @@ int app_modes_args(int argc, char **argv, app_modes_opts *c, app_args *args, int
 int cmd_modes(int argc, char **argv) {
   const char *cmd = "modes";
   app_modes_opts c;
-  app_modes_defaults(&c);
   app_args args;
   int rc = app_modes_args(argc, argv, &c, &args, 0);
   if (rc) return app_args_end(&args, rc);

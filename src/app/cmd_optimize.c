@@ -261,6 +261,7 @@ void app_optimize_defaults(app_optimize_opts *c) {
 }
 
 int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *args, int point) {
+  app_optimize_defaults(c);
   // clang-format off
   const app_opt all[] = {
       {.name = "--out", .kind = APP_STR, .dst = &c->outdir, .meta = "DIR",
@@ -297,8 +298,6 @@ int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *arg
       APP_OPT_END,
   };
   // clang-format on
-  app_opt opts[sizeof all / sizeof all[0]];
-  app_opts_without(all, point ? k_point_omit : NULL, opts, (int)(sizeof all / sizeof all[0]));
   const app_cmd_spec spec = {
       .name = "optimize",
       .usage = "SCENARIO [options]",
@@ -314,8 +313,10 @@ int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *arg
                "gradients\n"
                "in parallel; seeds (trim, turns, S-turns) and continuation from the M = 0 "
                "optimum.\n",
-      .opts = opts,
+      .opts = all,
+      .omit = point ? k_point_omit : NULL,
       .positional = "SCENARIO",
+      .example = point ? NULL : "paper-case2", /* a point's comes from its study */
       .epilog =
           point ? NULL
                 : "Prints the summary table. Exit status 0 if every run converged, 1 if one did "
@@ -454,14 +455,10 @@ static int optimize_runs(const char *cmd, const ml_model *base, const char *scen
 int cmd_optimize(int argc, char **argv) {
   const char *cmd = "optimize";
   app_optimize_opts c;
-  app_optimize_defaults(&c);
   app_args args;
   int rc = app_optimize_args(argc, argv, &c, &args, 0);
   if (rc) return app_args_end(&args, rc);
   const char *scenario = args.positional;
-  if (!scenario)
-    return app_args_end(&args, app_usage_error(cmd, "missing SCENARIO (e.g. paper-case2; see "
-                                                    "microlift optimize --help)"));
 #if ML_WITH_RENDER
   mlr_recorder_opts vo = mlr_recorder_default_opts();
   vo.video = "compare.mp4";

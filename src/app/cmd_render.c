@@ -280,6 +280,7 @@ int cmd_render(int argc, char **argv) {
                "frame times.\n",
       .opts = opts,
       .positional = "TRAJ.csv",
+      .example = "flight.csv",
       .epilog = "Exit status: 0, 2 bad usage or input (the file and line at fault), 1 runtime "
                 "failure\n"
                 "(no OSMesa or ffmpeg, a write failing mid-run: whole frames written so far "
@@ -288,7 +289,6 @@ int cmd_render(int argc, char **argv) {
   app_args args;
   int rc = app_parse(&spec, argc, argv, &args);
   const char *csv = args.positional;
-  if (!rc && !csv) rc = app_usage_error(cmd, "expected TRAJ.csv (see microlift render --help)");
   if (!rc && !ro.dir && !ro.video)
     rc = app_usage_error(cmd, "expected --frames DIR or --video OUT.mp4");
   if (!rc && labels && !csv2) rc = app_usage_error(cmd, "--labels: only with --compare B.csv");

@@ -40,29 +40,25 @@ static int write_screen(const char *cmd, tui_flight *f, tui_screen *sc, const ap
 }
 
 int cmd_replay(int argc, char **argv) {
-  const char *cmd = "replay";
-  app_flight_opts o = {.duration = NAN};
-  app_frames fr;
-  app_frames_init(&fr, cmd);
-  app_audio au;
-  app_audio_init(&au, cmd);
+  app_flight_cmd c;
+  const char *cmd = app_flight_cmd_init(&c, "replay");
   // clang-format off
   const app_opt opts[] = {
-      {.name = "--keys", .kind = APP_STR, .dst = &o.keys, .meta = "FILE",
+      {.name = "--keys", .kind = APP_STR, .dst = &c.o.keys, .meta = "FILE",
        .help = "the key script (required)"},
-      APP_OPT_CSV(&o.csv,
+      APP_OPT_CSV(&c.o.csv,
                   "write the trajectory CSV ('-': standard output; recording starts on, R "
                   "toggles it). Without --csv, R records to microlift-SCENARIO-N.csv in the "
                   "current directory"),
-      {.name = "--screen", .kind = APP_STR, .dst = &o.screen, .meta = "OUT.txt",
+      {.name = "--screen", .kind = APP_STR, .dst = &c.o.screen, .meta = "OUT.txt",
        .help = "write the final screen, as the terminal flight draws it, as text"},
-      {.name = "--screen-size", .kind = APP_FN, .dst = &o, .meta = "WxH",
+      {.name = "--screen-size", .kind = APP_FN, .dst = &c.o, .meta = "WxH",
        .help = "size of that screen, in characters", .def = "80x24", .fn = opt_screen_size},
-      {.name = "--audio", .kind = APP_FN, .dst = &au.wav, .meta = "OUT.wav",
+      {.name = "--audio", .kind = APP_FN, .dst = &c.au.wav, .meta = "OUT.wav",
        .help = "write the audio vario's tone of the flight (the samples fly --audio plays, "
                "mono 16-bit at 48 kHz; after a restart OUT-2.wav, ...)", .fn = app_opt_wav},
-      APP_OPT_AUDIO(&au.source, &au.volume),
-      APP_FLIGHT_OPTS(&o, &fr.opt)};
+      APP_OPT_AUDIO(&c.au.source, &c.au.volume),
+      APP_FLIGHT_OPTS(&c.o, &c.fr.opt)};
   // clang-format on
   const app_cmd_spec spec = {
       .name = cmd,
@@ -73,17 +69,16 @@ int cmd_replay(int argc, char **argv) {
       .epilog = "With --frames or --video, every step of the flight is drawn, whatever R does to "
                 "the CSV.\n",
   };
-  app_args args;
-  int rc = app_flight_args(&spec, argc, argv, &o, &args);
-  if (rc) return app_args_end(&args, rc);
-  if (!o.scenario || !o.keys)
+  int rc = app_flight_args(&spec, argc, argv, &c.o, &c.args);
+  if (rc) return app_args_end(&c.args, rc);
+  if (!c.o.scenario || !c.o.keys)
     return app_args_end(
-        &args, app_usage_error(cmd, "usage: microlift replay SCENARIO --keys FILE (see --help)"));
-  if ((rc = app_frames_check(cmd, &fr.opt))) return app_args_end(&args, rc);
+        &c.args, app_usage_error(cmd, "usage: microlift replay SCENARIO --keys FILE (see --help)"));
+  if ((rc = app_frames_check(cmd, &c.fr.opt))) return app_args_end(&c.args, rc);
   ml_error err;
   tui_keyscript ks = {0};
-  if ((rc = app_report(cmd, tui_keyscript_load(&ks, o.keys, &err), &err)))
-    return app_args_end(&args, rc);
+  if ((rc = app_report(cmd, tui_keyscript_load(&ks, c.o.keys, &err), &err)))
+    return app_args_end(&c.args, rc);
   tui_flight *f = calloc(1, sizeof *f);
   tui_recorder *rec = calloc(1, sizeof *rec);
   tui_screen *sc = calloc(1, sizeof *sc);
@@ -91,27 +86,27 @@ int cmd_replay(int argc, char **argv) {
     rc = 1;
     goto done;
   }
-  if ((rc = app_flight_setup(cmd, &o, f, rec))) goto done;
-  fr.volume = au.volume;
-  if ((rc = app_audio_setup(&au, f))) goto done;
+  if ((rc = app_flight_setup(cmd, &c.o, f, rec))) goto done;
+  c.fr.volume = c.au.volume;
+  if ((rc = app_audio_setup(&c.au, f))) goto done;
   /* --frames DIR, --video OUT.mp4: frames of the whole flight, whatever R does to the CSV */
-  fr.always = 1;
-  if (fr.opt.dir || fr.opt.video) tui_flight_observe(f, app_frames_observer(&fr));
+  c.fr.always = 1;
+  if (c.fr.opt.dir || c.fr.opt.video) tui_flight_observe(f, app_frames_observer(&c.fr));
   rc = tui_replay(f, &ks);
-  int frc = app_frames_close(&fr);
+  int frc = app_frames_close(&c.fr);
   if (!rc) rc = frc;
-  frc = app_audio_close(&au);
+  frc = app_audio_close(&c.au);
   if (!rc) rc = frc;
   int rrc = app_flight_report(cmd, f, rec, stderr);
   if (!rc) rc = rrc;
-  if (!rc && o.screen) rc = write_screen(cmd, f, sc, &o);
+  if (!rc && c.o.screen) rc = write_screen(cmd, f, sc, &c.o);
 done:
-  app_audio_close(&au);
+  app_audio_close(&c.au);
   if (rec) tui_recorder_close(rec);
   if (f && f->ss.model) tui_flight_close(f);
   free(f);
   free(rec);
   free(sc);
   tui_keyscript_free(&ks);
-  return app_args_end(&args, rc);
+  return app_args_end(&c.args, rc);
 }

@@ -119,6 +119,7 @@ int cmd_study(int argc, char **argv) {
                "already in DIR.\n",
       .opts = opts,
       .positional = "STUDY",
+      .example = "paper-claims",
       .epilog = "Exit status 0 when every point of the shard has its row (a point that did not "
                 "converge is\na row that says so), 1 on a failure, 130 when interrupted (Ctrl-C: "
                 "the finished points\nare kept), 2 for bad usage, a bad definition, or DIR "
@@ -127,9 +128,6 @@ int cmd_study(int argc, char **argv) {
   app_args args;
   int rc = app_parse(&spec, argc, argv, &args);
   if (rc) return app_args_end(&args, rc);
-  if (!args.positional)
-    return app_args_end(&args, app_usage_error("study", "missing STUDY (e.g. paper-claims; see "
-                                                        "microlift study --help)"));
   study_run_opts o = {.jobs = jobs, .restart = restart, .quiet = quiet};
   if ((rc = parse_shard(shard, &o.shard_k, &o.shard_n))) return app_args_end(&args, rc);
   study_def d;

@@ -325,6 +325,7 @@ void app_trim_defaults(app_trim_opts *o) {
 static const char *const k_point_omit[] = {"--csv", "--plot", NULL};
 
 int app_trim_args(int argc, char **argv, app_trim_opts *o, app_args *args, int point) {
+  app_trim_defaults(o);
   // clang-format off
   const app_opt all[] = {
       {.name = "--V", .kind = APP_LIST, .dst = &o->val[VAR_V], .meta = "LIST", .unit = "m/s",
@@ -346,8 +347,6 @@ int app_trim_args(int argc, char **argv, app_trim_opts *o, app_args *args, int p
                    "others") APP_OPT_END,
   };
   // clang-format on
-  app_opt opts[sizeof all / sizeof all[0]];
-  app_opts_without(all, point ? k_point_omit : NULL, opts, (int)(sizeof all / sizeof all[0]));
   const app_cmd_spec spec = {
       .name = "trim",
       .usage = "[options]",
@@ -358,7 +357,8 @@ int app_trim_args(int argc, char **argv, app_trim_opts *o, app_args *args, int p
                "(docs/model.md section 8). Unknowns alpha, theta, phi, de, da, dr; the six force "
                "and\n"
                "moment balances.\n",
-      .opts = opts,
+      .opts = all,
+      .omit = point ? k_point_omit : NULL,
       .epilog =
           "A LIST is a number, a,b,c or start:stop:step (stop included). Sweeps continue each\n"
           "point from its neighbour. Points that do not converge, or need alpha, beta or a "
@@ -445,7 +445,6 @@ static void sweep_shape(sweep *s) {
 int cmd_trim(int argc, char **argv) {
   const char *cmd = "trim";
   app_trim_opts opt;
-  app_trim_defaults(&opt);
   sweep s;
   memset(&s, 0, sizeof s);
   app_args args;

@@ -59,7 +59,26 @@ int app_opts_without(const app_opt *in, const char *const *omit, app_opt *out, i
   }
 }
 
+/* app_parse of spec without the rows spec->omit names, through a copy of the table */
+static int parse_without(const app_cmd_spec *spec, int argc, char **argv, app_args *a) {
+  int n = 1;
+  for (const app_opt *o = spec->opts; o->kind != APP_END; o++) n++;
+  app_opt *rows = malloc((size_t)n * sizeof *rows);
+  if (!rows) {
+    memset(a, 0, sizeof *a);
+    return 1;
+  }
+  app_opts_without(spec->opts, spec->omit, rows, n);
+  app_cmd_spec less = *spec;
+  less.opts = rows;
+  less.omit = NULL;
+  int rc = app_parse(&less, argc, argv, a);
+  free(rows);
+  return rc;
+}
+
 int app_parse(const app_cmd_spec *spec, int argc, char **argv, app_args *a) {
+  if (spec->omit) return parse_without(spec, argc, argv, a);
   const char *cmd = spec->name;
   memset(a, 0, sizeof *a);
   for (const app_opt *o = spec->opts; o->kind != APP_END; o++)
@@ -102,6 +121,9 @@ int app_parse(const app_cmd_spec *spec, int argc, char **argv, app_args *a) {
     else if (store(cmd, o, value))
       return 2;
   }
+  if (spec->example && !a->positional)
+    return app_usage_error(cmd, "missing %s (e.g. %s; see microlift %s --help)", spec->positional,
+                           spec->example, cmd);
   return 0;
 }
 

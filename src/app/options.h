@@ -51,12 +51,18 @@ struct app_opt {
 
 /* A command's interface: `microlift NAME USAGE`, then about, the options, then epilog. */
 typedef struct app_cmd_spec {
-  const char *name;       /* "sim" */
-  const char *usage;      /* "SCENARIO [options]" */
-  const char *about;      /* paragraph after the usage line (lines end in \n) */
-  const app_opt *opts;    /* the table, ended by a row of kind APP_END */
-  const char *positional; /* the one positional argument's name ("SCENARIO"); NULL: none */
-  const char *epilog;     /* text after the options (lines end in \n), or NULL */
+  const char *name;        /* "sim" */
+  const char *usage;       /* "SCENARIO [options]" */
+  const char *about;       /* paragraph after the usage line (lines end in \n) */
+  const app_opt *opts;     /* the table, ended by a row of kind APP_END */
+  const char *positional;  /* the one positional argument's name ("SCENARIO"); NULL: none */
+  const char *epilog;      /* text after the options (lines end in \n), or NULL */
+  const char *example;     /* the positional argument must be given (else "missing NAME (e.g.
+                              EXAMPLE; see microlift CMD --help)", exit 2): an example of it;
+                              NULL: it may be left out */
+  const char *const *omit; /* names of rows left out (NULL-terminated; NULL: none): one table
+                              for a command and for a study's point, which parses its options
+                              without the rows that write files or print */
 } app_cmd_spec;
 
 enum { APP_MAX_LISTS = 8 }; /* APP_LIST rows in one table */
@@ -74,7 +80,8 @@ typedef struct app_args {
 /* app_parse's result when --help was asked for and printed (app_args_end maps it to 0). */
 enum { APP_HELP = -1 };
 
-/* Store the table's defaults, then parse argv[1..argc-1]. Accepts --name VALUE and
+/* Store the table's defaults (of the rows not in spec->omit), then parse argv[1..argc-1]. Accepts
+ * --name VALUE and
  * --name=VALUE. Returns 0, APP_HELP (help printed to stdout), 2 after a usage message, or 1
  * (out of memory). Always follow with app_args_end. */
 int app_parse(const app_cmd_spec *spec, int argc, char **argv, app_args *a);

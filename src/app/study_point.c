@@ -72,10 +72,7 @@ static int sim_args(int argc, char **argv, point_opts *c, app_args *args) {
 static int point_args(study_cmd cmd, int argc, char **argv, point_opts *c, app_args *args) {
   memset(c, 0, sizeof *c);
   c->ratio = c->duration = NAN;
-  app_optimize_defaults(&c->opt);
-  app_modes_defaults(&c->modes);
-  app_trim_defaults(&c->trim);
-  switch (cmd) {
+  switch (cmd) { /* each command's args store its defaults */
   case STUDY_OPTIMIZE:
     return app_optimize_args(argc, argv, &c->opt, args, 1);
   case STUDY_SIM:

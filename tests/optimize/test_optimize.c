@@ -144,17 +144,23 @@ TEST(controls_file_round_trip_bits) {
 TEST(controls_file_errors) {
   ml_control_table tab;
   ml_error err;
-  const char *few = "# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n1,2,0,0\n";
-  ENSURE(ml_control_table_parse(&tab, few, "few.csv", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "few.csv") && strstr(err.msg, "at least 3"));
-  const char *order = "# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n2,2,0,0\n"
-                      "1,0,0,0\n";
-  ENSURE(ml_control_table_parse(&tab, order, "order.csv", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "order.csv:5") && strstr(err.msg, "increase"));
-  const char *bad = "# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n1,x,0,0\n"
-                    "2,0,0,0\n";
-  ENSURE(ml_control_table_parse(&tab, bad, "bad.csv", &err) == ML_EINPUT);
-  ENSURE(strstr(err.msg, "bad.csv:4") && strstr(err.msg, "de_deg"));
+  static const struct {
+    const char *text, *source, *where, *what;
+  } bad[] = {
+      {"# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n1,2,0,0\n", "few.csv", "few.csv",
+       "at least 3"},
+      {"# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n2,2,0,0\n1,0,0,0\n", "order.csv",
+       "order.csv:5", "increase"},
+      {"# law = spline-nodes\nt_s,de_deg,da_deg,dr_deg\n0,1,0,0\n1,x,0,0\n2,0,0,0\n", "bad.csv",
+       "bad.csv:4", "de_deg"},
+  };
+  for (size_t c = 0; c < sizeof bad / sizeof *bad; c++) {
+    ENSURE(ml_control_table_parse(&tab, bad[c].text, bad[c].source, &err) == ML_EINPUT);
+    if (!strstr(err.msg, bad[c].where) || !strstr(err.msg, bad[c].what))
+      fprintf(stderr, "%s: '%s' lacks '%s' or '%s'\n", bad[c].source, err.msg, bad[c].where,
+              bad[c].what);
+    ENSURE(strstr(err.msg, bad[c].where) && strstr(err.msg, bad[c].what));
+  }
   /* the plain table form still works alongside */
   const char *table = "t_s,de_deg,da_deg,dr_deg\n0,1,0,0\n1,3,0,0\n";
   ENSURE(ml_control_table_parse(&tab, table, "table.csv", &err) == ML_OK);

@@ -42,13 +42,20 @@ if(TMUX_EXECUTABLE)
   # the out-the-window view in the terminal, in the sanitized build too: view.sh collects
   # the sanitizers' reports from files (the pane closes with the program) and fails on any
   tui_script_tests(view.sh tui.view "" level bank modes resize no_osmesa)
-  # the sixel view in a real terminal (xterm -ti vt340 on Xvfb, keys through xdotool, the
-  # screen from xwd dumps): skipped (77) where those are missing
+  # the graphics views in a real terminal on Xvfb (sixel in xterm -ti vt340, kitty's protocol
+  # in kitty on Mesa's software OpenGL), keys through xdotool, the screen from xwd dumps:
+  # skipped (77) where those are missing or kitty cannot open its window
   foreach(case sixel_keys hangup hangup_no_signal)
     add_test(NAME tui.view.xterm_${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/xterm.sh $<TARGET_FILE:microlift> ${case})
     set_tests_properties(tui.view.xterm_${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endforeach()
+  foreach(case keys hangup hangup_no_signal)
+    add_test(NAME tui.view.kitty_${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/xterm.sh $<TARGET_FILE:microlift> kitty_${case})
+    set_tests_properties(tui.view.kitty_${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         TIMEOUT 420 SKIP_RETURN_CODE 77)
   endforeach()
   # the lessons in a real terminal: a scripted pilot passes every one (about 150 s of wall
   # time, the lessons' own), hands-off fails every one (at x8); test_lessons flies the same

@@ -497,14 +497,9 @@ TEST(a_stall_passes_no_lesson) {
 
 /* The score of scenario flown with --set sets (NULL: none) and a key script. */
 static int score_of(const char *scenario, const char *set, const char *script, ml_score *sc) {
-  tui_flight *f = calloc(1, sizeof *f);
+  tui_flight *f = open_flight_with(scenario, set, 0);
+  if (!f) return -1;
   ml_error err;
-  const char *sets[1] = {set};
-  if (!f || tui_flight_open(f, scenario, sets, set ? 1 : 0, &err) != ML_OK) {
-    fprintf(stderr, "open %s: %s\n", scenario, f ? err.msg : "out of memory");
-    free(f);
-    return -1;
-  }
   tui_keyscript ks;
   int rc = tui_keyscript_parse(&ks, script, "test", &err) == ML_OK ? 0 : -1;
   if (rc == 0) {

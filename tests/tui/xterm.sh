@@ -1,21 +1,25 @@
 #!/bin/bash
-# xterm.sh BIN CASE: the out-the-window view as sixel graphics in a real terminal: xterm
-# (-ti vt340, which draws sixel) on a virtual X server (Xvfb), keys typed through the X test
-# extension (xdotool, as a keyboard's), the screen read back from window dumps (xwd,
-# classified by xwd.py). Exit status 77 (ctest: skipped) where Xvfb, xterm, xdotool or xwd
-# is missing or the X server does not start. Each case has its own X server, stopped at the
-# end; every wait polls with a generous timeout (loaded machines). ML_XTERM_SHOTS=DIR keeps
-# the screenshots there as PNG files, to look at.
-#   sixel_keys    after v turns the sixel view on, keys are still taken: v again (full
+# xterm.sh BIN CASE: the out-the-window view as terminal graphics in a real terminal: sixel
+# in xterm (-ti vt340, which draws sixel), kitty's graphics protocol in kitty (the kitty_
+# cases: the same checks with --view kitty), on a virtual X server (Xvfb), keys typed through
+# the X test extension (xdotool, as a keyboard's), the screen read back from window dumps
+# (xwd, classified by xwd.py). Exit status 77 (ctest: skipped) where Xvfb, the terminal,
+# xdotool or xwd is missing, the X server does not start, or kitty cannot open its window
+# (it needs OpenGL 3.3: Mesa's software renderer, llvmpipe, gives it under Xvfb). Each case
+# has its own X server, stopped at the end; every wait polls with a generous timeout (loaded
+# machines). ML_XTERM_SHOTS=DIR keeps the screenshots there as PNG files, to look at.
+#   sixel_keys, kitty_keys
+#                 after v turns the graphics view on, keys are still taken: v again (full
 #                 screen), Space (pause: the screen holds still), V (the chase camera: the
 #                 picture changes, and V again brings the cockpit's back), Space (it runs
-#                 again), v (view off: the map is back), q (exit status 0, the xterm closes)
-#   hangup        the xterm's window is killed while a lesson's second flight flies in the
-#                 sixel view:
+#                 again), v (view off: the map is back), q (exit status 0, the terminal closes)
+#   hangup, kitty_hangup
+#                 the terminal's window is killed while a lesson's second flight flies in the
+#                 graphics view:
 #                 the program ends within seconds with status 129 (SIGHUP), the first
 #                 flight's lesson result is in the lesson store and the second flight's
 #                 recording is complete, no temporary file left
-#   hangup_no_signal  the same with the program in a session of its own (setsid), where
+#   hangup_no_signal, kitty_hangup_no_signal  the same with the program in a session of its own (setsid), where
 #                 no SIGHUP reaches it: its terminal's input hanging up ends it the same way
 # (Before the fix, the loop took keys only while waiting for the next frame, which a sixel
 # frame, slower than the frame period, never left: no key was handled, and a closed xterm
@@ -24,7 +28,10 @@ set -u
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 case_name=$2
 here=$(cd "$(dirname "$0")" && pwd)
-for p in Xvfb xterm xdotool xwd python3; do
+terminal=xterm view=sixel body=$case_name
+case $case_name in kitty_*) terminal=kitty view=kitty body=${case_name#kitty_} ;; esac
+[ "$body" = sixel_keys ] && body=keys
+for p in Xvfb $terminal xdotool xwd python3; do
   command -v $p >/dev/null || { echo "SKIP $case_name: $p is not installed (scripts/install-deps.sh)"; exit 77; }
 done
 work=$(mktemp -d)
@@ -56,29 +63,54 @@ san="ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}:log_path=$work/asan UBSAN_OPTI
 shots=${ML_XTERM_SHOTS:-}
 [ -n "$shots" ] && mkdir -p "$shots"
 n_shot=0
-# start [setsid] ARGS...: xterm running the flight with ARGS; its stderr to $work/err, its exit
-# status to $work/rc (the shell around it ignores SIGHUP so as to write it); sets term_pid,
-# win (the terminal's text window) and prog (the flight's PID)
+# open_terminal ARGS...: the terminal running ARGS, COLS x ROWS cells of a 10-point font, black on
+# white, in the background (its own output to $work/term.log); xterm: no internal border;
+# kitty: no padding, no configuration but these options, OpenGL from Mesa's software renderer
+# (Xvfb has no other), configuration and cache folders of its own; sets term_pid
+open_terminal() {
+  if [ $terminal = xterm ]; then
+    xterm -ti vt340 -b 0 -geometry ${COLS}x$ROWS -fa Monospace -fs 10 -e "$@" 2>"$work/term.log" &
+  else
+    XDG_CONFIG_HOME="$work/cfg" XDG_CACHE_HOME="$work/cache" LIBGL_ALWAYS_SOFTWARE=1 \
+      kitty --config NONE --class mlkitty -o linux_display_server=x11 -o remember_window_size=no \
+      -o initial_window_width=${COLS}c -o initial_window_height=${ROWS}c -o font_size=10 \
+      -o "font_family=DejaVu Sans Mono" -o window_padding_width=0 -o placement_strategy=top-left \
+      -o background=white -o foreground=black -o shell_integration=disabled \
+      -o confirm_os_window_close=0 -o enable_audio_bell=no "$@" >"$work/term.log" 2>&1 &
+  fi
+  term_pid=$!
+}
+# start [setsid] ARGS...: the terminal running the flight with ARGS and --view as the terminal
+# draws; its stderr to $work/err, its exit status to $work/rc (the shell around it ignores
+# SIGHUP so as to write it); sets term_pid, win (the terminal's text window) and prog (the
+# flight's PID)
 start() {
-  local pre=""
+  local pre="" term_name=xterm-256color
   [ "$1" = setsid ] && { pre="setsid -w"; shift; }
+  [ $terminal = kitty ] && term_name=xterm-kitty
   cat >"$work/run.sh" <<EOF
 trap '' HUP
 echo \$\$ > '$work/sh.pid'
-env TERM=xterm-256color LANG=C.UTF-8 XDG_DATA_HOME='$work/xdg' $san $pre '$bin' fly "\$@" 2>'$work/err'
+env TERM=$term_name LANG=C.UTF-8 XDG_DATA_HOME='$work/xdg' $san $pre '$bin' fly "\$@" --view $view 2>'$work/err'
 echo \$? > '$work/rc'
 EOF
-  # no internal border: the text window is COLS x ROWS cells exactly
-  xterm -ti vt340 -b 0 -geometry ${COLS}x$ROWS -fa Monospace -fs 10 -e bash "$work/run.sh" "$@" \
-    2>"$work/xterm.log" &
-  term_pid=$!
+  open_terminal bash "$work/run.sh" "$@"
   win=""
-  for _ in $(seq 1 300); do
-    win=$(xdotool search --pid $term_pid --class xterm 2>/dev/null | head -1)
+  for _ in $(seq 1 600); do # kitty takes seconds to start on the software renderer
+    if [ $terminal = xterm ]; then
+      win=$(xdotool search --pid $term_pid --class xterm 2>/dev/null | head -1)
+    else # kitty's mapped window (it makes an unmapped one first)
+      win=$(xdotool search --onlyvisible --pid $term_pid --class mlkitty 2>/dev/null | head -1)
+    fi
     [ -n "$win" ] && [ -s "$work/sh.pid" ] && break
+    kill -0 $term_pid 2>/dev/null || break
     sleep 0.1
   done
-  [ -n "$win" ] || fail "no xterm window: $(cat "$work/xterm.log")"
+  if [ -z "$win" ] && [ $terminal = kitty ] && ! kill -0 $term_pid 2>/dev/null; then
+    echo "SKIP $case_name: kitty cannot run here: $(tail -3 "$work/term.log")"
+    exit 77
+  fi
+  [ -n "$win" ] || fail "no $terminal window: $(cat "$work/term.log")"
   prog=""
   for _ in $(seq 1 300); do
     prog=$(pgrep -P "$(cat "$work/sh.pid")" | head -1)
@@ -152,15 +184,15 @@ sanitizers_quiet() {
   fi
 }
 
-case $case_name in
-sixel_keys)
-  start gust-practice --view sixel
+case $body in
+keys)
+  start gust-practice
   until_shot 60 s instruments_up || fail "no instruments on the screen"
   view_off || fail "sky on the screen before the view is on"
   key v
-  until_shot 60 s view_panel || fail "v: no sixel view in the panel (sky, sky, sky, white: $(tr '\n' ' ' <"$work/f"))"
+  until_shot 60 s view_panel || fail "v: no $view view in the panel (sky, sky, sky, white: $(tr '\n' ' ' <"$work/f"))"
   key v
-  until_shot 30 s view_full || fail "v after the sixel view came on: no full-screen view (the key was not taken)"
+  until_shot 30 s view_full || fail "v after the $view view came on: no full-screen view (the key was not taken)"
   moves || fail "the flight does not run (the screen holds still)"
   key space
   until_shot 30 s holds || fail "Space: the flight does not pause (the screen still moves)"
@@ -184,14 +216,14 @@ sixel_keys)
   ;;
 hangup | hangup_no_signal)
   pre=""
-  [ $case_name = hangup_no_signal ] && pre=setsid
+  [ $body = hangup_no_signal ] && pre=setsid
   # a lesson of 20 s a flight: the first flies to its end at x8, the second (in real time,
   # as a new flight starts) is flying when the window goes
-  start $pre lesson-3-square --duration 20 --view sixel --csv "$work/flight.csv"
+  start $pre lesson-3-square --duration 20 --csv "$work/flight.csv"
   until_shot 60 s instruments_up || fail "no lesson on the screen"
   key c # any key flies the lesson
   key v
-  until_shot 60 s view_panel || fail "v: no sixel view"
+  until_shot 60 s view_panel || fail "v: no $view view"
   key plus plus plus
   # at its end the flight's result takes the place of the view
   until_shot 120 s view_off || fail "the first flight did not end"
@@ -200,12 +232,12 @@ hangup | hangup_no_signal)
   [ -s "$work/flight.csv" ] || fail "no recording of the first flight after the restart"
   for _ in $(seq 1 300); do ls "$work"/flight-2.csv.tmp.* >/dev/null 2>&1 && break; sleep 0.1; done
   ls "$work"/flight-2.csv.tmp.* >/dev/null 2>&1 || fail "the second flight does not record"
-  until_shot 60 s view_panel || fail "no sixel view in the second flight"
+  until_shot 60 s view_panel || fail "no $view view in the second flight"
   moves || fail "the second flight does not run"
   kill -0 "$prog" 2>/dev/null || fail "the flight ended before the window was killed"
   t0=$SECONDS
   xdotool windowkill "$win"
-  ends 20 || fail "the xterm is gone, the flight still runs after 20 s"
+  ends 20 || fail "the $terminal is gone, the flight still runs after 20 s"
   echo "the flight ended $((SECONDS - t0)) s after its window was killed"
   for _ in $(seq 1 50); do [ -s "$work/rc" ] && break; sleep 0.1; done
   [ "$(cat "$work/rc" 2>/dev/null)" = 129 ] || fail "exit status $(cat "$work/rc" 2>/dev/null), expected 129 (SIGHUP)"

@@ -623,80 +623,84 @@ static void trend(const ml_mode *mo, char *buf, size_t n) {
     snprintf(buf, n, "%s~in~%.*f~s", verb, t < 1 ? 2 : t < 10 ? 1 : 0, t);
 }
 
+/* What a mode's figures go into its sentence as, after the trend (tr): nothing more, its
+ * period, or the time the roll rate takes to settle (three time constants: 95 %). */
+typedef enum mode_arg { ARG_TR, ARG_PERIOD_TR, ARG_TR_PERIOD, ARG_SETTLE_TR } mode_arg;
+
+typedef struct mode_text {
+  const char *fmt; /* NULL: the next of the row's sentences */
+  mode_arg arg;
+} mode_text;
+
+/* The sentences of a kind: where it grows (re > ML_MODE_NEUTRAL; for the phugoid only a swing
+ * that grows is told so), swings (im > 0) and else, in the order of the summary. */
+static const struct {
+  ml_mode_kind kind;
+  int grows_if_swings;
+  mode_text grows, swings, still;
+} k_mode_texts[] = {
+    {ML_MODE_PHUGOID,
+     1,
+     {"Phugoid: speed and height swap every %.0f s and the swing grows (%s). Hold the pitch "
+      "attitude steady; do not chase the airspeed.",
+      ARG_PERIOD_TR},
+     {"Phugoid: speed and height swap every %.0f s and the swing dies away (%s): let it settle.",
+      ARG_PERIOD_TR},
+     {"Phugoid: no swing; a speed change creeps on by itself (%s). Hold the pitch attitude.",
+      ARG_TR}},
+    {ML_MODE_SPIRAL,
+     0,
+     {"Spiral: a bank, once begun, steepens by itself (%s) into a tightening, diving turn. Keep "
+      "the wings level with small aileron.",
+      ARG_TR},
+     {NULL, ARG_TR},
+     {"Spiral: a small bank levels itself slowly (%s).", ARG_TR}},
+    {ML_MODE_SHORT_PERIOD,
+     0,
+     {"Pitch (short period): unstable (%s): the nose will not hold an attitude by itself.", ARG_TR},
+     {"Pitch (short period): after a gust the nose settles within a second or two (%s, period "
+      "%.1f s).",
+      ARG_TR_PERIOD},
+     {"Pitch (short period): the nose settles without overshoot (%s).", ARG_TR}},
+    {ML_MODE_ROLL,
+     0,
+     {"Roll: unstable (%s).", ARG_TR},
+     {NULL, ARG_TR},
+     {"Roll: the roll rate follows the stick, settling in %.1f~s (%s).", ARG_SETTLE_TR}},
+    {ML_MODE_DUTCH_ROLL,
+     0,
+     {"Dutch roll: a yaw-and-roll wobble every %.1f s that grows (%s): damp it with the rudder.",
+      ARG_PERIOD_TR},
+     {NULL, ARG_TR},
+     {"Dutch roll: a yaw-and-roll wobble every %.1f s that dies away (%s); coordinate turns with "
+      "the rudder.",
+      ARG_PERIOD_TR}},
+    {ML_MODE_LATERAL_REAL,
+     0,
+     {"Yaw: no wobble; sideslip grows on its own (%s).", ARG_TR},
+     {NULL, ARG_TR},
+     {"Yaw: no wobble; sideslip settles (%s).", ARG_TR}},
+};
+
 size_t ml_modes_describe(const ml_modes *md, char *out, size_t n) {
   text_buf b = {out, n, 0};
   if (n) out[0] = '\0';
-  char tr[64];
   para(&b, "", "Flying qualities at %.3g m/s, h = %.0f m, hands off in still air:", md->V, md->h);
-  const ml_mode *mo;
-  if ((mo = ml_modes_slowest(md, ML_MODE_PHUGOID))) {
+  for (size_t r = 0; r < sizeof k_mode_texts / sizeof k_mode_texts[0]; r++) {
+    const ml_mode *mo = ml_modes_slowest(md, k_mode_texts[r].kind);
+    if (!mo) continue;
+    char tr[64];
     trend(mo, tr, sizeof tr);
-    if (mo->im > 0.0 && mo->re > ML_MODE_NEUTRAL)
-      para(&b, "- ",
-           "Phugoid: speed and height swap every %.0f s and the swing grows (%s). "
-           "Hold the pitch attitude steady; do not chase the airspeed.",
-           mo->period_s, tr);
-    else if (mo->im > 0.0)
-      para(&b, "- ",
-           "Phugoid: speed and height swap every %.0f s and the swing dies away "
-           "(%s): let it settle.",
-           mo->period_s, tr);
+    const mode_text *t = &k_mode_texts[r].still;
+    if (mo->im > 0.0 && k_mode_texts[r].swings.fmt) t = &k_mode_texts[r].swings;
+    if (mo->re > ML_MODE_NEUTRAL && (mo->im > 0.0 || !k_mode_texts[r].grows_if_swings))
+      t = &k_mode_texts[r].grows;
+    if (t->arg == ARG_TR)
+      para(&b, "- ", t->fmt, tr);
+    else if (t->arg == ARG_TR_PERIOD)
+      para(&b, "- ", t->fmt, tr, mo->period_s);
     else
-      para(&b, "- ",
-           "Phugoid: no swing; a speed change creeps on by itself (%s). Hold the "
-           "pitch attitude.",
-           tr);
-  }
-  if ((mo = ml_modes_slowest(md, ML_MODE_SPIRAL))) {
-    trend(mo, tr, sizeof tr);
-    if (mo->re > ML_MODE_NEUTRAL)
-      para(&b, "- ",
-           "Spiral: a bank, once begun, steepens by itself (%s) into a tightening, "
-           "diving turn. Keep the wings level with small aileron.",
-           tr);
-    else
-      para(&b, "- ", "Spiral: a small bank levels itself slowly (%s).", tr);
-  }
-  if ((mo = ml_modes_slowest(md, ML_MODE_SHORT_PERIOD))) {
-    trend(mo, tr, sizeof tr);
-    if (mo->re > ML_MODE_NEUTRAL)
-      para(&b, "- ",
-           "Pitch (short period): unstable (%s): the nose will not hold an "
-           "attitude by itself.",
-           tr);
-    else if (mo->im > 0.0)
-      para(&b, "- ",
-           "Pitch (short period): after a gust the nose settles within a second or "
-           "two (%s, period %.1f s).",
-           tr, mo->period_s);
-    else
-      para(&b, "- ", "Pitch (short period): the nose settles without overshoot (%s).", tr);
-  }
-  if ((mo = ml_modes_slowest(md, ML_MODE_ROLL))) {
-    trend(mo, tr, sizeof tr);
-    if (mo->re > ML_MODE_NEUTRAL)
-      para(&b, "- ", "Roll: unstable (%s).", tr);
-    else
-      para(&b, "- ", "Roll: the roll rate follows the stick, settling in %.1f~s (%s).",
-           3.0 / -mo->re, tr); /* three time constants: 95 % */
-  }
-  if ((mo = ml_modes_slowest(md, ML_MODE_DUTCH_ROLL))) {
-    trend(mo, tr, sizeof tr);
-    if (mo->re > ML_MODE_NEUTRAL)
-      para(&b, "- ",
-           "Dutch roll: a yaw-and-roll wobble every %.1f s that grows (%s): damp it "
-           "with the rudder.",
-           mo->period_s, tr);
-    else
-      para(&b, "- ",
-           "Dutch roll: a yaw-and-roll wobble every %.1f s that dies away (%s); "
-           "coordinate turns with the rudder.",
-           mo->period_s, tr);
-  }
-  if ((mo = ml_modes_slowest(md, ML_MODE_LATERAL_REAL))) {
-    trend(mo, tr, sizeof tr);
-    para(&b, "- ", "Yaw: no wobble; sideslip %s (%s).",
-         mo->re > ML_MODE_NEUTRAL ? "grows on its own" : "settles", tr);
+      para(&b, "- ", t->fmt, t->arg == ARG_PERIOD_TR ? mo->period_s : 3.0 / -mo->re, tr);
   }
   return b.len;
 }

@@ -122,6 +122,10 @@ ml_status mli_law_header_read(mli_law_header *h, char *const *f, int nf, int max
 ml_status mli_law_values(const mli_law_header *h, char *const *f, double v[4], const char *source,
                          int line, ml_error *err);
 
+/* ML_OK where ac has its planform (root and tip chords), else ML_EINPUT with "NAME: WHAT needs
+ * the wing's planform: give root_chord_m and tip_chord_m in the aircraft file". */
+ml_status mli_need_planform(const ml_aircraft *ac, const char *what, ml_error *err);
+
 /* The wing's part of the rotary derivatives (rotary.c) of ac's planform (span, root and tip
  * chords) at body alpha (rad) carrying CL, with profile drag coefficient cd0; the lattice's
  * lift slope in *CL_alpha (if not NULL). For tests against closed forms. */

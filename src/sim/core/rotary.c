@@ -223,11 +223,7 @@ static ml_status node_slopes(ml_rotary *rt, ml_error *err) {
 ml_status ml_rotary_build(ml_aircraft *ac, ml_error *err) {
   ml_rotary *rt = &ac->rotary;
   memset(rt, 0, sizeof *rt);
-  if (!(ac->root_chord_m > 0.0 && ac->tip_chord_m > 0.0))
-    return ml_fail(err, ML_EINPUT,
-                   "%s: the rotary derivatives of the geometry need the wing's planform: give "
-                   "root_chord_m and tip_chord_m",
-                   ac->name);
+  if (mli_need_planform(ac, "the rotary derivatives of the geometry", err)) return ML_EINPUT;
   wing_strips w;
   ml_status st = lattice_strips(ac, &w, err);
   const ml_tail *t = &ac->tail;

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "internal_core.h"
 #include "microlift/core/aircraft.h"
 #include "microlift/core/mathu.h"
 #include "microlift/core/status.h"
@@ -595,13 +596,17 @@ ml_status ml_uvlm_lift_slope(const ml_uvlm_def *d, double *CL_alpha, ml_error *e
   return ML_OK;
 }
 
+ml_status mli_need_planform(const ml_aircraft *ac, const char *what, ml_error *err) {
+  if (ac->root_chord_m > 0.0 && ac->tip_chord_m > 0.0) return ML_OK;
+  return ml_fail(err, ML_EINPUT,
+                 "%s: %s needs the wing's planform: give root_chord_m and tip_chord_m in the "
+                 "aircraft file",
+                 ac->name, what);
+}
+
 ml_status ml_uvlm_aircraft_chi(const ml_aircraft *ac, double *chi, double *CL_alpha,
                                ml_error *err) {
-  if (!(ac->root_chord_m > 0.0 && ac->tip_chord_m > 0.0))
-    return ml_fail(err, ML_EINPUT,
-                   "%s: chi = uvlm needs the planform: give root_chord_m and "
-                   "tip_chord_m in the aircraft file",
-                   ac->name);
+  if (mli_need_planform(ac, "chi = uvlm", err)) return ML_EINPUT;
   ml_uvlm_def d;
   ml_uvlm_def_defaults(&d);
   d.span_m = ac->span_m;
