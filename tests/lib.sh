@@ -4,6 +4,8 @@
 #   run CMD...        run CMD, setting $rc, $out (stdout) and $err (stderr)
 #   expect_rc N       the last run exited N
 #   expect_err REGEX  the last run's stderr matches REGEX
+#   refused FILE TEXT REGEX CMD...  write TEXT (a printf format) to FILE, run CMD: exit 2,
+#                     its stderr matching REGEX (bad input named as such)
 #   csv_column FILE NAME  the values of the trajectory CSV column NAME, one a line (found by
 #                     its name in the header row, after the # comment lines); fails the test
 #                     if FILE has no such column or no data row
@@ -18,6 +20,14 @@ run() {
 }
 expect_rc() { [ "$rc" -eq "$1" ] || fail "expected exit $1, got $rc: $err"; }
 expect_err() { grep -qE -- "$1" "$work/err" || fail "stderr does not match /$1/: $err"; }
+refused() {
+  local file=$1 text=$2 want=$3
+  shift 3
+  printf "$text" >"$file"
+  run "$@"
+  expect_rc 2
+  expect_err "$want"
+}
 csv_column() {
   local vals
   vals=$(awk -F, -v want="$2" '/^#/ { next }

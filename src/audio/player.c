@@ -101,11 +101,8 @@ static void *writer(void *arg) {
 }
 
 mla_player *mla_player_open(int rate_hz, ml_error *err) {
-  mla_player *p = calloc(1, sizeof *p);
-  if (!p) {
-    ml_fail(err, ML_ERUNTIME, "out of memory");
-    return NULL;
-  }
+  mla_player *p = ml_zalloc(sizeof *p, err);
+  if (!p) return NULL;
   if (load_api(&p->api, err) != ML_OK) {
     free(p);
     return NULL;

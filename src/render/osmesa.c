@@ -41,11 +41,8 @@ mlr_context *mlr_context_new(int w, int h, ml_error *err) {
     ml_fail(err, ML_EINPUT, "frame size %dx%d: expected 16..8192 pixels each way", w, h);
     return NULL;
   }
-  mlr_context *c = calloc(1, sizeof *c);
-  if (!c) {
-    ml_fail(err, ML_ERUNTIME, "out of memory");
-    return NULL;
-  }
+  mlr_context *c = ml_zalloc(sizeof *c, err);
+  if (!c) return NULL;
   if (load_gl(&c->gl, err) != ML_OK) {
     free(c);
     return NULL;

@@ -146,11 +146,8 @@ static void writer_free(mlr_writer *wr) {
 mlr_writer *mlr_writer_new(const char *dir, int w, int h, int n_buffers, ml_error *err) {
   if (n_buffers < 2) n_buffers = 2;
   if (n_buffers > MAX_BUFFERS) n_buffers = MAX_BUFFERS;
-  mlr_writer *wr = calloc(1, sizeof *wr);
-  if (!wr) {
-    ml_fail(err, ML_ERUNTIME, "out of memory");
-    return NULL;
-  }
+  mlr_writer *wr = ml_zalloc(sizeof *wr, err);
+  if (!wr) return NULL;
   snprintf(wr->dir, sizeof wr->dir, "%s", dir);
   wr->w = w;
   wr->h = h;

@@ -98,11 +98,8 @@ mlr_recorder *mlr_recorder_open(const ml_model *m, const mlr_recorder_opts *opt,
     ml_fail(err, ML_EINPUT, "fps %g: expected 0 < fps <= 1000", opt->fps);
     return NULL;
   }
-  mlr_recorder *rec = calloc(1, sizeof *rec);
-  if (!rec) {
-    ml_fail(err, ML_ERUNTIME, "out of memory");
-    return NULL;
-  }
+  mlr_recorder *rec = ml_zalloc(sizeof *rec, err);
+  if (!rec) return NULL;
   rec->opt = *opt;
   snprintf(rec->dir, sizeof rec->dir, "%s", want_dir ? opt->dir : "");
   rec->opt.dir = want_dir ? rec->dir : NULL;

@@ -385,11 +385,8 @@ static int field_build(mlv_scene *sc) {
 /* ------------------------------------------------------------------ scene lifetime */
 
 mlv_scene *mlv_scene_new(const ml_model *m, const mlv_options *opt, ml_error *err) {
-  mlv_scene *sc = calloc(1, sizeof *sc);
-  if (!sc) {
-    ml_fail(err, ML_ERUNTIME, "out of memory");
-    return NULL;
-  }
+  mlv_scene *sc = ml_zalloc(sizeof *sc, err);
+  if (!sc) return NULL;
   sc->opt = *opt;
   sc->model = m;
   if (!sc->opt.title[0]) snprintf(sc->opt.title, sizeof sc->opt.title, "%s", m->name);

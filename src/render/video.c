@@ -98,11 +98,8 @@ mlr_video *mlr_video_open(const char *path, int w, int h, double fps, ml_error *
             h, fps);
     return NULL;
   }
-  mlr_video *v = calloc(1, sizeof *v);
-  if (!v) {
-    ml_fail(err, ML_ERUNTIME, "out of memory");
-    return NULL;
-  }
+  mlr_video *v = ml_zalloc(sizeof *v, err);
+  if (!v) return NULL;
   v->w = w, v->h = h, v->fd = -1, v->log = -1, v->pid = -1;
   snprintf(v->path, sizeof v->path, "%s", path);
   /* can the folder take it? (ffmpeg's own message would come only after the first frames) */

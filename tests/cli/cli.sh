@@ -67,14 +67,12 @@ sim_set_override)
   ;;
 bad_scenario_file)
   # a malformed scenario names file:line:key, exits 2, and writes no CSV
-  printf '[scenario]\nname = x\n[initial]\nh_m = 1000\nV_mps = ten\n' > "$work/bad.ini"
-  run "$bin" sim "$work/bad.ini" --csv "$work/out.csv"; expect_rc 2
-  expect_err "bad.ini:5: \[initial\] V_mps = ten: expected a number"
+  refused "$work/bad.ini" '[scenario]\nname = x\n[initial]\nh_m = 1000\nV_mps = ten\n' \
+    "bad.ini:5: \[initial\] V_mps = ten: expected a number" "$bin" sim "$work/bad.ini" --csv "$work/out.csv"
   [ -e "$work/out.csv" ] && fail "a CSV was written for a bad scenario"
-  printf '[scenario]\nname = x\n[initial]\nh_m = 1000\nspeed = 3\n' > "$work/bad2.ini"
-  run "$bin" sim "$work/bad2.ini"; expect_rc 2; expect_err "bad2.ini:5:.*unknown key"
-  printf '[scenario]\nname = x\n' > "$work/bad3.ini"
-  run "$bin" sim "$work/bad3.ini"; expect_rc 2; expect_err "missing section \[initial\]"
+  refused "$work/bad2.ini" '[scenario]\nname = x\n[initial]\nh_m = 1000\nspeed = 3\n' \
+    "bad2.ini:5:.*unknown key" "$bin" sim "$work/bad2.ini"
+  refused "$work/bad3.ini" '[scenario]\nname = x\n' "missing section \[initial\]" "$bin" sim "$work/bad3.ini"
   run "$bin" sim no-such-scenario; expect_rc 2; expect_err "unknown scenario"
   run "$bin" sim "$work/missing.ini"; expect_rc 2; expect_err "missing.ini: cannot open"
   chmod 000 "$work/bad.ini"

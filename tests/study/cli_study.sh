@@ -27,13 +27,11 @@ definition)
   # a bad definition exits 2 naming the file, line and key, and writes nothing; a point's
   # row holds what `microlift optimize` prints for the same command line (the study runs the
   # optimizer in-process, so a failure means the two disagree)
-  printf '[study]\nname = bad\ncommand = optimize\nfrobnicate = 1\n[axis a]\nparam = --nodes\nvalues = 3\n' >"$work/bad.ini"
-  run "$bin" study "$work/bad.ini" --out "$work/bad"; expect_rc 2
-  expect_err "bad.ini:4: \[study\] frobnicate: unknown key"
+  refused "$work/bad.ini" '[study]\nname = bad\ncommand = optimize\nfrobnicate = 1\n[axis a]\nparam = --nodes\nvalues = 3\n' \
+    "bad.ini:4: \[study\] frobnicate: unknown key" "$bin" study "$work/bad.ini" --out "$work/bad"
   [ -e "$work/bad" ] && fail "a bad definition wrote its folder"
-  printf '[study]\nname = bad\ncommand = optimize\nscenario = paper-case2\n[axis a]\nparam = --nodes\nvalues = 2\n' >"$work/bad2.ini"
-  run "$bin" study "$work/bad2.ini" --out "$work/bad"; expect_rc 2
-  expect_err "point 0 \(a=2\)"
+  refused "$work/bad2.ini" '[study]\nname = bad\ncommand = optimize\nscenario = paper-case2\n[axis a]\nparam = --nodes\nvalues = 2\n' \
+    "point 0 \(a=2\)" "$bin" study "$work/bad2.ini" --out "$work/bad"
   run "$bin" study "$work/nothere.ini"; expect_rc 2
   expect_err "nothere.ini: cannot open: no such file \\(built-in study names: paper-claims, m33-sweep\\)"
   # the six points share one M = 0 problem: it is computed once, and the rows of two models

@@ -3,6 +3,7 @@
 #include <gsl/gsl_errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "microlift/core/status.h"
@@ -58,4 +59,10 @@ ml_status ml_fail(ml_error *err, ml_status code, const char *fmt, ...) {
     err->code = code;
   }
   return code;
+}
+
+void *ml_zalloc(size_t size, ml_error *err) {
+  void *p = calloc(1, size);
+  if (!p) ml_fail(err, ML_ERUNTIME, "out of memory");
+  return p;
 }

@@ -33,6 +33,10 @@ void ml_init(void);
 ml_status ml_fail(ml_error *err, ml_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* size bytes of zeros (calloc), or NULL after "out of memory" (ML_ERUNTIME) in err: the
+ * allocation of an object a constructor returns. */
+void *ml_zalloc(size_t size, ml_error *err);
+
 /* The first len bytes of in (up to a NUL) into out as printable text: control bytes and
  * bytes that are not valid UTF-8 become \xNN. Truncated to fit size. */
 void ml_escape(char *out, size_t size, const char *in, size_t len);
