@@ -18,9 +18,7 @@ MODE = sys.argv[2]
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SOCK = "mltui-lessons-%s-%d" % (MODE, os.getpid())
 XDG = tempfile.mkdtemp(prefix="mltui-xdg-")
-# trying the newcomer's rules out: ML_NEWCOMER_FAST=N flies at time x2^N, ML_NEWCOMER_LESSONS
-# the lessons flown (default 1,2,3)
-FAST = int(os.environ.get("ML_NEWCOMER_FAST", "0"))
+# trying the newcomer's rules out: ML_NEWCOMER_LESSONS the lessons flown (default 1,2,3)
 LOG = os.environ.get("ML_NEWCOMER_LOG")
 LESSONS = [int(x) for x in os.environ.get("ML_NEWCOMER_LESSONS", "1,2,3").split(",")]
 
@@ -145,8 +143,8 @@ class Newcomer:
     reads the screen as it was DELAY simulated seconds before, one decision every EVERY s,
     one key press for the stick hand (an arrow) and one for the feet (z or x) at most. No sums
     over time: the stick stays where it was put, and the next press follows what the screen
-    shows then. Lessons 2 and 3 cross the band at the start's speed, 1.3 V_S. The clock is the screen's simulated time, so the pilot's reactions keep their
-    timing when a loaded machine slows the terminal down (they then only come later)."""
+    shows then. Lessons 2 and 3 cross the band at the start's speed, 1.3 V_S. The clock is the screen's simulated time, and the flight goes on paused, 50 ms
+    at a time (key n), so the pilot's reactions keep their timing on a loaded machine."""
 
     DELAY, EVERY = 0.4, 0.25
 
@@ -288,8 +286,11 @@ def fly(name, order):
     pilot = Pilot(order, law)
     if MODE == "newcomer":
         pilot = Newcomer(order, pilot.look)
-    if MODE == "pilot" and law:
-        # the ghost starts at full deflections: pause at once, set the stick, fly on
+    if (MODE == "pilot" and law) or MODE == "newcomer":
+        # the ghost starts at full deflections: pause at once, set the stick, fly on. The
+        # newcomer flies paused too: its lateness is DELAY of simulated time by design, and
+        # a loaded machine must not add to it (in real time a busy terminal made it later
+        # still and lesson 1 failed under load)
         tmux("send-keys", "Enter", "Space")
         deadline = time.time() + 20
         while "PAUSED" not in tmux("capture-pane", "-p") and time.time() < deadline:
@@ -306,9 +307,6 @@ def fly(name, order):
         tmux("send-keys", "Enter")  # the task read: fly
     if MODE == "hands-off":
         tmux("send-keys", "+", "+", "+")
-    if MODE == "newcomer" and FAST:
-        tmux("send-keys", *["+"] * FAST)  # trying rules out: time x2 each (the pilot's clock
-        # is the screen's simulated time)
     deadline = time.time() + 400
     while time.time() < deadline:
         p = tmux("capture-pane", "-p")
