@@ -691,7 +691,11 @@ static void local_search(problem *P, candidate *c, int max_evals) {
   nlopt_set_max_objective(opt, cb_objective, P);
   if (P->n_eq) nlopt_add_equality_mconstraint(opt, (unsigned)P->n_eq, cb_equality, P, tol);
   if (P->n_ineq) nlopt_add_inequality_mconstraint(opt, (unsigned)P->n_ineq, cb_inequality, P, tol);
-  nlopt_set_ftol_abs(opt, 1e-9);
+  /* a search ends when an iteration gains less than a micrometre of altitude: the gains are
+   * told to 0.1 mm, and with 1e-9 m SLSQP crept on for as many iterations again (paper Case
+   * 2's M run 249 flights instead of 126, Case 3's 227 instead of 142; every paper case's
+   * gain the same to 3e-6 m) */
+  nlopt_set_ftol_abs(opt, 1e-6);
   nlopt_set_xtol_rel(opt, 1e-9);
   nlopt_set_maxeval(opt, max_evals);
   double f = 0;
