@@ -28,11 +28,7 @@ int app_opt_camera(const char *cmd, const app_opt *o, const char *text) {
 }
 
 int app_opt_video(const char *cmd, const app_opt *o, const char *text) {
-  size_t n = strlen(text);
-  if (n < 5 || strcasecmp(text + n - 4, ".mp4") != 0)
-    return app_usage_error(cmd, "%s %s: expected a file name ending in .mp4", o->name, text);
-  *(const char **)o->dst = text;
-  return 0;
+  return app_opt_file_ending(cmd, o, text, ".mp4");
 }
 
 int app_frames_check(const char *cmd, const mlr_recorder_opts *ro) {
@@ -284,6 +280,7 @@ int cmd_render(int argc, char **argv) {
                "frame times.\n",
       .opts = opts,
       .positional = "TRAJ.csv",
+      .example = "flight.csv",
       .epilog = "Exit status: 0, 2 bad usage or input (the file and line at fault), 1 runtime "
                 "failure\n"
                 "(no OSMesa or ffmpeg, a write failing mid-run: whole frames written so far "
@@ -292,7 +289,6 @@ int cmd_render(int argc, char **argv) {
   app_args args;
   int rc = app_parse(&spec, argc, argv, &args);
   const char *csv = args.positional;
-  if (!rc && !csv) rc = app_usage_error(cmd, "expected TRAJ.csv (see microlift render --help)");
   if (!rc && !ro.dir && !ro.video)
     rc = app_usage_error(cmd, "expected --frames DIR or --video OUT.mp4");
   if (!rc && labels && !csv2) rc = app_usage_error(cmd, "--labels: only with --compare B.csv");
