@@ -664,12 +664,14 @@ static void lesson_page_paras(const tui_flight *f, tui_paras *ps) {
   /* what is judged: the window, and the out-of-data rule inside it */
   char to[32] = "the end";
   if (l->to_s > 0) snprintf(to, sizeof to, "%g s", l->to_s);
-  para_add(ps, TUI_R_UNIT,
-           "Measured from %g s to %s; more than %g s of it outside the aerodynamic data "
-           "(a stall, a slip past 20 deg) voids the flight.",
-           l->from_s, to, ML_LESSON_OUTSIDE_S);
-  /* where the flight starts, in the pilot's reference speeds */
   const ml_model *m = f->ss.model;
+  para_add(ps, TUI_R_UNIT,
+           "Measured from %g s to %s; more than %g s of it well outside the aerodynamic data "
+           "(alpha past %.0f deg: a stall; or a slip past %.0f deg) voids the flight.",
+           l->from_s, to, ML_LESSON_OUTSIDE_S,
+           ml_aero_alpha_max(&m->ac.aero) + ML_WELL_OUTSIDE_MARGIN_DEG,
+           ml_aero_beta_max(&m->ac.aero) + ML_WELL_OUTSIDE_MARGIN_DEG);
+  /* where the flight starts, in the pilot's reference speeds */
   double h0 = m->init.h_m, VS = ml_stall_speed(m, h0), Vms = NAN;
   double sink = ml_min_sink(m, h0, &Vms);
   if (isfinite(VS) && isfinite(sink))
@@ -1258,9 +1260,10 @@ static void result_lesson_paras(const tui_flight *f, tui_paras *ps) {
     else
       para_add(ps, TUI_R_TITLE, "%s", "The last lesson: free practice in gust-practice.");
   } else if (f->ss.st.left_data) { /* a stall or a slip beyond the data spoils any technique */
-    para_add(ps, TUI_R_TITLE, "%s",
-             "You left the aerodynamic data (a stall, or a slip beyond 15 deg): gentler "
-             "inputs, watch alpha and beta, and fly again (r).");
+    para_add(ps, TUI_R_TITLE,
+             "You left the aerodynamic data (a stall, or a slip beyond %.0f deg): gentler "
+             "inputs, watch alpha and beta, and fly again (r).",
+             ml_aero_beta_max(&f->ss.model->ac.aero));
   } else {
     para_add(ps, TUI_R_TITLE, "%s",
              l->next[0] ? l->next : "Read the task again (h, arrows) and fly again (r).");

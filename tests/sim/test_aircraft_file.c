@@ -122,4 +122,13 @@ TEST(data_edges_from_the_file) {
   ml_controls z = {0, 0, 0};
   ENSURE(ml_aero_coefficients(&a, 28.0 * D2R, 0.0, z, c) == 1);
   ENSURE(ml_aero_coefficients(&w, 28.0 * D2R, 17.0 * D2R, z, c) == 0);
+  /* "well outside" (what voids a lesson and ends a long flight) is 5 deg past the same
+   * edges: a slip of 21 deg or an alpha of 32 deg is well outside the default's 15/25 deg
+   * data and not the relabelled 18/30 deg's */
+  static ml_model ma, mw;
+  ma.ac = a;
+  mw.ac = w;
+  ENSURE(ml_well_outside(&ma, 0.0, 21.0 * D2R) && !ml_well_outside(&mw, 0.0, 21.0 * D2R));
+  ENSURE(ml_well_outside(&ma, -32.0 * D2R, 0.0) && !ml_well_outside(&mw, -32.0 * D2R, 0.0));
+  ENSURE(!ml_well_outside(&ma, -29.0 * D2R, -19.0 * D2R));
 }

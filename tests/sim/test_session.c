@@ -154,8 +154,10 @@ static ml_end fly_default_policy(ml_session *ss, ml_model *m, const char *law, d
   if (ml_session_start(ss, &err) == ML_OK)
     for (;;) {
       why = ml_session_step(ss);
-      int out = fabs(ss->d.alpha) * 180 / M_PI > ML_WELL_OUTSIDE_ALPHA_DEG ||
-                fabs(ss->d.beta) * 180 / M_PI > ML_WELL_OUTSIDE_BETA_DEG;
+      int out = fabs(ss->d.alpha) * 180 / M_PI >
+                    ml_aero_alpha_max(&ss->model->ac.aero) + ML_WELL_OUTSIDE_MARGIN_DEG ||
+                fabs(ss->d.beta) * 180 / M_PI >
+                    ml_aero_beta_max(&ss->model->ac.aero) + ML_WELL_OUTSIDE_MARGIN_DEG;
       run = out ? run + m->step_s : 0;
       *total += out ? m->step_s : 0;
       *longest = fmax(*longest, run);

@@ -324,8 +324,9 @@ static int lesson_page_whole(const ml_lesson *l, const char *text, const char *w
            l->at_least ? "at least" : "at most", l->threshold);
   ok &= has_whole(text, pass, where);
   ok &= has_match(text,
-                  "Measured from [0-9.]+ s to [^;]+; more than [0-9.]+ s of it outside "
-                  "the aerodynamic data \\([^)]*\\) voids the flight\\.",
+                  "Measured from [0-9.]+ s to [^;]+; more than [0-9.]+ s of it well outside "
+                  "the aerodynamic data \\(alpha past [0-9]+ deg: a stall; or a slip past "
+                  "[0-9]+ deg\\) voids the flight\\.",
                   where);
   ok &= has_match(text,
                   "Start: trimmed at [0-9.]+ m/s, [0-9.]+ times the stall speed \\([0-9.]+ "

@@ -36,6 +36,12 @@ ml_status ml_end_status(ml_end e) {
   return e == ML_END_NONFINITE || e == ML_END_OVERSPEED ? ML_ERUNTIME : ML_OK;
 }
 
+int ml_well_outside(const ml_model *m, double alpha, double beta) {
+  const ml_aero_table *t = &m->ac.aero;
+  return fabs(alpha) * R2D > ml_aero_alpha_max(t) + ML_WELL_OUTSIDE_MARGIN_DEG ||
+         fabs(beta) * R2D > ml_aero_beta_max(t) + ML_WELL_OUTSIDE_MARGIN_DEG;
+}
+
 ml_end_policy ml_end_policy_default(void) {
   return (ml_end_policy){.v_max_mps = ML_V_BREAK_MPS, .outside_max_s = ML_OUTSIDE_MAX_S};
 }
@@ -172,8 +178,7 @@ static void lesson_measure(ml_session *ss) {
   const ml_derived *d = &ss->d;
   ml_lesson_run *r = &ss->lr;
   int inside = !(d->out_of_table || ss->s.out_of_table);
-  if (r->open && (fabs(d->alpha) > ML_WELL_OUTSIDE_ALPHA_DEG / R2D ||
-                  fabs(d->beta) > ML_WELL_OUTSIDE_BETA_DEG / R2D))
+  if (r->open && ml_well_outside(ss->model, d->alpha, d->beta))
     r->outside_s += dt; /* a step inside the window, after its first */
   if (!r->open) {
     r->open = 1;
@@ -251,8 +256,7 @@ static void stats_add(ml_session *ss) {
   st->min_nz = fmin(st->min_nz, d->nz);
   st->max_nz = fmax(st->max_nz, d->nz);
   st->left_data |= d->out_of_table || ss->s.out_of_table;
-  if (fabs(d->alpha) > ML_WELL_OUTSIDE_ALPHA_DEG / R2D ||
-      fabs(d->beta) > ML_WELL_OUTSIDE_BETA_DEG / R2D) {
+  if (ml_well_outside(ss->model, d->alpha, d->beta)) {
     st->outside_s += ss->model->step_s;
     st->outside_run_s += ss->model->step_s;
   } else {
@@ -475,10 +479,10 @@ double ml_session_valid_value(const ml_session *ss) {
   if (!ss->lesson.present || !r->open || !isfinite(r->value)) return NAN;
   /* beyond the aerodynamic data the model extrapolates: the peaks and means count only steps
    * inside it (lesson_measure); a flight that spends over ML_LESSON_OUTSIDE_S of the lesson's
-   * window well outside it (a stall, a slip past 20 deg) is void (what it does after the
-   * window is not judged), and an energy measure counts without the energy gained outside
-   * the data (a follower of an optimum that rides the data's edge may stray over it, but not
-   * earn its pass there) */
+   * window well outside it (a stall, a slip 5 deg past the data's edge) is void (what it does after
+   * the window is not judged), and an energy measure counts without the energy gained outside the
+   * data (a follower of an optimum that rides the data's edge may stray over it, but not earn its
+   * pass there) */
   if (r->outside_s > ML_LESSON_OUTSIDE_S) return NAN;
   ml_score sc;
   ml_session_score(ss, &sc);

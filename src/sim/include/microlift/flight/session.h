@@ -49,13 +49,17 @@ const char *ml_end_name(ml_end e);
  * message is in the session's end_msg; ML_OK for the others. */
 ml_status ml_end_status(ml_end e);
 
+/* 1 where the angles (rad) are well outside the model's aerodynamic data: more than
+ * ML_WELL_OUTSIDE_MARGIN_DEG beyond the table's alpha or beta edge. */
+int ml_well_outside(const ml_model *m, double alpha, double beta);
+
 /* Airspeed at which a flight ends as an airframe failure (a spiral dive left alone); the
  * reduced-gradient lag rate chi V / c also outruns the fixed RK4 step near 90 m/s. */
 #define ML_V_BREAK_MPS 80.0
-/* "Well outside" the aerodynamic data: 5 deg beyond its edges (|alpha| 25, |beta| 15 deg),
- * where the envelope's extension rather than the table flies the glider. */
-#define ML_WELL_OUTSIDE_ALPHA_DEG 30.0
-#define ML_WELL_OUTSIDE_BETA_DEG 20.0
+/* "Well outside" the aerodynamic data: this far beyond its edges (the aircraft file's
+ * aero_alpha_max_deg and aero_beta_max_deg, 25 and 15 deg for the ASH 26 E), where the
+ * envelope's extension rather than the table flies the glider, deg. */
+#define ML_WELL_OUTSIDE_MARGIN_DEG 5.0
 /* A lesson flight longer than this well outside the data does not pass, s. */
 #define ML_LESSON_OUTSIDE_S 1.0
 /* The default end of a flight that stays well outside the data this long at a stretch, s: a
