@@ -147,7 +147,12 @@ lesson_copy_is_practice)
   trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -rf "$pidfile" "$XDG_DATA_HOME" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
   store="$XDG_DATA_HOME/microlift/lessons.txt"
   sed 's/^pass = .*/pass = >= -1000/' scenarios/lesson-6-ghost-case2.ini > "$XDG_DATA_HOME/copy.ini"
+  n=0
   for scenario in "$XDG_DATA_HOME/copy.ini" "lesson-6-ghost-case2 --set initial.V_mps=12"; do
+    # a server of its own for each flight: a new server on the socket of one still shutting
+    # down sometimes did not start ("tmux did not start", 1 run in 3)
+    n=$((n + 1))
+    sock="mltui-$case_name-$$-$n"
     start 100 30
     wait_for "LESSON 6" || fail "no lesson task ($scenario)"
     press Enter "ATTITUDE" "the task did not close"
@@ -156,6 +161,7 @@ lesson_copy_is_practice)
     case $scenario in *copy.ini) pane | grep -q "LESSON PASSED" || fail "the copy did not pass" ;; esac
     press q "^EXIT=0" "q did not quit"
     tmux -L "$sock" kill-server 2>/dev/null
+    rm -f "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"
   done
   grep -qx "lesson-6-ghost-case2 none 0 0 2 -" "$store" \
     || fail "not two practice flights and no pass: $(cat "$store")"
