@@ -327,21 +327,27 @@ static void *tan_worker(void *arg) {
   return NULL;
 }
 
-/* The Jacobian at P->xc by tangent flights, the threads taking blocks in turn. */
-static void exact_jacobian(problem *P) {
-  tan_job jobs[MAX_THREADS];
+/* Run fn on each of n jobs (an array of elements of size bytes): job 0 here, the others on
+ * threads of their own, a job whose thread did not start here too. */
+static void run_shares(void *(*fn)(void *), void *jobs, size_t size, int n) {
   pthread_t th[MAX_THREADS];
   int started[MAX_THREADS] = {0};
-  for (int t = 0; t < P->threads; t++) jobs[t] = (tan_job){P, t};
-  for (int t = 1; t < P->threads; t++)
-    started[t] = pthread_create(&th[t], NULL, tan_worker, &jobs[t]) == 0;
-  tan_worker(&jobs[0]);
-  for (int t = 1; t < P->threads; t++) {
+  char *job = jobs;
+  for (int t = 1; t < n; t++) started[t] = pthread_create(&th[t], NULL, fn, job + t * size) == 0;
+  fn(job);
+  for (int t = 1; t < n; t++) {
     if (started[t])
       pthread_join(th[t], NULL);
     else
-      tan_worker(&jobs[t]);
+      fn(job + t * size); /* no thread: do its share here */
   }
+}
+
+/* The Jacobian at P->xc by tangent flights, the threads taking blocks in turn. */
+static void exact_jacobian(problem *P) {
+  tan_job jobs[MAX_THREADS];
+  for (int t = 0; t < P->threads; t++) jobs[t] = (tan_job){P, t};
+  run_shares(tan_worker, jobs, sizeof jobs[0], P->threads);
   P->flights += P->n_blocks;
   P->tangent_flights += P->n_blocks;
 }
@@ -435,8 +441,6 @@ static void evaluate(problem *P, const double *x, int want_jac) {
     return;
   }
   fd_job jobs[MAX_THREADS];
-  pthread_t th[MAX_THREADS];
-  int started[MAX_THREADS] = {0};
   size_t per = (size_t)P->nv + 2 * (size_t)P->n_out;
   for (int t = 0; t < P->threads; t++) {
     jobs[t] = (fd_job){P,
@@ -447,15 +451,7 @@ static void evaluate(problem *P, const double *x, int want_jac) {
                        P->scratch + (size_t)t * per + P->nv + P->n_out,
                        0};
   }
-  for (int t = 1; t < P->threads; t++)
-    started[t] = pthread_create(&th[t], NULL, fd_worker, &jobs[t]) == 0;
-  fd_worker(&jobs[0]);
-  for (int t = 1; t < P->threads; t++) {
-    if (started[t])
-      pthread_join(th[t], NULL);
-    else
-      fd_worker(&jobs[t]); /* no thread: do its share here */
-  }
+  run_shares(fd_worker, jobs, sizeof jobs[0], P->threads);
   for (int t = 0; t < P->threads; t++)
     if (jobs[t].failed) P->failed = 1;
   P->flights += (long)P->nv * (P->o->central ? 2 : 1);
