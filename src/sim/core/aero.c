@@ -20,6 +20,7 @@
 #include "microlift/core/mathu.h"
 #include "microlift/core/status.h"
 #include "microlift/core/text.h"
+#include "spline_eval.h"
 
 /* Parity in beta of each coefficient: Cx, Cz, Cm even (+1); Cy, Cl, Cn odd (-1). */
 static const double k_parity[ML_NCOEF] = {1, -1, 1, -1, 1, -1};
@@ -138,82 +139,19 @@ ml_status ml_aero_table_build_grid(ml_aero_table *t, const char *csv_text, const
   return ML_OK;
 }
 
-/* Cell index and local coordinate in [0, 1] of x on a uniform grid, clamped. */
-static int locate(double x, double x0, double h, int n, double *t, int *outside) {
-  /* an angle within 1e-9 deg of the edge is on it: a trim or a state set at beta = 15 deg
-   * exactly comes back from asin(v / V) a few rounding units beyond */
-  const double tol = 1e-9;
-  double lo = x0, hi = x0 + h * (n - 1);
-  if (!(x >= lo)) { /* also catches NaN */
-    if (!(x >= lo - tol)) *outside = 1;
-    x = lo;
-  } else if (x > hi) {
-    if (x > hi + tol) *outside = 1;
-    x = hi;
-  }
-  double u = (x - x0) / h; /* >= 0 here, so the conversion truncates like floor */
-  int i = (int)u;
-  if (i > n - 2) i = n - 2;
-  *t = u - i;
-  return i;
-}
-
-static void hermite(double t, double h0[2], double h1[2], double dh0[2], double dh1[2]) {
-  double t2 = t * t, t3 = t2 * t;
-  h0[0] = 2 * t3 - 3 * t2 + 1;
-  h0[1] = -2 * t3 + 3 * t2;
-  h1[0] = t3 - 2 * t2 + t;
-  h1[1] = t3 - t2;
-  if (dh0) {
-    dh0[0] = 6 * t2 - 6 * t;
-    dh0[1] = -6 * t2 + 6 * t;
-    dh1[0] = 3 * t2 - 4 * t + 1;
-    dh1[1] = 3 * t2 - 2 * t;
-  }
-}
-
-static void weights(const double a0[2], const double a1[2], const double b0[2], const double b1[2],
-                    double w[16]) {
-  for (int c = 0; c < 4; c++) {
-    int m = c & 1, n = c >> 1;
-    w[c] = a0[m] * b0[n];
-    w[4 + c] = a1[m] * b0[n];
-    w[8 + c] = a0[m] * b1[n];
-    w[12 + c] = a1[m] * b1[n];
-  }
-}
-
-/* out[k] = sum_w p[w][k] * wt[w] for the six coefficients at once. Written with two-lane
- * vectors (GCC/clang vector extensions): the same multiplies and adds, in the same order per
- * coefficient, so the bits are those of the scalar loop; the compiler did not vectorize that
- * loop by itself, and this is a third of every evaluation of the equations of motion. */
-static void combine(const double (*p)[ML_NCOEF], const double wt[16], double out[ML_NCOEF]) {
-  mli_v2d o0 = {0, 0}, o1 = {0, 0}, o2 = {0, 0};
-  for (int w = 0; w < 16; w++) {
-    mli_v2d q0, q1, q2, c = {wt[w], wt[w]};
-    memcpy(&q0, &p[w][0], sizeof q0);
-    memcpy(&q1, &p[w][2], sizeof q1);
-    memcpy(&q2, &p[w][4], sizeof q2);
-    o0 += q0 * c;
-    o1 += q1 * c;
-    o2 += q2 * c;
-  }
-  memcpy(&out[0], &o0, sizeof o0);
-  memcpy(&out[2], &o1, sizeof o1);
-  memcpy(&out[4], &o2, sizeof o2);
+/* The derivatives of the Hermite basis of mli_hermite at t. */
+static void hermite_slopes(double t, double dh0[2], double dh1[2]) {
+  double t2 = t * t;
+  dh0[0] = 6 * t2 - 6 * t;
+  dh0[1] = -6 * t2 + 6 * t;
+  dh1[0] = 3 * t2 - 4 * t + 1;
+  dh1[1] = 3 * t2 - 2 * t;
 }
 
 void ml_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg, double coef[ML_NCOEF],
                   int *outside) {
   int out = 0;
-  double ta, tb;
-  int i = locate(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, &out);
-  int j = locate(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, &out);
-  double a0[2], a1[2], b0[2], b1[2], w[16];
-  hermite(ta, a0, a1, NULL, NULL);
-  hermite(tb, b0, b1, NULL, NULL);
-  weights(a0, a1, b0, b1, w);
-  combine(t->patch[i][j], w, coef);
+  mli_aero_eval(t, alpha_deg, beta_deg, coef, &out);
   if (outside) *outside = out;
 }
 
@@ -221,17 +159,19 @@ void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_de
                         double coef[ML_NCOEF], double d_alpha[ML_NCOEF], double d_beta[ML_NCOEF]) {
   int out = 0;
   double ta, tb;
-  int i = locate(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, &out);
-  int j = locate(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, &out);
+  int i = mli_locate(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, &out);
+  int j = mli_locate(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, &out);
   double a0[2], a1[2], b0[2], b1[2], da0[2], da1[2], db0[2], db1[2], w[16], wa[16], wb[16];
-  hermite(ta, a0, a1, da0, da1);
-  hermite(tb, b0, b1, db0, db1);
-  weights(a0, a1, b0, b1, w);
-  weights(da0, da1, b0, b1, wa);
-  weights(a0, a1, db0, db1, wb);
-  combine(t->patch[i][j], w, coef);
-  combine(t->patch[i][j], wa, d_alpha);
-  combine(t->patch[i][j], wb, d_beta);
+  mli_hermite(ta, a0, a1);
+  mli_hermite(tb, b0, b1);
+  hermite_slopes(ta, da0, da1);
+  hermite_slopes(tb, db0, db1);
+  mli_weights(a0, a1, b0, b1, w);
+  mli_weights(da0, da1, b0, b1, wa);
+  mli_weights(a0, a1, db0, db1, wb);
+  mli_combine(t->patch[i][j], w, coef);
+  mli_combine(t->patch[i][j], wa, d_alpha);
+  mli_combine(t->patch[i][j], wb, d_beta);
   /* outside the table the held edge value has zero slope */
   int a_out = alpha_deg < t->alpha_deg[0] || alpha_deg > ml_aero_alpha_max(t);
   int b_out = beta_deg < t->beta_deg[0] || beta_deg > ml_aero_beta_max(t);
@@ -242,18 +182,6 @@ void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_de
 }
 
 /* ------------------------------------------------------------------ the whole envelope */
-
-/* Control increments of the paper's Eq. 30 (deflections in degrees), the aircraft's
- * coefficients (the sums in the order first written: their defaults give its bits). */
-static void control_increments(const ml_control_derivs *k, ml_controls c, double dC[ML_NCOEF]) {
-  double de = c.de, da = c.da, dr = c.dr;
-  dC[ML_CX] = k->Cx_de2 * de * de + k->Cx_dr2 * dr * dr + k->Cx_da2 * da * da;
-  dC[ML_CY] = k->Cy_dr * dr;
-  dC[ML_CZ] = k->Cz_de * de + k->Cz_dr2 * dr * dr + k->Cz_da2 * da * da;
-  dC[ML_CL] = k->Cl_da * da + k->Cl_dr * dr;
-  dC[ML_CM] = k->Cm_de * de + k->Cm_da2 * da * da + k->Cm_dr2 * dr * dr;
-  dC[ML_CN] = k->Cn_da * da + k->Cn_dr * dr;
-}
 
 /* Wind axes of (alpha, beta) in body axes: the relative wind's direction v^, the side axis
  * y_w and the lift axis l^ (perpendicular to v^, in the body's x-z plane, away from +z_B). */
@@ -285,7 +213,7 @@ static void envelope_extension(const ml_aircraft *ac, double alpha, double beta,
   double ac_ = fmax(-a_lim, fmin(a_lim, alpha)), bc = fmax(-b_lim, fmin(b_lim, beta));
   double cc[ML_NCOEF], dC[ML_NCOEF];
   ml_aero_eval(&ac->aero, ac_ * (180.0 / M_PI), bc * (180.0 / M_PI), cc, NULL);
-  control_increments(&ac->control, ctl, dC);
+  mli_control_increments(&ac->control, ctl, dC);
   for (int k = 0; k < ML_NCOEF; k++) cc[k] += dC[k];
 
   /* distance beyond the edge, deg, and the blend weight (smoothstep) */
@@ -323,7 +251,7 @@ int ml_aero_coefficients(const ml_aircraft *ac, double alpha, double beta, ml_co
     return 1;
   }
   double dC[ML_NCOEF];
-  control_increments(&ac->control, ctl, dC);
+  mli_control_increments(&ac->control, ctl, dC);
   for (int k = 0; k < ML_NCOEF; k++) coef[k] += dC[k];
   return 0;
 }

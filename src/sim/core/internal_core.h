@@ -25,6 +25,10 @@ typedef int64_t mli_v2i __attribute__((vector_size(16)));
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d);
 
+/* mli_deriv with winds and without readouts, for the step's stages: the same bits. */
+int mli_deriv_step(const ml_model *restrict m, const ml_xvec *restrict x, ml_controls ctl,
+                   ml_xvec *restrict dx);
+
 /* What the stages of one evaluation of the derivatives (dynamics.c) hand on to each other. */
 typedef struct mli_eval {
   /* kinematics and wind */

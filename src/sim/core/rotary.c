@@ -23,6 +23,7 @@
 #include "microlift/core/aircraft.h"
 #include "microlift/core/status.h"
 #include "microlift/core/uvlm.h"
+#include "spline_eval.h"
 
 const char *const ml_rotary_names[ML_NRD] = {"Clp", "Clr", "Cnp", "Cnr", "Cmq", "Cyp", "Cyr"};
 
@@ -260,21 +261,6 @@ ml_status ml_rotary_build(ml_aircraft *ac, ml_error *err) {
   return st;
 }
 
-/* The table's spline at alpha_deg inside [alpha_deg[0], alpha_deg[NA - 1]] (cubic Hermite
- * with the natural spline's node slopes: the natural spline itself). */
-static void spline_at(const ml_rotary *rt, double alpha_deg, double d[ML_NRD]) {
-  const double lo = rt->alpha_deg[0], h = rt->alpha_deg[1] - rt->alpha_deg[0];
-  double u = (alpha_deg - lo) / h;
-  int i = (int)u;
-  if (i < 0) i = 0;
-  if (i > ML_RD_NA - 2) i = ML_RD_NA - 2;
-  double t = u - i, t2 = t * t, t3 = t2 * t;
-  double h00 = 2 * t3 - 3 * t2 + 1, h01 = -2 * t3 + 3 * t2, h10 = t3 - 2 * t2 + t, h11 = t3 - t2;
-  for (int k = 0; k < ML_NRD; k++)
-    d[k] = h00 * rt->total[k][i] + h01 * rt->total[k][i + 1] +
-           h * (h10 * rt->slope[k][i] + h11 * rt->slope[k][i + 1]);
-}
-
 void ml_rotary_eval(const ml_aircraft *ac, double alpha, double d[ML_NRD]) {
   const ml_rotary *rt = &ac->rotary;
   if (ac->damping_source == ML_DAMPING_CONSTANTS || !rt->built) {
@@ -288,7 +274,7 @@ void ml_rotary_eval(const ml_aircraft *ac, double alpha, double d[ML_NRD]) {
   }
   const double a = alpha * (180.0 / M_PI), lo = rt->alpha_deg[0], hi = rt->alpha_deg[ML_RD_NA - 1];
   if (a >= lo && a <= hi) {
-    spline_at(rt, a, d);
+    mli_rotary_spline(rt, a, d);
     return;
   }
   /* beyond the data: the edge's values fade into the zero-lift ones (a smoothstep over the
@@ -296,6 +282,6 @@ void ml_rotary_eval(const ml_aircraft *ac, double alpha, double d[ML_NRD]) {
   double edge = a > hi ? hi : lo, dist = fabs(a - edge);
   double bw = ac->envelope.blend_deg, u = bw > 0.0 ? fmin(1.0, dist / bw) : 1.0;
   double s = u * u * (3.0 - 2.0 * u);
-  spline_at(rt, edge, d);
+  mli_rotary_spline(rt, edge, d);
   for (int k = 0; k < ML_NRD; k++) d[k] = (1.0 - s) * d[k] + s * rt->zero_lift[k];
 }

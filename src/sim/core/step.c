@@ -31,8 +31,10 @@ enum { ML_MAX_EVENTS_PER_STEP = 4 };
 /* rk4 and the hash treat ml_xvec as ML_NX doubles in a row */
 _Static_assert(sizeof(ml_xvec) == ML_NX * sizeof(double), "ml_xvec must be ML_NX doubles");
 
-static void axpy(double *out, const double *x, double a, const double *y) {
-  for (int i = 0; i < ML_NX; i++) out[i] = x[i] + a * y[i];
+static inline void axpy(ml_xvec *out, const ml_xvec *x, double a, const ml_xvec *y) {
+  const double *xp = (const double *)x, *yp = (const double *)y;
+  double *o = (double *)out;
+  for (int i = 0; i < ML_NX; i++) o[i] = xp[i] + a * yp[i];
 }
 
 ml_controls mli_controls_at(const ml_state *s, const ml_control_source *src, double t) {
@@ -53,32 +55,23 @@ ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, d
  * stage's controls. */
 static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *src, double t,
                const ml_xvec *x, double h, const double *t_end, ml_xvec *out, ml_controls *c_end) {
-  double y0[ML_NX], y[ML_NX], k1[ML_NX], k2[ML_NX], k3[ML_NX], k4[ML_NX];
-  ml_xvec xs, dx;
-  int outside = 0;
-  memcpy(y0, x, sizeof y0);
-
-  outside |= mli_deriv(m, x, mli_controls_at(s, src, t), 1, 0.0, &dx, NULL);
-  memcpy(k1, &dx, sizeof k1);
-  axpy(y, y0, 0.5 * h, k1);
-  memcpy(&xs, y, sizeof xs);
+  ml_xvec y, k1, k2, k3, k4;
+  int outside = mli_deriv_step(m, x, mli_controls_at(s, src, t), &k1);
+  axpy(&y, x, 0.5 * h, &k1);
   /* the two midpoint stages share one evaluation of the law (a law is a function of t) */
   const ml_controls c_mid = mli_controls_at(s, src, t + 0.5 * h);
-  outside |= mli_deriv(m, &xs, c_mid, 1, 0.0, &dx, NULL);
-  memcpy(k2, &dx, sizeof k2);
-  axpy(y, y0, 0.5 * h, k2);
-  memcpy(&xs, y, sizeof xs);
-  outside |= mli_deriv(m, &xs, c_mid, 1, 0.0, &dx, NULL);
-  memcpy(k3, &dx, sizeof k3);
-  axpy(y, y0, h, k3);
-  memcpy(&xs, y, sizeof xs);
+  outside |= mli_deriv_step(m, &y, c_mid, &k2);
+  axpy(&y, x, 0.5 * h, &k2);
+  outside |= mli_deriv_step(m, &y, c_mid, &k3);
+  axpy(&y, x, h, &k3);
   ml_controls c4 = t_end ? mli_controls_left(s, src, *t_end) : mli_controls_at(s, src, t + h);
-  outside |= mli_deriv(m, &xs, c4, 1, 0.0, &dx, NULL);
+  outside |= mli_deriv_step(m, &y, c4, &k4);
   if (c_end) *c_end = c4;
-  memcpy(k4, &dx, sizeof k4);
+  const double *y0 = (const double *)x, *a = (const double *)&k1, *b = (const double *)&k2,
+               *c = (const double *)&k3, *d = (const double *)&k4;
+  double *o = (double *)out;
   for (int i = 0; i < ML_NX; i++)
-    y[i] = y0[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-  memcpy(out, y, sizeof *out);
+    o[i] = y0[i] + (h / 6.0) * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]);
   return outside;
 }
 

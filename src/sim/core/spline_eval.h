@@ -1,0 +1,120 @@
+/* spline_eval.h: the evaluation of the aero table's bicubic Hermite patches (aero.c) and of the
+ * geometry's rotary-derivative spline (rotary.c), inline, so that the step's stages
+ * (dynamics.c) run them without calls among their own operations; aero.c and rotary.c call
+ * the same functions. Internal to src/sim/core. */
+#ifndef MICROLIFT_SPLINE_EVAL_H
+#define MICROLIFT_SPLINE_EVAL_H
+
+#include <string.h>
+
+#include "internal_core.h"
+#include "microlift/core/aero.h"
+#include "microlift/core/aircraft.h"
+
+#define MLI_INLINE static inline __attribute__((always_inline))
+
+/* Cell index and local coordinate in [0, 1] of x on a uniform grid, clamped. */
+MLI_INLINE int mli_locate(double x, double x0, double h, int n, double *t, int *outside) {
+  /* an angle within 1e-9 deg of the edge is on it: a trim or a state set at beta = 15 deg
+   * exactly comes back from asin(v / V) a few rounding units beyond */
+  const double tol = 1e-9;
+  double lo = x0, hi = x0 + h * (n - 1);
+  if (!(x >= lo)) { /* also catches NaN */
+    if (!(x >= lo - tol)) *outside = 1;
+    x = lo;
+  } else if (x > hi) {
+    if (x > hi + tol) *outside = 1;
+    x = hi;
+  }
+  double u = (x - x0) / h; /* >= 0 here, so the conversion truncates like floor */
+  int i = (int)u;
+  if (i > n - 2) i = n - 2;
+  *t = u - i;
+  return i;
+}
+
+MLI_INLINE void mli_hermite(double t, double h0[2], double h1[2]) {
+  double t2 = t * t, t3 = t2 * t;
+  h0[0] = 2 * t3 - 3 * t2 + 1;
+  h0[1] = -2 * t3 + 3 * t2;
+  h1[0] = t3 - 2 * t2 + t;
+  h1[1] = t3 - t2;
+}
+
+/* The 16 weights of a patch's entries (value, d/da, d/db, d2/dadb at its four corners) from
+ * the Hermite basis in alpha (a0, a1) and in beta (b0, b1). */
+MLI_INLINE void mli_weights(const double a0[2], const double a1[2], const double b0[2],
+                            const double b1[2], double w[16]) {
+  for (int c = 0; c < 4; c++) {
+    int m = c & 1, n = c >> 1;
+    w[c] = a0[m] * b0[n];
+    w[4 + c] = a1[m] * b0[n];
+    w[8 + c] = a0[m] * b1[n];
+    w[12 + c] = a1[m] * b1[n];
+  }
+}
+
+/* out[k] = sum_w p[w][k] * wt[w] for the six coefficients at once. Written with two-lane
+ * vectors (GCC/clang vector extensions): the same multiplies and adds, in the same order per
+ * coefficient, so the bits are those of the scalar loop; the compiler did not vectorize that
+ * loop by itself. */
+MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
+                            double out[ML_NCOEF]) {
+  mli_v2d o0 = {0, 0}, o1 = {0, 0}, o2 = {0, 0};
+  for (int w = 0; w < 16; w++) {
+    mli_v2d q0, q1, q2, c = {wt[w], wt[w]};
+    memcpy(&q0, &p[w][0], sizeof q0);
+    memcpy(&q1, &p[w][2], sizeof q1);
+    memcpy(&q2, &p[w][4], sizeof q2);
+    o0 += q0 * c;
+    o1 += q1 * c;
+    o2 += q2 * c;
+  }
+  memcpy(&out[0], &o0, sizeof o0);
+  memcpy(&out[2], &o1, sizeof o1);
+  memcpy(&out[4], &o2, sizeof o2);
+}
+
+/* ml_aero_eval: the table spline at (alpha, beta) in degrees, the edge held beyond it
+ * (*outside set to 1 there, left alone inside). */
+MLI_INLINE void mli_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg,
+                              double coef[ML_NCOEF], int *outside) {
+  double ta, tb;
+  int i = mli_locate(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, outside);
+  int j = mli_locate(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, outside);
+  double a0[2], a1[2], b0[2], b1[2], w[16];
+  mli_hermite(ta, a0, a1);
+  mli_hermite(tb, b0, b1);
+  mli_weights(a0, a1, b0, b1, w);
+  mli_combine(t->patch[i][j], w, coef);
+}
+
+/* The rotary table's spline at alpha_deg inside [alpha_deg[0], alpha_deg[NA - 1]] (cubic
+ * Hermite with the natural spline's node slopes: the natural spline itself). */
+MLI_INLINE void mli_rotary_spline(const ml_rotary *rt, double alpha_deg, double d[ML_NRD]) {
+  const double lo = rt->alpha_deg[0], h = rt->alpha_deg[1] - rt->alpha_deg[0];
+  double u = (alpha_deg - lo) / h;
+  int i = (int)u;
+  if (i < 0) i = 0;
+  if (i > ML_RD_NA - 2) i = ML_RD_NA - 2;
+  double t = u - i, t2 = t * t, t3 = t2 * t;
+  double h00 = 2 * t3 - 3 * t2 + 1, h01 = -2 * t3 + 3 * t2, h10 = t3 - 2 * t2 + t, h11 = t3 - t2;
+  for (int k = 0; k < ML_NRD; k++)
+    d[k] = h00 * rt->total[k][i] + h01 * rt->total[k][i + 1] +
+           h * (h10 * rt->slope[k][i] + h11 * rt->slope[k][i + 1]);
+}
+
+/* Control increments of the paper's Eq. 30 (deflections in degrees), the aircraft's
+ * coefficients (the sums in the order first written: their defaults give its bits). */
+MLI_INLINE void mli_control_increments(const ml_control_derivs *k, ml_controls c,
+                                       double dC[ML_NCOEF]) {
+  double de = c.de, da = c.da, dr = c.dr;
+  dC[ML_CX] = k->Cx_de2 * de * de + k->Cx_dr2 * dr * dr + k->Cx_da2 * da * da;
+  dC[ML_CY] = k->Cy_dr * dr;
+  dC[ML_CZ] = k->Cz_de * de + k->Cz_dr2 * dr * dr + k->Cz_da2 * da * da;
+  dC[ML_CL] = k->Cl_da * da + k->Cl_dr * dr;
+  dC[ML_CM] = k->Cm_de * de + k->Cm_da2 * da * da + k->Cm_dr2 * dr * dr;
+  dC[ML_CN] = k->Cn_da * da + k->Cn_dr * dr;
+}
+
+#endif
