@@ -159,6 +159,21 @@ TEST(batch_matches_single_steps_bit_for_bit) {
 #endif
 }
 
+/* ml_step's baseline copy (step.c), flight by flight, in the shape of a batch: on a processor
+ * with AVX-512 ml_step takes its other copy (step_avx512.c), so this compares the two over the
+ * same flights. A failure means the copies no longer do the same operations in the same
+ * order (a compiler fusing or reordering in one of them, or code that differs between them). */
+static void baseline_steps(const ml_model *m, int n, ml_state *const s[],
+                           const ml_control_source *const src[], ml_step_result res[]) {
+  for (int i = 0; i < n; i++) res[i] = ml_step_base(m, s[i], src ? src[i] : NULL);
+}
+
+TEST(step_copies_match_bit_for_bit) {
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx512f")) check_copy(baseline_steps, "ml_step's baseline copy");
+#endif
+}
+
 /* The batch of one flight, and a batch whose flights are at different times, are the
  * flights themselves (the lanes past the group's end must not leak into it). */
 TEST(batch_of_one_and_staggered_times) {

@@ -34,12 +34,7 @@
 #include "microlift/core/state.h"
 #include "microlift/core/status.h"
 #include "microlift/core/trim.h"
-#include "spline_eval.h"
-
-/* the elementary functions of the step on two lanes (vmath.h: the batch's, lane for lane) */
-#define VM_D mli_v2d
-#define VM_I mli_v2i
-#include "vmath.h"
+#include "stages.h"
 
 static inline double clip(double x, double lim) { return x > lim ? lim : x < -lim ? -lim : x; }
 
@@ -56,253 +51,9 @@ const char *ml_apparent_mass_model_name(ml_apparent_mass_model a) {
   return a >= ML_AMM_TRANSLATIONAL && a <= ML_AMM_KIRCHHOFF ? ml_apparent_mass_model_names[a] : "?";
 }
 
-/* a x for a symmetric 3x3 a known to be diagonal or not (skipping the zero off-diagonal
- * products gives the same values) */
-MLI_INLINE void sym_vec(const double a[3][3], int diagonal, const double x[3], double out[3]) {
-  if (diagonal) {
-    out[0] = a[0][0] * x[0];
-    out[1] = a[1][1] * x[1];
-    out[2] = a[2][2] * x[2];
-  } else {
-    mlu_mat_vec(a, x, out);
-  }
-}
-
-/* Stage 1: (quat, r, v; winds) => L, wind, v_r, V, h, alpha, beta. */
-MLI_INLINE void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds, mli_eval *e) {
-  /* L from the quaternion, divided by |q|^2 so a stage's unnormalised q is fine */
-  const double a = x->quat[0], b = x->quat[1], c = x->quat[2], d = x->quat[3];
-  const double qn = a * a + b * b + c * c + d * d;
-  const double inv_qn = 1.0 / qn;
-  double(*L)[3] = e->L;
-  L[0][0] = (a * a + b * b - c * c - d * d) * inv_qn;
-  L[0][1] = (2 * (b * c + a * d)) * inv_qn;
-  L[0][2] = (2 * (b * d - a * c)) * inv_qn;
-  L[1][0] = (2 * (b * c - a * d)) * inv_qn;
-  L[1][1] = (a * a - b * b + c * c - d * d) * inv_qn;
-  L[1][2] = (2 * (c * d + a * b)) * inv_qn;
-  L[2][0] = (2 * (b * d + a * c)) * inv_qn;
-  L[2][1] = (2 * (c * d - a * b)) * inv_qn;
-  L[2][2] = (a * a - b * b - c * c + d * d) * inv_qn;
-  if (winds && m->n_wind > 0) {
-    double w[3], grad[3][3]; /* (the caller's e stays in registers) */
-    ml_wind_at(m, x->r, w, grad);
-    memcpy(e->w, w, sizeof w);
-    memcpy(e->grad, grad, sizeof grad);
-  } else {
-    memset(e->w, 0, sizeof e->w);
-    memset(e->grad, 0, sizeof e->grad);
-  }
-  const double *v = x->v, *w = e->w;
-  for (int i = 0; i < 3; i++) {
-    e->Lw[i] = L[i][0] * w[0] + L[i][1] * w[1] + L[i][2] * w[2];
-    e->v_r[i] = v[i] - e->Lw[i];
-    e->v_earth[i] = L[0][i] * v[0] + L[1][i] * v[1] + L[2][i] * v[2];
-  }
-  const double *vr = e->v_r;
-  e->V = sqrt(vr[0] * vr[0] + vr[1] * vr[1] + vr[2] * vr[2]);
-  e->h = -x->r[2];
-  /* alpha = atan2(w, u) and beta = asin(v / V) = atan2(v, (u^2 + w^2)^1/2) (no clamp, 0 at
-   * V = 0), the two in the lanes of one call (vmath.h: the batch's bits) */
-  mli_v2d ab =
-      mlv_atan2((mli_v2d){vr[2], vr[1]}, (mli_v2d){vr[0], sqrt(vr[0] * vr[0] + vr[2] * vr[2])});
-  e->alpha = ab[0];
-  e->beta = ab[1];
-}
-
-/* Stage 1b: (h, V) => rho, qbar. */
-MLI_INLINE void stage_air(const ml_model *m, mli_eval *e) {
-  e->rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(e->h);
-  e->qbar = 0.5 * e->rho * e->V * e->V;
-}
-
-/* Rotary damping (docs/model.md section 4.4): the aircraft file's constants (in the sums
- * as first written, so their flights keep their bits), or the geometry's derivatives at
- * alpha (rotary.c) with the fin's side force. */
-MLI_INLINE void add_rotary_damping(const ml_aircraft *ac, const double om[3], double V,
-                                   double alpha, double coef[ML_NCOEF]) {
-  double ph = om[0] * ac->span_m / (2 * V), qh = om[1] * ac->chord_m / (2 * V),
-         rh = om[2] * ac->span_m / (2 * V);
-  if (ac->damping_source == ML_DAMPING_CONSTANTS) {
-    coef[ML_CL] += ac->Clp * ph + ac->Clr * rh;
-    coef[ML_CM] += ac->Cmq * qh;
-    coef[ML_CN] += ac->Cnp * ph + ac->Cnr * rh;
-    return;
-  }
-  double d[ML_NRD];
-  const ml_rotary *rt = &ac->rotary;
-  const double a = alpha * (180.0 / M_PI);
-  if (rt->built && a >= rt->alpha_deg[0] && a <= rt->alpha_deg[ML_RD_NA - 1])
-    mli_rotary_spline(rt, a, d); /* ml_rotary_eval inside the data */
-  else
-    ml_rotary_eval(ac, alpha, d);
-  coef[ML_CL] += d[ML_RD_CLP] * ph + d[ML_RD_CLR] * rh;
-  coef[ML_CM] += d[ML_RD_CMQ] * qh;
-  coef[ML_CN] += d[ML_RD_CNP] * ph + d[ML_RD_CNR] * rh;
-  coef[ML_CY] += d[ML_RD_CYP] * ph + d[ML_RD_CYR] * rh;
-}
-
-/* ml_aero_coefficients (aero.c) with the rotary damping: inside the data the table spline
- * and the control increments, beyond it the envelope's extension. */
-MLI_INLINE int coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha,
-                            double beta, ml_controls ctl, double coef[ML_NCOEF]) {
-  int outside = 0;
-  mli_aero_eval(&ac->aero, alpha * (180.0 / M_PI), beta * (180.0 / M_PI), coef, &outside);
-  if (outside) {
-    outside = ml_aero_coefficients(ac, alpha, beta, ctl, coef);
-  } else {
-    double dC[ML_NCOEF];
-    mli_control_increments(&ac->control, ctl, dC);
-    for (int k = 0; k < ML_NCOEF; k++) coef[k] += dC[k];
-  }
-  if (ac->damping && V > 1e-3) add_rotary_damping(ac, om, V, alpha, coef);
-  return outside;
-}
-
 int mli_coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha, double beta,
                      ml_controls ctl, double coef[ML_NCOEF]) {
   return coefficients(ac, om, V, alpha, beta, ctl, coef);
-}
-
-/* Stage 2: (alpha, beta, omega, V, qbar; ctl) => coef, outside, F_A, Q: the whole-envelope
- * coefficients with control increments, plus rotary damping. */
-MLI_INLINE void stage_aerodynamics(const ml_model *m, const ml_xvec *x, ml_controls ctl,
-                                   mli_eval *e) {
-  const ml_aircraft *ac = &m->ac;
-  e->outside = coefficients(ac, x->omega, e->V, e->alpha, e->beta, ctl, e->coef);
-  if (m->aero_forces) {
-    double qS = e->qbar * ac->area_m2;
-    e->F_A[0] = qS * e->coef[ML_CX];
-    e->F_A[1] = qS * e->coef[ML_CY];
-    e->F_A[2] = qS * e->coef[ML_CZ];
-    e->Q[0] = qS * ac->span_m * e->coef[ML_CL];
-    e->Q[1] = qS * ac->chord_m * e->coef[ML_CM];
-    e->Q[2] = qS * ac->span_m * e->coef[ML_CN];
-  } else {
-    memset(e->F_A, 0, sizeof e->F_A);
-    memset(e->Q, 0, sizeof e->Q);
-  }
-}
-
-/* The microlift F_m = |F^_m| unit(F^_m - (F^_m . v^) v^), F^_m = M L G L^T v (zero where
- * G is: calm air, and before the first gust). */
-MLI_INLINE void microlift(const ml_model *m, const ml_xvec *x, mli_eval *e) {
-  const double(*M)[3] = m->ac.apparent_mass;
-  const int mdiag = m->apparent_mass_diagonal;
-  double Gve[3], LGve[3];
-  mlu_mat_vec(x->G, e->v_earth, Gve);
-  mlu_mat_vec(e->L, Gve, LGve);
-  sym_vec(M, mdiag, LGve, e->F_hat);
-  memset(e->F_m, 0, sizeof e->F_m);
-  double n_hat = mlu_norm(e->F_hat), V = e->V;
-  if (V > 0.0 && n_hat > 0.0) {
-    double vh[3] = {e->v_r[0] / V, e->v_r[1] / V, e->v_r[2] / V};
-    double along = mlu_dot(e->F_hat, vh), perp[3];
-    for (int i = 0; i < 3; i++) perp[i] = e->F_hat[i] - along * vh[i];
-    double np = mlu_norm(perp);
-    /* a part along v_r of relative size 1e-14 is rounding: no direction, no force */
-    if (np > 1e-14 * n_hat)
-      for (int i = 0; i < 3; i++) e->F_m[i] = n_hat * perp[i] / np;
-  }
-}
-
-/* Stage 3: (v, omega, G, L w, v_r) => F_wind, gyro_M, F^_m, F_m, M v, Munk moment,
- * P_artefact. The apparent-mass forces other than the acceleration reaction -M v', by model:
- *   PAPER, KIRCHHOFF:  F_wind = omega x (M L w) - M (omega x L w), and -omega x (M v) in the
- *                      inertial term (together -M (omega x L w) - omega x (M v_r))
- *   TRANSLATIONAL:     F_wind = -M (omega x L w)
- * and the microlift F_m = |F^_m| unit(F^_m - (F^_m . v^) v^), F^_m = M L G L^T v. */
-MLI_INLINE void stage_apparent_mass(const ml_model *m, const ml_xvec *x, mli_eval *e) {
-  e->gyro_M = 0;
-  memset(e->munk, 0, sizeof e->munk);
-  e->P_artefact = 0.0;
-  if (!m->has_apparent_mass) {
-    memset(e->F_wind, 0, sizeof e->F_wind);
-    memset(e->F_hat, 0, sizeof e->F_hat);
-    memset(e->F_m, 0, sizeof e->F_m);
-    memset(e->Mv, 0, sizeof e->Mv);
-    return;
-  }
-  const double(*M)[3] = m->ac.apparent_mass;
-  const int mdiag = m->apparent_mass_diagonal;
-  const ml_apparent_mass_model amm = m->ac.apparent_mass_model;
-  const double *om = x->omega, *v = x->v;
-  double om_Lw[3], M_om_Lw[3];
-  mlu_cross(om, e->Lw, om_Lw);
-  sym_vec(M, mdiag, om_Lw, M_om_Lw);
-  sym_vec(M, mdiag, v, e->Mv);
-  if (amm == ML_AMM_TRANSLATIONAL) {
-    for (int i = 0; i < 3; i++) e->F_wind[i] = -M_om_Lw[i];
-  } else {
-    double MLw[3], om_MLw[3];
-    sym_vec(M, mdiag, e->Lw, MLw);
-    mlu_cross(om, MLw, om_MLw);
-    for (int i = 0; i < 3; i++) e->F_wind[i] = om_MLw[i] - M_om_Lw[i];
-    e->gyro_M = 1;
-    double Mvr[3], om_Mvr[3];
-    sym_vec(M, mdiag, e->v_r, Mvr);
-    mlu_cross(om, Mvr, om_Mvr);
-    if (amm == ML_AMM_PAPER) {
-      /* the work the Munk moment would balance: -v_r . (omega x M v_r) */
-      e->P_artefact = -mlu_dot(e->v_r, om_Mvr);
-    } else {
-      mlu_cross(e->v_r, Mvr, e->munk);
-      for (int i = 0; i < 3; i++) e->munk[i] = -e->munk[i];
-    }
-  }
-  microlift(m, x, e);
-}
-
-/* Stage 4: (forces, moments) => v', omega':
- *   M_T v' = F_A + F_wind + F_m + m L g_E - omega x (m v + [gyro_M] M v)
- *   J omega' = Q + Munk - omega x (J omega)
- * (the sums in this order: the PAPER model's flights are those of the paper's equations as
- * first written here, to the bit) */
-MLI_INLINE void stage_accelerations(const ml_model *m, const ml_xvec *x, mli_eval *e) {
-  const ml_aircraft *ac = &m->ac;
-  const double mass = ac->mass_kg, *om = x->omega, *v = x->v;
-  double gyro[3], om_gyro[3], rhs[3];
-  for (int i = 0; i < 3; i++) {
-    e->MTv[i] = mass * v[i] + e->Mv[i];
-    gyro[i] = e->gyro_M ? e->MTv[i] : mass * v[i];
-  }
-  mlu_cross(om, gyro, om_gyro);
-  for (int i = 0; i < 3; i++) {
-    double F0 = m->has_apparent_mass ? e->F_A[i] + e->F_wind[i] : e->F_A[i];
-    rhs[i] = F0 + e->F_m[i] + mass * ML_G0 * e->L[i][2] - om_gyro[i];
-  }
-  sym_vec(m->mass_total_inv, m->apparent_mass_diagonal, rhs, e->vdot);
-  double om_Jom[3], mrhs[3];
-  sym_vec(ac->inertia, m->inertia_diagonal, om, e->Jom);
-  mlu_cross(om, e->Jom, om_Jom);
-  for (int i = 0; i < 3; i++) mrhs[i] = e->Q[i] + e->munk[i] - om_Jom[i];
-  sym_vec(m->inertia_inv, m->inertia_diagonal, mrhs, e->omdot);
-}
-
-/* Stage 5: => the energy budget's powers (docs/model.md section 10). With
- * m (v' + omega x v) = F_A + F_m + m L g_E + F_app, E = m g h + 1/2 m |v|^2 +
- * 1/2 omega.J omega changes at P_aero + P_microlift + P_apparent + P_moment exactly, with
- * F_app = F_wind - M v' - [gyro_M] omega x (M v). */
-MLI_INLINE void stage_powers(const ml_model *m, const ml_xvec *x, const mli_eval *e,
-                             double P[ML_NWORK]) {
-  const double *v = x->v, *om = x->omega;
-  P[ML_WORK_AERO] = mlu_dot(e->F_A, v);
-  P[ML_WORK_MICROLIFT] = mlu_dot(e->F_m, v);
-  double P_app = 0.0;
-  if (m->has_apparent_mass) {
-    double Mvdot[3], om_Mv[3] = {0, 0, 0}, f[3];
-    sym_vec(m->ac.apparent_mass, m->apparent_mass_diagonal, e->vdot, Mvdot);
-    if (e->gyro_M) mlu_cross(om, e->Mv, om_Mv);
-    for (int i = 0; i < 3; i++) f[i] = e->F_wind[i] - Mvdot[i] - om_Mv[i];
-    P_app = mlu_dot(v, f);
-  }
-  P[ML_WORK_APPARENT] = P_app;
-  double Qt[3] = {e->Q[0] + e->munk[0], e->Q[1] + e->munk[1], e->Q[2] + e->munk[2]};
-  P[ML_WORK_MOMENT] = mlu_dot(om, Qt);
-  P[ML_WORK_ARTEFACT] = e->P_artefact;
-  P[ML_WORK_AIR] = mlu_dot(e->F_A, e->Lw);
-  double dE = P[ML_WORK_AERO] + P[ML_WORK_MICROLIFT] + P_app + P[ML_WORK_MOMENT];
-  P[ML_WORK_OUTSIDE] = e->outside ? dE : 0.0;
 }
 
 /* The readouts (ml_derived) of an evaluation: what no step needs, computed only on request. */
@@ -396,33 +147,6 @@ static void fill_derived(const ml_model *m, const ml_xvec *x, ml_controls ctl, d
   d->ctl = ctl;
 }
 
-/* The stages of one evaluation into e, the powers into P and (if dx) the derivatives. */
-MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds,
-                             mli_eval *e, double P[ML_NWORK], ml_xvec *dx) {
-  stage_kinematics(m, x, winds, e);
-  stage_air(m, e);
-  stage_aerodynamics(m, x, ctl, e);
-  stage_apparent_mass(m, x, e);
-  stage_accelerations(m, x, e);
-  stage_powers(m, x, e, P);
-  if (!dx) return;
-  const double *om = x->omega;
-  for (int i = 0; i < 3; i++) {
-    dx->v[i] = e->vdot[i];
-    dx->omega[i] = e->omdot[i];
-    dx->r[i] = e->v_earth[i];
-  }
-  const double *q = x->quat;
-  dx->quat[0] = 0.5 * (-q[1] * om[0] - q[2] * om[1] - q[3] * om[2]);
-  dx->quat[1] = 0.5 * (q[0] * om[0] + q[2] * om[2] - q[3] * om[1]);
-  dx->quat[2] = 0.5 * (q[0] * om[1] + q[3] * om[0] - q[1] * om[2]);
-  dx->quat[3] = 0.5 * (q[0] * om[2] + q[1] * om[1] - q[2] * om[0]);
-  double rate = m->chi * e->V / m->ac.chord_m;
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) dx->G[i][j] = rate * (e->grad[i][j] - x->G[i][j]);
-  for (int k = 0; k < ML_NWORK; k++) dx->work[k] = P[k];
-}
-
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d) {
   ctl = ml_controls_clip(&m->ac, ctl);
@@ -430,14 +154,6 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   double P[ML_NWORK];
   deriv_stages(m, x, ctl, winds, &e, P, dx);
   if (d) fill_derived(m, x, ctl, psi_ref, &e, P, d);
-  return e.outside;
-}
-
-int mli_deriv_step(const ml_model *restrict m, const ml_xvec *restrict x, ml_controls ctl,
-                   ml_xvec *restrict dx) {
-  mli_eval e; /* never leaves this function: its members can live in registers */
-  double P[ML_NWORK];
-  deriv_stages(m, x, ml_controls_clip(&m->ac, ctl), 1, &e, P, dx);
   return e.outside;
 }
 

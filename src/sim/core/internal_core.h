@@ -25,10 +25,6 @@ typedef int64_t mli_v2i __attribute__((vector_size(16)));
 int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, double psi_ref,
               ml_xvec *dx, ml_derived *d);
 
-/* mli_deriv with winds and without readouts, for the step's stages: the same bits. */
-int mli_deriv_step(const ml_model *restrict m, const ml_xvec *restrict x, ml_controls ctl,
-                   ml_xvec *restrict dx);
-
 /* What the stages of one evaluation of the derivatives (dynamics.c) hand on to each other. */
 typedef struct mli_eval {
   /* kinematics and wind */
@@ -71,6 +67,11 @@ ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, d
  * src has no left limit (a law is a function of t: no second evaluation). */
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
                                const ml_xvec *x1, int outside, const ml_controls *c_end);
+
+/* The copies of ml_step (step.c), which it chooses between: for the compiler's baseline
+ * (_base) and for AVX-512 (_wide, built on x86-64 only, run where the processor has it). */
+ml_step_result ml_step_base(const ml_model *m, ml_state *s, const ml_control_source *src);
+ml_step_result ml_step_wide(const ml_model *m, ml_state *s, const ml_control_source *src);
 
 /* The copies of ml_step_batch (batch.c), which it chooses among: eight lanes for the
  * compiler's baseline (_base) and for AVX-512 (_wide, built on x86-64 only, run where the

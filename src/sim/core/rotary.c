@@ -214,8 +214,11 @@ static ml_status node_slopes(ml_rotary *rt, ml_error *err) {
       st = ml_fail(err, ML_ERUNTIME, "rotary derivatives: spline initialisation failed");
       break;
     }
-    for (int i = 0; i < ML_RD_NA; i++)
+    for (int i = 0; i < ML_RD_NA; i++) {
       rt->slope[k][i] = gsl_spline_eval_deriv(sp, rt->alpha_deg[i], NULL);
+      rt->by_node[i][0][k] = rt->total[k][i];
+      rt->by_node[i][1][k] = rt->slope[k][i];
+    }
   }
   gsl_spline_free(sp);
   return st;

@@ -6,6 +6,9 @@
 #define MICROLIFT_SPLINE_EVAL_H
 
 #include <string.h>
+#ifdef __AVX512F__
+#include <immintrin.h>
+#endif
 
 #include "internal_core.h"
 #include "microlift/core/aero.h"
@@ -54,10 +57,21 @@ MLI_INLINE void mli_weights(const double a0[2], const double a1[2], const double
   }
 }
 
-/* out[k] = sum_w p[w][k] * wt[w] for the six coefficients at once. Written with two-lane
- * vectors (GCC/clang vector extensions): the same multiplies and adds, in the same order per
- * coefficient, so the bits are those of the scalar loop; the compiler did not vectorize that
- * loop by itself. */
+/* out[k] = sum_w p[w][k] * wt[w] for the six coefficients at once, in vector lanes (GCC/clang
+ * vector extensions): the same multiplies and adds, in the same order per coefficient, so the
+ * bits are those of the scalar loop (the compiler did not vectorize that loop by itself). In
+ * an AVX-512 copy (step_avx512.c) the six are the lanes of one register (loads masked to
+ * them), else of three two-lane ones. */
+#ifdef __AVX512F__
+MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
+                            double out[ML_NCOEF]) {
+  const __mmask8 six = (1 << ML_NCOEF) - 1;
+  __m512d o = _mm512_setzero_pd();
+  for (int w = 0; w < 16; w++)
+    o = _mm512_add_pd(o, _mm512_mul_pd(_mm512_maskz_loadu_pd(six, p[w]), _mm512_set1_pd(wt[w])));
+  _mm512_mask_storeu_pd(out, six, o);
+}
+#else
 MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
                             double out[ML_NCOEF]) {
   mli_v2d o0 = {0, 0}, o1 = {0, 0}, o2 = {0, 0};
@@ -74,6 +88,7 @@ MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
   memcpy(&out[2], &o1, sizeof o1);
   memcpy(&out[4], &o2, sizeof o2);
 }
+#endif
 
 /* ml_aero_eval: the table spline at (alpha, beta) in degrees, the edge held beyond it
  * (*outside set to 1 there, left alone inside). */
@@ -99,9 +114,22 @@ MLI_INLINE void mli_rotary_spline(const ml_rotary *rt, double alpha_deg, double 
   if (i > ML_RD_NA - 2) i = ML_RD_NA - 2;
   double t = u - i, t2 = t * t, t3 = t2 * t;
   double h00 = 2 * t3 - 3 * t2 + 1, h01 = -2 * t3 + 3 * t2, h10 = t3 - 2 * t2 + t, h11 = t3 - t2;
+#ifdef __AVX512F__ /* the seven in the lanes of one register, node by node */
+  const __mmask8 seven = (1 << ML_NRD) - 1;
+  const double(*n0)[8] = rt->by_node[i], (*n1)[8] = rt->by_node[i + 1];
+  const __m512d y0 = _mm512_loadu_pd(n0[0]), y1 = _mm512_loadu_pd(n1[0]);
+  const __m512d s0 = _mm512_loadu_pd(n0[1]), s1 = _mm512_loadu_pd(n1[1]);
+  const __m512d sum =
+      _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(h10), s0), _mm512_mul_pd(_mm512_set1_pd(h11), s1));
+  const __m512d dk = _mm512_add_pd(
+      _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(h00), y0), _mm512_mul_pd(_mm512_set1_pd(h01), y1)),
+      _mm512_mul_pd(_mm512_set1_pd(h), sum));
+  _mm512_mask_storeu_pd(d, seven, dk);
+#else
   for (int k = 0; k < ML_NRD; k++)
     d[k] = h00 * rt->total[k][i] + h01 * rt->total[k][i + 1] +
            h * (h10 * rt->slope[k][i] + h11 * rt->slope[k][i + 1]);
+#endif
 }
 
 /* Control increments of the paper's Eq. 30 (deflections in degrees), the aircraft's

@@ -9,7 +9,15 @@
  * crossing, G' = (chi V / c)(grad w - G) makes G_3j jump by -(chi V / c) A n_j / |ds/dt|
  * (n the front's normal, s the coordinate across it), which is -chi A / c when crossing
  * straight at ground speed V (docs/model.md section 6). The step is split at the crossing, the jump
- * applied there, and the rest of the step integrated, so RK4 never straddles the wind step. */
+ * applied there, and the rest of the step integrated, so RK4 never straddles the wind step.
+ *
+ * The file is compiled twice: ml_step_base here, for the compiler's x86-64 baseline, and
+ * ml_step_wide (step_avx512.c) for AVX-512, whose wider registers and three-operand
+ * instructions carry the same operations in fewer instructions (and the table spline's six
+ * sums in one register: spline_eval.h); ml_step takes the second where it was built and the
+ * processor runs it. Each floating-point operation is the same, in the same order, unfused
+ * (-ffp-contract=off): the same bits. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -22,9 +30,14 @@
 #include "microlift/core/step.h"
 #include "microlift/core/wind.h"
 
-#define VM_D mli_v2d
-#define VM_I mli_v2i
-#include "vmath.h"
+#include "stages.h"
+
+/* this copy's name of the step: _wide (AVX-512) or _base */
+#ifdef MLS_WIDE
+#define MLS_FN(name) name##_wide
+#else
+#define MLS_FN(name) name##_base
+#endif
 
 enum { ML_MAX_EVENTS_PER_STEP = 4 };
 
@@ -37,15 +50,33 @@ static inline void axpy(ml_xvec *out, const ml_xvec *x, double a, const ml_xvec 
   for (int i = 0; i < ML_NX; i++) o[i] = xp[i] + a * yp[i];
 }
 
-ml_controls mli_controls_at(const ml_state *s, const ml_control_source *src, double t) {
-  if (src && src->at) return src->at(src->law, t);
-  return s->ctl;
-}
+/* mli_step_finish (internal_core.h says what it does). */
+static inline ml_step_result step_finish(const ml_model *m, ml_state *s,
+                                         const ml_control_source *src, const ml_xvec *x_end,
+                                         int outside, const ml_controls *c_end) {
+  ml_xvec x1 = *x_end;
+  /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
+  double qn = sqrt(x1.quat[0] * x1.quat[0] + x1.quat[1] * x1.quat[1] + x1.quat[2] * x1.quat[2] +
+                   x1.quat[3] * x1.quat[3]);
+  if (qn > 0.0)
+    for (int i = 0; i < 4; i++) x1.quat[i] /= qn;
+  s->x = x1;
+  s->steps++;
+  s->t = ml_time_at(m, s->steps);
+  if (src && src->at) s->ctl = c_end && !src->left ? *c_end : src->at(src->law, s->t);
+  s->out_of_table = outside;
+  /* continuous heading: psi = atan2(L_12, L_11) of the new attitude, unwrapped */
+  const double *q = s->x.quat;
+  double psi = mlv_atan2(mlv_splat(2 * (q[1] * q[2] + q[0] * q[3])),
+                         mlv_splat(q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3]))[0];
+  s->psi_cont = mlu_unwrap(psi, s->psi_cont);
 
-/* The law's left limit at t, for the last stage of a step that ends at t. */
-ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, double t) {
-  if (src && src->at && src->left) return src->left(src->law, t);
-  return mli_controls_at(s, src, t);
+  const double *y = (const double *)&s->x;
+  int finite = 1; /* (no early exit: one vector test of all) */
+  for (int i = 0; i < ML_NX; i++) finite &= fabs(y[i]) <= DBL_MAX;
+  if (!finite) return ML_STEP_NONFINITE;
+  if (-s->x.r[2] <= 0.0) return ML_STEP_GROUND;
+  return ML_STEP_OK;
 }
 
 /* One RK4 step of length h from (t, x); returns 1 if any stage left the aero table.
@@ -115,7 +146,7 @@ static void apply_gust_jump(const ml_model *m, const ml_wind_field *f, ml_xvec *
   x->G[2][f->axis] += -(m->chi * V / m->ac.chord_m) * f->amplitude_mps / sdot;
 }
 
-ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src) {
+ml_step_result MLS_FN(ml_step)(const ml_model *m, ml_state *s, const ml_control_source *src) {
   const double dt = m->step_s;
   double t = s->t, remaining = dt;
   const double t_end = ml_time_at(m, s->steps + 1);
@@ -162,33 +193,32 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
   }
   /* unsplit, the last stage's time t + dt is the step's end: its controls are the law there
    * when the law has no separate left limit */
-  return mli_step_finish(m, s, src, &x1, outside, events == 0 ? &c_end : NULL);
+  return step_finish(m, s, src, &x1, outside, events == 0 ? &c_end : NULL);
 }
 
+#ifndef MLS_WIDE /* compiled once */
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
                                const ml_xvec *x_end, int outside, const ml_controls *c_end) {
-  ml_xvec x1 = *x_end;
-  /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
-  double qn = sqrt(x1.quat[0] * x1.quat[0] + x1.quat[1] * x1.quat[1] + x1.quat[2] * x1.quat[2] +
-                   x1.quat[3] * x1.quat[3]);
-  if (qn > 0.0)
-    for (int i = 0; i < 4; i++) x1.quat[i] /= qn;
-  s->x = x1;
-  s->steps++;
-  s->t = ml_time_at(m, s->steps);
-  if (src && src->at) s->ctl = c_end && !src->left ? *c_end : src->at(src->law, s->t);
-  s->out_of_table = outside;
-  /* continuous heading: psi = atan2(L_12, L_11) of the new attitude, unwrapped */
-  const double *q = s->x.quat;
-  double psi = mlv_atan2(mlv_splat(2 * (q[1] * q[2] + q[0] * q[3])),
-                         mlv_splat(q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3]))[0];
-  s->psi_cont = mlu_unwrap(psi, s->psi_cont);
+  return step_finish(m, s, src, x_end, outside, c_end);
+}
 
-  const double *y = (const double *)&s->x;
-  for (int i = 0; i < ML_NX; i++)
-    if (!isfinite(y[i])) return ML_STEP_NONFINITE;
-  if (-s->x.r[2] <= 0.0) return ML_STEP_GROUND;
-  return ML_STEP_OK;
+ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src) {
+#if ML_STEP_AVX512
+  /* the AVX-512 copy where it was built and the processor runs it */
+  if (__builtin_cpu_supports("avx512f")) return ml_step_wide(m, s, src);
+#endif
+  return ml_step_base(m, s, src);
+}
+
+ml_controls mli_controls_at(const ml_state *s, const ml_control_source *src, double t) {
+  if (src && src->at) return src->at(src->law, t);
+  return s->ctl;
+}
+
+/* The law's left limit at t, for the last stage of a step that ends at t. */
+ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, double t) {
+  if (src && src->at && src->left) return src->left(src->law, t);
+  return mli_controls_at(s, src, t);
 }
 
 double ml_time_at(const ml_model *m, int64_t k) {
@@ -203,3 +233,4 @@ uint64_t ml_state_hash(const ml_state *s) {
   h = mlu_fnv1a(h, &s->ctl, sizeof s->ctl);
   return mlu_fnv1a(h, &s->psi_cont, sizeof s->psi_cont);
 }
+#endif

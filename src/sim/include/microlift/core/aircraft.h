@@ -82,6 +82,8 @@ typedef struct ml_rotary {
   double wing[ML_NRD][ML_RD_NA], tail[ML_NRD][ML_RD_NA];
   double total[ML_NRD][ML_RD_NA];   /* wing + tail */
   double slope[ML_NRD][ML_RD_NA];   /* d total / d alpha_deg at the nodes */
+  double by_node[ML_RD_NA][2][8];   /* total and slope again, node by node (the rest 0): the
+                                       lanes of the step's AVX-512 copy */
   double zero_lift[ML_NRD];         /* at C_L = 0: what the derivatives fade to beyond the data */
   double wing_CL_alpha;             /* the lattice's lift slope of the wing, per rad */
   double ht_CL_alpha, fin_CL_alpha; /* the surfaces' lift slopes, per rad */
