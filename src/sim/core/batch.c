@@ -106,14 +106,7 @@ static inline vd dot_v(const vd a[3], const vd b[3]) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-static inline void cross_v(const vd a[3], const vd b[3], vd out[3]) {
-  vd x = a[1] * b[2] - a[2] * b[1];
-  vd y = a[2] * b[0] - a[0] * b[2];
-  vd z = a[0] * b[1] - a[1] * b[0];
-  out[0] = x;
-  out[1] = y;
-  out[2] = z;
-}
+static inline void cross_v(const vd a[3], const vd b[3], vd out[3]) { MLI_CROSS(vd, a, b, out); }
 
 static inline void mat_vec_v(const vd m[3][3], const vd v[3], vd out[3]) {
   vd r[3];

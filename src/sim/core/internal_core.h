@@ -81,6 +81,19 @@ static inline double mli_clamp(double v, double lo, double hi) {
   return v > lo ? (v < hi ? v : hi) : (v != v ? hi : lo);
 }
 
+/* a x b into out (which may be a or b) for elements of type T with * and -: the one formula of
+ * mlu_cross (doubles) and of the batch's cross_v (a vector of lanes), so a lane's bits are the
+ * single step's. */
+#define MLI_CROSS(T, a, b, out)                                                                    \
+  do {                                                                                             \
+    const T mli_cross_x_ = (a)[1] * (b)[2] - (a)[2] * (b)[1];                                      \
+    const T mli_cross_y_ = (a)[2] * (b)[0] - (a)[0] * (b)[2];                                      \
+    const T mli_cross_z_ = (a)[0] * (b)[1] - (a)[1] * (b)[0];                                      \
+    (out)[0] = mli_cross_x_;                                                                       \
+    (out)[1] = mli_cross_y_;                                                                       \
+    (out)[2] = mli_cross_z_;                                                                       \
+  } while (0)
+
 /* The flight angles of s as ml_derive reports them, to the bit, without the other readouts
  * (for the optimizer's path samples and final values). */
 typedef struct mli_angles {

@@ -2,15 +2,11 @@
 #include <math.h>
 #include <string.h>
 
+#include "internal_core.h"
 #include "microlift/core/mathu.h"
 
 void mlu_cross(const double a[3], const double b[3], double out[3]) {
-  double x = a[1] * b[2] - a[2] * b[1];
-  double y = a[2] * b[0] - a[0] * b[2];
-  double z = a[0] * b[1] - a[1] * b[0];
-  out[0] = x;
-  out[1] = y;
-  out[2] = z;
+  MLI_CROSS(double, a, b, out);
 }
 
 double mlu_dot(const double a[3], const double b[3]) {
