@@ -22,15 +22,6 @@ int app_opt_wav(const char *cmd, const app_opt *o, const char *text) {
   return app_opt_file_ending(cmd, o, text, ".wav");
 }
 
-/* the WAV of flight n: OUT.wav, then OUT-2.wav, ... */
-static void wav_name(const app_audio *au, const tui_flight *f, char *out, size_t size) {
-  size_t n = strlen(au->wav);
-  if (f->flight_no <= 1)
-    snprintf(out, size, "%s", au->wav);
-  else
-    snprintf(out, size, "%.*s-%d%s", (int)(n - 4), au->wav, f->flight_no, au->wav + n - 4);
-}
-
 static int wav_commit(app_audio *au) {
   if (!au->open) return au->failed;
   au->open = 0;
@@ -60,7 +51,7 @@ static int audio_start(void *ctx, const tui_flight *f) {
   if (!au->wav || au->failed) return au->failed;
   wav_commit(au);
   char name[1100];
-  wav_name(au, f, name, sizeof name);
+  tui_flight_output(f, au->wav, 0, NULL, NULL, name, sizeof name); /* OUT.wav, OUT-2.wav, ... */
   if (mla_wav_open(&au->w, name, au->tone.synth.p.rate_hz, &au->err) != ML_OK) {
     au->failed = 1;
     return 2;

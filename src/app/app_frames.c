@@ -53,27 +53,12 @@ static ml_status sound_close(app_frames *fr) {
 
 /* the video of flight n: OUT.mp4, then OUT-2.mp4, ... */
 static void target_video(const app_frames *fr, const tui_flight *f, char *out, size_t size) {
-  const char *v = fr->opt.video;
-  size_t n = strlen(v);
-  if (f->flight_no <= 1)
-    snprintf(out, size, "%s", v);
-  else
-    snprintf(out, size, "%.*s-%d%s", (int)(n - 4), v, f->flight_no, v + n - 4);
+  tui_flight_output(f, fr->opt.video, 0, NULL, NULL, out, size);
 }
 
-/* the folder of flight n (1, 2, ...) */
+/* the folder of flight n: DIR, DIR-2, ...; or the first free microlift-SCENARIO-K-frames */
 static void target_dir(const app_frames *fr, const tui_flight *f, char *out, size_t size) {
-  if (fr->opt.dir) {
-    if (f->flight_no <= 1)
-      snprintf(out, size, "%s", fr->opt.dir);
-    else
-      snprintf(out, size, "%s-%d", fr->opt.dir, f->flight_no);
-    return;
-  }
-  for (int k = 1; k < 100000; k++) {
-    snprintf(out, size, "microlift-%s-%d-frames", f->ss.model->name, k);
-    if (access(out, F_OK) != 0) return;
-  }
+  tui_flight_output(f, fr->opt.dir, 1, NULL, "-frames", out, size);
 }
 
 static int close_sequence(app_frames *fr) {

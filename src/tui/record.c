@@ -12,23 +12,30 @@ void tui_recorder_init(tui_recorder *r, const char *path, const char *dir, long 
   r->every_steps = every_steps > 0 ? every_steps : 1;
 }
 
-/* The file name of flight n: path, then path with -n before the extension; or the first
- * free microlift-SCENARIO-N.csv in dir. */
-static void target_name(const tui_recorder *r, const tui_flight *f, char *out, size_t size) {
-  if (r->path) {
-    if (f->flight_no == 1) {
-      snprintf(out, size, "%s", r->path);
+void tui_flight_output(const tui_flight *f, const char *path, int folder, const char *dir,
+                       const char *suffix, char *out, size_t size) {
+  if (path) {
+    if (f->flight_no <= 1) {
+      snprintf(out, size, "%s", path);
       return;
     }
-    const char *dot = strrchr(r->path, '.'), *slash = strrchr(r->path, '/');
-    if (!dot || (slash && dot < slash)) dot = r->path + strlen(r->path);
-    snprintf(out, size, "%.*s-%d%s", (int)(dot - r->path), r->path, f->flight_no, dot);
+    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+    const char *end = path + strlen(path);
+    if (folder || !dot || (slash && dot < slash)) dot = end;
+    snprintf(out, size, "%.*s-%d%s", (int)(dot - path), path, f->flight_no, dot);
     return;
   }
   for (int n = 1; n < 100000; n++) {
-    snprintf(out, size, "%s/microlift-%s-%d.csv", r->dir, f->ss.model->name, n);
+    snprintf(out, size, "%s%s%s-%d%s", dir ? dir : "", dir ? "/microlift-" : "microlift-",
+             f->ss.model->name, n, suffix);
     if (access(out, F_OK) != 0) return;
   }
+}
+
+/* the file of this flight: path, path-2.csv, ...; or the first free microlift-SCENARIO-N.csv in
+ * dir */
+static void target_name(const tui_recorder *r, const tui_flight *f, char *out, size_t size) {
+  tui_flight_output(f, r->path, 0, r->dir, ".csv", out, size);
 }
 
 static int open_file(tui_recorder *r, const tui_flight *f) {

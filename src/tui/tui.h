@@ -87,8 +87,6 @@ typedef struct tui_keybinding {
 const tui_keybinding *tui_keymap(void);
 /* The action of a key name (case-sensitive, as in the table), or TUI_ACT_NONE. */
 tui_action tui_key_action(const char *key);
-/* A short name of an action ("pull", "trim", ...), for messages. */
-const char *tui_action_name(tui_action a);
 
 /* ------------------------------------------------------------------ stick */
 
@@ -273,6 +271,9 @@ void tui_flight_close(tui_flight *f);
 int tui_flight_key(tui_flight *f, const char *key);
 /* The same, by action. */
 int tui_flight_act(tui_flight *f, tui_action a);
+/* A short name of an action ("pull", "trim", ...), for messages (flight.c's table of the
+ * actions). */
+const char *tui_action_name(tui_action a);
 /* The rudder assist on or off (key y, fly --assist rudder): a lesson that does not allow it
  * keeps it off and says so. Returns whether it is on. */
 int tui_flight_set_assist(tui_flight *f, int on);
@@ -372,6 +373,12 @@ typedef struct tui_recorder {
   char next[1024];         /* the file recording would go to now (tui_observer.target) */
 } tui_recorder;
 
+/* Where flight f->flight_no of a recording goes (the CSV, the frames' folder, the video, the
+ * WAV): path for the first flight, then path with -N before its extension (a folder: at its
+ * end); with path NULL, the first DIR/microlift-SCENARIO-K SUFFIX, K = 1, 2, ..., that does not
+ * exist (dir NULL: the working folder). */
+void tui_flight_output(const tui_flight *f, const char *path, int folder, const char *dir,
+                       const char *suffix, char *out, size_t size);
 void tui_recorder_init(tui_recorder *r, const char *path, const char *dir, long every_steps);
 tui_observer tui_recorder_observer(tui_recorder *r);
 /* Commit any open file; returns 0 or 1 (message in r->err). */
