@@ -293,8 +293,7 @@ int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *arg
        .help = "also DIR/compare.mp4: both runs flown side by side (render --compare; one run: "
                "DIR/flight.mp4); needs ffmpeg"},
 #endif
-      {.name = "--quiet", .kind = APP_FLAG, .dst = &c->quiet, .flag = 1,
-       .help = "no progress lines"},
+      APP_OPT_QUIET(&c->quiet, "no progress lines"),
       APP_OPT_END,
   };
   // clang-format on

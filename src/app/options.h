@@ -126,6 +126,9 @@ int app_parse_size(const char *text, int w_lo, int w_hi, int h_lo, int h_hi, int
 /* --csv OUT, writing into the const char *p, with what the file holds. */
 #define APP_OPT_CSV(p, what)                                                                       \
   { .name = "--csv", .kind = APP_STR, .dst = (p), .meta = "OUT", .help = (what) }
+/* --quiet into the int *p (1 when given), with what it leaves out. */
+#define APP_OPT_QUIET(p, what)                                                                     \
+  { .name = "--quiet", .kind = APP_FLAG, .dst = (p), .flag = 1, .help = (what) }
 #define APP_OPT_END                                                                                \
   { .kind = APP_END }
 
