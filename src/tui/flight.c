@@ -366,21 +366,45 @@ static int act_help(tui_flight *f, tui_action a) {
   return TUI_HANDLED | TUI_REDRAW;
 }
 
-/* by action; NULL: nothing in flight (Enter and Esc belong to the overlays) */
-static const flight_action_fn k_flight_actions[TUI_ACT_COUNT] = {
-    [TUI_ACT_PULL] = act_stick,        [TUI_ACT_PUSH] = act_stick,
-    [TUI_ACT_ROLL_LEFT] = act_stick,   [TUI_ACT_ROLL_RIGHT] = act_stick,
-    [TUI_ACT_YAW_LEFT] = act_stick,    [TUI_ACT_YAW_RIGHT] = act_stick,
-    [TUI_ACT_CENTRE] = act_centre,     [TUI_ACT_ASSIST] = act_assist,
-    [TUI_ACT_TRIM] = act_trim,         [TUI_ACT_PAUSE] = act_pause,
-    [TUI_ACT_STEP] = act_step,         [TUI_ACT_FASTER] = act_time_scale,
-    [TUI_ACT_SLOWER] = act_time_scale, [TUI_ACT_RESTART] = act_restart,
-    [TUI_ACT_CHOOSER] = act_chooser,   [TUI_ACT_RECORD] = act_record,
-    [TUI_ACT_ZOOM_IN] = act_zoom,      [TUI_ACT_ZOOM_OUT] = act_zoom,
-    [TUI_ACT_GHOST] = act_ghost,       [TUI_ACT_VIEW] = act_view,
-    [TUI_ACT_VIEW_CAMERA] = act_view,  [TUI_ACT_HELP] = act_help,
-    [TUI_ACT_AUDIO] = tui_tone_act,    [TUI_ACT_AUDIO_SOURCE] = tui_tone_act,
+/* One row per action: its short name (tui_action_name, for messages) and what it does in
+ * flight (NULL: nothing; Enter and Esc belong to the overlays, q ends the flight). */
+static const struct {
+  const char *name;
+  flight_action_fn act;
+} k_actions[TUI_ACT_COUNT] = {
+    [TUI_ACT_NONE] = {"none", NULL},
+    [TUI_ACT_PULL] = {"pull", act_stick},
+    [TUI_ACT_PUSH] = {"push", act_stick},
+    [TUI_ACT_ROLL_LEFT] = {"stick left", act_stick},
+    [TUI_ACT_ROLL_RIGHT] = {"stick right", act_stick},
+    [TUI_ACT_YAW_LEFT] = {"left pedal", act_stick},
+    [TUI_ACT_YAW_RIGHT] = {"right pedal", act_stick},
+    [TUI_ACT_CENTRE] = {"centre", act_centre},
+    [TUI_ACT_ASSIST] = {"rudder assist", act_assist},
+    [TUI_ACT_TRIM] = {"trim", act_trim},
+    [TUI_ACT_PAUSE] = {"pause", act_pause},
+    [TUI_ACT_STEP] = {"step", act_step},
+    [TUI_ACT_FASTER] = {"faster", act_time_scale},
+    [TUI_ACT_SLOWER] = {"slower", act_time_scale},
+    [TUI_ACT_RESTART] = {"restart", act_restart},
+    [TUI_ACT_CHOOSER] = {"scenarios", act_chooser},
+    [TUI_ACT_RECORD] = {"record", act_record},
+    [TUI_ACT_ZOOM_IN] = {"zoom in", act_zoom},
+    [TUI_ACT_ZOOM_OUT] = {"zoom out", act_zoom},
+    [TUI_ACT_GHOST] = {"ghost", act_ghost},
+    [TUI_ACT_VIEW] = {"view", act_view},
+    [TUI_ACT_VIEW_CAMERA] = {"view camera", act_view},
+    [TUI_ACT_HELP] = {"help", act_help},
+    [TUI_ACT_AUDIO] = {"audio", tui_tone_act},
+    [TUI_ACT_AUDIO_SOURCE] = {"audio source", tui_tone_act},
+    [TUI_ACT_SELECT] = {"select", NULL},
+    [TUI_ACT_BACK] = {"back", NULL},
+    [TUI_ACT_QUIT] = {"quit", NULL},
 };
+
+const char *tui_action_name(tui_action a) {
+  return (a >= 0 && a < TUI_ACT_COUNT && k_actions[a].name) ? k_actions[a].name : "?";
+}
 
 int tui_flight_act(tui_flight *f, tui_action a) {
   if (a == TUI_ACT_QUIT) return TUI_HANDLED | TUI_QUIT;
@@ -390,8 +414,8 @@ int tui_flight_act(tui_flight *f, tui_action a) {
     return TUI_HANDLED | TUI_REDRAW;
   }
   if (f->help) return help_act(f, a);
-  if (a <= TUI_ACT_NONE || a >= TUI_ACT_COUNT || !k_flight_actions[a]) return 0;
-  return k_flight_actions[a](f, a);
+  if (a <= TUI_ACT_NONE || a >= TUI_ACT_COUNT || !k_actions[a].act) return 0;
+  return k_actions[a].act(f, a);
 }
 
 int tui_flight_set_assist(tui_flight *f, int on) {

@@ -38,45 +38,10 @@ static const tui_keybinding k_keymap[] = {
     {NULL, TUI_ACT_NONE, NULL},
 };
 
-static const char *const k_action_names[TUI_ACT_COUNT] = {
-    [TUI_ACT_NONE] = "none",
-    [TUI_ACT_PULL] = "pull",
-    [TUI_ACT_PUSH] = "push",
-    [TUI_ACT_ROLL_LEFT] = "stick left",
-    [TUI_ACT_ROLL_RIGHT] = "stick right",
-    [TUI_ACT_YAW_LEFT] = "left pedal",
-    [TUI_ACT_YAW_RIGHT] = "right pedal",
-    [TUI_ACT_CENTRE] = "centre",
-    [TUI_ACT_ASSIST] = "rudder assist",
-    [TUI_ACT_TRIM] = "trim",
-    [TUI_ACT_PAUSE] = "pause",
-    [TUI_ACT_STEP] = "step",
-    [TUI_ACT_FASTER] = "faster",
-    [TUI_ACT_SLOWER] = "slower",
-    [TUI_ACT_RESTART] = "restart",
-    [TUI_ACT_CHOOSER] = "scenarios",
-    [TUI_ACT_RECORD] = "record",
-    [TUI_ACT_ZOOM_IN] = "zoom in",
-    [TUI_ACT_ZOOM_OUT] = "zoom out",
-    [TUI_ACT_GHOST] = "ghost",
-    [TUI_ACT_HELP] = "help",
-    [TUI_ACT_AUDIO] = "audio",
-    [TUI_ACT_AUDIO_SOURCE] = "audio source",
-    [TUI_ACT_VIEW] = "view",
-    [TUI_ACT_VIEW_CAMERA] = "view camera",
-    [TUI_ACT_SELECT] = "select",
-    [TUI_ACT_BACK] = "back",
-    [TUI_ACT_QUIT] = "quit",
-};
-
 const tui_keybinding *tui_keymap(void) { return k_keymap; }
 
 tui_action tui_key_action(const char *key) {
   for (const tui_keybinding *b = k_keymap; b->key; b++)
     if (strcmp(b->key, key) == 0) return b->action;
   return TUI_ACT_NONE;
-}
-
-const char *tui_action_name(tui_action a) {
-  return (a >= 0 && a < TUI_ACT_COUNT && k_action_names[a]) ? k_action_names[a] : "?";
 }
