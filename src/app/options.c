@@ -237,7 +237,7 @@ int app_parse_values(const char *cmd, const char *opt, const char *text, double 
     const char *c2 = strchr(colon + 1, ':');
     if (!c2 || strchr(c2 + 1, ':') || strchr(text, ','))
       return app_usage_error(cmd, "%s %s: a range is start:stop:step", opt, text);
-    double a, b, st;
+    double a = 0.0, b = 0.0, st = 0.0; /* set by parse_one when it returns 0 */
     if ((rc = parse_one(cmd, opt, text, text, (size_t)(colon - text), &a)) ||
         (rc = parse_one(cmd, opt, text, colon + 1, (size_t)(c2 - colon - 1), &b)) ||
         (rc = parse_one(cmd, opt, text, c2 + 1, strlen(c2 + 1), &st)))
@@ -262,7 +262,7 @@ int app_parse_values(const char *cmd, const char *opt, const char *text, double 
     for (;;) {
       const char *comma = strchr(s, ',');
       size_t len = comma ? (size_t)(comma - s) : strlen(s);
-      double v;
+      double v = 0.0;
       if ((rc = parse_one(cmd, opt, text, s, len, &v))) {
         app_values_free(out);
         return rc;
