@@ -294,14 +294,11 @@ static void fill_derived(const ml_model *m, const ml_xvec *x, ml_controls ctl, d
   memcpy(d->L, e->L, sizeof d->L);
   memcpy(d->v_r, e->v_r, sizeof d->v_r);
   memcpy(d->v_earth, e->v_earth, sizeof d->v_earth);
-  memcpy(d->wind, e->w, sizeof d->wind);
-  memcpy(d->wind_grad, e->grad, sizeof d->wind_grad);
   d->updraft = -e->w[2];
   d->dUdx = -e->grad[2][0];
   d->dUdy = -e->grad[2][1];
   d->rho = e->rho;
   d->qbar = e->qbar;
-  memcpy(d->coef, e->coef, sizeof d->coef);
   d->out_of_table = e->outside;
   memcpy(d->F_aero, e->F_A, sizeof d->F_aero);
   memcpy(d->Q_aero, e->Q, sizeof d->Q_aero);

@@ -18,12 +18,9 @@ typedef struct ml_derived {
   double L[3][3];         /* Earth-to-body rotation */
   double v_r[3];          /* air-relative velocity, body axes */
   double v_earth[3];      /* inertial velocity, Earth axes */
-  double wind[3];         /* w_g at the c.g., NED */
-  double wind_grad[3][3];
-  double updraft;    /* U = -w_z, m/s, positive up */
-  double dUdx, dUdy; /* updraft gradient, 1/s */
+  double updraft;         /* U = -w_z, m/s, positive up */
+  double dUdx, dUdy;      /* updraft gradient, 1/s */
   double rho, qbar;
-  double coef[ML_NCOEF]; /* total body-axis coefficients (table + controls + damping) */
   int out_of_table;
   double F_aero[3];   /* F_A, body, N */
   double Q_aero[3];   /* aerodynamic moment, body, N m */
