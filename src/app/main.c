@@ -4,18 +4,28 @@
 
 #include "app.h"
 
-static const app_command k_commands[] = {
+/* The commands of a part this build leaves out (ML_WITH_TUI, ML_WITH_RENDER) run nothing:
+ * usage does not list them and they are unknown commands. */
 #if ML_WITH_TUI
-    {"fly", cmd_fly, "fly a scenario by keyboard in the terminal"},
-    {"replay", cmd_replay, "fly a scenario from a key script, headless"},
+#define TUI_PART(run) run
+#else
+#define TUI_PART(run) NULL
 #endif
+#if ML_WITH_RENDER
+#define RENDER_PART(run) run
+#else
+#define RENDER_PART(run) NULL
+#endif
+
+static const app_command k_commands[] = {
+    {"fly", TUI_PART(cmd_fly), "fly a scenario by keyboard in the terminal"},
+    {"replay", TUI_PART(cmd_replay), "fly a scenario from a key script, headless"},
     {"lessons", cmd_lessons, "the built-in lessons, in order, with your best results"},
     {"sim", cmd_sim, "run a scenario headless with given control laws"},
     {"scenarios", cmd_scenarios, "list the built-in scenarios"},
     {"show", cmd_show, "print a scenario file"},
-#if ML_WITH_RENDER
-    {"render", cmd_render, "PNG frames of a recorded flight (trajectory CSV), off-screen"},
-#endif
+    {"render", RENDER_PART(cmd_render),
+     "PNG frames of a recorded flight (trajectory CSV), off-screen"},
     {"trim", cmd_trim, "steady glide trim in an updraft gradient, one point or sweeps"},
     {"polar", cmd_polar, "drag polars and hodographs with a microlift coefficient"},
     {"derivatives", cmd_derivatives, "rotary derivatives of the aircraft's geometry against alpha"},
@@ -40,7 +50,7 @@ static void usage(FILE *f) {
           "usage: microlift [COMMAND] [ARGS]   (no command: %s %s)\n\ncommands:\n",
           ML_VERSION, APP_DEFAULT_COMMAND, ML_DEFAULT_SCENARIO);
   for (int i = 0; i < k_n_commands; i++)
-    fprintf(f, "  %-10s %s\n", k_commands[i].name, k_commands[i].summary);
+    if (k_commands[i].run) fprintf(f, "  %-10s %s\n", k_commands[i].name, k_commands[i].summary);
   fprintf(f, "\nPhysics: a 6-DOF glider with apparent mass M, the microlift force and the lagged\n"
              "reduced wind gradient; aerodynamics extended beyond the data to every attitude\n"
              "(dissipative, weathercocking). How M enters the equations is the scenario's\n"
@@ -69,7 +79,8 @@ int main(int argc, char **argv) {
     return 0;
   }
   for (int i = 0; i < k_n_commands; i++)
-    if (strcmp(k_commands[i].name, argv[1]) == 0) return k_commands[i].run(argc - 1, argv + 1);
+    if (k_commands[i].run && strcmp(k_commands[i].name, argv[1]) == 0)
+      return k_commands[i].run(argc - 1, argv + 1);
   fprintf(stderr, "microlift: %s: unknown command\n\n", argv[1]);
   usage(stderr);
   return 2;
