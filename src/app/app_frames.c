@@ -61,8 +61,12 @@ static void target_dir(const app_frames *fr, const tui_flight *f, char *out, siz
   tui_flight_output(f, fr->opt.dir, 1, NULL, "-frames", out, size);
 }
 
-static int close_sequence(app_frames *fr) {
-  if (!fr->rec) return 0;
+/* The end of a flight, and of the run (app_frames_close): the present sequence closed, its
+ * video given its sound track. */
+static void frames_end(void *ctx, const tui_flight *f) {
+  (void)f;
+  app_frames *fr = ctx;
+  if (!fr->rec) return;
   fr->frames += mlr_recorder_frames(fr->rec);
   int sound = fr->wav_open;
   ml_status st = sound_close(fr);
@@ -74,14 +78,13 @@ static int close_sequence(app_frames *fr) {
   fr->rec = NULL;
   if (st != ML_OK) {
     fr->failed = 1;
-    return 1;
+    return;
   }
   if (fr->opt.dir) snprintf(fr->last_dir, sizeof fr->last_dir, "%s", fr->dir);
   if (fr->opt.video) {
     fr->videos++;
     snprintf(fr->last_video, sizeof fr->last_video, "%s", fr->video);
   }
-  return 0;
 }
 
 static int frames_step(void *ctx, const tui_flight *f) {
@@ -125,11 +128,6 @@ static int frames_step(void *ctx, const tui_flight *f) {
   return 0;
 }
 
-static void frames_end(void *ctx, const tui_flight *f) {
-  (void)f;
-  close_sequence(ctx);
-}
-
 static const char *frames_target(void *ctx, const tui_flight *f) {
   app_frames *fr = ctx;
   if (!fr->rec) target_dir(fr, f, fr->dir, sizeof fr->dir);
@@ -143,7 +141,7 @@ tui_observer app_frames_observer(app_frames *fr) {
 }
 
 int app_frames_close(app_frames *fr) {
-  int rc = close_sequence(fr);
+  frames_end(fr, NULL);
   free(fr->tone);
   fr->tone = NULL;
   if (fr->failed) {
@@ -155,5 +153,5 @@ int app_frames_close(app_frames *fr) {
   if (fr->last_video[0])
     fprintf(stderr, "recorded %ld video%s (%ld frames), the last %s\n", fr->videos,
             fr->videos == 1 ? "" : "s", fr->frames, fr->last_video);
-  return rc;
+  return 0;
 }

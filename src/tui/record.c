@@ -105,8 +105,8 @@ static void rec_end(void *ctx, const tui_flight *f) {
 
 static const char *rec_target(void *ctx, const tui_flight *f) {
   tui_recorder *r = ctx;
-  if (r->out.is_open) return r->out.kind == ML_OUT_STDOUT ? "standard output" : r->final;
-  if (r->path && strcmp(r->path, "-") == 0) return "standard output";
+  if (r->path && strcmp(r->path, "-") == 0) return "standard output"; /* open or not */
+  if (r->out.is_open) return r->final;
   target_name(r, f, r->next, sizeof r->next);
   return r->next;
 }
