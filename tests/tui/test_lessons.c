@@ -224,6 +224,10 @@ TEST(lesson_task_holds_the_start) {
   tui_draw(f, sc, 80, 24);
   ENSURE(tui_screen_contains(sc, "LESSON 2: Cross the lines") &&
          tui_screen_contains(sc, "Pass: peak microlift vario at least"));
+  /* the task says to the end what is judged: its window runs to the end of the flight, so a
+   * pilot who crossed the band can still void it by stalling or spiralling away after it */
+  ENSURE(tui_screen_contains(sc, "fly level to the end") &&
+         tui_screen_contains(sc, "still voids it."));
   double pull = f->stick.pull;
   ENSURE(tui_flight_key(f, "Down") & TUI_HANDLED);
   ENSURE(!f->lesson_intro && tui_flight_running(f) && f->stick.pull == pull);
