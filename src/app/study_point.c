@@ -23,6 +23,8 @@ static const char k_sim_header[] =
     "status,M33_kg,M33_over_m,h0_m,hT_m,gain_m,ht_gain_m,aero_m,microlift_m,flow_m,artefact_m,"
     "moment_m,air_m,message,wall_s";
 
+enum { ROW_LEN = 8192 }; /* a row's buffer */
+
 static const char *const k_cmd_names[STUDY_NCMD] = {"optimize", "sim", "modes", "trim"};
 static const char *const k_default_figures[STUDY_NCMD] = {"improvement_pct", "gain_m",
                                                           "spiral_t_double_s", "sink_mps"};
@@ -235,15 +237,16 @@ static ml_status optimize_runs(const ml_model *m, const ml_opt_options *o, study
   return st;
 }
 
-int study_point_check(const study_def *d, long p, uint64_t *m0_key) {
+int study_point_check(const study_def *d, long p, uint64_t *m0_key, uint64_t *fly_key) {
   ml_model *m = calloc(1, sizeof *m), *m0 = calloc(1, sizeof *m0);
   if (!m || !m0) return free(m), free(m0), 1;
   point_opts c;
   ml_error err = {0};
   int rc = point_model(d, p, m, &c, &err);
-  *m0_key = 0;
+  *m0_key = *fly_key = 0;
   if (rc == 0 && d->cmd == STUDY_OPTIMIZE && m0_model(m, m0, &err) == ML_OK)
     *m0_key = study_m0_key(m0, &c.opt.o);
+  if (rc == 0 && d->cmd == STUDY_SIM) *fly_key = ml_model_flight_hash(m) | 1; /* never 0 */
   free(m);
   free(m0);
   if (rc) {
@@ -299,8 +302,8 @@ static void error_row(study_cmd cmd, const char *why, char *buf, size_t len) {
   snprintf(buf + n, len - n, "%s", msg);
 }
 
-/* the command's figures after the axes' values in buf; ML_OK, or the failure (err) that makes
- * the point an error row */
+/* the command's figures after the axes' values in buf (a command other than sim:
+ * sim_together flies those); ML_OK, or the failure (err) that makes the point an error row */
 static ml_status point_figures(const study_def *d, ml_model *m, point_opts *c, int threads,
                                study_m0_cache *cache, char *buf, size_t len, ml_error *err) {
   ml_status st;
@@ -309,12 +312,6 @@ static ml_status point_figures(const study_def *d, ml_model *m, point_opts *c, i
     opt_runs R;
     memset(&R, 0, sizeof R);
     if ((st = optimize_runs(m, &c->opt.o, cache, &R, err)) == ML_OK) optimize_row(&R, buf, len);
-  } else if (d->cmd == STUDY_SIM) {
-    ml_state s0, s;
-    ml_control_source held = {0}; /* the trimmed controls, as sim without --controls */
-    if ((st = ml_state_init(m, &s0, err)) == ML_OK &&
-        (st = ml_fly(m, &held, &s, NULL, NULL, NULL, err)) == ML_OK)
-      sim_row(m, &s0, &s, buf, len);
   } else if (d->cmd == STUDY_MODES) {
     st = study_modes_row(m, c->V, c->h, c->modes.da_rate, !c->modes.no_hq, buf, len, err);
   } else {
@@ -323,22 +320,97 @@ static ml_status point_figures(const study_def *d, ml_model *m, point_opts *c, i
   return st;
 }
 
-int study_point_run(const study_def *d, long p, int threads, study_m0_cache *cache, char **csv) {
-  double t0 = now_s();
-  size_t len = 8192;
-  char *buf = malloc(len);
-  ml_model *m = calloc(1, sizeof *m);
-  if (!buf || !m) return free(buf), free(m), 1;
-  row_start(d, p, buf, len);
+/* a point's row under way: its buffer, model, options and what went wrong */
+typedef struct point_run {
+  char *buf;
+  ml_model *m;
   point_opts c;
-  ml_error err = {0};
-  int rc = point_model(d, p, m, &c, &err);
-  if (rc == 1) return free(buf), free(m), 1;
-  if (rc == 0 && point_figures(d, m, &c, threads, cache, buf, len, &err) != ML_OK) rc = 2;
-  if (rc) error_row(d->cmd, err.msg, buf, len);
-  size_t n = strlen(buf);
-  snprintf(buf + n, len - n, ",%.3f", now_s() - t0);
-  free(m);
-  *csv = buf;
+  ml_error err;
+  int rc; /* 0, 2 its input failed (an error row), 1 the machine */
+} point_run;
+
+static void point_begin(const study_def *d, long p, point_run *r) {
+  memset(r, 0, sizeof *r);
+  r->buf = malloc(ROW_LEN);
+  r->m = calloc(1, sizeof *r->m);
+  r->rc = !r->buf || !r->m;
+  if (r->rc) return;
+  row_start(d, p, r->buf, ROW_LEN);
+  r->rc = point_model(d, p, r->m, &r->c, &r->err);
+}
+
+/* the row's end (an error row if the point failed), its wall time; NULL on rc 1 */
+static char *point_end(const study_def *d, point_run *r, double wall) {
+  char *buf = r->buf;
+  if (r->rc == 1) {
+    free(buf);
+    buf = NULL;
+  } else {
+    if (r->rc) error_row(d->cmd, r->err.msg, buf, ROW_LEN);
+    size_t n = strlen(buf);
+    snprintf(buf + n, ROW_LEN - n, ",%.3f", wall);
+  }
+  free(r->m);
+  return buf;
+}
+
+/* The sim points of r[] whose models fly alike flown together (ml_fly_batch: each flight the
+ * bits ml_fly gives it alone), their rows; 0, or 1 out of memory. */
+static int sim_together(point_run *r, int n) {
+  enum { N = STUDY_BATCH };
+  const ml_model *pm[N];
+  ml_control_source held[N]; /* the trimmed controls, as sim without --controls */
+  const ml_control_source *ps[N];
+  ml_state s0[N], s[N];
+  ml_end end[N];
+  ml_status st[N];
+  ml_error err[N];
+  int idx[N], nf = 0;
+  for (int i = 0; i < n; i++) {
+    if (r[i].rc) continue;
+    if (ml_state_init(r[i].m, &s0[nf], &r[i].err) != ML_OK) {
+      r[i].rc = 2;
+      continue;
+    }
+    held[nf] = (ml_control_source){0};
+    ps[nf] = &held[nf];
+    pm[nf] = r[i].m;
+    idx[nf++] = i;
+  }
+  if (nf > 0 && ml_fly_batch(nf, pm, ps, s, end, st, err) != ML_OK) return 1;
+  for (int j = 0; j < nf; j++) {
+    point_run *q = &r[idx[j]];
+    if (st[j] == ML_OK) {
+      sim_row(q->m, &s0[j], &s[j], q->buf, ROW_LEN);
+    } else {
+      q->err = err[j]; /* a flight that failed (out of memory too) is a row that says so */
+      q->rc = 2;
+    }
+  }
   return 0;
+}
+
+int study_points_run(const study_def *d, const long *p, int n, int threads, study_m0_cache *cache,
+                     char **csv) {
+  double t0 = now_s();
+  point_run r[STUDY_BATCH];
+  if (n < 1 || n > STUDY_BATCH || (n > 1 && d->cmd != STUDY_SIM)) return 1;
+  for (int i = 0; i < n; i++) point_begin(d, p[i], &r[i]);
+  int bad = 0;
+  if (d->cmd == STUDY_SIM) {
+    bad = sim_together(r, n);
+  } else if (r[0].rc == 0 && point_figures(d, r[0].m, &r[0].c, threads, cache, r[0].buf, ROW_LEN,
+                                           &r[0].err) != ML_OK) {
+    r[0].rc = 2;
+  }
+  /* points flown together share their wall time */
+  double wall = (now_s() - t0) / n;
+  for (int i = 0; i < n; i++) {
+    if (bad) r[i].rc = 1;
+    csv[i] = point_end(d, &r[i], wall);
+    bad |= !csv[i];
+  }
+  if (bad)
+    for (int i = 0; i < n; i++) free(csv[i]), csv[i] = NULL;
+  return bad;
 }

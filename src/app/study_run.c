@@ -133,10 +133,12 @@ typedef struct pool {
   const study_run_opts *o;
   char **rows;
   long *todo, n_todo, n_taken, first, done, running, failed;
-  char *taken;           /* n_todo: todo[i] given to a worker */
-  const uint64_t *key;   /* n_points: each point's M = 0 key (0: none) */
-  uint64_t *running_key; /* a slot per worker: the key of the point it runs (0: none) */
-  int threads, n_slots;  /* threads per point; slots handed out */
+  long together, groups, alone; /* sim points flown together (in groups) and alone */
+  char *taken;                  /* n_todo: todo[i] given to a worker */
+  const uint64_t *key;          /* n_points: each point's M = 0 key (0: none) */
+  const uint64_t *fly;          /* n_points: each point's flight key (0: flown alone) */
+  uint64_t *running_key;        /* a slot per worker: the key of the point it runs (0: none) */
+  int threads, n_slots;         /* threads per point; slots handed out */
   study_m0_cache *cache;
   pthread_mutex_t mu;
   pthread_cond_t cv;
@@ -158,12 +160,18 @@ static int key_busy(pool *P, uint64_t key) {
   return 0;
 }
 
-/* The next point: the first not taken whose M = 0 optimum no running point is computing (a
- * point of that problem would only wait: one of another keeps the core busy meanwhile), else
- * the first not taken; -1 when none is left. Under P->mu. */
-static long pick(pool *P) {
+static void take(pool *P, long i) {
+  P->taken[i] = 1;
+  P->n_taken++;
+}
+
+/* The next points into p[] (their number, 0 when none is left): the first not taken whose
+ * M = 0 optimum no running point is computing (a point of that problem would only wait: one
+ * of another keeps the core busy meanwhile), else the first not taken; with it the next
+ * points not taken of its flight key, up to STUDY_BATCH (flown together). Under P->mu. */
+static int pick(pool *P, long *p) {
   while (P->first < P->n_todo && P->taken[P->first]) P->first++;
-  if (P->first == P->n_todo) return -1;
+  if (P->first == P->n_todo) return 0;
   long k = P->first;
   for (long i = P->first, seen = 0; i < P->n_todo && seen < 256; i++) {
     if (P->taken[i]) continue;
@@ -173,9 +181,30 @@ static long pick(pool *P) {
       break;
     }
   }
-  P->taken[k] = 1;
-  P->n_taken++;
-  return P->todo[k];
+  take(P, k);
+  int n = 0;
+  p[n++] = P->todo[k];
+  uint64_t fly = P->fly[P->todo[k]];
+  for (long i = k + 1; fly && i < P->n_todo && n < STUDY_BATCH; i++)
+    if (!P->taken[i] && P->fly[P->todo[i]] == fly) {
+      take(P, i);
+      p[n++] = P->todo[i];
+    }
+  return n;
+}
+
+/* The rows of points p[0..n-1] run: written, kept; failures counted. Under P->mu. */
+static void store(pool *P, const long *p, int n, char **csv, int bad) {
+  P->running -= n;
+  if (bad) {
+    P->failed += n;
+    return;
+  }
+  for (int i = 0; i < n; i++) {
+    P->rows[p[i]] = csv[i];
+    P->done++;
+  }
+  if (study_write_results(P->d, P->o->dir, P->rows)) P->failed++;
 }
 
 static void *worker(void *arg) {
@@ -183,31 +212,31 @@ static void *worker(void *arg) {
   pthread_mutex_lock(&P->mu);
   int slot = P->n_slots++;
   pthread_mutex_unlock(&P->mu);
+  long p[STUDY_BATCH];
+  char *csv[STUDY_BATCH];
   for (;;) {
     pthread_mutex_lock(&P->mu);
-    long p = g_stop ? -1 : pick(P);
-    if (p < 0) {
+    int n = g_stop ? 0 : pick(P, p);
+    if (n == 0) {
       P->running_key[slot] = 0;
       pthread_mutex_unlock(&P->mu);
       return NULL;
     }
-    P->running_key[slot] = P->key[p];
-    P->running++;
-    pthread_mutex_unlock(&P->mu);
-    char *csv = NULL;
-    int bad = study_point_run(P->d, p, P->threads, P->cache, &csv);
-    if (!bad) bad = study_write_point(P->d, P->o->dir, p, csv);
-    pthread_mutex_lock(&P->mu);
-    P->running--;
-    P->running_key[slot] = 0;
-    if (bad) {
-      P->failed++;
-      free(csv);
-    } else {
-      P->rows[p] = csv;
-      P->done++;
-      if (study_write_results(P->d, P->o->dir, P->rows)) P->failed++;
+    P->running_key[slot] = P->key[p[0]];
+    P->running += n;
+    if (P->d->cmd == STUDY_SIM) {
+      P->together += n > 1 ? n : 0;
+      P->groups += n > 1;
+      P->alone += n == 1;
     }
+    pthread_mutex_unlock(&P->mu);
+    int bad = study_points_run(P->d, p, n, P->threads, P->cache, csv);
+    for (int i = 0; i < n && !bad; i++) bad = study_write_point(P->d, P->o->dir, p[i], csv[i]);
+    if (bad)
+      for (int i = 0; i < n; i++) free(csv[i]), csv[i] = NULL;
+    pthread_mutex_lock(&P->mu);
+    P->running_key[slot] = 0;
+    store(P, p, n, csv, bad);
     pthread_cond_signal(&P->cv);
     pthread_mutex_unlock(&P->mu);
   }
@@ -301,20 +330,21 @@ static double now_s(void) {
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* every point's input checked, before anything runs, and its M = 0 key into key */
-static int check_points(const study_def *d, const study_run_opts *o, uint64_t *key) {
+/* every point's input checked, before anything runs, its M = 0 key into key and its flight
+ * key into fly */
+static int check_points(const study_def *d, const study_run_opts *o, uint64_t *key, uint64_t *fly) {
   int rc = 0;
   for (long p = 0; p < d->n_points && !rc; p++)
-    if (p % o->shard_n == o->shard_k - 1) rc = study_point_check(d, p, &key[p]);
+    if (p % o->shard_n == o->shard_k - 1) rc = study_point_check(d, p, &key[p], &fly[p]);
   return rc;
 }
 
 /* the shard's points on the pool; 0 or the exit status */
 static int run_points(const study_def *d, const study_run_opts *o, char **rows, long *todo,
-                      const uint64_t *key) {
+                      const uint64_t *key, const uint64_t *fly) {
   long found;
   study_read_points(d, o->dir, rows, &found);
-  pool P = {.d = d, .o = o, .rows = rows, .key = key, .todo = todo};
+  pool P = {.d = d, .o = o, .rows = rows, .key = key, .fly = fly, .todo = todo};
   P.n_todo = shard_todo(d, o, rows, todo);
   P.taken = calloc((size_t)P.n_todo + 1, 1);
   P.cache = study_m0_cache_new();
@@ -334,6 +364,9 @@ static int run_points(const study_def *d, const study_run_opts *o, char **rows, 
             wall, wall / (double)P.done);
     if (hits + misses > 0)
       fprintf(stderr, "; M = 0 optima: %ld computed, %ld shared", misses, hits);
+    if (d->cmd == STUDY_SIM)
+      fprintf(stderr, "; sim flights: %ld in %ld groups flown together, %ld alone", P.together,
+              P.groups, P.alone);
     fputc('\n', stderr);
   }
   pthread_mutex_destroy(&P.mu);
@@ -349,12 +382,13 @@ int study_run(const study_def *d, const study_run_opts *o) {
   char **rows = calloc((size_t)d->n_points, sizeof *rows);
   long *todo = calloc((size_t)d->n_points, sizeof *todo);
   uint64_t *key = calloc((size_t)d->n_points, sizeof *key);
-  if (!rows || !todo || !key) rc = 1;
-  if (!rc) rc = check_points(d, o, key);
+  uint64_t *fly = calloc((size_t)d->n_points, sizeof *fly);
+  if (!rows || !todo || !key || !fly) rc = 1;
+  if (!rc) rc = check_points(d, o, key, fly);
   if (!rc) rc = study_dir_init(d, o->dir);
   if (!rc) {
     remove_leftovers(o->dir, 0);
-    rc = run_points(d, o, rows, todo, key);
+    rc = run_points(d, o, rows, todo, key, fly);
   }
   if (!rc) rc = study_write_results(d, o->dir, rows);
   if (!rc) rc = study_write_table(d, o->dir, rows, !o->quiet);
@@ -371,5 +405,6 @@ int study_run(const study_def *d, const study_run_opts *o) {
   free(rows);
   free(todo);
   free(key);
+  free(fly);
   return rc;
 }

@@ -1,7 +1,7 @@
 # microlift study: definitions, resuming after kill -9, shards merged, GNU parallel and a
 # real single-node Slurm (both skipped, never passed, where the tool is missing)
 ml_add_cli_tests(study_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli_study.sh definition list
-                 resume_after_kill changed_definition shards_merge parallel modes trim)
+                 resume_after_kill changed_definition shards_merge parallel modes trim sim_together)
 add_test(NAME study_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh
          $<TARGET_FILE:microlift> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # the study's plot (study.png) goes through PLplot and fontconfig, whose caches live to the
@@ -11,6 +11,6 @@ set_tests_properties(study_slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 ENVI
 set_tests_properties(study_cli.parallel PROPERTIES SKIP_RETURN_CODE 77)
 # under ASan on a loaded 2-core machine a case of several small studies took 215 s, near the
 # cli tests' 300 s: the study cases get room, each of their waits is bounded on its own
-foreach(c definition list resume_after_kill changed_definition shards_merge parallel modes trim)
+foreach(c definition list resume_after_kill changed_definition shards_merge parallel modes trim sim_together)
   set_tests_properties(study_cli.${c} PROPERTIES TIMEOUT 900)
 endforeach()

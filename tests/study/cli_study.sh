@@ -258,6 +258,25 @@ PY
   run "$bin" study "$work/trimbad.ini" --out "$work/tb"; expect_rc 2
   expect_err "--V: a point takes one value"
   ;;
+sim_together)
+  # a sim study of one model flown from several starts and for several durations, and of a
+  # second model (another M33): the points of a model are flown together (ml_fly_batch), and
+  # each row is the bytes of the same point flown alone (one shard per point: a lone flight,
+  # ml_fly); a failure means a flight flown together is not the flight flown alone, or the
+  # points of different models were flown as one
+  printf '[study]\nname = starts\ncommand = sim\nscenario = paper-case2\n[axis M33]\nparam = aircraft.M33_over_m\nvalues = 1, 0.4\n[axis T]\nparam = --duration\nvalues = 3, 7\n[axis psi]\nparam = initial.psi_deg\nvalues = 0, 40, 80\n[axis h]\nparam = initial.h_m\nvalues = 1000, 2\n' >"$work/starts.ini"
+  run "$bin" study "$work/starts.ini" --out "$work/all" --jobs 1; expect_rc 0
+  # 24 points: two models of 12 starts, each flown as one batch of 8 and one of 4
+  expect_err "sim flights: 24 in 4 groups flown together, 0 alone"
+  for k in $(seq 1 24); do
+    run "$bin" study "$work/starts.ini" --out "$work/one-$k" --shard $k/24 --quiet; expect_rc 0
+  done
+  run "$bin" study merge $(for k in $(seq 1 24); do echo "$work/one-$k"; done) --out "$work/alone"
+  expect_rc 0
+  same_results "$work/all/results.csv" "$work/alone/results.csv"
+  # starts 2 m up that do not meet the gust end on the ground: those ends were compared too
+  [ "$(awk -F, '$5 == 2 && $10 <= 0' "$work/all/results.csv" | wc -l)" -ge 4 ] || fail "no landings: $(cat "$work/all/results.csv")"
+  ;;
 *)
   fail "unknown case $case_name"
   ;;

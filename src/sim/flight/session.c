@@ -3,6 +3,7 @@
  * front end shares. */
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -438,6 +439,21 @@ static void session_ended(ml_session *ss, ml_end why) {
     ghost_step(ss);
 }
 
+/* After a step of the session's flight (result r; before: the state and airspeed before it)
+ * and of its ghost's (rg, when ghost): the state kept, the readouts, the statistics, the
+ * ghost's readouts and the end policy. */
+static ml_end session_stepped(ml_session *ss, const ml_state *before, double V_before,
+                              ml_step_result r, int ghost, ml_step_result rg) {
+  const ml_model *m = ss->model;
+  if (r == ML_STEP_NONFINITE) ss->s = *before; /* keep the last finite state, not NaN */
+  ml_derive(m, &ss->s, &ss->d);
+  if (r != ML_STEP_NONFINITE) stats_add(ss);
+  if (ghost) ghost_stepped(ss, rg);
+  ml_end why = end_of(ss, r, V_before);
+  if (why != ML_END_NONE) session_ended(ss, why);
+  return why;
+}
+
 ml_end ml_session_step(ml_session *ss) {
   if (ss->ended != ML_END_NONE) return ss->ended;
   const ml_model *m = ss->model;
@@ -455,13 +471,72 @@ ml_end ml_session_step(ml_session *ss) {
   } else {
     r = ml_step(m, &ss->s, &ss->src);
   }
-  if (r == ML_STEP_NONFINITE) ss->s = before; /* keep the last finite state, not NaN */
-  ml_derive(m, &ss->s, &ss->d);
-  if (r != ML_STEP_NONFINITE) stats_add(ss);
-  if (ghost) ghost_stepped(ss, rr[1]);
-  ml_end why = end_of(ss, r, V_before);
-  if (why != ML_END_NONE) session_ended(ss, why);
-  return why;
+  return session_stepped(ss, &before, V_before, r, ghost, rr[1]);
+}
+
+/* ------------------------------------------------------------------ flights together */
+
+/* The byte ranges of ml_model a step reads: all but the names, the duration, the start and
+ * the goal (ml_step, ml_step_batch and the wind read none of them; tests/sim/test_fly_batch.c
+ * flies copies that differ in them together and alone). */
+static void flight_ranges(size_t lo[2], size_t hi[2]) {
+  lo[0] = offsetof(ml_model, step_s);
+  hi[0] = offsetof(ml_model, init);
+  lo[1] = offsetof(ml_model, goal) + sizeof(ml_goal);
+  hi[1] = sizeof(ml_model);
+}
+
+int ml_models_fly_alike(const ml_model *a, const ml_model *b) {
+  size_t lo[2], hi[2];
+  flight_ranges(lo, hi);
+  for (int k = 0; k < 2; k++)
+    if (memcmp((const char *)a + lo[k], (const char *)b + lo[k], hi[k] - lo[k]) != 0) return 0;
+  return 1;
+}
+
+uint64_t ml_model_flight_hash(const ml_model *m) {
+  size_t lo[2], hi[2];
+  flight_ranges(lo, hi);
+  uint64_t h = ML_FNV_START;
+  for (int k = 0; k < 2; k++) h = mlu_fnv1a(h, (const char *)m + lo[k], hi[k] - lo[k]);
+  return h;
+}
+
+/* Up to ML_BATCH_LANES sessions, their pilots' and ghosts' flights in one batch. */
+static void sessions_step_group(ml_session *const ss[], int n, ml_end why[]) {
+  enum { N = ML_BATCH_LANES };
+  ml_state before[N], *fl[2 * N];
+  double V_before[N];
+  const ml_control_source *src[2 * N];
+  ml_step_result r[2 * N];
+  int ghost[N], lane[N], nl = 0;
+  for (int i = 0; i < n; i++) {
+    if (ss[i]->ended != ML_END_NONE) continue;
+    before[i] = ss[i]->s;
+    V_before[i] = ss[i]->d.V;
+    lane[i] = nl;
+    fl[nl] = &ss[i]->s;
+    src[nl++] = &ss[i]->src;
+    if ((ghost[i] = ghost_due(ss[i]))) {
+      fl[nl] = &ss[i]->ghost.s;
+      src[nl++] = &ss[i]->ghost.src;
+    }
+  }
+  if (nl > 0) ml_step_batch(ss[0]->model, nl, fl, src, r);
+  for (int i = 0; i < n; i++) {
+    if (ss[i]->ended != ML_END_NONE) {
+      why[i] = ss[i]->ended;
+      continue;
+    }
+    int l = lane[i];
+    why[i] = session_stepped(ss[i], &before[i], V_before[i], r[l], ghost[i],
+                             ghost[i] ? r[l + 1] : ML_STEP_OK);
+  }
+}
+
+void ml_sessions_step(ml_session *const ss[], int n, ml_end why[]) {
+  for (int i = 0; i < n; i += ML_BATCH_LANES)
+    sessions_step_group(ss + i, n - i < ML_BATCH_LANES ? n - i : ML_BATCH_LANES, why + i);
 }
 
 void ml_session_stop(ml_session *ss) {
@@ -523,4 +598,52 @@ ml_status ml_fly(const ml_model *m, const ml_control_source *src, ml_state *s, m
   *s = ss->s;
   free(ss);
   return st;
+}
+
+/* The flights of ml_fly_batch that fly alike the first (the others alone, by ml_fly), all
+ * started; into ss[] the sessions, and their number. */
+static int batch_start(int n, const ml_model *const m[], const ml_control_source *const src[],
+                       ml_session *ss, ml_session **live, ml_status st[], ml_error err[]) {
+  int nl = 0;
+  for (int i = 0; i < n; i++) {
+    ml_session_use(&ss[i], m[i], NULL);
+    if (src && src[i]) ss[i].src = *src[i];
+    ss[i].ended = ML_END_STOPPED;
+    if (!ml_models_fly_alike(m[i], m[0])) continue;
+    st[i] = ml_session_start(&ss[i], &err[i]);
+    if (st[i] == ML_OK) live[nl++] = &ss[i];
+  }
+  return nl;
+}
+
+ml_status ml_fly_batch(int n, const ml_model *const m[], const ml_control_source *const src[],
+                       ml_state s[], ml_end end[], ml_status st[], ml_error err[]) {
+  ml_session *ss = n > 1 ? malloc(sizeof *ss * (size_t)n) : NULL;
+  ml_session **live = n > 1 ? malloc(sizeof *live * (size_t)n) : NULL;
+  ml_end *why = n > 1 ? malloc(sizeof *why * (size_t)n) : NULL;
+  if (n > 1 && (!ss || !live || !why)) {
+    free(ss), free(live), free(why);
+    return ML_ERUNTIME;
+  }
+  int nl = n > 1 ? batch_start(n, m, src, ss, live, st, err) : 0;
+  while (nl > 0) {
+    ml_sessions_step(live, nl, why);
+    int kept = 0;
+    for (int j = 0; j < nl; j++)
+      if (why[j] == ML_END_NONE) live[kept++] = live[j];
+    nl = kept;
+  }
+  for (int i = 0; i < n; i++) {
+    if (n == 1 || !ml_models_fly_alike(m[i], m[0])) {
+      st[i] = ml_fly(m[i], src ? src[i] : NULL, &s[i], NULL, NULL, &end[i], &err[i]);
+      continue;
+    }
+    s[i] = ss[i].s;
+    end[i] = ss[i].ended;
+    if (st[i] != ML_OK) continue; /* the start's error */
+    st[i] = ml_end_status(end[i]);
+    if (st[i] != ML_OK) ml_fail(&err[i], st[i], "%s: %s", m[i]->source, ss[i].end_msg);
+  }
+  free(ss), free(live), free(why);
+  return ML_OK;
 }

@@ -218,6 +218,25 @@ typedef void (*ml_fly_fn)(const ml_model *m, const ml_state *s, void *ud);
 ml_status ml_fly(const ml_model *m, const ml_control_source *src, ml_state *s, ml_fly_fn each,
                  void *ud, ml_end *end, ml_error *err);
 
+/* Flights together. Models fly alike when they differ at most in what a step does not read
+ * (their names, duration, start and goal): flights of one aircraft in one air, from several
+ * starts or for several durations. ml_model_flight_hash is the same for models that fly
+ * alike (and, but for a collision, differs for models that do not). */
+int ml_models_fly_alike(const ml_model *a, const ml_model *b);
+uint64_t ml_model_flight_hash(const ml_model *m);
+/* One step of each of n sessions whose models fly alike (their pilots' and ghosts' flights
+ * advanced together by ml_step_batch, ML_BATCH_LANES sessions at a time), each session
+ * exactly as ml_session_step steps it alone; why[i] what it returns for ss[i]. */
+void ml_sessions_step(ml_session *const ss[], int n, ml_end why[]);
+/* n flights as ml_fly flies each (no callback): model m[i], control source src[i] (src or
+ * src[i] NULL: the start's controls held), the end state s[i], why it ended end[i], its
+ * status st[i] (ML_OK, or the start's error or ML_ERUNTIME, with the message in err[i]).
+ * The flights whose models fly alike m[0] are flown together (ml_sessions_step), the others
+ * (and a lone flight) by ml_fly. Returns ML_OK, or ML_ERUNTIME when memory fails (nothing
+ * flown). */
+ml_status ml_fly_batch(int n, const ml_model *const m[], const ml_control_source *const src[],
+                       ml_state s[], ml_end end[], ml_status st[], ml_error err[]);
+
 #ifdef __cplusplus
 }
 #endif
