@@ -268,3 +268,61 @@ TEST(thread_count_independent) {
   ENSURE(r[0].evaluations == r[1].evaluations);
   free(m);
 }
+
+/* ------------------------------------------------------------------ seeds flown together */
+
+/* Paper Case 2's air with every other wind type added (a sharp-edged front, uniform wind, a
+ * random field and a thermal), so the seeds' flights meet each. */
+static ml_model *all_winds_case2(double ratio) {
+  ml_model *m = opt_load("paper-case2", ratio);
+  if (!m) return NULL;
+  ml_wind_field *f = &m->wind[m->n_wind];
+  memset(f, 0, 4 * sizeof *f);
+  f[0].kind = ML_WIND_SHARP;
+  f[0].axis = 1, f[0].start_m = 30.0, f[0].amplitude_mps = 1.0;
+  f[1].kind = ML_WIND_UNIFORM;
+  f[1].wind_ned[0] = 2.0, f[1].wind_ned[1] = -1.0;
+  f[2].kind = ML_WIND_RANDOM;
+  f[2].seed = 3, f[2].n_modes = 7, f[2].radius_m = 50.0, f[2].core_mps = 0.8;
+  f[3].kind = ML_WIND_THERMAL;
+  f[3].center_m[0] = 30.0, f[3].center_m[1] = 40.0, f[3].radius_m = 40.0, f[3].core_mps = 1.5;
+  m->n_wind += 4;
+  if (ml_wind_random_build(&f[2], NULL) != ML_OK || ml_model_finish(m, NULL) != ML_OK) {
+    free(m);
+    return NULL;
+  }
+  return m;
+}
+
+/* The seeds of a search and the values of their first flights, the pilots' flights and those
+ * first flights flown together (as the search flies them) and each alone: the same bits. A
+ * failure means a flight flown together in the batch is not the flight flown alone, so the
+ * search from the seeds would no longer be the search of one flight at a time. */
+TEST(seed_flights_together_bit_for_bit) {
+  enum { NX = MLI_MAX_SEEDS * 3 * ML_LAW_MAX_NODES, NV = MLI_MAX_SEEDS * 2048 };
+  static double x[2][NX], val[2][NV];
+  ml_opt_options o;
+  ml_opt_defaults(&o);
+  const char *names[] = {"paper-case1", "paper-case2", "paper-case3", "all winds"};
+  int turning = 0;
+  for (int c = 0; c < 4; c++)
+    for (int mzero = 0; mzero < 2; mzero++) {
+      double ratio = mzero ? 0.0 : -1;
+      ml_model *m = c < 3 ? opt_load(names[c], ratio) : all_winds_case2(ratio);
+      ENSURE(m != NULL);
+      int nv, n_out, ns[2];
+      ENSURE(mli_opt_jacobian(m, &o, NULL, 0, NULL, NULL, &nv, &n_out) == 0);
+      ENSURE(n_out <= 2048);
+      for (int t = 0; t < 2; t++) ENSURE(mli_opt_seeds(m, &o, t, x[t], val[t], &ns[t]) == 0);
+      free(m);
+      turning += ns[0] > 1;
+      if (ns[0] != ns[1] || memcmp(x[0], x[1], sizeof(double) * ns[0] * nv) != 0 ||
+          memcmp(val[0], val[1], sizeof(double) * ns[0] * n_out) != 0)
+        fprintf(stderr, "%s, M%s: the seeds flown together differ\n", names[c], mzero ? "0" : "");
+      ENSURE(ns[0] == ns[1]);
+      ENSURE(memcmp(x[0], x[1], sizeof(double) * ns[0] * nv) == 0);
+      ENSURE(memcmp(val[0], val[1], sizeof(double) * ns[0] * n_out) == 0);
+    }
+  /* the cases that turn have the pilots' seeds (five in Case 2): those were compared */
+  ENSURE(turning >= 4);
+}

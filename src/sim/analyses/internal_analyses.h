@@ -22,4 +22,13 @@ int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
 int mli_opt_jacobian(const ml_model *m, const ml_opt_options *o, const double *x, int exact,
                      double *val, double *jac, int *nv, int *n_out);
 
+/* The seeds of the optimizer's search on m (its step as it is; at most MLI_MAX_SEEDS): their
+ * unknowns x[ns * nv] and the values val[ns * n_out] of the first flight of each seed's
+ * search, *ns of them. together: the pilots' flights and those first flights flown together
+ * (ml_step_batch) as the search flies them; else each alone (ml_step, one flight at a
+ * time), the reference. For tests. Returns 0, or -1 (options, memory). */
+enum { MLI_MAX_SEEDS = 48 };
+int mli_opt_seeds(const ml_model *m, const ml_opt_options *o, int together, double *x, double *val,
+                  int *ns);
+
 #endif

@@ -54,7 +54,9 @@
 #include "microlift/flight/session.h"
 
 /* FD_BATCH: the finite-difference flights a thread flies together (ml_step_batch) */
-enum { MAX_THREADS = 16, MAX_SEEDS = 48, FD_BATCH = 2 * ML_BATCH_LANES };
+enum { MAX_THREADS = 16, MAX_SEEDS = MLI_MAX_SEEDS, FD_BATCH = 2 * ML_BATCH_LANES };
+/* the seeds a heading-hold pilot flies: two turns, two S-turns */
+enum { MAX_PILOTS = 4 };
 
 static const double k_r2d = 180.0 / M_PI;
 
@@ -120,6 +122,11 @@ typedef struct problem {
   double *tan_max;
   mlt_v *tan_dmax;
   long tangent_flights, gradients;
+  /* value flights flown ahead, together (the seeds' starts), for evaluate to take once each:
+   * their unknowns (nv each), values (n_out each) and fly_values' returns */
+  double *ahead_x, *ahead_val;
+  int *ahead_fail, n_ahead;
+  int alone;  /* fly every flight by itself (mli_opt_seeds' reference) */
   int failed; /* a trial flight reached the ground or diverged */
   int oom;    /* an allocation failed: the result is an error, not an attempt */
 } problem;
@@ -422,6 +429,25 @@ static void *fd_worker(void *arg) {
   return NULL;
 }
 
+/* The values at x into val if x was flown ahead (*fail: the flight's return), the entry then
+ * taken: it counts as a flight where it is taken, as the flight it stands for would. Returns
+ * 1, or 0 when x is not among them. */
+static int take_ahead(problem *P, const double *x, double *val, int *fail) {
+  const size_t nb = (size_t)P->nv * sizeof *x;
+  for (int i = 0; i < P->n_ahead; i++) {
+    double *xi = P->ahead_x + (size_t)i * P->nv, *vi = P->ahead_val + (size_t)i * P->n_out;
+    if (memcmp(x, xi, nb) != 0) continue;
+    memcpy(val, vi, (size_t)P->n_out * sizeof *val);
+    *fail = P->ahead_fail[i];
+    int last = --P->n_ahead; /* the last entry takes its place */
+    memcpy(xi, P->ahead_x + (size_t)last * P->nv, nb);
+    memcpy(vi, P->ahead_val + (size_t)last * P->n_out, (size_t)P->n_out * sizeof *val);
+    P->ahead_fail[i] = P->ahead_fail[last];
+    return 1;
+  }
+  return 0;
+}
+
 /* Values (and the Jacobian if want_jac) at x, cached. */
 static void evaluate(problem *P, const double *x, int want_jac) {
   size_t nb = (size_t)P->nv * sizeof *x;
@@ -430,7 +456,9 @@ static void evaluate(problem *P, const double *x, int want_jac) {
     memcpy(P->xc, x, nb);
     P->have = 1;
     P->have_jac = 0;
-    if (P->fn(P->ctx, 0, x, P->val)) P->failed = 1;
+    int fail;
+    if (!take_ahead(P, x, P->val, &fail)) fail = P->fn(P->ctx, 0, x, P->val);
+    if (fail) P->failed = 1;
     P->flights++;
   }
   if (!want_jac || P->have_jac) return;
@@ -499,6 +527,9 @@ static void problem_free(problem *P) {
   free(P->dirs);
   free(P->tan_max);
   free(P->tan_dmax);
+  free(P->ahead_x);
+  free(P->ahead_val);
+  free(P->ahead_fail);
 }
 
 /* The solver's buffers for nv unknowns and n_out values; returns 0 or -1. */
@@ -657,6 +688,33 @@ static int better(const problem *P, const candidate *a, const candidate *b) {
   return infeasibility(a) < infeasibility(b);
 }
 
+/* x clipped to the bounds [-1, 1] (where a search starts) */
+static void clip_unit(double *x, int n) {
+  for (int i = 0; i < n; i++) x[i] = fmin(1.0, fmax(-1.0, x[i]));
+}
+
+/* The first flight of each seed's search (at its start, clipped as local_search clips it)
+ * flown ahead, FD_BATCH at a time together (fly_batch: each the bits fly_values gives it
+ * alone), for evaluate to take. Without the memory for it the searches fly them alone. */
+static void fly_ahead(problem *P, candidate *seeds, int ns) {
+  P->ahead_x = malloc(sizeof(double) * (size_t)ns * (size_t)P->nv);
+  P->ahead_val = malloc(sizeof(double) * (size_t)ns * (size_t)P->n_out);
+  P->ahead_fail = malloc(sizeof(int) * (size_t)ns);
+  if (!P->ahead_x || !P->ahead_val || !P->ahead_fail || !P->fd_law) return;
+  for (int i = 0; i < ns; i++) {
+    clip_unit(seeds[i].x, P->nv);
+    memcpy(P->ahead_x + (size_t)i * P->nv, seeds[i].x, (size_t)P->nv * sizeof(double));
+  }
+  for (int i = 0; i < ns; i += P->alone ? 1 : FD_BATCH) {
+    double *xi = P->ahead_x + (size_t)i * P->nv, *vi = P->ahead_val + (size_t)i * P->n_out;
+    if (P->alone)
+      P->ahead_fail[i] = fly_values(P, &P->law[0], xi, vi);
+    else
+      fly_batch(P, ns - i < FD_BATCH ? ns - i : FD_BATCH, P->fd_law, xi, vi, P->ahead_fail + i);
+  }
+  P->n_ahead = ns;
+}
+
 /* One SLSQP search from c->x with a budget of objective evaluations; c is updated. */
 static void local_search(problem *P, candidate *c, int max_evals) {
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, (unsigned)P->nv);
@@ -679,8 +737,8 @@ static void local_search(problem *P, candidate *c, int max_evals) {
   for (int i = 0; i < P->nv; i++) {
     lb[i] = -1.0;
     ub[i] = 1.0;
-    c->x[i] = fmin(1.0, fmax(-1.0, c->x[i]));
   }
+  clip_unit(c->x, P->nv);
   for (int i = 0; i < ntol; i++) tol[i] = P->o->tol;
   nlopt_set_lower_bounds(opt, lb);
   nlopt_set_upper_bounds(opt, ub);
@@ -829,28 +887,47 @@ static ml_controls pilot_controls(const problem *P, const pilot_plan *plan, doub
   return ml_controls_clip(&P->m->ac, c);
 }
 
-/* A seed that turns: the heading-hold pilot flies plan, and the seed is the spline nearest
- * to its controls over the whole flight (fit_nodes). Sampling them at the nodes instead
- * takes whatever the pilot held at those instants (a roll-in, or none of it): with 5 or 8
- * nodes paper Case 3's S-turn seeds then ended 45 to 60 deg off the goal heading, SLSQP
+/* Seeds that turn: the heading-hold pilot flies each of the n plans (the flights together,
+ * ml_step_batch: each the bits ml_step gives it alone), and seed i is the spline nearest to
+ * the controls of flight i over the whole flight (fit_nodes). Sampling them at the nodes
+ * instead takes whatever the pilot held at those instants (a roll-in, or none of it): with 5
+ * or 8 nodes paper Case 3's S-turn seeds then ended 45 to 60 deg off the goal heading, SLSQP
  * stalled there, and the optimum was the glide beside the gust band. A flight that ends
  * early holds its last controls. */
-static void pilot_seed(problem *P, const pilot_plan *plan, double *x) {
-  ml_state s = P->s0;
-  const double de0 = s.ctl.de;
-  const long n = P->n_steps + 1;
-  double *t = malloc(sizeof(double) * (size_t)n);
-  double(*u)[3] = malloc(sizeof(double[3]) * (size_t)n);
-  int flying = 1;
+static void pilot_seeds(problem *P, const pilot_plan *plan, int n, candidate *seeds) {
+  ml_state s[MAX_PILOTS], *ps[MAX_PILOTS];
+  int flying[MAX_PILOTS], live[MAX_PILOTS];
+  const double de0 = P->s0.ctl.de;
+  const long ns = P->n_steps + 1;
+  double *t = malloc(sizeof(double) * (size_t)ns);
+  double(*u)[3] = malloc(sizeof(double[3]) * (size_t)ns * (size_t)n);
   if (!t || !u) P->oom = 1;
-  for (long k = 0; k < n && t && u; k++) {
-    if (flying) s.ctl = pilot_controls(P, plan, de0, &s);
+  for (int i = 0; i < n; i++) s[i] = P->s0, flying[i] = 1;
+  for (long k = 0; k < ns && t && u; k++) {
+    int nl = 0;
     t[k] = P->s0.t + (double)k * P->m->step_s;
-    u[k][0] = s.ctl.de, u[k][1] = s.ctl.da, u[k][2] = s.ctl.dr;
-    if (flying && ml_step(P->m, &s, NULL) != ML_STEP_OK) flying = 0;
+    for (int i = 0; i < n; i++) {
+      if (flying[i]) s[i].ctl = pilot_controls(P, &plan[i], de0, &s[i]);
+      double *uk = u[(size_t)i * ns + k];
+      uk[0] = s[i].ctl.de, uk[1] = s[i].ctl.da, uk[2] = s[i].ctl.dr;
+      if (flying[i]) ps[nl] = &s[i], live[nl++] = i;
+    }
+    ml_step_result r[MAX_PILOTS];
+    if (nl > 0 && k + 1 < ns) { /* (after the last sample no step) */
+      if (P->alone)
+        for (int j = 0; j < nl; j++) r[j] = ml_step(P->m, ps[j], NULL);
+      else
+        ml_step_batch(P->m, nl, ps, NULL, r);
+    }
+    for (int j = 0; j < nl && k + 1 < ns; j++)
+      if (r[j] != ML_STEP_OK) flying[live[j]] = 0;
   }
-  if (!t || !u || fit_nodes(P, t, (const double(*)[3])u, n, x))
-    for (int j = 0; j < P->nv; j++) x[j] = j < P->n ? de0 / P->lim[0] : 0.0; /* the glide */
+  for (int i = 0; i < n; i++) {
+    double *x = seeds[i].x;
+    memset(&seeds[i], 0, sizeof seeds[i]);
+    if (!t || !u || fit_nodes(P, t, (const double(*)[3])(u + (size_t)i * ns), ns, x))
+      for (int j = 0; j < P->nv; j++) x[j] = j < P->n ? de0 / P->lim[0] : 0.0; /* the glide */
+  }
   free(t);
   free(u);
 }
@@ -888,25 +965,39 @@ static int make_seeds(problem *P, const ml_opt_result *warm, candidate *seeds) {
   const ml_goal *g = &m->goal;
   double psi_goal = g->has[ML_GOAL_PSI] ? g->value[ML_GOAL_PSI] : 0.0;
   double T = m->duration_s;
+  pilot_plan plan[MAX_PILOTS];
+  int np = 0;
   if (fabs(psi_goal) > 1.0) {
     /* a turn to the goal heading, started early or late */
-    for (int i = 0; i < 2 && ns < MAX_SEEDS; i++) {
-      pilot_plan plan = {1, {T * (0.05 + 0.25 * i)}, {psi_goal}};
-      memset(&seeds[ns], 0, sizeof seeds[ns]);
-      pilot_seed(P, &plan, seeds[ns].x);
-      ns++;
-    }
+    for (int i = 0; i < 2; i++) plan[np++] = (pilot_plan){1, {T * (0.05 + 0.25 * i)}, {psi_goal}};
   }
   /* S-turns: away from the initial heading to either side, then to the goal heading */
   static const double k_away[] = {45.0, -45.0};
   double psi0 = P->s0.psi_cont * k_r2d;
-  for (int side = 0; side < 2 && ns < MAX_SEEDS; side++) {
-    pilot_plan plan = {2, {0.0, T * 0.3}, {psi0 + k_away[side], psi_goal}};
-    memset(&seeds[ns], 0, sizeof seeds[ns]);
-    pilot_seed(P, &plan, seeds[ns].x);
-    ns++;
+  for (int side = 0; side < 2; side++)
+    plan[np++] = (pilot_plan){2, {0.0, T * 0.3}, {psi0 + k_away[side], psi_goal}};
+  pilot_seeds(P, plan, np, &seeds[ns]);
+  return ns + np;
+}
+
+int mli_opt_seeds(const ml_model *m, const ml_opt_options *o, int together, double *x, double *val,
+                  int *ns) {
+  problem *P = calloc(1, sizeof *P);
+  candidate *seeds = calloc(MAX_SEEDS, sizeof *seeds);
+  int rc = -1;
+  if (P && seeds && problem_init(P, m, o, NULL) == ML_OK) {
+    P->alone = !together;
+    *ns = make_seeds(P, NULL, seeds);
+    fly_ahead(P, seeds, *ns);
+    rc = P->oom || P->n_ahead != *ns ? -1 : 0;
+    for (int i = 0; i < *ns && rc == 0; i++)
+      memcpy(x + (size_t)i * P->nv, seeds[i].x, (size_t)P->nv * sizeof *x);
+    if (rc == 0) memcpy(val, P->ahead_val, (size_t)*ns * (size_t)P->n_out * sizeof *val);
+    problem_free(P);
   }
-  return ns;
+  free(P);
+  free(seeds);
+  return rc;
 }
 
 /* ------------------------------------------------------------------ refinement */
@@ -1024,10 +1115,12 @@ static void search(problem *S, const ml_opt_options *o, const ml_opt_result *war
    * merit: a feasible point is not yet known after a short search, and the seed that
    * leads to the best optimum is often still infeasible there) */
   int screen = ns > 1 ? (o->max_evals / 20 > 20 ? o->max_evals / 20 : 20) : o->max_evals;
+  if (ns > 1 && S->fn == fly_eval) fly_ahead(S, seeds, ns);
   for (int i = 0; i < ns; i++) {
     local_search(S, &seeds[i], screen);
     say(S, "seed", &seeds[i], t0);
   }
+  S->n_ahead = 0; /* a start the cache already held was not flown again: not a flight */
   if (ns == 1) *best = seeds[0];
   /* polish the seed with the highest altitude first (a seed that enters the gust climbs
    * long before it meets the final conditions), then in order of merit while a seed may
