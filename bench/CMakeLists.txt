@@ -1,5 +1,7 @@
 add_executable(bench_step bench_step.c)
 target_link_libraries(bench_step PRIVATE mlsim)
+add_executable(bench_fly bench_fly.c)
+target_link_libraries(bench_fly PRIVATE mlsim)
 add_executable(bench_optimize bench_optimize.c)
 target_link_libraries(bench_optimize PRIVATE mlsim)
 if(TARGET mlrender)
