@@ -18,6 +18,7 @@
  * tests/sim/test_batch.c checks the bits against ml_step over the scenarios, with and
  * without control laws, in each copy of this file. A change to the equations in dynamics.c,
  * aero.c, rotary.c or step.c must be made here too: that test fails until it is. */
+#include <immintrin.h>
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
@@ -76,6 +77,11 @@ typedef struct beval {
   vd MTv[3], vdot[3], omdot[3], Jom[3];
 } beval;
 
+/* one stage's controls, clipped, lane-wise */
+typedef struct bctl {
+  vd de, da, dr;
+} bctl;
+
 /* a vector from W doubles (built in registers where the compiler can: writing lanes of a
  * vector in memory one by one and then reading it whole stalls the loads) */
 static inline vd load_v(const double a[W]) {
@@ -95,9 +101,18 @@ static inline vd splat(double a) {
 #define VM_I vm
 #include "vmath.h"
 
+/* sqrt lane-wise by the processor's vector square root: correctly rounded as libm's sqrt is
+ * (IEEE 754), so the bits of each lane are those of sqrt on its double */
 static inline vd sqrt_v(vd a) {
+#if defined(__AVX512F__)
+  if (W == 8) {
+    __m512d r = _mm512_sqrt_pd((__m512d)a);
+    return (vd)r;
+  }
+#endif
   double r[W];
-  for (int l = 0; l < W; l++) r[l] = sqrt(a[l]);
+  memcpy(r, &a, sizeof r);
+  for (int l = 0; l < W; l += 2) _mm_storeu_pd(r + l, _mm_sqrt_pd(_mm_loadu_pd(r + l)));
   return load_v(r);
 }
 
@@ -135,25 +150,87 @@ static void zero3(vd a[3]) {
   for (int i = 0; i < 3; i++) a[i] = splat(0.0);
 }
 
-/* the wind and its gradient at each flight's c.g. (ml_wind_at: +0 without fields) */
-static void b_wind(const ml_model *m, const bvec *x, beval *e) {
-  if (m->n_wind == 0) {
-    zero3(e->w);
-    for (int i = 0; i < 3; i++) zero3(e->grad[i]);
-    return;
-  }
-  double w[3][W], g[3][3][W];
+/* some lane of mask is set */
+static inline int any_v(vm mask) {
+  int64_t a = 0;
+  for (int l = 0; l < W; l++) a |= mask[l];
+  return a != 0;
+}
+
+/* ml_wind_field_add of a sin^2 band for the lanes inside it (the others add nothing there) */
+static void b_wind_sin2(const ml_wind_field *f, const bvec *x, beval *e) {
+  const vd s = x->r[f->axis] - f->start_m;
+  const double H = f->width_m;
+  const vm in = (vm)(s >= 0.0) & (vm)(s <= H);
+  if (!any_v(in)) return;
   for (int l = 0; l < W; l++) {
-    double r[3] = {x->r[0][l], x->r[1][l], x->r[2][l]}, wl[3], gl[3][3];
-    ml_wind_at(m, r, wl, gl);
+    if (!in[l]) continue;
+    double a = M_PI * s[l] / H, sa = sin(a);
+    e->w[2][l] -= f->amplitude_mps * sa * sa;
+    e->grad[2][f->axis][l] -= f->amplitude_mps * (M_PI / H) * sin(2.0 * a);
+  }
+}
+
+/* ml_wind_field_add of a thermal for the lanes within six radii of it */
+static void b_wind_thermal(const ml_wind_field *f, const bvec *x, beval *e) {
+  const vd dx = x->r[0] - f->center_m[0], dy = x->r[1] - f->center_m[1];
+  const double R2 = f->radius_m * f->radius_m;
+  const vd d2 = dx * dx + dy * dy;
+  const vm in = ~(vm)(d2 > 36.0 * R2); /* (a NaN too, as there) */
+  if (!any_v(in)) return;
+  for (int l = 0; l < W; l++) {
+    if (!in[l]) continue;
+    double U = f->core_mps * exp(-d2[l] / R2);
+    e->w[2][l] -= U;
+    e->grad[2][0][l] += U * 2.0 * dx[l] / R2;
+    e->grad[2][1][l] += U * 2.0 * dy[l] / R2;
+  }
+}
+
+/* ml_wind_field_add itself, lane by lane */
+static void b_wind_lanes(const ml_wind_field *f, const bvec *x, beval *e) {
+  for (int l = 0; l < W; l++) {
+    double r[3] = {x->r[0][l], x->r[1][l], x->r[2][l]}, w[3], g[3][3];
     for (int i = 0; i < 3; i++) {
-      w[i][l] = wl[i];
-      for (int j = 0; j < 3; j++) g[i][j][l] = gl[i][j];
+      w[i] = e->w[i][l];
+      for (int j = 0; j < 3; j++) g[i][j] = e->grad[i][j][l];
+    }
+    ml_wind_field_add(f, r, w, g);
+    for (int i = 0; i < 3; i++) {
+      e->w[i][l] = w[i];
+      for (int j = 0; j < 3; j++) e->grad[i][j][l] = g[i][j];
     }
   }
-  for (int i = 0; i < 3; i++) {
-    e->w[i] = load_v(w[i]);
-    for (int j = 0; j < 3; j++) e->grad[i][j] = load_v(g[i][j]);
+}
+
+/* ml_wind_at, the wind and its gradient at each flight's c.g.: from +0, the fields in the
+ * model's order, each lane's sums those of ml_wind_field_add (wind.c) in its order; the bands,
+ * fronts and thermals lane-wise, a field no lane is inside for one vector test */
+static void b_wind(const ml_model *m, const bvec *x, beval *e) {
+  zero3(e->w);
+  for (int i = 0; i < 3; i++) zero3(e->grad[i]);
+  for (int k = 0; k < m->n_wind; k++) {
+    const ml_wind_field *f = &m->wind[k];
+    switch (f->kind) {
+    case ML_WIND_CALM:
+      break;
+    case ML_WIND_UNIFORM:
+      for (int i = 0; i < 3; i++) e->w[i] += f->wind_ned[i];
+      break;
+    case ML_WIND_SIN2:
+      b_wind_sin2(f, x, e);
+      break;
+    case ML_WIND_SHARP: {
+      const vm in = (vm)(x->r[f->axis] >= f->start_m);
+      e->w[2] = mlv_select(in, e->w[2] - f->amplitude_mps, e->w[2]);
+      break;
+    }
+    case ML_WIND_THERMAL:
+      b_wind_thermal(f, x, e);
+      break;
+    default:
+      b_wind_lanes(f, x, e);
+    }
   }
 }
 
@@ -264,8 +341,11 @@ static void b_rotary_eval(const ml_aircraft *ac, vd alpha, vd d[ML_NRD]) {
   i = mlv_select((vm)(i > ML_RD_NA - 2), splat(ML_RD_NA - 2), i);
   const vd t = u - i, t2 = t * t, t3 = t2 * t;
   const vd h00 = 2 * t3 - 3 * t2 + 1, h01 = -2 * t3 + 3 * t2, h10 = t3 - 2 * t2 + t, h11 = t3 - t2;
-  int off[W];
-  for (int l = 0; l < W; l++) off[l] = (int)i[l];
+  int off[W], same = 1;
+  for (int l = 0; l < W; l++) {
+    off[l] = (int)i[l];
+    same &= off[l] == off[0];
+  }
   /* beyond the data the edge's values fade into the zero-lift ones */
   const double bw = ac->envelope.blend_deg;
   const vd dist = mlv_abs(a - edge);
@@ -273,8 +353,14 @@ static void b_rotary_eval(const ml_aircraft *ac, vd alpha, vd d[ML_NRD]) {
   f = mlv_select((vm)(f < 1.0), f, splat(1.0)); /* fmin(1, f), NaN too */
   const vd sm = f * f * (3.0 - 2.0 * f);
   for (int k = 0; k < ML_NRD; k++) {
-    const vd y0 = gather(rt->total[k], off, 0), y1 = gather(rt->total[k], off, 1);
-    const vd s0 = gather(rt->slope[k], off, 0), s1 = gather(rt->slope[k], off, 1);
+    vd y0, y1, s0, s1;
+    if (same) { /* one cell for all lanes: its nodes loaded once */
+      y0 = splat(rt->total[k][off[0]]), y1 = splat(rt->total[k][off[0] + 1]);
+      s0 = splat(rt->slope[k][off[0]]), s1 = splat(rt->slope[k][off[0] + 1]);
+    } else {
+      y0 = gather(rt->total[k], off, 0), y1 = gather(rt->total[k], off, 1);
+      s0 = gather(rt->slope[k], off, 0), s1 = gather(rt->slope[k], off, 1);
+    }
     const vd dk = h00 * y0 + h01 * y1 + h * (h10 * s0 + h11 * s1);
     d[k] = mlv_select(inside, dk, (1.0 - sm) * dk + sm * rt->zero_lift[k]);
   }
@@ -311,13 +397,11 @@ static void b_rotary_damping(const ml_aircraft *ac, const vd om[3], vd V, vd alp
 /* mli_coefficients of dynamics.c lane-wise: the table spline and the control increments of
  * aero.c, the rotary damping; a lane beyond the data takes mli_coefficients itself (the
  * envelope's extension, rare and per flight) */
-static void b_coefficients(const ml_model *m, const bvec *x, const ml_controls ctl[W], beval *e) {
+static void b_coefficients(const ml_model *m, const bvec *x, const bctl *ctl, beval *e) {
   const ml_aircraft *ac = &m->ac;
   vm out = {0};
   b_aero_eval(&ac->aero, e->alpha * (180.0 / M_PI), e->beta * (180.0 / M_PI), e->coef, &out);
-  double de[W], da[W], dr[W];
-  for (int l = 0; l < W; l++) de[l] = ctl[l].de, da[l] = ctl[l].da, dr[l] = ctl[l].dr;
-  const vd vde = load_v(de), vda = load_v(da), vdr = load_v(dr);
+  const vd vde = ctl->de, vda = ctl->da, vdr = ctl->dr;
   const ml_control_derivs *k = &ac->control;
   vd dC[ML_NCOEF];
   dC[ML_CX] = k->Cx_de2 * vde * vde + k->Cx_dr2 * vdr * vdr + k->Cx_da2 * vda * vda;
@@ -332,13 +416,14 @@ static void b_coefficients(const ml_model *m, const bvec *x, const ml_controls c
     e->outside[l] = out[l] != 0;
     if (!e->outside[l]) continue;
     double om[3] = {x->om[0][l], x->om[1][l], x->om[2][l]}, cl[ML_NCOEF];
-    mli_coefficients(ac, om, e->V[l], e->alpha[l], e->beta[l], ctl[l], cl);
+    const ml_controls cl_l = {ctl->de[l], ctl->da[l], ctl->dr[l]};
+    mli_coefficients(ac, om, e->V[l], e->alpha[l], e->beta[l], cl_l, cl);
     for (int c = 0; c < ML_NCOEF; c++) e->coef[c][l] = cl[c];
   }
 }
 
 /* stage_aerodynamics: the coefficients, then the loads */
-static void b_aerodynamics(const ml_model *m, const bvec *x, const ml_controls ctl[W], beval *e) {
+static void b_aerodynamics(const ml_model *m, const bvec *x, const bctl *ctl, beval *e) {
   const ml_aircraft *ac = &m->ac;
   b_coefficients(m, x, ctl, e);
   zero3(e->F_A);
@@ -454,11 +539,9 @@ static void b_powers(const ml_model *m, const bvec *x, const beval *e, bvec *dx)
   P[ML_WORK_OUTSIDE] = load_v(out);
 }
 
-/* mli_deriv (winds on, no readouts) for a group; outside[l] |= lane l left the data */
-static void b_deriv(const ml_model *m, const bvec *x, const ml_controls ctl_in[W], bvec *dx,
-                    int outside[W]) {
-  ml_controls ctl[W];
-  for (int l = 0; l < W; l++) ctl[l] = ml_controls_clip(&m->ac, ctl_in[l]);
+/* mli_deriv (winds on, no readouts) for a group, its controls clipped; outside[l] |= lane l
+ * left the data */
+static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx, int outside[W]) {
   beval e;
   b_kinematics(m, x, &e);
   b_aerodynamics(m, x, ctl, &e);
@@ -487,22 +570,38 @@ static void axpy_v(bvec *out, const bvec *x, double a, const bvec *y) {
   for (int i = 0; i < ML_NX; i++) o[i] = xv[i] + a * yv[i];
 }
 
-/* The controls of the step's four stages (rk4 of step.c: the midpoints share one). */
+/* The controls of the step's four stages (rk4 of step.c: the midpoints share one), clipped
+ * (ml_controls_clip, as mli_deriv_step does), and those of the last stage as given. */
 typedef struct stage_controls {
-  ml_controls c1[W], mid[W], c4[W];
+  bctl c1, mid, c4;
+  ml_controls c4_given[W];
 } stage_controls;
+
+/* clip of dynamics.c lane-wise: x held to [-lim, lim] (a NaN kept) */
+static inline vd clip_v(vd x, double lim) {
+  return mlv_select((vm)(x > lim), splat(lim), mlv_select((vm)(x < -lim), splat(-lim), x));
+}
+
+/* ml_controls_clip of the lanes' controls c */
+static void b_clip(const ml_aircraft *ac, const ml_controls c[W], bctl *ctl) {
+  double de[W], da[W], dr[W];
+  for (int l = 0; l < W; l++) de[l] = c[l].de, da[l] = c[l].da, dr[l] = c[l].dr;
+  ctl->de = clip_v(load_v(de), ac->de_max_deg);
+  ctl->da = clip_v(load_v(da), ac->da_max_deg);
+  ctl->dr = clip_v(load_v(dr), ac->dr_max_deg);
+}
 
 /* rk4 of step.c over a whole step h for a group */
 static void b_rk4(const ml_model *m, const bvec *x, double h, const stage_controls *sc, bvec *out,
                   int outside[W]) {
   bvec y, k1, k2, k3, k4;
-  b_deriv(m, x, sc->c1, &k1, outside);
+  b_deriv(m, x, &sc->c1, &k1, outside);
   axpy_v(&y, x, 0.5 * h, &k1);
-  b_deriv(m, &y, sc->mid, &k2, outside);
+  b_deriv(m, &y, &sc->mid, &k2, outside);
   axpy_v(&y, x, 0.5 * h, &k2);
-  b_deriv(m, &y, sc->mid, &k3, outside);
+  b_deriv(m, &y, &sc->mid, &k3, outside);
   axpy_v(&y, x, h, &k3);
-  b_deriv(m, &y, sc->c4, &k4, outside);
+  b_deriv(m, &y, &sc->c4, &k4, outside);
   const vd *y0 = (const vd *)x, *a = (const vd *)&k1, *b = (const vd *)&k2, *c = (const vd *)&k3,
            *d = (const vd *)&k4;
   vd *o = (vd *)out;
@@ -538,13 +637,13 @@ static void b_finish(bvec *x1, const double psi_ref[W], double psi[W], int finit
 }
 
 /* The end of the step for flight s of lane l (mli_step_finish's, with b_finish's parts). */
-static ml_step_result finish_flight(const ml_model *m, ml_state *s, const ml_control_source *src,
-                                    const bvec *x1, int l, double psi, int finite, int outside,
+static ml_step_result finish_flight(ml_state *s, const ml_control_source *src, const bvec *x1,
+                                    int l, double t_end, double psi, int finite, int outside,
                                     const ml_controls *c_end) {
   double *xs = (double *)&s->x;
   for (int k = 0; k < ML_NX; k++) xs[k] = ((const vd *)x1)[k][l];
   s->steps++;
-  s->t = ml_time_at(m, s->steps);
+  s->t = t_end;
   if (src && src->at) s->ctl = !src->left ? *c_end : src->at(src->law, s->t);
   s->out_of_table = outside;
   s->psi_cont = psi;
@@ -570,18 +669,31 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   const double h = m->step_s;
   bvec x, x1;
   stage_controls sc;
-  double psi_ref[W];
+  ml_controls c1[W], mid[W];
+  double psi_ref[W], t_end[W];
+  const double rate = 1.0 / m->step_s;
+  const int whole_rate = rate == nearbyint(rate);
   for (int l = 0; l < W; l++) {
     int i = l < n ? l : 0;
     const ml_state *si = s[i];
     const ml_control_source *ci = src ? src[i] : NULL;
     const double *xs = (const double *)&si->x;
     for (int k = 0; k < ML_NX; k++) ((vd *)&x)[k][l] = xs[k];
-    sc.c1[l] = mli_controls_at(si, ci, si->t);
-    sc.mid[l] = mli_controls_at(si, ci, si->t + 0.5 * h);
-    sc.c4[l] = mli_controls_left(si, ci, ml_time_at(m, si->steps + 1));
+    /* ml_time_at (step.c) of the step's end, its test of the rate once for the group */
+    const int64_t k_end = si->steps + 1;
+    t_end[l] = whole_rate ? (double)k_end / rate : (double)k_end * m->step_s;
+    if (ci && ci->at) {
+      c1[l] = mli_controls_at(si, ci, si->t);
+      mid[l] = mli_controls_at(si, ci, si->t + 0.5 * h);
+      sc.c4_given[l] = mli_controls_left(si, ci, t_end[l]);
+    } else { /* the held controls (mli_controls_at's) */
+      c1[l] = mid[l] = sc.c4_given[l] = si->ctl;
+    }
     psi_ref[l] = si->psi_cont;
   }
+  b_clip(&m->ac, c1, &sc.c1);
+  b_clip(&m->ac, mid, &sc.mid);
+  b_clip(&m->ac, sc.c4_given, &sc.c4);
   int outside[W] = {0};
   b_rk4(m, &x, h, &sc, &x1, outside);
   /* the crossings before b_finish renormalizes x1 (first_crossing looks at RK4's end) */
@@ -595,7 +707,8 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
     if (cross[l])
       res[l] = ml_step(m, s[l], cl); /* alone: ml_step splits the step at the front */
     else
-      res[l] = finish_flight(m, s[l], cl, &x1, l, psi[l], finite[l], outside[l], &sc.c4[l]);
+      res[l] =
+          finish_flight(s[l], cl, &x1, l, t_end[l], psi[l], finite[l], outside[l], &sc.c4_given[l]);
   }
 }
 
