@@ -126,20 +126,24 @@ void study_m0_cache_stats(study_m0_cache *c, long *hits, long *misses);
 
 /* Check a point's command line before any point runs; its M = 0 key into *m0_key (0: none, a
  * command other than optimize) and the key of its flight into *fly_key (sim: the same for
- * points whose models fly alike, ml_model_flight_hash; 0 for the other commands). 0 or 2
- * after a message. */
-int study_point_check(const study_def *d, long p, uint64_t *m0_key, uint64_t *fly_key);
+ * points whose models fly alike, ml_model_flight_hash; 0 for the other commands). A sim
+ * point's model into *keep when keep is not NULL (the caller's to free, or to hand to
+ * study_points_run: the point's model is then loaded once). 0 or 2 after a message. */
+int study_point_check(const study_def *d, long p, uint64_t *m0_key, uint64_t *fly_key,
+                      ml_model **keep);
 /* The points flown together at most: ml_step_batch's lanes (a group of more would only
  * keep the other workers' cores idle). */
 enum { STUDY_BATCH = ML_BATCH_LANES };
 /* Run points p[0..n-1] in-process (threads: finite-difference threads of optimize; cache:
  * where the M = 0 optima are shared, or NULL); each row's figures into csv[i] (malloc'd, no
- * newline, the axes' values first). n > 1 only for sim points of one fly_key: their flights
- * are flown together (ml_fly_batch), each row the bytes its point run alone writes but for
- * the wall time, which they share. Returns 0, or 1 on a failure of the machine (out of
- * memory; no rows): a point that does not converge or fails its input is a row. */
-int study_points_run(const study_def *d, const long *p, int n, int threads, study_m0_cache *cache,
-                     char **csv);
+ * newline, the axes' values first). kept[i]: sim point p[i]'s model as study_point_check
+ * kept it (taken and freed here), or NULL: loaded here. n > 1 only for sim points of one
+ * fly_key: their flights are flown together (ml_fly_batch), each row the bytes its point run
+ * alone writes but for the wall time, which they share. Returns 0, or 1 on a failure of the
+ * machine (out of memory; no rows): a point that does not converge or fails its input is a
+ * row. */
+int study_points_run(const study_def *d, const long *p, int n, ml_model **kept, int threads,
+                     study_m0_cache *cache, char **csv);
 
 /* results.csv, table.txt (also printed when print) and study.png in dir from the rows
  * (rows[i] for point i, NULL: missing); 0 or 1 after a message. */

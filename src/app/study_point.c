@@ -237,7 +237,8 @@ static ml_status optimize_runs(const ml_model *m, const ml_opt_options *o, study
   return st;
 }
 
-int study_point_check(const study_def *d, long p, uint64_t *m0_key, uint64_t *fly_key) {
+int study_point_check(const study_def *d, long p, uint64_t *m0_key, uint64_t *fly_key,
+                      ml_model **keep) {
   ml_model *m = calloc(1, sizeof *m), *m0 = calloc(1, sizeof *m0);
   if (!m || !m0) return free(m), free(m0), 1;
   point_opts c;
@@ -247,6 +248,7 @@ int study_point_check(const study_def *d, long p, uint64_t *m0_key, uint64_t *fl
   if (rc == 0 && d->cmd == STUDY_OPTIMIZE && m0_model(m, m0, &err) == ML_OK)
     *m0_key = study_m0_key(m0, &c.opt.o);
   if (rc == 0 && d->cmd == STUDY_SIM) *fly_key = ml_model_flight_hash(m) | 1; /* never 0 */
+  if (rc == 0 && d->cmd == STUDY_SIM && keep) *keep = m, m = NULL;
   free(m);
   free(m0);
   if (rc) {
@@ -329,14 +331,15 @@ typedef struct point_run {
   int rc; /* 0, 2 its input failed (an error row), 1 the machine */
 } point_run;
 
-static void point_begin(const study_def *d, long p, point_run *r) {
+/* point p's row begun, its model the one checked (kept, taken here) or loaded now */
+static void point_begin(const study_def *d, long p, ml_model *kept, point_run *r) {
   memset(r, 0, sizeof *r);
   r->buf = malloc(ROW_LEN);
-  r->m = calloc(1, sizeof *r->m);
+  r->m = kept ? kept : calloc(1, sizeof *r->m);
   r->rc = !r->buf || !r->m;
   if (r->rc) return;
   row_start(d, p, r->buf, ROW_LEN);
-  r->rc = point_model(d, p, r->m, &r->c, &r->err);
+  if (!kept) r->rc = point_model(d, p, r->m, &r->c, &r->err);
 }
 
 /* the row's end (an error row if the point failed), its wall time; NULL on rc 1 */
@@ -390,12 +393,15 @@ static int sim_together(point_run *r, int n) {
   return 0;
 }
 
-int study_points_run(const study_def *d, const long *p, int n, int threads, study_m0_cache *cache,
-                     char **csv) {
+int study_points_run(const study_def *d, const long *p, int n, ml_model **kept, int threads,
+                     study_m0_cache *cache, char **csv) {
   double t0 = now_s();
   point_run r[STUDY_BATCH];
-  if (n < 1 || n > STUDY_BATCH || (n > 1 && d->cmd != STUDY_SIM)) return 1;
-  for (int i = 0; i < n; i++) point_begin(d, p[i], &r[i]);
+  if (n < 1 || n > STUDY_BATCH || (n > 1 && d->cmd != STUDY_SIM)) {
+    for (int i = 0; i < n && i < STUDY_BATCH; i++) free(kept[i]);
+    return 1;
+  }
+  for (int i = 0; i < n; i++) point_begin(d, p[i], d->cmd == STUDY_SIM ? kept[i] : NULL, &r[i]);
   int bad = 0;
   if (d->cmd == STUDY_SIM) {
     bad = sim_together(r, n);

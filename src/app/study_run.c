@@ -137,6 +137,7 @@ typedef struct pool {
   char *taken;                  /* n_todo: todo[i] given to a worker */
   const uint64_t *key;          /* n_points: each point's M = 0 key (0: none) */
   const uint64_t *fly;          /* n_points: each point's flight key (0: flown alone) */
+  ml_model **kept;              /* n_points (or NULL): the sim points' models as checked */
   uint64_t *running_key;        /* a slot per worker: the key of the point it runs (0: none) */
   int threads, n_slots;         /* threads per point; slots handed out */
   study_m0_cache *cache;
@@ -214,6 +215,7 @@ static void *worker(void *arg) {
   pthread_mutex_unlock(&P->mu);
   long p[STUDY_BATCH];
   char *csv[STUDY_BATCH];
+  ml_model *models[STUDY_BATCH];
   for (;;) {
     pthread_mutex_lock(&P->mu);
     int n = g_stop ? 0 : pick(P, p);
@@ -224,13 +226,17 @@ static void *worker(void *arg) {
     }
     P->running_key[slot] = P->key[p[0]];
     P->running += n;
+    for (int i = 0; i < n; i++) {
+      models[i] = P->kept ? P->kept[p[i]] : NULL;
+      if (P->kept) P->kept[p[i]] = NULL;
+    }
     if (P->d->cmd == STUDY_SIM) {
       P->together += n > 1 ? n : 0;
       P->groups += n > 1;
       P->alone += n == 1;
     }
     pthread_mutex_unlock(&P->mu);
-    int bad = study_points_run(P->d, p, n, P->threads, P->cache, csv);
+    int bad = study_points_run(P->d, p, n, models, P->threads, P->cache, csv);
     for (int i = 0; i < n && !bad; i++) bad = study_write_point(P->d, P->o->dir, p[i], csv[i]);
     if (bad)
       for (int i = 0; i < n; i++) free(csv[i]), csv[i] = NULL;
@@ -330,21 +336,34 @@ static double now_s(void) {
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* every point's input checked, before anything runs, its M = 0 key into key and its flight
- * key into fly */
-static int check_points(const study_def *d, const study_run_opts *o, uint64_t *key, uint64_t *fly) {
+/* every point's input checked, before anything runs, its M = 0 key into key, its flight key
+ * into fly, and a sim point's model into kept[p] (kept NULL: none kept) */
+static int check_points(const study_def *d, const study_run_opts *o, uint64_t *key, uint64_t *fly,
+                        ml_model **kept) {
   int rc = 0;
   for (long p = 0; p < d->n_points && !rc; p++)
-    if (p % o->shard_n == o->shard_k - 1) rc = study_point_check(d, p, &key[p], &fly[p]);
+    if (p % o->shard_n == o->shard_k - 1)
+      rc = study_point_check(d, p, &key[p], &fly[p], kept ? &kept[p] : NULL);
   return rc;
+}
+
+/* The sim points' models as checked, kept for the run (each is then loaded once: the load,
+ * the aircraft's lattice-built rotary table above all, costs more than a 10 s flight) while
+ * they take at most this much memory; a larger study loads them again point by point. */
+enum { KEEP_BYTES = 64 << 20 };
+
+static ml_model **keep_models(const study_def *d, const study_run_opts *o) {
+  long n = (d->n_points + o->shard_n - 1) / o->shard_n;
+  if (d->cmd != STUDY_SIM || (double)n * sizeof(ml_model) > KEEP_BYTES) return NULL;
+  return calloc((size_t)d->n_points, sizeof(ml_model *));
 }
 
 /* the shard's points on the pool; 0 or the exit status */
 static int run_points(const study_def *d, const study_run_opts *o, char **rows, long *todo,
-                      const uint64_t *key, const uint64_t *fly) {
+                      const uint64_t *key, const uint64_t *fly, ml_model **kept) {
   long found;
   study_read_points(d, o->dir, rows, &found);
-  pool P = {.d = d, .o = o, .rows = rows, .key = key, .fly = fly, .todo = todo};
+  pool P = {.d = d, .o = o, .rows = rows, .key = key, .fly = fly, .kept = kept, .todo = todo};
   P.n_todo = shard_todo(d, o, rows, todo);
   P.taken = calloc((size_t)P.n_todo + 1, 1);
   P.cache = study_m0_cache_new();
@@ -383,12 +402,13 @@ int study_run(const study_def *d, const study_run_opts *o) {
   long *todo = calloc((size_t)d->n_points, sizeof *todo);
   uint64_t *key = calloc((size_t)d->n_points, sizeof *key);
   uint64_t *fly = calloc((size_t)d->n_points, sizeof *fly);
+  ml_model **kept = keep_models(d, o);
   if (!rows || !todo || !key || !fly) rc = 1;
-  if (!rc) rc = check_points(d, o, key, fly);
+  if (!rc) rc = check_points(d, o, key, fly, kept);
   if (!rc) rc = study_dir_init(d, o->dir);
   if (!rc) {
     remove_leftovers(o->dir, 0);
-    rc = run_points(d, o, rows, todo, key, fly);
+    rc = run_points(d, o, rows, todo, key, fly, kept);
   }
   if (!rc) rc = study_write_results(d, o->dir, rows);
   if (!rc) rc = study_write_table(d, o->dir, rows, !o->quiet);
@@ -406,5 +426,7 @@ int study_run(const study_def *d, const study_run_opts *o) {
   free(todo);
   free(key);
   free(fly);
+  for (long p = 0; kept && p < d->n_points; p++) free(kept[p]); /* the points not run */
+  free(kept);
   return rc;
 }
