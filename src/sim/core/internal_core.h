@@ -68,6 +68,11 @@ ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, d
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
                                const ml_xvec *x1, int outside, const ml_controls *c_end);
 
+/* The copies of ml_step (step.c), which it chooses between: for the compiler's baseline
+ * (_base) and for AVX-512 (_wide, built on x86-64 only, run where the processor has it). */
+ml_step_result ml_step_base(const ml_model *m, ml_state *s, const ml_control_source *src);
+ml_step_result ml_step_wide(const ml_model *m, ml_state *s, const ml_control_source *src);
+
 /* The copies of ml_step_batch (batch.c), which it chooses among: eight lanes for the
  * compiler's baseline (_base) and for AVX-512 (_wide, built on x86-64 only, run where the
  * processor has it), two lanes (_pair). For the tests of each. */
