@@ -109,9 +109,9 @@ typedef struct problem {
   ml_spline_law law[MAX_THREADS];
   ml_spline_law *fd_law; /* FD_BATCH laws per thread for the batched differences */
   int n_fd_law;
-  double *fd_x, *fd_out; /* and their unknowns (nv) and values (n_out), per law */
+  double *fd_x, *fd_out; /* their unknowns (nv) and values (n_out), per law: one block */
   /* the point last evaluated, its values and (if have_jac) Jacobian (n_out x nv) */
-  double *xc, *val, *jac, *scratch;
+  double *xc, *val, *jac, *scratch; /* one block, from xc */
   int have, have_jac;
   long flights;
   /* exact gradients: fd_why NULL, the directions of each block of MLT_W unknowns, and per
@@ -124,7 +124,7 @@ typedef struct problem {
   long tangent_flights, gradients;
   /* value flights flown ahead, together (the seeds' starts), for evaluate to take once each:
    * their unknowns (nv each), values (n_out each) and fly_values' returns */
-  double *ahead_x, *ahead_val;
+  double *ahead_x, *ahead_val; /* one block, from ahead_x */
   int *ahead_fail, n_ahead;
   int alone;  /* fly every flight by itself (mli_opt_seeds' reference) */
   int failed; /* a trial flight reached the ground or diverged */
@@ -518,28 +518,24 @@ static void problem_free(problem *P) {
   for (int t = 0; t < MAX_THREADS; t++) ml_spline_law_free(&P->law[t]);
   for (int i = 0; i < P->n_fd_law; i++) ml_spline_law_free(&P->fd_law[i]);
   free(P->fd_law);
-  free(P->fd_x);
-  free(P->fd_out);
-  free(P->xc);
-  free(P->val);
-  free(P->jac);
-  free(P->scratch);
+  free(P->fd_x); /* and fd_out, in the same block */
+  free(P->xc);   /* and val, jac and scratch */
   free(P->dirs);
   free(P->tan_max);
   free(P->tan_dmax);
-  free(P->ahead_x);
-  free(P->ahead_val);
+  free(P->ahead_x); /* and ahead_val */
   free(P->ahead_fail);
 }
 
 /* The solver's buffers for nv unknowns and n_out values; returns 0 or -1. */
 static int solver_alloc(problem *P) {
-  P->xc = calloc((size_t)P->nv, sizeof *P->xc);
-  P->val = calloc((size_t)P->n_out, sizeof *P->val);
-  P->jac = calloc((size_t)P->n_out * (size_t)P->nv, sizeof *P->jac);
-  P->scratch =
-      calloc((size_t)P->threads * ((size_t)P->nv + 2 * (size_t)P->n_out), sizeof *P->scratch);
-  return P->xc && P->val && P->jac && P->scratch ? 0 : -1;
+  size_t nv = (size_t)P->nv, no = (size_t)P->n_out;
+  P->xc = calloc(nv + no + no * nv + (size_t)P->threads * (nv + 2 * no), sizeof *P->xc);
+  if (!P->xc) return -1;
+  P->val = P->xc + nv;
+  P->jac = P->val + no;
+  P->scratch = P->jac + no * nv;
+  return 0;
 }
 
 /* The exact gradients' directions and buffers, or fd_why; returns 0 or -1 (memory). */
@@ -622,8 +618,8 @@ static ml_status problem_init(problem *P, const ml_model *m, const ml_opt_option
   P->ctx = P;
   int nb = P->threads * FD_BATCH;
   P->fd_law = calloc((size_t)nb, sizeof *P->fd_law);
-  P->fd_x = calloc((size_t)nb * (size_t)P->nv, sizeof *P->fd_x);
-  P->fd_out = calloc((size_t)nb * (size_t)P->n_out, sizeof *P->fd_out);
+  P->fd_x = calloc((size_t)nb * ((size_t)P->nv + (size_t)P->n_out), sizeof *P->fd_x);
+  P->fd_out = P->fd_x ? P->fd_x + (size_t)nb * (size_t)P->nv : NULL;
   for (; P->fd_law && P->n_fd_law < nb && st == ML_OK; P->n_fd_law++)
     st = ml_spline_law_init(&P->fd_law[P->n_fd_law], P->n, m->duration_s, P->lim, err);
   if (st != ML_OK) {
@@ -697,8 +693,8 @@ static void clip_unit(double *x, int n) {
  * flown ahead, FD_BATCH at a time together (fly_batch: each the bits fly_values gives it
  * alone), for evaluate to take. Without the memory for it the searches fly them alone. */
 static void fly_ahead(problem *P, candidate *seeds, int ns) {
-  P->ahead_x = malloc(sizeof(double) * (size_t)ns * (size_t)P->nv);
-  P->ahead_val = malloc(sizeof(double) * (size_t)ns * (size_t)P->n_out);
+  P->ahead_x = malloc(sizeof(double) * (size_t)ns * ((size_t)P->nv + (size_t)P->n_out));
+  P->ahead_val = P->ahead_x ? P->ahead_x + (size_t)ns * (size_t)P->nv : NULL;
   P->ahead_fail = malloc(sizeof(int) * (size_t)ns);
   if (!P->ahead_x || !P->ahead_val || !P->ahead_fail || !P->fd_law) return;
   for (int i = 0; i < ns; i++) {
