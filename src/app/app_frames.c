@@ -128,10 +128,16 @@ static int frames_step(void *ctx, const tui_flight *f) {
   return 0;
 }
 
+/* what R names: the frames' folder and/or the video this flight is (or will be) recorded to */
 static const char *frames_target(void *ctx, const tui_flight *f) {
   app_frames *fr = ctx;
-  if (!fr->rec) target_dir(fr, f, fr->dir, sizeof fr->dir);
-  return fr->dir;
+  if (!fr->rec) {
+    if (fr->opt.dir) target_dir(fr, f, fr->dir, sizeof fr->dir);
+    if (fr->opt.video) target_video(fr, f, fr->video, sizeof fr->video);
+  }
+  snprintf(fr->target, sizeof fr->target, "%s%s%s", fr->opt.dir ? fr->dir : "",
+           fr->opt.dir && fr->opt.video ? ", " : "", fr->opt.video ? fr->video : "");
+  return fr->target;
 }
 
 tui_observer app_frames_observer(app_frames *fr) {

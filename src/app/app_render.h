@@ -61,6 +61,7 @@ typedef struct app_frames {
   mlr_recorder *rec;     /* open while a flight is being recorded */
   char dir[1100];        /* the folder of the flight being recorded */
   char video[1100];      /* its video */
+  char target[2210];     /* what R names: the folder and/or the video */
   long videos;           /* videos finished */
   char last_video[1100]; /* the last of them */
   int failed;            /* a recorder failed: message in err, no more frames */

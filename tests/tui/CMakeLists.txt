@@ -38,7 +38,7 @@ find_program(TMUX_EXECUTABLE tmux)
 if(TMUX_EXECUTABLE)
   tui_script_tests(tmux.sh tui.tmux nosanitize start_keys help quit too_small sigterm sigint mouse
                     mouse_tmux_term lesson_kept_sighup lesson_kept_sigterm lesson_kept_pane_killed
-                    lesson_copy_is_practice)
+                    lesson_copy_is_practice record_names_video)
   # the out-the-window view in the terminal, in the sanitized build too: view.sh collects
   # the sanitizers' reports from files (the pane closes with the program) and fails on any
   tui_script_tests(view.sh tui.view "" level bank modes resize no_osmesa)

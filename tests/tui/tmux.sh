@@ -16,6 +16,8 @@
 #                a lesson flown to its end is in the results file at once (the result box
 #                on the screen); a second flight stopped by SIGHUP, SIGTERM or the pane's
 #                death (tmux kill-pane: the terminal hangs up) is kept too, as a flight
+#   record_names_video  with --video and no --frames, R names the video it records to (and
+#                the CSV), not a frames folder nothing is written to
 #   lesson_copy_is_practice  a copy of a lesson with its mark moved to pass anything passes
 #                on the screen, which says it is practice, and the results keep it as a
 #                practice flight, not a pass; so does a flight with --set
@@ -140,6 +142,22 @@ lesson_kept_sighup | lesson_kept_sigterm | lesson_kept_pane_killed)
   kill -0 "$pid" 2>/dev/null && fail "the flight outlived the signal"
   grep -qE "^lesson-6-ghost-case2 [-+0-9.e]+ [01] 2 0 [0-9a-f]{16}$" "$store" \
     || fail "the stopped flight is not in the results: $(cat "$store")"
+  ;;
+record_names_video)
+  # a failure means R tells the pilot of a place the recording does not go: with --video
+  # alone it named a microlift-SCENARIO-K-frames folder that is never made
+  work=$(mktemp -d)
+  trap 'tmux -L "$sock" kill-server 2>/dev/null; rm -rf "$work" "$pidfile" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
+  scenario="gust-practice --video $work/v.mp4 --csv $work/t.csv"
+  start_flying
+  press Space "PAUSED" "no PAUSED"
+  for state in off on; do # recording starts on with --video: R turns it off, then on again
+    press R "recording $state: " "R did not say where the recording goes ($state)"
+    pane | grep -q "recording $state: .*$work/v\.mp4" || fail "R ($state) does not name the video"
+    pane | grep -q "recording $state: .*$work/t\.csv" || fail "R ($state) does not name the CSV"
+    pane | grep -q -- "-frames" && fail "R ($state) names a frames folder, but no --frames was given"
+  done
+  press q "^EXIT=" "q did not quit"
   ;;
 lesson_copy_is_practice)
   # a failure means a moved mark or --set could record a lesson as passed
