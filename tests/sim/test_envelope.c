@@ -147,8 +147,9 @@ TEST(inside_the_data_unchanged) {
  * extension, to the bit: each paper case flown 10 s under a fixed smooth law, the bits of
  * (t, v, omega, r, quat, G) hashed and pinned (values from the model before the extension and
  * before the apparent-mass models were separated; pinned again when the time became the step
- * count, which moves the law's stage times by rounding units, and when alpha, beta and the
- * heading came from vmath.h's atan2, within two units of libm's). A failure means the paper's
+ * count, which moves the law's stage times by rounding units, when alpha, beta and the
+ * heading came from vmath.h's atan2, within two units of libm's, and cases 1 and 3 when the
+ * ISA density's power did, within one unit of libm's). A failure means the paper's
  * envelope or the PAPER model's equations changed. */
 static ml_controls pinned_law(const void *p, double t) {
   const double *de0 = p;
@@ -160,9 +161,9 @@ TEST(paper_cases_fly_as_before) {
   static const struct {
     const char *name;
     uint64_t hash;
-  } k_pinned[] = {{"paper-case1", 0x06ca5c0dad49f220ull},
+  } k_pinned[] = {{"paper-case1", 0xb839e5f43901e8dbull},
                   {"paper-case2", 0xc2217ebed7db5f18ull},
-                  {"paper-case3", 0xbb657d37f3b872ccull}};
+                  {"paper-case3", 0xbf92120f31c2b291ull}};
   for (int c = 0; c < 3; c++) {
     ml_error err;
     ENSURE(ml_model_load(&m, k_pinned[c].name, NULL, 0, &err) == ML_OK);

@@ -23,12 +23,14 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #define mlv_abs w8_abs
 #define mlv_copysign w8_copysign
 #define mlv_atan2 w8_atan2
+#define mlv_pow_near1 w8_pow_near1
 #include "vmath.h"
 #undef mlv_splat
 #undef mlv_select
 #undef mlv_abs
 #undef mlv_copysign
 #undef mlv_atan2
+#undef mlv_pow_near1
 #undef VM_D
 #undef VM_I
 #define VM_D v2d
@@ -83,5 +85,34 @@ TEST(vmath_lanes_agree) {
     v8d at = w8_atan2(a, b);
     for (int l = 0; l < 8; l++)
       ENSURE(same_bits(at[l], mlv_atan2(mlv_splat(a[l]), mlv_splat(b[l]))[0]));
+    v8d x;
+    for (int l = 0; l < 8; l++) x[l] = uniform(0.6, 1.5); /* across the domain's edges */
+    v8d pw = w8_pow_near1(x, 5.2558);
+    for (int l = 0; l < 8; l++) ENSURE(same_bits(pw[l], mlv_pow_near1(mlv_splat(x[l]), 5.2558)[0]));
   }
+}
+
+/* pow near 1 (the ISA's temperature ratio T / T0 to the power g / (lapse R), and other powers
+ * |y| <= 8) across its domain [2^-1/2, 2^1/2]: within a unit of libm's for the density's
+ * power, two for the others (a failure: a wrong coefficient, a lost low part of y log x, or
+ * the reduction's k off by one, each an error of many units); outside the domain, and at
+ * NaN, libm's own value */
+TEST(vmath_pow_near1_against_libm) {
+  const double isa = ML_G0 / (0.0065 * 287.05287), lo = 0.70710678118654757,
+               hi = 1.4142135623730951;
+  double worst = 0.0, worst_y = 0.0;
+  for (int i = 0; i < 200000; i++) {
+    double x = uniform(lo, hi), y = uniform(-8.0, 8.0);
+    if (i % 8 == 0) x = 1.0 + uniform(-1e-9, 1e-9); /* where log x ~ x - 1 */
+    worst = fmax(worst, ulps(mlv_pow_near1(mlv_splat(x), isa)[0], pow(x, isa)));
+    worst_y = fmax(worst_y, ulps(mlv_pow_near1(mlv_splat(x), y)[0], pow(x, y)));
+  }
+  printf("pow near 1: worst %.2f ulp (the density's power), %.2f (|y| <= 8)\n", worst, worst_y);
+  ENSURE(worst <= 1.0);
+  ENSURE(worst_y <= 2.0);
+  ENSURE(mlv_pow_near1(mlv_splat(1.0), isa)[0] == 1.0);
+  const double out[] = {0.5, 0.7, 1.5, 3.0, 0.0};
+  for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
+    ENSURE(same_bits(mlv_pow_near1(mlv_splat(out[k]), isa)[0], pow(out[k], isa)));
+  ENSURE(isnan(mlv_pow_near1(mlv_splat(NAN), isa)[0]));
 }

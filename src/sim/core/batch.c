@@ -10,10 +10,12 @@
  * Hermite weights and sums (the patch entries gathered per lane, or loaded once when all lanes
  * are in one cell), the control increments, the rotary damping and the geometry's rotary
  * derivatives, and the end of the step (the quaternion's renormalization, the heading, the
- * finiteness test). What stays per flight: the wind fields and the density's pow (libm), the
- * control laws, the envelope's extension beyond the data (mli_coefficients, for a lane that
- * leaves it), and a step that crosses a sharp-edged gust front, which ml_step flies again
- * alone (it splits the step at the front).
+ * finiteness test), the ISA density (atmosphere_lanes.h, the single step's), the wind bands',
+ * fronts' and thermals' tests and sums. What stays per flight: the sines and exponentials of
+ * the lanes inside a band or a thermal and the gradient and random fields (libm's, as
+ * ml_wind_field_add calls them), the control laws, the envelope's extension beyond the data
+ * (mli_coefficients, for a lane that leaves it), and a step that crosses a sharp-edged gust
+ * front, which ml_step flies again alone (it splits the step at the front).
  *
  * tests/sim/test_batch.c checks the bits against ml_step over the scenarios, with and
  * without control laws, in each copy of this file. A change to the equations in dynamics.c,
@@ -100,6 +102,8 @@ static inline vd splat(double a) {
 #define VM_D vd
 #define VM_I vm
 #include "vmath.h"
+
+#include "atmosphere_lanes.h"
 
 /* sqrt lane-wise by the processor's vector square root: correctly rounded as libm's sqrt is
  * (IEEE 754), so the bits of each lane are those of sqrt on its double */
@@ -258,10 +262,16 @@ static void b_kinematics(const ml_model *m, const bvec *x, beval *e) {
   const vd *vr = e->v_r;
   e->alpha = mlv_atan2(vr[2], vr[0]);
   e->beta = mlv_atan2(vr[1], sqrt_v(vr[0] * vr[0] + vr[2] * vr[2]));
-  double rho[W];
-  for (int l = 0; l < W; l++)
-    rho[l] = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(-x->r[2][l]);
-  e->rho = load_v(rho);
+  if (m->rho_fixed > 0.0) {
+    e->rho = splat(m->rho_fixed);
+  } else { /* ml_isa_density: the troposphere lane-wise, a lane above it alone */
+    const vd h = -x->r[2];
+    e->rho = mlv_isa_troposphere_density(h);
+    const vm above = (vm)(h > MLI_ISA_H_TOP);
+    if (any_v(above))
+      for (int l = 0; l < W; l++)
+        if (above[l]) e->rho[l] = ml_isa_density(h[l]);
+  }
   e->qbar = 0.5 * e->rho * e->V * e->V;
 }
 
@@ -673,6 +683,7 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   double psi_ref[W], t_end[W];
   const double rate = 1.0 / m->step_s;
   const int whole_rate = rate == nearbyint(rate);
+  int64_t k_prev = 0;
   for (int l = 0; l < W; l++) {
     int i = l < n ? l : 0;
     const ml_state *si = s[i];
@@ -681,7 +692,11 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
     for (int k = 0; k < ML_NX; k++) ((vd *)&x)[k][l] = xs[k];
     /* ml_time_at (step.c) of the step's end, its test of the rate once for the group */
     const int64_t k_end = si->steps + 1;
-    t_end[l] = whole_rate ? (double)k_end / rate : (double)k_end * m->step_s;
+    if (l > 0 && k_end == k_prev) /* (lanes at one step count: one quotient) */
+      t_end[l] = t_end[l - 1];
+    else
+      t_end[l] = whole_rate ? (double)k_end / rate : (double)k_end * m->step_s;
+    k_prev = k_end;
     if (ci && ci->at) {
       c1[l] = mli_controls_at(si, ci, si->t);
       mid[l] = mli_controls_at(si, ci, si->t + 0.5 * h);

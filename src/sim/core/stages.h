@@ -25,6 +25,8 @@
 #define VM_I mli_v2i
 #include "vmath.h"
 
+#include "atmosphere_lanes.h"
+
 /* a x for a symmetric 3x3 a known to be diagonal or not (skipping the zero off-diagonal
  * products gives the same values) */
 MLI_INLINE void sym_vec(const double a[3][3], int diagonal, const double x[3], double out[3]) {
@@ -81,7 +83,12 @@ MLI_INLINE void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds,
 
 /* Stage 1b: (h, V) => rho, qbar. */
 MLI_INLINE void stage_air(const ml_model *m, mli_eval *e) {
-  e->rho = m->rho_fixed > 0.0 ? m->rho_fixed : ml_isa_density(e->h);
+  if (m->rho_fixed > 0.0)
+    e->rho = m->rho_fixed;
+  else if (!(e->h > MLI_ISA_H_TOP)) /* ml_isa_density of the troposphere, inline */
+    e->rho = mlv_isa_troposphere_density(mlv_splat(e->h))[0];
+  else
+    e->rho = ml_isa_density(e->h);
   e->qbar = 0.5 * e->rho * e->V * e->V;
 }
 

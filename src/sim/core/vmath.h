@@ -1,5 +1,6 @@
 /* vmath.h: the elementary functions of the equations of motion on GCC vectors, lane by lane
- * (atan2: the flight's angles of attack and sideslip, its heading).
+ * (atan2: the flight's angles of attack and sideslip, its heading; pow near 1: the ISA
+ * density's temperature ratio to its power, atmosphere_lanes.h).
  *
  * Why our own rather than libm's: a flight stepped alone and the same flight stepped in a
  * batch lane (batch.c) must get the same bits, so both must do the same operations. libm is
@@ -12,14 +13,16 @@
  *
  * The method and coefficients are fdlibm's (Sun Microsystems, freely redistributable; the
  * same in FreeBSD's msun and musl): atan's polynomial (s_atan.c) with atan2's quadrants
- * (e_atan2.c). The error stays within two units in the last place of libm's value
- * (tests/sim/test_vmath.c measures it against libm).
+ * (e_atan2.c); log's (e_log.c) and exp's (e_exp.c) polynomials for pow. The error stays
+ * within two units in the last place of libm's value (tests/sim/test_vmath.c measures it
+ * against libm).
  *
  * Include with VM_D defined as a GCC vector of doubles and VM_I as the int64_t vector of
  * the same size; the functions are static, named mlv_. */
 #ifndef VM_D
 #error "define VM_D (a vector of doubles) and VM_I (int64_t lanes of its size) first"
 #endif
+#include <math.h>
 #include <stdint.h>
 
 /* inlined always: a call would pass vectors in registers its caller's target may lack (an
@@ -69,4 +72,40 @@ MLV_INLINE VM_D mlv_atan2(VM_D y, VM_D x) {
   r = mlv_select(swap, pio2_hi - (r - pio2_lo), r);
   r = mlv_select((VM_I)x < 0, pi_hi - (r - pi_lo), r);
   return mlv_copysign(r, y);
+}
+
+/* x^y for x in [2^-1/2, 2^1/2] and |y| <= 16 (the ISA's T / T0 from 17 km below sea level to
+ * 13 km above, to the power g / (lapse R)), libm's pow lane by lane elsewhere (NaN too).
+ * log x = f + g with f = x - 1 exact there and g fdlibm's log1p terms (f - hfsq + s (hfsq
+ * + R), the leading f kept apart); y log x = p + e + y g, with y f = p + e exactly (Dekker's
+ * product: halves of 26 bits, whose products are exact), summed into zh + zl; then fdlibm's
+ * exp of zh with zl taken into its reduced argument, and 2^k set in the exponent's bits. */
+MLV_INLINE VM_D mlv_pow_near1(VM_D x, double y) {
+  const double Lg[7] = {6.666666666666735130e-01, 3.999999999940941908e-01,
+                        2.857142874366239149e-01, 2.222219843214978396e-01,
+                        1.818357216161805012e-01, 1.531383769920937332e-01,
+                        1.479819860511658591e-01};
+  const double P[5] = {1.66666666666666019037e-01, -2.77777777770155933842e-03,
+                       6.61375632143793436117e-05, -1.65339022054652515390e-06,
+                       4.13813679705723846039e-08};
+  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+  const double inv_ln2 = 1.44269504088896338700e+00, split = 134217729.0; /* 2^27 + 1 */
+  const VM_D f = x - 1.0, s = f / (2.0 + f), z = s * s, w = z * z;
+  const VM_D t1 = w * (Lg[1] + w * (Lg[3] + w * Lg[5]));
+  const VM_D t2 = z * (Lg[0] + w * (Lg[2] + w * (Lg[4] + w * Lg[6])));
+  const VM_D hfsq = 0.5 * f * f, g = s * (hfsq + (t2 + t1)) - hfsq;
+  const double cy = split * y, yh = cy - (cy - y), yl = y - yh;
+  const VM_D cf = split * f, fh = cf - (cf - f), fl = f - fh, p = y * f;
+  const VM_D e = ((yh * fh - p) + yh * fl + yl * fh) + yl * fl, q = y * g;
+  const VM_D zh = p + q, zl = ((p - zh) + q) + e; /* |q| <= |p|: the sum's error exactly */
+  const VM_D kt = zh * inv_ln2 + 0x1.8p52, k = kt - 0x1.8p52; /* k = zh / ln 2 rounded */
+  const VM_D hi = zh - k * ln2_hi, lo = k * ln2_lo - zl, r = hi - lo;
+  const VM_D t = r * r, c = r - t * (P[0] + t * (P[1] + t * (P[2] + t * (P[3] + t * P[4]))));
+  const VM_D ex = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
+  const VM_I ki = (VM_I)kt - (VM_I)mlv_splat(0x1.8p52);
+  VM_D out = ex * (VM_D)((ki + 1023) << 52);
+  const VM_I in = (VM_I)(x >= 0.70710678118654757) & (VM_I)(x <= 1.4142135623730951);
+  for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
+    if (!in[l]) out[l] = pow(x[l], y);
+  return out;
 }
