@@ -594,11 +594,11 @@ static inline vd clip_v(vd x, double lim) {
 
 /* ml_controls_clip of the lanes' controls c */
 static void b_clip(const ml_aircraft *ac, const ml_controls c[W], bctl *ctl) {
-  double de[W], da[W], dr[W];
+  vd de, da, dr; /* (built in registers) */
   for (int l = 0; l < W; l++) de[l] = c[l].de, da[l] = c[l].da, dr[l] = c[l].dr;
-  ctl->de = clip_v(load_v(de), ac->de_max_deg);
-  ctl->da = clip_v(load_v(da), ac->da_max_deg);
-  ctl->dr = clip_v(load_v(dr), ac->dr_max_deg);
+  ctl->de = clip_v(de, ac->de_max_deg);
+  ctl->da = clip_v(da, ac->da_max_deg);
+  ctl->dr = clip_v(dr, ac->dr_max_deg);
 }
 
 /* rk4 of step.c over a whole step h for a group */
@@ -684,12 +684,12 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   const double rate = 1.0 / m->step_s;
   const int whole_rate = rate == nearbyint(rate);
   int64_t k_prev = 0;
+  const double *xs[W];
   for (int l = 0; l < W; l++) {
     int i = l < n ? l : 0;
     const ml_state *si = s[i];
     const ml_control_source *ci = src ? src[i] : NULL;
-    const double *xs = (const double *)&si->x;
-    for (int k = 0; k < ML_NX; k++) ((vd *)&x)[k][l] = xs[k];
+    xs[l] = (const double *)&si->x;
     /* ml_time_at (step.c) of the step's end, its test of the rate once for the group */
     const int64_t k_end = si->steps + 1;
     if (l > 0 && k_end == k_prev) /* (lanes at one step count: one quotient) */
@@ -705,6 +705,11 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
       c1[l] = mid[l] = sc.c4_given[l] = si->ctl;
     }
     psi_ref[l] = si->psi_cont;
+  }
+  for (int k = 0; k < ML_NX; k++) { /* each vector built whole, then stored */
+    vd v;
+    for (int l = 0; l < W; l++) v[l] = xs[l][k];
+    ((vd *)&x)[k] = v;
   }
   b_clip(&m->ac, c1, &sc.c1);
   b_clip(&m->ac, mid, &sc.mid);
