@@ -1247,6 +1247,11 @@ static void result_lesson_paras(const tui_flight *f, tui_paras *ps) {
   lesson_line(f, crit, sizeof crit, 1);
   para_add(ps, (pass == 1 ? TUI_R_GOOD : TUI_R_BAD) | TUI_BOLD, "LESSON %s: %s",
            pass == 1 ? "PASSED" : "NOT PASSED", crit);
+  if (pass != 1 && f->ss.lr.outside_s > ML_LESSON_OUTSIDE_S) /* why a value past the mark fails */
+    para_add(ps, TUI_R_ALERT | TUI_BOLD,
+             "VOID: %.1f s of the window well outside the aerodynamic data (more than %g s "
+             "voids the flight), so its value does not count.",
+             f->ss.lr.outside_s, ML_LESSON_OUTSIDE_S);
   if (f->ss.practice) /* a changed lesson's pass would prove nothing of the built-in one */
     para_add(ps, TUI_R_WARN | TUI_BOLD,
              "A practice flight (%s): kept as practice, never recorded as a pass.", f->ss.practice);

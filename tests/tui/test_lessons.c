@@ -246,6 +246,7 @@ TEST(lesson_task_holds_the_start) {
   while (!f->ss.ended) tui_flight_step(f);
   tui_draw(f, sc, 80, 24);
   ENSURE(tui_screen_contains(sc, "LESSON NOT PASSED: peak microlift vario +0 m/s (pass >= "));
+  ENSURE(!tui_screen_contains(sc, "VOID")); /* hands-off stays inside the data: not void */
   ENSURE(tui_screen_contains(sc, "Turn earlier"));
   free(sc);
   close_flight(f);
@@ -496,6 +497,14 @@ TEST(a_stall_passes_no_lesson) {
   ENSURE(f->ss.st.outside_s > ML_LESSON_OUTSIDE_S);
   ENSURE(ml_lesson_passed(&f->ss.lesson, f->ss.lr.value)); /* the number alone would pass */
   ENSURE(ml_session_verdict(&f->ss) == 0);
+  /* the result box says why a value past the mark did not pass: without it the pilot reads
+   * "NOT PASSED: peak C_Lm +0.9.. (pass >= 0.91)" with nothing but a hint to explain it */
+  tui_screen *sc = calloc(1, sizeof *sc);
+  ENSURE(sc);
+  tui_draw(f, sc, 100, 40);
+  ENSURE(tui_screen_contains(sc, "LESSON NOT PASSED: "));
+  ENSURE(tui_screen_contains(sc, "VOID: ") && tui_screen_contains(sc, "well outside the"));
+  free(sc);
   close_flight(f);
 }
 
