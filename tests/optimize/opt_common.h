@@ -9,12 +9,13 @@
 
 #include "microlift.h"
 
-/* A scenario with sets (NULL or one "--set" override) and M33 = ratio * m (ratio < 0: as the
- * scenario says); NULL after a message on error. */
-static inline ml_model *opt_load_set(const char *name, double ratio, const char *const *sets) {
+/* A scenario with n_sets "--set" overrides and M33 = ratio * m (ratio < 0: as the scenario
+ * says); NULL after a message on error. */
+static inline ml_model *opt_load_sets(const char *name, double ratio, const char *const *sets,
+                                      int n_sets) {
   ml_model *m = malloc(sizeof *m);
   ml_error err;
-  if (!m || ml_model_load(m, name, sets, sets ? 1 : 0, &err) != ML_OK) {
+  if (!m || ml_model_load(m, name, sets, n_sets, &err) != ML_OK) {
     fprintf(stderr, "%s\n", m ? err.msg : "out of memory");
     free(m);
     return NULL;
@@ -29,6 +30,11 @@ static inline ml_model *opt_load_set(const char *name, double ratio, const char 
     }
   }
   return m;
+}
+
+/* opt_load_sets with sets NULL or one override */
+static inline ml_model *opt_load_set(const char *name, double ratio, const char *const *sets) {
+  return opt_load_sets(name, ratio, sets, sets ? 1 : 0);
 }
 
 /* opt_load_set without overrides */

@@ -15,7 +15,10 @@ static double uniform(uint64_t *s) {
   return (double)(z >> 11) * (1.0 / 9007199254740992.0) * 2.0 - 1.0;
 }
 
-/* Did the flight of law x on m (scaled nodes, n per control) leave the aerodynamic data? */
+/* What the flight of law x on m (scaled nodes, n per control) met: LEFT_DATA if it left the
+ * aerodynamic data, LEFT_ROTARY if alpha at a step's end left the geometry's rotary table
+ * (where its derivatives fade into the zero-lift ones); -1 on error. */
+enum { LEFT_DATA = 1, LEFT_ROTARY = 2 };
 static int leaves_data(const ml_model *m, int n, int nctl, const double *x) {
   ml_spline_law law;
   double lim[3] = {m->ac.de_max_deg, m->ac.da_max_deg, m->ac.dr_max_deg};
@@ -25,12 +28,20 @@ static int leaves_data(const ml_model *m, int n, int nctl, const double *x) {
     for (int k = 0; k < n; k++) law.node[c][k] = x[c * n + k] * lim[c];
   ml_spline_law_update(&law);
   ml_control_source src = {.at = ml_spline_law_at, .law = &law};
+  const ml_rotary *rt = &m->ac.rotary;
   ml_state s;
   int out = 0;
   if (ml_state_init(m, &s, &err) == ML_OK) {
     s.ctl = ml_spline_law_at(&law, 0.0);
     long steps = lround(m->duration_s / m->step_s);
-    for (long k = 0; k < steps && ml_step(m, &s, &src) == ML_STEP_OK; k++) out |= s.out_of_table;
+    for (long k = 0; k < steps && ml_step(m, &s, &src) == ML_STEP_OK; k++) {
+      if (s.out_of_table) out |= LEFT_DATA;
+      mli_angles a;
+      mli_flight_angles(m, &s, &a);
+      double deg = a.alpha * (180.0 / M_PI);
+      if (rt->built && (deg < rt->alpha_deg[0] || deg > rt->alpha_deg[ML_RD_NA - 1]))
+        out |= LEFT_ROTARY;
+    }
   }
   ml_spline_law_free(&law);
   return out;
@@ -38,16 +49,18 @@ static int leaves_data(const ml_model *m, int n, int nctl, const double *x) {
 
 /* The largest difference between the exact and the central-difference Jacobians of the
  * problem on m at a random x of amplitude amp, relative to each row's largest entry; *outside:
- * the flight left the data. Returns -1 on failure to evaluate.
+ * what the flight met (LEFT_*). Returns -1 on failure to evaluate.
  *
  * A central difference errs by its truncation (~h^2) and by the flight's rounding noise over
- * h; where a path maximum changes its sample, or a stage crosses the data's edge, within the
- * step h, by that kink. Which wins depends on the flight (the Kirchhoff model's Munk moment is
- * unstable: its flights amplify rounding), so each row is compared with the differences at
- * three steps a decade apart and the closest counts: a wrong term of the tangent differs from
- * all three. */
+ * h; where a path maximum changes its sample, or a stage crosses the data's edge (or the
+ * rotary table's), within the step h, by that kink. Which wins depends on the flight and on
+ * the direction (each column is the difference of its own two flights: one direction's pair
+ * crosses a kink where the others' do not; the Kirchhoff model's Munk moment is unstable:
+ * its flights amplify rounding), so each entry is compared with the differences at four
+ * steps, half a decade apart where truncation and noise meet, and the closest counts: a
+ * wrong term of the tangent differs from all four. */
 static double worst_row_error(const ml_model *m, uint64_t *rng, double amp, int *outside) {
-  static const double steps[3] = {1e-4, 1e-5, 1e-6};
+  static const double steps[4] = {1e-4, 3e-5, 1e-5, 1e-6};
   ml_opt_options o;
   ml_opt_defaults(&o);
   o.central = 1;
@@ -55,28 +68,31 @@ static double worst_row_error(const ml_model *m, uint64_t *rng, double amp, int 
   if (mli_opt_jacobian(m, &o, NULL, 1, NULL, NULL, &nv, &n_out)) return -1;
   double x[3 * ML_LAW_MAX_NODES];
   for (int i = 0; i < nv; i++) x[i] = amp * uniform(rng);
+  const size_t nj = (size_t)(n_out * nv);
   double *v1 = malloc(sizeof(double) * (size_t)n_out), *v2 = malloc(sizeof(double) * (size_t)n_out);
-  double *J1 = malloc(sizeof(double) * (size_t)(n_out * nv));
-  double *J2 = malloc(sizeof(double) * (size_t)(n_out * nv));
-  double *row = calloc((size_t)n_out, sizeof(double));
+  double *J1 = malloc(sizeof(double) * nj), *J2 = malloc(sizeof(double) * nj);
+  double *diff = malloc(sizeof(double) * nj), *big = calloc((size_t)n_out, sizeof(double));
   double worst = -1;
-  if (v1 && v2 && J1 && J2 && row && mli_opt_jacobian(m, &o, x, 1, v1, J1, &nv, &n_out) == 0) {
-    for (int i = 0; i < n_out; i++) row[i] = INFINITY;
-    for (int k = 0; k < 3; k++) {
+  if (v1 && v2 && J1 && J2 && diff && big &&
+      mli_opt_jacobian(m, &o, x, 1, v1, J1, &nv, &n_out) == 0) {
+    for (size_t e = 0; e < nj; e++) diff[e] = INFINITY;
+    for (int k = 0; k < 4; k++) {
       o.fd_step = steps[k];
       if (mli_opt_jacobian(m, &o, x, 0, v2, J2, &nv, &n_out)) break;
-      for (int i = 0; i < n_out; i++) {
-        double big = 0, diff = 0;
+      for (int i = 0; i < n_out; i++)
         for (int j = 0; j < nv; j++) {
-          big = fmax(big, fabs(J2[i * nv + j]));
-          diff = fmax(diff, fabs(J1[i * nv + j] - J2[i * nv + j]));
+          size_t e = (size_t)(i * nv + j);
+          big[i] = fmax(big[i], fmax(fabs(J1[e]), fabs(J2[e])));
+          /* the same flight gives the values */
+          diff[e] = v1[i] != v2[i] ? INFINITY : fmin(diff[e], fabs(J1[e] - J2[e]));
         }
-        if (v1[i] != v2[i]) diff = INFINITY; /* the same flight gives the values */
-        row[i] = fmin(row[i], big > 0 ? diff / big : diff > 0 ? INFINITY : 0.0);
-      }
       worst = 0;
     }
-    for (int i = 0; i < n_out && worst >= 0; i++) worst = fmax(worst, row[i]);
+    for (int i = 0; i < n_out && worst >= 0; i++)
+      for (int j = 0; j < nv; j++) {
+        double d = diff[i * nv + j];
+        worst = fmax(worst, big[i] > 0 ? d / big[i] : d > 0 ? INFINITY : 0.0);
+      }
     *outside =
         leaves_data(m, nv / (m->goal.vertical_plane ? 1 : 3), m->goal.vertical_plane ? 1 : 3, x);
   }
@@ -84,42 +100,77 @@ static double worst_row_error(const ml_model *m, uint64_t *rng, double amp, int 
   free(v2);
   free(J1);
   free(J2);
-  free(row);
+  free(diff);
+  free(big);
   return worst;
+}
+
+/* The paper cases under each apparent-mass model, M = 0 and M (M33 = m; Kirchhoff: m / 10),
+ * with extra (NULL or one more "--set" override), two random node vectors each (amplitudes
+ * 0.1 and amp2 of the limits), all within 1e-6 of central differences; returns the
+ * LEFT_* flags of what the flights met (-1: a check failed). */
+static int check_paper_cases(const char *extra, double amp2, uint64_t *rng) {
+  static const char *const cases[] = {"paper-case1", "paper-case2", "paper-case3"};
+  static const char *const models[] = {"aircraft.apparent_mass_model=translational",
+                                       "aircraft.apparent_mass_model=paper",
+                                       "aircraft.apparent_mass_model=kirchhoff"};
+  int met = 0;
+  for (int c = 0; c < 3; c++)
+    for (int k = 0; k < 4; k++) {
+      const char *set[2] = {models[k == 0 ? 1 : k - 1], extra};
+      /* the Kirchhoff model's Munk moment leaves no glide trim at M33 = m (the elevator
+       * cannot hold it, docs/model.md 3.8): its flights start from one at M33 = m / 10 */
+      double ratio = k == 0 ? 0.0 : k == 3 ? 0.1 : 1.0;
+      ml_model *m = opt_load_sets(cases[c], ratio, set, extra ? 2 : 1);
+      if (!m) return -1;
+      for (int trial = 0; trial < 2; trial++) {
+        int outside = 0;
+        double amp = trial == 0 ? 0.1 : amp2;
+        double e = worst_row_error(m, rng, amp, &outside);
+        printf("%s %s%s%s M33/m %.1f amplitude %.1f: worst row error %.2e%s%s\n", cases[c], set[0],
+               extra ? " " : "", extra ? extra : "", ratio, amp, e,
+               outside & LEFT_DATA ? " (left the data)" : "",
+               outside & LEFT_ROTARY ? " (left the rotary table)" : "");
+        if (!(e >= 0 && e <= 1e-6) || outside < 0) {
+          free(m);
+          return -1;
+        }
+        met |= outside;
+      }
+      free(m);
+    }
+  return met;
 }
 
 /* A failure means the optimizer's gradients are not the derivatives of the flights it flies
  * (a term of the equations, the spline law, its clipping or the envelope's blend
  * differentiated wrongly): SLSQP would then converge slowly, or stop short of the optimum.
- * Each paper case, M = 0 and M (M33 = m; Kirchhoff: m / 10) under each apparent-mass model, at
- * random node vectors, one of them wild enough to leave the data (the envelope's blend). */
+ * Each paper case, M = 0 and M under each apparent-mass model, at random node vectors, one
+ * of them wild enough to leave the data (the envelope's blend). */
 TEST(tangent_matches_central_differences) {
-  static const char *const cases[] = {"paper-case1", "paper-case2", "paper-case3"};
-  static const char *const models[] = {"aircraft.apparent_mass_model=translational",
-                                       "aircraft.apparent_mass_model=paper",
-                                       "aircraft.apparent_mass_model=kirchhoff"};
   uint64_t rng = 18;
-  int went_outside = 0;
-  for (int c = 0; c < 3; c++)
-    for (int k = 0; k < 4; k++) {
-      const char *set[1] = {models[k == 0 ? 1 : k - 1]};
-      /* the Kirchhoff model's Munk moment leaves no glide trim at M33 = m (the elevator
-       * cannot hold it, docs/model.md 3.8): its flights start from one at M33 = m / 10 */
-      double ratio = k == 0 ? 0.0 : k == 3 ? 0.1 : 1.0;
-      ml_model *m = opt_load_set(cases[c], ratio, set);
-      ENSURE(m != NULL);
-      for (int trial = 0; trial < 2; trial++) {
-        int outside = 0;
-        double amp = trial == 0 ? 0.1 : 0.2;
-        double e = worst_row_error(m, &rng, amp, &outside);
-        printf("%s %s M33/m %.1f amplitude %.1f: worst row error %.2e%s\n", cases[c], set[0], ratio,
-               amp, e, outside ? " (left the data)" : "");
-        ENSURE(e >= 0 && e <= 1e-6);
-        went_outside |= outside;
-      }
-      free(m);
-    }
-  ENSURE(went_outside); /* the envelope's tangent was checked too */
+  int met = check_paper_cases(NULL, 0.2, &rng);
+  ENSURE(met >= 0);
+  ENSURE(met & LEFT_DATA); /* the envelope's tangent was checked too */
+}
+
+/* A failure means the tangent of the geometry's rotary damping (the spline of the
+ * derivatives in alpha, chained with the rates over V, and its fade beyond the table) is not
+ * the derivative of the flights: the optimizer's gradients of the lessons' and the
+ * gust-practice's aircraft would be wrong. The paper cases flown with the geometry's
+ * derivatives instead of their constants, one node vector per flight wild enough that alpha
+ * leaves the table (the fade). */
+TEST(tangent_geometry_damping_matches_central_differences) {
+  ml_model *m =
+      opt_load_sets("paper-case2", -1, (const char *const[]){"aircraft.damping=geometry"}, 1);
+  ENSURE(m != NULL);
+  ENSURE(m->ac.rotary.built && m->ac.damping_source == ML_DAMPING_GEOMETRY);
+  ENSURE(mlt_unsupported(m) == NULL); /* the optimizer takes the tangent */
+  free(m);
+  uint64_t rng = 19;
+  int met = check_paper_cases("aircraft.damping=geometry", 0.3, &rng);
+  ENSURE(met >= 0);
+  ENSURE(met & LEFT_ROTARY); /* the fade's tangent was checked too */
 }
 
 /* A failure means a tangent flight does not fly the flight ml_step flies (its values and its

@@ -13,7 +13,7 @@
  * Gradients: exact, by tangent-linear flights (tangent.c): one flight carries the derivatives
  * of its state with respect to MLT_W node values, so a Jacobian costs its value flight and
  * ceil(unknowns / MLT_W) tangent flights, shared among threads. Where the tangent is not
- * written (mlt_unsupported: a sharp-edged gust, the geometry's rotary derivatives), or when
+ * written (mlt_unsupported: a sharp-edged gust), or when
  * asked (fd_only), they are forward (or central) finite
  * differences of the whole flight, one flight per unknown. The result says which
  * (gradient_method). The model is const and shared; each thread has its own law and state.

@@ -5,11 +5,11 @@
  * directions in the law's node values, one direction per lane of a GCC vector: RK4's stages
  * differentiated as they are computed (forward mode, by hand), through the spline law and its
  * clipping, the kinematics, the wind fields' gradients and second derivatives, the air
- * density, the table spline, the control increments, the rotary damping constants, the
- * apparent-mass terms of each model, the microlift,
- * the envelope beyond the data and its blend, and the quaternion's renormalization. What is
- * not written out (sharp-gust steps, the geometry's rotary derivatives: mlt_unsupported) is
- * left to finite differences.
+ * density, the table spline, the control increments, the rotary damping (the constants, or
+ * the geometry's spline in alpha and its fade beyond the data), the apparent-mass terms of
+ * each model, the microlift, the envelope beyond the data and its blend, and the
+ * quaternion's renormalization. What is not written out (sharp-gust steps: mlt_unsupported)
+ * is left to finite differences.
  * tests/optimize/test_tangent.c checks the tangents against central differences.
  *
  * The lanes' arithmetic is most of a tangent flight's time, and a vector of 16 doubles fits
@@ -30,6 +30,7 @@
 #include "microlift/core/state.h"
 #include "microlift/core/step.h"
 #include "microlift/core/wind.h"
+#include "spline_eval.h"
 
 /* this copy's names of the entry points: _wide (AVX-512) or _base */
 #ifdef MLT_WIDE
@@ -373,8 +374,42 @@ static void tan_envelope(const ml_aircraft *ac, double alpha, double beta, const
   dcoef[ML_CN] = (en->Cn90 * vy - cc[ML_CN]) * ds + (1.0 - s) * dcc[ML_CN] + s * en->Cn90 * dvh[1];
 }
 
-/* The coefficients' tangents: the data (or beyond it the envelope) and the damping
- * constants. */
+/* The geometry's rotary derivatives d at alpha (rad) and their derivatives dd in alpha (per
+ * rad), as stages.h's add_rotary_damping takes them: inside the table's range its cubic
+ * Hermite (mli_rotary_spline), beyond it ml_rotary_eval's fade of the edge's values into the
+ * zero-lift ones (a smoothstep in the distance past the edge); without a table, the
+ * constants, which do not move. */
+static void rotary_tangent(const ml_aircraft *ac, double alpha, double d[ML_NRD],
+                           double dd[ML_NRD]) {
+  const ml_rotary *rt = &ac->rotary;
+  ml_rotary_eval(ac, alpha, d);
+  for (int k = 0; k < ML_NRD; k++) dd[k] = 0.0;
+  if (!rt->built) return;
+  const double a = alpha * (180.0 / M_PI), lo = rt->alpha_deg[0], hi = rt->alpha_deg[ML_RD_NA - 1];
+  const double h = rt->alpha_deg[1] - lo;
+  if (a >= lo && a <= hi) {
+    double u = (a - lo) / h;
+    int i = (int)u;
+    if (i < 0) i = 0;
+    if (i > ML_RD_NA - 2) i = ML_RD_NA - 2;
+    double t = u - i, t2 = t * t; /* the Hermite basis' derivatives in t */
+    double g00 = 6 * t2 - 6 * t, g01 = -g00, g10 = 3 * t2 - 4 * t + 1, g11 = 3 * t2 - 2 * t;
+    for (int k = 0; k < ML_NRD; k++)
+      dd[k] = (g00 * rt->total[k][i] + g01 * rt->total[k][i + 1]) / h + g10 * rt->slope[k][i] +
+              g11 * rt->slope[k][i + 1];
+  } else {
+    double edge = a > hi ? hi : lo, dist = fabs(a - edge), bw = ac->envelope.blend_deg;
+    double u = bw > 0.0 ? fmin(1.0, dist / bw) : 1.0;
+    if (!(u < 1.0)) return; /* faded out: the zero-lift values */
+    double de[ML_NRD], ds = 6.0 * u * (1.0 - u) * (a > hi ? 1.0 : -1.0) / bw;
+    mli_rotary_spline(rt, edge, de);
+    for (int k = 0; k < ML_NRD; k++) dd[k] = ds * (rt->zero_lift[k] - de[k]);
+  }
+  for (int k = 0; k < ML_NRD; k++) dd[k] *= 180.0 / M_PI;
+}
+
+/* The coefficients' tangents: the data (or beyond it the envelope) and the rotary damping,
+ * the constants' or the geometry's (add_rotary_damping). */
 static void tan_coefficients(const ml_aircraft *ac, const ml_xvec *x, const mlt_x *dx,
                              ml_controls ctl, const mlt_v du[3], const mli_eval *e, mlt_eval *t) {
   double c[ML_NCOEF];
@@ -388,9 +423,23 @@ static void tan_coefficients(const ml_aircraft *ac, const ml_xvec *x, const mlt_
   const double len[3] = {ac->span_m, ac->chord_m, ac->span_m};
   mlt_v dh[3];
   for (int i = 0; i < 3; i++) dh[i] = len[i] / 2.0 * (dx->omega[i] / V - om[i] / (V * V) * t->V);
-  t->coef[ML_CL] += ac->Clp * dh[0] + ac->Clr * dh[2];
-  t->coef[ML_CM] += ac->Cmq * dh[1];
-  t->coef[ML_CN] += ac->Cnp * dh[0] + ac->Cnr * dh[2];
+  if (ac->damping_source == ML_DAMPING_CONSTANTS) {
+    t->coef[ML_CL] += ac->Clp * dh[0] + ac->Clr * dh[2];
+    t->coef[ML_CM] += ac->Cmq * dh[1];
+    t->coef[ML_CN] += ac->Cnp * dh[0] + ac->Cnr * dh[2];
+    return;
+  }
+  double d[ML_NRD], dd[ML_NRD], hat[3];
+  rotary_tangent(ac, e->alpha, d, dd);
+  for (int i = 0; i < 3; i++) hat[i] = om[i] * len[i] / (2 * V);
+  const mlt_v da = t->alpha;
+  /* d(D(alpha) h) = D dh + h D' dalpha for each product of a derivative and a rate */
+#define ROT(k, i) (d[k] * dh[i] + (hat[i] * dd[k]) * da)
+  t->coef[ML_CL] += ROT(ML_RD_CLP, 0) + ROT(ML_RD_CLR, 2);
+  t->coef[ML_CM] += ROT(ML_RD_CMQ, 1);
+  t->coef[ML_CN] += ROT(ML_RD_CNP, 0) + ROT(ML_RD_CNR, 2);
+  t->coef[ML_CY] += ROT(ML_RD_CYP, 0) + ROT(ML_RD_CYR, 2);
+#undef ROT
 }
 
 static void tan_forces(const ml_model *m, const mli_eval *e, mlt_eval *t) {
@@ -538,8 +587,6 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
 const char *mlt_unsupported(const ml_model *m) {
   for (int k = 0; k < m->n_wind; k++)
     if (m->wind[k].kind == ML_WIND_SHARP) return "a sharp-edged gust (its step splitting)";
-  if (m->ac.damping && m->ac.damping_source != ML_DAMPING_CONSTANTS)
-    return "rotary damping from the geometry";
   return NULL;
 }
 
