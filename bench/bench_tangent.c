@@ -43,11 +43,6 @@ int main(int argc, char **argv) {
   int flights = argc > 2 ? atoi(argv[2]) : 20;
   static ml_model m;
   bench_model(&m, name);
-  const char *why = mlt_unsupported(&m);
-  if (why) {
-    printf("%s: no tangent flights (%s): finite differences\n", name, why);
-    return 0;
-  }
   ml_error err;
   ml_spline_law law;
   double lim[3] = {m.ac.de_max_deg, m.ac.da_max_deg, m.ac.dr_max_deg};

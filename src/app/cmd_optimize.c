@@ -309,9 +309,9 @@ int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *arg
                "scenario's [goal] and to the path constraints |alpha| <= 25, |beta| <= 15, "
                "|theta| <= 60,\n"
                "|phi| <= 60 deg (sampled every 0.05 s). Solver: NLopt SLSQP, exact gradients by\n"
-               "tangent-linear flights (finite differences in parallel for a sharp-edged "
-               "gust);\n"
-               "seeds (trim, turns, S-turns) and continuation from the M = 0 optimum.\n",
+               "tangent-linear flights; seeds (trim, turns, S-turns) and continuation from the "
+               "M = 0\n"
+               "optimum.\n",
       .opts = all,
       .omit = point ? k_point_omit : NULL,
       .positional = "SCENARIO",

@@ -9,13 +9,14 @@
 
 #include "microlift.h"
 
-/* A scenario with n_sets "--set" overrides and M33 = ratio * m (ratio < 0: as the scenario
- * says); NULL after a message on error. */
+/* A scenario (its name, or its text: starting with '[') with n_sets "--set" overrides and
+ * M33 = ratio * m (ratio < 0: as the scenario says); NULL after a message on error. */
 static inline ml_model *opt_load_sets(const char *name, double ratio, const char *const *sets,
                                       int n_sets) {
   ml_model *m = malloc(sizeof *m);
   ml_error err;
-  if (!m || ml_model_load(m, name, sets, n_sets, &err) != ML_OK) {
+  if (!m || (name[0] == '[' ? ml_model_parse(m, name, "test scenario", sets, n_sets, &err)
+                            : ml_model_load(m, name, sets, n_sets, &err)) != ML_OK) {
     fprintf(stderr, "%s\n", m ? err.msg : "out of memory");
     free(m);
     return NULL;

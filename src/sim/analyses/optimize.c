@@ -12,10 +12,9 @@
  *
  * Gradients: exact, by tangent-linear flights (tangent.c): one flight carries the derivatives
  * of its state with respect to MLT_W node values, so a Jacobian costs its value flight and
- * ceil(unknowns / MLT_W) tangent flights, shared among threads. Where the tangent is not
- * written (mlt_unsupported: a sharp-edged gust), or when
- * asked (fd_only), they are forward (or central) finite
- * differences of the whole flight, one flight per unknown. The result says which
+ * ceil(unknowns / MLT_W) tangent flights, shared among threads. When asked (fd_only), they
+ * are forward (or central) finite differences of the whole flight, one flight per unknown,
+ * flown together (ml_step_batch, each flight the bits it has alone). The result says which
  * (gradient_method). The model is const and shared; each thread has its own law and state.
  * The result does not depend on the number of threads.
  *
@@ -540,7 +539,7 @@ static int solver_alloc(problem *P) {
 
 /* The exact gradients' directions and buffers, or fd_why; returns 0 or -1 (memory). */
 static int exact_init(problem *P) {
-  P->fd_why = P->o->fd_only ? "asked for" : mlt_unsupported(P->m);
+  P->fd_why = P->o->fd_only ? "asked for" : NULL;
   if (P->fd_why) return 0;
   P->n_blocks = (P->nv + MLT_W - 1) / MLT_W;
   P->dirs = malloc((size_t)P->n_blocks * sizeof *P->dirs);

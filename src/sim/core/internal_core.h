@@ -68,6 +68,14 @@ ml_controls mli_controls_left(const ml_state *s, const ml_control_source *src, d
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
                                const ml_xvec *x1, int outside, const ml_controls *c_end);
 
+/* The step's sharp-gust events (step.c), for the tangent flight that mirrors them: the first
+ * front crossed between a and b (its index, *frac the fraction of the way), or -1 when there
+ * is none or the step already had its most events; the jump of the reduced gradient at x,
+ * just past front f. */
+int mli_first_crossing(const ml_model *m, int events, const ml_xvec *a, const ml_xvec *b,
+                       double *frac);
+void mli_gust_jump(const ml_model *m, const ml_wind_field *f, ml_xvec *x);
+
 /* The copies of ml_step (step.c), which it chooses between: for the compiler's baseline
  * (_base) and for AVX-512 (_wide, built on x86-64 only, run where the processor has it). */
 ml_step_result ml_step_base(const ml_model *m, ml_state *s, const ml_control_source *src);
@@ -125,9 +133,6 @@ typedef struct mlt_dirs {
 } mlt_dirs;
 /* The basis of law's node times into D (ctl, node, scale untouched); 0 or -1 (memory). */
 int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law);
-/* Why m's flights have no tangent here (NULL: they have): the configurations whose
- * derivative is not written out fall back to finite differences. */
-const char *mlt_unsupported(const ml_model *m);
 /* One step of s under law (ml_step's step, to the bit) and of its tangent ds. */
 ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law, const mlt_dirs *D,
                         mlt_x *ds);

@@ -202,6 +202,15 @@ ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_
   return step_finish(m, s, src, x_end, outside, c_end);
 }
 
+int mli_first_crossing(const ml_model *m, int events, const ml_xvec *a, const ml_xvec *b,
+                       double *frac) {
+  return events < ML_MAX_EVENTS_PER_STEP ? first_crossing(m, a, b, frac) : -1;
+}
+
+void mli_gust_jump(const ml_model *m, const ml_wind_field *f, ml_xvec *x) {
+  apply_gust_jump(m, f, x);
+}
+
 ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src) {
 #if ML_STEP_AVX512
   /* the AVX-512 copy where it was built and the processor runs it */

@@ -7,9 +7,11 @@
  * clipping, the kinematics, the wind fields' gradients and second derivatives, the air
  * density, the table spline, the control increments, the rotary damping (the constants, or
  * the geometry's spline in alpha and its fade beyond the data), the apparent-mass terms of
- * each model, the microlift, the envelope beyond the data and its blend, and the
- * quaternion's renormalization. What is not written out (sharp-gust steps: mlt_unsupported)
- * is left to finite differences.
+ * each model, the microlift, the envelope beyond the data and its blend, the quaternion's
+ * renormalization, and the steps a sharp gust's front splits: the derivative of ml_step's
+ * discrete algorithm, forward through its secant iterations on the sub-step's length (rk4
+ * of a moving length from a moving time, each branch as the values took it) and the jump of
+ * the reduced gradient at the front.
  * tests/optimize/test_tangent.c checks the tangents against central differences.
  *
  * The lanes' arithmetic is most of a tangent flight's time, and a vector of 16 doubles fits
@@ -74,9 +76,9 @@ int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law) {
 
 /* The tangents du of the controls u the law gave at t: its value is sum_k b_k(t) node_k
  * (GSL's y_i + d (b + d (c + d dd)) written per node), held beyond the ends; a clipped
- * control does not move. */
+ * control does not move. dt (or NULL): the tangent of t. */
 static void controls_tangent(const ml_model *m, const mlt_dirs *D, const ml_spline_law *law,
-                             double t, ml_controls u, mlt_v du[3]) {
+                             double t, const mlt_v *dt, ml_controls u, mlt_v du[3]) {
   const int n = D->n;
   double tc = t > D->t[0] ? (t < D->t[n - 1] ? t : D->t[n - 1]) : D->t[0];
   int i = 0;
@@ -94,6 +96,14 @@ static void controls_tangent(const ml_model *m, const mlt_dirs *D, const ml_spli
     double dy = (k == i + 1) - (k == i);
     double b = dy / h - h * (ci1 + 2.0 * ci) / 3.0, dd = (ci1 - ci) / (3.0 * h);
     du[c][j] = D->scale[j] * ((k == i) + d * (b + d * (ci + d * dd)));
+  }
+  /* a stage time that moves (dt, where a sharp gust's front splits the step) moves the
+   * controls by the law's slope there */
+  if (!dt || !(t > D->t[0] && t < D->t[n - 1])) return;
+  for (int c = 0; c < 3; c++) {
+    if (law->zero[c] || fabs(uc[c]) >= lim[c]) continue;
+    double rate = gsl_spline_eval_deriv(law->spline[c], t, NULL);
+    for (int l = 0; l < MLT_W; l++) du[c][l] += rate * (*dt)[l];
   }
 }
 
@@ -234,11 +244,8 @@ typedef struct mlt_eval {
   mlt_v vdot[3], omdot[3];
 } mlt_eval;
 
-static void tan_kinematics(const ml_model *m, const ml_xvec *x, const mli_eval *e, const mlt_x *dx,
-                           mlt_eval *t) {
-  /* L = R(q) / |q|^2 (mlu_quat_to_dcm's R): dL_ij = sum_k (dR_ij/dq_k - L_ij 2 q_k) dq_k / |q|^2,
-   * the coefficients in scalars first */
-  const double *q = x->quat;
+/* The partial derivatives P[3 i + j][k] = dR_ij / dq_k of mlu_quat_to_dcm's R(q). */
+static void dcm_partials(const double q[4], double P[9][4]) {
   const double a = q[0], b = q[1], c = q[2], d = q[3];
   static const int k_sign[9][4] = {{1, 1, -1, -1}, {0, 0, 0, 0},   {0, 0, 0, 0},
                                    {0, 0, 0, 0},   {1, -1, 1, -1}, {0, 0, 0, 0},
@@ -253,14 +260,22 @@ static void tan_kinematics(const ml_model *m, const ml_xvec *x, const mli_eval *
                             {2 * c, 2 * d, 2 * a, 2 * b},
                             {-2 * b, -2 * a, 2 * d, 2 * c},
                             {0}};
-  const double qn = a * a + b * b + c * c + d * d;
+  for (int ij = 0; ij < 9; ij++)
+    for (int k = 0; k < 4; k++) P[ij][k] = ij % 4 == 0 ? 2.0 * k_sign[ij][k] * q[k] : off[ij][k];
+}
+
+static void tan_kinematics(const ml_model *m, const ml_xvec *x, const mli_eval *e, const mlt_x *dx,
+                           mlt_eval *t) {
+  /* L = R(q) / |q|^2 (mlu_quat_to_dcm's R): dL_ij = sum_k (dR_ij/dq_k - L_ij 2 q_k) dq_k / |q|^2,
+   * the coefficients in scalars first */
+  const double *q = x->quat;
+  double P[9][4];
+  dcm_partials(q, P);
+  const double qn = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
   for (int ij = 0; ij < 9; ij++) {
     int i = ij / 3, j = ij % 3;
     mlt_v sum = (mlt_v){0};
-    for (int k = 0; k < 4; k++) {
-      double dR = i == j ? 2.0 * k_sign[ij][k] * q[k] : off[ij][k];
-      sum += ((dR - e->L[i][j] * 2.0 * q[k]) / qn) * dx->quat[k];
-    }
+    for (int k = 0; k < 4; k++) sum += ((P[ij][k] - e->L[i][j] * 2.0 * q[k]) / qn) * dx->quat[k];
     t->L[i][j] = sum;
   }
   wind_tangent(m, x->r, e->grad, dx->r, t->w, t->grad);
@@ -584,12 +599,6 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
 /* ------------------------------------------------------------------ the step */
 
 #ifndef MLT_WIDE
-const char *mlt_unsupported(const ml_model *m) {
-  for (int k = 0; k < m->n_wind; k++)
-    if (m->wind[k].kind == ML_WIND_SHARP) return "a sharp-edged gust (its step splitting)";
-  return NULL;
-}
-
 #if ML_TANGENT_AVX512
 /* the AVX-512 copy where it was built and the processor runs it */
 static int wide(void) { return __builtin_cpu_supports("avx512f"); }
@@ -615,9 +624,10 @@ void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, ml
 }
 #endif
 
-/* y = x + a k and its tangent (step.c's axpy over the integrated vector) */
-static void stage_point(const ml_xvec *x, double a, const ml_xvec *k, const mlt_x *dx,
-                        const mlt_x *dk, ml_xvec *y, mlt_x *dy) {
+/* y = x + a k and its tangent (step.c's axpy over the integrated vector); da (NULL: 0) the
+ * tangent of a, where a sharp gust's front sets the sub-step's length */
+static void stage_point(const ml_xvec *x, double a, const mlt_v *da, const ml_xvec *k,
+                        const mlt_x *dx, const mlt_x *dk, ml_xvec *y, mlt_x *dy) {
   const double *xp = (const double *)x, *kp = (const double *)k;
   double *yp = (double *)y;
   for (int i = 0; i < ML_NX; i++) yp[i] = xp[i] + a * kp[i];
@@ -626,49 +636,177 @@ static void stage_point(const ml_xvec *x, double a, const ml_xvec *k, const mlt_
   const double *dxp = (const double *)dx, *dkp = (const double *)dk;
   double *dyp = (double *)dy;
   for (int i = 0; i < (int)(sizeof *dx / sizeof(double)); i++) dyp[i] = dxp[i] + a * dkp[i];
+  if (!da) return;
+  mlt_v *dyv = (mlt_v *)dy; /* mlt_x is the first components of ml_xvec, as vectors */
+  for (int i = 0; i < (int)(sizeof *dy / sizeof(mlt_v)); i++) dyv[i] += tscale(kp[i], *da);
 }
 
-/* One stage: the derivatives k at y (controls c at time t) and their tangent dk. */
+/* One stage: the derivatives k at y (controls c at time t, whose tangent is dt: NULL, 0) and
+ * their tangent dk. */
 static int stage(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D, double t,
-                 ml_controls c, const ml_xvec *y, const mlt_x *dy, ml_xvec *k, mlt_x *dk) {
+                 const mlt_v *dt, ml_controls c, const ml_xvec *y, const mlt_x *dy, ml_xvec *k,
+                 mlt_x *dk) {
   mli_eval e;
   int outside = mli_deriv_eval(m, y, c, &e, k);
   ml_controls cc = ml_controls_clip(&m->ac, c);
   mlt_v du[3];
-  controls_tangent(m, D, law, t, cc, du);
+  controls_tangent(m, D, law, t, dt, cc, du);
   deriv_tangent(m, y, cc, &e, dy, du, dk);
   return outside;
 }
 
-ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_law *law,
-                                const mlt_dirs *D, mlt_x *ds) {
-  /* step.c's rk4 over the whole step (no sharp gust splits it) */
-  const double h = m->step_s, t = s->t;
-  const ml_xvec x0 = s->x;
+/* step.c's rk4 of length h from (t, x) into out, and its tangent from dx into dout: dt and dh
+ * (NULL: 0) are the tangents of the start time and of the length where a sharp gust's front
+ * splits the step; t_end (or NULL) and c_end as rk4's. Returns 1 if a stage left the data. */
+static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D, double t,
+                       const mlt_v *dt, const ml_xvec *x, const mlt_x *dx, double h,
+                       const mlt_v *dh, const double *t_end, ml_xvec *out, mlt_x *dout,
+                       ml_controls *c_end) {
   ml_xvec y, k[4];
   mlt_x dy, dk[4];
+  /* the stages' times t + h / 2 and t + h (or t_end, fixed) and their tangents */
+  mlt_v dh2 = {0}, dt2 = {0}, dt4 = {0};
+  if (dh) {
+    dh2 = tscale(0.5, *dh);
+    dt2 = (dt ? *dt : dt2) + dh2;
+    dt4 = (dt ? *dt : dt4) + *dh;
+  }
+  const mlt_v *pdh2 = dh ? &dh2 : NULL, *pdt2 = dh ? &dt2 : dt, *pdt4 = dh ? &dt4 : dt;
+  const double t4 = t_end ? *t_end : t + h;
   const ml_controls c1 = ml_spline_law_at(law, t), cm = ml_spline_law_at(law, t + 0.5 * h);
-  const double t_end = ml_time_at(m, s->steps + 1); /* ml_step's last stage's time */
-  const ml_controls c4 = ml_spline_law_at(law, t_end);
-  int out = stage(m, law, D, t, c1, &x0, ds, &k[0], &dk[0]);
-  stage_point(&x0, 0.5 * h, &k[0], ds, &dk[0], &y, &dy);
-  out |= stage(m, law, D, t + 0.5 * h, cm, &y, &dy, &k[1], &dk[1]);
-  stage_point(&x0, 0.5 * h, &k[1], ds, &dk[1], &y, &dy);
-  out |= stage(m, law, D, t + 0.5 * h, cm, &y, &dy, &k[2], &dk[2]);
-  stage_point(&x0, h, &k[2], ds, &dk[2], &y, &dy);
-  out |= stage(m, law, D, t_end, c4, &y, &dy, &k[3], &dk[3]);
-  const double *y0 = (const double *)&x0, *k1 = (const double *)&k[0], *k2 = (const double *)&k[1],
+  const ml_controls c4 = ml_spline_law_at(law, t4);
+  int outside = stage(m, law, D, t, dt, c1, x, dx, &k[0], &dk[0]);
+  stage_point(x, 0.5 * h, pdh2, &k[0], dx, &dk[0], &y, &dy);
+  outside |= stage(m, law, D, t + 0.5 * h, pdt2, cm, &y, &dy, &k[1], &dk[1]);
+  stage_point(x, 0.5 * h, pdh2, &k[1], dx, &dk[1], &y, &dy);
+  outside |= stage(m, law, D, t + 0.5 * h, pdt2, cm, &y, &dy, &k[2], &dk[2]);
+  stage_point(x, h, dh, &k[2], dx, &dk[2], &y, &dy);
+  outside |= stage(m, law, D, t4, t_end ? NULL : pdt4, c4, &y, &dy, &k[3], &dk[3]);
+  if (c_end) *c_end = c4;
+  const double *y0 = (const double *)x, *k1 = (const double *)&k[0], *k2 = (const double *)&k[1],
                *k3 = (const double *)&k[2], *k4 = (const double *)&k[3];
-  double *yp = (double *)&y;
+  double *o = (double *)out;
   for (int i = 0; i < ML_NX; i++)
-    yp[i] = y0[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-  double *d = (double *)ds; /* as doubles, as in stage_point */
-  const double *d1 = (const double *)&dk[0], *d2 = (const double *)&dk[1],
+    o[i] = y0[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  const double *d0 = (const double *)dx, *d1 = (const double *)&dk[0], *d2 = (const double *)&dk[1],
                *d3 = (const double *)&dk[2], *d4 = (const double *)&dk[3];
-  for (int i = 0; i < (int)(sizeof *ds / sizeof(double)); i++)
-    d[i] = d[i] + (h / 6.0) * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
+  double *d = (double *)dout; /* as doubles, as in stage_point */
+  for (int i = 0; i < (int)(sizeof *dout / sizeof(double)); i++)
+    d[i] = d0[i] + (h / 6.0) * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
+  if (dh) {
+    mlt_v *dv = (mlt_v *)dout;
+    for (int i = 0; i < (int)(sizeof *dout / sizeof(mlt_v)); i++)
+      dv[i] += tscale((k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0, *dh);
+  }
+  return outside;
+}
+
+/* ml_step's secant iterations on the length of the sub-step from (t, x) to front f, which rk4
+ * over rem (to x1) crosses at fraction frac, and their tangents, each branch as the values
+ * took it: *h the sub-step's length (the last iterate past the front), *dh its tangent.
+ * Returns 1 if a stage left the data. */
+static int locate_front(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D,
+                        const ml_wind_field *f, double t, const mlt_v *dt, const ml_xvec *x,
+                        const mlt_x *dx, double rem, mlt_v drem, const ml_xvec *x1,
+                        const mlt_x *dx1, double frac, double *h, mlt_v *dh) {
+  const int ax = f->axis;
+  const double d0 = x->r[ax] - f->start_m; /* past_front */
+  double lo = 0.0, d_lo = d0, hi = rem, d_hi = x1->r[ax] - f->start_m;
+  mlt_v dlo = {0}, dd_lo = dx->r[ax], dhi = drem, dd_hi = dx1->r[ax];
+  /* first_crossing's frac = d0 / (d0 - d_hi) */
+  mlt_v dfrac = (dd_lo - tscale(frac, dd_lo - dd_hi)) / (d0 - d_hi);
+  double hh = frac * rem;
+  mlt_v dhh = tscale(rem, dfrac) + tscale(frac, drem);
+  int outside = 0;
+  for (int it = 0; it < 3; it++) {
+    ml_xvec xc;
+    mlt_x dxc;
+    outside |= rk4_tangent(m, law, D, t, dt, x, dx, hh, &dhh, NULL, &xc, &dxc, NULL);
+    const double dc = xc.r[ax] - f->start_m;
+    const int before = (dc < 0.0) == (d0 < 0.0);
+    *(before ? &lo : &hi) = hh;
+    *(before ? &d_lo : &d_hi) = dc;
+    *(before ? &dlo : &dhi) = dhh;
+    *(before ? &dd_lo : &dd_hi) = dxc.r[ax];
+    if (d_hi == d_lo) break;
+    /* hh = lo + (hi - lo) q, q = d_lo / (d_lo - d_hi) */
+    const double q = d_lo / (d_lo - d_hi);
+    const mlt_v dq = (dd_lo - tscale(q, dd_lo - dd_hi)) / (d_lo - d_hi);
+    hh = lo + (hi - lo) * d_lo / (d_lo - d_hi);
+    dhh = dlo + tscale(q, dhi - dlo) + tscale(hi - lo, dq);
+  }
+  *h = hi;
+  *dh = dhi;
+  return outside;
+}
+
+/* ml_step's jump of G_3a at x, just past front f (mli_gust_jump: -(chi V / c) A / sdot,
+ * sdot = max(|v_earth_a|, 0.05 V)), and its tangent: through V = |v - R w| and
+ * v_earth = R^T v, with R = mlu_quat_to_dcm's R(q) as the jump takes it, and w's gradient at
+ * x (the front's own step is behind it). */
+static void jump_tangent(const ml_model *m, const ml_wind_field *f, ml_xvec *x, mlt_x *dx) {
+  double R[3][3], ve[3], w[3], grad[3][3], Rw[3], vr[3], P[9][4];
+  mlu_quat_to_dcm(x->quat, R);
+  mlu_mat_t_vec(R, x->v, ve);
+  ml_wind_at(m, x->r, w, grad);
+  mlu_mat_vec(R, w, Rw);
+  for (int i = 0; i < 3; i++) vr[i] = x->v[i] - Rw[i];
+  const int ax = f->axis;
+  const double V = mlu_norm(vr), sdot = fmax(fabs(ve[ax]), 0.05 * V);
+  dcm_partials(x->quat, P);
+  mli_gust_jump(m, f, x);
+  if (!(sdot > 0.0 && V > 0.0)) return; /* no jump, or none that moves */
+  mlt_v dR[3][3], dve[3], dw[3], dRw[3], dvr[3];
+  for (int ij = 0; ij < 9; ij++) {
+    mlt_v sum = {0};
+    for (int k = 0; k < 4; k++) sum += tscale(P[ij][k], dx->quat[k]);
+    dR[ij / 3][ij % 3] = sum;
+  }
+  tmat_vec2(R, dR, x->v, dx->v, 1, dve);
+  tmat_vec(grad, dx->r, dw);
+  tmat_vec2(R, dR, w, dw, 0, dRw);
+  for (int i = 0; i < 3; i++) dvr[i] = dx->v[i] - dRw[i];
+  const mlt_v dV = tdivs(tdot(vr, dvr), V);
+  const mlt_v dsdot = fabs(ve[ax]) >= 0.05 * V ? (ve[ax] < 0.0 ? -dve[ax] : dve[ax]) : 0.05 * dV;
+  const double k = m->chi * f->amplitude_mps / m->ac.chord_m;
+  dx->G[2][ax] -= tscale(k, tdivs(dV, sdot) - tscale(V / (sdot * sdot), dsdot));
+}
+
+ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_law *law,
+                                const mlt_dirs *D, mlt_x *ds) {
+  /* ml_step: rk4 over what remains of the step, split where it crosses a sharp gust's front
+   * (the sub-step's length found by secant iterations, then the jump); the split's times and
+   * lengths carry tangents */
+  const double t_end = ml_time_at(m, s->steps + 1); /* ml_step's last stage's time */
+  double t = s->t, rem = m->step_s;
+  mlt_v dt = {0}, drem = {0};
+  ml_xvec x = s->x, x1;
+  mlt_x dx1;
+  int out = 0, events = 0;
+  ml_controls c_end;
+  for (;;) {
+    const mlt_v *pdt = events ? &dt : NULL, *pdrem = events ? &drem : NULL;
+    out |= rk4_tangent(m, law, D, t, pdt, &x, ds, rem, pdrem, &t_end, &x1, &dx1, &c_end);
+    double frac, h;
+    mlt_v dh;
+    int k = mli_first_crossing(m, events, &x, &x1, &frac);
+    if (k < 0) break;
+    const ml_wind_field *f = &m->wind[k];
+    out |= locate_front(m, law, D, f, t, pdt, &x, ds, rem, drem, &x1, &dx1, frac, &h, &dh);
+    out |= rk4_tangent(m, law, D, t, pdt, &x, ds, h, &dh, NULL, &x1, &dx1, NULL);
+    jump_tangent(m, f, &x1, &dx1);
+    x = x1;
+    *ds = dx1;
+    t += h;
+    dt += dh;
+    rem -= h;
+    drem -= dh;
+    events++;
+    if (rem <= 0.0) break;
+  }
+  *ds = dx1;
   /* mli_step_finish divides the quaternion by its norm */
-  const double *q = y.quat;
+  const double *q = x1.quat;
   double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   if (qn > 0.0) {
     double u[4] = {q[0] / qn, q[1] / qn, q[2] / qn, q[3] / qn};
@@ -676,7 +814,7 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
     for (int i = 0; i < 4; i++) ds->quat[i] = (ds->quat[i] - u[i] * along) / qn;
   }
   ml_control_source src = {.at = ml_spline_law_at, .law = law};
-  return mli_step_finish(m, s, &src, &y, out, &c4);
+  return mli_step_finish(m, s, &src, &x1, out, events == 0 ? &c_end : NULL);
 }
 
 void MLT_FN(mlt_flight_angles)(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
