@@ -285,8 +285,11 @@ int app_optimize_args(int argc, char **argv, app_optimize_opts *c, app_args *arg
        .help = "threads of the gradients' flights", .def = "2"},
       {.name = "--max-evals", .kind = APP_INT, .dst = &c->o.max_evals, .meta = "N", .lo = 1,
        .hi = 1e7, .help = "objective evaluations per local search", .def = "400"},
+      {.name = "--fd", .kind = APP_FLAG, .dst = &c->o.fd_only, .flag = 1,
+       .help = "gradients by finite differences of whole flights, not the exact ones (a "
+               "check; slower)"},
       {.name = "--central", .kind = APP_FLAG, .dst = &c->o.central, .flag = 1,
-       .help = "central differences (default forward)"},
+       .help = "with --fd: central differences (default forward)"},
       APP_OPT_SET,
 #if ML_WITH_RENDER
       {.name = "--video", .kind = APP_FLAG, .dst = &c->video, .flag = 1,

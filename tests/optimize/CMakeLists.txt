@@ -5,7 +5,7 @@ ml_add_test_binary(test_optimize SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_optimi
 target_include_directories(test_optimize PRIVATE ${PROJECT_SOURCE_DIR}/src/sim ${PROJECT_SOURCE_DIR}/src/sim/core ${PROJECT_SOURCE_DIR}/src/sim/io ${PROJECT_SOURCE_DIR}/src/sim/analyses)
 ml_add_test_binary(test_optimize_slow SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_optimize_slow.c
                    LIBS mlsim LABELS nosanitize)
-foreach(case round_trip infeasible_goal usage)
+foreach(case round_trip infeasible_goal fd_asked usage)
   add_test(NAME optimize_cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_optimize.sh
            $<TARGET_FILE:microlift> ${case})
   set_tests_properties(optimize_cli.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

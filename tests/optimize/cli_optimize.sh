@@ -62,10 +62,23 @@ infeasible_goal)
   awk -F, 'NR == 2 { exit ($9 == 0 ? 0 : 1) }' "$work/o/summary.csv" \
     || fail "summary says converged: $(cat "$work/o/summary.csv")"
   ;;
+fd_asked)
+  # the gradients are exact by default, finite differences with --fd, and the summary says
+  # which: a failure means --fd does not reach the optimizer (or the default is not exact)
+  for fd in "" --fd; do
+    run "$bin" optimize paper-case1 --nodes 4 --no-search --max-evals 6 --no-compare $fd \
+        --out "$work/o$fd" --quiet
+    [ "$rc" -le 1 ] || fail "optimize $fd: exit $rc: $err" # 1: not converged in 6 evaluations
+    want="gradients: exact"
+    [ -n "$fd" ] && want="gradients: finite differences (asked for)"
+    echo "$out" | grep -q "$want" || fail "optimize $fd: no '$want' in: $out"
+  done
+  ;;
 usage)
   # bad usage and input exit 2 with a message; --help documents the options
   run "$bin" optimize --help; expect_rc 0
   echo "$out" | grep -q -- "--restarts" || fail "help lacks --restarts"
+  echo "$out" | grep -q -- "--fd" || fail "help lacks --fd"
   run "$bin" optimize calm-glide --out "$work/o"; expect_rc 2
   echo "$err" | grep -q "goal" || fail "no-goal message: $err"
   run "$bin" optimize paper-case1 --nodes 2; expect_rc 2

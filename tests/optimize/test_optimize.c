@@ -326,3 +326,39 @@ TEST(seed_flights_together_bit_for_bit) {
   /* the cases that turn have the pilots' seeds (five in Case 2): those were compared */
   ENSURE(turning >= 4);
 }
+
+/* ------------------------------------------------------------------ differences flown together */
+
+/* Where the optimizer takes finite differences (asked for: fd_only), a thread's flights are
+ * flown together (ml_step_batch); the Jacobian, forward and central, against the one of the
+ * same flights each flown alone: the same bits. A failure means the batched differences are
+ * not the differences of the optimizer's own flights (a lane's law, start or sample mixed up,
+ * or a flight of the batch that is not the flight alone). Paper Case 2's air with every wind
+ * type (a sharp front among them, whose flights the batch steps alone at the crossing), and
+ * Case 3 with the geometry's rotary damping, M = 0 and M, one node at its bound (the forward
+ * difference steps inward there). */
+TEST(fd_flights_together_bit_for_bit) {
+  enum { NJ = 2048 * 3 * ML_LAW_MAX_NODES };
+  static double jac[2][NJ], val[2][2048];
+  const char *set[1] = {"aircraft.damping=geometry"};
+  for (int c = 0; c < 2; c++)
+    for (int mzero = 0; mzero < 2; mzero++) {
+      double ratio = mzero ? 0.0 : -1;
+      ml_model *m = c == 0 ? all_winds_case2(ratio) : opt_load_set("paper-case3", ratio, set);
+      ENSURE(m != NULL);
+      ml_opt_options o;
+      ml_opt_defaults(&o);
+      int nv, n_out;
+      ENSURE(mli_opt_jacobian(m, &o, NULL, 0, NULL, NULL, &nv, &n_out) == 0);
+      ENSURE(n_out <= 2048 && (size_t)n_out * nv <= NJ);
+      double x[3 * ML_LAW_MAX_NODES];
+      for (int j = 0; j < nv; j++) x[j] = j == 3 ? 1.0 : 0.3 * sin(1.0 + 7.0 * j + c); /* a bound */
+      for (o.central = 0; o.central < 2; o.central++) {
+        for (int t = 0; t < 2; t++)
+          ENSURE(mli_opt_jacobian(m, &o, x, -t, val[t], jac[t], &nv, &n_out) == 0);
+        ENSURE(memcmp(val[0], val[1], sizeof(double) * n_out) == 0);
+        ENSURE(memcmp(jac[0], jac[1], sizeof(double) * n_out * nv) == 0);
+      }
+      free(m);
+    }
+}

@@ -17,8 +17,9 @@ int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
 
 /* The optimizer's problem on m (its step as it is) at unknowns x: the values val[n_out]
  * (gain, final conditions, path maxima) and the Jacobian jac[n_out * nv] (row by row), by its
- * tangent flights (exact) or o's finite differences; with val or jac NULL only *nv and *n_out.
- * For tests. Returns 0, or -1 (options, memory, or exact asked where it is not written). */
+ * tangent flights (exact 1) or o's finite differences, their flights flown together as the
+ * optimizer flies them (exact 0) or each alone (exact -1, the reference); with val or jac
+ * NULL only *nv and *n_out. For tests. Returns 0, or -1 (options, memory). */
 int mli_opt_jacobian(const ml_model *m, const ml_opt_options *o, const double *x, int exact,
                      double *val, double *jac, int *nv, int *n_out);
 

@@ -125,7 +125,7 @@ typedef struct problem {
    * their unknowns (nv each), values (n_out each) and fly_values' returns */
   double *ahead_x, *ahead_val; /* one block, from ahead_x */
   int *ahead_fail, n_ahead;
-  int alone;  /* fly every flight by itself (mli_opt_seeds' reference) */
+  int alone;  /* fly every flight by itself (mli_opt_seeds', mli_opt_jacobian's reference) */
   int failed; /* a trial flight reached the ground or diverged */
   int oom;    /* an allocation failed: the result is an error, not an attempt */
 } problem;
@@ -406,7 +406,7 @@ static void *fd_worker(void *arg) {
   fd_job *J = arg;
   problem *P = J->P;
   const ml_opt_options *o = P->o;
-  if (P->fn == fly_eval && P->fd_law) {
+  if (P->fn == fly_eval && P->fd_law && !P->alone) {
     fd_batched(J);
     return NULL;
   }
@@ -791,7 +791,7 @@ int mli_opt_maximize(mli_opt_fn fn, void *ctx, int nv, int n_eq, int n_ineq,
 int mli_opt_jacobian(const ml_model *m, const ml_opt_options *o, const double *x, int exact,
                      double *val, double *jac, int *nv, int *n_out) {
   ml_opt_options oo = *o;
-  oo.fd_only = !exact;
+  oo.fd_only = exact <= 0;
   problem *P = calloc(1, sizeof *P);
   if (!P) return -1;
   ml_error err;
@@ -799,17 +799,17 @@ int mli_opt_jacobian(const ml_model *m, const ml_opt_options *o, const double *x
     free(P);
     return -1;
   }
-  int rc = exact && P->fd_why ? -1 : 0;
+  P->alone = exact < 0;
   *nv = P->nv;
   *n_out = P->n_out;
-  if (rc == 0 && val && jac) {
+  if (val && jac) {
     evaluate(P, x, 1);
     memcpy(val, P->val, (size_t)P->n_out * sizeof *val);
     memcpy(jac, P->jac, (size_t)P->n_out * (size_t)P->nv * sizeof *jac);
   }
   problem_free(P);
   free(P);
-  return rc;
+  return 0;
 }
 
 /* ------------------------------------------------------------------ seeds */
