@@ -782,15 +782,21 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
   mlt_v dt = {0}, drem = {0};
   ml_xvec x = s->x, x1;
   mlt_x dx1;
-  int out = 0, events = 0;
+  int out = 0, events = 0, fronts = 0;
+  for (int k = 0; k < m->n_wind; k++) fronts |= m->wind[k].kind == ML_WIND_SHARP;
   ml_controls c_end;
   for (;;) {
+    /* (without a front to cross, the step's tangent is written in place) */
     const mlt_v *pdt = events ? &dt : NULL, *pdrem = events ? &drem : NULL;
-    out |= rk4_tangent(m, law, D, t, pdt, &x, ds, rem, pdrem, &t_end, &x1, &dx1, &c_end);
+    out |=
+        rk4_tangent(m, law, D, t, pdt, &x, ds, rem, pdrem, &t_end, &x1, fronts ? &dx1 : ds, &c_end);
     double frac, h;
     mlt_v dh;
-    int k = mli_first_crossing(m, events, &x, &x1, &frac);
-    if (k < 0) break;
+    int k = fronts ? mli_first_crossing(m, events, &x, &x1, &frac) : -1;
+    if (k < 0) {
+      if (fronts) *ds = dx1;
+      break;
+    }
     const ml_wind_field *f = &m->wind[k];
     out |= locate_front(m, law, D, f, t, pdt, &x, ds, rem, drem, &x1, &dx1, frac, &h, &dh);
     out |= rk4_tangent(m, law, D, t, pdt, &x, ds, h, &dh, NULL, &x1, &dx1, NULL);
@@ -804,7 +810,6 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
     events++;
     if (rem <= 0.0) break;
   }
-  *ds = dx1;
   /* mli_step_finish divides the quaternion by its norm */
   const double *q = x1.quat;
   double qn = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
