@@ -24,6 +24,7 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #define mlv_copysign w8_copysign
 #define mlv_atan2 w8_atan2
 #define mlv_pow_near1 w8_pow_near1
+#define mlv_sin w8_sin
 #include "vmath.h"
 #undef mlv_splat
 #undef mlv_select
@@ -31,6 +32,7 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #undef mlv_copysign
 #undef mlv_atan2
 #undef mlv_pow_near1
+#undef mlv_sin
 #undef VM_D
 #undef VM_I
 #define VM_D v2d
@@ -89,6 +91,9 @@ TEST(vmath_lanes_agree) {
     for (int l = 0; l < 8; l++) x[l] = uniform(0.6, 1.5); /* across the domain's edges */
     v8d pw = w8_pow_near1(x, 5.2558);
     for (int l = 0; l < 8; l++) ENSURE(same_bits(pw[l], mlv_pow_near1(mlv_splat(x[l]), 5.2558)[0]));
+    for (int l = 0; l < 8; l++) x[l] = uniform(-10, 10) * (l == i % 8 ? 3e5 : 1.0);
+    v8d sn = w8_sin(x); /* (a lane beyond the domain among them at times) */
+    for (int l = 0; l < 8; l++) ENSURE(same_bits(sn[l], mlv_sin(mlv_splat(x[l]))[0]));
   }
 }
 
@@ -115,4 +120,39 @@ TEST(vmath_pow_near1_against_libm) {
   for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
     ENSURE(same_bits(mlv_pow_near1(mlv_splat(out[k]), isa)[0], pow(out[k], isa)));
   ENSURE(isnan(mlv_pow_near1(mlv_splat(NAN), isa)[0]));
+}
+
+/* sin over the bands' arguments (pi s / H and twice it, s across the band: [0, 2 pi]), over
+ * +-1e5 and next to multiples of pi/2 up to the domain's end (2^19 pi), where the reduction
+ * cancels most bits: within a unit of libm's (fdlibm's error is below one, glibc's below a
+ * half); libm's own value beyond the domain, at infinities and NaN, and the sign of a zero.
+ * A failure: a wrong coefficient or quadrant (many units, a wrong sign), or a part of pi/2
+ * lost in the reduction (units near the multiples). */
+TEST(vmath_sin_against_libm) {
+  double worst_band = 0.0, worst_wide = 0.0, worst_near = 0.0;
+  for (int i = 0; i < 200000; i++) {
+    double a = uniform(0.0, 2.0 * M_PI), x = uniform(-1e5, 1e5);
+    worst_band = fmax(worst_band, ulps(mlv_sin(mlv_splat(a))[0], sin(a)));
+    worst_wide = fmax(worst_wide, ulps(mlv_sin(mlv_splat(x))[0], sin(x)));
+  }
+  const double end = 0x1.921fb54442d18p+20; /* 2^19 pi */
+  for (int k = -4; k < 4000; k++) {
+    double x = (k < 4 ? k : floor(uniform(0.0, end / M_PI_2))) * M_PI_2; /* (rounded) */
+    for (int d = 0; d < 5; d++, x = nextafter(x, INFINITY))
+      if (x != 0.0) worst_near = fmax(worst_near, ulps(mlv_sin(mlv_splat(x))[0], sin(x)));
+  }
+  printf("sin: worst %.2f ulp on [0, 2 pi], %.2f on +-1e5, %.2f next to k pi/2\n", worst_band,
+         worst_wide, worst_near);
+  ENSURE(worst_band <= 1.0);
+  ENSURE(worst_wide <= 1.0);
+  ENSURE(worst_near <= 1.0);
+  ENSURE(mlv_sin(mlv_splat(M_PI))[0] == sin(M_PI)); /* a band's far edge: a = pi */
+  ENSURE(same_bits(mlv_sin(mlv_splat(-0.0))[0], -0.0) &&
+         same_bits(mlv_sin(mlv_splat(0.0))[0], 0.0));
+  const double out[] = {nextafter(end, INFINITY), -1e7, 1e300, INFINITY, -INFINITY};
+  for (size_t k = 0; k < sizeof out / sizeof out[0]; k++) {
+    double r = mlv_sin(mlv_splat(out[k]))[0], e = sin(out[k]);
+    ENSURE(same_bits(r, e) || (isnan(r) && isnan(e)));
+  }
+  ENSURE(isnan(mlv_sin(mlv_splat(NAN))[0]));
 }

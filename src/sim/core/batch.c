@@ -10,12 +10,12 @@
  * Hermite weights and sums (the patch entries gathered per lane, or loaded once when all lanes
  * are in one cell), the control increments, the rotary damping and the geometry's rotary
  * derivatives, and the end of the step (the quaternion's renormalization, the heading, the
- * finiteness test), the ISA density (atmosphere_lanes.h, the single step's), the wind bands',
- * fronts' and thermals' tests and sums. What stays per flight: the sines and exponentials of
- * the lanes inside a band or a thermal and the gradient and random fields (libm's, as
- * ml_wind_field_add calls them), the control laws, the envelope's extension beyond the data
- * (mli_coefficients, for a lane that leaves it), and a step that crosses a sharp-edged gust
- * front, which ml_step flies again alone (it splits the step at the front).
+ * finiteness test), the ISA density (atmosphere_lanes.h, the single step's), the wind bands'
+ * (their sines: vmath.h's, the single step's), fronts' and thermals' tests and sums. What
+ * stays per flight: the exponentials of the lanes inside a thermal and the gradient and
+ * random fields (libm's, as ml_wind_field_add calls them), the control laws, the envelope's
+ * extension beyond the data (mli_coefficients, for a lane that leaves it), and a step that crosses
+ * a sharp-edged gust front, which ml_step flies again alone (it splits the step at the front).
  *
  * tests/sim/test_batch.c checks the bits against ml_step over the scenarios, with and
  * without control laws, in each copy of this file. A change to the equations in dynamics.c,
@@ -167,12 +167,10 @@ static void b_wind_sin2(const ml_wind_field *f, const bvec *x, beval *e) {
   const double H = f->width_m;
   const vm in = (vm)(s >= 0.0) & (vm)(s <= H);
   if (!any_v(in)) return;
-  for (int l = 0; l < W; l++) {
-    if (!in[l]) continue;
-    double a = M_PI * s[l] / H, sa = sin(a);
-    e->w[2][l] -= f->amplitude_mps * sa * sa;
-    e->grad[2][f->axis][l] -= f->amplitude_mps * (M_PI / H) * sin(2.0 * a);
-  }
+  const vd a = M_PI * s / H, sa = mlv_sin(a), s2a = mlv_sin(2.0 * a);
+  e->w[2] = mlv_select(in, e->w[2] - f->amplitude_mps * sa * sa, e->w[2]);
+  vd *g = &e->grad[2][f->axis];
+  *g = mlv_select(in, *g - f->amplitude_mps * (M_PI / H) * s2a, *g);
 }
 
 /* ml_wind_field_add of a thermal for the lanes within six radii of it */

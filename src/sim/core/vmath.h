@@ -1,6 +1,7 @@
 /* vmath.h: the elementary functions of the equations of motion on GCC vectors, lane by lane
  * (atan2: the flight's angles of attack and sideslip, its heading; pow near 1: the ISA
- * density's temperature ratio to its power, atmosphere_lanes.h).
+ * density's temperature ratio to its power, atmosphere_lanes.h; sin: the wind bands' sin^2
+ * and its slope, wind.c).
  *
  * Why our own rather than libm's: a flight stepped alone and the same flight stepped in a
  * batch lane (batch.c) must get the same bits, so both must do the same operations. libm is
@@ -13,9 +14,10 @@
  *
  * The method and coefficients are fdlibm's (Sun Microsystems, freely redistributable; the
  * same in FreeBSD's msun and musl): atan's polynomial (s_atan.c) with atan2's quadrants
- * (e_atan2.c); log's (e_log.c) and exp's (e_exp.c) polynomials for pow. The error stays
- * within two units in the last place of libm's value (tests/sim/test_vmath.c measures it
- * against libm).
+ * (e_atan2.c); log's (e_log.c) and exp's (e_exp.c) polynomials for pow; sine's and cosine's
+ * (k_sin.c, k_cos.c) after the reduction by pi/2 in three parts (e_rem_pio2.c) for sin. The
+ * error stays within two units in the last place of libm's value (tests/sim/test_vmath.c
+ * measures it against libm).
  *
  * Include with VM_D defined as a GCC vector of doubles and VM_I as the int64_t vector of
  * the same size; the functions are static, named mlv_. */
@@ -107,5 +109,46 @@ MLV_INLINE VM_D mlv_pow_near1(VM_D x, double y) {
   const VM_I in = (VM_I)(x >= 0.70710678118654757) & (VM_I)(x <= 1.4142135623730951);
   for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
     if (!in[l]) out[l] = pow(x[l], y);
+  return out;
+}
+
+/* sin x for |x| <= 2^19 pi (libm's sin lane by lane beyond, NaN and infinities too). fdlibm's
+ * reduction (e_rem_pio2.c for |x| < 2^20 pi/2), its two tests a select each: x = n pi/2 + y0
+ * + y1 with n = x 2/pi rounded, pi/2 in parts of 33 bits (each product by n exact), the
+ * rounding error of each difference carried on; a second part where the first difference
+ * cancelled more than 16 bits, a third past 49. Then fdlibm's sine and cosine polynomials on
+ * |y0| <= pi/4 (musl's forms), the one n's parity asks for, negated where n mod 4 >= 2. */
+MLV_INLINE VM_D mlv_sin(VM_D x) {
+  const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+               S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+               S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+               C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+               C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const double invpio2 = 6.36619772367581382433e-01, pio2_1 = 1.57079632673412561417e+00,
+               pio2_1t = 6.07710050650619224932e-11, pio2_2 = 6.07710050630396597660e-11,
+               pio2_2t = 2.02226624879595063154e-21, pio2_3 = 2.02226624871116645580e-21,
+               pio2_3t = 8.47842766036889956997e-32;
+  const VM_D kt = x * invpio2 + 0x1.8p52, fn = kt - 0x1.8p52; /* n = x 2/pi rounded */
+  const VM_I ex = ((VM_I)x >> 52) & 0x7ff;
+  VM_D r = x - fn * pio2_1, w = fn * pio2_1t; /* r exact: fn pio2_1 has at most 53 bits */
+  VM_I more = ex - (((VM_I)(r - w) >> 52) & 0x7ff) > 16;
+  VM_D t = r, u = fn * pio2_2, rn = t - u, wn = fn * pio2_2t - ((t - rn) - u);
+  r = mlv_select(more, rn, r), w = mlv_select(more, wn, w);
+  more &= ex - (((VM_I)(r - w) >> 52) & 0x7ff) > 49;
+  t = r, u = fn * pio2_3, rn = t - u, wn = fn * pio2_3t - ((t - rn) - u);
+  r = mlv_select(more, rn, r), w = mlv_select(more, wn, w);
+  const VM_D y0 = r - w, y1 = (r - y0) - w;
+  const VM_D z = y0 * y0, zz = z * z, v = z * y0;
+  const VM_D rs = S2 + z * (S3 + z * S4) + z * zz * (S5 + z * S6);
+  const VM_D ks = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
+  const VM_D rc = z * (C1 + z * (C2 + z * C3)) + zz * zz * (C4 + z * (C5 + z * C6));
+  const VM_D hz = 0.5 * z, wc = 1.0 - hz, kc = wc + (((1.0 - wc) - hz) + (z * rc - y0 * y1));
+  const VM_I n = (VM_I)kt - (VM_I)mlv_splat(0x1.8p52);
+  VM_D out = mlv_select((n & 1) != 0, kc, ks);
+  out = (VM_D)((VM_I)out ^ (((n & 2) != 0) & INT64_MIN)); /* negated where n mod 4 >= 2 */
+  const VM_I in = (VM_I)(mlv_abs(x) <= 0x1.921fb54442d18p+20);
+  for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
+    if (!in[l]) out[l] = sin(x[l]);
   return out;
 }

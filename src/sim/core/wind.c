@@ -1,11 +1,18 @@
 /* wind.c: steady wind fields with analytic gradients (docs/model.md section 7). Fields add up. */
 #include <gsl/gsl_rng.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
+#include "internal_core.h"
 #include "microlift/core/model.h"
 #include "microlift/core/status.h"
 #include "microlift/core/wind.h"
+
+/* the bands' sine on two lanes (vmath.h: the batch's, lane for lane) */
+#define VM_D mli_v2d
+#define VM_I mli_v2i
+#include "vmath.h"
 
 ml_status ml_wind_random_build(ml_wind_field *f, ml_error *err) {
   /* GSL's MT19937 is specified bit for bit, so a seed gives the same field everywhere. */
@@ -77,9 +84,11 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
   case ML_WIND_SIN2: {
     double s = r[f->axis] - f->start_m, H = f->width_m;
     if (s >= 0.0 && s <= H) {
-      double a = M_PI * s / H, sa = sin(a);
-      w[2] -= f->amplitude_mps * sa * sa;
-      grad[2][f->axis] -= f->amplitude_mps * (M_PI / H) * sin(2.0 * a);
+      /* sin a and sin 2a in one call of vmath.h's sine, the batch's lane for lane */
+      double a = M_PI * s / H;
+      const mli_v2d sn = mlv_sin((mli_v2d){a, 2.0 * a});
+      w[2] -= f->amplitude_mps * sn[0] * sn[0];
+      grad[2][f->axis] -= f->amplitude_mps * (M_PI / H) * sn[1];
     }
     break;
   }
