@@ -7,15 +7,18 @@
  * lane or a lone double does them (and -ffp-contract=off keeps them unfused), so each flight
  * gets the bits ml_step gives it alone. Lane by lane too: the angles of attack and sideslip
  * and the heading (vmath.h's atan2, the single step's), the table spline's cell lookup, its
- * Hermite weights and sums (the patch entries gathered per lane, or loaded once when all lanes
- * are in one cell), the control increments, the rotary damping and the geometry's rotary
- * derivatives, and the end of the step (the quaternion's renormalization, the heading, the
- * finiteness test), the ISA density (atmosphere_lanes.h, the single step's), the wind bands'
- * (their sines: vmath.h's, the single step's), fronts' and thermals' tests and sums. What
- * stays per flight: the exponentials of the lanes inside a thermal and the gradient and
- * random fields (libm's, as ml_wind_field_add calls them), the control laws, the envelope's
- * extension beyond the data (mli_coefficients, for a lane that leaves it), and a step that crosses
- * a sharp-edged gust front, which ml_step flies again alone (it splits the step at the front).
+ * Hermite weights and sums (loaded once when all lanes are in one cell; else each lane's patch
+ * rows summed in a register and transposed into the lanes in the AVX-512 copy, the entries
+ * gathered per lane in the others), the control increments, the rotary damping and the
+ * geometry's rotary derivatives, and the end of the step (the quaternion's renormalization,
+ * the heading, the finiteness test), the ISA density (atmosphere_lanes.h, the single step's),
+ * the wind bands' (their sines: vmath.h's, the single step's), fronts' and thermals' tests
+ * and sums. What stays per flight: the exponentials of the lanes inside a thermal and the
+ * gradient and random fields (libm's, as ml_wind_field_add calls them), the control laws, the
+ * envelope's extension beyond the data (ml_aero_coefficients, for a lane that leaves it, the
+ * damping added lane-wise after it), and a step that crosses a sharp-edged gust front, which
+ * ml_step flies again alone (it splits the step at the front). The AVX-512 copy moves the
+ * flights' vectors into the lanes and back by 8 x 8 transposes.
  *
  * tests/sim/test_batch.c checks the bits against ml_step over the scenarios, with and
  * without control laws, in each copy of this file. A change to the equations in dynamics.c,
@@ -297,6 +300,55 @@ static inline vd gather(const double *p, const int off[W], int k) {
   return load_v(r);
 }
 
+#if defined(__AVX512F__) && !defined(MLB_PAIR)
+#define MLB_TRANSPOSE 1 /* the AVX-512 copy's moves between flights and lanes, below */
+
+/* out[k][l] = a[l][k] for 8 x 8 doubles: three rounds of permutes (pairs, quads, halves) */
+static inline void transpose8(const __m512d a[8], __m512d out[8]) {
+  __m512d t[8], u[8];
+  for (int l = 0; l < 8; l += 2) {
+    t[l] = _mm512_unpacklo_pd(a[l], a[l + 1]);     /* columns 0 2 4 6 of rows l, l + 1 */
+    t[l + 1] = _mm512_unpackhi_pd(a[l], a[l + 1]); /* 1 3 5 7 */
+  }
+  const __m512i lo2 = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i hi2 = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  for (int g = 0; g < 8; g += 4) {
+    u[g] = _mm512_permutex2var_pd(t[g], lo2, t[g + 2]);         /* columns 0 | 4 */
+    u[g + 1] = _mm512_permutex2var_pd(t[g + 1], lo2, t[g + 3]); /* 1 | 5 */
+    u[g + 2] = _mm512_permutex2var_pd(t[g], hi2, t[g + 2]);     /* 2 | 6 */
+    u[g + 3] = _mm512_permutex2var_pd(t[g + 1], hi2, t[g + 3]); /* 3 | 7 */
+  }
+  const __m512i lo4 = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
+  const __m512i hi4 = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+  for (int k = 0; k < 4; k++) {
+    out[k] = _mm512_permutex2var_pd(u[k], lo4, u[4 + k]);
+    out[4 + k] = _mm512_permutex2var_pd(u[k], hi4, u[4 + k]);
+  }
+}
+
+/* The patch sums of lanes in different cells: for each lane its patch's rows (the ML_NCOEF
+ * coefficients of an entry, one register) times the entry's weight, from 0 in aero.c's
+ * order; then the lanes' sums transposed into each coefficient's lanes. Fewer loads than
+ * gathering each coefficient's lanes for each entry. */
+static void combine_by_lane(const double *base, const int off[W], const vd w[16],
+                            vd coef[ML_NCOEF]) {
+  _Static_assert((int)ML_NCOEF <= 8 && W == 8, "a patch row in a register");
+  double wq[16][W];
+  memcpy(wq, w, sizeof wq);
+  __m512d a[W], c[W];
+  for (int l = 0; l < W; l++) {
+    const double *p = base + off[l];
+    a[l] = _mm512_setzero_pd();
+    for (int q = 0; q < 16; q++) {
+      const __m512d row = _mm512_maskz_loadu_pd((1 << ML_NCOEF) - 1, p + q * ML_NCOEF);
+      a[l] = _mm512_add_pd(a[l], _mm512_mul_pd(row, _mm512_set1_pd(wq[q][l])));
+    }
+  }
+  transpose8(a, c);
+  for (int k = 0; k < ML_NCOEF; k++) coef[k] = (vd)c[k];
+}
+#endif
+
 /* ml_aero_eval of aero.c for each lane: the cell's Hermite weights, then for each
  * coefficient the sum over the 16 patch entries in aero.c's order (from 0) */
 static void b_aero_eval(const ml_aero_table *t, vd alpha_deg, vd beta_deg, vd coef[ML_NCOEF],
@@ -330,8 +382,12 @@ static void b_aero_eval(const ml_aero_table *t, vd alpha_deg, vd beta_deg, vd co
       for (int k = 0; k < ML_NCOEF; k++) coef[k] += p[q][k] * w[q];
     return;
   }
+#ifdef MLB_TRANSPOSE
+  combine_by_lane(base, off, w, coef);
+#else
   for (int q = 0; q < 16; q++)
     for (int k = 0; k < ML_NCOEF; k++) coef[k] += gather(base, off, q * ML_NCOEF + k) * w[q];
+#endif
 }
 
 /* spline_at and ml_rotary_eval of rotary.c lane-wise (the geometry's derivatives), d[k] */
@@ -403,8 +459,9 @@ static void b_rotary_damping(const ml_aircraft *ac, const vd om[3], vd V, vd alp
 }
 
 /* mli_coefficients of dynamics.c lane-wise: the table spline and the control increments of
- * aero.c, the rotary damping; a lane beyond the data takes mli_coefficients itself (the
- * envelope's extension, rare and per flight) */
+ * aero.c, the rotary damping; a lane beyond the data takes ml_aero_coefficients (the
+ * envelope's extension, per flight) in place of the first two, as coefficients of stages.h
+ * does, before the damping */
 static void b_coefficients(const ml_model *m, const bvec *x, const bctl *ctl, beval *e) {
   const ml_aircraft *ac = &m->ac;
   vm out = {0};
@@ -419,15 +476,15 @@ static void b_coefficients(const ml_model *m, const bvec *x, const bctl *ctl, be
   dC[ML_CM] = k->Cm_de * vde + k->Cm_da2 * vda * vda + k->Cm_dr2 * vdr * vdr;
   dC[ML_CN] = k->Cn_da * vda + k->Cn_dr * vdr;
   for (int c = 0; c < ML_NCOEF; c++) e->coef[c] += dC[c];
-  if (ac->damping) b_rotary_damping(ac, x->om, e->V, e->alpha, (vm)(e->V > 1e-3), e->coef);
   for (int l = 0; l < W; l++) {
     e->outside[l] = out[l] != 0;
     if (!e->outside[l]) continue;
-    double om[3] = {x->om[0][l], x->om[1][l], x->om[2][l]}, cl[ML_NCOEF];
+    double cl[ML_NCOEF];
     const ml_controls cl_l = {ctl->de[l], ctl->da[l], ctl->dr[l]};
-    mli_coefficients(ac, om, e->V[l], e->alpha[l], e->beta[l], cl_l, cl);
+    ml_aero_coefficients(ac, e->alpha[l], e->beta[l], cl_l, cl);
     for (int c = 0; c < ML_NCOEF; c++) e->coef[c][l] = cl[c];
   }
+  if (ac->damping) b_rotary_damping(ac, x->om, e->V, e->alpha, (vm)(e->V > 1e-3), e->coef);
 }
 
 /* stage_aerodynamics: the coefficients, then the loads */
@@ -645,11 +702,10 @@ static void b_finish(bvec *x1, const double psi_ref[W], double psi[W], int finit
 }
 
 /* The end of the step for flight s of lane l (mli_step_finish's, with b_finish's parts). */
-static ml_step_result finish_flight(ml_state *s, const ml_control_source *src, const bvec *x1,
-                                    int l, double t_end, double psi, int finite, int outside,
+static ml_step_result finish_flight(ml_state *s, const ml_control_source *src, const double *x1,
+                                    double t_end, double psi, int finite, int outside,
                                     const ml_controls *c_end) {
-  double *xs = (double *)&s->x;
-  for (int k = 0; k < ML_NX; k++) xs[k] = ((const vd *)x1)[k][l];
+  memcpy(&s->x, x1, sizeof s->x);
   s->steps++;
   s->t = t_end;
   if (src && src->at) s->ctl = !src->left ? *c_end : src->at(src->law, s->t);
@@ -669,6 +725,43 @@ static int lane_crosses_front(const ml_model *m, const bvec *x, const bvec *x1, 
     if ((da < 0.0) != (db < 0.0)) return 1;
   }
   return 0;
+}
+
+enum { NXP = (ML_NX + 7) / 8 * 8 }; /* a flight's vector in whole blocks of eight */
+
+/* the lanes of x from the flights' vectors xs[l] */
+static void lanes_from_flights(const double *const xs[W], bvec *x) {
+#ifdef MLB_TRANSPOSE
+  for (int k0 = 0; k0 < ML_NX; k0 += 8) { /* eight blocks of 8 x 8, transposed */
+    const __mmask8 mk = (__mmask8)(ML_NX - k0 >= 8 ? 0xff : (1 << (ML_NX - k0)) - 1);
+    __m512d a[8], c[8];
+    for (int l = 0; l < 8; l++) a[l] = _mm512_maskz_loadu_pd(mk, xs[l] + k0);
+    transpose8(a, c);
+    for (int k = k0; k < ML_NX && k < k0 + 8; k++) ((vd *)x)[k] = (vd)c[k - k0];
+  }
+#else
+  for (int k = 0; k < ML_NX; k++) { /* each vector built whole, then stored */
+    vd v;
+    for (int l = 0; l < W; l++) v[l] = xs[l][k];
+    ((vd *)x)[k] = v;
+  }
+#endif
+}
+
+/* each lane's vector of x, xl[l][k] = x[k][l] */
+static void flights_from_lanes(const bvec *x, double xl[W][NXP]) {
+#ifdef MLB_TRANSPOSE
+  for (int k0 = 0; k0 < ML_NX; k0 += 8) {
+    __m512d a[8], c[8];
+    for (int j = 0; j < 8; j++)
+      a[j] = k0 + j < ML_NX ? (__m512d)((const vd *)x)[k0 + j] : _mm512_setzero_pd();
+    transpose8(a, c);
+    for (int l = 0; l < 8; l++) _mm512_storeu_pd(xl[l] + k0, c[l]);
+  }
+#else
+  for (int k = 0; k < ML_NX; k++)
+    for (int l = 0; l < W; l++) xl[l][k] = ((const vd *)x)[k][l];
+#endif
 }
 
 /* One group of n <= W flights (the lanes past n fly copies of the first). */
@@ -704,11 +797,7 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
     }
     psi_ref[l] = si->psi_cont;
   }
-  for (int k = 0; k < ML_NX; k++) { /* each vector built whole, then stored */
-    vd v;
-    for (int l = 0; l < W; l++) v[l] = xs[l][k];
-    ((vd *)&x)[k] = v;
-  }
+  lanes_from_flights(xs, &x);
   b_clip(&m->ac, c1, &sc.c1);
   b_clip(&m->ac, mid, &sc.mid);
   b_clip(&m->ac, sc.c4_given, &sc.c4);
@@ -720,13 +809,15 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   double psi[W];
   int finite[W];
   b_finish(&x1, psi_ref, psi, finite);
+  double xl[W][NXP];
+  flights_from_lanes(&x1, xl);
   for (int l = 0; l < n; l++) {
     const ml_control_source *cl = src ? src[l] : NULL;
     if (cross[l])
       res[l] = ml_step(m, s[l], cl); /* alone: ml_step splits the step at the front */
     else
       res[l] =
-          finish_flight(s[l], cl, &x1, l, t_end[l], psi[l], finite[l], outside[l], &sc.c4_given[l]);
+          finish_flight(s[l], cl, xl[l], t_end[l], psi[l], finite[l], outside[l], &sc.c4_given[l]);
   }
 }
 
