@@ -25,6 +25,8 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #define mlv_atan2 w8_atan2
 #define mlv_pow_near1 w8_pow_near1
 #define mlv_sin w8_sin
+#define mlv_exp_parts w8_exp_parts
+#define mlv_exp w8_exp
 #include "vmath.h"
 #undef mlv_splat
 #undef mlv_select
@@ -33,6 +35,8 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #undef mlv_atan2
 #undef mlv_pow_near1
 #undef mlv_sin
+#undef mlv_exp_parts
+#undef mlv_exp
 #undef VM_D
 #undef VM_I
 #define VM_D v2d
@@ -94,6 +98,8 @@ TEST(vmath_lanes_agree) {
     for (int l = 0; l < 8; l++) x[l] = uniform(-10, 10) * (l == i % 8 ? 3e5 : 1.0);
     v8d sn = w8_sin(x); /* (a lane beyond the domain among them at times) */
     for (int l = 0; l < 8; l++) ENSURE(same_bits(sn[l], mlv_sin(mlv_splat(x[l]))[0]));
+    v8d ex = w8_exp(x * 100.0); /* (beyond the domain at times) */
+    for (int l = 0; l < 8; l++) ENSURE(same_bits(ex[l], mlv_exp(mlv_splat(x[l] * 100.0))[0]));
   }
 }
 
@@ -155,4 +161,25 @@ TEST(vmath_sin_against_libm) {
     ENSURE(same_bits(r, e) || (isnan(r) && isnan(e)));
   }
   ENSURE(isnan(mlv_sin(mlv_splat(NAN))[0]));
+}
+
+/* exp over the thermals' arguments (-d^2 / R^2 within six radii: [-36, 0]) and over its
+ * whole domain +-708: within a unit of libm's (fdlibm's error is below one, glibc's below a
+ * half), exact at 0; libm's own value beyond, at infinities and NaN. A failure: a wrong
+ * coefficient or part of ln 2 (many units), or k off by one (a factor of 2). */
+TEST(vmath_exp_against_libm) {
+  double worst_col = 0.0, worst_all = 0.0;
+  for (int i = 0; i < 200000; i++) {
+    double a = uniform(-36.0, 0.0), x = uniform(-708.0, 708.0);
+    worst_col = fmax(worst_col, ulps(mlv_exp(mlv_splat(a))[0], exp(a)));
+    worst_all = fmax(worst_all, ulps(mlv_exp(mlv_splat(x))[0], exp(x)));
+  }
+  printf("exp: worst %.2f ulp on [-36, 0], %.2f on +-708\n", worst_col, worst_all);
+  ENSURE(worst_col <= 1.0);
+  ENSURE(worst_all <= 1.0);
+  ENSURE(mlv_exp(mlv_splat(0.0))[0] == 1.0 && mlv_exp(mlv_splat(-0.0))[0] == 1.0);
+  const double out[] = {708.5, -708.5, 800.0, -1000.0, INFINITY, -INFINITY};
+  for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
+    ENSURE(same_bits(mlv_exp(mlv_splat(out[k]))[0], exp(out[k])));
+  ENSURE(isnan(mlv_exp(mlv_splat(NAN))[0]));
 }

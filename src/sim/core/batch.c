@@ -13,10 +13,10 @@
  * geometry's rotary derivatives, and the end of the step (the quaternion's renormalization,
  * the heading, the finiteness test), the ISA density (atmosphere_lanes.h, the single step's),
  * the wind bands' (their sines: vmath.h's, the single step's), fronts' and thermals' tests
- * and sums. What stays per flight: the exponentials of the lanes inside a thermal and the
- * gradient and random fields (libm's, as ml_wind_field_add calls them), the control laws, the
- * envelope's extension beyond the data (ml_aero_coefficients, for a lane that leaves it, the
- * damping added lane-wise after it), and a step that crosses a sharp-edged gust front, which
+ * and sums (the thermals' exponentials: vmath.h's, the single step's). What stays per
+ * flight: the gradient and random fields (libm's, as ml_wind_field_add calls them), the control
+ * laws, the envelope's extension beyond the data (ml_aero_coefficients, for a lane that leaves it,
+ * the damping added lane-wise after it), and a step that crosses a sharp-edged gust front, which
  * ml_step flies again alone (it splits the step at the front). The AVX-512 copy moves the
  * flights' vectors into the lanes and back by 8 x 8 transposes.
  *
@@ -183,13 +183,12 @@ static void b_wind_thermal(const ml_wind_field *f, const bvec *x, beval *e) {
   const vd d2 = dx * dx + dy * dy;
   const vm in = ~(vm)(d2 > 36.0 * R2); /* (a NaN too, as there) */
   if (!any_v(in)) return;
-  for (int l = 0; l < W; l++) {
-    if (!in[l]) continue;
-    double U = f->core_mps * exp(-d2[l] / R2);
-    e->w[2][l] -= U;
-    e->grad[2][0][l] += U * 2.0 * dx[l] / R2;
-    e->grad[2][1][l] += U * 2.0 * dy[l] / R2;
-  }
+  /* (the lanes beyond take e^0, in the exponential's domain, and keep their sums) */
+  const vd U = f->core_mps * mlv_exp(mlv_select(in, -d2 / R2, splat(0.0)));
+  e->w[2] = mlv_select(in, e->w[2] - U, e->w[2]);
+  vd *g = e->grad[2];
+  g[0] = mlv_select(in, g[0] + U * 2.0 * dx / R2, g[0]);
+  g[1] = mlv_select(in, g[1] + U * 2.0 * dy / R2, g[1]);
 }
 
 /* ml_wind_field_add itself, lane by lane */

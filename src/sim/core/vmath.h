@@ -1,7 +1,7 @@
 /* vmath.h: the elementary functions of the equations of motion on GCC vectors, lane by lane
  * (atan2: the flight's angles of attack and sideslip, its heading; pow near 1: the ISA
  * density's temperature ratio to its power, atmosphere_lanes.h; sin: the wind bands' sin^2
- * and its slope, wind.c).
+ * and its slope; exp: the thermals' columns, wind.c).
  *
  * Why our own rather than libm's: a flight stepped alone and the same flight stepped in a
  * batch lane (batch.c) must get the same bits, so both must do the same operations. libm is
@@ -14,7 +14,7 @@
  *
  * The method and coefficients are fdlibm's (Sun Microsystems, freely redistributable; the
  * same in FreeBSD's msun and musl): atan's polynomial (s_atan.c) with atan2's quadrants
- * (e_atan2.c); log's (e_log.c) and exp's (e_exp.c) polynomials for pow; sine's and cosine's
+ * (e_atan2.c); log's (e_log.c) and exp's (e_exp.c) polynomials for pow and exp; sine's and cosine's
  * (k_sin.c, k_cos.c) after the reduction by pi/2 in three parts (e_rem_pio2.c) for sin. The
  * error stays within two units in the last place of libm's value (tests/sim/test_vmath.c
  * measures it against libm).
@@ -76,6 +76,32 @@ MLV_INLINE VM_D mlv_atan2(VM_D y, VM_D x) {
   return mlv_copysign(r, y);
 }
 
+/* e^(zh + zl) for |zh| <= 708 and zl below a unit of zh's last place: fdlibm's exp (e_exp.c)
+ * of zh with zl taken into its reduced argument (r = zh - k ln 2 + zl, k = zh / ln 2
+ * rounded, ln 2 in two parts), and 2^k set in the exponent's bits. */
+MLV_INLINE VM_D mlv_exp_parts(VM_D zh, VM_D zl) {
+  const double P[5] = {1.66666666666666019037e-01, -2.77777777770155933842e-03,
+                       6.61375632143793436117e-05, -1.65339022054652515390e-06,
+                       4.13813679705723846039e-08};
+  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+  const double inv_ln2 = 1.44269504088896338700e+00;
+  const VM_D kt = zh * inv_ln2 + 0x1.8p52, k = kt - 0x1.8p52; /* k = zh / ln 2 rounded */
+  const VM_D hi = zh - k * ln2_hi, lo = k * ln2_lo - zl, r = hi - lo;
+  const VM_D t = r * r, c = r - t * (P[0] + t * (P[1] + t * (P[2] + t * (P[3] + t * P[4]))));
+  const VM_D ex = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
+  const VM_I ki = (VM_I)kt - (VM_I)mlv_splat(0x1.8p52);
+  return ex * (VM_D)((ki + 1023) << 52);
+}
+
+/* e^x for |x| <= 708 (fdlibm's, above), libm's exp lane by lane beyond (NaN too) */
+MLV_INLINE VM_D mlv_exp(VM_D x) {
+  VM_D out = mlv_exp_parts(x, mlv_splat(0.0));
+  const VM_I in = (VM_I)(mlv_abs(x) <= 708.0);
+  for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
+    if (!in[l]) out[l] = exp(x[l]);
+  return out;
+}
+
 /* x^y for x in [2^-1/2, 2^1/2] and |y| <= 16 (the ISA's T / T0 from 17 km below sea level to
  * 13 km above, to the power g / (lapse R)), libm's pow lane by lane elsewhere (NaN too).
  * log x = f + g with f = x - 1 exact there and g fdlibm's log1p terms (f - hfsq + s (hfsq
@@ -87,11 +113,7 @@ MLV_INLINE VM_D mlv_pow_near1(VM_D x, double y) {
                         2.857142874366239149e-01, 2.222219843214978396e-01,
                         1.818357216161805012e-01, 1.531383769920937332e-01,
                         1.479819860511658591e-01};
-  const double P[5] = {1.66666666666666019037e-01, -2.77777777770155933842e-03,
-                       6.61375632143793436117e-05, -1.65339022054652515390e-06,
-                       4.13813679705723846039e-08};
-  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
-  const double inv_ln2 = 1.44269504088896338700e+00, split = 134217729.0; /* 2^27 + 1 */
+  const double split = 134217729.0; /* 2^27 + 1 */
   const VM_D f = x - 1.0, s = f / (2.0 + f), z = s * s, w = z * z;
   const VM_D t1 = w * (Lg[1] + w * (Lg[3] + w * Lg[5]));
   const VM_D t2 = z * (Lg[0] + w * (Lg[2] + w * (Lg[4] + w * Lg[6])));
@@ -100,12 +122,7 @@ MLV_INLINE VM_D mlv_pow_near1(VM_D x, double y) {
   const VM_D cf = split * f, fh = cf - (cf - f), fl = f - fh, p = y * f;
   const VM_D e = ((yh * fh - p) + yh * fl + yl * fh) + yl * fl, q = y * g;
   const VM_D zh = p + q, zl = ((p - zh) + q) + e; /* |q| <= |p|: the sum's error exactly */
-  const VM_D kt = zh * inv_ln2 + 0x1.8p52, k = kt - 0x1.8p52; /* k = zh / ln 2 rounded */
-  const VM_D hi = zh - k * ln2_hi, lo = k * ln2_lo - zl, r = hi - lo;
-  const VM_D t = r * r, c = r - t * (P[0] + t * (P[1] + t * (P[2] + t * (P[3] + t * P[4]))));
-  const VM_D ex = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
-  const VM_I ki = (VM_I)kt - (VM_I)mlv_splat(0x1.8p52);
-  VM_D out = ex * (VM_D)((ki + 1023) << 52);
+  VM_D out = mlv_exp_parts(zh, zl);
   const VM_I in = (VM_I)(x >= 0.70710678118654757) & (VM_I)(x <= 1.4142135623730951);
   for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
     if (!in[l]) out[l] = pow(x[l], y);

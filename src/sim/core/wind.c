@@ -9,7 +9,8 @@
 #include "microlift/core/status.h"
 #include "microlift/core/wind.h"
 
-/* the bands' sine on two lanes (vmath.h: the batch's, lane for lane) */
+/* the bands' sine and the thermals' exponential on two lanes (vmath.h: the batch's, lane for
+ * lane) */
 #define VM_D mli_v2d
 #define VM_I mli_v2i
 #include "vmath.h"
@@ -101,7 +102,7 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
     /* beyond 6 radii the column is below a rounding unit of its core (exp(-36) = 2e-16):
      * zero there, which spares the exponential on most of a flight */
     if (d2 > 36.0 * R2) break;
-    double U = f->core_mps * exp(-d2 / R2);
+    double U = f->core_mps * mlv_exp(mlv_splat(-d2 / R2))[0]; /* (vmath.h's: the batch's) */
     w[2] -= U;
     grad[2][0] += U * 2.0 * dx / R2; /* d(-U)/dx */
     grad[2][1] += U * 2.0 * dy / R2;
