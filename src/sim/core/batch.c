@@ -75,7 +75,7 @@ typedef struct beval {
   vd L[3][3], w[3], grad[3][3], Lw[3], v_r[3], v_earth[3];
   vd V, rho, qbar, alpha, beta;
   vd coef[ML_NCOEF];
-  int outside[W];
+  vm outside; /* the lanes beyond the data */
   vd F_A[3], Q[3];
   vd F_wind[3], F_hat[3], F_m[3], Mv[3], munk[3], P_artefact;
   int gyro_M;
@@ -475,9 +475,9 @@ static void b_coefficients(const ml_model *m, const bvec *x, const bctl *ctl, be
   dC[ML_CM] = k->Cm_de * vde + k->Cm_da2 * vda * vda + k->Cm_dr2 * vdr * vdr;
   dC[ML_CN] = k->Cn_da * vda + k->Cn_dr * vdr;
   for (int c = 0; c < ML_NCOEF; c++) e->coef[c] += dC[c];
+  e->outside = out;
   for (int l = 0; l < W; l++) {
-    e->outside[l] = out[l] != 0;
-    if (!e->outside[l]) continue;
+    if (!out[l]) continue;
     double cl[ML_NCOEF];
     const ml_controls cl_l = {ctl->de[l], ctl->da[l], ctl->dr[l]};
     ml_aero_coefficients(ac, e->alpha[l], e->beta[l], cl_l, cl);
@@ -598,14 +598,12 @@ static void b_powers(const ml_model *m, const bvec *x, const beval *e, bvec *dx)
   P[ML_WORK_ARTEFACT] = e->P_artefact;
   P[ML_WORK_AIR] = dot_v(e->F_A, e->Lw);
   vd dE = P[ML_WORK_AERO] + P[ML_WORK_MICROLIFT] + P_app + P[ML_WORK_MOMENT];
-  double out[W];
-  for (int l = 0; l < W; l++) out[l] = e->outside[l] ? dE[l] : 0.0;
-  P[ML_WORK_OUTSIDE] = load_v(out);
+  P[ML_WORK_OUTSIDE] = mlv_select(e->outside, dE, splat(0.0));
 }
 
 /* mli_deriv (winds on, no readouts) for a group, its controls clipped; outside[l] |= lane l
  * left the data */
-static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx, int outside[W]) {
+static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx, vm *outside) {
   beval e;
   b_kinematics(m, x, &e);
   b_aerodynamics(m, x, ctl, &e);
@@ -625,7 +623,7 @@ static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx,
   vd rate = m->chi * e.V / m->ac.chord_m;
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) dx->G[i][j] = rate * (e.grad[i][j] - x->G[i][j]);
-  for (int l = 0; l < W; l++) outside[l] |= e.outside[l];
+  *outside |= e.outside;
 }
 
 static void axpy_v(bvec *out, const bvec *x, double a, const bvec *y) {
@@ -657,7 +655,7 @@ static void b_clip(const ml_aircraft *ac, const ml_controls c[W], bctl *ctl) {
 
 /* rk4 of step.c over a whole step h for a group */
 static void b_rk4(const ml_model *m, const bvec *x, double h, const stage_controls *sc, bvec *out,
-                  int outside[W]) {
+                  vm *outside) {
   bvec y, k1, k2, k3, k4;
   b_deriv(m, x, &sc->c1, &k1, outside);
   axpy_v(&y, x, 0.5 * h, &k1);
@@ -715,15 +713,16 @@ static ml_step_result finish_flight(ml_state *s, const ml_control_source *src, c
   return ML_STEP_OK;
 }
 
-/* Does lane l's step from x to x1 cross a sharp-gust front (first_crossing of step.c)? */
-static int lane_crosses_front(const ml_model *m, const bvec *x, const bvec *x1, int l) {
+/* The lanes whose step from x to x1 crosses a sharp-gust front (first_crossing of step.c) */
+static vm lanes_crossing_fronts(const ml_model *m, const bvec *x, const bvec *x1) {
+  vm cross = {0};
   for (int k = 0; k < m->n_wind; k++) {
     const ml_wind_field *f = &m->wind[k];
     if (f->kind != ML_WIND_SHARP) continue;
-    double da = x->r[f->axis][l] - f->start_m, db = x1->r[f->axis][l] - f->start_m;
-    if ((da < 0.0) != (db < 0.0)) return 1;
+    const vd da = x->r[f->axis] - f->start_m, db = x1->r[f->axis] - f->start_m;
+    cross |= (vm)(da < 0.0) ^ (vm)(db < 0.0);
   }
-  return 0;
+  return cross;
 }
 
 enum { NXP = (ML_NX + 7) / 8 * 8 }; /* a flight's vector in whole blocks of eight */
@@ -800,11 +799,10 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   b_clip(&m->ac, c1, &sc.c1);
   b_clip(&m->ac, mid, &sc.mid);
   b_clip(&m->ac, sc.c4_given, &sc.c4);
-  int outside[W] = {0};
-  b_rk4(m, &x, h, &sc, &x1, outside);
+  vm outside = {0};
+  b_rk4(m, &x, h, &sc, &x1, &outside);
   /* the crossings before b_finish renormalizes x1 (first_crossing looks at RK4's end) */
-  int cross[W];
-  for (int l = 0; l < n; l++) cross[l] = lane_crosses_front(m, &x, &x1, l);
+  const vm cross = lanes_crossing_fronts(m, &x, &x1);
   double psi[W];
   int finite[W];
   b_finish(&x1, psi_ref, psi, finite);
@@ -815,8 +813,8 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
     if (cross[l])
       res[l] = ml_step(m, s[l], cl); /* alone: ml_step splits the step at the front */
     else
-      res[l] =
-          finish_flight(s[l], cl, xl[l], t_end[l], psi[l], finite[l], outside[l], &sc.c4_given[l]);
+      res[l] = finish_flight(s[l], cl, xl[l], t_end[l], psi[l], finite[l], outside[l] != 0,
+                             &sc.c4_given[l]);
   }
 }
 
