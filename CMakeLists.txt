@@ -12,7 +12,10 @@ option(ML_WERROR "Treat warnings as errors" OFF)
 option(ML_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # Floating point must not change with the compiler's mood: replays are compared bit by bit.
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wshadow
+# -fno-math-errno: nothing reads errno after a maths function, so sqrt is the one instruction,
+# without the test and the library call that set errno for a negative argument (the same values:
+# IEEE sqrt is correctly rounded either way).
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wshadow
                     -Wmissing-prototypes -Wstrict-prototypes -Wconversion -Wno-sign-conversion)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   # messages are cut to their buffers on purpose
