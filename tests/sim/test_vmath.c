@@ -23,6 +23,8 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #define mlv_abs w8_abs
 #define mlv_copysign w8_copysign
 #define mlv_atan2 w8_atan2
+#define mlv_all w8_all
+#define mlv_atan_poly w8_atan_poly
 #define mlv_pow_near1 w8_pow_near1
 #include "vmath.h"
 #undef mlv_splat
@@ -30,6 +32,8 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #undef mlv_abs
 #undef mlv_copysign
 #undef mlv_atan2
+#undef mlv_all
+#undef mlv_atan_poly
 #undef mlv_pow_near1
 #undef VM_D
 #undef VM_I
@@ -76,7 +80,10 @@ TEST(vmath_atan2_against_libm) {
 }
 
 /* Eight lanes give each lane the bits two lanes give it: the batch's flights are the single
- * step's (the functions must not depend on the vector's width or a lane's neighbours). */
+ * step's (the functions must not depend on the vector's width or a lane's neighbours). Eight
+ * random lanes nearly always hold one outside 0 <= |y| <= tan(pi/8) x, which takes atan2's
+ * general sequence, while a splat inside it takes the branch (a failure there: the two
+ * sequences differ). */
 TEST(vmath_lanes_agree) {
   for (int i = 0; i < 20000; i++) {
     v8d a, b;

@@ -6,8 +6,9 @@
  * batch lane (batch.c) must get the same bits, so both must do the same operations. libm is
  * scalar, and the vector variants of glibc's libmvec differ from it, and from each other
  * between SSE2, AVX2 and AVX-512, in their last bits. Here each function is one sequence of
- * IEEE additions, products, quotients and exact bit operations, without branches (a select
- * per lane), so it gives the same bits in any lane of any vector width, compiled for any
+ * IEEE additions, products, quotients and exact bit operations, a select per lane where
+ * lanes differ (atan2's one branch chooses between two sequences that give every lane the
+ * same value), so it gives the same bits in any lane of any vector width, compiled for any
  * x86-64 level (-ffp-contract=off: no fused multiply-adds). The single step calls the same
  * code on two-lane vectors (dynamics.c, step.c).
  *
@@ -45,30 +46,51 @@ MLV_INLINE VM_D mlv_copysign(VM_D a, VM_D s) {
   return (VM_D)(((VM_I)a & INT64_MAX) | ((VM_I)s & INT64_MIN));
 }
 
-/* atan2(y, x): t = min/max of |x|, |y| in [0, 1]; above tan(pi/8), atan(t) = pi/4 +
- * atan((t - 1) / (t + 1)), one quotient either way; fdlibm's odd polynomial on |u| <= 7/16;
- * then pi/2 - r where |y| > |x|, pi - r where x is negative (its sign bit), and y's sign. */
-MLV_INLINE VM_D mlv_atan2(VM_D y, VM_D x) {
+/* 1 where every lane of mask is set (all bits) */
+MLV_INLINE int mlv_all(VM_I mask) {
+  VM_I a = mask;
+  for (int l = 1; l < (int)(sizeof(VM_I) / sizeof(int64_t)); l++) a &= mask[l];
+  return a[0] == -1;
+}
+
+/* fdlibm's atan polynomial s1 + s2 of u: atan(u) = u - u (s1 + s2) on |u| <= 7/16 */
+MLV_INLINE VM_D mlv_atan_poly(VM_D u) {
   static const double aT[11] = {
       3.33333333333329318027e-01,  -1.99999999998764832476e-01, 1.42857142725034663711e-01,
       -1.11111104054623557880e-01, 9.09088713343650656196e-02,  -7.69187620504482999495e-02,
       6.66107313738753120669e-02,  -5.83357013379057348645e-02, 4.97687799461593236017e-02,
       -3.65315727442169155270e-02, 1.62858201153657823623e-02};
+  const VM_D z = u * u, w = z * z;
+  const VM_D s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
+  const VM_D s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
+  return s1 + s2;
+}
+
+/* atan2(y, x): t = min/max of |x|, |y| in [0, 1]; above tan(pi/8), atan(t) = pi/4 +
+ * atan((t - 1) / (t + 1)), one quotient either way; fdlibm's odd polynomial on |u| <= 7/16;
+ * then pi/2 - r where |y| > |x|, pi - r where x is negative (its sign bit), and y's sign. */
+MLV_INLINE VM_D mlv_atan2(VM_D y, VM_D x) {
   const double pio4_hi = 7.85398163397448278999e-01, pio4_lo = 3.06161699786838301793e-17;
   const double pio2_hi = 1.57079632679489655800e+00, pio2_lo = 6.12323399573676603587e-17;
   const double pi_hi = 3.14159265358979311600e+00, pi_lo = 1.22464679914735317720e-16;
   const VM_D ax = mlv_abs(x), ay = mlv_abs(y);
   const VM_I swap = (VM_I)(ay > ax);
+  /* every lane with 0 <= |y| <= tan(pi/8) x, x > 0 (the angles of attack and sideslip in
+   * flight): u = |y| / x, and the selects below would each keep r; a branch that is not taken
+   * leaves them, and what they wait for, off the chain of dependent operations */
+  const VM_I near =
+      ~swap & ~(VM_I)(ay > 0.41421356237309503 * ax) & ~(VM_I)(ax == 0.0) & ~((VM_I)x >> 63);
+  if (mlv_all(near)) {
+    const VM_D u = ay / ax;
+    return mlv_copysign(mlv_splat(0.0) - ((u * mlv_atan_poly(u) - 0.0) - u), y);
+  }
   const VM_D num = mlv_select(swap, ax, ay), den = mlv_select(swap, ay, ax);
   const VM_I big = (VM_I)(num > 0.41421356237309503 * den);
   VM_D u = mlv_select(big, num - den, num) / mlv_select(big, num + den, den);
   u = mlv_select((VM_I)(den == 0.0), mlv_splat(0.0), u); /* atan2(+-0, +-0) */
-  const VM_D z = u * u, w = z * z;
-  const VM_D s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
-  const VM_D s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
   const VM_D off_hi = mlv_select(big, mlv_splat(pio4_hi), mlv_splat(0.0));
   const VM_D off_lo = mlv_select(big, mlv_splat(pio4_lo), mlv_splat(0.0));
-  VM_D r = off_hi - ((u * (s1 + s2) - off_lo) - u);
+  VM_D r = off_hi - ((u * mlv_atan_poly(u) - off_lo) - u);
   r = mlv_select(swap, pio2_hi - (r - pio2_lo), r);
   r = mlv_select((VM_I)x < 0, pi_hi - (r - pi_lo), r);
   return mlv_copysign(r, y);
