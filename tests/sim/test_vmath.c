@@ -23,14 +23,24 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #define mlv_abs w8_abs
 #define mlv_copysign w8_copysign
 #define mlv_atan2 w8_atan2
+#define mlv_all w8_all
+#define mlv_atan_poly w8_atan_poly
 #define mlv_pow_near1 w8_pow_near1
+#define mlv_sin w8_sin
+#define mlv_exp_parts w8_exp_parts
+#define mlv_exp w8_exp
 #include "vmath.h"
 #undef mlv_splat
 #undef mlv_select
 #undef mlv_abs
 #undef mlv_copysign
 #undef mlv_atan2
+#undef mlv_all
+#undef mlv_atan_poly
 #undef mlv_pow_near1
+#undef mlv_sin
+#undef mlv_exp_parts
+#undef mlv_exp
 #undef VM_D
 #undef VM_I
 #define VM_D v2d
@@ -76,7 +86,10 @@ TEST(vmath_atan2_against_libm) {
 }
 
 /* Eight lanes give each lane the bits two lanes give it: the batch's flights are the single
- * step's (the functions must not depend on the vector's width or a lane's neighbours). */
+ * step's (the functions must not depend on the vector's width or a lane's neighbours). Eight
+ * random lanes nearly always hold one outside 0 <= |y| <= tan(pi/8) x, which takes atan2's
+ * general sequence, while a splat inside it takes the branch (a failure there: the two
+ * sequences differ). */
 TEST(vmath_lanes_agree) {
   for (int i = 0; i < 20000; i++) {
     v8d a, b;
@@ -89,6 +102,11 @@ TEST(vmath_lanes_agree) {
     for (int l = 0; l < 8; l++) x[l] = uniform(0.6, 1.5); /* across the domain's edges */
     v8d pw = w8_pow_near1(x, 5.2558);
     for (int l = 0; l < 8; l++) ENSURE(same_bits(pw[l], mlv_pow_near1(mlv_splat(x[l]), 5.2558)[0]));
+    for (int l = 0; l < 8; l++) x[l] = uniform(-10, 10) * (l == i % 8 ? 3e5 : 1.0);
+    v8d sn = w8_sin(x); /* (a lane beyond the domain among them at times) */
+    for (int l = 0; l < 8; l++) ENSURE(same_bits(sn[l], mlv_sin(mlv_splat(x[l]))[0]));
+    v8d ex = w8_exp(x * 100.0); /* (beyond the domain at times) */
+    for (int l = 0; l < 8; l++) ENSURE(same_bits(ex[l], mlv_exp(mlv_splat(x[l] * 100.0))[0]));
   }
 }
 
@@ -115,4 +133,60 @@ TEST(vmath_pow_near1_against_libm) {
   for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
     ENSURE(same_bits(mlv_pow_near1(mlv_splat(out[k]), isa)[0], pow(out[k], isa)));
   ENSURE(isnan(mlv_pow_near1(mlv_splat(NAN), isa)[0]));
+}
+
+/* sin over the bands' arguments (pi s / H and twice it, s across the band: [0, 2 pi]), over
+ * +-1e5 and next to multiples of pi/2 up to the domain's end (2^19 pi), where the reduction
+ * cancels most bits: within a unit of libm's (fdlibm's error is below one, glibc's below a
+ * half); libm's own value beyond the domain, at infinities and NaN, and the sign of a zero.
+ * A failure: a wrong coefficient or quadrant (many units, a wrong sign), or a part of pi/2
+ * lost in the reduction (units near the multiples). */
+TEST(vmath_sin_against_libm) {
+  double worst_band = 0.0, worst_wide = 0.0, worst_near = 0.0;
+  for (int i = 0; i < 200000; i++) {
+    double a = uniform(0.0, 2.0 * M_PI), x = uniform(-1e5, 1e5);
+    worst_band = fmax(worst_band, ulps(mlv_sin(mlv_splat(a))[0], sin(a)));
+    worst_wide = fmax(worst_wide, ulps(mlv_sin(mlv_splat(x))[0], sin(x)));
+  }
+  const double end = 0x1.921fb54442d18p+20; /* 2^19 pi */
+  for (int k = -4; k < 4000; k++) {
+    double x = (k < 4 ? k : floor(uniform(0.0, end / M_PI_2))) * M_PI_2; /* (rounded) */
+    for (int d = 0; d < 5; d++, x = nextafter(x, INFINITY))
+      if (x != 0.0) worst_near = fmax(worst_near, ulps(mlv_sin(mlv_splat(x))[0], sin(x)));
+  }
+  printf("sin: worst %.2f ulp on [0, 2 pi], %.2f on +-1e5, %.2f next to k pi/2\n", worst_band,
+         worst_wide, worst_near);
+  ENSURE(worst_band <= 1.0);
+  ENSURE(worst_wide <= 1.0);
+  ENSURE(worst_near <= 1.0);
+  ENSURE(mlv_sin(mlv_splat(M_PI))[0] == sin(M_PI)); /* a band's far edge: a = pi */
+  ENSURE(same_bits(mlv_sin(mlv_splat(-0.0))[0], -0.0) &&
+         same_bits(mlv_sin(mlv_splat(0.0))[0], 0.0));
+  const double out[] = {nextafter(end, INFINITY), -1e7, 1e300, INFINITY, -INFINITY};
+  for (size_t k = 0; k < sizeof out / sizeof out[0]; k++) {
+    double r = mlv_sin(mlv_splat(out[k]))[0], e = sin(out[k]);
+    ENSURE(same_bits(r, e) || (isnan(r) && isnan(e)));
+  }
+  ENSURE(isnan(mlv_sin(mlv_splat(NAN))[0]));
+}
+
+/* exp over the thermals' arguments (-d^2 / R^2 within six radii: [-36, 0]) and over its
+ * whole domain +-708: within a unit of libm's (fdlibm's error is below one, glibc's below a
+ * half), exact at 0; libm's own value beyond, at infinities and NaN. A failure: a wrong
+ * coefficient or part of ln 2 (many units), or k off by one (a factor of 2). */
+TEST(vmath_exp_against_libm) {
+  double worst_col = 0.0, worst_all = 0.0;
+  for (int i = 0; i < 200000; i++) {
+    double a = uniform(-36.0, 0.0), x = uniform(-708.0, 708.0);
+    worst_col = fmax(worst_col, ulps(mlv_exp(mlv_splat(a))[0], exp(a)));
+    worst_all = fmax(worst_all, ulps(mlv_exp(mlv_splat(x))[0], exp(x)));
+  }
+  printf("exp: worst %.2f ulp on [-36, 0], %.2f on +-708\n", worst_col, worst_all);
+  ENSURE(worst_col <= 1.0);
+  ENSURE(worst_all <= 1.0);
+  ENSURE(mlv_exp(mlv_splat(0.0))[0] == 1.0 && mlv_exp(mlv_splat(-0.0))[0] == 1.0);
+  const double out[] = {708.5, -708.5, 800.0, -1000.0, INFINITY, -INFINITY};
+  for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
+    ENSURE(same_bits(mlv_exp(mlv_splat(out[k]))[0], exp(out[k])));
+  ENSURE(isnan(mlv_exp(mlv_splat(NAN))[0]));
 }

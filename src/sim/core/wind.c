@@ -1,11 +1,19 @@
 /* wind.c: steady wind fields with analytic gradients (docs/model.md section 7). Fields add up. */
 #include <gsl/gsl_rng.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
+#include "internal_core.h"
 #include "microlift/core/model.h"
 #include "microlift/core/status.h"
 #include "microlift/core/wind.h"
+
+/* the bands' sine and the thermals' exponential on two lanes (vmath.h: the batch's, lane for
+ * lane) */
+#define VM_D mli_v2d
+#define VM_I mli_v2i
+#include "vmath.h"
 
 ml_status ml_wind_random_build(ml_wind_field *f, ml_error *err) {
   /* GSL's MT19937 is specified bit for bit, so a seed gives the same field everywhere. */
@@ -77,9 +85,11 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
   case ML_WIND_SIN2: {
     double s = r[f->axis] - f->start_m, H = f->width_m;
     if (s >= 0.0 && s <= H) {
-      double a = M_PI * s / H, sa = sin(a);
-      w[2] -= f->amplitude_mps * sa * sa;
-      grad[2][f->axis] -= f->amplitude_mps * (M_PI / H) * sin(2.0 * a);
+      /* sin a and sin 2a in one call of vmath.h's sine, the batch's lane for lane */
+      double a = M_PI * s / H;
+      const mli_v2d sn = mlv_sin((mli_v2d){a, 2.0 * a});
+      w[2] -= f->amplitude_mps * sn[0] * sn[0];
+      grad[2][f->axis] -= f->amplitude_mps * (M_PI / H) * sn[1];
     }
     break;
   }
@@ -92,7 +102,7 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
     /* beyond 6 radii the column is below a rounding unit of its core (exp(-36) = 2e-16):
      * zero there, which spares the exponential on most of a flight */
     if (d2 > 36.0 * R2) break;
-    double U = f->core_mps * exp(-d2 / R2);
+    double U = f->core_mps * mlv_exp(mlv_splat(-d2 / R2))[0]; /* (vmath.h's: the batch's) */
     w[2] -= U;
     grad[2][0] += U * 2.0 * dx / R2; /* d(-U)/dx */
     grad[2][1] += U * 2.0 * dy / R2;
