@@ -8,8 +8,11 @@ ml_add_test_binary(test_optimize_slow SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_o
 foreach(case round_trip infeasible_goal fd_asked usage)
   add_test(NAME optimize_cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_optimize.sh
            $<TARGET_FILE:microlift> ${case})
+  # optimize draws its plots (PLplot, cairo, fontconfig keep their caches to exit by design:
+  # LeakSanitizer is told of them as in ml_add_cli_tests)
   set_tests_properties(optimize_cli.${case} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       TIMEOUT 600)
+    TIMEOUT 600 ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/src/plot/lsan.supp:print_suppressions=0")
 endforeach()
 # white-box: the exact gradients (tangent.c, src/sim/internal.h) against central differences
 ml_add_test_binary(test_tangent SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_tangent.c LIBS mlsim)
