@@ -21,6 +21,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "gradient_flush.h"
 #include "internal_core.h"
 #include "microlift/core/aircraft.h"
 #include "microlift/core/control_law.h"
@@ -55,6 +56,7 @@ static inline ml_step_result step_finish(const ml_model *m, ml_state *s,
                                          const ml_control_source *src, const ml_xvec *x_end,
                                          int outside, const ml_controls *c_end) {
   ml_xvec x1 = *x_end;
+  mli_flush_gradient(x1.G); /* a gradient below 1e-100 1/s is zero (gradient_flush.h) */
   /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
   double qn = sqrt(x1.quat[0] * x1.quat[0] + x1.quat[1] * x1.quat[1] + x1.quat[2] * x1.quat[2] +
                    x1.quat[3] * x1.quat[3]);

@@ -23,6 +23,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "gradient_flush.h"
 #include "internal_core.h"
 #include "microlift/core/aero.h"
 #include "microlift/core/aircraft.h"
@@ -818,6 +819,16 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
     mlt_v along = u[0] * ds->quat[0] + u[1] * ds->quat[1] + u[2] * ds->quat[2] + u[3] * ds->quat[3];
     for (int i = 0; i < 4; i++) ds->quat[i] = (ds->quat[i] - u[i] * along) / qn;
   }
+  /* mli_step_finish flushes G below ML_G_FLUSH_PER_S to zero; its derivatives are flushed by
+   * the same bound on their own values, lane by lane (each lane a direction in node values of
+   * order one), not where G is flushed: G can be zero by symmetry while its derivative is not */
+  typedef int64_t mlt_vi __attribute__((vector_size(sizeof(mlt_v))));
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      const mlt_v d = ds->G[i][j];
+      const mlt_vi tiny = (d < ML_G_FLUSH_PER_S) & (d > -ML_G_FLUSH_PER_S); /* (NaN is not) */
+      ds->G[i][j] = (mlt_v)((mlt_vi)d & ~tiny);
+    }
   ml_control_source src = {.at = ml_spline_law_at, .law = law};
   return mli_step_finish(m, s, &src, &x1, out, events == 0 ? &c_end : NULL);
 }

@@ -1,0 +1,38 @@
+/* gradient_flush.h: the reduced gradient's flush to zero (docs/model.md section 3.4).
+ *
+ * Out of a gust band, G' = (chi V / c)(grad w - G) lets G decay by a factor e every
+ * c / (chi V), 6-17 ms: in a few seconds it would pass DBL_MIN, and then RK4's increment of a
+ * subnormal G rounds to zero, so G stays at the smallest subnormal (4.9e-324) until the next
+ * band; long before that the squares in the microlift's norms (of F^_m = M L G L^T v) fall
+ * below DBL_MIN. Arithmetic on subnormal numbers takes the processor's slow path (on x86-64 a
+ * microcode assist on each operation): such steps took a third longer than steps with G = 0.
+ *
+ * **Decision:** at the end of every step an entry of G below ML_G_FLUSH_PER_S = 1e-100 1/s in
+ * magnitude is set to zero. No flight can feel such a gradient: its microlift is at most
+ * |M| G V < 1e-94 N (even 10 t of apparent mass, at the airframe's 80 m/s), against forces of
+ * the order of the weight whose rounding unit is about 1e-16 N, and its share of G' is below
+ * the rounding of any gradient above 1e-84 1/s. It is also far enough above
+ * sqrt(DBL_MIN) = 1.5e-154 that the microlift's squares stay normal numbers for any |M| V
+ * above 1e-50. The scenarios' flights keep every other bit of their states (the test
+ * gradient_flush_identical_flight checks it); G after a band reaches zero exactly instead of
+ * the smallest subnormal. The step's floating-point environment is left
+ * as it is (no flush-to-zero mode of the processor): the arithmetic stays IEEE 754's, the same
+ * on every processor, and a control law called inside a step computes as it does outside.
+ *
+ * ml_step (step.c, for the tangent flights too), ml_step_batch (batch.c) call
+ * mli_flush_gradient on the step's end state, so the three keep the same bits; the tangent
+ * flights flush their derivative of G by the same bound (mlt_step, tangent.c). */
+#ifndef MICROLIFT_GRADIENT_FLUSH_H
+#define MICROLIFT_GRADIENT_FLUSH_H
+
+#include <math.h>
+
+#define ML_G_FLUSH_PER_S 1e-100
+
+/* each entry of G with |G_ij| < ML_G_FLUSH_PER_S set to +0 */
+static inline void mli_flush_gradient(double G[3][3]) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) G[i][j] = fabs(G[i][j]) < ML_G_FLUSH_PER_S ? 0.0 : G[i][j];
+}
+
+#endif
