@@ -94,6 +94,13 @@ static inline double mli_clamp(double v, double lo, double hi) {
   return v > lo ? (v < hi ? v : hi) : (v != v ? hi : lo);
 }
 
+/* Before a loop over a few components (a 3-vector, a coefficient record): unrolled whole
+ * before GCC's loop vectorizer sees it. Left a loop, a 3-trip loop becomes one two-lane
+ * vector and a scalar remainder, whose loads and stores of mixed widths cost the step about a
+ * sixth of its time (tried: bench_step); unrolled, the straight-line (SLP) vectorizer packs
+ * what pays. The same operations in the same order: the same bits. */
+#define MLI_UNROLL _Pragma("GCC unroll 8")
+
 /* a x b into out (which may be a or b) for elements of type T with * and -: the one formula of
  * mlu_cross (doubles) and of the batch's cross_v (a vector of lanes), so a lane's bits are the
  * single step's. */

@@ -17,15 +17,20 @@ double mlu_norm(const double a[3]) { return sqrt(mlu_dot(a, a)); }
 
 void mlu_mat_vec(const double m[3][3], const double v[3], double out[3]) {
   double r[3]; /* out may be v */
+  MLI_UNROLL
   for (int i = 0; i < 3; i++) r[i] = mlu_dot(m[i], v);
+  MLI_UNROLL
   for (int i = 0; i < 3; i++) out[i] = r[i];
 }
 
 /* m^T v: the products and sums in the same order as mlu_mat_vec of the transpose */
 void mlu_mat_t_vec(const double m[3][3], const double v[3], double out[3]) {
   double mt[3][3];
-  for (int i = 0; i < 3; i++)
+  MLI_UNROLL
+  for (int i = 0; i < 3; i++) {
+    MLI_UNROLL
     for (int j = 0; j < 3; j++) mt[i][j] = m[j][i];
+  }
   mlu_mat_vec(mt, v, out);
 }
 

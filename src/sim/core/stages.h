@@ -65,6 +65,7 @@ MLI_INLINE void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds,
     memset(e->grad, 0, sizeof e->grad);
   }
   const double *v = x->v, *w = e->w;
+  MLI_UNROLL
   for (int i = 0; i < 3; i++) {
     e->Lw[i] = L[i][0] * w[0] + L[i][1] * w[1] + L[i][2] * w[2];
     e->v_r[i] = v[i] - e->Lw[i];
@@ -130,9 +131,11 @@ MLI_INLINE int coefficients(const ml_aircraft *ac, const double om[3], double V,
   } else {
     double dC[ML_NCOEF];
     mli_control_increments(&ac->control, ctl, dC);
+    MLI_UNROLL
     for (int k = 0; k < ML_NCOEF; k++) c[k] += dC[k];
   }
   if (ac->damping && V > 1e-3) add_rotary_damping(ac, om, V, alpha, c);
+  MLI_UNROLL
   for (int k = 0; k < ML_NCOEF; k++) coef[k] = c[k];
   return outside;
 }
@@ -171,11 +174,14 @@ MLI_INLINE void microlift(const ml_model *m, const ml_xvec *x, mli_eval *e) {
   if (V > 0.0 && n_hat > 0.0) {
     double vh[3] = {e->v_r[0] / V, e->v_r[1] / V, e->v_r[2] / V};
     double along = mlu_dot(e->F_hat, vh), perp[3];
+    MLI_UNROLL
     for (int i = 0; i < 3; i++) perp[i] = e->F_hat[i] - along * vh[i];
     double np = mlu_norm(perp);
     /* a part along v_r of relative size 1e-14 is rounding: no direction, no force */
-    if (np > 1e-14 * n_hat)
+    if (np > 1e-14 * n_hat) {
+      MLI_UNROLL
       for (int i = 0; i < 3; i++) e->F_m[i] = n_hat * perp[i] / np;
+    }
   }
 }
 
@@ -205,11 +211,13 @@ MLI_INLINE void stage_apparent_mass(const ml_model *m, const ml_xvec *x, mli_eva
   sym_vec(M, mdiag, om_Lw, M_om_Lw);
   sym_vec(M, mdiag, v, e->Mv);
   if (amm == ML_AMM_TRANSLATIONAL) {
+    MLI_UNROLL
     for (int i = 0; i < 3; i++) e->F_wind[i] = -M_om_Lw[i];
   } else {
     double MLw[3], om_MLw[3];
     sym_vec(M, mdiag, e->Lw, MLw);
     mlu_cross(om, MLw, om_MLw);
+    MLI_UNROLL
     for (int i = 0; i < 3; i++) e->F_wind[i] = om_MLw[i] - M_om_Lw[i];
     e->gyro_M = 1;
     double Mvr[3], om_Mvr[3];
@@ -220,6 +228,7 @@ MLI_INLINE void stage_apparent_mass(const ml_model *m, const ml_xvec *x, mli_eva
       e->P_artefact = -mlu_dot(e->v_r, om_Mvr);
     } else {
       mlu_cross(e->v_r, Mvr, e->munk);
+      MLI_UNROLL
       for (int i = 0; i < 3; i++) e->munk[i] = -e->munk[i];
     }
   }
@@ -235,11 +244,13 @@ MLI_INLINE void stage_accelerations(const ml_model *m, const ml_xvec *x, mli_eva
   const ml_aircraft *ac = &m->ac;
   const double mass = ac->mass_kg, *om = x->omega, *v = x->v;
   double gyro[3], om_gyro[3], rhs[3];
+  MLI_UNROLL
   for (int i = 0; i < 3; i++) {
     e->MTv[i] = mass * v[i] + e->Mv[i];
     gyro[i] = e->gyro_M ? e->MTv[i] : mass * v[i];
   }
   mlu_cross(om, gyro, om_gyro);
+  MLI_UNROLL
   for (int i = 0; i < 3; i++) {
     double F0 = m->has_apparent_mass ? e->F_A[i] + e->F_wind[i] : e->F_A[i];
     rhs[i] = F0 + e->F_m[i] + mass * ML_G0 * e->L[i][2] - om_gyro[i];
@@ -248,6 +259,7 @@ MLI_INLINE void stage_accelerations(const ml_model *m, const ml_xvec *x, mli_eva
   double om_Jom[3], mrhs[3];
   sym_vec(ac->inertia, m->inertia_diagonal, om, e->Jom);
   mlu_cross(om, e->Jom, om_Jom);
+  MLI_UNROLL
   for (int i = 0; i < 3; i++) mrhs[i] = e->Q[i] + e->munk[i] - om_Jom[i];
   sym_vec(m->inertia_inv, m->inertia_diagonal, mrhs, e->omdot);
 }
@@ -266,6 +278,7 @@ MLI_INLINE void stage_powers(const ml_model *m, const ml_xvec *x, const mli_eval
     double Mvdot[3], om_Mv[3] = {0, 0, 0}, f[3];
     sym_vec(m->ac.apparent_mass, m->apparent_mass_diagonal, e->vdot, Mvdot);
     if (e->gyro_M) mlu_cross(om, e->Mv, om_Mv);
+    MLI_UNROLL
     for (int i = 0; i < 3; i++) f[i] = e->F_wind[i] - Mvdot[i] - om_Mv[i];
     P_app = mlu_dot(v, f);
   }
@@ -289,6 +302,7 @@ MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, ml_controls ct
   stage_powers(m, x, e, P);
   if (!dx) return;
   const double *om = x->omega;
+  MLI_UNROLL
   for (int i = 0; i < 3; i++) {
     dx->v[i] = e->vdot[i];
     dx->omega[i] = e->omdot[i];
@@ -300,8 +314,12 @@ MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, ml_controls ct
   dx->quat[2] = 0.5 * (q[0] * om[1] + q[3] * om[0] - q[1] * om[2]);
   dx->quat[3] = 0.5 * (q[0] * om[2] + q[1] * om[1] - q[2] * om[0]);
   double rate = m->chi * e->V / m->ac.chord_m;
-  for (int i = 0; i < 3; i++)
+  MLI_UNROLL
+  for (int i = 0; i < 3; i++) {
+    MLI_UNROLL
     for (int j = 0; j < 3; j++) dx->G[i][j] = rate * (e->grad[i][j] - x->G[i][j]);
+  }
+  MLI_UNROLL
   for (int k = 0; k < ML_NWORK; k++) dx->work[k] = P[k];
 }
 

@@ -58,8 +58,10 @@ static inline ml_step_result step_finish(const ml_model *m, ml_state *s,
   /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
   double qn = sqrt(x1.quat[0] * x1.quat[0] + x1.quat[1] * x1.quat[1] + x1.quat[2] * x1.quat[2] +
                    x1.quat[3] * x1.quat[3]);
-  if (qn > 0.0)
+  if (qn > 0.0) {
+    MLI_UNROLL
     for (int i = 0; i < 4; i++) x1.quat[i] /= qn;
+  }
   s->x = x1;
   s->steps++;
   s->t = ml_time_at(m, s->steps);

@@ -55,8 +55,11 @@ void ml_wind_at(const ml_model *m, const double r[3], double w[3], double grad[3
 static void add_gradient(const ml_wind_field *f, const double r[3], double w[3],
                          double grad[3][3]) {
   double lin[3] = {0, 0, 0}, n[3] = {0, 0, 0}, win = 1.0, dwin = 0.0;
-  for (int i = 0; i < 3; i++)
+  MLI_UNROLL
+  for (int i = 0; i < 3; i++) {
+    MLI_UNROLL
     for (int j = 0; j < 3; j++) lin[i] += f->grad[i][j] * (r[j] - f->point[j]);
+  }
   double gh = hypot(f->grad[2][0], f->grad[2][1]);
   if (f->extent_m > 0.0 && gh > 0.0) {
     n[0] = -f->grad[2][0] / gh; /* along the updraft's (-w_z's) gradient */
@@ -66,8 +69,10 @@ static void add_gradient(const ml_wind_field *f, const double r[3], double w[3],
     win = exp(-0.5 * s * s / W2);
     dwin = -s / W2 * win;
   }
+  MLI_UNROLL
   for (int i = 0; i < 3; i++) {
     w[i] += lin[i] * win;
+    MLI_UNROLL
     for (int j = 0; j < 3; j++) grad[i][j] += f->grad[i][j] * win + lin[i] * dwin * n[j];
   }
 }
@@ -77,6 +82,7 @@ void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], d
   case ML_WIND_CALM:
     break;
   case ML_WIND_UNIFORM:
+    MLI_UNROLL
     for (int i = 0; i < 3; i++) w[i] += f->wind_ned[i];
     break;
   case ML_WIND_GRADIENT:
