@@ -704,7 +704,7 @@ static ml_step_result finish_flight(ml_state *s, const ml_control_source *src, c
                                     double t_end, double psi, int finite, int outside,
                                     const ml_controls *c_end) {
   memcpy(&s->x, x1, sizeof s->x);
-  mli_flush_gradient(s->x.G); /* as mli_step_finish does */
+  if (mli_gradient_nonzero(s->x.G)) mli_flush_gradient(s->x.G); /* as mli_step_finish */
   s->steps++;
   s->t = t_end;
   if (src && src->at) s->ctl = !src->left ? *c_end : src->at(src->law, s->t);

@@ -26,13 +26,28 @@
 #define MICROLIFT_GRADIENT_FLUSH_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #define ML_G_FLUSH_PER_S 1e-100
 
-/* each entry of G with |G_ij| < ML_G_FLUSH_PER_S set to +0 */
+/* 1 if G has an entry other than +0: G is exactly zero in most steps (in calm air, before
+ * the first gust, after the flush), which this test of its bits tells in a few instructions */
+static inline int mli_gradient_nonzero(const double G[3][3]) {
+  uint64_t bits = 0;
+  for (int k = 0; k < 9; k++) {
+    uint64_t b;
+    memcpy(&b, &G[0][0] + k, sizeof b);
+    bits |= b;
+  }
+  return bits != 0;
+}
+
+/* each entry of G with |G_ij| < ML_G_FLUSH_PER_S set to +0 (stored only where flushed) */
 static inline void mli_flush_gradient(double G[3][3]) {
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) G[i][j] = fabs(G[i][j]) < ML_G_FLUSH_PER_S ? 0.0 : G[i][j];
+    for (int j = 0; j < 3; j++)
+      if (fabs(G[i][j]) < ML_G_FLUSH_PER_S) G[i][j] = 0.0;
 }
 
 #endif

@@ -56,7 +56,6 @@ static inline ml_step_result step_finish(const ml_model *m, ml_state *s,
                                          const ml_control_source *src, const ml_xvec *x_end,
                                          int outside, const ml_controls *c_end) {
   ml_xvec x1 = *x_end;
-  mli_flush_gradient(x1.G); /* a gradient below 1e-100 1/s is zero (gradient_flush.h) */
   /* keep the quaternion a unit quaternion (a projection: RK4's order is kept) */
   double qn = sqrt(x1.quat[0] * x1.quat[0] + x1.quat[1] * x1.quat[1] + x1.quat[2] * x1.quat[2] +
                    x1.quat[3] * x1.quat[3]);
@@ -65,6 +64,9 @@ static inline ml_step_result step_finish(const ml_model *m, ml_state *s,
     for (int i = 0; i < 4; i++) x1.quat[i] /= qn;
   }
   s->x = x1;
+  /* a gradient below 1e-100 1/s is zero (gradient_flush.h); flushed in s, not in x1, which
+   * the compiler would then copy by pieces in every step */
+  if (mli_gradient_nonzero(x_end->G)) mli_flush_gradient(s->x.G);
   s->steps++;
   s->t = ml_time_at(m, s->steps);
   if (src && src->at) s->ctl = c_end && !src->left ? *c_end : src->at(src->law, s->t);
