@@ -53,7 +53,8 @@ const char *ml_apparent_mass_model_name(ml_apparent_mass_model a) {
 
 int mli_coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha, double beta,
                      ml_controls ctl, double coef[ML_NCOEF]) {
-  return coefficients(ac, om, V, alpha, beta, ctl, coef);
+  const mli_stage_ctl sc = mli_stage_controls(ac, ctl);
+  return coefficients(ac, om, V, alpha, beta, &sc, coef);
 }
 
 /* The readouts (ml_derived) of an evaluation: what no step needs, computed only on request. */
@@ -149,14 +150,16 @@ int mli_deriv(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds, d
   ctl = ml_controls_clip(&m->ac, ctl);
   mli_eval e;
   double P[ML_NWORK];
-  deriv_stages(m, x, ctl, winds, &e, P, dx);
+  const mli_stage_ctl sc = mli_stage_controls(&m->ac, ctl);
+  deriv_stages(m, x, &sc, winds, &e, P, dx);
   if (d) fill_derived(m, x, ctl, psi_ref, &e, P, d);
   return e.outside;
 }
 
 int mli_deriv_eval(const ml_model *m, const ml_xvec *x, ml_controls ctl, mli_eval *e, ml_xvec *dx) {
   double P[ML_NWORK];
-  deriv_stages(m, x, ml_controls_clip(&m->ac, ctl), 1, e, P, dx);
+  const mli_stage_ctl sc = mli_stage_controls(&m->ac, ml_controls_clip(&m->ac, ctl));
+  deriv_stages(m, x, &sc, 1, e, P, dx);
   return e->outside;
 }
 

@@ -119,20 +119,33 @@ MLI_INLINE void add_rotary_damping(const ml_aircraft *ac, const double om[3], do
   coef[ML_CY] += d[ML_RD_CYP] * ph + d[ML_RD_CYR] * rh;
 }
 
+/* A stage's controls with their increments to the coefficients (mli_control_increments): the
+ * step's stages that share their controls (the held controls at all four, a law's value at
+ * the two midpoint stages) share this record, so the increments are worked out once for them
+ * (the same values: a function of the controls alone). */
+typedef struct {
+  ml_controls c;
+  double dC[ML_NCOEF];
+} mli_stage_ctl;
+
+MLI_INLINE mli_stage_ctl mli_stage_controls(const ml_aircraft *ac, ml_controls c) {
+  mli_stage_ctl sc = {.c = c};
+  mli_control_increments(&ac->control, c, sc.dC);
+  return sc;
+}
+
 /* ml_aero_coefficients (aero.c) with the rotary damping: inside the data the table spline
  * and the control increments, beyond it the envelope's extension. */
 MLI_INLINE int coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha,
-                            double beta, ml_controls ctl, double coef[ML_NCOEF]) {
+                            double beta, const mli_stage_ctl *sc, double coef[ML_NCOEF]) {
   int outside = 0;
   double c[ML_NCOEF]; /* (what leaves for the calls below is this, not the caller's record) */
   mli_aero_eval(&ac->aero, alpha * (180.0 / M_PI), beta * (180.0 / M_PI), c, &outside);
   if (outside) {
-    outside = ml_aero_coefficients(ac, alpha, beta, ctl, c);
+    outside = ml_aero_coefficients(ac, alpha, beta, sc->c, c);
   } else {
-    double dC[ML_NCOEF];
-    mli_control_increments(&ac->control, ctl, dC);
     MLI_UNROLL
-    for (int k = 0; k < ML_NCOEF; k++) c[k] += dC[k];
+    for (int k = 0; k < ML_NCOEF; k++) c[k] += sc->dC[k];
   }
   if (ac->damping && V > 1e-3) add_rotary_damping(ac, om, V, alpha, c);
   MLI_UNROLL
@@ -142,7 +155,7 @@ MLI_INLINE int coefficients(const ml_aircraft *ac, const double om[3], double V,
 
 /* Stage 2: (alpha, beta, omega, V, qbar; ctl) => coef, outside, F_A, Q: the whole-envelope
  * coefficients with control increments, plus rotary damping. */
-MLI_INLINE void stage_aerodynamics(const ml_model *m, const ml_xvec *x, ml_controls ctl,
+MLI_INLINE void stage_aerodynamics(const ml_model *m, const ml_xvec *x, const mli_stage_ctl *ctl,
                                    mli_eval *e) {
   const ml_aircraft *ac = &m->ac;
   e->outside = coefficients(ac, x->omega, e->V, e->alpha, e->beta, ctl, e->coef);
@@ -292,8 +305,8 @@ MLI_INLINE void stage_powers(const ml_model *m, const ml_xvec *x, const mli_eval
 }
 
 /* The stages of one evaluation into e, the powers into P and (if dx) the derivatives. */
-MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, ml_controls ctl, int winds,
-                             mli_eval *e, double P[ML_NWORK], ml_xvec *dx) {
+MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, const mli_stage_ctl *ctl,
+                             int winds, mli_eval *e, double P[ML_NWORK], ml_xvec *dx) {
   stage_kinematics(m, x, winds, e);
   stage_air(m, e);
   stage_aerodynamics(m, x, ctl, e);
@@ -324,12 +337,12 @@ MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, ml_controls ct
 }
 
 /* The derivatives at x for one of the step's stages: mli_deriv with the model's winds and
- * without readouts (the same bits). */
+ * without readouts (the same bits), the controls clipped and their increments in ctl. */
 MLI_INLINE int mli_deriv_step(const ml_model *restrict m, const ml_xvec *restrict x,
-                              ml_controls ctl, ml_xvec *restrict dx) {
+                              const mli_stage_ctl *restrict ctl, ml_xvec *restrict dx) {
   mli_eval e; /* never leaves this function: its members can live in registers */
   double P[ML_NWORK];
-  deriv_stages(m, x, ml_controls_clip(&m->ac, ctl), 1, &e, P, dx);
+  deriv_stages(m, x, ctl, 1, &e, P, dx);
   return e.outside;
 }
 

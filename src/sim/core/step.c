@@ -88,17 +88,29 @@ static inline ml_step_result step_finish(const ml_model *m, ml_state *s,
  * stage's controls. */
 static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *src, double t,
                const ml_xvec *x, double h, const double *t_end, ml_xvec *out, ml_controls *c_end) {
+  const ml_aircraft *ac = &m->ac;
   ml_xvec y, k1, k2, k3, k4;
-  int outside = mli_deriv_step(m, x, mli_controls_at(s, src, t), &k1);
+  /* held controls are those of all four stages; a law's are its value at each stage time, the
+   * two midpoint stages sharing one evaluation (a law is a function of t) */
+  const int law = src && src->at;
+  ml_controls c4 = s->ctl;
+  mli_stage_ctl c1, c_mid, c_last;
+  if (law) {
+    c1 = mli_stage_controls(ac, ml_controls_clip(ac, src->at(src->law, t)));
+    c_mid = mli_stage_controls(ac, ml_controls_clip(ac, src->at(src->law, t + 0.5 * h)));
+    c4 = t_end ? mli_controls_left(s, src, *t_end) : src->at(src->law, t + h);
+    c_last = mli_stage_controls(ac, ml_controls_clip(ac, c4));
+  } else {
+    c1 = mli_stage_controls(ac, ml_controls_clip(ac, c4));
+    c_mid = c_last = c1;
+  }
+  int outside = mli_deriv_step(m, x, &c1, &k1);
   axpy(&y, x, 0.5 * h, &k1);
-  /* the two midpoint stages share one evaluation of the law (a law is a function of t) */
-  const ml_controls c_mid = mli_controls_at(s, src, t + 0.5 * h);
-  outside |= mli_deriv_step(m, &y, c_mid, &k2);
+  outside |= mli_deriv_step(m, &y, &c_mid, &k2);
   axpy(&y, x, 0.5 * h, &k2);
-  outside |= mli_deriv_step(m, &y, c_mid, &k3);
+  outside |= mli_deriv_step(m, &y, &c_mid, &k3);
   axpy(&y, x, h, &k3);
-  ml_controls c4 = t_end ? mli_controls_left(s, src, *t_end) : mli_controls_at(s, src, t + h);
-  outside |= mli_deriv_step(m, &y, c4, &k4);
+  outside |= mli_deriv_step(m, &y, &c_last, &k4);
   if (c_end) *c_end = c4;
   const double *y0 = (const double *)x, *a = (const double *)&k1, *b = (const double *)&k2,
                *c = (const double *)&k3, *d = (const double *)&k4;
