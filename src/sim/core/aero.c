@@ -205,8 +205,8 @@ static void wind_axes(double alpha, double beta, double vh[3], double yw[3], dou
  *      moments act (nose down beyond +25 deg, into the wind beyond 15 deg of sideslip; beyond
  *      -25 deg the data's Cm is nose down, and the plate takes over within ~10 deg).
  * The control increments are part of the data at the clamped point, so they fade with it. */
-static void envelope_extension(const ml_aircraft *ac, double alpha, double beta, ml_controls ctl,
-                               double coef[ML_NCOEF]) {
+void mli_envelope_extension(const ml_aircraft *ac, double alpha, double beta, ml_controls ctl,
+                            double coef[ML_NCOEF]) {
   const ml_envelope *e = &ac->envelope;
   const double a_lim = ml_aero_alpha_max(&ac->aero) * (M_PI / 180.0),
                b_lim = ml_aero_beta_max(&ac->aero) * (M_PI / 180.0);
@@ -247,7 +247,7 @@ int ml_aero_coefficients(const ml_aircraft *ac, double alpha, double beta, ml_co
   int outside = 0;
   ml_aero_eval(&ac->aero, alpha * (180.0 / M_PI), beta * (180.0 / M_PI), coef, &outside);
   if (outside) {
-    envelope_extension(ac, alpha, beta, ctl, coef);
+    mli_envelope_extension(ac, alpha, beta, ctl, coef);
     return 1;
   }
   double dC[ML_NCOEF];

@@ -459,9 +459,9 @@ static void b_rotary_damping(const ml_aircraft *ac, const vd om[3], vd V, vd alp
 }
 
 /* mli_coefficients of dynamics.c lane-wise: the table spline and the control increments of
- * aero.c, the rotary damping; a lane beyond the data takes ml_aero_coefficients (the
- * envelope's extension, per flight) in place of the first two, as coefficients of stages.h
- * does, before the damping */
+ * aero.c, the rotary damping; a lane beyond the data takes the envelope's extension
+ * (mli_envelope_extension, per flight: ml_aero_coefficients there) in place of the first two,
+ * as coefficients of stages.h does, before the damping */
 static void b_coefficients(const ml_model *m, const bvec *x, const bctl *ctl, beval *e) {
   const ml_aircraft *ac = &m->ac;
   vm out = {0};
@@ -481,7 +481,7 @@ static void b_coefficients(const ml_model *m, const bvec *x, const bctl *ctl, be
     if (!out[l]) continue;
     double cl[ML_NCOEF];
     const ml_controls cl_l = {ctl->de[l], ctl->da[l], ctl->dr[l]};
-    ml_aero_coefficients(ac, e->alpha[l], e->beta[l], cl_l, cl);
+    mli_envelope_extension(ac, e->alpha[l], e->beta[l], cl_l, cl);
     for (int c = 0; c < ML_NCOEF; c++) e->coef[c][l] = cl[c];
   }
   if (ac->damping) b_rotary_damping(ac, x->om, e->V, e->alpha, (vm)(e->V > 1e-3), e->coef);

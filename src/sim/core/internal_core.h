@@ -55,6 +55,11 @@ int mli_deriv_eval(const ml_model *m, const ml_xvec *x, ml_controls ctl, mli_eva
 int mli_coefficients(const ml_aircraft *ac, const double om[3], double V, double alpha, double beta,
                      ml_controls ctl, double coef[ML_NCOEF]);
 
+/* ml_aero_coefficients beyond the data (aero.c), for a caller whose table spline already found
+ * (alpha, beta) outside it: the envelope's extension, the control increments within it */
+void mli_envelope_extension(const ml_aircraft *ac, double alpha, double beta, ml_controls ctl,
+                            double coef[ML_NCOEF]);
+
 /* The controls a step of s takes at time t from src (step.c): the law's value (its right
  * limit), or s->ctl held when there is no law; _left: the left limit at t (the last stage). */
 ml_controls mli_controls_at(const ml_state *s, const ml_control_source *src, double t);
@@ -100,6 +105,10 @@ static inline double mli_clamp(double v, double lo, double hi) {
  * sixth of its time (tried: bench_step); unrolled, the straight-line (SLP) vectorizer packs
  * what pays. The same operations in the same order: the same bits. */
 #define MLI_UNROLL _Pragma("GCC unroll 8")
+
+/* the step's inline parts (spline_eval.h, stages.h, wind_eval.h): inlined always, so the
+ * stages run them without calls among their own operations */
+#define MLI_INLINE static inline __attribute__((always_inline))
 
 /* a x b into out (which may be a or b) for elements of type T with * and -: the one formula of
  * mlu_cross (doubles) and of the batch's cross_v (a vector of lanes), so a lane's bits are the

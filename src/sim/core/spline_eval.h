@@ -14,8 +14,6 @@
 #include "microlift/core/aero.h"
 #include "microlift/core/aircraft.h"
 
-#define MLI_INLINE static inline __attribute__((always_inline))
-
 /* Cell index and local coordinate in [0, 1] of x on a uniform grid, clamped. */
 MLI_INLINE int mli_locate(double x, double x0, double h, int n, double *t, int *outside) {
   /* an angle within 1e-9 deg of the edge is on it: a trim or a state set at beta = 15 deg

@@ -26,6 +26,7 @@
 #include "vmath.h"
 
 #include "atmosphere_lanes.h"
+#include "wind_eval.h"
 
 /* a x for a symmetric 3x3 a known to be diagonal or not (skipping the zero off-diagonal
  * products gives the same values) */
@@ -57,7 +58,7 @@ MLI_INLINE void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds,
   L[2][2] = (a * a - b * b - c * c + d * d) * inv_qn;
   if (winds && m->n_wind > 0) {
     double w[3], grad[3][3]; /* (the caller's e stays in registers) */
-    ml_wind_at(m, x->r, w, grad);
+    mli_wind_at(m, x->r, w, grad);
     memcpy(e->w, w, sizeof w);
     memcpy(e->grad, grad, sizeof grad);
   } else {
@@ -141,8 +142,8 @@ MLI_INLINE int coefficients(const ml_aircraft *ac, const double om[3], double V,
   int outside = 0;
   double c[ML_NCOEF]; /* (what leaves for the calls below is this, not the caller's record) */
   mli_aero_eval(&ac->aero, alpha * (180.0 / M_PI), beta * (180.0 / M_PI), c, &outside);
-  if (outside) {
-    outside = ml_aero_coefficients(ac, alpha, beta, sc->c, c);
+  if (outside) { /* ml_aero_coefficients there, without its second look at the table */
+    mli_envelope_extension(ac, alpha, beta, sc->c, c);
   } else {
     MLI_UNROLL
     for (int k = 0; k < ML_NCOEF; k++) c[k] += sc->dC[k];

@@ -15,6 +15,8 @@
 #define VM_I mli_v2i
 #include "vmath.h"
 
+#include "wind_eval.h"
+
 ml_status ml_wind_random_build(ml_wind_field *f, ml_error *err) {
   /* GSL's MT19937 is specified bit for bit, so a seed gives the same field everywhere. */
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -42,9 +44,7 @@ ml_status ml_wind_random_build(ml_wind_field *f, ml_error *err) {
 }
 
 void ml_wind_at(const ml_model *m, const double r[3], double w[3], double grad[3][3]) {
-  memset(w, 0, 3 * sizeof w[0]);
-  memset(grad, 0, 9 * sizeof grad[0][0]);
-  for (int k = 0; k < m->n_wind; k++) ml_wind_field_add(&m->wind[k], r, w, grad);
+  mli_wind_at(m, r, w, grad);
 }
 
 /* A constant gradient, zero wind at the point; with an extent, windowed across the updraft's
@@ -52,8 +52,8 @@ void ml_wind_at(const ml_model *m, const double r[3], double w[3], double grad[3
  * gradient grad win + lin (d win / ds) n^T. The window bounds the wind (|U| <= |dU/ds| W
  * e^-1/2 at s = +-W), so no flight can climb for ever into stronger lift, and keeps the
  * field smooth, as a shear line of finite width is. */
-static void add_gradient(const ml_wind_field *f, const double r[3], double w[3],
-                         double grad[3][3]) {
+void mli_wind_add_gradient(const ml_wind_field *f, const double r[3], double w[3],
+                           double grad[3][3]) {
   double lin[3] = {0, 0, 0}, n[3] = {0, 0, 0}, win = 1.0, dwin = 0.0;
   MLI_UNROLL
   for (int i = 0; i < 3; i++) {
@@ -77,52 +77,18 @@ static void add_gradient(const ml_wind_field *f, const double r[3], double w[3],
   }
 }
 
+void mli_wind_add_random(const ml_wind_field *f, const double r[3], double w[3],
+                         double grad[3][3]) {
+  for (int k = 0; k < f->n_modes; k++) {
+    double arg = f->mode_k[k][0] * r[0] + f->mode_k[k][1] * r[1] + f->mode_phase[k];
+    double a = f->mode_amp[k];
+    w[2] -= a * cos(arg);
+    double s = a * sin(arg); /* d(-a cos)/dx = a sin kx */
+    grad[2][0] += s * f->mode_k[k][0];
+    grad[2][1] += s * f->mode_k[k][1];
+  }
+}
+
 void ml_wind_field_add(const ml_wind_field *f, const double r[3], double w[3], double grad[3][3]) {
-  switch (f->kind) {
-  case ML_WIND_CALM:
-    break;
-  case ML_WIND_UNIFORM:
-    MLI_UNROLL
-    for (int i = 0; i < 3; i++) w[i] += f->wind_ned[i];
-    break;
-  case ML_WIND_GRADIENT:
-    add_gradient(f, r, w, grad);
-    break;
-  case ML_WIND_SIN2: {
-    double s = r[f->axis] - f->start_m, H = f->width_m;
-    if (s >= 0.0 && s <= H) {
-      /* sin a and sin 2a in one call of vmath.h's sine, the batch's lane for lane */
-      double a = M_PI * s / H;
-      const mli_v2d sn = mlv_sin((mli_v2d){a, 2.0 * a});
-      w[2] -= f->amplitude_mps * sn[0] * sn[0];
-      grad[2][f->axis] -= f->amplitude_mps * (M_PI / H) * sn[1];
-    }
-    break;
-  }
-  case ML_WIND_SHARP:
-    if (r[f->axis] >= f->start_m) w[2] -= f->amplitude_mps;
-    break;
-  case ML_WIND_THERMAL: {
-    double dx = r[0] - f->center_m[0], dy = r[1] - f->center_m[1];
-    double R2 = f->radius_m * f->radius_m, d2 = dx * dx + dy * dy;
-    /* beyond 6 radii the column is below a rounding unit of its core (exp(-36) = 2e-16):
-     * zero there, which spares the exponential on most of a flight */
-    if (d2 > 36.0 * R2) break;
-    double U = f->core_mps * mlv_exp(mlv_splat(-d2 / R2))[0]; /* (vmath.h's: the batch's) */
-    w[2] -= U;
-    grad[2][0] += U * 2.0 * dx / R2; /* d(-U)/dx */
-    grad[2][1] += U * 2.0 * dy / R2;
-    break;
-  }
-  case ML_WIND_RANDOM:
-    for (int k = 0; k < f->n_modes; k++) {
-      double arg = f->mode_k[k][0] * r[0] + f->mode_k[k][1] * r[1] + f->mode_phase[k];
-      double a = f->mode_amp[k];
-      w[2] -= a * cos(arg);
-      double s = a * sin(arg); /* d(-a cos)/dx = a sin kx */
-      grad[2][0] += s * f->mode_k[k][0];
-      grad[2][1] += s * f->mode_k[k][1];
-    }
-    break;
-  }
+  mli_wind_field_add(f, r, w, grad);
 }
