@@ -1,7 +1,8 @@
 /* bench_step.c: simulation speed on one core.
  *   steps per second of the full model (ml_step: RK4, aero spline, all wind fields,
  *   apparent mass, microlift, energy budget), and the real-time factor at 200 Hz with and
- *   without trajectory CSV output (a row every 0.05 s, with ml_derive, to a file).
+ *   without trajectory CSV output (a row every 0.05 s, with ml_derive, to a file); and a
+ *   steadier figure for comparing builds on a loaded machine, the best of many short runs.
  *   --batch: also the steps per second of flights stepped together (ml_step_batch) and
  *   their ratio to the single flight's, all on this one thread.
  * usage: bench_step [--batch] [SCENARIO] [SECONDS_OF_SIMULATED_TIME]
@@ -39,6 +40,29 @@ static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out, d
   if (cpu) *cpu = thread_cpu_s() - c0;
   *steps_out = n;
   return wall;
+}
+
+/* The steadier figure: the best of `runs` short runs of `steps` steps each, by the thread's
+ * CPU time, in ns a step. On a shared machine a long run's rate moves with the others' load
+ * (by up to a fifth); the quickest of many short runs is the one least disturbed, so two
+ * builds compared by it differ by their code. */
+static double best_step_ns(const ml_model *m, int runs, long steps) {
+  ml_state s0, s;
+  ml_error err;
+  if (ml_state_init(m, &s0, &err) != ML_OK) {
+    fprintf(stderr, "%s\n", err.msg);
+    exit(1);
+  }
+  s = s0;
+  double best = 1e30;
+  for (int r = 0; r < runs; r++) {
+    double c0 = thread_cpu_s();
+    for (long k = 0; k < steps; k++)
+      if (ml_step(m, &s, NULL) != ML_STEP_OK) s = s0;
+    double c = thread_cpu_s() - c0;
+    if (c < best) best = c;
+  }
+  return best / (double)steps * 1e9;
 }
 
 enum { BATCH_FLIGHTS = 2 * ML_BATCH_LANES };
@@ -115,6 +139,10 @@ int main(int argc, char **argv) {
   printf("steps per second (one core, best of 3): %.3f M (per CPU second: %.3f M)\n",
          (double)n / best / 1e6, (double)n / best_cpu / 1e6);
   printf("real-time factor at %.0f Hz, no output: %.0f x\n", 1.0 / m.step_s, sim_s / best);
+  const double ns = best_step_ns(&m, 15, 100000);
+  printf("steadier: best of 15 runs of 100000 steps by CPU time: %.1f ns a step (%.3f M steps "
+         "per CPU second)\n",
+         ns, 1e3 / ns);
   if (batch) report_batch(&m, sim_s, best, best_cpu, n);
   char path[] = "/tmp/microlift-bench-XXXXXX";
   int fd = mkstemp(path);
