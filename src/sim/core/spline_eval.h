@@ -102,15 +102,26 @@ MLI_INLINE void mli_aero_eval(const ml_aero_table *t, double alpha_deg, double b
   mli_combine(t->patch[i][j], w, coef);
 }
 
-/* The rotary table's spline at alpha_deg inside [alpha_deg[0], alpha_deg[NA - 1]] (cubic
- * Hermite with the natural spline's node slopes: the natural spline itself). */
-MLI_INLINE void mli_rotary_spline(const ml_rotary *rt, double alpha_deg, double d[ML_NRD]) {
-  const double lo = rt->alpha_deg[0], h = rt->alpha_deg[1] - rt->alpha_deg[0];
-  double u = (alpha_deg - lo) / h;
+/* The rotary table's cell of alpha_deg (the first or the last where alpha_deg is beyond them),
+ * its local coordinate *t and the nodes' spacing *h, deg: the spline's (mli_rotary_spline) and
+ * its slope's (the tangent's rotary_tangent) one lookup. */
+MLI_INLINE int mli_rotary_cell(const ml_rotary *rt, double alpha_deg, double *t, double *h) {
+  const double lo = rt->alpha_deg[0];
+  *h = rt->alpha_deg[1] - lo;
+  const double u = (alpha_deg - lo) / *h;
   int i = (int)u;
   if (i < 0) i = 0;
   if (i > ML_RD_NA - 2) i = ML_RD_NA - 2;
-  double t = u - i, t2 = t * t, t3 = t2 * t;
+  *t = u - i;
+  return i;
+}
+
+/* The rotary table's spline at alpha_deg inside [alpha_deg[0], alpha_deg[NA - 1]] (cubic
+ * Hermite with the natural spline's node slopes: the natural spline itself). */
+MLI_INLINE void mli_rotary_spline(const ml_rotary *rt, double alpha_deg, double d[ML_NRD]) {
+  double t, h;
+  const int i = mli_rotary_cell(rt, alpha_deg, &t, &h);
+  const double t2 = t * t, t3 = t2 * t;
   double h00 = 2 * t3 - 3 * t2 + 1, h01 = -2 * t3 + 3 * t2, h10 = t3 - 2 * t2 + t, h11 = t3 - t2;
 #ifdef __AVX512F__ /* the seven in the lanes of one register, node by node */
   const __mmask8 seven = (1 << ML_NRD) - 1;

@@ -402,13 +402,10 @@ static void rotary_tangent(const ml_aircraft *ac, double alpha, double d[ML_NRD]
   for (int k = 0; k < ML_NRD; k++) dd[k] = 0.0;
   if (!rt->built) return;
   const double a = alpha * (180.0 / M_PI), lo = rt->alpha_deg[0], hi = rt->alpha_deg[ML_RD_NA - 1];
-  const double h = rt->alpha_deg[1] - lo;
   if (a >= lo && a <= hi) {
-    double u = (a - lo) / h;
-    int i = (int)u;
-    if (i < 0) i = 0;
-    if (i > ML_RD_NA - 2) i = ML_RD_NA - 2;
-    double t = u - i, t2 = t * t; /* the Hermite basis' derivatives in t */
+    double t, h;
+    const int i = mli_rotary_cell(rt, a, &t, &h);
+    const double t2 = t * t; /* the Hermite basis' derivatives in t */
     double g00 = 6 * t2 - 6 * t, g01 = -g00, g10 = 3 * t2 - 4 * t + 1, g11 = 3 * t2 - 2 * t;
     for (int k = 0; k < ML_NRD; k++)
       dd[k] = (g00 * rt->total[k][i] + g01 * rt->total[k][i + 1]) / h + g10 * rt->slope[k][i] +
