@@ -16,16 +16,21 @@
 #include "bench_model.h"
 #include "microlift.h"
 
-/* Run for sim_s simulated seconds, restarting the flight on ground contact; returns wall s
- * (and the thread's CPU seconds in *cpu). */
-static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out, double *cpu) {
-  ml_state s0, s;
+/* The scenario's initial state, or the run ended with its message */
+static ml_state initial_state(const ml_model *m) {
+  ml_state s;
   ml_error err;
-  if (ml_state_init(m, &s0, &err) != ML_OK) {
+  if (ml_state_init(m, &s, &err) != ML_OK) {
     fprintf(stderr, "%s\n", err.msg);
     exit(1);
   }
-  s = s0;
+  return s;
+}
+
+/* Run for sim_s simulated seconds, restarting the flight on ground contact; returns wall s
+ * (and the thread's CPU seconds in *cpu). */
+static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out, double *cpu) {
+  ml_state s0 = initial_state(m), s = s0;
   long n = (long)(sim_s / m->step_s), every = (long)(0.05 / m->step_s + 0.5);
   ml_derived d;
   double t0 = now_s(), c0 = thread_cpu_s();
@@ -47,13 +52,7 @@ static double run(const ml_model *m, double sim_s, FILE *csv, long *steps_out, d
  * (by up to a fifth); the quickest of many short runs is the one least disturbed, so two
  * builds compared by it differ by their code. */
 static double best_step_ns(const ml_model *m, int runs, long steps) {
-  ml_state s0, s;
-  ml_error err;
-  if (ml_state_init(m, &s0, &err) != ML_OK) {
-    fprintf(stderr, "%s\n", err.msg);
-    exit(1);
-  }
-  s = s0;
+  ml_state s0 = initial_state(m), s = s0;
   double best = 1e30;
   for (int r = 0; r < runs; r++) {
     double c0 = thread_cpu_s();
@@ -75,11 +74,7 @@ static double run_batch(const ml_model *m, double sim_s, long *steps_out, double
   ml_state *ps[BATCH_FLIGHTS];
   ml_step_result res[BATCH_FLIGHTS];
   for (int i = 0; i < BATCH_FLIGHTS; i++) {
-    ml_error err;
-    if (ml_state_init(m, &s0[i], &err) != ML_OK) {
-      fprintf(stderr, "%s\n", err.msg);
-      exit(1);
-    }
+    s0[i] = initial_state(m);
     s0[i].x.r[0] += (double)i;
     s[i] = s0[i];
     ps[i] = &s[i];
