@@ -26,6 +26,7 @@
 #include "vmath.h"
 
 #include "atmosphere_lanes.h"
+#include "gradient_flush.h"
 #include "wind_eval.h"
 
 /* a x for a symmetric 3x3 a known to be diagonal or not (skipping the zero off-diagonal
@@ -205,7 +206,12 @@ MLI_INLINE void microlift(const ml_model *m, const ml_xvec *x, mli_eval *e) {
  *                      inertial term (together -M (omega x L w) - omega x (M v_r))
  *   TRANSLATIONAL:     F_wind = -M (omega x L w)
  * and the microlift F_m = |F^_m| unit(F^_m - (F^_m . v^) v^), F^_m = M L G L^T v. */
-MLI_INLINE void stage_apparent_mass(const ml_model *m, const ml_xvec *x, mli_eval *e) {
+/* Where G is exactly zero (calm air, before the first gust, after the flush), F^_m is a zero
+ * vector and F_m = 0 (microlift's test of |F^_m|). A step's stage (no readouts: F^_m unread)
+ * sets both to +0 without the products: F_m's bits are the same (F^_m's zeros could have had
+ * a sign). */
+MLI_INLINE void stage_apparent_mass(const ml_model *m, const ml_xvec *x, int readouts,
+                                    mli_eval *e) {
   e->gyro_M = 0;
   memset(e->munk, 0, sizeof e->munk);
   e->P_artefact = 0.0;
@@ -246,7 +252,12 @@ MLI_INLINE void stage_apparent_mass(const ml_model *m, const ml_xvec *x, mli_eva
       for (int i = 0; i < 3; i++) e->munk[i] = -e->munk[i];
     }
   }
-  microlift(m, x, e);
+  if (readouts || mli_gradient_nonzero(x->G)) {
+    microlift(m, x, e);
+  } else {
+    memset(e->F_hat, 0, sizeof e->F_hat);
+    memset(e->F_m, 0, sizeof e->F_m);
+  }
 }
 
 /* Stage 4: (forces, moments) => v', omega':
@@ -278,13 +289,41 @@ MLI_INLINE void stage_accelerations(const ml_model *m, const ml_xvec *x, mli_eva
   sym_vec(m->inertia_inv, m->inertia_diagonal, mrhs, e->omdot);
 }
 
+/* What the energy budget's powers (stage_powers) read of a stage's state and evaluation. None
+ * of it feeds the next stage: the step (step.c) keeps this record of each of its four stages
+ * and works out their powers after the last, which leaves the chain of dependent operations
+ * from stage to stage shorter (the same operations, so the same bits). */
+typedef struct {
+  double v[3], om[3], F_A[3], F_m[3], F_wind[3], vdot[3], Mv[3], Q[3], munk[3], Lw[3];
+  double P_artefact;
+  int gyro_M, outside;
+} mli_power_in;
+
+MLI_INLINE void mli_power_record(const ml_xvec *x, const mli_eval *e, mli_power_in *r) {
+  MLI_UNROLL
+  for (int i = 0; i < 3; i++) {
+    r->v[i] = x->v[i];
+    r->om[i] = x->omega[i];
+    r->F_A[i] = e->F_A[i];
+    r->F_m[i] = e->F_m[i];
+    r->F_wind[i] = e->F_wind[i];
+    r->vdot[i] = e->vdot[i];
+    r->Mv[i] = e->Mv[i];
+    r->Q[i] = e->Q[i];
+    r->munk[i] = e->munk[i];
+    r->Lw[i] = e->Lw[i];
+  }
+  r->P_artefact = e->P_artefact;
+  r->gyro_M = e->gyro_M;
+  r->outside = e->outside;
+}
+
 /* Stage 5: => the energy budget's powers (docs/model.md section 10). With
  * m (v' + omega x v) = F_A + F_m + m L g_E + F_app, E = m g h + 1/2 m |v|^2 +
  * 1/2 omega.J omega changes at P_aero + P_microlift + P_apparent + P_moment exactly, with
  * F_app = F_wind - M v' - [gyro_M] omega x (M v). */
-MLI_INLINE void stage_powers(const ml_model *m, const ml_xvec *x, const mli_eval *e,
-                             double P[ML_NWORK]) {
-  const double *v = x->v, *om = x->omega;
+MLI_INLINE void stage_powers(const ml_model *m, const mli_power_in *e, double P[ML_NWORK]) {
+  const double *v = e->v, *om = e->om;
   P[ML_WORK_AERO] = mlu_dot(e->F_A, v);
   P[ML_WORK_MICROLIFT] = mlu_dot(e->F_m, v);
   double P_app = 0.0;
@@ -305,16 +344,18 @@ MLI_INLINE void stage_powers(const ml_model *m, const ml_xvec *x, const mli_eval
   P[ML_WORK_OUTSIDE] = e->outside ? dE : 0.0;
 }
 
-/* The stages of one evaluation into e, the powers into P and (if dx) the derivatives. */
-MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, const mli_stage_ctl *ctl,
-                             int winds, mli_eval *e, double P[ML_NWORK], ml_xvec *dx) {
+/* The stages up to the accelerations into e (readouts: F^_m too where G is zero). */
+MLI_INLINE void deriv_forces(const ml_model *m, const ml_xvec *x, const mli_stage_ctl *ctl,
+                             int winds, int readouts, mli_eval *e) {
   stage_kinematics(m, x, winds, e);
   stage_air(m, e);
   stage_aerodynamics(m, x, ctl, e);
-  stage_apparent_mass(m, x, e);
+  stage_apparent_mass(m, x, readouts, e);
   stage_accelerations(m, x, e);
-  stage_powers(m, x, e, P);
-  if (!dx) return;
+}
+
+/* The derivatives of x but its work integrals, from its stages e. */
+MLI_INLINE void deriv_out(const ml_model *m, const ml_xvec *x, const mli_eval *e, ml_xvec *dx) {
   const double *om = x->omega;
   MLI_UNROLL
   for (int i = 0; i < 3; i++) {
@@ -333,17 +374,31 @@ MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, const mli_stag
     MLI_UNROLL
     for (int j = 0; j < 3; j++) dx->G[i][j] = rate * (e->grad[i][j] - x->G[i][j]);
   }
+}
+
+/* The stages of one evaluation into e, the powers into P and (if dx) the derivatives. */
+MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, const mli_stage_ctl *ctl,
+                             int winds, mli_eval *e, double P[ML_NWORK], ml_xvec *dx) {
+  deriv_forces(m, x, ctl, winds, 1, e);
+  mli_power_in r;
+  mli_power_record(x, e, &r);
+  stage_powers(m, &r, P);
+  if (!dx) return;
+  deriv_out(m, x, e, dx);
   MLI_UNROLL
   for (int k = 0; k < ML_NWORK; k++) dx->work[k] = P[k];
 }
 
-/* The derivatives at x for one of the step's stages: mli_deriv with the model's winds and
- * without readouts (the same bits), the controls clipped and their increments in ctl. */
+/* The derivatives at x for one of the step's stages but its work integrals' (dx->work is left
+ * alone), and in rec what their powers need (stage_powers): mli_deriv with the model's winds
+ * and without readouts (the same bits), the controls clipped and their increments in ctl. */
 MLI_INLINE int mli_deriv_step(const ml_model *restrict m, const ml_xvec *restrict x,
-                              const mli_stage_ctl *restrict ctl, ml_xvec *restrict dx) {
+                              const mli_stage_ctl *restrict ctl, ml_xvec *restrict dx,
+                              mli_power_in *restrict rec) {
   mli_eval e; /* never leaves this function: its members can live in registers */
-  double P[ML_NWORK];
-  deriv_stages(m, x, ctl, 1, &e, P, dx);
+  deriv_forces(m, x, ctl, 1, 0, &e);
+  deriv_out(m, x, &e, dx);
+  mli_power_record(x, &e, rec);
   return e.outside;
 }
 

@@ -19,6 +19,7 @@
  * (-ffp-contract=off): the same bits. */
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "gradient_flush.h"
@@ -44,11 +45,14 @@ enum { ML_MAX_EVENTS_PER_STEP = 4 };
 
 /* rk4 and the hash treat ml_xvec as ML_NX doubles in a row */
 _Static_assert(sizeof(ml_xvec) == ML_NX * sizeof(double), "ml_xvec must be ML_NX doubles");
+_Static_assert(offsetof(ml_xvec, work) == (ML_NX - ML_NWORK) * sizeof(double),
+               "the work integrals must be ml_xvec's last ML_NWORK doubles");
 
+/* out = x + a y but the work integrals (the last ML_NWORK: no stage reads them) */
 static inline void axpy(ml_xvec *out, const ml_xvec *x, double a, const ml_xvec *y) {
   const double *xp = (const double *)x, *yp = (const double *)y;
   double *o = (double *)out;
-  for (int i = 0; i < ML_NX; i++) o[i] = xp[i] + a * yp[i];
+  for (int i = 0; i < ML_NX - ML_NWORK; i++) o[i] = xp[i] + a * yp[i];
 }
 
 /* mli_step_finish (internal_core.h says what it does). */
@@ -108,14 +112,20 @@ static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *sr
     c1 = mli_stage_controls(ac, ml_controls_clip(ac, c4));
     c_mid = c_last = c1;
   }
-  int outside = mli_deriv_step(m, x, &c1, &k1);
+  mli_power_in r1, r2, r3, r4;
+  int outside = mli_deriv_step(m, x, &c1, &k1, &r1);
   axpy(&y, x, 0.5 * h, &k1);
-  outside |= mli_deriv_step(m, &y, &c_mid, &k2);
+  outside |= mli_deriv_step(m, &y, &c_mid, &k2, &r2);
   axpy(&y, x, 0.5 * h, &k2);
-  outside |= mli_deriv_step(m, &y, &c_mid, &k3);
+  outside |= mli_deriv_step(m, &y, &c_mid, &k3, &r3);
   axpy(&y, x, h, &k3);
-  outside |= mli_deriv_step(m, &y, &c_last, &k4);
+  outside |= mli_deriv_step(m, &y, &c_last, &k4, &r4);
   if (c_end) *c_end = c4;
+  /* the work integrals' derivatives, the stages' powers, once the stages are done */
+  stage_powers(m, &r1, k1.work);
+  stage_powers(m, &r2, k2.work);
+  stage_powers(m, &r3, k3.work);
+  stage_powers(m, &r4, k4.work);
   const double *y0 = (const double *)x, *a = (const double *)&k1, *b = (const double *)&k2,
                *c = (const double *)&k3, *d = (const double *)&k4;
   double *o = (double *)out;
