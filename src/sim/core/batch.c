@@ -554,7 +554,11 @@ static void b_apparent_mass(const ml_model *m, const bvec *x, beval *e) {
       for (int i = 0; i < 3; i++) e->munk[i] = -e->munk[i];
     }
   }
-  b_microlift(m, x, e);
+  /* G exactly zero in every lane: F^_m is zero, F_m = +0 as zeroed above (b_microlift's) */
+  vm g = {0};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) g |= (vm)x->G[i][j];
+  if (any_v(g)) b_microlift(m, x, e);
 }
 
 /* stage_accelerations */
@@ -579,23 +583,50 @@ static void b_accelerations(const ml_model *m, const bvec *x, beval *e) {
   sym_vec_v(m->inertia_inv, m->inertia_diagonal, mrhs, e->omdot);
 }
 
+/* mli_power_in (stages.h) of a group's lanes: what b_powers reads of a stage, which b_rk4
+ * keeps of each stage to work out their powers after the last (as step.c's rk4) */
+typedef struct bpow {
+  vd v[3], om[3], F_A[3], F_m[3], F_wind[3], vdot[3], Mv[3], Q[3], munk[3], Lw[3];
+  vd P_artefact;
+  int gyro_M;
+  vm outside;
+} bpow;
+
+static void b_power_record(const bvec *x, const beval *e, bpow *r) {
+  for (int i = 0; i < 3; i++) {
+    r->v[i] = x->v[i];
+    r->om[i] = x->om[i];
+    r->F_A[i] = e->F_A[i];
+    r->F_m[i] = e->F_m[i];
+    r->F_wind[i] = e->F_wind[i];
+    r->vdot[i] = e->vdot[i];
+    r->Mv[i] = e->Mv[i];
+    r->Q[i] = e->Q[i];
+    r->munk[i] = e->munk[i];
+    r->Lw[i] = e->Lw[i];
+  }
+  r->P_artefact = e->P_artefact;
+  r->gyro_M = e->gyro_M;
+  r->outside = e->outside;
+}
+
 /* stage_powers, into dx->work */
-static void b_powers(const ml_model *m, const bvec *x, const beval *e, bvec *dx) {
+static void b_powers(const ml_model *m, const bpow *e, bvec *dx) {
   vd *P = dx->work;
-  P[ML_WORK_AERO] = dot_v(e->F_A, x->v);
-  P[ML_WORK_MICROLIFT] = dot_v(e->F_m, x->v);
+  P[ML_WORK_AERO] = dot_v(e->F_A, e->v);
+  P[ML_WORK_MICROLIFT] = dot_v(e->F_m, e->v);
   vd P_app = splat(0.0);
   if (m->has_apparent_mass) {
     vd Mvdot[3], om_Mv[3], f[3];
     zero3(om_Mv);
     sym_vec_v(m->ac.apparent_mass, m->apparent_mass_diagonal, e->vdot, Mvdot);
-    if (e->gyro_M) cross_v(x->om, e->Mv, om_Mv);
+    if (e->gyro_M) cross_v(e->om, e->Mv, om_Mv);
     for (int i = 0; i < 3; i++) f[i] = e->F_wind[i] - Mvdot[i] - om_Mv[i];
-    P_app = dot_v(x->v, f);
+    P_app = dot_v(e->v, f);
   }
   P[ML_WORK_APPARENT] = P_app;
   vd Qt[3] = {e->Q[0] + e->munk[0], e->Q[1] + e->munk[1], e->Q[2] + e->munk[2]};
-  P[ML_WORK_MOMENT] = dot_v(x->om, Qt);
+  P[ML_WORK_MOMENT] = dot_v(e->om, Qt);
   P[ML_WORK_ARTEFACT] = e->P_artefact;
   P[ML_WORK_AIR] = dot_v(e->F_A, e->Lw);
   vd dE = P[ML_WORK_AERO] + P[ML_WORK_MICROLIFT] + P_app + P[ML_WORK_MOMENT];
@@ -604,13 +635,14 @@ static void b_powers(const ml_model *m, const bvec *x, const beval *e, bvec *dx)
 
 /* mli_deriv (winds on, no readouts) for a group, its controls clipped; outside[l] |= lane l
  * left the data */
-static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx, vm *outside) {
+static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx, bpow *rec,
+                    vm *outside) {
   beval e;
   b_kinematics(m, x, &e);
   b_aerodynamics(m, x, ctl, &e);
   b_apparent_mass(m, x, &e);
   b_accelerations(m, x, &e);
-  b_powers(m, x, &e, dx);
+  b_power_record(x, &e, rec);
   const vd *q = x->q, *om = x->om;
   for (int i = 0; i < 3; i++) {
     dx->v[i] = e.vdot[i];
@@ -630,7 +662,7 @@ static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx,
 static void axpy_v(bvec *out, const bvec *x, double a, const bvec *y) {
   const vd *xv = (const vd *)x, *yv = (const vd *)y;
   vd *o = (vd *)out;
-  for (int i = 0; i < ML_NX; i++) o[i] = xv[i] + a * yv[i];
+  for (int i = 0; i < ML_NX - ML_NWORK; i++) o[i] = xv[i] + a * yv[i]; /* (no stage reads work) */
 }
 
 /* The controls of the step's four stages (rk4 of step.c: the midpoints share one), clipped
@@ -658,13 +690,18 @@ static void b_clip(const ml_aircraft *ac, const ml_controls c[W], bctl *ctl) {
 static void b_rk4(const ml_model *m, const bvec *x, double h, const stage_controls *sc, bvec *out,
                   vm *outside) {
   bvec y, k1, k2, k3, k4;
-  b_deriv(m, x, &sc->c1, &k1, outside);
+  bpow r1, r2, r3, r4;
+  b_deriv(m, x, &sc->c1, &k1, &r1, outside);
   axpy_v(&y, x, 0.5 * h, &k1);
-  b_deriv(m, &y, &sc->mid, &k2, outside);
+  b_deriv(m, &y, &sc->mid, &k2, &r2, outside);
   axpy_v(&y, x, 0.5 * h, &k2);
-  b_deriv(m, &y, &sc->mid, &k3, outside);
+  b_deriv(m, &y, &sc->mid, &k3, &r3, outside);
   axpy_v(&y, x, h, &k3);
-  b_deriv(m, &y, &sc->c4, &k4, outside);
+  b_deriv(m, &y, &sc->c4, &k4, &r4, outside);
+  b_powers(m, &r1, &k1);
+  b_powers(m, &r2, &k2);
+  b_powers(m, &r3, &k3);
+  b_powers(m, &r4, &k4);
   const vd *y0 = (const vd *)x, *a = (const vd *)&k1, *b = (const vd *)&k2, *c = (const vd *)&k3,
            *d = (const vd *)&k4;
   vd *o = (vd *)out;
