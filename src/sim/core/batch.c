@@ -593,21 +593,7 @@ typedef struct bpow {
 } bpow;
 
 static void b_power_record(const bvec *x, const beval *e, bpow *r) {
-  for (int i = 0; i < 3; i++) {
-    r->v[i] = x->v[i];
-    r->om[i] = x->om[i];
-    r->F_A[i] = e->F_A[i];
-    r->F_m[i] = e->F_m[i];
-    r->F_wind[i] = e->F_wind[i];
-    r->vdot[i] = e->vdot[i];
-    r->Mv[i] = e->Mv[i];
-    r->Q[i] = e->Q[i];
-    r->munk[i] = e->munk[i];
-    r->Lw[i] = e->Lw[i];
-  }
-  r->P_artefact = e->P_artefact;
-  r->gyro_M = e->gyro_M;
-  r->outside = e->outside;
+  MLI_POWER_RECORD(r, x->v, x->om, e);
 }
 
 /* stage_powers, into dx->work */
