@@ -205,8 +205,8 @@ MLI_INLINE void microlift(const ml_model *m, const ml_xvec *x, mli_eval *e) {
  *   PAPER, KIRCHHOFF:  F_wind = omega x (M L w) - M (omega x L w), and -omega x (M v) in the
  *                      inertial term (together -M (omega x L w) - omega x (M v_r))
  *   TRANSLATIONAL:     F_wind = -M (omega x L w)
- * and the microlift F_m = |F^_m| unit(F^_m - (F^_m . v^) v^), F^_m = M L G L^T v. */
-/* Where G is exactly zero (calm air, before the first gust, after the flush), F^_m is a zero
+ * and the microlift F_m = |F^_m| unit(F^_m - (F^_m . v^) v^), F^_m = M L G L^T v.
+ * Where G is exactly zero (calm air, before the first gust, after the flush), F^_m is a zero
  * vector and F_m = 0 (microlift's test of |F^_m|). A step's stage (no readouts: F^_m unread)
  * sets both to +0 without the products: F_m's bits are the same (F^_m's zeros could have had
  * a sign). */
