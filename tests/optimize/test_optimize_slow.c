@@ -58,6 +58,24 @@ TEST(paper_case3_5_and_8_nodes) {
   check_gust_case("paper-case3", 8, 2.0, 10.0);
 }
 
+/* Case 3, 5 nodes, M33 = m, asked from the seeds at starts a few rounding units of the flight
+ * apart (h(0) moved by 1e-6, -1e-5 and 1e-4 m): each ends in the band with one gain. Searched
+ * from its own seeds, the M run ended at +19.92, +19.26 and +1.38 m (beside the band) at these
+ * starts; a failure means the optimum found rests again on the last bits of the flights. */
+TEST(paper_case3_5_nodes_robust_to_its_start) {
+  static const char *const starts[] = {"initial.h_m=1000.000001", "initial.h_m=999.99999",
+                                       "initial.h_m=1000.0001"};
+  double first = NAN;
+  for (int i = 0; i < 3; i++) {
+    opt_case c;
+    ENSURE(opt_run_case(&c, "paper-case3", 1.0, 5, 0, &starts[i]) == 0);
+    ENSURE(c.res.converged && c.res.max_residual < 1e-4 && c.res.path_excess <= 1e-4);
+    ENSURE(c.max_y > 10.0);
+    if (i == 0) first = c.res.gain_m;
+    ENSURE_NEAR(c.res.gain_m, first, 1e-3);
+  }
+}
+
 /* Case 2 in the translational model with M33 = m/2, continued from the M = 0 optimum as
  * `optimize` continues it: that single search met the conditions to 2e-6 and ran out of its
  * 400 evaluations creeping along an active path limit. The optimizer searches afresh from

@@ -1101,6 +1101,19 @@ static int coarse_factor(const ml_model *m, const ml_opt_options *o) {
   return coarse > 1 && n_fine % coarse == 0 ? coarse : 1;
 }
 
+/* A search that stopped at its tolerances just outside the final conditions or a path limit
+ * (SLSQP's last steps trade the two: paper Case 3, 5 nodes, M33 = m, polished to +19.92 m with
+ * a path limit exceeded by 1.2e-4 deg, where 1e-4 is accepted) is carried onto them by the
+ * projection before it is ranked; ranked as it stood, any feasible point beat it, there one at
+ * +1.38 m beside the band, and a perturbation of the start by 1e-7 m chose between the two. */
+static void finish(problem *P, candidate *c, double t0) {
+  if (!c->valid || feasible(P, c) || !stopped_at_tol(c)) return;
+  const int code = c->code;
+  project(P, c);
+  c->code = code;
+  say(P, "projected", c, t0);
+}
+
 /* The search on S: a short search from every seed, the most promising polished, then the
  * restarts; the best point found in *best (trial: scratch). */
 static void search(problem *S, const ml_opt_options *o, const ml_opt_result *warm, candidate *seeds,
@@ -1116,7 +1129,10 @@ static void search(problem *S, const ml_opt_options *o, const ml_opt_result *war
     say(S, "seed", &seeds[i], t0);
   }
   S->n_ahead = 0; /* a start the cache already held was not flown again: not a flight */
-  if (ns == 1) *best = seeds[0];
+  if (ns == 1) {
+    finish(S, &seeds[0], t0);
+    *best = seeds[0];
+  }
   /* polish the seed with the highest altitude first (a seed that enters the gust climbs
    * long before it meets the final conditions), then in order of merit while a seed may
    * still beat the best feasible optimum */
@@ -1134,6 +1150,7 @@ static void search(problem *S, const ml_opt_options *o, const ml_opt_result *war
     seeds[pick].valid = 0;
     local_search(S, trial, o->max_evals);
     say(S, "polished", trial, t0);
+    finish(S, trial, t0);
     if (better(S, trial, best)) *best = *trial;
   }
   uint64_t rs = o->seed;
@@ -1142,6 +1159,7 @@ static void search(problem *S, const ml_opt_options *o, const ml_opt_result *war
     for (int i = 0; i < S->nv; i++) trial->x[i] += 0.25 * rng_uniform(&rs);
     local_search(S, trial, o->max_evals);
     say(S, "restart", trial, t0);
+    finish(S, trial, t0);
     if (better(S, trial, best)) *best = *trial;
   }
 }
@@ -1263,8 +1281,9 @@ static void describe_gradients(const problem *P, ml_opt_result *res) {
              "exact (tangent-linear flights, %d per Jacobian)", P->n_blocks);
 }
 
-ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_result *warm,
-                      ml_opt_result *res, ml_error *err) {
+/* ml_optimize from the seeds, or (warm not NULL) from the related problem's optimum */
+static ml_status optimize_from(const ml_model *m, const ml_opt_options *o,
+                               const ml_opt_result *warm, ml_opt_result *res, ml_error *err) {
   double t0 = now_s();
   memset(res, 0, sizeof *res);
   /* the search runs on a coarser step when the duration allows it */
@@ -1310,5 +1329,36 @@ ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_r
   problem_free(&P);
   if (mc) problem_free(&Pc);
   free(mc);
+  return st;
+}
+
+/* An M run asked from the seeds starts where `optimize` starts it when it compares: the seeds
+ * search the problem with M = 0, whose optimum the M run continues. Searched from the seeds
+ * itself, paper Case 3 with 5 nodes and M33 = m ended at +19.92, +19.26 or +1.38 m (beside
+ * the band) as its start moved by 1e-7 to 1e-4 m: the polish of a seed still far from the
+ * final conditions went to whichever optimum its first steps met. The M = 0 optimum is already
+ * in the band, and the continuation from it held +19.92 m at each of those starts. */
+ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_result *warm,
+                      ml_opt_result *res, ml_error *err) {
+  if (warm || !o->search || !m->has_apparent_mass) return optimize_from(m, o, warm, res, err);
+  const double t0 = now_s();
+  ml_model *m0 = malloc(sizeof *m0);
+  ml_opt_result *r0 = malloc(sizeof *r0);
+  ml_status st = m0 && r0 ? ML_OK : ml_fail(err, ML_ERUNTIME, "optimize: out of memory");
+  if (st == ML_OK) {
+    *m0 = *m;
+    ml_aircraft_set_M33(&m0->ac, 0.0);
+    st = ml_model_finish(m0, err);
+  }
+  if (st == ML_OK) st = optimize_from(m0, o, NULL, r0, err);
+  if (st == ML_OK) st = optimize_from(m, o, r0, res, err);
+  if (st == ML_OK) { /* the M = 0 search is part of this run's cost */
+    res->evaluations += r0->evaluations;
+    res->tangent_flights += r0->tangent_flights;
+    res->gradients += r0->gradients;
+    res->wall_s = now_s() - t0;
+  }
+  free(m0);
+  free(r0);
   return st;
 }
