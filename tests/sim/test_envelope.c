@@ -148,9 +148,11 @@ TEST(inside_the_data_unchanged) {
  * (t, v, omega, r, quat, G) hashed and pinned (values from the model before the extension and
  * before the apparent-mass models were separated; pinned again when the time became the step
  * count, which moves the law's stage times by rounding units, when alpha, beta and the
- * heading came from vmath.h's atan2, within two units of libm's, and cases 1 and 3 when the
- * ISA density's power did, within one unit of libm's). A failure means the paper's
- * envelope or the PAPER model's equations changed. */
+ * heading came from vmath.h's atan2, within two units of libm's, cases 1 and 3 when the
+ * ISA density's power did, within one unit of libm's, and all three when the density came
+ * from its cells, atan's polynomial was summed by Estrin's scheme and the spline cells'
+ * coordinates became products: docs/model.md sections 2, 4.1 and 4.6 bound each). A failure
+ * means the paper's envelope or the PAPER model's equations changed. */
 static ml_controls pinned_law(const void *p, double t) {
   const double *de0 = p;
   ml_controls c = {*de0 - 1.0 * sin(0.9 * t), 3.0 * sin(0.63 * t + 0.3), 1.0 * sin(1.17 * t)};
@@ -161,9 +163,9 @@ TEST(paper_cases_fly_as_before) {
   static const struct {
     const char *name;
     uint64_t hash;
-  } k_pinned[] = {{"paper-case1", 0xb839e5f43901e8dbull},
-                  {"paper-case2", 0xc2217ebed7db5f18ull},
-                  {"paper-case3", 0xbf92120f31c2b291ull}};
+  } k_pinned[] = {{"paper-case1", 0x1af745bd057faa20ull},
+                  {"paper-case2", 0x34b2730e5d0e5f4aull},
+                  {"paper-case3", 0x8820446a05bed29aull}};
   for (int c = 0; c < 3; c++) {
     ml_error err;
     ENSURE(ml_model_load(&m, k_pinned[c].name, NULL, 0, &err) == ML_OK);

@@ -47,6 +47,8 @@ typedef int64_t v8i __attribute__((vector_size(64)));
 #define VM_I v2i
 #include "vmath.h"
 
+#include "atmosphere_lanes.h"
+
 /* |a - b| in units in the last place of b (b finite, nonzero; 0 if both are equal) */
 static double ulps(double a, double b) {
   if (a == b) return 0.0;
@@ -133,6 +135,39 @@ TEST(vmath_pow_near1_against_libm) {
   for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
     ENSURE(same_bits(mlv_pow_near1(mlv_splat(out[k]), isa)[0], pow(out[k], isa)));
   ENSURE(isnan(mlv_pow_near1(mlv_splat(NAN), isa)[0]));
+}
+
+/* The ISA troposphere's density by its cells (atmosphere_lanes.h) against the closed form
+ * p0 (T / T0)^(g / (lapse R)) / (R T) evaluated in extended precision with the model's
+ * constants, over the cells (random heights, and each cell's edges, where the series is
+ * farthest from its middle): within 6 units in the last place, where the closed form in
+ * double is within 10 (its T / T0 is rounded before the power of 4.26). A failure: a wrong
+ * coefficient or one left out (an error of 200 units or more), a cell read for another's
+ * heights, or a jump at an edge. Below the cells the closed form itself; NaN stays NaN. */
+TEST(isa_cells_against_the_closed_form) {
+  const long double n = (long double)ML_G0 / ((long double)MLI_ISA_LAPSE * MLI_ISA_R);
+  double worst = 0.0, worst_formula = 0.0;
+  for (int i = 0; i < 200000; i++) {
+    double h = i < 130 ? MLI_ISA_CELL_LO + MLI_ISA_CELL_M * (i / 2) + (i % 2 ? -1e-9 : 0.0)
+                       : uniform(MLI_ISA_CELL_LO, MLI_ISA_H_TOP);
+    if (h < MLI_ISA_CELL_LO) h = MLI_ISA_CELL_LO;
+    const long double T = (long double)MLI_ISA_T0 - (long double)MLI_ISA_LAPSE * h;
+    const long double exact = (long double)MLI_ISA_P0 * powl(T / (long double)MLI_ISA_T0, n) /
+                              ((long double)MLI_ISA_R * T);
+    const double cells = mlv_isa_troposphere_density(mlv_splat(h))[0];
+    const double formula = mlv_isa_density_formula(mlv_splat(h))[0];
+    const double ulp = nextafter((double)exact, INFINITY) - (double)exact;
+    worst = fmax(worst, (double)(fabsl(cells - exact) / ulp));
+    worst_formula = fmax(worst_formula, (double)(fabsl(formula - exact) / ulp));
+  }
+  printf("ISA density: cells worst %.2f ulp, the closed form in double %.2f ulp\n", worst,
+         worst_formula);
+  ENSURE(worst <= 6.0);
+  ENSURE(ml_isa_density(1000.0) == mlv_isa_troposphere_density(mlv_splat(1000.0))[0]);
+  const double below = MLI_ISA_CELL_LO - 0.5;
+  ENSURE(same_bits(mlv_isa_troposphere_density(mlv_splat(below))[0],
+                   mlv_isa_density_formula(mlv_splat(below))[0]));
+  ENSURE(isnan(mlv_isa_troposphere_density(mlv_splat(NAN))[0]));
 }
 
 /* sin over the bands' arguments (pi s / H and twice it, s across the band: [0, 2 pi]), over

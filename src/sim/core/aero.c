@@ -95,6 +95,8 @@ ml_status ml_aero_table_build_grid(ml_aero_table *t, const char *csv_text, const
   /* the paper's grid: edges 25 and 15 deg, steps of 5 */
   t->d_alpha = 2.0 * alpha_max_deg / (ML_AERO_NA - 1);
   t->d_beta = 2.0 * beta_max_deg / (ML_AERO_NB - 1);
+  t->inv_d_alpha = 1.0 / t->d_alpha;
+  t->inv_d_beta = 1.0 / t->d_beta;
   for (int i = 0; i < ML_AERO_NA; i++) t->alpha_deg[i] = -alpha_max_deg + t->d_alpha * i;
   for (int j = 0; j < ML_AERO_NB; j++) t->beta_deg[j] = -beta_max_deg + t->d_beta * j;
   ml_status st = parse_table(t, csv_text, source, err);
@@ -159,8 +161,8 @@ void ml_aero_eval_deriv(const ml_aero_table *t, double alpha_deg, double beta_de
                         double coef[ML_NCOEF], double d_alpha[ML_NCOEF], double d_beta[ML_NCOEF]) {
   int out = 0;
   double ta, tb;
-  int i = mli_locate(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, &out);
-  int j = mli_locate(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, &out);
+  int i = mli_locate(alpha_deg, t->alpha_deg[0], t->d_alpha, t->inv_d_alpha, ML_AERO_NA, &ta, &out);
+  int j = mli_locate(beta_deg, t->beta_deg[0], t->d_beta, t->inv_d_beta, ML_AERO_NB, &tb, &out);
   double a0[2], a1[2], b0[2], b1[2], da0[2], da1[2], db0[2], db1[2], w[16], wa[16], wb[16];
   mli_hermite(ta, a0, a1);
   mli_hermite(tb, b0, b1);

@@ -280,12 +280,12 @@ static void b_kinematics(const ml_model *m, const bvec *x, beval *e) {
 
 /* locate of aero.c, lane-wise: the cell index (as a double) and local coordinate in [0, 1]
  * of x on the uniform grid x0 + h k (n nodes), clamped; out: x was beyond an edge */
-static inline vd locate_v(vd x, double x0, double h, int n, vd *t, vm *out) {
+static inline vd locate_v(vd x, double x0, double h, double inv_h, int n, vd *t, vm *out) {
   const double tol = 1e-9, lo = x0, hi = x0 + h * (n - 1);
   const vm below = ~(vm)(x >= lo), above = ~below & (vm)(x > hi);
   *out |= (below & ~(vm)(x >= lo - tol)) | (above & (vm)(x > hi + tol));
   x = mlv_select(below, splat(lo), mlv_select(above, splat(hi), x));
-  const vd u = (x - x0) / h; /* >= 0: the integer part is u rounded down */
+  const vd u = (x - x0) * inv_h; /* >= 0: the integer part is u rounded down */
   vd i = (u + 0x1.8p52) - 0x1.8p52;
   i = mlv_select((vm)(i > u), i - 1.0, i);
   i = mlv_select((vm)(i > n - 2), splat(n - 2), i);
@@ -354,8 +354,8 @@ static void combine_by_lane(const double *base, const int off[W], const vd w[16]
 static void b_aero_eval(const ml_aero_table *t, vd alpha_deg, vd beta_deg, vd coef[ML_NCOEF],
                         vm *outside) {
   vd ta, tb;
-  vd i = locate_v(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, outside);
-  vd j = locate_v(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, outside);
+  vd i = locate_v(alpha_deg, t->alpha_deg[0], t->d_alpha, t->inv_d_alpha, ML_AERO_NA, &ta, outside);
+  vd j = locate_v(beta_deg, t->beta_deg[0], t->d_beta, t->inv_d_beta, ML_AERO_NB, &tb, outside);
   vd a0[2], a1[2], b0[2], b1[2], w[16];
   const vd ta2 = ta * ta, ta3 = ta2 * ta, tb2 = tb * tb, tb3 = tb2 * tb;
   a0[0] = 2 * ta3 - 3 * ta2 + 1, a0[1] = -2 * ta3 + 3 * ta2;
@@ -399,7 +399,7 @@ static void b_rotary_eval(const ml_aircraft *ac, vd alpha, vd d[ML_NRD]) {
   const vd edge = mlv_select((vm)(a > hi), splat(hi), splat(lo));
   const vd at = mlv_select(inside, a, edge);
   const double h = rt->alpha_deg[1] - rt->alpha_deg[0];
-  const vd u = (at - lo) / h; /* in [0, NA - 1] */
+  const vd u = (at - lo) * rt->inv_step; /* in [0, NA - 1] */
   vd i = (u + 0x1.8p52) - 0x1.8p52;
   i = mlv_select((vm)(i > u), i - 1.0, i);
   i = mlv_select((vm)(i > ML_RD_NA - 2), splat(ML_RD_NA - 2), i);

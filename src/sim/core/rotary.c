@@ -259,6 +259,7 @@ ml_status ml_rotary_build(ml_aircraft *ac, ml_error *err) {
   }
   wing_derivatives(&w, 0.0, 0.0, cd0, wing);
   for (int k = 0; k < ML_NRD; k++) rt->zero_lift[k] = wing[k] + tail[k];
+  rt->inv_step = 1.0 / (rt->alpha_deg[1] - rt->alpha_deg[0]);
   st = node_slopes(rt, err);
   rt->built = st == ML_OK;
   return st;

@@ -14,8 +14,13 @@
 #include "microlift/core/aero.h"
 #include "microlift/core/aircraft.h"
 
-/* Cell index and local coordinate in [0, 1] of x on a uniform grid, clamped. */
-MLI_INLINE int mli_locate(double x, double x0, double h, int n, double *t, int *outside) {
+/* Cell index and local coordinate in [0, 1] of x on a uniform grid of step h (inv_h its
+ * reciprocal), clamped. The coordinate is (x - x0) times 1 / h, a product where a quotient
+ * would stand in the chain of dependent operations from the angle to the forces; it may
+ * differ from the quotient by a rounding unit, which the spline, smooth across cells, turns
+ * into a rounding unit of the coefficients. */
+MLI_INLINE int mli_locate(double x, double x0, double h, double inv_h, int n, double *t,
+                          int *outside) {
   /* an angle within 1e-9 deg of the edge is on it: a trim or a state set at beta = 15 deg
    * exactly comes back from asin(v / V) a few rounding units beyond */
   const double tol = 1e-9;
@@ -27,7 +32,7 @@ MLI_INLINE int mli_locate(double x, double x0, double h, int n, double *t, int *
     if (x > hi + tol) *outside = 1;
     x = hi;
   }
-  double u = (x - x0) / h; /* >= 0 here, so the conversion truncates like floor */
+  double u = (x - x0) * inv_h; /* >= 0 here, so the conversion truncates like floor */
   int i = (int)u;
   if (i > n - 2) i = n - 2;
   *t = u - i;
@@ -93,8 +98,9 @@ MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
 MLI_INLINE void mli_aero_eval(const ml_aero_table *t, double alpha_deg, double beta_deg,
                               double coef[ML_NCOEF], int *outside) {
   double ta, tb;
-  int i = mli_locate(alpha_deg, t->alpha_deg[0], t->d_alpha, ML_AERO_NA, &ta, outside);
-  int j = mli_locate(beta_deg, t->beta_deg[0], t->d_beta, ML_AERO_NB, &tb, outside);
+  int i =
+      mli_locate(alpha_deg, t->alpha_deg[0], t->d_alpha, t->inv_d_alpha, ML_AERO_NA, &ta, outside);
+  int j = mli_locate(beta_deg, t->beta_deg[0], t->d_beta, t->inv_d_beta, ML_AERO_NB, &tb, outside);
   double a0[2], a1[2], b0[2], b1[2], w[16];
   mli_hermite(ta, a0, a1);
   mli_hermite(tb, b0, b1);
@@ -103,12 +109,13 @@ MLI_INLINE void mli_aero_eval(const ml_aero_table *t, double alpha_deg, double b
 }
 
 /* The rotary table's cell of alpha_deg (the first or the last where alpha_deg is beyond them),
- * its local coordinate *t and the nodes' spacing *h, deg: the spline's (mli_rotary_spline) and
- * its slope's (the tangent's rotary_tangent) one lookup. */
+ * its local coordinate *t (a product by the spacing's reciprocal, as mli_locate's) and the
+ * nodes' spacing *h, deg: the spline's (mli_rotary_spline) and its slope's (the tangent's
+ * rotary_tangent) one lookup. */
 MLI_INLINE int mli_rotary_cell(const ml_rotary *rt, double alpha_deg, double *t, double *h) {
   const double lo = rt->alpha_deg[0];
   *h = rt->alpha_deg[1] - lo;
-  const double u = (alpha_deg - lo) / *h;
+  const double u = (alpha_deg - lo) * rt->inv_step;
   int i = (int)u;
   if (i < 0) i = 0;
   if (i > ML_RD_NA - 2) i = ML_RD_NA - 2;

@@ -55,16 +55,23 @@ MLV_INLINE int mlv_all(VM_I mask) {
   return a[0] == -1;
 }
 
-/* fdlibm's atan polynomial s1 + s2 of u: atan(u) = u - u (s1 + s2) on |u| <= 7/16 */
+/* fdlibm's atan polynomial s1 + s2 of u: atan(u) = u - u (s1 + s2) on |u| <= 7/16. Its
+ * coefficients, summed by Estrin's scheme (pairs, then pairs of pairs by w^2 and w^4) rather
+ * than fdlibm's Horner chains: the angles of attack and sideslip lead each stage's chain of
+ * dependent operations into the aero table, and this one is three products and adds long
+ * where Horner's is five. The terms fall off by w = u^4 <= 0.037 a step, so the rounding of
+ * either order stays below a unit of the last place of u (s1 + s2); test_vmath measures the
+ * sum against libm's atan2. */
 MLV_INLINE VM_D mlv_atan_poly(VM_D u) {
   static const double aT[11] = {
       3.33333333333329318027e-01,  -1.99999999998764832476e-01, 1.42857142725034663711e-01,
       -1.11111104054623557880e-01, 9.09088713343650656196e-02,  -7.69187620504482999495e-02,
       6.66107313738753120669e-02,  -5.83357013379057348645e-02, 4.97687799461593236017e-02,
       -3.65315727442169155270e-02, 1.62858201153657823623e-02};
-  const VM_D z = u * u, w = z * z;
-  const VM_D s1 = z * (aT[0] + w * (aT[2] + w * (aT[4] + w * (aT[6] + w * (aT[8] + w * aT[10])))));
-  const VM_D s2 = w * (aT[1] + w * (aT[3] + w * (aT[5] + w * (aT[7] + w * aT[9]))));
+  const VM_D z = u * u, w = z * z, w2 = w * w, w4 = w2 * w2;
+  const VM_D s1 =
+      z * (((aT[0] + w * aT[2]) + w2 * (aT[4] + w * aT[6])) + w4 * (aT[8] + w * aT[10]));
+  const VM_D s2 = w * (((aT[1] + w * aT[3]) + w2 * (aT[5] + w * aT[7])) + w4 * aT[9]);
   return s1 + s2;
 }
 

@@ -24,8 +24,9 @@ typedef struct ml_aero_table {
    * f, 4..7 f_a * da, 8..11 f_b * db, 12..15 f_ab * da * db (corner c = (i + c%2, j + c/2));
    * the six coefficients innermost so one set of weights serves all six */
   double patch[ML_AERO_NA - 1][ML_AERO_NB - 1][16][ML_NCOEF];
-  double CL_alpha_per_rad; /* slope of C_L = -Cz cos a + Cx sin a at alpha = beta = 0 */
-  double d_alpha, d_beta;  /* grid steps, deg: the data's edges over 5 and 3 steps */
+  double CL_alpha_per_rad;        /* slope of C_L = -Cz cos a + Cx sin a at alpha = beta = 0 */
+  double d_alpha, d_beta;         /* grid steps, deg: the data's edges over 5 and 3 steps */
+  double inv_d_alpha, inv_d_beta; /* 1 / d_alpha, 1 / d_beta: a cell's coordinate is a product */
 } ml_aero_table;
 
 /* The data's edges, deg: |alpha| <= alpha_deg[NA - 1], |beta| <= beta_deg[NB - 1]. */

@@ -78,6 +78,7 @@ enum { ML_RD_NA = 21 };
 typedef struct ml_rotary {
   int built;                  /* the table below is filled */
   double alpha_deg[ML_RD_NA]; /* uniform grid over the table's alpha range */
+  double inv_step;            /* 1 / (alpha_deg[1] - alpha_deg[0]), 1/deg */
   double CL[ML_RD_NA];        /* the table's C_L there (beta = 0) */
   double wing[ML_NRD][ML_RD_NA], tail[ML_NRD][ML_RD_NA];
   double total[ML_NRD][ML_RD_NA];   /* wing + tail */
