@@ -50,16 +50,25 @@ extern mli_isa_cell mli_isa_cells[MLI_ISA_NCELL];
 MLV_INLINE VM_D mlv_isa_troposphere_density(VM_D h) {
   enum { NL = (int)(sizeof(VM_D) / sizeof(double)) };
   VM_D c[MLI_ISA_NTERM], mid;
-  int below = 0;
+  int below = 0, k[NL], same = 1;
   for (int l = 0; l < NL; l++) {
     const double u = (h[l] - MLI_ISA_CELL_LO) * (1.0 / MLI_ISA_CELL_M);
     below |= !(u >= 0.0);
     /* the last cell from its lower edge up (11 km ends it; a lane above the troposphere is
      * the caller's), the first below (and at NaN): the conversion sees only [0, 63) */
-    const int k = u >= MLI_ISA_NCELL - 1 ? MLI_ISA_NCELL - 1 : u > 0.0 ? (int)u : 0;
-    const mli_isa_cell *cell = &mli_isa_cells[k];
-    for (int j = 0; j < MLI_ISA_NTERM; j++) c[j][l] = cell->c[j];
-    mid[l] = cell->h_mid;
+    k[l] = u >= MLI_ISA_NCELL - 1 ? MLI_ISA_NCELL - 1 : u > 0.0 ? (int)u : 0;
+    same &= k[l] == k[0];
+  }
+  if (same) { /* one cell for all lanes (the single step's two, a batch flying together) */
+    const mli_isa_cell *cell = &mli_isa_cells[k[0]];
+    for (int j = 0; j < MLI_ISA_NTERM; j++) c[j] = mlv_splat(cell->c[j]);
+    mid = mlv_splat(cell->h_mid);
+  } else {
+    for (int l = 0; l < NL; l++) {
+      const mli_isa_cell *cell = &mli_isa_cells[k[l]];
+      for (int j = 0; j < MLI_ISA_NTERM; j++) c[j][l] = cell->c[j];
+      mid[l] = cell->h_mid;
+    }
   }
   const VM_D d = h - mid;
   VM_D rho = c[0] + d * (c[1] + d * (c[2] + d * (c[3] + d * (c[4] + d * c[5]))));
