@@ -47,29 +47,39 @@ MLI_INLINE void stage_kinematics(const ml_model *m, const ml_xvec *x, int winds,
   const double a = x->quat[0], b = x->quat[1], c = x->quat[2], d = x->quat[3];
   const double qn = a * a + b * b + c * c + d * d;
   const double inv_qn = 1.0 / qn;
+  const double num[3][3] = {
+      {a * a + b * b - c * c - d * d, 2 * (b * c + a * d), 2 * (b * d - a * c)},
+      {2 * (b * c - a * d), a * a - b * b + c * c - d * d, 2 * (c * d + a * b)},
+      {2 * (b * d + a * c), 2 * (c * d - a * b), a * a - b * b - c * c + d * d}};
   double(*L)[3] = e->L;
-  L[0][0] = (a * a + b * b - c * c - d * d) * inv_qn;
-  L[0][1] = (2 * (b * c + a * d)) * inv_qn;
-  L[0][2] = (2 * (b * d - a * c)) * inv_qn;
-  L[1][0] = (2 * (b * c - a * d)) * inv_qn;
-  L[1][1] = (a * a - b * b + c * c - d * d) * inv_qn;
-  L[1][2] = (2 * (c * d + a * b)) * inv_qn;
-  L[2][0] = (2 * (b * d + a * c)) * inv_qn;
-  L[2][1] = (2 * (c * d - a * b)) * inv_qn;
-  L[2][2] = (a * a - b * b - c * c + d * d) * inv_qn;
+  MLI_UNROLL
+  for (int i = 0; i < 3; i++) {
+    MLI_UNROLL
+    for (int j = 0; j < 3; j++) L[i][j] = num[i][j] * inv_qn;
+  }
+  const double *v = x->v;
   if (winds && m->n_wind > 0) {
     double w[3], grad[3][3]; /* (the caller's e stays in registers) */
     mli_wind_at(m, x->r, w, grad);
     memcpy(e->w, w, sizeof w);
     memcpy(e->grad, grad, sizeof grad);
+    MLI_UNROLL
+    for (int i = 0; i < 3; i++) e->Lw[i] = L[i][0] * w[0] + L[i][1] * w[1] + L[i][2] * w[2];
   } else {
     memset(e->w, 0, sizeof e->w);
     memset(e->grad, 0, sizeof e->grad);
+    /* L w with w = +0 is a sum of zeros whose signs are L's; where 1 / |q|^2 is positive and
+     * finite they are the numerators' signs, so the same zeros come without waiting for the
+     * quotient, which then leaves the chain from v to v_r, alpha and the forces */
+    const int plain = qn >= 0x1p-1000 && qn <= 0x1p1000;
+    MLI_UNROLL
+    for (int i = 0; i < 3; i++) {
+      const double *r = plain ? num[i] : L[i];
+      e->Lw[i] = r[0] * 0.0 + r[1] * 0.0 + r[2] * 0.0;
+    }
   }
-  const double *v = x->v, *w = e->w;
   MLI_UNROLL
   for (int i = 0; i < 3; i++) {
-    e->Lw[i] = L[i][0] * w[0] + L[i][1] * w[1] + L[i][2] * w[2];
     e->v_r[i] = v[i] - e->Lw[i];
     e->v_earth[i] = L[0][i] * v[0] + L[1][i] * v[1] + L[2][i] * v[2];
   }
