@@ -92,14 +92,18 @@ static double run_batch(const ml_model *m, double sim_s, long *steps_out, double
   return wall;
 }
 
-/* --batch: the batched steps per second beside the single flight's */
+/* --batch: the batched steps per second beside the single flight's. Each batched flight flies
+ * what the single flight flew (sim_s, restarted at the ground the same way): with a sixteenth
+ * of it each, the batch flew only the scenario's first part (on gust-practice, 125 s of 300:
+ * the bands, not the spiral beyond the data or the thermal), and the ratio compared different
+ * flights (3.2x over 2000 s, 4.0x over 1000 s). */
 static void report_batch(const ml_model *m, double sim_s, double single_wall, double single_cpu,
                          long single_n) {
   long n;
   double best = 1e30, best_cpu = 1e30, c;
   run_batch(m, 10.0, &n, &c); /* warm up */
   for (int r = 0; r < 3; r++) {
-    double w = run_batch(m, sim_s / BATCH_FLIGHTS, &n, &c);
+    double w = run_batch(m, sim_s, &n, &c);
     if (w < best) best = w;
     if (c < best_cpu) best_cpu = c;
   }
