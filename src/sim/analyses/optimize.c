@@ -1000,7 +1000,8 @@ int mli_opt_seeds(const ml_model *m, const ml_opt_options *o, int together, doub
 /* Gauss-Newton projection onto the final conditions (and the active path constraints): the
  * smallest change of the free unknowns (those not on a bound) that zeroes their linearization,
  * repeated while it helps. Used to carry an optimum found on the coarse step over to the
- * scenario's step, where the conditions move by the step's truncation error only. */
+ * scenario's step, where the conditions move by the step's truncation error only, and to
+ * finish a search that stopped just outside them (finish, below). */
 static void project(problem *P, candidate *c) {
   int nv = P->nv, nr = P->n_eq + P->n_ineq;
   double *A = malloc(sizeof(double) * (size_t)nr * (size_t)nv);
@@ -1105,7 +1106,7 @@ static int coarse_factor(const ml_model *m, const ml_opt_options *o) {
  * (SLSQP's last steps trade the two: paper Case 3, 5 nodes, M33 = m, polished to +19.92 m with
  * a path limit exceeded by 1.2e-4 deg, where 1e-4 is accepted) is carried onto them by the
  * projection before it is ranked; ranked as it stood, any feasible point beat it, there one at
- * +1.38 m beside the band, and a perturbation of the start by 1e-7 m chose between the two. */
+ * +1.38 m beside the band, and a change of h(0) by 1e-4 m chose between the two. */
 static void finish(problem *P, candidate *c, double t0) {
   if (!c->valid || feasible(P, c) || !stopped_at_tol(c)) return;
   const int code = c->code;
@@ -1335,7 +1336,7 @@ static ml_status optimize_from(const ml_model *m, const ml_opt_options *o,
 /* An M run asked from the seeds starts where `optimize` starts it when it compares: the seeds
  * search the problem with M = 0, whose optimum the M run continues. Searched from the seeds
  * itself, paper Case 3 with 5 nodes and M33 = m ended at +19.92, +19.26 or +1.38 m (beside
- * the band) as its start moved by 1e-7 to 1e-4 m: the polish of a seed still far from the
+ * the band) as its start moved by 1e-6 to 1e-4 m: the polish of a seed still far from the
  * final conditions went to whichever optimum its first steps met. The M = 0 optimum is already
  * in the band, and the continuation from it held +19.92 m at each of those starts. */
 ml_status ml_optimize(const ml_model *m, const ml_opt_options *o, const ml_opt_result *warm,
