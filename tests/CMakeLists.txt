@@ -14,7 +14,8 @@ function(ml_add_test_binary target)
       string(REGEX REPLACE "^TEST\\(([A-Za-z0-9_]+)\\).*" "\\1" name "${line}")
       add_test(NAME ${target}.${name} COMMAND ${target} ${name})
       set_tests_properties(${target}.${name} PROPERTIES
-        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} LABELS "${T_LABELS}" TIMEOUT 600)
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} LABELS "${T_LABELS}" TIMEOUT 600
+        SKIP_RETURN_CODE 77)
     endforeach()
   endforeach()
 endfunction()

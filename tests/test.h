@@ -41,6 +41,15 @@ typedef struct ml_test_case {
 
 void ml_test_register(const char *name, void (*fn)(void));
 
+/* SKIP("why"): the test cannot run here (and says why); return after it. A test binary run
+ * for skipped tests only exits with 77, which ctest reports as skipped, not passed. */
+extern int ml_test_skips;
+#define SKIP(why)                                                                                  \
+  do {                                                                                             \
+    fprintf(stderr, "skipped: %s\n", (why));                                                       \
+    ml_test_skips++;                                                                               \
+  } while (0)
+
 /* TEST(name) { ... } defines a test and registers it before main() runs. */
 #define TEST(name)                                                                                 \
   static void test_##name(void);                                                                   \

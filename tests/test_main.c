@@ -6,6 +6,7 @@
 #include "test.h"
 
 int ml_test_failures = 0;
+int ml_test_skips = 0;
 static ml_test_case g_tests[256]; /* filled by constructors before main: the test binary's
                                      registry, the one process-wide table we accept */
 static int g_n_tests = 0;
@@ -21,19 +22,22 @@ int main(int argc, char **argv) {
     for (int i = 0; i < g_n_tests; i++) printf("%s\n", g_tests[i].name);
     return 0;
   }
-  int ran = 0;
+  int ran = 0, skipped = 0;
   for (int i = 0; i < g_n_tests; i++) {
     int want = argc < 2;
     for (int a = 1; a < argc; a++) want |= strcmp(argv[a], g_tests[i].name) == 0;
     if (!want) continue;
-    int before = ml_test_failures;
+    int before = ml_test_failures, skips = ml_test_skips;
     g_tests[i].fn();
     ran++;
-    printf("%s %s\n", ml_test_failures == before ? "ok  " : "FAIL", g_tests[i].name);
+    const int skip = ml_test_skips > skips && ml_test_failures == before;
+    skipped += skip;
+    printf("%s %s\n", ml_test_failures > before ? "FAIL" : skip ? "skip" : "ok  ", g_tests[i].name);
   }
   if (ran == 0) {
     fprintf(stderr, "no test matched\n");
     return 2;
   }
-  return ml_test_failures ? 1 : 0;
+  if (ml_test_failures) return 1;
+  return skipped == ran ? 77 : 0; /* (ctest's SKIP_RETURN_CODE) */
 }

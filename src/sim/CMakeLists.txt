@@ -27,10 +27,12 @@ set(ML_SIM_IO io/inifile.c io/files.c io/outfile.c io/aircraft.c io/scenario.c i
 set(ML_SIM_FLIGHT flight/session.c flight/score.c)
 set(ML_SIM_ANALYSES analyses/polar.c analyses/modes.c analyses/handling.c
   analyses/optimize.c analyses/uvlm_fig2.c)
-# the tangent flights' and the batch's lanes a second time for AVX-512 (tangent.c and
-# batch.c say why; the same bits)
+# the step, the tangent flights and the batch's lanes again for AVX2 and for AVX-512
+# (step.c, tangent.c and batch.c say why; the same bits: -mavx2 does not bring FMA, and
+# -ffp-contract=off would not fuse anyway)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  list(APPEND ML_SIM_CORE core/tangent_avx512.c core/batch_avx512.c core/step_avx512.c)
+  list(APPEND ML_SIM_CORE core/tangent_avx512.c core/batch_avx512.c core/step_avx512.c
+    core/tangent_avx2.c core/batch_avx2.c core/step_avx2.c)
   # GCC's redundancy elimination (tree PRE, FRE) keeps a scalar's 16-lane splat, which it
   # merged from several products, in a temporary it writes lane by lane to memory and reads
   # back as two vectors (1200 scalar stores in deriv_tangent, each splat a failed store
@@ -42,9 +44,16 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_C_COMPILER_
   endif()
   set_source_files_properties(core/tangent_avx512.c PROPERTIES COMPILE_OPTIONS "${ml_tangent_wide_options}")
   set_source_files_properties(core/batch_avx512.c core/step_avx512.c PROPERTIES COMPILE_OPTIONS -mavx512f)
+  set_source_files_properties(core/batch_avx2.c core/step_avx2.c PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-mno-fma")
+  set(ml_tangent_avx2_options -mavx2 -mno-fma)
+  if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    list(APPEND ml_tangent_avx2_options -fno-tree-pre -fno-tree-fre)
+  endif()
+  set_source_files_properties(core/tangent_avx2.c PROPERTIES COMPILE_OPTIONS "${ml_tangent_avx2_options}")
   set_source_files_properties(core/step.c PROPERTIES COMPILE_DEFINITIONS ML_STEP_AVX512=1)
   set_source_files_properties(core/tangent.c PROPERTIES COMPILE_DEFINITIONS ML_TANGENT_AVX512=1)
-  set_source_files_properties(core/batch.c core/batch_avx512.c PROPERTIES COMPILE_DEFINITIONS ML_BATCH_AVX512=1)
+  set_source_files_properties(core/batch.c core/batch_avx512.c core/batch_avx2.c PROPERTIES COMPILE_DEFINITIONS ML_BATCH_AVX512=1)
   set(ml_wide_lanes ON)
 endif()
 add_library(mlsim STATIC ${ML_SIM_CORE} ${ML_SIM_IO} ${ML_SIM_FLIGHT} ${ML_SIM_ANALYSES})

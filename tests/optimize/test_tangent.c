@@ -219,8 +219,9 @@ TEST(tangent_sharp_gust_matches_central_differences) {
 
 /* Fly m for 2000 steps (or to its end) with a random law by ml_step and by mlt_step; returns 1
  * if every step gave the same verdict and the same state bits, 0 if not, -1 on error; *split:
- * the steps that crossed a sharp gust's front. */
-static int same_flight(const ml_model *m, int *split) {
+ * the steps that crossed a sharp gust's front. copy (or NULL): a copy of mlt_step flies
+ * beside it too, and must give its state and tangents to the bit. */
+static int same_flight(const ml_model *m, int *split, mlt_step_fn *copy) {
   ml_spline_law law;
   double lim[3] = {m->ac.de_max_deg, m->ac.da_max_deg, m->ac.dr_max_deg};
   ml_error err;
@@ -241,14 +242,20 @@ static int same_flight(const ml_model *m, int *split) {
     ml_control_source src = {.at = ml_spline_law_at, .law = &law};
     a.ctl = ml_spline_law_at(&law, 0.0);
     b = a;
-    mlt_x ds;
+    ml_state c = a;
+    mlt_x ds, dc;
     memset(&ds, 0, sizeof ds);
+    memset(&dc, 0, sizeof dc);
     same = 1;
     *split = 0;
     for (int k = 0; k < 2000 && same; k++) {
       double x0 = a.x.r[0];
       ml_step_result ra = ml_step(m, &a, &src), rb = mlt_step(m, &b, &law, D, &ds);
       same = ra == rb && ml_state_hash(&a) == ml_state_hash(&b);
+      if (copy) {
+        ml_step_result rc = copy(m, &c, &law, D, &dc);
+        same &= rc == rb && ml_state_hash(&c) == ml_state_hash(&b) && !memcmp(&dc, &ds, sizeof ds);
+      }
       for (int w = 0; w < m->n_wind; w++) {
         const ml_wind_field *f = &m->wind[w];
         if (f->kind == ML_WIND_SHARP && (x0 < f->start_m) != (a.x.r[0] < f->start_m)) ++*split;
@@ -270,9 +277,38 @@ TEST(tangent_flight_is_the_flight) {
     ml_model *m = opt_load(names[i], -1);
     ENSURE(m != NULL);
     ENSURE(m->wind[0].kind == (i ? ML_WIND_SHARP : ML_WIND_SIN2) && m->wind[0].axis == 0);
-    int split = -1, same = same_flight(m, &split);
+    int split = -1, same = same_flight(m, &split, NULL);
     free(m);
     ENSURE(same == 1);
     ENSURE(split == i); /* sharp-gust's front is crossed once */
   }
+}
+
+/* mlt_step's copies (the compiler's baseline, AVX2, AVX-512: tangent.c) against the one it
+ * takes on this processor, over the same flights. A failure means the copies no longer do
+ * the same operations in the same order, so the optimizer's gradients and optima would
+ * depend on the processor. */
+TEST(tangent_copies_match_bit_for_bit) {
+#if defined(__x86_64__)
+  if (!__builtin_cpu_supports("avx2")) {
+    SKIP("this processor runs only the baseline copy of mlt_step");
+    return;
+  }
+  mlt_step_fn *copies[2] = {mlt_step_base,
+                            __builtin_cpu_supports("avx512f") ? mlt_step_avx2 : NULL};
+  static const char *const names[] = {"paper-case2", "sharp-gust"};
+  for (int i = 0; i < 2; i++) {
+    ml_model *m = opt_load(names[i], -1);
+    ENSURE(m != NULL);
+    for (int c = 0; c < 2 && m; c++) {
+      if (!copies[c]) continue;
+      int split = -1;
+      ENSURE(same_flight(m, &split, copies[c]) == 1);
+      ENSURE(split == i);
+    }
+    free(m);
+  }
+#else
+  SKIP("mlt_step has one copy here");
+#endif
 }

@@ -147,30 +147,46 @@ static void check_copy(mli_step_batch_fn *batch, const char *copy) {
           copy, kirchhoff);
 }
 
-/* ml_step_batch as users call it (eight lanes, or two for one or two flights), and each of
- * its copies on its own: the compiler's baseline, the pairs, AVX-512 where this processor
- * has it. */
+/* ml_step_batch as users call it (eight lanes, four, or two for one or two flights), and
+ * each of its copies on its own: the compiler's baseline, the pairs, AVX2 and AVX-512 where
+ * this processor has them. */
 TEST(batch_matches_single_steps_bit_for_bit) {
   check_copy(ml_step_batch, "ml_step_batch");
   check_copy(ml_step_batch_base, "baseline, eight lanes");
   check_copy(ml_step_batch_pair, "two lanes");
 #if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx2")) check_copy(ml_step_batch_avx2, "AVX2, four lanes");
   if (__builtin_cpu_supports("avx512f")) check_copy(ml_step_batch_wide, "AVX-512, eight lanes");
 #endif
 }
 
-/* ml_step's baseline copy (step.c), flight by flight, in the shape of a batch: on a processor
- * with AVX-512 ml_step takes its other copy (step_avx512.c), so this compares the two over the
- * same flights. A failure means the copies no longer do the same operations in the same
- * order (a compiler fusing or reordering in one of them, or code that differs between them). */
+/* ml_step's baseline and AVX2 copies (step.c, step_avx2.c), flight by flight, in the shape of
+ * a batch: on a processor with AVX2 or AVX-512 ml_step takes the widest copy, so this compares
+ * the others with it over the same flights. A failure means the copies no longer do the same
+ * operations in the same order (a compiler fusing or reordering in one of them, or code that
+ * differs between them). */
 static void baseline_steps(const ml_model *m, int n, ml_state *const s[],
                            const ml_control_source *const src[], ml_step_result res[]) {
   for (int i = 0; i < n; i++) res[i] = ml_step_base(m, s[i], src ? src[i] : NULL);
 }
 
+#if defined(__x86_64__)
+static void avx2_steps(const ml_model *m, int n, ml_state *const s[],
+                       const ml_control_source *const src[], ml_step_result res[]) {
+  for (int i = 0; i < n; i++) res[i] = ml_step_avx2(m, s[i], src ? src[i] : NULL);
+}
+#endif
+
 TEST(step_copies_match_bit_for_bit) {
 #if defined(__x86_64__)
-  if (__builtin_cpu_supports("avx512f")) check_copy(baseline_steps, "ml_step's baseline copy");
+  if (!__builtin_cpu_supports("avx2")) {
+    SKIP("this processor runs only the baseline copy of ml_step");
+    return;
+  }
+  check_copy(baseline_steps, "ml_step's baseline copy");
+  if (__builtin_cpu_supports("avx512f")) check_copy(avx2_steps, "ml_step's AVX2 copy");
+#else
+  SKIP("ml_step has one copy here");
 #endif
 }
 

@@ -40,13 +40,17 @@
 #include "microlift/core/step.h"
 #include "microlift/core/wind.h"
 
-/* The file is compiled three times, each copy with its entry point: ml_step_batch_base here
+/* The file is compiled four times, each copy with its entry point: ml_step_batch_base here
  * (eight lanes, the compiler's x86-64 baseline: four SSE2 registers a vector),
- * ml_step_batch_wide (batch_avx512.c: eight lanes in one AVX-512 register) and
+ * ml_step_batch_wide (batch_avx512.c: eight lanes in one AVX-512 register),
+ * ml_step_batch_avx2 (batch_avx2.c: four lanes in one AVX2 register; eight, in two, spill
+ * most of the stages' vectors to memory and are slower than the single flight) and
  * ml_step_batch_pair (batch_pair.c: two lanes, one SSE2 register, for groups of one or two
- * flights, where eight lanes would mostly fly copies). ml_step_batch chooses among them. */
+ * flights, where more lanes would mostly fly copies). ml_step_batch chooses among them. */
 #ifdef MLB_WIDE
 #define MLB_FN(name) name##_wide
+#elif defined(MLB_AVX2)
+#define MLB_FN(name) name##_avx2
 #elif defined(MLB_PAIR)
 #define MLB_FN(name) name##_pair
 #else
@@ -116,6 +120,14 @@ static inline vd sqrt_v(vd a) {
   if (W == 8) {
     __m512d r = _mm512_sqrt_pd((__m512d)a);
     return (vd)r;
+  }
+#elif defined(__AVX__)
+  if (W == 4) {
+    double v[4];
+    memcpy(v, &a, sizeof v);
+    __m256d r = _mm256_sqrt_pd(_mm256_loadu_pd(v));
+    memcpy(&a, &r, sizeof a);
+    return a;
   }
 #endif
   double r[W];
@@ -849,7 +861,7 @@ void MLB_FN(ml_step_batch)(const ml_model *m, int n, ml_state *const s[],
     step_group(m, n - i < W ? n - i : W, s + i, src ? src + i : NULL, res + i);
 }
 
-#if !defined(MLB_WIDE) && !defined(MLB_PAIR)
+#if !defined(MLB_WIDE) && !defined(MLB_AVX2) && !defined(MLB_PAIR)
 void ml_step_batch(const ml_model *m, int n, ml_state *const s[],
                    const ml_control_source *const src[], ml_step_result res[]) {
   if (n <= 2) {
@@ -857,9 +869,13 @@ void ml_step_batch(const ml_model *m, int n, ml_state *const s[],
     return;
   }
 #if ML_BATCH_AVX512
-  /* the AVX-512 copy where it was built and the processor runs it */
+  /* the widest copy that was built and the processor runs */
   if (__builtin_cpu_supports("avx512f")) {
     ml_step_batch_wide(m, n, s, src, res);
+    return;
+  }
+  if (__builtin_cpu_supports("avx2")) {
+    ml_step_batch_avx2(m, n, s, src, res);
     return;
   }
 #endif

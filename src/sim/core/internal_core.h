@@ -81,17 +81,20 @@ int mli_first_crossing(const ml_model *m, int events, const ml_xvec *a, const ml
                        double *frac);
 void mli_gust_jump(const ml_model *m, const ml_wind_field *f, ml_xvec *x);
 
-/* The copies of ml_step (step.c), which it chooses between: for the compiler's baseline
- * (_base) and for AVX-512 (_wide, built on x86-64 only, run where the processor has it). */
+/* The copies of ml_step (step.c), which it chooses among: for the compiler's baseline
+ * (_base), for AVX2 (_avx2) and for AVX-512 (_wide); the last two built on x86-64 only, each
+ * run where the processor has its instructions. */
 ml_step_result ml_step_base(const ml_model *m, ml_state *s, const ml_control_source *src);
+ml_step_result ml_step_avx2(const ml_model *m, ml_state *s, const ml_control_source *src);
 ml_step_result ml_step_wide(const ml_model *m, ml_state *s, const ml_control_source *src);
 
 /* The copies of ml_step_batch (batch.c), which it chooses among: eight lanes for the
- * compiler's baseline (_base) and for AVX-512 (_wide, built on x86-64 only, run where the
- * processor has it), two lanes (_pair). For the tests of each. */
+ * compiler's baseline (_base) and for AVX-512 (_wide), four for AVX2 (_avx2), the last two
+ * built on x86-64 only and run where the processor has their instructions; two lanes
+ * (_pair). For the tests of each. */
 typedef void mli_step_batch_fn(const ml_model *m, int n, ml_state *const s[],
                                const ml_control_source *const src[], ml_step_result res[]);
-mli_step_batch_fn ml_step_batch_base, ml_step_batch_wide, ml_step_batch_pair;
+mli_step_batch_fn ml_step_batch_base, ml_step_batch_avx2, ml_step_batch_wide, ml_step_batch_pair;
 
 /* fmax(lo, fmin(hi, v)) to the bit for lo < hi (NaN gives hi, as there), without the two
  * calls into libm: a tie returns a value equal to the bound, which is the bound's value. */
@@ -175,6 +178,11 @@ int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law);
 /* One step of s under law (ml_step's step, to the bit) and of its tangent ds. */
 ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law, const mlt_dirs *D,
                         mlt_x *ds);
+/* mlt_step's copies (tangent.c), which it chooses among as ml_step does: for the compiler's
+ * baseline (_base), for AVX2 (_avx2) and for AVX-512 (_wide). For the tests of each. */
+typedef ml_step_result mlt_step_fn(const ml_model *m, ml_state *s, const ml_spline_law *law,
+                                   const mlt_dirs *D, mlt_x *ds);
+mlt_step_fn mlt_step_base, mlt_step_avx2, mlt_step_wide;
 /* The flight angles of s (mli_flight_angles' bits) and their tangents, rad, m/s, m. */
 typedef struct mlt_angles {
   mlt_v V, alpha, beta, phi, theta, psi, h;

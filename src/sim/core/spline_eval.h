@@ -6,7 +6,7 @@
 #define MICROLIFT_SPLINE_EVAL_H
 
 #include <string.h>
-#ifdef __AVX512F__
+#if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
 
@@ -64,7 +64,8 @@ MLI_INLINE void mli_weights(const double a0[2], const double a1[2], const double
  * vector extensions): the same multiplies and adds, in the same order per coefficient, so the
  * bits are those of the scalar loop (the compiler did not vectorize that loop by itself). In
  * an AVX-512 copy (step_avx512.c) the six are the lanes of one register (loads masked to
- * them), else of three two-lane ones. */
+ * them), in an AVX2 copy (step_avx2.c) of a four-lane and a two-lane one, else of three
+ * two-lane ones. */
 #ifdef __AVX512F__
 MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
                             double out[ML_NCOEF]) {
@@ -73,6 +74,18 @@ MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
   for (int w = 0; w < 16; w++)
     o = _mm512_add_pd(o, _mm512_mul_pd(_mm512_maskz_loadu_pd(six, p[w]), _mm512_set1_pd(wt[w])));
   _mm512_mask_storeu_pd(out, six, o);
+}
+#elif defined(__AVX2__)
+MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
+                            double out[ML_NCOEF]) {
+  __m256d o0 = _mm256_setzero_pd();
+  __m128d o1 = _mm_setzero_pd();
+  for (int w = 0; w < 16; w++) {
+    o0 = _mm256_add_pd(o0, _mm256_mul_pd(_mm256_loadu_pd(&p[w][0]), _mm256_set1_pd(wt[w])));
+    o1 = _mm_add_pd(o1, _mm_mul_pd(_mm_loadu_pd(&p[w][4]), _mm_set1_pd(wt[w])));
+  }
+  _mm256_storeu_pd(&out[0], o0);
+  _mm_storeu_pd(&out[4], o1);
 }
 #else
 MLI_INLINE void mli_combine(const double (*p)[ML_NCOEF], const double wt[16],
@@ -141,6 +154,19 @@ MLI_INLINE void mli_rotary_spline(const ml_rotary *rt, double alpha_deg, double 
       _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(h00), y0), _mm512_mul_pd(_mm512_set1_pd(h01), y1)),
       _mm512_mul_pd(_mm512_set1_pd(h), sum));
   _mm512_mask_storeu_pd(d, seven, dk);
+#elif defined(__AVX2__) /* the seven in the lanes of two registers, node by node */
+  const double(*n0)[8] = rt->by_node[i], (*n1)[8] = rt->by_node[i + 1];
+  double dk[8];
+  for (int half = 0; half < 8; half += 4) {
+    const __m256d y0 = _mm256_loadu_pd(n0[0] + half), y1 = _mm256_loadu_pd(n1[0] + half);
+    const __m256d s0 = _mm256_loadu_pd(n0[1] + half), s1 = _mm256_loadu_pd(n1[1] + half);
+    const __m256d sum = _mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(h10), s0),
+                                      _mm256_mul_pd(_mm256_set1_pd(h11), s1));
+    _mm256_storeu_pd(dk + half, _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(h00), y0),
+                                                            _mm256_mul_pd(_mm256_set1_pd(h01), y1)),
+                                              _mm256_mul_pd(_mm256_set1_pd(h), sum)));
+  }
+  memcpy(d, dk, ML_NRD * sizeof *d);
 #else
   for (int k = 0; k < ML_NRD; k++)
     d[k] = h00 * rt->total[k][i] + h01 * rt->total[k][i + 1] +

@@ -11,12 +11,13 @@
  * straight at ground speed V (docs/model.md section 6). The step is split at the crossing, the jump
  * applied there, and the rest of the step integrated, so RK4 never straddles the wind step.
  *
- * The file is compiled twice: ml_step_base here, for the compiler's x86-64 baseline, and
- * ml_step_wide (step_avx512.c) for AVX-512, whose wider registers and three-operand
- * instructions carry the same operations in fewer instructions (and the table spline's six
- * sums in one register: spline_eval.h); ml_step takes the second where it was built and the
- * processor runs it. Each floating-point operation is the same, in the same order, unfused
- * (-ffp-contract=off): the same bits. */
+ * The file is compiled three times: ml_step_base here, for the compiler's x86-64 baseline,
+ * ml_step_avx2 (step_avx2.c) for AVX2 and ml_step_wide (step_avx512.c) for AVX-512, whose
+ * wider registers and three-operand instructions carry the same operations in fewer
+ * instructions (and the table spline's six sums in one or two registers: spline_eval.h);
+ * ml_step takes the widest that was built and the processor runs. Each floating-point
+ * operation is the same, in the same order, unfused (-ffp-contract=off, and no -mfma): the
+ * same bits. */
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
@@ -34,9 +35,11 @@
 
 #include "stages.h"
 
-/* this copy's name of the step: _wide (AVX-512) or _base */
+/* this copy's name of the step: _wide (AVX-512), _avx2 or _base */
 #ifdef MLS_WIDE
 #define MLS_FN(name) name##_wide
+#elif defined(MLS_AVX2)
+#define MLS_FN(name) name##_avx2
 #else
 #define MLS_FN(name) name##_base
 #endif
@@ -224,7 +227,7 @@ ml_step_result MLS_FN(ml_step)(const ml_model *m, ml_state *s, const ml_control_
   return step_finish(m, s, src, &x1, outside, events == 0 ? &c_end : NULL);
 }
 
-#ifndef MLS_WIDE /* compiled once */
+#if !defined(MLS_WIDE) && !defined(MLS_AVX2) /* compiled once */
 ml_step_result mli_step_finish(const ml_model *m, ml_state *s, const ml_control_source *src,
                                const ml_xvec *x_end, int outside, const ml_controls *c_end) {
   return step_finish(m, s, src, x_end, outside, c_end);
@@ -241,8 +244,9 @@ void mli_gust_jump(const ml_model *m, const ml_wind_field *f, ml_xvec *x) {
 
 ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src) {
 #if ML_STEP_AVX512
-  /* the AVX-512 copy where it was built and the processor runs it */
+  /* the widest copy that was built and the processor runs */
   if (__builtin_cpu_supports("avx512f")) return ml_step_wide(m, s, src);
+  if (__builtin_cpu_supports("avx2")) return ml_step_avx2(m, s, src);
 #endif
   return ml_step_base(m, s, src);
 }

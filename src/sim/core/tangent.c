@@ -15,10 +15,11 @@
  * tests/optimize/test_tangent.c checks the tangents against central differences.
  *
  * The lanes' arithmetic is most of a tangent flight's time, and a vector of 16 doubles fits
- * two AVX-512 registers but eight SSE2 ones: on x86-64 the file is compiled a second time for
- * AVX-512 (tangent_avx512.c defines MLT_WIDE), and mlt_step and mlt_flight_angles take that
- * copy where the processor has it. The operations are the same, each in its order (no
- * contraction into FMA, -ffp-contract=off), so both copies give the same bits. */
+ * two AVX-512 registers, four AVX2 ones, but eight SSE2 ones: on x86-64 the file is compiled
+ * again for AVX-512 (tangent_avx512.c defines MLT_WIDE) and for AVX2 (tangent_avx2.c,
+ * MLT_AVX2), and mlt_step and mlt_flight_angles take the widest copy the processor runs. The
+ * operations are the same, each in its order (no contraction into FMA, -ffp-contract=off), so both
+ * copies give the same bits. */
 #include <gsl/gsl_spline.h>
 #include <math.h>
 #include <string.h>
@@ -35,18 +36,18 @@
 #include "microlift/core/wind.h"
 #include "spline_eval.h"
 
-/* this copy's names of the entry points: _wide (AVX-512) or _base */
+/* this copy's names of the entry points: _wide (AVX-512), _avx2 or _base */
 #ifdef MLT_WIDE
 #define MLT_FN(name) name##_wide
+#elif defined(MLT_AVX2)
+#define MLT_FN(name) name##_avx2
 #else
 #define MLT_FN(name) name##_base
 #endif
-ml_step_result mlt_step_wide(const ml_model *m, ml_state *s, const ml_spline_law *law,
-                             const mlt_dirs *D, mlt_x *ds);
 void mlt_flight_angles_wide(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
                             mlt_angles *da);
-ml_step_result mlt_step_base(const ml_model *m, ml_state *s, const ml_spline_law *law,
-                             const mlt_dirs *D, mlt_x *ds);
+void mlt_flight_angles_avx2(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
+                            mlt_angles *da);
 void mlt_flight_angles_base(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
                             mlt_angles *da);
 
@@ -54,7 +55,7 @@ typedef mlt_v tv3[3];
 
 /* ------------------------------------------------------------------ the law */
 
-#ifndef MLT_WIDE /* compiled once */
+#if !defined(MLT_WIDE) && !defined(MLT_AVX2) /* compiled once */
 int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law) {
   /* node k's basis spline (1 at t_k, 0 at the other nodes): its second derivatives at the
    * nodes from GSL itself, so the weights are those of the law GSL evaluates */
@@ -596,16 +597,23 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
 
 /* ------------------------------------------------------------------ the step */
 
-#ifndef MLT_WIDE
+#if !defined(MLT_WIDE) && !defined(MLT_AVX2)
 #if ML_TANGENT_AVX512
-/* the AVX-512 copy where it was built and the processor runs it */
-static int wide(void) { return __builtin_cpu_supports("avx512f"); }
+/* the widest copy that was built and the processor runs: 2 AVX-512, 1 AVX2, 0 the baseline */
+static int width(void) {
+  return __builtin_cpu_supports("avx512f") ? 2 : __builtin_cpu_supports("avx2") ? 1 : 0;
+}
 #endif
 
 ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law, const mlt_dirs *D,
                         mlt_x *ds) {
 #if ML_TANGENT_AVX512
-  if (wide()) return mlt_step_wide(m, s, law, D, ds);
+  switch (width()) {
+  case 2:
+    return mlt_step_wide(m, s, law, D, ds);
+  case 1:
+    return mlt_step_avx2(m, s, law, D, ds);
+  }
 #endif
   return mlt_step_base(m, s, law, D, ds);
 }
@@ -613,8 +621,12 @@ ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law
 void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
                        mlt_angles *da) {
 #if ML_TANGENT_AVX512
-  if (wide()) {
+  switch (width()) {
+  case 2:
     mlt_flight_angles_wide(m, s, ds, a, da);
+    return;
+  case 1:
+    mlt_flight_angles_avx2(m, s, ds, a, da);
     return;
   }
 #endif
