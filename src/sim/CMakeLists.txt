@@ -80,3 +80,9 @@ target_link_libraries(mlsim PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::NLO
 # the step is the hot path of every command: -O3 (bits do not change with the level:
 # -ffp-contract=off and no -ffast-math keep every floating-point operation in order)
 target_compile_options(mlsim PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
+# GCC merges the stages' zeroed vectors (a few hundred bytes of a lane record) into
+# `rep stosq`, which costs tens of cycles to start on AMD Zen: a fifth of the batch's stages
+# (perf). Small memsets become unrolled stores; large ones stay libc's memset. Same values.
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_compile_options(mlsim PRIVATE -mmemset-strategy=unrolled_loop:512:noalign,libcall:-1:noalign)
+endif()

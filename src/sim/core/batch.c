@@ -422,12 +422,17 @@ static void b_rotary_eval(const ml_aircraft *ac, vd alpha, vd d[ML_NRD]) {
     off[l] = (int)i[l];
     same &= off[l] == off[0];
   }
-  /* beyond the data the edge's values fade into the zero-lift ones */
-  const double bw = ac->envelope.blend_deg;
-  const vd dist = mlv_abs(a - edge);
-  vd f = bw > 0.0 ? dist / bw : splat(1.0);
-  f = mlv_select((vm)(f < 1.0), f, splat(1.0)); /* fmin(1, f), NaN too */
-  const vd sm = f * f * (3.0 - 2.0 * f);
+  /* beyond the data the edge's values fade into the zero-lift ones (no lane beyond: no fade
+   * to work out, the select would take every lane's dk) */
+  const int all_inside = !any_v(~inside);
+  vd sm = splat(0.0);
+  if (!all_inside) {
+    const double bw = ac->envelope.blend_deg;
+    const vd dist = mlv_abs(a - edge);
+    vd f = bw > 0.0 ? dist / bw : splat(1.0);
+    f = mlv_select((vm)(f < 1.0), f, splat(1.0)); /* fmin(1, f), NaN too */
+    sm = f * f * (3.0 - 2.0 * f);
+  }
   for (int k = 0; k < ML_NRD; k++) {
     vd y0, y1, s0, s1;
     if (same) { /* one cell for all lanes: its nodes loaded once */
@@ -438,7 +443,7 @@ static void b_rotary_eval(const ml_aircraft *ac, vd alpha, vd d[ML_NRD]) {
       s0 = gather(rt->slope[k], off, 0), s1 = gather(rt->slope[k], off, 1);
     }
     const vd dk = h00 * y0 + h01 * y1 + h * (h10 * s0 + h11 * s1);
-    d[k] = mlv_select(inside, dk, (1.0 - sm) * dk + sm * rt->zero_lift[k]);
+    d[k] = all_inside ? dk : mlv_select(inside, dk, (1.0 - sm) * dk + sm * rt->zero_lift[k]);
   }
 }
 
