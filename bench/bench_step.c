@@ -109,7 +109,7 @@ static void report_batch(const ml_model *m, double sim_s, double single_wall, do
   }
   double rate = (double)n / best, rate_cpu = (double)n / best_cpu;
   printf("batched, %d flights in groups of %d: %.3f M steps per second (per CPU second: %.3f M)\n",
-         BATCH_FLIGHTS, ML_BATCH_LANES, rate / 1e6, rate_cpu / 1e6);
+         BATCH_FLIGHTS, ml_step_batch_lanes(), rate / 1e6, rate_cpu / 1e6);
   printf("batched against single flight: %.2f x (per CPU second: %.2f x)\n",
          rate / ((double)single_n / single_wall), rate_cpu / ((double)single_n / single_cpu));
 }

@@ -867,6 +867,13 @@ void MLB_FN(ml_step_batch)(const ml_model *m, int n, ml_state *const s[],
 }
 
 #if !defined(MLB_WIDE) && !defined(MLB_AVX2) && !defined(MLB_PAIR)
+int ml_step_batch_lanes(void) {
+#if ML_BATCH_AVX512
+  if (!__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2")) return 4;
+#endif
+  return ML_BATCH_LANES;
+}
+
 void ml_step_batch(const ml_model *m, int n, ml_state *const s[],
                    const ml_control_source *const src[], ml_step_result res[]) {
   if (n <= 2) {

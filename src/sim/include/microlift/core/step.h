@@ -28,9 +28,12 @@ ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *
  * does not drift however long the flight. */
 double ml_time_at(const ml_model *m, int64_t k);
 
-/* Flights advanced together: ML_BATCH_LANES of them per group, in vector lanes (eight: one
- * AVX-512 register where the processor has it, four SSE2 registers elsewhere). */
+/* Flights advanced together: up to ML_BATCH_LANES of them per group, in vector lanes (eight
+ * in one AVX-512 register where the processor has it, four in one AVX2 register where it has
+ * AVX2 but not AVX-512, eight in four SSE2 registers elsewhere); ml_step_batch_lanes: the
+ * group of this processor's copy (one or two flights fly in a group of two). */
 enum { ML_BATCH_LANES = 8 };
+int ml_step_batch_lanes(void);
 /* Advance n independent flights of m by one step each: s[i] with control source src[i]
  * (src NULL, or src[i] NULL: s[i]'s held controls), res[i] what ml_step returns for it.
  * Each flight's new state is, to the bit, the one ml_step gives it alone; the flights may
