@@ -869,7 +869,7 @@ void MLB_FN(ml_step_batch)(const ml_model *m, int n, ml_state *const s[],
 #if !defined(MLB_WIDE) && !defined(MLB_AVX2) && !defined(MLB_PAIR)
 int ml_step_batch_lanes(void) {
 #if ML_BATCH_AVX512
-  if (!__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2")) return 4;
+  if (mli_widest_copy() == MLI_COPY_AVX2) return 4;
 #endif
   return ML_BATCH_LANES;
 }
@@ -882,13 +882,15 @@ void ml_step_batch(const ml_model *m, int n, ml_state *const s[],
   }
 #if ML_BATCH_AVX512
   /* the widest copy that was built and the processor runs */
-  if (__builtin_cpu_supports("avx512f")) {
+  switch (mli_widest_copy()) {
+  case MLI_COPY_AVX512:
     ml_step_batch_wide(m, n, s, src, res);
     return;
-  }
-  if (__builtin_cpu_supports("avx2")) {
+  case MLI_COPY_AVX2:
     ml_step_batch_avx2(m, n, s, src, res);
     return;
+  case MLI_COPY_BASE:
+    break;
   }
 #endif
   ml_step_batch_base(m, n, s, src, res);

@@ -96,6 +96,17 @@ typedef void mli_step_batch_fn(const ml_model *m, int n, ml_state *const s[],
                                const ml_control_source *const src[], ml_step_result res[]);
 mli_step_batch_fn ml_step_batch_base, ml_step_batch_avx2, ml_step_batch_wide, ml_step_batch_pair;
 
+/* Which of the x86-64 copies of the step, the batch and the tangent flights (built where
+ * ML_STEP_AVX512, ML_BATCH_AVX512, ML_TANGENT_AVX512) this processor runs: the widest. */
+typedef enum { MLI_COPY_BASE, MLI_COPY_AVX2, MLI_COPY_AVX512 } mli_copy;
+static inline mli_copy mli_widest_copy(void) {
+#if defined(__x86_64__)
+  if (__builtin_cpu_supports("avx512f")) return MLI_COPY_AVX512;
+  if (__builtin_cpu_supports("avx2")) return MLI_COPY_AVX2;
+#endif
+  return MLI_COPY_BASE;
+}
+
 /* fmax(lo, fmin(hi, v)) to the bit for lo < hi (NaN gives hi, as there), without the two
  * calls into libm: a tie returns a value equal to the bound, which is the bound's value. */
 static inline double mli_clamp(double v, double lo, double hi) {

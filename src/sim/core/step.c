@@ -245,8 +245,14 @@ void mli_gust_jump(const ml_model *m, const ml_wind_field *f, ml_xvec *x) {
 ml_step_result ml_step(const ml_model *m, ml_state *s, const ml_control_source *src) {
 #if ML_STEP_AVX512
   /* the widest copy that was built and the processor runs */
-  if (__builtin_cpu_supports("avx512f")) return ml_step_wide(m, s, src);
-  if (__builtin_cpu_supports("avx2")) return ml_step_avx2(m, s, src);
+  switch (mli_widest_copy()) {
+  case MLI_COPY_AVX512:
+    return ml_step_wide(m, s, src);
+  case MLI_COPY_AVX2:
+    return ml_step_avx2(m, s, src);
+  case MLI_COPY_BASE:
+    break;
+  }
 #endif
   return ml_step_base(m, s, src);
 }

@@ -18,7 +18,7 @@
  * two AVX-512 registers, four AVX2 ones, but eight SSE2 ones: on x86-64 the file is compiled
  * again for AVX-512 (tangent_avx512.c defines MLT_WIDE) and for AVX2 (tangent_avx2.c,
  * MLT_AVX2), and mlt_step and mlt_flight_angles take the widest copy the processor runs. The
- * operations are the same, each in its order (no contraction into FMA, -ffp-contract=off), so both
+ * operations are the same, each in its order (no contraction into FMA, -ffp-contract=off), so all
  * copies give the same bits. */
 #include <gsl/gsl_spline.h>
 #include <math.h>
@@ -598,21 +598,16 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
 /* ------------------------------------------------------------------ the step */
 
 #if !defined(MLT_WIDE) && !defined(MLT_AVX2)
-#if ML_TANGENT_AVX512
-/* the widest copy that was built and the processor runs: 2 AVX-512, 1 AVX2, 0 the baseline */
-static int width(void) {
-  return __builtin_cpu_supports("avx512f") ? 2 : __builtin_cpu_supports("avx2") ? 1 : 0;
-}
-#endif
-
 ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law, const mlt_dirs *D,
                         mlt_x *ds) {
 #if ML_TANGENT_AVX512
-  switch (width()) {
-  case 2:
+  switch (mli_widest_copy()) {
+  case MLI_COPY_AVX512:
     return mlt_step_wide(m, s, law, D, ds);
-  case 1:
+  case MLI_COPY_AVX2:
     return mlt_step_avx2(m, s, law, D, ds);
+  case MLI_COPY_BASE:
+    break;
   }
 #endif
   return mlt_step_base(m, s, law, D, ds);
@@ -621,13 +616,15 @@ ml_step_result mlt_step(const ml_model *m, ml_state *s, const ml_spline_law *law
 void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
                        mlt_angles *da) {
 #if ML_TANGENT_AVX512
-  switch (width()) {
-  case 2:
+  switch (mli_widest_copy()) {
+  case MLI_COPY_AVX512:
     mlt_flight_angles_wide(m, s, ds, a, da);
     return;
-  case 1:
+  case MLI_COPY_AVX2:
     mlt_flight_angles_avx2(m, s, ds, a, da);
     return;
+  case MLI_COPY_BASE:
+    break;
   }
 #endif
   mlt_flight_angles_base(m, s, ds, a, da);
