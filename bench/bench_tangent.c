@@ -2,7 +2,8 @@
  *   CPU seconds per step of a tangent-linear flight (the flight and its derivatives in
  *   MLT_W node directions, tangent.c) against those of the same flight stepped by ml_step,
  *   and what a Jacobian of nv unknowns costs either way, in flights: finite differences fly
- *   nv flights, the tangent ceil(nv / MLT_W) tangent flights.
+ *   nv flights (and the value flight), the tangent ceil(nv / MLT_W) tangent flights (the
+ *   first of which gives the values: the optimizer flies no value flight of its own).
  * usage: bench_tangent [SCENARIO] [FLIGHTS]   (defaults paper-case2, 20 flights of its T) */
 #include <math.h>
 #include <stdint.h>
@@ -83,8 +84,8 @@ int main(int argc, char **argv) {
   static const int nvs[2] = {10, 30};
   for (int i = 0; i < 2; i++) {
     int nb = (nvs[i] + MLT_W - 1) / MLT_W;
-    printf("Jacobian of %d unknowns: finite differences %d + 1 flights, tangent %d + 1 "
-           "(cost of %.1f + 1)\n",
+    printf("Jacobian and values at %d unknowns: finite differences %d + 1 flights, tangent %d "
+           "(cost of %.1f)\n",
            nvs[i], nvs[i], nb, nb * ratio);
   }
   ml_spline_law_free(&law);

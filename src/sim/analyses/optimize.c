@@ -11,8 +11,9 @@
  * other at the same point, so the values (and the Jacobian) are cached per point.
  *
  * Gradients: exact, by tangent-linear flights (tangent.c): one flight carries the derivatives
- * of its state with respect to MLT_W node values, so a Jacobian costs its value flight and
- * ceil(unknowns / MLT_W) tangent flights, shared among threads. When asked (fd_only), they
+ * of its state with respect to MLT_W node values, so a Jacobian costs ceil(unknowns / MLT_W)
+ * tangent flights, shared among threads; asked at a new point, the first of them gives the
+ * values there too (it flies the value flight's flight, to the bit). When asked (fd_only), they
  * are forward (or central) finite differences of the whole flight, one flight per unknown,
  * flown together (ml_step_batch, each flight the bits it has alone). The result says which
  * (gradient_method). The model is const and shared; each thread has its own law and state.
@@ -277,10 +278,11 @@ static void tangent_sample(const problem *P, long k, const ml_state *s, const ml
   }
 }
 
-/* Block b's columns of the Jacobian at x from one tangent flight on thread tid's law.
- * Returns 0, or -1 if the flight failed (its columns 0, as the failed flight's values are
- * constant). */
-static int fly_tangent(problem *P, int tid, int b, const double *x) {
+/* Block b's columns of the Jacobian at x from one tangent flight on thread tid's law, and
+ * (out not NULL) the values fly_values gives at x, to the bit: the tangent flight is ml_step's
+ * flight, its path samples mli_flight_angles' angles. Returns 0, or -1 if the flight failed
+ * (its columns 0, as the failed flight's values are constant). */
+static int fly_tangent(problem *P, int tid, int b, const double *x, double *out) {
   ml_spline_law *law = &P->law[tid];
   const mlt_dirs *D = &P->dirs[b];
   set_law(P, law, x);
@@ -300,6 +302,11 @@ static int fly_tangent(problem *P, int tid, int b, const double *x) {
   for (long k = 0; k <= P->n_steps && rc == 0; k++) {
     if (k > 0 && mlt_step(P->m, &s, law, D, &ds) != ML_STEP_OK) rc = -1;
     if (rc == 0) tangent_sample(P, k, &s, &ds, mx, dmx, &a, &da);
+  }
+  if (out) { /* flight_end's values, from this flight's state, samples and maxima */
+    trial_flight f = {.s = s, .d = a, .out = out};
+    memcpy(out + 1 + P->n_eq, mx, (size_t)P->n_ineq * sizeof *mx);
+    flight_end(P, &f, rc != 0);
   }
   const mlt_v fin[ML_GOAL_N] = {[ML_GOAL_V] = da.V,
                                 [ML_GOAL_BETA] = k_r2d * da.beta,
@@ -324,12 +331,16 @@ static int fly_tangent(problem *P, int tid, int b, const double *x) {
 typedef struct tan_job {
   problem *P;
   int tid;
+  double *val; /* block 0's flight gives the values (NULL: they are known) */
+  int fail;    /* that flight's return */
 } tan_job;
 
 static void *tan_worker(void *arg) {
   tan_job *J = arg;
-  for (int b = J->tid; b < J->P->n_blocks; b += J->P->threads)
-    fly_tangent(J->P, J->tid, b, J->P->xc);
+  for (int b = J->tid; b < J->P->n_blocks; b += J->P->threads) {
+    int rc = fly_tangent(J->P, J->tid, b, J->P->xc, b == 0 ? J->val : NULL);
+    if (b == 0) J->fail = rc;
+  }
   return NULL;
 }
 
@@ -349,13 +360,16 @@ static void run_shares(void *(*fn)(void *), void *jobs, size_t size, int n) {
   }
 }
 
-/* The Jacobian at P->xc by tangent flights, the threads taking blocks in turn. */
-static void exact_jacobian(problem *P) {
-  tan_job jobs[MAX_THREADS];
-  for (int t = 0; t < P->threads; t++) jobs[t] = (tan_job){P, t};
+/* The Jacobian at P->xc by tangent flights, the threads taking blocks in turn; with val, the
+ * values there too (the first block's flight, no flight of their own). Returns that flight's
+ * return (0 without val). */
+static int exact_jacobian(problem *P, double *val) {
+  tan_job jobs[MAX_THREADS] = {{0}}; /* zeroed: the compiler cannot see threads >= 1 */
+  for (int t = 0; t < P->threads; t++) jobs[t] = (tan_job){P, t, t == 0 ? val : NULL, 0};
   run_shares(tan_worker, jobs, sizeof jobs[0], P->threads);
   P->flights += P->n_blocks;
   P->tangent_flights += P->n_blocks;
+  return jobs[0].fail;
 }
 
 typedef struct fd_job {
@@ -456,14 +470,23 @@ static void evaluate(problem *P, const double *x, int want_jac) {
     P->have = 1;
     P->have_jac = 0;
     int fail;
-    if (!take_ahead(P, x, P->val, &fail)) fail = P->fn(P->ctx, 0, x, P->val);
+    if (take_ahead(P, x, P->val, &fail)) {
+      P->flights++;
+    } else if (want_jac && !P->fd_why) {
+      /* the tangent flights fly the value flight's flight: its values come with them */
+      P->gradients++;
+      fail = exact_jacobian(P, P->val);
+      P->have_jac = 1;
+    } else {
+      fail = P->fn(P->ctx, 0, x, P->val);
+      P->flights++;
+    }
     if (fail) P->failed = 1;
-    P->flights++;
   }
   if (!want_jac || P->have_jac) return;
   P->gradients++;
   if (!P->fd_why) {
-    exact_jacobian(P);
+    exact_jacobian(P, NULL);
     P->have_jac = 1;
     return;
   }
