@@ -62,6 +62,9 @@ endif()
 
 enable_testing()
 add_subdirectory(src/sim)
+if(ML_WITH_PLOT OR ML_WITH_RENDER)
+  add_subdirectory(src/png) # PNG encoding, for both
+endif()
 if(ML_WITH_PLOT)
   add_subdirectory(src/plot)
 endif()

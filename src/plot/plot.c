@@ -1,9 +1,14 @@
-/* plot.c: figures of line plots and shaded fields, PNG through PLplot's pngcairo device.
+/* plot.c: figures of line plots and shaded fields: PLplot's memcairo device draws them into
+ * memory, src/png encodes them (PLplot's pngcairo device left the encoding to cairo, at zlib's
+ * default level and libpng's adaptive filters: a figure of 1400 x 1900 took 0.15 to 0.24 s
+ * there, 0.07 to 0.09 s here, the drawing included).
  *
  * Layout is done here rather than with PLplot's subpages, so that a figure title, colour bars
  * and legends have room: every panel gets a cell of the page (normalized device coordinates)
  * and a viewport inside it with fixed margins for the labels. */
 #include "plot.h"
+
+#include "png_encode.h"
 
 #include <math.h>
 #include <plplot.h>
@@ -12,8 +17,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 /* PLplot keeps one global state: one figure at a time. */
 static pthread_mutex_t g_plot_lock = PTHREAD_MUTEX_INITIALIZER;
@@ -369,20 +372,23 @@ int mlp_write_png(const mlp_figure *fig, const char *path, char *err, size_t err
     set_err(err, err_len, "%s: plot: %dx%d pixels is too large", path, W, H);
     return -1;
   }
-  /* PLplot exits the process when it cannot open its output: find out first */
   FILE *probe = fopen(path, "wb");
   if (!probe) {
     set_err(err, err_len, "%s: cannot create the file (does its folder exist?)", path);
     return -1;
   }
-  fclose(probe);
 
+  /* memcairo draws over what the buffer holds (R, G, B, A bytes): opaque white */
+  unsigned char *rgba = malloc((size_t)W * (size_t)H * 4);
+  if (!rgba) {
+    fclose(probe);
+    set_err(err, err_len, "%s: plot: out of memory for %dx%d pixels", path, W, H);
+    return -1;
+  }
+  memset(rgba, 0xff, (size_t)W * (size_t)H * 4);
   pthread_mutex_lock(&g_plot_lock);
-  char geometry[64];
-  snprintf(geometry, sizeof geometry, "%dx%d", W, H);
-  plsdev("pngcairo");
-  plsfnam(path);
-  plsetopt("geometry", geometry);
+  plsdev("memcairo");
+  plsmema(W, H, rgba);
   plscolbg(255, 255, 255);
   plinit();
   plschr(0.0, TEXT_SCALE);
@@ -409,11 +415,13 @@ int mlp_write_png(const mlp_figure *fig, const char *path, char *err, size_t err
   }
   plend();
   pthread_mutex_unlock(&g_plot_lock);
-
-  struct stat st;
-  if (stat(path, &st) != 0 || st.st_size == 0) {
-    set_err(err, err_len, "%s: plot: the PNG device wrote nothing", path);
-    return -1;
+  char msg[256] = "";
+  int rc = mlpng_encode(probe, rgba, W, H, 0, msg, sizeof msg);
+  free(rgba);
+  if (fclose(probe) != 0 && rc == 0) {
+    rc = -1;
+    snprintf(msg, sizeof msg, "the file could not be written");
   }
-  return 0;
+  if (rc) set_err(err, err_len, "%s: plot: write failed: %s", path, msg);
+  return rc;
 }

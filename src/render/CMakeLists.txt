@@ -1,7 +1,6 @@
 # The off-screen renderer: abstract scene (no GL), GL drawing through OSMesa, PNG writer.
 # OSMesa is not linked: it is opened at run time (dlopen), so the program runs without it.
 pkg_check_modules(OSMESA REQUIRED osmesa) # headers at build time only
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET GLOBAL libpng)
 
 # the glider mesh, compiled in so frames can be made with no files at hand
 set(ML_MESH ${PROJECT_SOURCE_DIR}/assets/mesh/ash26e.obj)
@@ -24,4 +23,4 @@ target_include_directories(mlrender PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 # the abstract scene and its helpers know no GL: gl_table.h refuses to compile in them
 set_source_files_properties(scene.c font.c mesh.c png_writer.c recorder.c video.c
                             PROPERTIES COMPILE_DEFINITIONS MLR_GL_FREE)
-target_link_libraries(mlrender PUBLIC mlsim PkgConfig::PNG Threads::Threads ${CMAKE_DL_LIBS} m)
+target_link_libraries(mlrender PUBLIC mlsim mlpng Threads::Threads ${CMAKE_DL_LIBS} m)

@@ -1,79 +1,24 @@
-/* png_writer.c: PNG encoding (libpng, zlib level 1, no filter) and the writer thread that
- * encodes one frame while the next is drawn. Every file goes through ml_outfile (a temporary
- * name in the same folder, renamed into place), so a crash never leaves a broken PNG. */
-#include <png.h>
+/* png_writer.c: frames to PNG files (src/png: libpng, zlib level 1, no filter) and the writer
+ * threads that encode frames while the next is drawn. Every file goes through ml_outfile (a
+ * temporary name in the same folder, renamed into place), so a crash never leaves a broken
+ * PNG. */
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "png_encode.h"
 #include "render_internal.h"
-
-typedef struct png_failure {
-  char msg[256];
-} png_failure;
-
-static void on_png_error(png_structp png, png_const_charp msg) {
-  png_failure *f = png_get_error_ptr(png);
-  snprintf(f->msg, sizeof f->msg, "%s", msg);
-  png_longjmp(png, 1);
-}
-
-static void on_png_warning(png_structp png, png_const_charp msg) {
-  (void)png;
-  (void)msg;
-}
-
-/* Encode to an open file; returns 0 or -1 with why in f. */
-static int encode(FILE *fp, const unsigned char *rgba, int w, int h, int bottom_up,
-                  png_failure *f) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, f, on_png_error, on_png_warning);
-  if (!png) {
-    snprintf(f->msg, sizeof f->msg, "out of memory");
-    return -1;
-  }
-  png_infop info = png_create_info_struct(png);
-  png_bytep *rows = malloc(sizeof(png_bytep) * (size_t)h);
-  if (!info || !rows) {
-    png_destroy_write_struct(&png, info ? &info : NULL);
-    free(rows);
-    snprintf(f->msg, sizeof f->msg, "out of memory");
-    return -1;
-  }
-  for (int y = 0; y < h; y++)
-    rows[y] = (png_bytep)(rgba + (size_t)(bottom_up ? h - 1 - y : y) * (size_t)w * 4);
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    free(rows);
-    return -1;
-  }
-  png_init_io(png, fp);
-  /* level 1 and the cheapest filter: the library default (level 6, adaptive filters) costs
-   * three to four times as long for frames that are a little smaller. Of the cheap filters,
-   * NONE beats SUB on our frames in time (13 vs 16 ms at 1280x720) and in size (337 vs
-   * 356 KB): their large flat areas give deflate long matches either way */
-  png_set_compression_level(png, 1);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
-  png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-  png_write_info(png, info);
-  png_set_filler(png, 0, PNG_FILLER_AFTER); /* the buffer is RGBA; the file is RGB */
-  png_write_image(png, rows);
-  png_write_end(png, NULL);
-  png_destroy_write_struct(&png, &info);
-  free(rows);
-  return 0;
-}
 
 ml_status mlr_png_write(const char *path, const unsigned char *rgba, int w, int h, int bottom_up,
                         ml_error *err) {
   ml_outfile out;
   ml_status st = ml_outfile_open(&out, path, err);
   if (st != ML_OK) return st;
-  png_failure f = {""};
-  if (encode(out.f, rgba, w, h, bottom_up, &f) != 0) {
+  char msg[256] = "";
+  if (mlpng_encode(out.f, rgba, w, h, bottom_up, msg, sizeof msg) != 0) {
     ml_outfile_abort(&out);
-    return ml_fail(err, ML_ERUNTIME, "%s: write failed: %s", path, f.msg);
+    return ml_fail(err, ML_ERUNTIME, "%s: write failed: %s", path, msg);
   }
   return ml_outfile_commit(&out, err);
 }
