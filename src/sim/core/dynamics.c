@@ -163,16 +163,20 @@ int mli_deriv_eval(const ml_model *m, const ml_xvec *x, ml_controls ctl, mli_eva
   return e->outside;
 }
 
+void mli_flight_angles_eval(const ml_model *m, const ml_state *s, mli_angles *a, mli_eval *e) {
+  stage_kinematics(m, &s->x, 1, e);
+  a->V = e->V;
+  a->alpha = e->alpha;
+  a->beta = e->beta;
+  double psi;
+  mlu_dcm_to_euler(e->L, &a->phi, &a->theta, &psi);
+  a->psi = mlu_unwrap(psi, s->psi_cont);
+  a->h = e->h;
+}
+
 void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a) {
   mli_eval e;
-  stage_kinematics(m, &s->x, 1, &e);
-  a->V = e.V;
-  a->alpha = e.alpha;
-  a->beta = e.beta;
-  double psi;
-  mlu_dcm_to_euler(e.L, &a->phi, &a->theta, &psi);
-  a->psi = mlu_unwrap(psi, s->psi_cont);
-  a->h = e.h;
+  mli_flight_angles_eval(m, s, a, &e);
 }
 
 void ml_derivatives(const ml_model *m, const ml_state *s, ml_controls ctl, ml_xvec *dx,

@@ -166,6 +166,9 @@ typedef struct mli_angles {
   double V, alpha, beta, phi, theta, psi, h; /* m/s, rad (psi continuous), m */
 } mli_angles;
 void mli_flight_angles(const ml_model *m, const ml_state *s, mli_angles *a);
+/* The same, and the kinematics and wind stage they come from into e (its kinematic and wind
+ * fields only: L, w, grad, Lw, v_r, v_earth, V, h, alpha, beta), as mli_deriv_eval finds them. */
+void mli_flight_angles_eval(const ml_model *m, const ml_state *s, mli_angles *a, mli_eval *e);
 
 /* Tangent-linear flights (tangent.c): a flight flown as ml_step flies it (the same bits) that
  * carries the derivatives of its state with respect to MLT_W directions in the node values

@@ -841,10 +841,8 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
 
 void MLT_FN(mlt_flight_angles)(const ml_model *m, const ml_state *s, const mlt_x *ds, mli_angles *a,
                                mlt_angles *da) {
-  mli_flight_angles(m, s, a);
-  mli_eval e;
-  ml_xvec dx;
-  mli_deriv_eval(m, &s->x, s->ctl, &e, &dx);
+  mli_eval e; /* the kinematics are all tan_kinematics takes of the stages */
+  mli_flight_angles_eval(m, s, a, &e);
   mlt_eval t;
   tan_kinematics(m, &s->x, &e, ds, &t);
   da->V = t.V;
