@@ -23,7 +23,8 @@ static void on_png_warning(png_structp png, png_const_charp msg) {
 int mlpng_encode(FILE *fp, const unsigned char *rgba, int w, int h, int bottom_up, char *msg,
                  size_t msg_len) {
   png_failure f = {msg, msg_len};
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &f, on_png_error, on_png_warning);
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &f, on_png_error, on_png_warning);
   if (!png) {
     snprintf(msg, msg_len, "out of memory");
     return -1;
