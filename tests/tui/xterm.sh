@@ -52,12 +52,22 @@ fail() {
   [ -n "${ML_XTERM_SHOTS:-}" ] && echo "screenshots in $ML_XTERM_SHOTS" >&2
   exit 1
 }
-# the X server on a free display (it writes the number once it takes connections)
-Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$work/display" 2>"$work/xvfb.log" &
+# the X server on a free display (it writes the number once it takes connections), kept
+# as it is when a client leaves (-noreset: a server that resets refuses connections a while)
+Xvfb -displayfd 3 -noreset -screen 0 1280x1024x24 -nolisten tcp 3>"$work/display" 2>"$work/xvfb.log" &
 xpid=$!
 for _ in $(seq 1 100); do [ -s "$work/display" ] && break; kill -0 $xpid 2>/dev/null || break; sleep 0.1; done
 [ -s "$work/display" ] || { echo "SKIP $case_name: Xvfb did not start: $(tail -1 "$work/xvfb.log")"; exit 77; }
 export DISPLAY=:$(cat "$work/display")
+# and a client reaches it before the terminal tries (once, under ASan on a loaded machine,
+# xterm could not open the display just after the number was written)
+for _ in $(seq 1 100); do
+  xdotool getdisplaygeometry >/dev/null 2>&1 && break
+  kill -0 $xpid 2>/dev/null || break
+  sleep 0.1
+done
+xdotool getdisplaygeometry >/dev/null 2>&1 ||
+  { echo "SKIP $case_name: Xvfb on $DISPLAY takes no client: $(tail -2 "$work/xvfb.log")"; exit 77; }
 COLS=120 ROWS=40
 san="ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}:log_path=$work/asan UBSAN_OPTIONS=print_stacktrace=1:log_path=$work/ubsan LSAN_OPTIONS=suppressions=$here/lsan.supp:print_suppressions=0"
 shots=${ML_XTERM_SHOTS:-}
