@@ -186,6 +186,9 @@ typedef struct mlt_dirs {
   double scale[MLT_W];
   int n;
   double t[ML_LAW_MAX_NODES], c[ML_LAW_MAX_NODES][ML_LAW_MAX_NODES];
+  /* on interval i, node k's linear and cubic coefficients b[i][k], dd[i][k] (GSL's b and d;
+   * c[i][k] is its quadratic one), worked out once, not at every stage */
+  double b[ML_LAW_MAX_NODES][ML_LAW_MAX_NODES], dd[ML_LAW_MAX_NODES][ML_LAW_MAX_NODES];
 } mlt_dirs;
 /* The basis of law's node times into D (ctl, node, scale untouched); 0 or -1 (memory). */
 int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law);

@@ -72,6 +72,13 @@ int mlt_dirs_basis(mlt_dirs *D, const ml_spline_law *law) {
       D->c[i][k] = i == 0 || i == n - 1 ? 0.0 : 0.5 * gsl_spline_eval_deriv2(sp, law->t[i], NULL);
   }
   gsl_spline_free(sp);
+  for (int i = 0; i + 1 < n; i++) /* GSL's cspline coefficients of node k's basis on i */
+    for (int k = 0; k < n; k++) {
+      const double h = D->t[i + 1] - D->t[i], ci = D->c[i][k], ci1 = D->c[i + 1][k];
+      const double dy = (k == i + 1) - (k == i);
+      D->b[i][k] = dy / h - h * (ci1 + 2.0 * ci) / 3.0;
+      D->dd[i][k] = (ci1 - ci) / (3.0 * h);
+    }
   return 0;
 }
 #endif
@@ -85,7 +92,7 @@ static void controls_tangent(const ml_model *m, const mlt_dirs *D, const ml_spli
   double tc = t > D->t[0] ? (t < D->t[n - 1] ? t : D->t[n - 1]) : D->t[0];
   int i = 0;
   while (i < n - 2 && tc >= D->t[i + 1]) i++;
-  const double h = D->t[i + 1] - D->t[i], d = tc - D->t[i];
+  const double d = tc - D->t[i];
   const double uc[3] = {u.de, u.da, u.dr};
   const double lim[3] = {fmin(law->limit[0], m->ac.de_max_deg),
                          fmin(law->limit[1], m->ac.da_max_deg),
@@ -94,10 +101,7 @@ static void controls_tangent(const ml_model *m, const mlt_dirs *D, const ml_spli
   for (int j = 0; j < MLT_W; j++) {
     int c = D->ctl[j], k = D->node[j];
     if (c < 0 || fabs(uc[c]) >= lim[c]) continue;
-    double ci = D->c[i][k], ci1 = D->c[i + 1][k];
-    double dy = (k == i + 1) - (k == i);
-    double b = dy / h - h * (ci1 + 2.0 * ci) / 3.0, dd = (ci1 - ci) / (3.0 * h);
-    du[c][j] = D->scale[j] * ((k == i) + d * (b + d * (ci + d * dd)));
+    du[c][j] = D->scale[j] * ((k == i) + d * (D->b[i][k] + d * (D->c[i][k] + d * D->dd[i][k])));
   }
   /* a stage time that moves (dt, where a sharp gust's front splits the step) moves the
    * controls by the law's slope there */
@@ -648,17 +652,19 @@ static void stage_point(const ml_xvec *x, double a, const mlt_v *da, const ml_xv
   for (int i = 0; i < (int)(sizeof *dy / sizeof(mlt_v)); i++) dyv[i] += tscale(kp[i], *da);
 }
 
-/* One stage: the derivatives k at y (controls c at time t, whose tangent is dt: NULL, 0) and
+/* The tangents du of the clipped controls c at time t (tangent dt: NULL, 0), for stage. */
+static void stage_controls(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D,
+                           double t, const mlt_v *dt, ml_controls c, mlt_v du[3]) {
+  controls_tangent(m, D, law, t, dt, ml_controls_clip(&m->ac, c), du);
+}
+
+/* One stage: the derivatives k at y (controls c, their tangents du from stage_controls) and
  * their tangent dk. */
-static int stage(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D, double t,
-                 const mlt_v *dt, ml_controls c, const ml_xvec *y, const mlt_x *dy, ml_xvec *k,
-                 mlt_x *dk) {
+static int stage(const ml_model *m, ml_controls c, const mlt_v du[3], const ml_xvec *y,
+                 const mlt_x *dy, ml_xvec *k, mlt_x *dk) {
   mli_eval e;
   int outside = mli_deriv_eval(m, y, c, &e, k);
-  ml_controls cc = ml_controls_clip(&m->ac, c);
-  mlt_v du[3];
-  controls_tangent(m, D, law, t, dt, cc, du);
-  deriv_tangent(m, y, cc, &e, dy, du, dk);
+  deriv_tangent(m, y, ml_controls_clip(&m->ac, c), &e, dy, du, dk);
   return outside;
 }
 
@@ -682,13 +688,18 @@ static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_di
   const double t4 = t_end ? *t_end : t + h;
   const ml_controls c1 = ml_spline_law_at(law, t), cm = ml_spline_law_at(law, t + 0.5 * h);
   const ml_controls c4 = ml_spline_law_at(law, t4);
-  int outside = stage(m, law, D, t, dt, c1, x, dx, &k[0], &dk[0]);
+  /* the control tangents at the three stage times (the middle two stages share theirs) */
+  mlt_v du1[3], dum[3], du4[3];
+  stage_controls(m, law, D, t, dt, c1, du1);
+  stage_controls(m, law, D, t + 0.5 * h, pdt2, cm, dum);
+  stage_controls(m, law, D, t4, t_end ? NULL : pdt4, c4, du4);
+  int outside = stage(m, c1, du1, x, dx, &k[0], &dk[0]);
   stage_point(x, 0.5 * h, pdh2, &k[0], dx, &dk[0], &y, &dy);
-  outside |= stage(m, law, D, t + 0.5 * h, pdt2, cm, &y, &dy, &k[1], &dk[1]);
+  outside |= stage(m, cm, dum, &y, &dy, &k[1], &dk[1]);
   stage_point(x, 0.5 * h, pdh2, &k[1], dx, &dk[1], &y, &dy);
-  outside |= stage(m, law, D, t + 0.5 * h, pdt2, cm, &y, &dy, &k[2], &dk[2]);
+  outside |= stage(m, cm, dum, &y, &dy, &k[2], &dk[2]);
   stage_point(x, h, dh, &k[2], dx, &dk[2], &y, &dy);
-  outside |= stage(m, law, D, t4, t_end ? NULL : pdt4, c4, &y, &dy, &k[3], &dk[3]);
+  outside |= stage(m, c4, du4, &y, &dy, &k[3], &dk[3]);
   if (c_end) *c_end = c4;
   const double *y0 = (const double *)x, *k1 = (const double *)&k[0], *k2 = (const double *)&k[1],
                *k3 = (const double *)&k[2], *k4 = (const double *)&k[3];
