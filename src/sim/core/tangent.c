@@ -653,8 +653,8 @@ static void stage_point(const ml_xvec *x, double a, const mlt_v *da, const ml_xv
 }
 
 /* The tangents du of the clipped controls c at time t (tangent dt: NULL, 0), for stage. */
-static void stage_controls(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D,
-                           double t, const mlt_v *dt, ml_controls c, mlt_v du[3]) {
+static void stage_controls(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D, double t,
+                           const mlt_v *dt, ml_controls c, mlt_v du[3]) {
   controls_tangent(m, D, law, t, dt, ml_controls_clip(&m->ac, c), du);
 }
 
