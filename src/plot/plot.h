@@ -1,5 +1,5 @@
-/* plot.h: figures of line plots (and shaded 2-D fields) written to PNG, on PLplot's cairo
- * "pngcairo" device.
+/* plot.h: figures of line plots (and shaded 2-D fields) written to PNG: drawn by PLplot's
+ * cairo "memcairo" device in memory, encoded by src/png.
  *
  * A figure is rows x cols panels; each panel has a title, axis labels (with units), any number
  * of named curves (colour, style, legend) and optionally a shaded field behind them (e.g. the
