@@ -652,19 +652,13 @@ static void stage_point(const ml_xvec *x, double a, const mlt_v *da, const ml_xv
   for (int i = 0; i < (int)(sizeof *dy / sizeof(mlt_v)); i++) dyv[i] += tscale(kp[i], *da);
 }
 
-/* The tangents du of the clipped controls c at time t (tangent dt: NULL, 0), for stage. */
-static void stage_controls(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D, double t,
-                           const mlt_v *dt, ml_controls c, mlt_v du[3]) {
-  controls_tangent(m, D, law, t, dt, ml_controls_clip(&m->ac, c), du);
-}
-
-/* One stage: the derivatives k at y (controls c, their tangents du from stage_controls) and
- * their tangent dk. */
-static int stage(const ml_model *m, ml_controls c, const mlt_v du[3], const ml_xvec *y,
+/* One stage: the derivatives k at y (clipped controls cc, which mli_deriv_eval's clip leaves
+ * as they are, and their tangents du) and their tangent dk. */
+static int stage(const ml_model *m, ml_controls cc, const mlt_v du[3], const ml_xvec *y,
                  const mlt_x *dy, ml_xvec *k, mlt_x *dk) {
   mli_eval e;
-  int outside = mli_deriv_eval(m, y, c, &e, k);
-  deriv_tangent(m, y, ml_controls_clip(&m->ac, c), &e, dy, du, dk);
+  int outside = mli_deriv_eval(m, y, cc, &e, k);
+  deriv_tangent(m, y, cc, &e, dy, du, dk);
   return outside;
 }
 
@@ -688,18 +682,21 @@ static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_di
   const double t4 = t_end ? *t_end : t + h;
   const ml_controls c1 = ml_spline_law_at(law, t), cm = ml_spline_law_at(law, t + 0.5 * h);
   const ml_controls c4 = ml_spline_law_at(law, t4);
-  /* the control tangents at the three stage times (the middle two stages share theirs) */
+  /* the clipped controls and their tangents at the three stage times, once each (the middle
+   * two stages share theirs) */
+  const ml_controls cc1 = ml_controls_clip(&m->ac, c1), ccm = ml_controls_clip(&m->ac, cm);
+  const ml_controls cc4 = ml_controls_clip(&m->ac, c4);
   mlt_v du1[3], dum[3], du4[3];
-  stage_controls(m, law, D, t, dt, c1, du1);
-  stage_controls(m, law, D, t + 0.5 * h, pdt2, cm, dum);
-  stage_controls(m, law, D, t4, t_end ? NULL : pdt4, c4, du4);
-  int outside = stage(m, c1, du1, x, dx, &k[0], &dk[0]);
+  controls_tangent(m, D, law, t, dt, cc1, du1);
+  controls_tangent(m, D, law, t + 0.5 * h, pdt2, ccm, dum);
+  controls_tangent(m, D, law, t4, t_end ? NULL : pdt4, cc4, du4);
+  int outside = stage(m, cc1, du1, x, dx, &k[0], &dk[0]);
   stage_point(x, 0.5 * h, pdh2, &k[0], dx, &dk[0], &y, &dy);
-  outside |= stage(m, cm, dum, &y, &dy, &k[1], &dk[1]);
+  outside |= stage(m, ccm, dum, &y, &dy, &k[1], &dk[1]);
   stage_point(x, 0.5 * h, pdh2, &k[1], dx, &dk[1], &y, &dy);
-  outside |= stage(m, cm, dum, &y, &dy, &k[2], &dk[2]);
+  outside |= stage(m, ccm, dum, &y, &dy, &k[2], &dk[2]);
   stage_point(x, h, dh, &k[2], dx, &dk[2], &y, &dy);
-  outside |= stage(m, c4, du4, &y, &dy, &k[3], &dk[3]);
+  outside |= stage(m, cc4, du4, &y, &dy, &k[3], &dk[3]);
   if (c_end) *c_end = c4;
   const double *y0 = (const double *)x, *k1 = (const double *)&k[0], *k2 = (const double *)&k[1],
                *k3 = (const double *)&k[2], *k4 = (const double *)&k[3];
