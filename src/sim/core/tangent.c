@@ -22,6 +22,7 @@
  * copies give the same bits. */
 #include <gsl/gsl_spline.h>
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "gradient_flush.h"
@@ -217,12 +218,26 @@ static void field_hessian(const ml_wind_field *f, const double r[3], double H[3]
   }
 }
 
-/* dw = grad dr (grad is the exact gradient of w), dgrad = H dr. */
+/* Without apparent mass G moves nothing: the microlift and the other terms that read it have M
+ * as a factor, and G is no output of a tangent flight (the optimizer's values are the path's
+ * angles and the final state's position, speed and attitude). Its tangent is then not carried:
+ * ds->G stays as the caller set it (zero, the tangent at the start), and a stage and the step
+ * work on the doubles of mlt_x before G alone, 13 of its 22 vectors (no value changes: those
+ * tangents never reach the others). */
+static inline int carries_G(const ml_model *m) { return m->has_apparent_mass; }
+
+/* the doubles of mlt_x a flight's tangent carries, from the first */
+static inline int carried_doubles(const ml_model *m) {
+  return (int)((carries_G(m) ? sizeof(mlt_x) : offsetof(mlt_x, G)) / sizeof(double));
+}
+
+/* dw = grad dr (grad is the exact gradient of w), dgrad = H dr (dgrad NULL: not wanted). */
 static void wind_tangent(const ml_model *m, const double r[3], const double grad[3][3],
                          const mlt_v dr[3], mlt_v dw[3], mlt_v dgrad[3][3]) {
+  tmat_vec(grad, dr, dw);
+  if (!dgrad) return;
   double H[3][3][3] = {{{0}}};
   for (int k = 0; k < m->n_wind; k++) field_hessian(&m->wind[k], r, H);
-  tmat_vec(grad, dr, dw);
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       dgrad[i][j] = (mlt_v){0};
@@ -284,7 +299,7 @@ static void tan_kinematics(const ml_model *m, const ml_xvec *x, const mli_eval *
     for (int k = 0; k < 4; k++) sum += ((P[ij][k] - e->L[i][j] * 2.0 * q[k]) / qn) * dx->quat[k];
     t->L[i][j] = sum;
   }
-  wind_tangent(m, x->r, e->grad, dx->r, t->w, t->grad);
+  wind_tangent(m, x->r, e->grad, dx->r, t->w, carries_G(m) ? t->grad : NULL);
   tmat_vec2(e->L, t->L, e->w, t->w, 0, t->Lw);
   for (int i = 0; i < 3; i++) t->v_r[i] = dx->v[i] - t->Lw[i];
   tmat_vec2(e->L, t->L, x->v, dx->v, 1, t->v_earth);
@@ -588,6 +603,7 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
                        (dq[1] * om[2] + q[1] * dom[2]));
   df->quat[3] = 0.5 * ((dq[0] * om[2] + q[0] * dom[2]) + (dq[1] * om[1] + q[1] * dom[1]) -
                        (dq[2] * om[0] + q[2] * dom[0]));
+  if (!carries_G(m)) return;
   const double rate = m->chi * e->V / m->ac.chord_m;
   const mlt_v drate = m->chi / m->ac.chord_m * t.V;
   for (int i = 0; i < 3; i++)
@@ -635,10 +651,11 @@ void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, ml
 }
 #endif
 
-/* y = x + a k and its tangent (step.c's axpy over the integrated vector); da (NULL: 0) the
- * tangent of a, where a sharp gust's front sets the sub-step's length */
+/* y = x + a k and its tangent (step.c's axpy over the integrated vector) in its first nd doubles
+ * (carried_doubles); da (NULL: 0) the tangent of a, where a sharp gust's front sets the
+ * sub-step's length */
 static void stage_point(const ml_xvec *x, double a, const mlt_v *da, const ml_xvec *k,
-                        const mlt_x *dx, const mlt_x *dk, ml_xvec *y, mlt_x *dy) {
+                        const mlt_x *dx, const mlt_x *dk, int nd, ml_xvec *y, mlt_x *dy) {
   const double *xp = (const double *)x, *kp = (const double *)k;
   double *yp = (double *)y;
   for (int i = 0; i < ML_NX; i++) yp[i] = xp[i] + a * kp[i];
@@ -646,10 +663,10 @@ static void stage_point(const ml_xvec *x, double a, const mlt_v *da, const ml_xv
    * would be written to memory lane by lane and read back (tangent_avx512.c's options) */
   const double *dxp = (const double *)dx, *dkp = (const double *)dk;
   double *dyp = (double *)dy;
-  for (int i = 0; i < (int)(sizeof *dx / sizeof(double)); i++) dyp[i] = dxp[i] + a * dkp[i];
+  for (int i = 0; i < nd; i++) dyp[i] = dxp[i] + a * dkp[i];
   if (!da) return;
   mlt_v *dyv = (mlt_v *)dy; /* mlt_x is the first components of ml_xvec, as vectors */
-  for (int i = 0; i < (int)(sizeof *dy / sizeof(mlt_v)); i++) dyv[i] += tscale(kp[i], *da);
+  for (int i = 0; i < nd / MLT_W; i++) dyv[i] += tscale(kp[i], *da);
 }
 
 /* One stage: the derivatives k at y (clipped controls cc, which mli_deriv_eval's clip leaves
@@ -671,6 +688,7 @@ static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_di
                        ml_controls *c_end) {
   ml_xvec y, k[4];
   mlt_x dy, dk[4];
+  const int nd = carried_doubles(m);
   /* the stages' times t + h / 2 and t + h (or t_end, fixed) and their tangents */
   mlt_v dh2 = {0}, dt2 = {0}, dt4 = {0};
   if (dh) {
@@ -691,11 +709,11 @@ static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_di
   controls_tangent(m, D, law, t + 0.5 * h, pdt2, ccm, dum);
   controls_tangent(m, D, law, t4, t_end ? NULL : pdt4, cc4, du4);
   int outside = stage(m, cc1, du1, x, dx, &k[0], &dk[0]);
-  stage_point(x, 0.5 * h, pdh2, &k[0], dx, &dk[0], &y, &dy);
+  stage_point(x, 0.5 * h, pdh2, &k[0], dx, &dk[0], nd, &y, &dy);
   outside |= stage(m, ccm, dum, &y, &dy, &k[1], &dk[1]);
-  stage_point(x, 0.5 * h, pdh2, &k[1], dx, &dk[1], &y, &dy);
+  stage_point(x, 0.5 * h, pdh2, &k[1], dx, &dk[1], nd, &y, &dy);
   outside |= stage(m, ccm, dum, &y, &dy, &k[2], &dk[2]);
-  stage_point(x, h, dh, &k[2], dx, &dk[2], &y, &dy);
+  stage_point(x, h, dh, &k[2], dx, &dk[2], nd, &y, &dy);
   outside |= stage(m, cc4, du4, &y, &dy, &k[3], &dk[3]);
   if (c_end) *c_end = c4;
   const double *y0 = (const double *)x, *k1 = (const double *)&k[0], *k2 = (const double *)&k[1],
@@ -706,13 +724,14 @@ static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_di
   const double *d0 = (const double *)dx, *d1 = (const double *)&dk[0], *d2 = (const double *)&dk[1],
                *d3 = (const double *)&dk[2], *d4 = (const double *)&dk[3];
   double *d = (double *)dout; /* as doubles, as in stage_point */
-  for (int i = 0; i < (int)(sizeof *dout / sizeof(double)); i++)
+  for (int i = 0; i < nd; i++)
     d[i] = d0[i] + (h / 6.0) * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
   if (dh) {
     mlt_v *dv = (mlt_v *)dout;
-    for (int i = 0; i < (int)(sizeof *dout / sizeof(mlt_v)); i++)
+    for (int i = 0; i < nd / MLT_W; i++)
       dv[i] += tscale((k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0, *dh);
   }
+  if (!carries_G(m) && dout != dx) memcpy(dout->G, dx->G, sizeof dout->G);
   return outside;
 }
 
@@ -770,6 +789,7 @@ static void jump_tangent(const ml_model *m, const ml_wind_field *f, ml_xvec *x, 
   const double V = mlu_norm(vr), sdot = fmax(fabs(ve[ax]), 0.05 * V);
   dcm_partials(x->quat, P);
   mli_gust_jump(m, f, x);
+  if (!carries_G(m)) return;
   if (!(sdot > 0.0 && V > 0.0)) return; /* no jump, or none that moves */
   mlt_v dR[3][3], dve[3], dw[3], dRw[3], dvr[3];
   for (int ij = 0; ij < 9; ij++) {
@@ -837,7 +857,7 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
    * the same bound on their own values, lane by lane (each lane a direction in node values of
    * order one), not where G is flushed: G can be zero by symmetry while its derivative is not */
   typedef int64_t mlt_vi __attribute__((vector_size(sizeof(mlt_v))));
-  for (int i = 0; i < 3; i++)
+  for (int i = 0; i < 3 && carries_G(m); i++)
     for (int j = 0; j < 3; j++) {
       const mlt_v d = ds->G[i][j];
       const mlt_vi tiny = (d < ML_G_FLUSH_PER_S) & (d > -ML_G_FLUSH_PER_S); /* (NaN is not) */
