@@ -101,9 +101,7 @@ static inline vd load_v(const double a[W]) {
 }
 
 static inline vd splat(double a) {
-  double r[W];
-  for (int l = 0; l < W; l++) r[l] = a;
-  return load_v(r);
+  return a - (vd){0}; /* (a - 0 keeps a zero's sign; a broadcast, not W stores and a load) */
 }
 
 /* the elementary functions lane by lane, those of the single step (vmath.h) */
