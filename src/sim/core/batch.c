@@ -423,6 +423,14 @@ static void b_rotary_eval(const ml_aircraft *ac, vd alpha, vd d[ML_NRD]) {
   /* beyond the data the edge's values fade into the zero-lift ones (no lane beyond: no fade
    * to work out, the select would take every lane's dk) */
   const int all_inside = !any_v(~inside);
+  if (same && all_inside) { /* the flights' one cell, inside the data: the loop without tests */
+    const int c0 = off[0];
+    MLI_UNROLL
+    for (int k = 0; k < ML_NRD; k++)
+      d[k] = h00 * splat(rt->total[k][c0]) + h01 * splat(rt->total[k][c0 + 1]) +
+             h * (h10 * splat(rt->slope[k][c0]) + h11 * splat(rt->slope[k][c0 + 1]));
+    return;
+  }
   vd sm = splat(0.0);
   if (!all_inside) {
     const double bw = ac->envelope.blend_deg;
@@ -598,8 +606,11 @@ static void b_accelerations(const ml_model *m, const bvec *x, beval *e) {
   sym_vec_v(m->inertia_inv, m->inertia_diagonal, mrhs, e->omdot);
 }
 
-/* mli_power_in (stages.h) of a group's lanes: what b_powers reads of a stage, which b_rk4
- * keeps of each stage to work out their powers after the last (as step.c's rk4) */
+/* mli_power_in (stages.h) of a group's lanes: what b_powers reads of a stage. The single step
+ * (step.c's rk4) keeps one of each stage and works out their powers after the last, which
+ * shortens its chain of dependent operations; the batch, whose lanes are four such chains,
+ * is held up by its operations' count instead, and works out each stage's powers from its own
+ * record at once, so that the record need not be copied out (the same operations) */
 typedef struct bpow {
   vd v[3], om[3], F_A[3], F_m[3], F_wind[3], vdot[3], Mv[3], Q[3], munk[3], Lw[3];
   vd P_artefact;
@@ -636,14 +647,15 @@ static void b_powers(const ml_model *m, const bpow *e, bvec *dx) {
 
 /* mli_deriv (winds on, no readouts) for a group, its controls clipped; outside[l] |= lane l
  * left the data */
-static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx, bpow *rec,
-                    vm *outside) {
+static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx, vm *outside) {
   beval e;
   b_kinematics(m, x, &e);
   b_aerodynamics(m, x, ctl, &e);
   b_apparent_mass(m, x, &e);
   b_accelerations(m, x, &e);
-  b_power_record(x, &e, rec);
+  bpow rec;
+  b_power_record(x, &e, &rec);
+  b_powers(m, &rec, dx);
   const vd *q = x->q, *om = x->om;
   for (int i = 0; i < 3; i++) {
     dx->v[i] = e.vdot[i];
@@ -691,18 +703,13 @@ static void b_clip(const ml_aircraft *ac, const ml_controls c[W], bctl *ctl) {
 static void b_rk4(const ml_model *m, const bvec *x, double h, const stage_controls *sc, bvec *out,
                   vm *outside) {
   bvec y, k1, k2, k3, k4;
-  bpow r1, r2, r3, r4;
-  b_deriv(m, x, &sc->c1, &k1, &r1, outside);
+  b_deriv(m, x, &sc->c1, &k1, outside);
   axpy_v(&y, x, 0.5 * h, &k1);
-  b_deriv(m, &y, &sc->mid, &k2, &r2, outside);
+  b_deriv(m, &y, &sc->mid, &k2, outside);
   axpy_v(&y, x, 0.5 * h, &k2);
-  b_deriv(m, &y, &sc->mid, &k3, &r3, outside);
+  b_deriv(m, &y, &sc->mid, &k3, outside);
   axpy_v(&y, x, h, &k3);
-  b_deriv(m, &y, &sc->c4, &k4, &r4, outside);
-  b_powers(m, &r1, &k1);
-  b_powers(m, &r2, &k2);
-  b_powers(m, &r3, &k3);
-  b_powers(m, &r4, &k4);
+  b_deriv(m, &y, &sc->c4, &k4, outside);
   const vd *y0 = (const vd *)x, *a = (const vd *)&k1, *b = (const vd *)&k2, *c = (const vd *)&k3,
            *d = (const vd *)&k4;
   vd *o = (vd *)out;
