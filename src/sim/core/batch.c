@@ -725,13 +725,24 @@ static inline vd floor_v(vd x) {
 }
 
 /* What mli_step_finish of step.c computes from the integrated vector, lane-wise: the
- * renormalized quaternion (into x1), the continuous heading (psi_ref: the flights' headings
- * before the step) and whether the new vector is finite. */
+ * renormalized quaternion and G's flush (into x1: gradient_flush.h's, in the lanes whose G has
+ * an entry other than +0), the continuous heading (psi_ref: the flights' headings before the
+ * step) and whether the new vector is finite. */
 static void b_finish(bvec *x1, const double psi_ref[W], double psi[W], int finite[W]) {
   vd *q = x1->q;
   const vd qn = sqrt_v(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   const vm pos = (vm)(qn > 0.0);
   for (int i = 0; i < 4; i++) q[i] = mlv_select(pos, q[i] / qn, q[i]);
+  vm nonzero = {0};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) nonzero |= (vm)x1->G[i][j];
+  nonzero = (vm)(nonzero != 0);
+  if (any_v(nonzero))
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        const vm tiny = nonzero & (vm)(mlv_abs(x1->G[i][j]) < ML_G_FLUSH_PER_S);
+        x1->G[i][j] = mlv_select(tiny, splat(0.0), x1->G[i][j]);
+      }
   const vd p = mlv_atan2(2 * (q[1] * q[2] + q[0] * q[3]),
                          q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3]);
   const double two_pi = 2.0 * M_PI;
@@ -748,8 +759,7 @@ static void b_finish(bvec *x1, const double psi_ref[W], double psi[W], int finit
 static ml_step_result finish_flight(ml_state *s, const ml_control_source *src, const double *x1,
                                     double t_end, double psi, int finite, int outside,
                                     const ml_controls *c_end) {
-  memcpy(&s->x, x1, sizeof s->x);
-  if (mli_gradient_nonzero(s->x.G)) mli_flush_gradient(s->x.G); /* as mli_step_finish */
+  memcpy(&s->x, x1, sizeof s->x); /* (G flushed in the lanes: b_finish) */
   s->steps++;
   s->t = t_end;
   if (src && src->at) s->ctl = !src->left ? *c_end : src->at(src->law, s->t);
@@ -820,6 +830,7 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   const double rate = 1.0 / m->step_s;
   const int whole_rate = rate == nearbyint(rate);
   int64_t k_prev = 0;
+  int laws = 0;
   const double *xs[W];
   for (int l = 0; l < W; l++) {
     int i = l < n ? l : 0;
@@ -834,6 +845,7 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
       t_end[l] = whole_rate ? (double)k_end / rate : (double)k_end * m->step_s;
     k_prev = k_end;
     if (ci && ci->at) {
+      laws = 1;
       c1[l] = mli_controls_at(si, ci, si->t);
       mid[l] = mli_controls_at(si, ci, si->t + 0.5 * h);
       sc.c4_given[l] = mli_controls_left(si, ci, t_end[l]);
@@ -844,8 +856,12 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   }
   lanes_from_flights(xs, &x);
   b_clip(&m->ac, c1, &sc.c1);
-  b_clip(&m->ac, mid, &sc.mid);
-  b_clip(&m->ac, sc.c4_given, &sc.c4);
+  if (laws) {
+    b_clip(&m->ac, mid, &sc.mid);
+    b_clip(&m->ac, sc.c4_given, &sc.c4);
+  } else { /* every lane's held controls: the same at each stage */
+    sc.mid = sc.c4 = sc.c1;
+  }
   vm outside = {0};
   b_rk4(m, &x, h, &sc, &x1, &outside);
   /* the crossings before b_finish renormalizes x1 (first_crossing looks at RK4's end) */
