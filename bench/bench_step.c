@@ -4,7 +4,8 @@
  *   without trajectory CSV output (a row every 0.05 s, with ml_derive, to a file); and a
  *   steadier figure for comparing builds on a loaded machine, the best of many short runs.
  *   --batch: also the steps per second of flights stepped together (ml_step_batch) and
- *   their ratio to the single flight's, all on this one thread.
+ *   their ratio to the single flight's, all on this one thread, and the same steadier
+ *   figure of the batch (and its ratio to the single flight's).
  * usage: bench_step [--batch] [SCENARIO] [SECONDS_OF_SIMULATED_TIME]
  *   (defaults gust-practice, 2000) */
 #include <stdio.h>
@@ -92,13 +93,39 @@ static double run_batch(const ml_model *m, double sim_s, long *steps_out, double
   return wall;
 }
 
+/* The batch's steadier figure, as best_step_ns's: the best of `runs` short runs of `steps`
+ * steps of all BATCH_FLIGHTS flights each, by the thread's CPU time, in ns a flight's step. */
+static double best_batch_ns(const ml_model *m, int runs, long steps) {
+  ml_state s0[BATCH_FLIGHTS], s[BATCH_FLIGHTS];
+  ml_state *ps[BATCH_FLIGHTS];
+  ml_step_result res[BATCH_FLIGHTS];
+  for (int i = 0; i < BATCH_FLIGHTS; i++) {
+    s0[i] = initial_state(m);
+    s0[i].x.r[0] += (double)i;
+    s[i] = s0[i];
+    ps[i] = &s[i];
+  }
+  double best = 1e30;
+  for (int r = 0; r < runs; r++) {
+    double c0 = thread_cpu_s();
+    for (long k = 0; k < steps; k++) {
+      ml_step_batch(m, BATCH_FLIGHTS, ps, NULL, res);
+      for (int i = 0; i < BATCH_FLIGHTS; i++)
+        if (res[i] != ML_STEP_OK) s[i] = s0[i];
+    }
+    double c = thread_cpu_s() - c0;
+    if (c < best) best = c;
+  }
+  return best / (double)(steps * BATCH_FLIGHTS) * 1e9;
+}
+
 /* --batch: the batched steps per second beside the single flight's. Each batched flight flies
  * what the single flight flew (sim_s, restarted at the ground the same way): with a sixteenth
  * of it each, the batch flew only the scenario's first part (on gust-practice, 125 s of 300:
  * the bands, not the spiral beyond the data or the thermal), and the ratio compared different
  * flights (3.2x over 2000 s, 4.0x over 1000 s). */
 static void report_batch(const ml_model *m, double sim_s, double single_wall, double single_cpu,
-                         long single_n) {
+                         long single_n, double single_ns) {
   long n;
   double best = 1e30, best_cpu = 1e30, c;
   run_batch(m, 10.0, &n, &c); /* warm up */
@@ -112,6 +139,10 @@ static void report_batch(const ml_model *m, double sim_s, double single_wall, do
          BATCH_FLIGHTS, ml_step_batch_lanes(), rate / 1e6, rate_cpu / 1e6);
   printf("batched against single flight: %.2f x (per CPU second: %.2f x)\n",
          rate / ((double)single_n / single_wall), rate_cpu / ((double)single_n / single_cpu));
+  const double ns = best_batch_ns(m, 15, 100000 / BATCH_FLIGHTS);
+  printf("steadier, batched: best of 15 runs of %d x %d steps by CPU time: %.1f ns a flight's "
+         "step, %.2f x the single flight's steadier figure\n",
+         BATCH_FLIGHTS, 100000 / BATCH_FLIGHTS, ns, single_ns / ns);
 }
 
 int main(int argc, char **argv) {
@@ -142,7 +173,7 @@ int main(int argc, char **argv) {
   printf("steadier: best of 15 runs of 100000 steps by CPU time: %.1f ns a step (%.3f M steps "
          "per CPU second)\n",
          ns, 1e3 / ns);
-  if (batch) report_batch(&m, sim_s, best, best_cpu, n);
+  if (batch) report_batch(&m, sim_s, best, best_cpu, n, ns);
   char path[] = "/tmp/microlift-bench-XXXXXX";
   int fd = mkstemp(path);
   FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
