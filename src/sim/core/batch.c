@@ -755,11 +755,10 @@ static void b_finish(bvec *x1, const double psi_ref[W], double psi[W], int finit
   for (int l = 0; l < W; l++) psi[l] = cont[l], finite[l] = !bad[l];
 }
 
-/* The end of the step for flight s of lane l (mli_step_finish's, with b_finish's parts). */
-static ml_step_result finish_flight(ml_state *s, const ml_control_source *src, const double *x1,
-                                    double t_end, double psi, int finite, int outside,
-                                    const ml_controls *c_end) {
-  memcpy(&s->x, x1, sizeof s->x); /* (G flushed in the lanes: b_finish) */
+/* The end of the step for flight s of lane l (mli_step_finish's, with b_finish's parts: its
+ * new vector, G flushed, is in s->x already). */
+static ml_step_result finish_flight(ml_state *s, const ml_control_source *src, double t_end,
+                                    double psi, int finite, int outside, const ml_controls *c_end) {
   s->steps++;
   s->t = t_end;
   if (src && src->at) s->ctl = !src->left ? *c_end : src->at(src->law, s->t);
@@ -782,8 +781,6 @@ static vm lanes_crossing_fronts(const ml_model *m, const bvec *x, const bvec *x1
   return cross;
 }
 
-enum { NXP = (ML_NX + 7) / 8 * 8 }; /* a flight's vector in whole blocks of eight */
-
 /* the lanes of x from the flights' vectors xs[l] */
 static void lanes_from_flights(const double *const xs[W], bvec *x) {
 #ifdef MLB_TRANSPOSE
@@ -803,19 +800,20 @@ static void lanes_from_flights(const double *const xs[W], bvec *x) {
 #endif
 }
 
-/* each lane's vector of x, xl[l][k] = x[k][l] */
-static void flights_from_lanes(const bvec *x, double xl[W][NXP]) {
+/* each lane's vector of x into its flight's, dst[l][k] = x[k][l] (ML_NX doubles each) */
+static void flights_from_lanes(const bvec *x, double *const dst[W]) {
 #ifdef MLB_TRANSPOSE
   for (int k0 = 0; k0 < ML_NX; k0 += 8) {
+    const __mmask8 mk = (__mmask8)(ML_NX - k0 >= 8 ? 0xff : (1 << (ML_NX - k0)) - 1);
     __m512d a[8], c[8];
     for (int j = 0; j < 8; j++)
       a[j] = k0 + j < ML_NX ? (__m512d)((const vd *)x)[k0 + j] : _mm512_setzero_pd();
     transpose8(a, c);
-    for (int l = 0; l < 8; l++) _mm512_storeu_pd(xl[l] + k0, c[l]);
+    for (int l = 0; l < 8; l++) _mm512_mask_storeu_pd(dst[l] + k0, mk, c[l]);
   }
 #else
   for (int k = 0; k < ML_NX; k++)
-    for (int l = 0; l < W; l++) xl[l][k] = ((const vd *)x)[k][l];
+    for (int l = 0; l < W; l++) dst[l][k] = ((const vd *)x)[k][l];
 #endif
 }
 
@@ -869,15 +867,18 @@ static void step_group(const ml_model *m, int n, ml_state *const s[],
   double psi[W];
   int finite[W];
   b_finish(&x1, psi_ref, psi, finite);
-  double xl[W][NXP];
-  flights_from_lanes(&x1, xl);
+  /* each lane's new vector straight into its flight's state; a flight that crosses a front
+   * keeps its own for ml_step, and the lanes past n have a row of their own */
+  double spare[W][ML_NX], *dst[W];
+  for (int l = 0; l < W; l++) dst[l] = l < n && !cross[l] ? (double *)&s[l]->x : spare[l];
+  flights_from_lanes(&x1, dst);
   for (int l = 0; l < n; l++) {
     const ml_control_source *cl = src ? src[l] : NULL;
     if (cross[l])
       res[l] = ml_step(m, s[l], cl); /* alone: ml_step splits the step at the front */
     else
-      res[l] = finish_flight(s[l], cl, xl[l], t_end[l], psi[l], finite[l], outside[l] != 0,
-                             &sc.c4_given[l]);
+      res[l] =
+          finish_flight(s[l], cl, t_end[l], psi[l], finite[l], outside[l] != 0, &sc.c4_given[l]);
   }
 }
 
