@@ -218,17 +218,63 @@ static void field_hessian(const ml_wind_field *f, const double r[3], double H[3]
   }
 }
 
-/* Without apparent mass G moves nothing: the microlift and the other terms that read it have M
- * as a factor, and G is no output of a tangent flight (the optimizer's values are the path's
- * angles and the final state's position, speed and attitude). Its tangent is then not carried:
- * ds->G stays as the caller set it (zero, the tangent at the start), and a stage and the step
- * work on the doubles of mlt_x before G alone, 13 of its 22 vectors (no value changes: those
- * tangents never reach the others). */
+/* The vectors of mlt_x a step's tangent carries, their indices as mlt_v in order: the 13 before
+ * G, and the entries of G that can move in the step.
+ *   - Without apparent mass G moves nothing: the microlift and the other terms that read it
+ *     have M as a factor, and G is no output of a tangent flight (the optimizer's values are
+ *     the path's angles and the final state's position, speed and attitude). Its tangent is
+ *     not carried: ds->G stays as the caller set it (zero, the tangent at the start).
+ *   - With it, an entry whose value and tangent are +0 at the step's start and that no wind
+ *     field's gradient has (a band or a front across axis a has G_3a alone, a thermal G_31 and
+ *     G_32) stays +0 through the step, value and tangent: G_ij' = (chi V / c)(grad_ij - G_ij),
+ *     its tangent the same of the Hessian's zero row and of itself. Most of G's nine are such
+ *     (a paper case moves one).
+ * The others are what RK4 would give them: +0 (the same bits). */
+enum {
+  MLT_NV = (int)(sizeof(mlt_x) / sizeof(mlt_v)),       /* 22 */
+  MLT_NV_G = (int)(offsetof(mlt_x, G) / sizeof(mlt_v)) /* 13, the first of G */
+};
+typedef struct mlt_carry {
+  int n, v[MLT_NV];
+} mlt_carry;
+
 static inline int carries_G(const ml_model *m) { return m->has_apparent_mass; }
 
-/* the doubles of mlt_x a flight's tangent carries, from the first */
-static inline int carried_doubles(const ml_model *m) {
-  return (int)((carries_G(m) ? sizeof(mlt_x) : offsetof(mlt_x, G)) / sizeof(double));
+static int nonzero_bits(const void *p, size_t size) {
+  const unsigned char *b = p;
+  unsigned char any = 0;
+  for (size_t i = 0; i < size; i++) any |= b[i];
+  return any != 0;
+}
+
+static void carry_set(const ml_model *m, const ml_xvec *x, const mlt_x *ds, mlt_carry *cs) {
+  cs->n = 0;
+  for (int v = 0; v < MLT_NV_G; v++) cs->v[cs->n++] = v;
+  if (!carries_G(m)) return;
+  int on[9] = {0};
+  for (int k = 0; k < m->n_wind; k++) {
+    const ml_wind_field *f = &m->wind[k];
+    switch (f->kind) {
+    case ML_WIND_CALM:
+    case ML_WIND_UNIFORM:
+      break;
+    case ML_WIND_SIN2:
+    case ML_WIND_SHARP:
+      on[6 + f->axis] = 1;
+      break;
+    case ML_WIND_THERMAL:
+      on[6] = on[7] = 1;
+      break;
+    default: /* a gradient field (its window's slopes too), random modes: any entry */
+      for (int e = 0; e < 9; e++) on[e] = 1;
+    }
+  }
+  for (int e = 0; e < 9; e++) {
+    const int i = e / 3, j = e % 3;
+    if (on[e] || nonzero_bits(&x->G[i][j], sizeof x->G[i][j]) ||
+        nonzero_bits(&ds->G[i][j], sizeof ds->G[i][j]))
+      cs->v[cs->n++] = MLT_NV_G + e;
+  }
 }
 
 /* dw = grad dr (grad is the exact gradient of w), dgrad = H dr (dgrad NULL: not wanted). */
@@ -580,7 +626,7 @@ static void tan_accelerations(const ml_model *m, const ml_xvec *x, const mlt_x *
 /* The tangent df of mli_deriv's derivatives at x (e: its stages there, inside the data) for
  * the state's tangent dx and the controls' du; ctl: the clipped controls. */
 static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, const mli_eval *e,
-                          const mlt_x *dx, const mlt_v du[3], mlt_x *df) {
+                          const mlt_x *dx, const mlt_v du[3], const mlt_carry *cs, mlt_x *df) {
   mlt_eval t;
   tan_kinematics(m, x, e, dx, &t);
   tan_air(m, e, &t);
@@ -603,16 +649,14 @@ static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, 
                        (dq[1] * om[2] + q[1] * dom[2]));
   df->quat[3] = 0.5 * ((dq[0] * om[2] + q[0] * dom[2]) + (dq[1] * om[1] + q[1] * dom[1]) -
                        (dq[2] * om[0] + q[2] * dom[0]));
-  if (!carries_G(m)) return;
   const double rate = m->chi * e->V / m->ac.chord_m;
   const mlt_v drate = m->chi / m->ac.chord_m * t.V;
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      /* most entries of G stay 0 (a field's gradient has few): skip what cannot move */
-      double gap = e->grad[i][j] - x->G[i][j];
-      mlt_v d = t.grad[i][j] - dx->G[i][j];
-      df->G[i][j] = gap != 0.0 ? tscale(gap, drate) + tscale(rate, d) : tscale(rate, d);
-    }
+  for (int c = MLT_NV_G; c < cs->n; c++) { /* the entries of G the step carries */
+    const int i = (cs->v[c] - MLT_NV_G) / 3, j = (cs->v[c] - MLT_NV_G) % 3;
+    double gap = e->grad[i][j] - x->G[i][j];
+    mlt_v d = t.grad[i][j] - dx->G[i][j];
+    df->G[i][j] = gap != 0.0 ? tscale(gap, drate) + tscale(rate, d) : tscale(rate, d);
+  }
 }
 
 /* ------------------------------------------------------------------ the step */
@@ -651,11 +695,12 @@ void mlt_flight_angles(const ml_model *m, const ml_state *s, const mlt_x *ds, ml
 }
 #endif
 
-/* y = x + a k and its tangent (step.c's axpy over the integrated vector) in its first nd doubles
- * (carried_doubles); da (NULL: 0) the tangent of a, where a sharp gust's front sets the
- * sub-step's length */
+/* y = x + a k and its tangent (step.c's axpy over the integrated vector) in the vectors cs
+ * carries; da (NULL: 0) the tangent of a, where a sharp gust's front sets the sub-step's
+ * length */
 static void stage_point(const ml_xvec *x, double a, const mlt_v *da, const ml_xvec *k,
-                        const mlt_x *dx, const mlt_x *dk, int nd, ml_xvec *y, mlt_x *dy) {
+                        const mlt_x *dx, const mlt_x *dk, const mlt_carry *cs, ml_xvec *y,
+                        mlt_x *dy) {
   const double *xp = (const double *)x, *kp = (const double *)k;
   double *yp = (double *)y;
   for (int i = 0; i < ML_NX; i++) yp[i] = xp[i] + a * kp[i];
@@ -663,32 +708,35 @@ static void stage_point(const ml_xvec *x, double a, const mlt_v *da, const ml_xv
    * would be written to memory lane by lane and read back (tangent_avx512.c's options) */
   const double *dxp = (const double *)dx, *dkp = (const double *)dk;
   double *dyp = (double *)dy;
-  for (int i = 0; i < nd; i++) dyp[i] = dxp[i] + a * dkp[i];
+  for (int c = 0; c < cs->n; c++)
+    for (int i = cs->v[c] * MLT_W; i < (cs->v[c] + 1) * MLT_W; i++) dyp[i] = dxp[i] + a * dkp[i];
   if (!da) return;
   mlt_v *dyv = (mlt_v *)dy; /* mlt_x is the first components of ml_xvec, as vectors */
-  for (int i = 0; i < nd / MLT_W; i++) dyv[i] += tscale(kp[i], *da);
+  for (int c = 0; c < cs->n; c++) dyv[cs->v[c]] += tscale(kp[cs->v[c]], *da);
 }
 
 /* One stage: the derivatives k at y (clipped controls cc, which mli_deriv_eval's clip leaves
  * as they are, and their tangents du) and their tangent dk. */
 static int stage(const ml_model *m, ml_controls cc, const mlt_v du[3], const ml_xvec *y,
-                 const mlt_x *dy, ml_xvec *k, mlt_x *dk) {
+                 const mlt_x *dy, const mlt_carry *cs, ml_xvec *k, mlt_x *dk) {
   mli_eval e;
   int outside = mli_deriv_eval(m, y, cc, &e, k);
-  deriv_tangent(m, y, cc, &e, dy, du, dk);
+  deriv_tangent(m, y, cc, &e, dy, du, cs, dk);
   return outside;
 }
 
-/* step.c's rk4 of length h from (t, x) into out, and its tangent from dx into dout: dt and dh
- * (NULL: 0) are the tangents of the start time and of the length where a sharp gust's front
- * splits the step; t_end (or NULL) and c_end as rk4's. Returns 1 if a stage left the data. */
-static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D, double t,
-                       const mlt_v *dt, const ml_xvec *x, const mlt_x *dx, double h,
-                       const mlt_v *dh, const double *t_end, ml_xvec *out, mlt_x *dout,
-                       ml_controls *c_end) {
+/* step.c's rk4 of length h from (t, x) into out, and its tangent from dx into dout in the
+ * vectors cs carries (the others of dout as dx's): dt and dh (NULL: 0) are the tangents of
+ * the start time and of the length where a sharp gust's front splits the step; t_end (or
+ * NULL) and c_end as rk4's. Returns 1 if a stage left the data. */
+static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D,
+                       const mlt_carry *cs, double t, const mlt_v *dt, const ml_xvec *x,
+                       const mlt_x *dx, double h, const mlt_v *dh, const double *t_end,
+                       ml_xvec *out, mlt_x *dout, ml_controls *c_end) {
   ml_xvec y, k[4];
   mlt_x dy, dk[4];
-  const int nd = carried_doubles(m);
+  memcpy(dy.G, dx->G, sizeof dy.G); /* (what cs leaves out is +0, or not read) */
+  if (dout != dx) memcpy(dout->G, dx->G, sizeof dout->G);
   /* the stages' times t + h / 2 and t + h (or t_end, fixed) and their tangents */
   mlt_v dh2 = {0}, dt2 = {0}, dt4 = {0};
   if (dh) {
@@ -708,13 +756,13 @@ static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_di
   controls_tangent(m, D, law, t, dt, cc1, du1);
   controls_tangent(m, D, law, t + 0.5 * h, pdt2, ccm, dum);
   controls_tangent(m, D, law, t4, t_end ? NULL : pdt4, cc4, du4);
-  int outside = stage(m, cc1, du1, x, dx, &k[0], &dk[0]);
-  stage_point(x, 0.5 * h, pdh2, &k[0], dx, &dk[0], nd, &y, &dy);
-  outside |= stage(m, ccm, dum, &y, &dy, &k[1], &dk[1]);
-  stage_point(x, 0.5 * h, pdh2, &k[1], dx, &dk[1], nd, &y, &dy);
-  outside |= stage(m, ccm, dum, &y, &dy, &k[2], &dk[2]);
-  stage_point(x, h, dh, &k[2], dx, &dk[2], nd, &y, &dy);
-  outside |= stage(m, cc4, du4, &y, &dy, &k[3], &dk[3]);
+  int outside = stage(m, cc1, du1, x, dx, cs, &k[0], &dk[0]);
+  stage_point(x, 0.5 * h, pdh2, &k[0], dx, &dk[0], cs, &y, &dy);
+  outside |= stage(m, ccm, dum, &y, &dy, cs, &k[1], &dk[1]);
+  stage_point(x, 0.5 * h, pdh2, &k[1], dx, &dk[1], cs, &y, &dy);
+  outside |= stage(m, ccm, dum, &y, &dy, cs, &k[2], &dk[2]);
+  stage_point(x, h, dh, &k[2], dx, &dk[2], cs, &y, &dy);
+  outside |= stage(m, cc4, du4, &y, &dy, cs, &k[3], &dk[3]);
   if (c_end) *c_end = c4;
   const double *y0 = (const double *)x, *k1 = (const double *)&k[0], *k2 = (const double *)&k[1],
                *k3 = (const double *)&k[2], *k4 = (const double *)&k[3];
@@ -724,14 +772,16 @@ static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_di
   const double *d0 = (const double *)dx, *d1 = (const double *)&dk[0], *d2 = (const double *)&dk[1],
                *d3 = (const double *)&dk[2], *d4 = (const double *)&dk[3];
   double *d = (double *)dout; /* as doubles, as in stage_point */
-  for (int i = 0; i < nd; i++)
-    d[i] = d0[i] + (h / 6.0) * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
+  for (int c = 0; c < cs->n; c++)
+    for (int i = cs->v[c] * MLT_W; i < (cs->v[c] + 1) * MLT_W; i++)
+      d[i] = d0[i] + (h / 6.0) * (d1[i] + 2.0 * d2[i] + 2.0 * d3[i] + d4[i]);
   if (dh) {
     mlt_v *dv = (mlt_v *)dout;
-    for (int i = 0; i < nd / MLT_W; i++)
+    for (int c = 0; c < cs->n; c++) {
+      const int i = cs->v[c];
       dv[i] += tscale((k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0, *dh);
+    }
   }
-  if (!carries_G(m) && dout != dx) memcpy(dout->G, dx->G, sizeof dout->G);
   return outside;
 }
 
@@ -740,9 +790,9 @@ static int rk4_tangent(const ml_model *m, const ml_spline_law *law, const mlt_di
  * took it: *h the sub-step's length (the last iterate past the front), *dh its tangent.
  * Returns 1 if a stage left the data. */
 static int locate_front(const ml_model *m, const ml_spline_law *law, const mlt_dirs *D,
-                        const ml_wind_field *f, double t, const mlt_v *dt, const ml_xvec *x,
-                        const mlt_x *dx, double rem, mlt_v drem, const ml_xvec *x1,
-                        const mlt_x *dx1, double frac, double *h, mlt_v *dh) {
+                        const mlt_carry *cs, const ml_wind_field *f, double t, const mlt_v *dt,
+                        const ml_xvec *x, const mlt_x *dx, double rem, mlt_v drem,
+                        const ml_xvec *x1, const mlt_x *dx1, double frac, double *h, mlt_v *dh) {
   const int ax = f->axis;
   const double d0 = x->r[ax] - f->start_m; /* past_front */
   double lo = 0.0, d_lo = d0, hi = rem, d_hi = x1->r[ax] - f->start_m;
@@ -755,7 +805,7 @@ static int locate_front(const ml_model *m, const ml_spline_law *law, const mlt_d
   for (int it = 0; it < 3; it++) {
     ml_xvec xc;
     mlt_x dxc;
-    outside |= rk4_tangent(m, law, D, t, dt, x, dx, hh, &dhh, NULL, &xc, &dxc, NULL);
+    outside |= rk4_tangent(m, law, D, cs, t, dt, x, dx, hh, &dhh, NULL, &xc, &dxc, NULL);
     const double dc = xc.r[ax] - f->start_m;
     const int before = (dc < 0.0) == (d0 < 0.0);
     *(before ? &lo : &hi) = hh;
@@ -819,12 +869,14 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
   mlt_x dx1;
   int out = 0, events = 0, fronts = 0;
   for (int k = 0; k < m->n_wind; k++) fronts |= m->wind[k].kind == ML_WIND_SHARP;
+  mlt_carry cs;
+  carry_set(m, &s->x, ds, &cs);
   ml_controls c_end;
   for (;;) {
     /* (without a front to cross, the step's tangent is written in place) */
     const mlt_v *pdt = events ? &dt : NULL, *pdrem = events ? &drem : NULL;
-    out |=
-        rk4_tangent(m, law, D, t, pdt, &x, ds, rem, pdrem, &t_end, &x1, fronts ? &dx1 : ds, &c_end);
+    out |= rk4_tangent(m, law, D, &cs, t, pdt, &x, ds, rem, pdrem, &t_end, &x1, fronts ? &dx1 : ds,
+                       &c_end);
     double frac, h;
     mlt_v dh;
     int k = fronts ? mli_first_crossing(m, events, &x, &x1, &frac) : -1;
@@ -833,8 +885,8 @@ ml_step_result MLT_FN(mlt_step)(const ml_model *m, ml_state *s, const ml_spline_
       break;
     }
     const ml_wind_field *f = &m->wind[k];
-    out |= locate_front(m, law, D, f, t, pdt, &x, ds, rem, drem, &x1, &dx1, frac, &h, &dh);
-    out |= rk4_tangent(m, law, D, t, pdt, &x, ds, h, &dh, NULL, &x1, &dx1, NULL);
+    out |= locate_front(m, law, D, &cs, f, t, pdt, &x, ds, rem, drem, &x1, &dx1, frac, &h, &dh);
+    out |= rk4_tangent(m, law, D, &cs, t, pdt, &x, ds, h, &dh, NULL, &x1, &dx1, NULL);
     jump_tangent(m, f, &x1, &dx1);
     x = x1;
     *ds = dx1;
