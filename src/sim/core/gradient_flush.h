@@ -19,9 +19,10 @@
  * as it is (no flush-to-zero mode of the processor): the arithmetic stays IEEE 754's, the same
  * on every processor, and a control law called inside a step computes as it does outside.
  *
- * ml_step (step.c, for the tangent flights too), ml_step_batch (batch.c) call
- * mli_flush_gradient on the step's end state, so the three keep the same bits; the tangent
- * flights flush their derivative of G by the same bound (mlt_step, tangent.c). */
+ * ml_step (step.c, for the tangent flights too) calls mli_flush_gradient on the step's end
+ * state, and ml_step_batch (batch.c) makes the same test and flush in its lanes (b_finish), so
+ * the three keep the same bits; the tangent flights flush their derivative of G by the same
+ * bound (mlt_step, tangent.c). */
 #ifndef MICROLIFT_GRADIENT_FLUSH_H
 #define MICROLIFT_GRADIENT_FLUSH_H
 
