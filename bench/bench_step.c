@@ -94,7 +94,10 @@ static double run_batch(const ml_model *m, double sim_s, long *steps_out, double
 }
 
 /* The batch's steadier figure, as best_step_ns's: the best of `runs` short runs of `steps`
- * steps of all BATCH_FLIGHTS flights each, by the thread's CPU time, in ns a flight's step. */
+ * steps of all BATCH_FLIGHTS flights each, by the thread's CPU time, in ns a flight's step.
+ * With best_step_ns's runs and steps each flight flies what that single flight flew (a run
+ * carries on from the last): a batch flying a sixteenth of it compared the gust bands alone
+ * with the whole scenario (3.2 x against 2.6 x on gust-practice). */
 static double best_batch_ns(const ml_model *m, int runs, long steps) {
   ml_state s0[BATCH_FLIGHTS], s[BATCH_FLIGHTS];
   ml_state *ps[BATCH_FLIGHTS];
@@ -139,10 +142,10 @@ static void report_batch(const ml_model *m, double sim_s, double single_wall, do
          BATCH_FLIGHTS, ml_step_batch_lanes(), rate / 1e6, rate_cpu / 1e6);
   printf("batched against single flight: %.2f x (per CPU second: %.2f x)\n",
          rate / ((double)single_n / single_wall), rate_cpu / ((double)single_n / single_cpu));
-  const double ns = best_batch_ns(m, 15, 100000 / BATCH_FLIGHTS);
-  printf("steadier, batched: best of 15 runs of %d x %d steps by CPU time: %.1f ns a flight's "
-         "step, %.2f x the single flight's steadier figure\n",
-         BATCH_FLIGHTS, 100000 / BATCH_FLIGHTS, ns, single_ns / ns);
+  const double ns = best_batch_ns(m, 15, 100000);
+  printf("steadier, batched: best of 15 runs of %d x 100000 steps by CPU time: %.1f ns a "
+         "flight's step, %.2f x the single flight's steadier figure\n",
+         BATCH_FLIGHTS, ns, single_ns / ns);
 }
 
 int main(int argc, char **argv) {
