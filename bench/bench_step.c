@@ -67,26 +67,39 @@ static double best_step_ns(const ml_model *m, int runs, long steps) {
 
 enum { BATCH_FLIGHTS = 2 * ML_BATCH_LANES };
 
-/* BATCH_FLIGHTS flights (started a metre apart) for sim_s simulated seconds each, stepped
- * together by ml_step_batch; returns wall s, *cpu the thread's CPU s, *steps_out the steps
- * of all flights. */
-static double run_batch(const ml_model *m, double sim_s, long *steps_out, double *cpu) {
+/* BATCH_FLIGHTS flights started a metre apart, each restarted at its start where it ends */
+typedef struct {
   ml_state s0[BATCH_FLIGHTS], s[BATCH_FLIGHTS];
   ml_state *ps[BATCH_FLIGHTS];
   ml_step_result res[BATCH_FLIGHTS];
+} batch_flights;
+
+static void batch_start(const ml_model *m, batch_flights *b) {
   for (int i = 0; i < BATCH_FLIGHTS; i++) {
-    s0[i] = initial_state(m);
-    s0[i].x.r[0] += (double)i;
-    s[i] = s0[i];
-    ps[i] = &s[i];
+    b->s0[i] = initial_state(m);
+    b->s0[i].x.r[0] += (double)i;
+    b->s[i] = b->s0[i];
+    b->ps[i] = &b->s[i];
   }
+}
+
+/* n steps of all the flights together by ml_step_batch */
+static void batch_steps(const ml_model *m, batch_flights *b, long n) {
+  for (long k = 0; k < n; k++) {
+    ml_step_batch(m, BATCH_FLIGHTS, b->ps, NULL, b->res);
+    for (int i = 0; i < BATCH_FLIGHTS; i++)
+      if (b->res[i] != ML_STEP_OK) b->s[i] = b->s0[i];
+  }
+}
+
+/* The flights for sim_s simulated seconds each; returns wall s, *cpu the thread's CPU s,
+ * *steps_out the steps of all flights. */
+static double run_batch(const ml_model *m, double sim_s, long *steps_out, double *cpu) {
+  static batch_flights b;
+  batch_start(m, &b);
   long n = (long)(sim_s / m->step_s);
   double t0 = now_s(), c0 = thread_cpu_s();
-  for (long k = 1; k <= n; k++) {
-    ml_step_batch(m, BATCH_FLIGHTS, ps, NULL, res);
-    for (int i = 0; i < BATCH_FLIGHTS; i++)
-      if (res[i] != ML_STEP_OK) s[i] = s0[i];
-  }
+  batch_steps(m, &b, n);
   double wall = now_s() - t0;
   *cpu = thread_cpu_s() - c0;
   *steps_out = n * BATCH_FLIGHTS;
@@ -99,23 +112,12 @@ static double run_batch(const ml_model *m, double sim_s, long *steps_out, double
  * carries on from the last): a batch flying a sixteenth of it compared the gust bands alone
  * with the whole scenario (3.2 x against 2.6 x on gust-practice). */
 static double best_batch_ns(const ml_model *m, int runs, long steps) {
-  ml_state s0[BATCH_FLIGHTS], s[BATCH_FLIGHTS];
-  ml_state *ps[BATCH_FLIGHTS];
-  ml_step_result res[BATCH_FLIGHTS];
-  for (int i = 0; i < BATCH_FLIGHTS; i++) {
-    s0[i] = initial_state(m);
-    s0[i].x.r[0] += (double)i;
-    s[i] = s0[i];
-    ps[i] = &s[i];
-  }
+  static batch_flights b;
+  batch_start(m, &b);
   double best = 1e30;
   for (int r = 0; r < runs; r++) {
     double c0 = thread_cpu_s();
-    for (long k = 0; k < steps; k++) {
-      ml_step_batch(m, BATCH_FLIGHTS, ps, NULL, res);
-      for (int i = 0; i < BATCH_FLIGHTS; i++)
-        if (res[i] != ML_STEP_OK) s[i] = s0[i];
-    }
+    batch_steps(m, &b, steps);
     double c = thread_cpu_s() - c0;
     if (c < best) best = c;
   }
