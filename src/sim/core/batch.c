@@ -606,39 +606,28 @@ static void b_accelerations(const ml_model *m, const bvec *x, beval *e) {
   sym_vec_v(m->inertia_inv, m->inertia_diagonal, mrhs, e->omdot);
 }
 
-/* mli_power_in (stages.h) of a group's lanes: what b_powers reads of a stage. The single step
- * (step.c's rk4) keeps one of each stage and works out their powers after the last, which
- * shortens its chain of dependent operations; the batch, whose lanes are four such chains,
- * is held up by its operations' count instead, and works out each stage's powers from its own
- * record at once, so that the record need not be copied out (the same operations) */
-typedef struct bpow {
-  vd v[3], om[3], F_A[3], F_m[3], F_wind[3], vdot[3], Mv[3], Q[3], munk[3], Lw[3];
-  vd P_artefact;
-  int gyro_M;
-  vm outside;
-} bpow;
-
-static void b_power_record(const bvec *x, const beval *e, bpow *r) {
-  MLI_POWER_RECORD(r, x->v, x->om, e);
-}
-
-/* stage_powers, into dx->work */
-static void b_powers(const ml_model *m, const bpow *e, bvec *dx) {
+/* stage_powers of stages.h for a stage x, e, into dx->work. The single step (step.c's rk4)
+ * keeps a record of each stage (mli_power_in) and works out their powers after the last,
+ * which shortens its chain of dependent operations; the batch, whose lanes are four such
+ * chains, is held up by its operations' count instead, and works out each stage's powers at
+ * once from the stage itself (the same operations). */
+static void b_powers(const ml_model *m, const bvec *x, const beval *e, bvec *dx) {
+  const vd *v = x->v, *om = x->om;
   vd *P = dx->work;
-  P[ML_WORK_AERO] = dot_v(e->F_A, e->v);
-  P[ML_WORK_MICROLIFT] = dot_v(e->F_m, e->v);
+  P[ML_WORK_AERO] = dot_v(e->F_A, v);
+  P[ML_WORK_MICROLIFT] = dot_v(e->F_m, v);
   vd P_app = splat(0.0);
   if (m->has_apparent_mass) {
     vd Mvdot[3], om_Mv[3], f[3];
     zero3(om_Mv);
     sym_vec_v(m->ac.apparent_mass, m->apparent_mass_diagonal, e->vdot, Mvdot);
-    if (e->gyro_M) cross_v(e->om, e->Mv, om_Mv);
+    if (e->gyro_M) cross_v(om, e->Mv, om_Mv);
     for (int i = 0; i < 3; i++) f[i] = e->F_wind[i] - Mvdot[i] - om_Mv[i];
-    P_app = dot_v(e->v, f);
+    P_app = dot_v(v, f);
   }
   P[ML_WORK_APPARENT] = P_app;
   vd Qt[3] = {e->Q[0] + e->munk[0], e->Q[1] + e->munk[1], e->Q[2] + e->munk[2]};
-  P[ML_WORK_MOMENT] = dot_v(e->om, Qt);
+  P[ML_WORK_MOMENT] = dot_v(om, Qt);
   P[ML_WORK_ARTEFACT] = e->P_artefact;
   P[ML_WORK_AIR] = dot_v(e->F_A, e->Lw);
   vd dE = P[ML_WORK_AERO] + P[ML_WORK_MICROLIFT] + P_app + P[ML_WORK_MOMENT];
@@ -653,9 +642,7 @@ static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx,
   b_aerodynamics(m, x, ctl, &e);
   b_apparent_mass(m, x, &e);
   b_accelerations(m, x, &e);
-  bpow rec;
-  b_power_record(x, &e, &rec);
-  b_powers(m, &rec, dx);
+  b_powers(m, x, &e, dx);
   const vd *q = x->q, *om = x->om;
   for (int i = 0; i < 3; i++) {
     dx->v[i] = e.vdot[i];

@@ -137,29 +137,6 @@ static inline double mli_clamp(double v, double lo, double hi) {
     (out)[2] = mli_cross_z_;                                                                       \
   } while (0)
 
-/* The record of what the energy budget's powers read of a stage (stages.h's mli_power_in,
- * batch.c's bpow, for doubles or lanes): the stage's v and omega, and of its evaluation e the
- * forces, moments and accelerations they take. */
-#define MLI_POWER_RECORD(r, v_, om_, e)                                                            \
-  do {                                                                                             \
-    MLI_UNROLL                                                                                     \
-    for (int mli_i_ = 0; mli_i_ < 3; mli_i_++) {                                                   \
-      (r)->v[mli_i_] = (v_)[mli_i_];                                                               \
-      (r)->om[mli_i_] = (om_)[mli_i_];                                                             \
-      (r)->F_A[mli_i_] = (e)->F_A[mli_i_];                                                         \
-      (r)->F_m[mli_i_] = (e)->F_m[mli_i_];                                                         \
-      (r)->F_wind[mli_i_] = (e)->F_wind[mli_i_];                                                   \
-      (r)->vdot[mli_i_] = (e)->vdot[mli_i_];                                                       \
-      (r)->Mv[mli_i_] = (e)->Mv[mli_i_];                                                           \
-      (r)->Q[mli_i_] = (e)->Q[mli_i_];                                                             \
-      (r)->munk[mli_i_] = (e)->munk[mli_i_];                                                       \
-      (r)->Lw[mli_i_] = (e)->Lw[mli_i_];                                                           \
-    }                                                                                              \
-    (r)->P_artefact = (e)->P_artefact;                                                             \
-    (r)->gyro_M = (e)->gyro_M;                                                                     \
-    (r)->outside = (e)->outside;                                                                   \
-  } while (0)
-
 /* The flight angles of s as ml_derive reports them, to the bit, without the other readouts
  * (for the optimizer's path samples and final values). */
 typedef struct mli_angles {

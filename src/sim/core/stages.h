@@ -310,7 +310,22 @@ typedef struct {
 } mli_power_in;
 
 MLI_INLINE void mli_power_record(const ml_xvec *x, const mli_eval *e, mli_power_in *r) {
-  MLI_POWER_RECORD(r, x->v, x->omega, e);
+  MLI_UNROLL
+  for (int i = 0; i < 3; i++) {
+    r->v[i] = x->v[i];
+    r->om[i] = x->omega[i];
+    r->F_A[i] = e->F_A[i];
+    r->F_m[i] = e->F_m[i];
+    r->F_wind[i] = e->F_wind[i];
+    r->vdot[i] = e->vdot[i];
+    r->Mv[i] = e->Mv[i];
+    r->Q[i] = e->Q[i];
+    r->munk[i] = e->munk[i];
+    r->Lw[i] = e->Lw[i];
+  }
+  r->P_artefact = e->P_artefact;
+  r->gyro_M = e->gyro_M;
+  r->outside = e->outside;
 }
 
 /* Stage 5: => the energy budget's powers (docs/model.md section 10). With

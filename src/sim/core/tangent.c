@@ -331,8 +331,10 @@ static void dcm_partials(const double q[4], double P[9][4]) {
     for (int k = 0; k < 4; k++) P[ij][k] = ij % 4 == 0 ? 2.0 * k_sign[ij][k] * q[k] : off[ij][k];
 }
 
+/* (t->grad, the wind gradient's tangent, only where want_grad: G's tangent reads it, the
+ * flight angles do not) */
 static void tan_kinematics(const ml_model *m, const ml_xvec *x, const mli_eval *e, const mlt_x *dx,
-                           mlt_eval *t) {
+                           int want_grad, mlt_eval *t) {
   /* L = R(q) / |q|^2 (mlu_quat_to_dcm's R): dL_ij = sum_k (dR_ij/dq_k - L_ij 2 q_k) dq_k / |q|^2,
    * the coefficients in scalars first */
   const double *q = x->quat;
@@ -345,7 +347,7 @@ static void tan_kinematics(const ml_model *m, const ml_xvec *x, const mli_eval *
     for (int k = 0; k < 4; k++) sum += ((P[ij][k] - e->L[i][j] * 2.0 * q[k]) / qn) * dx->quat[k];
     t->L[i][j] = sum;
   }
-  wind_tangent(m, x->r, e->grad, dx->r, t->w, carries_G(m) ? t->grad : NULL);
+  wind_tangent(m, x->r, e->grad, dx->r, t->w, want_grad ? t->grad : NULL);
   tmat_vec2(e->L, t->L, e->w, t->w, 0, t->Lw);
   for (int i = 0; i < 3; i++) t->v_r[i] = dx->v[i] - t->Lw[i];
   tmat_vec2(e->L, t->L, x->v, dx->v, 1, t->v_earth);
@@ -628,7 +630,7 @@ static void tan_accelerations(const ml_model *m, const ml_xvec *x, const mlt_x *
 static void deriv_tangent(const ml_model *m, const ml_xvec *x, ml_controls ctl, const mli_eval *e,
                           const mlt_x *dx, const mlt_v du[3], const mlt_carry *cs, mlt_x *df) {
   mlt_eval t;
-  tan_kinematics(m, x, e, dx, &t);
+  tan_kinematics(m, x, e, dx, carries_G(m), &t);
   tan_air(m, e, &t);
   tan_coefficients(&m->ac, x, dx, ctl, du, e, &t);
   tan_forces(m, e, &t);
@@ -924,7 +926,7 @@ void MLT_FN(mlt_flight_angles)(const ml_model *m, const ml_state *s, const mlt_x
   mli_eval e; /* the kinematics are all tan_kinematics takes of the stages */
   mli_flight_angles_eval(m, s, a, &e);
   mlt_eval t;
-  tan_kinematics(m, &s->x, &e, ds, &t);
+  tan_kinematics(m, &s->x, &e, ds, 0, &t);
   da->V = t.V;
   da->alpha = t.alpha;
   da->beta = t.beta;
