@@ -25,6 +25,7 @@
 #ifndef VM_D
 #error "define VM_D (a vector of doubles) and VM_I (int64_t lanes of its size) first"
 #endif
+#include <immintrin.h>
 #include <math.h>
 #include <stdint.h>
 
@@ -37,19 +38,100 @@
 /* a in every lane (a - 0 keeps the sign of a zero, as 0 + a would not) */
 MLV_INLINE VM_D mlv_splat(double a) { return a - (VM_D){0}; }
 
+/* a where mask is set, b where it is clear. The masks here are comparisons' (a lane all ones
+ * or all zeros), so a blend by each lane's sign bit, where the copy has one, is the same
+ * select in one instruction for three. */
 MLV_INLINE VM_D mlv_select(VM_I mask, VM_D a, VM_D b) {
+#if defined(__AVX__)
+  if (sizeof(VM_D) == 32) {
+    union {
+      VM_D v;
+      __m256d m;
+    } ua = {a}, ub = {b}, um = {(VM_D)mask}, r;
+    r.m = _mm256_blendv_pd(ub.m, ua.m, um.m);
+    return r.v;
+  }
+#endif
+#if defined(__SSE4_1__)
+  if (sizeof(VM_D) == 16) {
+    union {
+      VM_D v;
+      __m128d m;
+    } ua = {a}, ub = {b}, um = {(VM_D)mask}, r;
+    r.m = _mm_blendv_pd(ub.m, ua.m, um.m);
+    return r.v;
+  }
+#endif
   return (VM_D)(((VM_I)a & mask) | ((VM_I)b & ~mask));
 }
 
-MLV_INLINE VM_D mlv_abs(VM_D a) { return (VM_D)((VM_I)a & INT64_MAX); }
+/* The sign bit's operations below in the floating-point instructions where the copy has them
+ * (and, and-not, or of doubles): the integer vector forms compile to the integer unit's, whose
+ * results reach the next floating-point operation a cycle late on some processors, in the
+ * chain of dependent operations from the speed to the angles. The same bits. */
+#if defined(__AVX__)
+#define MLV_BITS_256(expr)                                                                         \
+  if (sizeof(VM_D) == 32) {                                                                        \
+    union {                                                                                        \
+      VM_D v;                                                                                      \
+      __m256d m;                                                                                   \
+    } ua = {a}, us = {s}, r;                                                                       \
+    const __m256d sign = _mm256_set1_pd(-0.0);                                                     \
+    (void)us;                                                                                      \
+    r.m = (expr);                                                                                  \
+    return r.v;                                                                                    \
+  }
+#else
+#define MLV_BITS_256(expr)
+#endif
+#define MLV_BITS_128(expr)                                                                         \
+  if (sizeof(VM_D) == 16) {                                                                        \
+    union {                                                                                        \
+      VM_D v;                                                                                      \
+      __m128d m;                                                                                   \
+    } ua = {a}, us = {s}, r;                                                                       \
+    const __m128d sign = _mm_set1_pd(-0.0);                                                        \
+    (void)us;                                                                                      \
+    r.m = (expr);                                                                                  \
+    return r.v;                                                                                    \
+  }
+
+MLV_INLINE VM_D mlv_abs(VM_D a) {
+  const VM_D s = a;
+  MLV_BITS_256(_mm256_andnot_pd(sign, ua.m))
+  MLV_BITS_128(_mm_andnot_pd(sign, ua.m))
+  (void)s;
+  return (VM_D)((VM_I)a & INT64_MAX);
+}
 
 /* |a| with the sign bit of s */
 MLV_INLINE VM_D mlv_copysign(VM_D a, VM_D s) {
+  MLV_BITS_256(_mm256_or_pd(_mm256_andnot_pd(sign, ua.m), _mm256_and_pd(sign, us.m)))
+  MLV_BITS_128(_mm_or_pd(_mm_andnot_pd(sign, ua.m), _mm_and_pd(sign, us.m)))
   return (VM_D)(((VM_I)a & INT64_MAX) | ((VM_I)s & INT64_MIN));
 }
+#undef MLV_BITS_256
+#undef MLV_BITS_128
 
-/* 1 where every lane of mask is set (all bits) */
+/* 1 where every lane of mask is set (a comparison's mask: all bits or none; the lanes' sign
+ * bits in one move where the copy has it, not an extraction and an AND a lane) */
 MLV_INLINE int mlv_all(VM_I mask) {
+#if defined(__AVX__)
+  if (sizeof(VM_I) == 32) {
+    union {
+      VM_I v;
+      __m256d m;
+    } u = {mask};
+    return _mm256_movemask_pd(u.m) == 15;
+  }
+#endif
+  if (sizeof(VM_I) == 16) {
+    union {
+      VM_I v;
+      __m128d m;
+    } u = {mask};
+    return _mm_movemask_pd(u.m) == 3;
+  }
   VM_I a = mask;
   for (int l = 1; l < (int)(sizeof(VM_I) / sizeof(int64_t)); l++) a &= mask[l];
   return a[0] == -1;
@@ -126,8 +208,9 @@ MLV_INLINE VM_D mlv_exp_parts(VM_D zh, VM_D zl) {
 MLV_INLINE VM_D mlv_exp(VM_D x) {
   VM_D out = mlv_exp_parts(x, mlv_splat(0.0));
   const VM_I in = (VM_I)(mlv_abs(x) <= 708.0);
-  for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
-    if (!in[l]) out[l] = exp(x[l]);
+  if (!mlv_all(in))
+    for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
+      if (!in[l]) out[l] = exp(x[l]);
   return out;
 }
 
@@ -153,8 +236,9 @@ MLV_INLINE VM_D mlv_pow_near1(VM_D x, double y) {
   const VM_D zh = p + q, zl = ((p - zh) + q) + e; /* |q| <= |p|: the sum's error exactly */
   VM_D out = mlv_exp_parts(zh, zl);
   const VM_I in = (VM_I)(x >= 0.70710678118654757) & (VM_I)(x <= 1.4142135623730951);
-  for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
-    if (!in[l]) out[l] = pow(x[l], y);
+  if (!mlv_all(in))
+    for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
+      if (!in[l]) out[l] = pow(x[l], y);
   return out;
 }
 
@@ -194,7 +278,8 @@ MLV_INLINE VM_D mlv_sin(VM_D x) {
   VM_D out = mlv_select((n & 1) != 0, kc, ks);
   out = (VM_D)((VM_I)out ^ (((n & 2) != 0) & INT64_MIN)); /* negated where n mod 4 >= 2 */
   const VM_I in = (VM_I)(mlv_abs(x) <= 0x1.921fb54442d18p+20);
-  for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
-    if (!in[l]) out[l] = sin(x[l]);
+  if (!mlv_all(in))
+    for (int l = 0; l < (int)(sizeof(VM_D) / sizeof(double)); l++)
+      if (!in[l]) out[l] = sin(x[l]);
   return out;
 }
