@@ -168,11 +168,18 @@ static void zero3(vd a[3]) {
   for (int i = 0; i < 3; i++) a[i] = splat(0.0);
 }
 
-/* some lane of mask is set */
+/* some lane of mask is set (one test of the register where the copy has it: the loop over
+ * the lanes compiles to an extraction and an OR a lane) */
 static inline int any_v(vm mask) {
+#if defined(MLB_WIDE) && defined(__AVX512F__) /* eight lanes */
+  return _mm512_test_epi64_mask((__m512i)mask, (__m512i)mask) != 0;
+#elif defined(MLB_AVX2) /* four lanes */
+  return !_mm256_testz_si256((__m256i)mask, (__m256i)mask);
+#else
   int64_t a = 0;
   for (int l = 0; l < W; l++) a |= mask[l];
   return a != 0;
+#endif
 }
 
 /* ml_wind_field_add of a sin^2 band for the lanes inside it (the others add nothing there) */
@@ -357,6 +364,43 @@ static void combine_by_lane(const double *base, const int off[W], const vd w[16]
   transpose8(a, c);
   for (int k = 0; k < ML_NCOEF; k++) coef[k] = (vd)c[k];
 }
+#elif defined(__AVX2__) && !defined(MLB_PAIR)
+#define MLB_BY_LANE 1
+
+/* combine_by_lane of the AVX-512 copy in four AVX2 lanes: each lane's patch rows (their
+ * first four coefficients in one register, the other two in a half) times the entry's weight,
+ * summed from 0 in aero.c's order, then a 4 x 4 transpose of the first four and the pairs of
+ * the other two into the coefficients' lanes. A row is three loads where its six entries
+ * gathered lane by lane were six loads and the inserts of each. */
+static void combine_by_lane(const double *base, const int off[W], const vd w[16],
+                            vd coef[ML_NCOEF]) {
+  _Static_assert((int)ML_NCOEF == 6 && W == 4, "a patch row in a register and a half");
+  const double(*wq)[W] = (const double(*)[W])w;
+  __m256d lo[W];
+  __m128d hi[W];
+  for (int l = 0; l < W; l++) {
+    const double *p = base + off[l];
+    __m256d a = _mm256_setzero_pd();
+    __m128d b = _mm_setzero_pd();
+    for (int q = 0; q < 16; q++) {
+      const __m256d wt = _mm256_broadcast_sd(&wq[q][l]);
+      a = _mm256_add_pd(a, _mm256_mul_pd(_mm256_loadu_pd(p + q * ML_NCOEF), wt));
+      b = _mm_add_pd(b, _mm_mul_pd(_mm_loadu_pd(p + q * ML_NCOEF + 4), _mm256_castpd256_pd128(wt)));
+    }
+    lo[l] = a;
+    hi[l] = b;
+  }
+  const __m256d t0 = _mm256_unpacklo_pd(lo[0], lo[1]); /* lanes 0, 1 of coefficients 0 | 2 */
+  const __m256d t1 = _mm256_unpackhi_pd(lo[0], lo[1]); /* 1 | 3 */
+  const __m256d t2 = _mm256_unpacklo_pd(lo[2], lo[3]); /* lanes 2, 3 of 0 | 2 */
+  const __m256d t3 = _mm256_unpackhi_pd(lo[2], lo[3]); /* 1 | 3 */
+  coef[0] = (vd)_mm256_permute2f128_pd(t0, t2, 0x20);
+  coef[1] = (vd)_mm256_permute2f128_pd(t1, t3, 0x20);
+  coef[2] = (vd)_mm256_permute2f128_pd(t0, t2, 0x31);
+  coef[3] = (vd)_mm256_permute2f128_pd(t1, t3, 0x31);
+  coef[4] = (vd)_mm256_set_m128d(_mm_unpacklo_pd(hi[2], hi[3]), _mm_unpacklo_pd(hi[0], hi[1]));
+  coef[5] = (vd)_mm256_set_m128d(_mm_unpackhi_pd(hi[2], hi[3]), _mm_unpackhi_pd(hi[0], hi[1]));
+}
 #endif
 
 /* ml_aero_eval of aero.c for each lane: the cell's Hermite weights, then for each
@@ -392,7 +436,7 @@ static void b_aero_eval(const ml_aero_table *t, vd alpha_deg, vd beta_deg, vd co
       for (int k = 0; k < ML_NCOEF; k++) coef[k] += p[q][k] * w[q];
     return;
   }
-#ifdef MLB_TRANSPOSE
+#if defined(MLB_TRANSPOSE) || defined(MLB_BY_LANE)
   combine_by_lane(base, off, w, coef);
 #else
   for (int q = 0; q < 16; q++)
