@@ -680,7 +680,8 @@ static void b_powers(const ml_model *m, const bvec *x, const beval *e, bvec *dx)
 
 /* mli_deriv (winds on, no readouts) for a group, its controls clipped; outside[l] |= lane l
  * left the data */
-static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx, vm *outside) {
+static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, int g_rows, bvec *dx,
+                    vm *outside) {
   beval e;
   b_kinematics(m, x, &e);
   b_aerodynamics(m, x, ctl, &e);
@@ -698,15 +699,36 @@ static void b_deriv(const ml_model *m, const bvec *x, const bctl *ctl, bvec *dx,
   dx->q[2] = 0.5 * (q[0] * om[1] + q[3] * om[0] - q[1] * om[2]);
   dx->q[3] = 0.5 * (q[0] * om[2] + q[1] * om[1] - q[2] * om[0]);
   vd rate = m->chi * e.V / m->ac.chord_m;
-  for (int i = 0; i < 3; i++)
+  for (int i = 0; i < 3; i++) {
+    if (!(g_rows & (i < 2 ? MLI_G_ROWS_12 : MLI_G_ROW_3))) continue; /* (a row that stays) */
     for (int j = 0; j < 3; j++) dx->G[i][j] = rate * (e.grad[i][j] - x->G[i][j]);
+  }
   *outside |= e.outside;
 }
 
-static void axpy_v(bvec *out, const bvec *x, double a, const bvec *y) {
+/* bvec's vectors: the first of G, of its third row, of the work integrals */
+enum { BX_G = offsetof(bvec, G) / sizeof(vd), BX_G3 = BX_G + 6, BX_WORK = ML_NX - ML_NWORK };
+
+/* out = x + a y but the work integrals (no stage reads them) and G's rows that stay */
+static void axpy_v(bvec *out, const bvec *x, double a, const bvec *y, int g_rows) {
   const vd *xv = (const vd *)x, *yv = (const vd *)y;
   vd *o = (vd *)out;
-  for (int i = 0; i < ML_NX - ML_NWORK; i++) o[i] = xv[i] + a * yv[i]; /* (no stage reads work) */
+  for (int i = 0; i < BX_G; i++) o[i] = xv[i] + a * yv[i];
+  if (g_rows & MLI_G_ROWS_12)
+    for (int i = BX_G; i < BX_G3; i++) o[i] = xv[i] + a * yv[i];
+  if (g_rows & MLI_G_ROW_3)
+    for (int i = BX_G3; i < BX_WORK; i++) o[i] = xv[i] + a * yv[i];
+}
+
+/* mli_gradient_rows of the group: the rows that move in some lane */
+static int b_gradient_rows(const ml_model *m, const bvec *x) {
+  vm b12 = {0}, b3 = {0};
+  for (int j = 0; j < 3; j++) {
+    b12 |= (vm)x->G[0][j] | (vm)x->G[1][j];
+    b3 |= (vm)x->G[2][j];
+  }
+  return mli_gradient_rows_of_fields(m) | (any_v(b12) ? MLI_G_ROWS_12 : 0) |
+         (any_v(b3) ? MLI_G_ROW_3 : 0);
 }
 
 /* The controls of the step's four stages (rk4 of step.c: the midpoints share one), clipped
@@ -734,18 +756,30 @@ static void b_clip(const ml_aircraft *ac, const ml_controls c[W], bctl *ctl) {
 static void b_rk4(const ml_model *m, const bvec *x, double h, const stage_controls *sc, bvec *out,
                   vm *outside) {
   bvec y, k1, k2, k3, k4;
-  b_deriv(m, x, &sc->c1, &k1, outside);
-  axpy_v(&y, x, 0.5 * h, &k1);
-  b_deriv(m, &y, &sc->mid, &k2, outside);
-  axpy_v(&y, x, 0.5 * h, &k2);
-  b_deriv(m, &y, &sc->mid, &k3, outside);
-  axpy_v(&y, x, h, &k3);
-  b_deriv(m, &y, &sc->c4, &k4, outside);
+  /* G's rows that stay keep x's +0 in the stages' states and at the end (rk4 of step.c) */
+  const int g = b_gradient_rows(m, x);
+  if (g != MLI_G_ROWS_ALL) {
+    memcpy(y.G, x->G, sizeof y.G);
+    memcpy(out->G, x->G, sizeof out->G);
+  }
+  b_deriv(m, x, &sc->c1, g, &k1, outside);
+  axpy_v(&y, x, 0.5 * h, &k1, g);
+  b_deriv(m, &y, &sc->mid, g, &k2, outside);
+  axpy_v(&y, x, 0.5 * h, &k2, g);
+  b_deriv(m, &y, &sc->mid, g, &k3, outside);
+  axpy_v(&y, x, h, &k3, g);
+  b_deriv(m, &y, &sc->c4, g, &k4, outside);
   const vd *y0 = (const vd *)x, *a = (const vd *)&k1, *b = (const vd *)&k2, *c = (const vd *)&k3,
            *d = (const vd *)&k4;
   vd *o = (vd *)out;
-  for (int i = 0; i < ML_NX; i++)
+#define RK4_SUM(from, to)                                                                          \
+  for (int i = (from); i < (to); i++)                                                              \
     o[i] = y0[i] + (h / 6.0) * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]);
+  RK4_SUM(0, BX_G)
+  if (g & MLI_G_ROWS_12) RK4_SUM(BX_G, BX_G3)
+  if (g & MLI_G_ROW_3) RK4_SUM(BX_G3, BX_WORK)
+  RK4_SUM(BX_WORK, ML_NX)
+#undef RK4_SUM
 }
 
 /* floor(x) lane-wise, exact (x itself where |x| >= 2^52, where every double is whole) */

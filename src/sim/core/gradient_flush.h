@@ -30,6 +30,9 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "microlift/core/model.h"
+#include "microlift/core/wind.h"
+
 #define ML_G_FLUSH_PER_S 1e-100
 
 /* 1 if G has an entry other than +0: G is exactly zero in most steps (in calm air, before
@@ -45,6 +48,52 @@ static inline int mli_gradient_nonzero(const double G[3][3]) {
 }
 
 /* each entry of G with |G_ij| < ML_G_FLUSH_PER_S set to +0 (stored only where flushed) */
+/* The rows of G that can move in an RK4 step from G (a bit each, MLI_G_ROWS_12 for the first
+ * two together, MLI_G_ROW_3 for the third). A row whose entries are +0 at the step's start and
+ * that no field's gradient has stays +0 through the step: its entries' derivatives are
+ * (chi V / c)(+0 - +0), zeros, and +0 plus any zero is +0 (round to nearest), at each stage and
+ * at the end. Bands and thermals have gradients in the third row alone (grad w_3, the updraft's);
+ * a sharp-edged front has none (its G jumps between the step's parts, mli_gust_jump, and the
+ * next part sees the row's bits); gradient and random fields may have any. The step's stages
+ * skip the rows that stay (the same bits, where the step's speeds are finite: an overflowing
+ * V would have given those rows NaN, in a step that fails anyway). */
+enum { MLI_G_ROWS_12 = 1, MLI_G_ROW_3 = 2, MLI_G_ROWS_ALL = 3 };
+
+/* the rows the model's fields give gradients */
+static inline int mli_gradient_rows_of_fields(const ml_model *m) {
+  int rows = 0;
+  for (int k = 0; k < m->n_wind; k++) {
+    switch (m->wind[k].kind) {
+    case ML_WIND_CALM:
+    case ML_WIND_UNIFORM:
+    case ML_WIND_SHARP:
+      break;
+    case ML_WIND_SIN2:
+    case ML_WIND_THERMAL:
+      rows |= MLI_G_ROW_3;
+      break;
+    default:
+      return MLI_G_ROWS_ALL;
+    }
+  }
+  return rows;
+}
+
+static inline int mli_gradient_rows(const ml_model *m, const double G[3][3]) {
+  uint64_t b12 = 0, b3 = 0;
+  for (int k = 0; k < 6; k++) {
+    uint64_t b;
+    memcpy(&b, &G[0][0] + k, sizeof b);
+    b12 |= b;
+  }
+  for (int k = 6; k < 9; k++) {
+    uint64_t b;
+    memcpy(&b, &G[0][0] + k, sizeof b);
+    b3 |= b;
+  }
+  return mli_gradient_rows_of_fields(m) | (b12 ? MLI_G_ROWS_12 : 0) | (b3 ? MLI_G_ROW_3 : 0);
+}
+
 static inline void mli_flush_gradient(double G[3][3]) {
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++)

@@ -364,8 +364,10 @@ MLI_INLINE void deriv_forces(const ml_model *m, const ml_xvec *x, const mli_stag
   stage_accelerations(m, x, e);
 }
 
-/* The derivatives of x but its work integrals, from its stages e. */
-MLI_INLINE void deriv_out(const ml_model *m, const ml_xvec *x, const mli_eval *e, ml_xvec *dx) {
+/* The derivatives of x but its work integrals, from its stages e, those of G in the rows
+ * g_rows says can move (mli_gradient_rows; the others are left alone). */
+MLI_INLINE void deriv_out(const ml_model *m, const ml_xvec *x, const mli_eval *e, int g_rows,
+                          ml_xvec *dx) {
   const double *om = x->omega;
   MLI_UNROLL
   for (int i = 0; i < 3; i++) {
@@ -381,6 +383,7 @@ MLI_INLINE void deriv_out(const ml_model *m, const ml_xvec *x, const mli_eval *e
   double rate = m->chi * e->V / m->ac.chord_m;
   MLI_UNROLL
   for (int i = 0; i < 3; i++) {
+    if (!(g_rows & (i < 2 ? MLI_G_ROWS_12 : MLI_G_ROW_3))) continue;
     MLI_UNROLL
     for (int j = 0; j < 3; j++) dx->G[i][j] = rate * (e->grad[i][j] - x->G[i][j]);
   }
@@ -394,20 +397,21 @@ MLI_INLINE void deriv_stages(const ml_model *m, const ml_xvec *x, const mli_stag
   mli_power_record(x, e, &r);
   stage_powers(m, &r, P);
   if (!dx) return;
-  deriv_out(m, x, e, dx);
+  deriv_out(m, x, e, MLI_G_ROWS_ALL, dx);
   MLI_UNROLL
   for (int k = 0; k < ML_NWORK; k++) dx->work[k] = P[k];
 }
 
 /* The derivatives at x for one of the step's stages but its work integrals' (dx->work is left
- * alone), and in rec what their powers need (stage_powers): mli_deriv with the model's winds
- * and without readouts (the same bits), the controls clipped and their increments in ctl. */
+ * alone) and G's rows that stay (g_rows: mli_gradient_rows), and in rec what their powers need
+ * (stage_powers): mli_deriv with the model's winds and without readouts (the same bits), the
+ * controls clipped and their increments in ctl. */
 MLI_INLINE int mli_deriv_step(const ml_model *restrict m, const ml_xvec *restrict x,
-                              const mli_stage_ctl *restrict ctl, ml_xvec *restrict dx,
+                              const mli_stage_ctl *restrict ctl, int g_rows, ml_xvec *restrict dx,
                               mli_power_in *restrict rec) {
   mli_eval e; /* never leaves this function: its members can live in registers */
   deriv_forces(m, x, ctl, 1, 0, &e);
-  deriv_out(m, x, &e, dx);
+  deriv_out(m, x, &e, g_rows, dx);
   mli_power_record(x, &e, rec);
   return e.outside;
 }

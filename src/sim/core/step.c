@@ -51,11 +51,19 @@ _Static_assert(sizeof(ml_xvec) == ML_NX * sizeof(double), "ml_xvec must be ML_NX
 _Static_assert(offsetof(ml_xvec, work) == (ML_NX - ML_NWORK) * sizeof(double),
                "the work integrals must be ml_xvec's last ML_NWORK doubles");
 
-/* out = x + a y but the work integrals (the last ML_NWORK: no stage reads them) */
-static inline void axpy(ml_xvec *out, const ml_xvec *x, double a, const ml_xvec *y) {
+/* ml_xvec's doubles: the first of G, of its third row, of the work integrals */
+enum { X_G = offsetof(ml_xvec, G) / sizeof(double), X_G3 = X_G + 6, X_WORK = ML_NX - ML_NWORK };
+
+/* out = x + a y but the work integrals (no stage reads them) and G's rows that stay (out has
+ * them already: rk4 set them) */
+static inline void axpy(ml_xvec *out, const ml_xvec *x, double a, const ml_xvec *y, int g_rows) {
   const double *xp = (const double *)x, *yp = (const double *)y;
   double *o = (double *)out;
-  for (int i = 0; i < ML_NX - ML_NWORK; i++) o[i] = xp[i] + a * yp[i];
+  for (int i = 0; i < X_G; i++) o[i] = xp[i] + a * yp[i];
+  if (g_rows & MLI_G_ROWS_12)
+    for (int i = X_G; i < X_G3; i++) o[i] = xp[i] + a * yp[i];
+  if (g_rows & MLI_G_ROW_3)
+    for (int i = X_G3; i < X_WORK; i++) o[i] = xp[i] + a * yp[i];
 }
 
 /* mli_step_finish (internal_core.h says what it does). */
@@ -115,14 +123,20 @@ static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *sr
     c1 = mli_stage_controls(ac, ml_controls_clip(ac, c4));
     c_mid = c_last = c1;
   }
+  /* G's rows that stay keep x's +0 in the stages' states and at the end, unworked */
+  const int g = mli_gradient_rows(m, x->G);
+  if (g != MLI_G_ROWS_ALL) {
+    memcpy(y.G, x->G, sizeof y.G); /* (the rows that move are overwritten) */
+    memcpy(out->G, x->G, sizeof out->G);
+  }
   mli_power_in r1, r2, r3, r4;
-  int outside = mli_deriv_step(m, x, &c1, &k1, &r1);
-  axpy(&y, x, 0.5 * h, &k1);
-  outside |= mli_deriv_step(m, &y, &c_mid, &k2, &r2);
-  axpy(&y, x, 0.5 * h, &k2);
-  outside |= mli_deriv_step(m, &y, &c_mid, &k3, &r3);
-  axpy(&y, x, h, &k3);
-  outside |= mli_deriv_step(m, &y, &c_last, &k4, &r4);
+  int outside = mli_deriv_step(m, x, &c1, g, &k1, &r1);
+  axpy(&y, x, 0.5 * h, &k1, g);
+  outside |= mli_deriv_step(m, &y, &c_mid, g, &k2, &r2);
+  axpy(&y, x, 0.5 * h, &k2, g);
+  outside |= mli_deriv_step(m, &y, &c_mid, g, &k3, &r3);
+  axpy(&y, x, h, &k3, g);
+  outside |= mli_deriv_step(m, &y, &c_last, g, &k4, &r4);
   if (c_end) *c_end = c4;
   /* the work integrals' derivatives, the stages' powers, once the stages are done */
   stage_powers(m, &r1, k1.work);
@@ -132,8 +146,14 @@ static int rk4(const ml_model *m, const ml_state *s, const ml_control_source *sr
   const double *y0 = (const double *)x, *a = (const double *)&k1, *b = (const double *)&k2,
                *c = (const double *)&k3, *d = (const double *)&k4;
   double *o = (double *)out;
-  for (int i = 0; i < ML_NX; i++)
+#define RK4_SUM(from, to)                                                                          \
+  for (int i = (from); i < (to); i++)                                                              \
     o[i] = y0[i] + (h / 6.0) * (a[i] + 2.0 * b[i] + 2.0 * c[i] + d[i]);
+  RK4_SUM(0, X_G)
+  if (g & MLI_G_ROWS_12) RK4_SUM(X_G, X_G3)
+  if (g & MLI_G_ROW_3) RK4_SUM(X_G3, X_WORK)
+  RK4_SUM(X_WORK, ML_NX)
+#undef RK4_SUM
   return outside;
 }
 
