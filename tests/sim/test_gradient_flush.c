@@ -158,3 +158,40 @@ TEST(gradient_flush_identical_flight) {
     ENSURE(r == 1);
   }
 }
+
+/* The step skips G's rows that stay +0 (mli_gradient_rows): a row that no field's gradient
+ * has but that is not +0 must still be stepped. In calm-glide (no fields: every row skippable
+ * by its fields) and in gust-practice short of its bands (fields with third-row gradients
+ * only), one entry of G at a time is set and the flight stepped once, alone and in a
+ * batch. A failure means one of: a row with a nonzero entry was skipped (the entry kept its
+ * value instead of RK4's decay toward the zero gradient, the closed form rk4_decay at the
+ * flight's airspeed, which changes by far less than the 1e-3 allowed within a step); an entry
+ * that was +0 left +0 (a skipped or stepped row got another's value); the batch and the single
+ * step no longer give the flight the same bits. */
+TEST(rows_of_g_that_move_are_stepped) {
+  const char *names[2] = {"calm-glide", "gust-practice"};
+  for (int n = 0; n < 2; n++) {
+    ml_model m;
+    ml_error err;
+    ENSURE(ml_model_load(&m, names[n], NULL, 0, &err) == ML_OK);
+    ml_state s0;
+    ENSURE(ml_state_init(&m, &s0, &err) == ML_OK);
+    for (int e = 0; e < 9; e++) {
+      const int i = e / 3, j = e % 3;
+      ml_state a = s0;
+      a.x.G[i][j] = 0.25 * (1 + e) * (e % 2 ? -1.0 : 1.0);
+      ml_state b = a, *pb = &b;
+      mli_angles ang;
+      mli_flight_angles(&m, &a, &ang);
+      const double decay = rk4_decay(m.chi * ang.V / m.ac.chord_m * m.step_s);
+      ml_step_result rb;
+      ENSURE(ml_step(&m, &a, NULL) == ML_STEP_OK);
+      ml_step_batch(&m, 1, &pb, NULL, &rb);
+      ENSURE(rb == ML_STEP_OK && ml_state_hash(&b) == ml_state_hash(&a));
+      const double g0 = 0.25 * (1 + e) * (e % 2 ? -1.0 : 1.0);
+      ENSURE(fabs(a.x.G[i][j] / g0 - decay) < 1e-3 && decay < 0.99);
+      for (int k = 0; k < 9; k++)
+        if (k != e) ENSURE(a.x.G[k / 3][k % 3] == 0.0); /* (no gradient here: none moves) */
+    }
+  }
+}
