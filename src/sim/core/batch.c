@@ -8,8 +8,8 @@
  * gets the bits ml_step gives it alone. Lane by lane too: the angles of attack and sideslip
  * and the heading (vmath.h's atan2, the single step's), the table spline's cell lookup, its
  * Hermite weights and sums (loaded once when all lanes are in one cell; else each lane's patch
- * rows summed in a register and transposed into the lanes in the AVX-512 copy, the entries
- * gathered per lane in the others), the control increments, the rotary damping and the
+ * rows summed in a register and transposed into the lanes in the AVX-512 and AVX2 copies, the
+ * entries gathered per lane in the others), the control increments, the rotary damping and the
  * geometry's rotary derivatives, and the end of the step (the quaternion's renormalization,
  * the heading, the finiteness test), the ISA density (atmosphere_lanes.h, the single step's),
  * the wind bands' (their sines: vmath.h's, the single step's), fronts' and thermals' tests
@@ -18,7 +18,7 @@
  * laws, the envelope's extension beyond the data (ml_aero_coefficients, for a lane that leaves it,
  * the damping added lane-wise after it), and a step that crosses a sharp-edged gust front, which
  * ml_step flies again alone (it splits the step at the front). The AVX-512 copy moves the
- * flights' vectors into the lanes and back by 8 x 8 transposes.
+ * flights' vectors into the lanes and back by 8 x 8 transposes, the AVX2 copy by 4 x 4 ones.
  *
  * tests/sim/test_batch.c checks the bits against ml_step over the scenarios, with and
  * without control laws, in each copy of this file. A change to the equations in dynamics.c,
@@ -367,6 +367,18 @@ static void combine_by_lane(const double *base, const int off[W], const vd w[16]
 #elif defined(__AVX2__) && !defined(MLB_PAIR)
 #define MLB_BY_LANE 1
 
+/* out[k][l] = a[l][k] for 4 x 4 doubles: pairs, then halves */
+static inline void transpose4(const __m256d a[4], __m256d out[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(a[0], a[1]); /* rows 0, 1 of columns 0 | 2 */
+  const __m256d t1 = _mm256_unpackhi_pd(a[0], a[1]); /* 1 | 3 */
+  const __m256d t2 = _mm256_unpacklo_pd(a[2], a[3]); /* rows 2, 3 of columns 0 | 2 */
+  const __m256d t3 = _mm256_unpackhi_pd(a[2], a[3]); /* 1 | 3 */
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
 /* combine_by_lane of the AVX-512 copy in four AVX2 lanes: each lane's patch rows (their
  * first four coefficients in one register, the other two in a half) times the entry's weight,
  * summed from 0 in aero.c's order, then a 4 x 4 transpose of the first four and the pairs of
@@ -390,14 +402,9 @@ static void combine_by_lane(const double *base, const int off[W], const vd w[16]
     lo[l] = a;
     hi[l] = b;
   }
-  const __m256d t0 = _mm256_unpacklo_pd(lo[0], lo[1]); /* lanes 0, 1 of coefficients 0 | 2 */
-  const __m256d t1 = _mm256_unpackhi_pd(lo[0], lo[1]); /* 1 | 3 */
-  const __m256d t2 = _mm256_unpacklo_pd(lo[2], lo[3]); /* lanes 2, 3 of 0 | 2 */
-  const __m256d t3 = _mm256_unpackhi_pd(lo[2], lo[3]); /* 1 | 3 */
-  coef[0] = (vd)_mm256_permute2f128_pd(t0, t2, 0x20);
-  coef[1] = (vd)_mm256_permute2f128_pd(t1, t3, 0x20);
-  coef[2] = (vd)_mm256_permute2f128_pd(t0, t2, 0x31);
-  coef[3] = (vd)_mm256_permute2f128_pd(t1, t3, 0x31);
+  __m256d c[4];
+  transpose4(lo, c);
+  for (int k = 0; k < 4; k++) coef[k] = (vd)c[k];
   coef[4] = (vd)_mm256_set_m128d(_mm_unpacklo_pd(hi[2], hi[3]), _mm_unpacklo_pd(hi[0], hi[1]));
   coef[5] = (vd)_mm256_set_m128d(_mm_unpackhi_pd(hi[2], hi[3]), _mm_unpackhi_pd(hi[0], hi[1]));
 }
@@ -857,7 +864,16 @@ static void lanes_from_flights(const double *const xs[W], bvec *x) {
     for (int k = k0; k < ML_NX && k < k0 + 8; k++) ((vd *)x)[k] = (vd)c[k - k0];
   }
 #else
-  for (int k = 0; k < ML_NX; k++) { /* each vector built whole, then stored */
+  int k0 = 0;
+#ifdef MLB_BY_LANE
+  for (; k0 + 4 <= ML_NX; k0 += 4) { /* blocks of 4 x 4, transposed */
+    __m256d a[4], c[4];
+    for (int l = 0; l < 4; l++) a[l] = _mm256_loadu_pd(xs[l] + k0);
+    transpose4(a, c);
+    for (int j = 0; j < 4; j++) ((vd *)x)[k0 + j] = (vd)c[j];
+  }
+#endif
+  for (int k = k0; k < ML_NX; k++) { /* each vector built whole, then stored */
     vd v;
     for (int l = 0; l < W; l++) v[l] = xs[l][k];
     ((vd *)x)[k] = v;
@@ -877,7 +893,16 @@ static void flights_from_lanes(const bvec *x, double *const dst[W]) {
     for (int l = 0; l < 8; l++) _mm512_mask_storeu_pd(dst[l] + k0, mk, c[l]);
   }
 #else
-  for (int k = 0; k < ML_NX; k++)
+  int k0 = 0;
+#ifdef MLB_BY_LANE
+  for (; k0 + 4 <= ML_NX; k0 += 4) {
+    __m256d a[4], c[4];
+    for (int j = 0; j < 4; j++) a[j] = (__m256d)((const vd *)x)[k0 + j];
+    transpose4(a, c);
+    for (int l = 0; l < 4; l++) _mm256_storeu_pd(dst[l] + k0, c[l]);
+  }
+#endif
+  for (int k = k0; k < ML_NX; k++)
     for (int l = 0; l < W; l++) dst[l][k] = ((const vd *)x)[k][l];
 #endif
 }
